@@ -1,0 +1,87 @@
+//! Convex hull (Andrew's monotone chain) and the clean-up of vertex lists.
+
+use super::{cross, Vec2, LINEAR_TOL};
+
+/// Scale of a point set for the relative tolerance: the largest absolute coordinate, at least 1.
+pub(crate) fn scale_of(points: &[Vec2]) -> f64 {
+    points
+        .iter()
+        .fold(1.0_f64, |s, p| s.max(p.x.abs()).max(p.y.abs()))
+}
+
+/// Convex hull in counter-clockwise order, starting from the lowest (then leftmost) point, with
+/// duplicates and collinear points removed.
+pub(crate) fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
+    let mut pts: Vec<Vec2> = points.to_vec();
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let tol = LINEAR_TOL * scale_of(&pts);
+    pts.dedup_by(|a, b| (*a - *b).norm() <= tol);
+    if pts.len() < 3 {
+        return pts;
+    }
+    let mut hull: Vec<Vec2> = Vec::with_capacity(2 * pts.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &Vec2>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2 {
+                let a = hull[hull.len() - 2];
+                let b = hull[hull.len() - 1];
+                // keep only strict left turns; a turn within tolerance counts as collinear
+                let len = (p - a).norm().max(f64::MIN_POSITIVE);
+                if cross(b - a, p - a) / len <= tol {
+                    hull.pop();
+                } else {
+                    break;
+                }
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    clean_ring(&mut hull, tol);
+    hull
+}
+
+/// Removes from a closed ring consecutive duplicates and vertices that lie on the line through
+/// their neighbours, both within `tol`.
+pub(crate) fn clean_ring(ring: &mut Vec<Vec2>, tol: f64) {
+    loop {
+        let n = ring.len();
+        if n < 2 {
+            return;
+        }
+        let mut removed = false;
+        let mut i = 0;
+        while i < ring.len() && ring.len() >= 2 {
+            let n = ring.len();
+            let prev = ring[(i + n - 1) % n];
+            let cur = ring[i];
+            let next = ring[(i + 1) % n];
+            let dup = (cur - prev).norm() <= tol;
+            let collinear = n >= 3 && {
+                let base = next - prev;
+                let len = base.norm();
+                len > tol
+                    && cross(base, cur - prev).abs() / len <= tol
+                    && (cur - prev).dot(&(next - cur)) >= 0.0
+            };
+            if dup || collinear {
+                ring.remove(i);
+                removed = true;
+            } else {
+                i += 1;
+            }
+        }
+        if ring.len() == 2 && (ring[0] - ring[1]).norm() <= tol {
+            ring.truncate(1);
+        }
+        if !removed {
+            return;
+        }
+    }
+}

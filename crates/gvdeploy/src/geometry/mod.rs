@@ -1,0 +1,37 @@
+//! Convex polygon algebra in the plane (f64).
+//!
+//! ## Tolerances
+//! All geometric predicates use one explicit, documented tolerance, [`LINEAR_TOL`], *relative* to
+//! the scale of the data (the largest absolute coordinate, and at least 1): two vertices closer
+//! than `LINEAR_TOL * scale` are merged, and a vertex whose distance to the line through its two
+//! neighbours is below `LINEAR_TOL * scale` is dropped as a collinear leftover. Merging can move
+//! the boundary by at most that amount (1e-12 m on a 1 m workspace), far below any guarantee the
+//! library states. Empty results are values (a polygon with no vertices), never panics.
+
+mod clip;
+mod halfplane;
+mod hull;
+mod minkowski;
+mod polygon;
+mod pontryagin;
+
+pub use halfplane::HalfPlane;
+pub use polygon::ConvexPolygon;
+
+/// A point or vector of the plane.
+pub type Vec2 = nalgebra::Vector2<f64>;
+
+/// Relative tolerance of the geometric predicates (see the module documentation).
+pub const LINEAR_TOL: f64 = 1e-12;
+
+/// z-component of the cross product of two plane vectors.
+#[inline]
+pub fn cross(a: Vec2, b: Vec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// The vector rotated by +90 degrees.
+#[inline]
+pub fn perp(a: Vec2) -> Vec2 {
+    Vec2::new(-a.y, a.x)
+}

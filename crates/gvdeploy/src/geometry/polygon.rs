@@ -1,0 +1,312 @@
+use super::hull::{clean_ring, convex_hull, scale_of};
+use super::{cross, HalfPlane, Vec2, LINEAR_TOL};
+use crate::Error;
+
+/// A convex polygon of the plane: vertices in counter-clockwise order, no duplicates, no collinear
+/// leftovers. Degenerate polygons are values too: no vertex (the empty set), one (a point) or two
+/// (a segment).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ConvexPolygon {
+    pub(crate) vertices: Vec<Vec2>,
+}
+
+impl ConvexPolygon {
+    /// The empty polygon.
+    pub fn empty() -> Self {
+        Self {
+            vertices: Vec::new(),
+        }
+    }
+
+    /// The convex hull of the points, in any order. Non-finite coordinates are an error.
+    pub fn from_points(points: &[Vec2]) -> Result<Self, Error> {
+        check_finite(points, "polygon vertex")?;
+        Ok(Self {
+            vertices: convex_hull(points),
+        })
+    }
+
+    /// A convex polygon from its boundary vertices (any order, collinear points on edges
+    /// allowed). Unlike [`from_points`](Self::from_points), a point strictly inside the hull of the
+    /// others is an error ([`Error::NonConvex`]), and fewer than three non-collinear vertices is
+    /// [`Error::DegeneratePolygon`]: this is the check for a user-given workspace.
+    pub fn from_boundary(points: &[Vec2], what: &str) -> Result<Self, Error> {
+        check_finite(points, what)?;
+        let hull = Self {
+            vertices: convex_hull(points),
+        };
+        if hull.vertices.len() < 3 {
+            return Err(Error::DegeneratePolygon {
+                what: what.into(),
+                vertices: hull.vertices.len(),
+            });
+        }
+        let tol = 1e-9 * scale_of(points);
+        if let Some(index) = points.iter().position(|&p| hull.margin(p) > tol) {
+            return Err(Error::NonConvex {
+                what: what.into(),
+                index,
+            });
+        }
+        Ok(hull)
+    }
+
+    /// The axis-aligned rectangle with corners `lo` and `hi`.
+    pub fn rectangle(lo: Vec2, hi: Vec2) -> Self {
+        let v = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)];
+        Self {
+            vertices: convex_hull(&v),
+        }
+    }
+
+    /// The box `{ x : |x - c| <= r }` (componentwise) of centre `c` and half-extents `r >= 0`.
+    pub fn centered_box(c: Vec2, r: Vec2) -> Self {
+        Self::rectangle(c - r, c + r)
+    }
+
+    /// The bounded intersection of half-planes; [`Error::Unbounded`] when it is not bounded.
+    pub fn from_halfplanes(hps: &[HalfPlane]) -> Result<Self, Error> {
+        if !positively_spanning(hps) {
+            return Err(Error::Unbounded);
+        }
+        // Every vertex of the intersection is the crossing of two boundary lines: collect the
+        // crossings that satisfy all constraints (O(n^3), fine for the tens of constraints here)
+        // and take their hull. Robust where angle-sorted sweeps need special cases.
+        let scale = hps.iter().fold(1.0_f64, |s, h| s.max(h.offset.abs()));
+        let tol = 1e-9 * scale;
+        let mut pts = Vec::new();
+        for i in 0..hps.len() {
+            for j in (i + 1)..hps.len() {
+                if let Some(p) = line_crossing(&hps[i], &hps[j]) {
+                    if hps.iter().all(|h| h.value(p) <= tol) {
+                        pts.push(p);
+                    }
+                }
+            }
+        }
+        Ok(Self {
+            vertices: convex_hull(&pts),
+        })
+    }
+
+    /// Vertices in counter-clockwise order.
+    pub fn vertices(&self) -> &[Vec2] {
+        &self.vertices
+    }
+
+    /// Number of vertices.
+    pub fn len(&self) -> usize {
+        self.vertices.len()
+    }
+
+    /// Whether the polygon is the empty set.
+    pub fn is_empty(&self) -> bool {
+        self.vertices.is_empty()
+    }
+
+    /// Whether the polygon has a non-zero area (at least three vertices).
+    pub fn is_full_dimensional(&self) -> bool {
+        self.vertices.len() >= 3
+    }
+
+    /// Area (zero for degenerate polygons).
+    pub fn area(&self) -> f64 {
+        let n = self.vertices.len();
+        if n < 3 {
+            return 0.0;
+        }
+        let o = self.vertices[0];
+        (1..n - 1)
+            .map(|i| cross(self.vertices[i] - o, self.vertices[i + 1] - o))
+            .sum::<f64>()
+            / 2.0
+    }
+
+    /// Centroid of the area (vertex mean for degenerate polygons); `None` when empty.
+    pub fn centroid(&self) -> Option<Vec2> {
+        let n = self.vertices.len();
+        if n == 0 {
+            return None;
+        }
+        let mean = self.vertices.iter().sum::<Vec2>() / n as f64;
+        let a = self.area();
+        if n < 3 || a <= 0.0 {
+            return Some(mean);
+        }
+        let o = self.vertices[0];
+        let mut c = Vec2::zeros();
+        for i in 1..n - 1 {
+            let (p, q) = (self.vertices[i] - o, self.vertices[i + 1] - o);
+            c += (p + q) * cross(p, q);
+        }
+        Some(o + c / (6.0 * a))
+    }
+
+    /// The edges as half-planes `{ n_i · x <= θ_i }` (unit outward normals), edge `i` from vertex
+    /// `i` to vertex `i + 1`. Empty for degenerate polygons.
+    pub fn halfplanes(&self) -> impl Iterator<Item = HalfPlane> + '_ {
+        let n = if self.is_full_dimensional() {
+            self.vertices.len()
+        } else {
+            0
+        };
+        (0..n).map(move |i| {
+            let a = self.vertices[i];
+            let b = self.vertices[(i + 1) % n];
+            let e = b - a;
+            let normal = Vec2::new(e.y, -e.x) / e.norm();
+            HalfPlane {
+                normal,
+                offset: normal.dot(&a),
+            }
+        })
+    }
+
+    /// Signed distance from `p` to the boundary: positive inside (the depth), negative outside
+    /// (minus the Euclidean distance to the polygon). `-inf` for the empty polygon.
+    pub fn margin(&self, p: Vec2) -> f64 {
+        let n = self.vertices.len();
+        match n {
+            0 => f64::NEG_INFINITY,
+            1 => -(p - self.vertices[0]).norm(),
+            2 => -segment_distance(p, self.vertices[0], self.vertices[1]),
+            _ => {
+                let depth = self
+                    .halfplanes()
+                    .map(|h| -h.value(p))
+                    .fold(f64::INFINITY, f64::min);
+                if depth >= 0.0 {
+                    depth
+                } else {
+                    let d = (0..n)
+                        .map(|i| segment_distance(p, self.vertices[i], self.vertices[(i + 1) % n]))
+                        .fold(f64::INFINITY, f64::min);
+                    -d
+                }
+            }
+        }
+    }
+
+    /// Whether the closed polygon contains `p` (within the relative tolerance).
+    pub fn contains(&self, p: Vec2) -> bool {
+        self.margin(p) >= -LINEAR_TOL * self.scale().max(p.x.abs()).max(p.y.abs())
+    }
+
+    /// Support function `h(d) = max_{x in P} d · x`; `-inf` for the empty polygon.
+    pub fn support(&self, d: Vec2) -> f64 {
+        self.vertices
+            .iter()
+            .map(|v| d.dot(v))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The polygon translated by `d`.
+    pub fn translated(&self, d: Vec2) -> Self {
+        Self {
+            vertices: self.vertices.iter().map(|v| v + d).collect(),
+        }
+    }
+
+    /// The image under `x -> c + s (x - c)`, `s >= 0` (a point when `s = 0`).
+    pub fn scaled_about(&self, c: Vec2, s: f64) -> Self {
+        if s == 0.0 {
+            return if self.is_empty() {
+                Self::empty()
+            } else {
+                Self { vertices: vec![c] }
+            };
+        }
+        let s = s.abs();
+        let mut vertices: Vec<Vec2> = self.vertices.iter().map(|v| c + (v - c) * s).collect();
+        let tol = LINEAR_TOL * scale_of(&vertices);
+        clean_ring(&mut vertices, tol);
+        Self { vertices }
+    }
+
+    /// The image under a linear map `x -> M x` (the hull of the mapped vertices).
+    pub fn linear_image(&self, m: &nalgebra::Matrix2<f64>) -> Self {
+        let pts: Vec<Vec2> = self.vertices.iter().map(|v| m * v).collect();
+        Self {
+            vertices: convex_hull(&pts),
+        }
+    }
+
+    /// Axis-aligned bounding box `(lo, hi)`; `None` when empty.
+    pub fn bounding_box(&self) -> Option<(Vec2, Vec2)> {
+        let first = *self.vertices.first()?;
+        Some(
+            self.vertices
+                .iter()
+                .fold((first, first), |(lo, hi), v| (lo.inf(v), hi.sup(v))),
+        )
+    }
+
+    /// Whether every vertex of `self` lies in `other` (within `tol`): `self ⊆ other`.
+    pub fn is_subset_of(&self, other: &Self, tol: f64) -> bool {
+        self.vertices.iter().all(|&v| other.margin(v) >= -tol)
+    }
+
+    /// Scale of the coordinates used by the relative tolerance.
+    pub(crate) fn scale(&self) -> f64 {
+        scale_of(&self.vertices)
+    }
+}
+
+fn check_finite(points: &[Vec2], what: &str) -> Result<(), Error> {
+    for p in points {
+        for &value in p.iter() {
+            if !value.is_finite() {
+                return Err(Error::NotFinite {
+                    what: what.into(),
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Distance from `p` to the segment `[a, b]`.
+pub(crate) fn segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let e = b - a;
+    let l2 = e.norm_squared();
+    let t = if l2 > 0.0 {
+        ((p - a).dot(&e) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + e * t)).norm()
+}
+
+/// The crossing point of the boundary lines of two half-planes; `None` when (nearly) parallel.
+fn line_crossing(h: &HalfPlane, k: &HalfPlane) -> Option<Vec2> {
+    let det = cross(h.normal, k.normal);
+    if det.abs() < 1e-14 {
+        return None;
+    }
+    Some(Vec2::new(
+        (h.offset * k.normal.y - k.offset * h.normal.y) / det,
+        (h.normal.x * k.offset - k.normal.x * h.offset) / det,
+    ))
+}
+
+/// Whether the normals positively span the plane, i.e. the intersection is bounded (or empty):
+/// the largest angular gap between consecutive normals is below pi.
+fn positively_spanning(hps: &[HalfPlane]) -> bool {
+    if hps.len() < 3 {
+        return false;
+    }
+    let mut angles: Vec<f64> = hps.iter().map(|h| h.normal.y.atan2(h.normal.x)).collect();
+    angles.sort_by(f64::total_cmp);
+    let n = angles.len();
+    let max_gap = (0..n)
+        .map(|i| {
+            if i + 1 < n {
+                angles[i + 1] - angles[i]
+            } else {
+                angles[0] + std::f64::consts::TAU - angles[n - 1]
+            }
+        })
+        .fold(0.0, f64::max);
+    max_gap < std::f64::consts::PI - 1e-12
+}

@@ -1,0 +1,33 @@
+//! # gvdeploy
+//!
+//! Guaranteed Voronoi-based deployment of multi-agent systems under uncertain measurements,
+//! after Chevet, Stoica Maniu, Vlad and Zhang. The crate is layered the way the paper is:
+//!
+//! * [`geometry`] — convex polygon algebra in the plane (clipping, Minkowski sum, Pontryagin
+//!   difference, support functions);
+//! * [`voronoi`] — guaranteed Voronoi (GV) cells of uncertain rectangles, (6)–(10), and their
+//!   safe inner polygonal approximations;
+//! * [`chebyshev`] — the Chebyshev centre of a cell, LP (20).
+//!
+//! The library does no I/O. Every fallible operation returns a typed [`Error`].
+//!
+//! ```
+//! use gvdeploy::geometry::{ConvexPolygon, Vec2};
+//! use gvdeploy::voronoi::{guaranteed_cells, CellApproximation, UncertainRect};
+//!
+//! let w = ConvexPolygon::rectangle(Vec2::new(-5.0, -5.0), Vec2::new(5.0, 5.0));
+//! let agents = [
+//!     UncertainRect::new(Vec2::new(-2.0, 0.0), Vec2::new(0.2, 0.2)).unwrap(),
+//!     UncertainRect::new(Vec2::new(2.0, 0.0), Vec2::new(0.2, 0.2)).unwrap(),
+//! ];
+//! let cells = guaranteed_cells(&w, &agents, CellApproximation::PaperChords);
+//! assert!(cells[0].contains(Vec2::new(-2.0, 0.0)));
+//! assert!(!cells[0].contains(Vec2::new(0.0, 0.0))); // the corridor belongs to nobody
+//! ```
+
+pub mod chebyshev;
+pub mod error;
+pub mod geometry;
+pub mod voronoi;
+
+pub use error::Error;

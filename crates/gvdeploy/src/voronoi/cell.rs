@@ -1,0 +1,102 @@
+//! The guaranteed Voronoi cell `V^g_α = W ∩ ⋂_{β≠α} H̃_αβ`, (6).
+
+use super::boundary::inner_halfplanes;
+use super::UncertainRect;
+use crate::geometry::{ConvexPolygon, Vec2};
+
+/// How the parabolic arcs of the cell boundaries are replaced by chords. Both are inner
+/// approximations: the cell never contains a point outside the exact GV cell.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum CellApproximation {
+    /// The paper's: every maximal run of consecutive parabolic arcs replaced by one chord.
+    #[default]
+    PaperChords,
+    /// Every arc split into chords whose gap to the arc is at most this tolerance (> 0).
+    Tolerance(f64),
+}
+
+impl CellApproximation {
+    fn tolerance(self) -> Option<f64> {
+        match self {
+            CellApproximation::PaperChords => None,
+            CellApproximation::Tolerance(t) => Some(t.max(1e-12)),
+        }
+    }
+}
+
+/// Reusable buffers for computing cells without allocating once warmed up.
+#[derive(Debug, Default, Clone)]
+pub struct CellBuilder {
+    scratch: Vec<Vec2>,
+}
+
+impl CellBuilder {
+    /// A builder with empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Writes into `out` the GV cell of the agent with rectangle `own`, given the rectangles of
+    /// the other agents (what it received in their broadcasts). The cell is empty when `own`
+    /// intersects another rectangle; it is `workspace` when there are no others.
+    pub fn cell_into(
+        &mut self,
+        workspace: &ConvexPolygon,
+        own: &UncertainRect,
+        others: &[UncertainRect],
+        approximation: CellApproximation,
+        out: &mut ConvexPolygon,
+    ) {
+        out.vertices.clear();
+        out.vertices.extend_from_slice(workspace.vertices());
+        let tol = approximation.tolerance();
+        for beta in others {
+            if out.is_empty() {
+                return;
+            }
+            let scratch = &mut self.scratch;
+            let nonempty = inner_halfplanes(own, beta, tol, |h| out.clip_in_place(&h, scratch));
+            if !nonempty {
+                out.vertices.clear();
+                return;
+            }
+        }
+    }
+}
+
+/// The GV cell of the agent with rectangle `own` among `others` (see [`CellBuilder::cell_into`]).
+pub fn guaranteed_cell(
+    workspace: &ConvexPolygon,
+    own: &UncertainRect,
+    others: &[UncertainRect],
+    approximation: CellApproximation,
+) -> ConvexPolygon {
+    let mut out = ConvexPolygon::empty();
+    CellBuilder::new().cell_into(workspace, own, others, approximation, &mut out);
+    out
+}
+
+/// The GV cells of a whole fleet, in agent order.
+pub fn guaranteed_cells(
+    workspace: &ConvexPolygon,
+    agents: &[UncertainRect],
+    approximation: CellApproximation,
+) -> Vec<ConvexPolygon> {
+    let mut builder = CellBuilder::new();
+    let mut others = Vec::with_capacity(agents.len());
+    (0..agents.len())
+        .map(|i| {
+            others.clear();
+            others.extend(
+                agents
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, r)| *r),
+            );
+            let mut out = ConvexPolygon::empty();
+            builder.cell_into(workspace, &agents[i], &others, approximation, &mut out);
+            out
+        })
+        .collect()
+}
