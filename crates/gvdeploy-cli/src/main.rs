@@ -1,1 +1,46 @@
-fn main() {}
+//! `gvdeploy`: the command line over the `gvdeploy` library. A thin shell: it parses arguments,
+//! reads and validates files, calls the library and writes results.
+
+mod cells;
+mod files;
+mod plot;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Guaranteed Voronoi-based deployment of multi-agent systems under uncertain measurements.
+#[derive(Debug, Parser)]
+#[command(name = "gvdeploy", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Guaranteed Voronoi cells and Chebyshev centres of a fleet of uncertain rectangles.
+    Cells(cells::CellsArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Cells(args) => cells::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // one line: the context chain joined
+            let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+            eprintln!("gvdeploy: error: {}", msg.join(": "));
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,146 @@
+//! `gvdeploy cells`: GV cells of a fleet read as JSON.
+
+use crate::files::{read_input, write_atomic};
+use crate::plot::{self, Figure};
+use anyhow::{bail, Context, Result};
+use gvdeploy::chebyshev::chebyshev_center;
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::voronoi::{exact_boundary, guaranteed_cells, CellApproximation, UncertainRect};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct CellsArgs {
+    /// JSON input file: {"workspace": [[x, y], ...], "agents": [{"center": [x, y],
+    /// "half_extent": [rx, ry]}, ...]}. Standard input when absent.
+    #[arg(long)]
+    input: Option<PathBuf>,
+    /// Split every parabolic arc into chords closer than this to the arc (metres, > 0). Without
+    /// it the cells are the paper's one-chord-per-run approximation.
+    #[arg(long)]
+    tolerance: Option<f64>,
+    /// Draw the workspace, rectangles, exact boundaries, cells and Chebyshev discs to this SVG.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Input {
+    workspace: Vec<[f64; 2]>,
+    agents: Vec<AgentInput>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AgentInput {
+    center: [f64; 2],
+    half_extent: [f64; 2],
+}
+
+#[derive(Debug, Serialize)]
+struct Output {
+    cells: Vec<CellOutput>,
+}
+
+#[derive(Debug, Serialize)]
+struct CellOutput {
+    vertices: Vec<[f64; 2]>,
+    area: f64,
+    chebyshev_center: Option<[f64; 2]>,
+    chebyshev_radius: f64,
+}
+
+pub fn run(args: &CellsArgs) -> Result<()> {
+    let approximation = match args.tolerance {
+        None => CellApproximation::PaperChords,
+        Some(t) if t.is_finite() && t > 0.0 => CellApproximation::Tolerance(t),
+        Some(t) => bail!("--tolerance must be a finite number > 0, got {t}"),
+    };
+    let source = args
+        .input
+        .as_ref()
+        .map_or("standard input".to_string(), |p| p.display().to_string());
+    let text = read_input(args.input.as_deref())?;
+    let input: Input =
+        serde_json::from_str(&text).with_context(|| format!("{source}: malformed input"))?;
+    let (workspace, agents) = validate(&input).with_context(|| source.clone())?;
+
+    let cells = guaranteed_cells(&workspace, &agents, approximation);
+    let out = Output {
+        cells: cells
+            .iter()
+            .map(|c| {
+                let ball = chebyshev_center(c);
+                CellOutput {
+                    vertices: c.vertices().iter().map(|v| [v.x, v.y]).collect(),
+                    area: c.area(),
+                    chebyshev_center: ball.map(|b| [b.center.x, b.center.y]),
+                    chebyshev_radius: ball.map_or(0.0, |b| b.radius),
+                }
+            })
+            .collect(),
+    };
+    if let Some(path) = &args.svg {
+        let svg = draw(&workspace, &agents, &cells)?;
+        write_atomic(path, svg.as_bytes())?;
+    }
+    crate::files::print_stdout(&serde_json::to_string(&out)?)
+}
+
+fn validate(input: &Input) -> Result<(ConvexPolygon, Vec<UncertainRect>)> {
+    let pts: Vec<Vec2> = input
+        .workspace
+        .iter()
+        .map(|p| Vec2::new(p[0], p[1]))
+        .collect();
+    let workspace = ConvexPolygon::from_boundary(&pts, "workspace")?;
+    let agents = input
+        .agents
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            UncertainRect::new(
+                Vec2::new(a.center[0], a.center[1]),
+                Vec2::new(a.half_extent[0], a.half_extent[1]),
+            )
+            .with_context(|| format!("agents[{i}]"))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((workspace, agents))
+}
+
+/// The paper's Fig. 1 style: workspace, rectangles, exact boundaries dashed, cells, discs.
+fn draw(
+    workspace: &ConvexPolygon,
+    agents: &[UncertainRect],
+    cells: &[ConvexPolygon],
+) -> Result<String> {
+    let mut fig = Figure::new(workspace, "Guaranteed Voronoi cells");
+    fig.polygon_outline(workspace, &plot::BLACK, 2);
+    for (i, cell) in cells.iter().enumerate() {
+        fig.polygon_filled(cell, plot::palette(i), 0.25);
+        if let Some(ball) = chebyshev_center(cell) {
+            fig.circle(ball.center, ball.radius, plot::palette(i));
+            fig.marker(ball.center, plot::palette(i));
+        }
+    }
+    let (lo, hi) = workspace.bounding_box().context("empty workspace")?;
+    let reach = (hi - lo).norm();
+    for (i, a) in agents.iter().enumerate() {
+        for (j, b) in agents.iter().enumerate() {
+            if i == j {
+                continue;
+            }
+            if let Some(pieces) = exact_boundary(a, b) {
+                let pts: Vec<Vec2> = pieces
+                    .iter()
+                    .flat_map(|p| p.sample(reach / 400.0, 2.0 * reach))
+                    .collect();
+                fig.dashed_inside(&pts, workspace, plot::palette(i));
+            }
+        }
+        fig.polygon_filled(&a.polygon(), plot::palette(i), 0.8);
+    }
+    fig.finish()
+}

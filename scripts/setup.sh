@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the system packages gvdeploy needs on a fresh Debian machine (idempotent):
+# OpenBLAS/LAPACK for Clarabel's semidefinite cones, fontconfig/freetype and a font for figures.
+set -euo pipefail
+pkgs=(libopenblas-dev libgfortran-12-dev libfontconfig1-dev libfreetype-dev fonts-dejavu-core pkg-config)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
+fi
