@@ -23,4 +23,35 @@ pub enum Error {
     /// A half-plane has a zero normal.
     #[error("a half-plane has a zero normal vector")]
     ZeroNormal,
+    /// Matrix dimensions do not fit together.
+    #[error("dimension mismatch: {0}")]
+    Dimension(String),
+    /// The Riccati equation has no stabilising solution.
+    #[error("the Riccati equation has no stabilising solution ({0}); check that (A, B) is stabilisable, Q >= 0 and R > 0")]
+    NoStabilisingSolution(String),
+    /// A matrix that must be Schur stable is not.
+    #[error("the matrix is not Schur stable (spectral radius {spectral_radius:.6} >= 1); an invariant set needs all eigenvalues inside the unit disc")]
+    NotSchur { spectral_radius: f64 },
+    /// The disturbance set of an RPI computation does not contain the origin.
+    #[error("the disturbance set must contain the origin")]
+    DisturbanceWithoutOrigin,
+    /// An iterative algorithm hit its cap.
+    #[error("{what} did not finish within {cap} iterations")]
+    IterationCap { what: String, cap: usize },
+    /// A parameter is outside its allowed range.
+    #[error("{what} = {value} is out of range; allowed: {allowed}")]
+    OutOfRange {
+        what: String,
+        value: f64,
+        allowed: String,
+    },
+    /// The tube-gain LMIs are infeasible.
+    #[error("the tube-gain LMIs are infeasible for rho = {rho} and lambda = {lambda}: {hint}")]
+    LmiInfeasible { rho: f64, lambda: f64, hint: String },
+    /// A numerical solver failed.
+    #[error("solver failure: {0}")]
+    Solver(String),
+    /// A tightened set is empty.
+    #[error("the tightened {what} is empty: {hint}")]
+    EmptyTightenedSet { what: String, hint: String },
 }

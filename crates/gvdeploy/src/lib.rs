@@ -26,8 +26,15 @@
 //! ```
 
 pub mod chebyshev;
+pub mod design;
 pub mod error;
 pub mod geometry;
+pub mod riccati;
+pub mod sets;
 pub mod voronoi;
+
+// Links the system OpenBLAS/LAPACK that Clarabel's semidefinite cones call.
+#[cfg(feature = "lmi")]
+extern crate openblas_src;
 
 pub use error::Error;

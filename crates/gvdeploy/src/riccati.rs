@@ -1,0 +1,130 @@
+//! The discrete algebraic Riccati equation and the discrete LQR, for general n×m systems.
+//!
+//! `P = AᵀPA − AᵀPB (R + BᵀPB)⁻¹ BᵀPA + Q` is solved by the structured doubling algorithm
+//! (Chu, Fan, Lin, Wang 2004): quadratically convergent, no eigen-decomposition, a few matrix
+//! products and one solve per iteration. The result is then *checked*: its residual must be below
+//! a stated bound and `A − BK` must be Schur, otherwise no stabilising solution is reported.
+//! (No Rust crate provides a DARE solver that gives the right gain; see the project brief.)
+
+use crate::Error;
+use nalgebra::DMatrix;
+
+/// A stabilising solution of the DARE and its LQR gain (`u = −K x`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dare {
+    /// The stabilising solution `P = Pᵀ ⪰ 0`.
+    pub p: DMatrix<f64>,
+    /// The LQR gain `K = (R + BᵀPB)⁻¹ BᵀPA`; the control law is `u = −K x`.
+    pub gain: DMatrix<f64>,
+    /// `‖residual‖_max / max(1, ‖P‖_max)` of the equation at the returned `P`.
+    pub residual: f64,
+    /// Spectral radius of `A − BK`.
+    pub closed_loop_radius: f64,
+}
+
+/// Residual bound accepted by [`solve_dare`] (relative to `max(1, ‖P‖)`).
+pub const DARE_RESIDUAL_TOL: f64 = 1e-9;
+
+/// Solves the DARE of `(A, B, Q, R)` for its stabilising solution.
+pub fn solve_dare(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<Dare, Error> {
+    let n = a.nrows();
+    let m = b.ncols();
+    if a.ncols() != n || b.nrows() != n || q.shape() != (n, n) || r.shape() != (m, m) {
+        return Err(Error::Dimension(format!(
+            "DARE needs A n×n, B n×m, Q n×n, R m×m; got A {:?}, B {:?}, Q {:?}, R {:?}",
+            a.shape(),
+            b.shape(),
+            q.shape(),
+            r.shape()
+        )));
+    }
+    if a.iter()
+        .chain(b.iter())
+        .chain(q.iter())
+        .chain(r.iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err(Error::NotFinite {
+            what: "DARE matrices".into(),
+            value: f64::NAN,
+        });
+    }
+    let r_inv = r
+        .clone()
+        .try_inverse()
+        .ok_or_else(|| Error::NoStabilisingSolution("R is singular".into()))?;
+    let eye = DMatrix::<f64>::identity(n, n);
+    let (mut ak, mut gk, mut hk) = (a.clone(), b * &r_inv * b.transpose(), q.clone());
+    let mut converged = false;
+    for _ in 0..200 {
+        let w = (&eye + &gk * &hk).lu();
+        let (Some(w_a), Some(w_g)) = (w.solve(&ak), w.solve(&gk)) else {
+            return Err(Error::NoStabilisingSolution(
+                "singular doubling step".into(),
+            ));
+        };
+        let h_next = &hk + ak.transpose() * &hk * &w_a;
+        let g_next = &gk + &ak * w_g * ak.transpose();
+        let a_next = &ak * &w_a;
+        let change = (&h_next - &hk).amax() / h_next.amax().max(1.0);
+        hk = 0.5 * (&h_next + h_next.transpose());
+        gk = 0.5 * (&g_next + g_next.transpose());
+        ak = a_next;
+        if !change.is_finite() {
+            break;
+        }
+        if change < 1e-15 {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return Err(Error::NoStabilisingSolution(
+            "the doubling iteration did not converge".into(),
+        ));
+    }
+    let p = hk;
+    let btp = b.transpose() * &p;
+    let gain = (r + &btp * b)
+        .lu()
+        .solve(&(&btp * a))
+        .ok_or_else(|| Error::NoStabilisingSolution("R + BᵀPB is singular".into()))?;
+    let res = a.transpose() * &p * a - &p - a.transpose() * &p * b * &gain + q;
+    let residual = res.amax() / p.amax().max(1.0);
+    let closed_loop_radius = spectral_radius(&(a - b * &gain));
+    if !(residual <= DARE_RESIDUAL_TOL && closed_loop_radius < 1.0) {
+        return Err(Error::NoStabilisingSolution(format!(
+            "residual {residual:.2e}, closed-loop spectral radius {closed_loop_radius:.4}"
+        )));
+    }
+    Ok(Dare {
+        p,
+        gain,
+        residual,
+        closed_loop_radius,
+    })
+}
+
+/// Discrete LQR: the gain `K` of `u = −K x` minimising `Σ xᵀQx + uᵀRu`, with the DARE solution.
+pub fn dlqr(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<Dare, Error> {
+    solve_dare(a, b, q, r)
+}
+
+/// Largest modulus of the eigenvalues of a square matrix.
+pub fn spectral_radius(m: &DMatrix<f64>) -> f64 {
+    m.clone()
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max)
+}

@@ -1,0 +1,100 @@
+//! Tube design on the paper's data and on others: the spec's [derived] figures.
+
+use gvdeploy::design::{DesignParams, TubeDesign};
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::Error;
+
+fn is_box(p: &ConvexPolygon, rx: f64, ry: f64, tol: f64) -> bool {
+    let (lo, hi) = p.bounding_box().unwrap();
+    p.len() == 4
+        && (hi.x - rx).abs() < tol
+        && (lo.x + rx).abs() < tol
+        && (hi.y - ry).abs() < tol
+        && (lo.y + ry).abs() < tol
+}
+
+#[test]
+fn papers_design_reproduces_the_derived_figures() {
+    let d = TubeDesign::paper().unwrap();
+    assert!((d.p[(0, 0)] - 21.5831).abs() < 1e-4 && (d.p[(1, 1)] - 21.5831).abs() < 1e-4);
+    assert!(d.p[(0, 1)].abs() < 1e-9);
+    println!("K = {}", d.k);
+    assert!(
+        (d.k[(0, 0)] + 4.6818).abs() < 1e-3 && (d.k[(1, 1)] + 4.6818).abs() < 1e-3,
+        "K = {}",
+        d.k
+    );
+    assert!(d.k[(0, 1)].abs() < 1e-3 && d.k[(1, 0)].abs() < 1e-3);
+    assert!(is_box(&d.s, 0.4272, 0.4272, 1e-4), "S = {:?}", d.s);
+    assert!(is_box(&d.s_sum, 0.6272, 0.6272, 1e-4));
+    assert!(is_box(&d.ks, 2.0, 2.0, 1e-3), "KS = {:?}", d.ks);
+    assert!(is_box(&d.u_tightened, 3.0, 3.0, 1e-3));
+    assert!(is_box(&d.w_tightened, 4.3728, 4.3728, 1e-4));
+    assert_eq!(d.s_tilde, d.r0);
+    assert!(d.rpi.epsilon <= 1e-6);
+}
+
+#[test]
+fn rho_below_the_bound_is_reported_infeasible() {
+    let params = DesignParams {
+        gain_rho: 0.56,
+        ..DesignParams::paper()
+    };
+    match TubeDesign::new(params) {
+        Err(e @ Error::LmiInfeasible { .. }) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains("0.56") && msg.contains("lambda = 0.1") && msg.contains("0.5657"),
+                "{msg}"
+            );
+        }
+        other => panic!("expected infeasible, got {other:?}"),
+    }
+}
+
+#[test]
+fn non_square_rectangles() {
+    let base = DesignParams {
+        half_extent: Vec2::new(0.1, 0.3),
+        ..DesignParams::paper()
+    };
+    assert!(matches!(
+        TubeDesign::new(base.clone()),
+        Err(Error::LmiInfeasible { .. })
+    ));
+    let d = TubeDesign::new(DesignParams {
+        gain_rho: 0.64,
+        ..base
+    })
+    .unwrap();
+    assert!(
+        (d.k[(0, 0)] + 4.7289).abs() < 1e-3 && (d.k[(1, 1)] + 4.7289).abs() < 1e-3,
+        "K = {}",
+        d.k
+    );
+    assert!(
+        is_box(&d.s, 0.2115, 0.6344, 1e-4),
+        "S = {:?}",
+        d.s.bounding_box()
+    );
+}
+
+#[test]
+fn tightened_sets_for_a_cell() {
+    let d = TubeDesign::paper().unwrap();
+    let cell = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(5.0, 5.0));
+    let sets = d.tightened_sets(&cell, Vec2::new(2.5, 2.5), 0.95);
+    assert!(is_box(
+        &sets.x.translated(Vec2::new(-2.5, -2.5)),
+        2.5 - 0.6272,
+        2.5 - 0.6272,
+        1e-4
+    ));
+    let r = 0.95 * 2.5 - 0.6272;
+    assert!(is_box(
+        &sets.terminal.translated(Vec2::new(-2.5, -2.5)),
+        r,
+        r,
+        1e-4
+    ));
+}
