@@ -2,6 +2,7 @@
 //! reads and validates files, calls the library and writes results.
 
 mod cells;
+mod design;
 mod files;
 mod plot;
 
@@ -20,6 +21,8 @@ struct Cli {
 enum Command {
     /// Guaranteed Voronoi cells and Chebyshev centres of a fleet of uncertain rectangles.
     Cells(cells::CellsArgs),
+    /// The tube of the paper's data: gains, invariant sets and tightened constraints.
+    Design(design::DesignArgs),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +36,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Cells(args) => cells::run(&args),
+        Command::Design(args) => design::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -37,6 +37,7 @@ pub struct Figure {
     lo: Vec2,
     hi: Vec2,
     items: Vec<Item>,
+    legend: Vec<(String, RGBColor)>,
 }
 
 fn xy(v: &Vec2) -> (f64, f64) {
@@ -55,6 +56,7 @@ impl Figure {
             lo: lo.add_scalar(-pad),
             hi: hi.add_scalar(pad),
             items: Vec::new(),
+            legend: Vec::new(),
         }
     }
 
@@ -87,6 +89,18 @@ impl Figure {
         if run.len() > 1 {
             self.items.push(Item::Dashed(run, *c));
         }
+    }
+
+    /// A legend entry.
+    pub fn legend(&mut self, label: &str, c: &RGBColor) {
+        self.legend.push((label.into(), *c));
+    }
+
+    /// Frames the figure on `lo..hi` (with a margin) instead of the polygon given at creation.
+    pub fn frame(&mut self, lo: Vec2, hi: Vec2) {
+        let pad = 0.05 * (hi - lo).max();
+        self.lo = lo.add_scalar(-pad);
+        self.hi = hi.add_scalar(pad);
     }
 
     pub fn circle(&mut self, centre: Vec2, r: f64, c: &RGBColor) {
@@ -167,6 +181,24 @@ impl Figure {
                     .map(|_| ()),
             }
             .map_err(err)?;
+        }
+        if !self.legend.is_empty() {
+            for (label, c) in self.legend {
+                chart
+                    .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                    .map_err(err)?
+                    .label(label)
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 16, y + 5)], c.mix(0.6).filled())
+                    });
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(err)?;
         }
         root.present().map_err(err)?;
         Ok(())

@@ -1,0 +1,100 @@
+//! `gvdeploy design`: the tube of the paper's data (Section III, Fig. 2).
+
+use crate::files::{print_stdout, write_atomic};
+use crate::plot::{self, Figure};
+use anyhow::Result;
+use gvdeploy::design::TubeDesign;
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use nalgebra::Matrix2;
+use serde::Serialize;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct DesignArgs {
+    /// Draw the paper's Fig. 2 (S̃, S, S̃ ⊕ S and K S scaled by 0.5) to this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+#[derive(Debug, Serialize)]
+#[allow(non_snake_case)]
+pub struct DesignOutput {
+    Ts: f64,
+    L: [[f64; 2]; 2],
+    K: [[f64; 2]; 2],
+    P: [[f64; 2]; 2],
+    S_tilde: Vec<[f64; 2]>,
+    S: Vec<[f64; 2]>,
+    S_sum: Vec<[f64; 2]>,
+    KS: Vec<[f64; 2]>,
+    U_tightened: Vec<[f64; 2]>,
+    W_tightened: Vec<[f64; 2]>,
+    rpi: RpiOutput,
+}
+
+#[derive(Debug, Serialize)]
+struct RpiOutput {
+    s: usize,
+    alpha: f64,
+    epsilon: f64,
+}
+
+fn rows(m: &Matrix2<f64>) -> [[f64; 2]; 2] {
+    [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]]
+}
+
+pub fn vertices(p: &ConvexPolygon) -> Vec<[f64; 2]> {
+    p.vertices().iter().map(|v| [v.x, v.y]).collect()
+}
+
+impl DesignOutput {
+    pub fn new(d: &TubeDesign) -> Self {
+        Self {
+            Ts: d.params.ts,
+            L: rows(&d.params.l),
+            K: rows(&d.k),
+            P: rows(&d.p),
+            S_tilde: vertices(&d.s_tilde),
+            S: vertices(&d.s),
+            S_sum: vertices(&d.s_sum),
+            KS: vertices(&d.ks),
+            U_tightened: vertices(&d.u_tightened),
+            W_tightened: vertices(&d.w_tightened),
+            rpi: RpiOutput {
+                s: d.rpi.s,
+                alpha: d.rpi.alpha,
+                epsilon: d.rpi.epsilon,
+            },
+        }
+    }
+}
+
+pub fn run(args: &DesignArgs) -> Result<()> {
+    let design = TubeDesign::paper()?;
+    if let Some(path) = &args.svg {
+        write_atomic(path, fig2(&design)?.as_bytes())?;
+    }
+    print_stdout(&serde_json::to_string(&DesignOutput::new(&design))?)
+}
+
+/// The paper's Fig. 2.
+pub fn fig2(d: &TubeDesign) -> Result<String> {
+    let ks_half = d.ks.scaled_about(Vec2::zeros(), 0.5);
+    let mut fig = Figure::new(&ks_half.minkowski_sum(&d.s_sum), "Tube sets (Fig. 2)");
+    let (lo, hi) = ks_half
+        .minkowski_sum(&d.s_sum)
+        .bounding_box()
+        .unwrap_or((Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0)));
+    fig.frame(lo, hi);
+    let sets = [
+        (&ks_half, "0.5 · K S", plot::palette(3)),
+        (&d.s_sum, "S̃ ⊕ S", plot::palette(2)),
+        (&d.s, "S", plot::palette(1)),
+        (&d.s_tilde, "S̃", plot::palette(0)),
+    ];
+    for (set, label, colour) in sets {
+        fig.polygon_filled(set, colour, 0.35);
+        fig.legend(label, colour);
+    }
+    fig.finish()
+}

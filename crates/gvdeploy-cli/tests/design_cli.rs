@@ -1,0 +1,34 @@
+//! `gvdeploy design` prints the paper's tube and draws Fig. 2.
+
+use std::process::Command;
+
+#[test]
+fn prints_the_papers_tube() {
+    let svg = std::env::temp_dir().join(format!("gvdeploy-fig2-{}.svg", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
+        .args(["design", "--svg"])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((v["P"][0][0].as_f64().unwrap() - 21.5831).abs() < 1e-4);
+    assert!((v["K"][1][1].as_f64().unwrap() + 4.6818).abs() < 1e-3);
+    assert_eq!(v["Ts"].as_f64(), Some(0.2));
+    for key in ["S_tilde", "S", "S_sum", "KS", "U_tightened", "W_tightened"] {
+        assert_eq!(v[key].as_array().unwrap().len(), 4, "{key}");
+    }
+    let s_max = v["S"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p[0].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!((s_max - 0.4272).abs() < 1e-4);
+    assert!(v["rpi"]["s"].as_u64().unwrap() >= 1 && v["rpi"]["epsilon"].as_f64().unwrap() <= 1e-6);
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+}
