@@ -29,6 +29,9 @@ pub mod chebyshev;
 pub mod design;
 pub mod error;
 pub mod geometry;
+#[cfg(feature = "lmi")]
+pub mod mpc;
+pub mod qp;
 pub mod riccati;
 pub mod sets;
 pub mod voronoi;

@@ -1,0 +1,265 @@
+//! The nominal MPC (19) of one agent, with the terminal set (21), as a dense QP in the stacked
+//! nominal inputs `z = [v̄(k), …, v̄(k+Np−1)]`.
+
+use crate::design::TubeDesign;
+use crate::geometry::{ConvexPolygon, HalfPlane, Vec2};
+use crate::qp::{DenseQp, GoldfarbIdnani, QpSolverKind, QpStatus};
+use crate::Error;
+use nalgebra::Matrix2;
+
+/// The MPC's tuning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MpcConfig {
+    /// Prediction horizon `Np`.
+    pub horizon: usize,
+    /// Stage weight on `x̄ − x_obj`.
+    pub q: Matrix2<f64>,
+    /// Stage weight on `v̄`.
+    pub r: Matrix2<f64>,
+    /// Contraction `λ` of the terminal set (21).
+    pub terminal_lambda: f64,
+    /// QP solver.
+    pub solver: QpSolverKind,
+}
+
+impl MpcConfig {
+    /// The paper's: `Np = 5`, `Q = 10 I`, `R = I`, `λ = 0.95`.
+    pub fn paper() -> Self {
+        Self {
+            horizon: 5,
+            q: Matrix2::identity() * 10.0,
+            r: Matrix2::identity(),
+            terminal_lambda: 0.95,
+            solver: QpSolverKind::ActiveSet,
+        }
+    }
+}
+
+/// The MPC of one agent: the constant Hessian factored once, the constraint buffers reused.
+#[derive(Debug, Clone)]
+pub struct TubeMpc {
+    np: usize,
+    ts: f64,
+    q: Matrix2<f64>,
+    p: Matrix2<f64>,
+    solver: QpSolverKind,
+    input_set: Vec<HalfPlane>,
+    h: Vec<f64>,
+    gi: GoldfarbIdnani,
+    f: Vec<f64>,
+    g: Vec<f64>,
+    b: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl TubeMpc {
+    /// The MPC for a designed tube (its `P`, `Ts` and `U ⊖ K S`).
+    pub fn new(design: &TubeDesign, config: &MpcConfig) -> Result<Self, Error> {
+        let np = config.horizon;
+        if !(1..=50).contains(&np) {
+            return Err(Error::OutOfRange {
+                what: "horizon".into(),
+                value: np as f64,
+                allowed: "1 to 50".into(),
+            });
+        }
+        let ts = design.params.ts;
+        let n = 2 * np;
+        // H_ij = 2 (δ_ij R + Ts² ((Np − 1 − max(i, j)) Q + P)), blocks of 2×2
+        let mut h = vec![0.0; n * n];
+        for bi in 0..np {
+            for bj in 0..np {
+                let later = (np - 1 - bi.max(bj)) as f64;
+                let mut blk = (config.q * later + design.p) * (ts * ts);
+                if bi == bj {
+                    blk += config.r;
+                }
+                for (r, c) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                    h[(2 * bi + r) * n + 2 * bj + c] = 2.0 * blk[(r, c)];
+                }
+            }
+        }
+        let gi = GoldfarbIdnani::new(n, &h).ok_or_else(|| Error::OutOfRange {
+            what: "MPC weights".into(),
+            value: f64::NAN,
+            allowed: "R positive definite, Q and P positive semidefinite".into(),
+        })?;
+        Ok(Self {
+            np,
+            ts,
+            q: config.q,
+            p: design.p,
+            solver: config.solver,
+            input_set: design.u_tightened.halfplanes().collect(),
+            h,
+            gi,
+            f: vec![0.0; n],
+            g: Vec::new(),
+            b: Vec::new(),
+            z: vec![0.0; n],
+        })
+    }
+
+    /// Horizon `Np`.
+    pub fn horizon(&self) -> usize {
+        self.np
+    }
+
+    /// Builds the QP of (19) for the nominal start `x0`, the objective `x_obj`, the tightened
+    /// state set `X` and the terminal set `X^λ`; `None` when it is trivially infeasible (empty
+    /// sets, or `x0 ∉ X`, the `l = 0` constraint).
+    pub fn build(
+        &mut self,
+        x0: Vec2,
+        x_obj: Vec2,
+        x_set: &ConvexPolygon,
+        terminal: &ConvexPolygon,
+    ) -> Option<DenseQp<'_>> {
+        if !x_set.is_full_dimensional() || terminal.is_empty() || x_set.margin(x0) < -1e-9 {
+            return None;
+        }
+        let (np, ts) = (self.np, self.ts);
+        let n = 2 * np;
+        let dx = x0 - x_obj;
+        for i in 0..np {
+            let w = self.q * ((np - 1 - i) as f64) + self.p;
+            let fi = w * dx * (2.0 * ts);
+            self.f[2 * i] = fi.x;
+            self.f[2 * i + 1] = fi.y;
+        }
+        self.g.clear();
+        self.b.clear();
+        // x̄(k+l) = x0 + Ts Σ_{i<l} v̄_i ∈ X (l = 1..Np−1) and ∈ X^λ (l = Np)
+        for l in 1..=np {
+            let set = if l < np { x_set } else { terminal };
+            if set.is_full_dimensional() {
+                for hp in set.halfplanes() {
+                    push_state_row(
+                        &mut self.g,
+                        &mut self.b,
+                        n,
+                        l,
+                        ts,
+                        hp.normal,
+                        hp.offset - hp.normal.dot(&x0),
+                    );
+                }
+            } else {
+                // a degenerate terminal set (a point or segment): its hull as two-sided rows
+                for hp in degenerate_rows(set) {
+                    push_state_row(
+                        &mut self.g,
+                        &mut self.b,
+                        n,
+                        l,
+                        ts,
+                        hp.normal,
+                        hp.offset - hp.normal.dot(&x0),
+                    );
+                }
+            }
+        }
+        for l in 0..np {
+            for hp in &self.input_set {
+                let start = self.g.len();
+                self.g.resize(start + n, 0.0);
+                self.g[start + 2 * l] = hp.normal.x;
+                self.g[start + 2 * l + 1] = hp.normal.y;
+                self.b.push(hp.offset);
+            }
+        }
+        let m = self.b.len();
+        Some(DenseQp {
+            n,
+            m,
+            h: &self.h,
+            f: &self.f,
+            g: &self.g,
+            b: &self.b,
+        })
+    }
+
+    /// Solves (19); on success writes the optimal nominal inputs into `plan` (Np entries).
+    pub fn solve(
+        &mut self,
+        x0: Vec2,
+        x_obj: Vec2,
+        x_set: &ConvexPolygon,
+        terminal: &ConvexPolygon,
+        plan: &mut Vec<Vec2>,
+    ) -> QpStatus {
+        let solver = self.solver;
+        let mut z = std::mem::take(&mut self.z);
+        let mut gi = std::mem::take(&mut self.gi);
+        let status = match self.build(x0, x_obj, x_set, terminal) {
+            None => QpStatus::Infeasible,
+            Some(qp) => match solver {
+                QpSolverKind::ActiveSet => gi.solve(&qp, &mut z),
+                #[cfg(feature = "lmi")]
+                QpSolverKind::Clarabel => crate::qp::solve_with_clarabel(&qp, &mut z),
+                #[cfg(not(feature = "lmi"))]
+                QpSolverKind::Clarabel => QpStatus::Failed,
+            },
+        };
+        if status == QpStatus::Optimal {
+            if z.iter().all(|v| v.is_finite()) {
+                plan.clear();
+                plan.extend(z.chunks(2).map(|c| Vec2::new(c[0], c[1])));
+            } else {
+                self.z = z;
+                self.gi = gi;
+                return QpStatus::Failed;
+            }
+        }
+        self.z = z;
+        self.gi = gi;
+        status
+    }
+
+    /// The tightened input set `U ⊖ K S` as half-planes.
+    pub fn input_set(&self) -> &[HalfPlane] {
+        &self.input_set
+    }
+}
+
+fn push_state_row(
+    g: &mut Vec<f64>,
+    b: &mut Vec<f64>,
+    n: usize,
+    l: usize,
+    ts: f64,
+    normal: Vec2,
+    rhs: f64,
+) {
+    let start = g.len();
+    g.resize(start + n, 0.0);
+    for i in 0..l {
+        g[start + 2 * i] = ts * normal.x;
+        g[start + 2 * i + 1] = ts * normal.y;
+    }
+    b.push(rhs);
+}
+
+/// Half-planes whose intersection is a point or a segment.
+fn degenerate_rows(set: &ConvexPolygon) -> Vec<HalfPlane> {
+    let v = set.vertices();
+    let mut rows = Vec::new();
+    let (a, b) = (v[0], *v.last().unwrap_or(&v[0]));
+    let dir = if (b - a).norm() > 0.0 {
+        (b - a).normalize()
+    } else {
+        Vec2::new(1.0, 0.0)
+    };
+    let nrm = Vec2::new(-dir.y, dir.x);
+    for (d, p, q) in [(nrm, a, a), (dir, b, a)] {
+        rows.push(HalfPlane {
+            normal: d,
+            offset: d.dot(&p),
+        });
+        rows.push(HalfPlane {
+            normal: -d,
+            offset: -d.dot(&q),
+        });
+    }
+    rows
+}

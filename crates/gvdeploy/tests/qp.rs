@@ -1,0 +1,124 @@
+//! The Goldfarb–Idnani solver against Clarabel on thousands of random instances of the MPC's QP.
+
+use gvdeploy::design::TubeDesign;
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::mpc::{MpcConfig, TubeMpc};
+use gvdeploy::qp::{solve_with_clarabel, GoldfarbIdnani, QpStatus};
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+#[test]
+fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
+    let design = TubeDesign::paper().unwrap();
+    let mut mpc = TubeMpc::new(&design, &MpcConfig::paper()).unwrap();
+    let mut gi: Option<GoldfarbIdnani> = None;
+    let mut rng = Rng(7);
+    let (mut optimal, mut infeasible, mut trivial) = (0, 0, 0);
+    for case in 0..12_000 {
+        // a random convex cell of 3 to 12 vertices around a random centre, 1 to 5 m across
+        let c = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+        let size = rng.range(1.5, 12.0);
+        let k = 3 + (rng.next() * 10.0) as usize;
+        let pts: Vec<Vec2> = (0..k)
+            .map(|_| {
+                let t = rng.range(0.0, std::f64::consts::TAU);
+                c + Vec2::new(t.cos(), t.sin()) * size * rng.range(0.5, 1.0)
+            })
+            .collect();
+        let cell = ConvexPolygon::from_points(&pts).unwrap();
+        let obj = c + Vec2::new(rng.range(-0.5, 0.5), rng.range(-0.5, 0.5));
+        let lambda = if rng.next() < 0.5 {
+            rng.range(0.01, 0.15)
+        } else {
+            rng.range(0.15, 0.95)
+        };
+        let sets = design.tightened_sets(&cell, obj, lambda);
+        if sets.x.is_empty() {
+            trivial += 1;
+            continue;
+        }
+        // start at a random point of X (a random convex combination of its vertices), or
+        // anywhere near the cell (then often trivially infeasible)
+        let x0 = if rng.next() < 0.9 {
+            let w: Vec<f64> = sets
+                .x
+                .vertices()
+                .iter()
+                .map(|_| rng.next().powi(3))
+                .collect();
+            let total: f64 = w.iter().sum();
+            sets.x
+                .vertices()
+                .iter()
+                .zip(&w)
+                .map(|(v, wi)| v * (wi / total))
+                .sum()
+        } else {
+            c + Vec2::new(rng.range(-1.2, 1.2), rng.range(-1.2, 1.2)) * size
+        };
+        let Some(qp) = mpc.build(x0, obj, &sets.x, &sets.terminal) else {
+            trivial += 1;
+            continue;
+        };
+        let solver = gi.get_or_insert_with(|| GoldfarbIdnani::new(qp.n, qp.h).unwrap());
+        let mut za = vec![0.0; qp.n];
+        let mut zc = vec![0.0; qp.n];
+        let sa = solver.solve(&qp, &mut za);
+        let sc = solve_with_clarabel(&qp, &mut zc);
+        assert_eq!(sa, sc, "case {case}: verdicts differ");
+        match sa {
+            QpStatus::Optimal => {
+                optimal += 1;
+                let diff = za
+                    .iter()
+                    .zip(&zc)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                let obj = |z: &[f64]| {
+                    let mut v = 0.0;
+                    for i in 0..qp.n {
+                        v += qp.f[i] * z[i];
+                        for j in 0..qp.n {
+                            v += 0.5 * z[i] * qp.h[i * qp.n + j] * z[j];
+                        }
+                    }
+                    v
+                };
+                let viol = |z: &[f64]| {
+                    (0..qp.m)
+                        .map(|r| {
+                            (0..qp.n).map(|c| qp.g[r * qp.n + c] * z[c]).sum::<f64>() - qp.b[r]
+                        })
+                        .fold(f64::NEG_INFINITY, f64::max)
+                };
+                assert!(
+                    diff < 1e-6,
+                    "case {case}: inputs differ by {diff}; objective {} vs {}, violation {} vs {}",
+                    obj(&za),
+                    obj(&zc),
+                    viol(&za),
+                    viol(&zc)
+                );
+            }
+            QpStatus::Infeasible => infeasible += 1,
+            QpStatus::Failed => panic!("case {case}: failure"),
+        }
+    }
+    println!("optimal {optimal}, infeasible {infeasible}, trivially infeasible {trivial}");
+    assert!(
+        optimal > 3000 && infeasible > 250,
+        "optimal {optimal}, infeasible {infeasible}"
+    );
+}
