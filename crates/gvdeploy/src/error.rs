@@ -54,4 +54,7 @@ pub enum Error {
     /// A tightened set is empty.
     #[error("the tightened {what} is empty: {hint}")]
     EmptyTightenedSet { what: String, hint: String },
+    /// No feasible start.
+    #[error("infeasible start for agent {}: {hint}", agent + 1)]
+    InfeasibleStart { agent: usize, hint: String },
 }

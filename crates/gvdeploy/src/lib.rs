@@ -25,15 +25,20 @@
 //! assert!(!cells[0].contains(Vec2::new(0.0, 0.0))); // the corridor belongs to nobody
 //! ```
 
+#[cfg(feature = "lmi")]
+pub mod agent;
 pub mod chebyshev;
 pub mod design;
 pub mod error;
 pub mod geometry;
 #[cfg(feature = "lmi")]
 pub mod mpc;
+pub mod plant;
 pub mod qp;
 pub mod riccati;
 pub mod sets;
+#[cfg(feature = "lmi")]
+pub mod sim;
 pub mod voronoi;
 
 // Links the system OpenBLAS/LAPACK that Clarabel's semidefinite cones call.

@@ -1,0 +1,21 @@
+//! The plants the agents drive: the paper's position model (1) and, later, quadrotors. A plant
+//! takes the velocity command of its agent, held for one control period, and exposes its real
+//! position only to the sensor and the safety monitor, never to the agent.
+
+mod point_mass;
+
+pub use point_mass::PointMass;
+
+use crate::geometry::Vec2;
+
+/// A vehicle driven by velocity commands held over a control period.
+pub trait Plant: Send {
+    /// The real x-y position.
+    fn position(&self) -> Vec2;
+    /// Applies `command` (a velocity reference, m/s) held for `dt` seconds.
+    fn advance(&mut self, command: Vec2, dt: f64);
+    /// Inputs clamped so far (actuator saturation), for plants that have any.
+    fn clamped_steps(&self) -> usize {
+        0
+    }
+}

@@ -1,0 +1,67 @@
+//! The sensors: `y(k) = x(k) + r(k)`, with the faults of a scenario. Measurements leave the
+//! plant only through here.
+
+use super::rng::SplitMix64;
+use crate::geometry::Vec2;
+
+/// What a fault adds to the measurement once it has started.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FaultKind {
+    /// A constant bias `r` (the paper's fault: agent 4, `r = [−0.2, 0.2]`).
+    ConstantBias(Vec2),
+    /// A bias growing at `rate` [m/s] from the start time, saturated at `limit` per axis.
+    Drift { rate: Vec2, limit: Vec2 },
+    /// Noise drawn uniformly in the rectangle `{ |r_i| <= half_extent_i }` every step.
+    UniformNoise { half_extent: Vec2 },
+}
+
+/// A fault of one agent's sensor from `start` on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fault {
+    pub agent: usize,
+    pub start: f64,
+    pub kind: FaultKind,
+}
+
+/// One agent's sensor: its faults and its noise generator.
+#[derive(Debug, Clone)]
+pub struct Sensor {
+    faults: Vec<Fault>,
+    rng: SplitMix64,
+}
+
+impl Sensor {
+    pub fn new(faults: Vec<Fault>, seed: u64) -> Self {
+        Self {
+            faults,
+            rng: SplitMix64::new(seed),
+        }
+    }
+
+    /// The measurement bias `r(t)`: the sum of the active faults.
+    pub fn bias(&mut self, t: f64) -> Vec2 {
+        let mut r = Vec2::zeros();
+        for f in &self.faults {
+            if t + 1e-9 < f.start {
+                continue;
+            }
+            r += match f.kind {
+                FaultKind::ConstantBias(b) => b,
+                FaultKind::Drift { rate, limit } => {
+                    let d = rate * (t - f.start);
+                    Vec2::new(d.x.clamp(-limit.x, limit.x), d.y.clamp(-limit.y, limit.y))
+                }
+                FaultKind::UniformNoise { half_extent } => Vec2::new(
+                    self.rng.range(-half_extent.x, half_extent.x),
+                    self.rng.range(-half_extent.y, half_extent.y),
+                ),
+            };
+        }
+        r
+    }
+
+    /// `y = x + r(t)`.
+    pub fn measure(&mut self, x: Vec2, t: f64) -> Vec2 {
+        x + self.bias(t)
+    }
+}
