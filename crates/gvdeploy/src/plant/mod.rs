@@ -3,8 +3,12 @@
 //! position only to the sensor and the safety monitor, never to the agent.
 
 mod point_mass;
+mod quadrotor;
 
 pub use point_mass::PointMass;
+pub use quadrotor::{
+    zero_order_hold, InnerLoopGains, Inputs, Quadrotor, QuadrotorParams, QuadrotorSample, State,
+};
 
 use crate::geometry::Vec2;
 
@@ -17,5 +21,13 @@ pub trait Plant: Send {
     /// Inputs clamped so far (actuator saturation), for plants that have any.
     fn clamped_steps(&self) -> usize {
         0
+    }
+    /// The altitude, for plants that fly.
+    fn altitude(&self) -> Option<f64> {
+        None
+    }
+    /// The quadrotor behind this plant, if it is one (for its full-state log).
+    fn as_quadrotor(&self) -> Option<&Quadrotor> {
+        None
     }
 }

@@ -1,0 +1,118 @@
+//! The run's machine-readable outputs: `steps.jsonl`, `summary.json`, `trajectory.csv`, and the
+//! staging directory that makes a run's files appear all at once or not at all.
+
+use anyhow::{Context, Result};
+use gvdeploy::agent::StepOutcome;
+use gvdeploy::geometry::Vec2;
+use gvdeploy::sim::{AgentRecord, StepRecord};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+pub fn xy(v: Vec2) -> [f64; 2] {
+    [v.x, v.y]
+}
+
+#[derive(Serialize)]
+struct AgentLine<'a> {
+    id: usize,
+    real: [f64; 2],
+    measured: [f64; 2],
+    estimate: [f64; 2],
+    nominal: [f64; 2],
+    objective: [f64; 2],
+    chebyshev: Option<[f64; 2]>,
+    chebyshev_radius: f64,
+    cell: Vec<[f64; 2]>,
+    plan: Vec<[f64; 2]>,
+    command: [f64; 2],
+    qp: &'a str,
+}
+
+#[derive(Serialize)]
+struct StepLine<'a> {
+    t: f64,
+    agents: Vec<AgentLine<'a>>,
+}
+
+fn outcome_name(o: StepOutcome) -> &'static str {
+    match o {
+        StepOutcome::Optimal => "optimal",
+        StepOutcome::Fallback(_) => "fallback",
+    }
+}
+
+/// One line of `steps.jsonl` (agent ids from 1, as in the paper).
+pub fn step_line(rec: &StepRecord) -> Result<String> {
+    let agents = rec
+        .agents
+        .iter()
+        .map(|a: &AgentRecord| AgentLine {
+            id: a.id + 1,
+            real: xy(a.real),
+            measured: xy(a.measured),
+            estimate: xy(a.estimate),
+            nominal: xy(a.nominal),
+            objective: xy(a.objective),
+            chebyshev: a.chebyshev.map(xy),
+            chebyshev_radius: a.chebyshev_radius,
+            cell: a.cell.iter().copied().map(xy).collect(),
+            plan: a.plan.iter().copied().map(xy).collect(),
+            command: xy(a.command),
+            qp: outcome_name(a.outcome),
+        })
+        .collect();
+    Ok(serde_json::to_string(&StepLine { t: rec.t, agents })?)
+}
+
+/// A directory whose files are written under temporary names and renamed into place by
+/// [`Staging::commit`]; dropped uncommitted, it removes what it wrote.
+pub struct Staging {
+    dir: PathBuf,
+    tmp: PathBuf,
+    files: Vec<String>,
+    committed: bool,
+}
+
+impl Staging {
+    pub fn new(dir: &Path) -> Result<Self> {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create the output directory {}", dir.display()))?;
+        let tmp = dir.join(format!(".gvdeploy-partial-{}", std::process::id()));
+        std::fs::create_dir_all(&tmp).with_context(|| format!("cannot write into {}", dir.display()))?;
+        Ok(Self { dir: dir.to_path_buf(), tmp, files: Vec::new(), committed: false })
+    }
+
+    /// The temporary path of output file `name`.
+    pub fn path(&mut self, name: &str) -> PathBuf {
+        if !self.files.iter().any(|f| f == name) {
+            self.files.push(name.into());
+        }
+        self.tmp.join(name)
+    }
+
+    /// Writes a whole file.
+    pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        let p = self.path(name);
+        std::fs::write(&p, bytes).with_context(|| format!("cannot write {}", p.display()))
+    }
+
+    /// Moves every file into the output directory.
+    pub fn commit(mut self) -> Result<Vec<PathBuf>> {
+        let mut out = Vec::new();
+        for f in &self.files {
+            let target = self.dir.join(f);
+            std::fs::rename(self.tmp.join(f), &target).with_context(|| format!("cannot write {}", target.display()))?;
+            out.push(target);
+        }
+        let _ = std::fs::remove_dir(&self.tmp);
+        self.committed = true;
+        Ok(out)
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.tmp);
+        }
+    }
+}
