@@ -88,9 +88,9 @@ pub fn fig2(d: &TubeDesign) -> Result<String> {
     fig.frame(lo, hi);
     let sets = [
         (&ks_half, "0.5 · K S", plot::palette(3)),
-        (&d.s_sum, "S̃ ⊕ S", plot::palette(2)),
+        (&d.s_sum, "S~ ⊕ S", plot::palette(2)),
         (&d.s, "S", plot::palette(1)),
-        (&d.s_tilde, "S̃", plot::palette(0)),
+        (&d.s_tilde, "S~ (observer error)", plot::palette(0)),
     ];
     for (set, label, colour) in sets {
         fig.polygon_filled(set, colour, 0.35);

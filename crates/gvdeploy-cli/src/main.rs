@@ -3,8 +3,11 @@
 
 mod cells;
 mod design;
+mod figures;
 mod files;
+mod outputs;
 mod plot;
+mod run;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,6 +26,8 @@ enum Command {
     Cells(cells::CellsArgs),
     /// The tube of the paper's data: gains, invariant sets and tightened constraints.
     Design(design::DesignArgs),
+    /// Simulate the paper's scenario and write steps, summary, trajectories and figures.
+    Run(run::RunArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +42,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Cells(args) => cells::run(&args),
         Command::Design(args) => design::run(&args),
+        Command::Run(args) => run::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

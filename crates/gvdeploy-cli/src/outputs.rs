@@ -75,10 +75,17 @@ pub struct Staging {
 
 impl Staging {
     pub fn new(dir: &Path) -> Result<Self> {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create the output directory {}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
         let tmp = dir.join(format!(".gvdeploy-partial-{}", std::process::id()));
-        std::fs::create_dir_all(&tmp).with_context(|| format!("cannot write into {}", dir.display()))?;
-        Ok(Self { dir: dir.to_path_buf(), tmp, files: Vec::new(), committed: false })
+        std::fs::create_dir_all(&tmp)
+            .with_context(|| format!("cannot write into {}", dir.display()))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            tmp,
+            files: Vec::new(),
+            committed: false,
+        })
     }
 
     /// The temporary path of output file `name`.
@@ -100,7 +107,8 @@ impl Staging {
         let mut out = Vec::new();
         for f in &self.files {
             let target = self.dir.join(f);
-            std::fs::rename(self.tmp.join(f), &target).with_context(|| format!("cannot write {}", target.display()))?;
+            std::fs::rename(self.tmp.join(f), &target)
+                .with_context(|| format!("cannot write {}", target.display()))?;
             out.push(target);
         }
         let _ = std::fs::remove_dir(&self.tmp);

@@ -27,6 +27,9 @@ enum Item {
     Fill(Vec<(f64, f64)>, RGBColor, f64),
     Outline(Vec<(f64, f64)>, RGBColor, u32),
     Dashed(Vec<(f64, f64)>, RGBColor),
+    Line(Vec<(f64, f64)>, RGBColor, u32),
+    Dots(Vec<(f64, f64)>, RGBColor),
+    Ring((f64, f64), RGBColor),
     Circle((f64, f64), f64, RGBColor),
     Marker((f64, f64), RGBColor),
 }
@@ -76,6 +79,37 @@ impl Figure {
         }
     }
 
+    pub fn polygon_dashed(&mut self, p: &ConvexPolygon, c: &RGBColor) {
+        if let Some(first) = p.vertices().first() {
+            let mut pts: Vec<(f64, f64)> = p.vertices().iter().map(xy).collect();
+            pts.push(xy(first));
+            self.items.push(Item::Dashed(pts, *c));
+        }
+    }
+
+    /// A polyline, solid.
+    pub fn line(&mut self, pts: &[Vec2], c: &RGBColor, width: u32) {
+        self.items
+            .push(Item::Line(pts.iter().map(xy).collect(), *c, width));
+    }
+
+    /// A polyline, dashed.
+    pub fn dashed_line(&mut self, pts: &[Vec2], c: &RGBColor) {
+        self.items
+            .push(Item::Dashed(pts.iter().map(xy).collect(), *c));
+    }
+
+    /// Small dots at the points.
+    pub fn dotted(&mut self, pts: &[Vec2], c: &RGBColor) {
+        self.items
+            .push(Item::Dots(pts.iter().map(xy).collect(), *c));
+    }
+
+    /// An open circle marker.
+    pub fn circle_marker(&mut self, at: Vec2, c: &RGBColor) {
+        self.items.push(Item::Ring(xy(&at), *c));
+    }
+
     /// The parts of a polyline that lie inside `clip`, dashed.
     pub fn dashed_inside(&mut self, pts: &[Vec2], clip: &ConvexPolygon, c: &RGBColor) {
         let mut run: Vec<(f64, f64)> = Vec::new();
@@ -109,6 +143,12 @@ impl Figure {
 
     pub fn marker(&mut self, at: Vec2, c: &RGBColor) {
         self.items.push(Item::Marker(xy(&at), *c));
+    }
+
+    /// The figure as a PNG file.
+    pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
+        let root = BitMapBackend::new(path, (1000, 1000)).into_drawing_area();
+        self.draw_on(root)
     }
 
     /// The figure as an SVG document.
@@ -158,7 +198,7 @@ impl Figure {
                 Item::Fill(pts, c, a) => chart
                     .draw_series(std::iter::once(Polygon::new(pts, c.mix(a).filled())))
                     .map(|_| ()),
-                Item::Outline(pts, c, w) => chart
+                Item::Outline(pts, c, w) | Item::Line(pts, c, w) => chart
                     .draw_series(std::iter::once(PathElement::new(pts, c.stroke_width(w))))
                     .map(|_| ()),
                 Item::Dashed(pts, c) => chart
@@ -168,6 +208,12 @@ impl Figure {
                         4,
                         c.stroke_width(1),
                     )))
+                    .map(|_| ()),
+                Item::Dots(pts, c) => chart
+                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 1, c.filled())))
+                    .map(|_| ()),
+                Item::Ring(p, c) => chart
+                    .draw_series(std::iter::once(Circle::new(p, 5, c.stroke_width(2))))
                     .map(|_| ()),
                 Item::Circle(p, r, c) => chart
                     .draw_series(std::iter::once(Circle::new(
@@ -190,6 +236,112 @@ impl Figure {
                     .label(label)
                     .legend(move |(x, y)| {
                         Rectangle::new([(x, y - 5), (x + 16, y + 5)], c.mix(0.6).filled())
+                    });
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+        Ok(())
+    }
+}
+
+/// Stacked time-series panels sharing the time axis.
+pub struct TimeSeries {
+    title: String,
+    panels: Vec<Panel>,
+}
+
+/// One labelled curve: (label, colour, points).
+type Series = (String, RGBColor, Vec<(f64, f64)>);
+
+struct Panel {
+    y_label: String,
+    series: Vec<Series>,
+}
+
+impl TimeSeries {
+    pub fn new(title: &str, panels: usize) -> Self {
+        Self {
+            title: title.into(),
+            panels: (0..panels)
+                .map(|_| Panel {
+                    y_label: String::new(),
+                    series: Vec::new(),
+                })
+                .collect(),
+        }
+    }
+
+    pub fn y_label(&mut self, panel: usize, label: &str) {
+        self.panels[panel].y_label = label.into();
+    }
+
+    pub fn series(&mut self, panel: usize, label: &str, c: &RGBColor, pts: Vec<(f64, f64)>) {
+        self.panels[panel].series.push((label.into(), *c, pts));
+    }
+
+    pub fn finish(self) -> Result<String> {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (900, 700)).into_drawing_area();
+            self.draw_on(root)?;
+        }
+        Ok(svg)
+    }
+
+    pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
+        let root = BitMapBackend::new(path, (1200, 930)).into_drawing_area();
+        self.draw_on(root)
+    }
+
+    fn draw_on<DB: DrawingBackend>(
+        self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("cannot draw the figure: {e}");
+        root.fill(&WHITE).map_err(err)?;
+        let root = root.titled(&self.title, ("sans-serif", 22)).map_err(err)?;
+        let areas = root.split_evenly((self.panels.len().max(1), 1));
+        let t_max = self
+            .panels
+            .iter()
+            .flat_map(|p| p.series.iter().flat_map(|s| s.2.iter().map(|q| q.0)))
+            .fold(1e-9, f64::max);
+        for (panel, area) in self.panels.into_iter().zip(areas) {
+            let y_max = panel
+                .series
+                .iter()
+                .flat_map(|s| s.2.iter().map(|q| q.1))
+                .fold(1e-6, f64::max)
+                * 1.08;
+            let mut chart = ChartBuilder::on(&area)
+                .margin(12)
+                .x_label_area_size(36)
+                .y_label_area_size(60)
+                .build_cartesian_2d(0.0..t_max, 0.0..y_max)
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc("t [s]")
+                .y_desc(panel.y_label.as_str())
+                .draw()
+                .map_err(err)?;
+            for (label, c, pts) in panel.series {
+                chart
+                    .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                    .map_err(err)?
+                    .label(label)
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
                     });
             }
             chart

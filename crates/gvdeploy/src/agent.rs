@@ -162,8 +162,7 @@ impl Agent {
             plan[0]
         } else {
             self.fallbacks += 1;
-            let v = self.fallback(&mut plan, &sets.x);
-            v
+            self.fallback(&mut plan, &sets.x)
         };
         self.plan = plan;
         // (11) v = v̄ + K (x̂ − x̄); never a non-finite command

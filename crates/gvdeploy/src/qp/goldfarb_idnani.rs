@@ -12,6 +12,9 @@
 //! after a shift of the horizon is usually the optimum already. Otherwise it starts cold from the
 //! unconstrained minimum.
 
+// Index loops mirror the algorithm's matrix notation (J, R, d, z): clearer than iterators here.
+#![allow(clippy::needless_range_loop)]
+
 use super::{DenseQp, QpStatus};
 
 const EPS: f64 = 1e-14;

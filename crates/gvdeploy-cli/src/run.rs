@@ -1,0 +1,281 @@
+//! `gvdeploy run`: the paper's scenario (or, later, a scenario file) simulated end to end.
+
+use crate::figures;
+use crate::files::print_stdout;
+use crate::outputs::{step_line, xy, Staging};
+use anyhow::{bail, Context, Result};
+use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor, QuadrotorParams};
+use gvdeploy::sim::{Scenario, Simulation, StepRecord};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::io::{BufWriter, IsTerminal, Write};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlantArg {
+    /// The paper's position model (1): x(k+1) = x(k) + Ts v(k).
+    Integrator,
+    /// Nonlinear quadrotors with 1 ms LQR inner loops (Section IV).
+    Quadrotor,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// The plant the agents drive.
+    #[arg(long, value_enum, default_value = "quadrotor")]
+    plant: PlantArg,
+    /// Output directory.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Seed of the random feasible start and of sensor noise.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Simulated time [s].
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Write every N-th 1 ms sample of the quadrotors to trajectory.csv.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    decimation: u64,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Print the summary as JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct FinalAgent {
+    id: usize,
+    real: [f64; 2],
+    nominal: [f64; 2],
+    chebyshev: Option<[f64; 2]>,
+    dist_real_nominal: f64,
+    dist_nominal_chebyshev: Option<f64>,
+}
+
+#[derive(Debug, Serialize)]
+struct Summary {
+    plant: PlantArg,
+    agents: usize,
+    steps: usize,
+    duration_s: f64,
+    seed: u64,
+    workspace: Vec<[f64; 2]>,
+    half_extents: Vec<[f64; 2]>,
+    min_cell_margin: f64,
+    min_pair_distance: f64,
+    fallback_steps: usize,
+    clamped_steps: usize,
+    max_altitude_error: Option<f64>,
+    final_: Vec<FinalAgent>,
+    wall_time_s: f64,
+}
+
+pub fn run(args: &RunArgs) -> Result<()> {
+    let mut scenario = Scenario::paper();
+    if let Some(seed) = args.seed {
+        scenario.seed = seed;
+    }
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d >= scenario.controller.ts) {
+            bail!(
+                "--duration must be a number of seconds >= Ts = {} s, got {d}",
+                scenario.controller.ts
+            );
+        }
+        scenario.duration = d;
+    }
+    execute(scenario, args)
+}
+
+/// Runs `scenario`, writes the outputs, prints the summary.
+pub fn execute(scenario: Scenario, args: &RunArgs) -> Result<()> {
+    let started = Instant::now();
+    let mut staging = Staging::new(&args.out)?;
+    let decimation = args.decimation as usize;
+    let mut sim = match args.plant {
+        PlantArg::Integrator => {
+            Simulation::new(scenario, |x| Box::new(PointMass::new(x)) as Box<dyn Plant>)?
+        }
+        PlantArg::Quadrotor => {
+            let params = QuadrotorParams::default();
+            let gains = InnerLoopGains::design(&params)?;
+            Simulation::new(scenario, |x| {
+                Box::new(
+                    Quadrotor::with_gains(params.clone(), gains.clone(), x).log_every(decimation),
+                ) as Box<dyn Plant>
+            })?
+        }
+    };
+    let bar = if args.quiet || !std::io::stdout().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::new(sim.total_steps() as u64);
+        if let Ok(style) = ProgressStyle::with_template(
+            "{spinner} simulating [{bar:40}] {pos}/{len} steps, t = {msg}",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar
+    };
+    let steps_path = staging.path("steps.jsonl");
+    let mut steps_out = BufWriter::new(
+        std::fs::File::create(&steps_path)
+            .with_context(|| format!("cannot write {}", steps_path.display()))?,
+    );
+    let mut records: Vec<StepRecord> = Vec::with_capacity(sim.total_steps());
+    let mut max_alt_err: Option<f64> = None;
+    while !sim.finished() {
+        let rec = sim.step();
+        writeln!(steps_out, "{}", step_line(rec)?).context("cannot write steps.jsonl")?;
+        bar.set_message(format!("{:.1} s", rec.t));
+        records.push(rec.clone());
+        for p in sim.plants() {
+            if let Some(z) = p.altitude() {
+                let e = (z - 5.0).abs();
+                max_alt_err = Some(max_alt_err.map_or(e, |m: f64| m.max(e)));
+            }
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    steps_out.flush().context("cannot write steps.jsonl")?;
+    drop(steps_out);
+    let sim_time = started.elapsed().as_secs_f64();
+
+    let sc = sim.scenario();
+    let s_sums: Vec<_> = sim
+        .agents()
+        .iter()
+        .map(|a| a.design().s_sum.clone())
+        .collect();
+    let title = match args.plant {
+        PlantArg::Integrator => "Deployment on the point-mass model",
+        PlantArg::Quadrotor => "Deployment of the quadrotor fleet (Fig. 3)",
+    };
+    let fig3 = || figures::fig3(&sc.workspace, &records, &s_sums, title);
+    figures::write_both(&mut staging, "fig3", fig3().finish(), |p| {
+        fig3().finish_png(p)
+    })?;
+    let shown = figures::fig4_agents(sc.agents.len());
+    let fig4 = || figures::fig4(&records, &shown);
+    figures::write_both(&mut staging, "fig4", fig4().finish(), |p| {
+        fig4().finish_png(p)
+    })?;
+    if args.plant == PlantArg::Quadrotor {
+        write_trajectory(&mut staging, &sim)?;
+    }
+
+    let m = sim.monitor();
+    let last = records.last().context("no step was simulated")?;
+    let summary = Summary {
+        plant: args.plant,
+        agents: sc.agents.len(),
+        steps: records.len(),
+        duration_s: last.t,
+        seed: sc.seed,
+        workspace: sc.workspace.vertices().iter().copied().map(xy).collect(),
+        half_extents: sc.agents.iter().map(|a| xy(a.half_extent)).collect(),
+        min_cell_margin: m.min_cell_margin,
+        min_pair_distance: m.min_pair_distance,
+        fallback_steps: m.fallback_steps,
+        clamped_steps: sim.plants().iter().map(|p| p.clamped_steps()).sum(),
+        max_altitude_error: max_alt_err,
+        final_: last
+            .agents
+            .iter()
+            .map(|a| FinalAgent {
+                id: a.id + 1,
+                real: xy(a.real),
+                nominal: xy(a.nominal),
+                chebyshev: a.chebyshev.map(xy),
+                dist_real_nominal: (a.real - a.nominal).norm(),
+                dist_nominal_chebyshev: a.chebyshev.map(|c| (a.nominal - c).norm()),
+            })
+            .collect(),
+        wall_time_s: sim_time,
+    };
+    let json = serde_json::to_string_pretty(&summary)?.replace("\"final_\"", "\"final\"");
+    staging.write("summary.json", json.as_bytes())?;
+    let written = staging.commit()?;
+    if args.json {
+        print_stdout(&json)
+    } else {
+        print_stdout(&table(&summary, &written))
+    }
+}
+
+fn write_trajectory(staging: &mut Staging, sim: &Simulation) -> Result<()> {
+    let path = staging.path("trajectory.csv");
+    let file =
+        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w = BufWriter::new(file);
+    writeln!(
+        w,
+        "t,agent,x,y,z,phi,theta,psi,vx,vy,vz,wx,wy,wz,u1,u2,u3,u4"
+    )?;
+    let logs: Vec<_> = sim
+        .plants()
+        .iter()
+        .filter_map(|p| p.as_quadrotor())
+        .map(|q| q.samples())
+        .collect();
+    let n = logs.iter().map(|l| l.len()).min().unwrap_or(0);
+    for k in 0..n {
+        for (i, log) in logs.iter().enumerate() {
+            let s = &log[k];
+            write!(w, "{:.3},{}", s.t, i + 1)?;
+            for v in s.state.iter().chain(s.duty.iter()) {
+                write!(w, ",{v:.6}")?;
+            }
+            writeln!(w)?;
+        }
+    }
+    w.flush().context("cannot write trajectory.csv")
+}
+
+fn table(s: &Summary, written: &[PathBuf]) -> String {
+    let mut t = String::new();
+    t += &format!(
+        "{} agents, {} plant, {} control steps over {:.1} s (simulated in {:.3} s)\n",
+        s.agents,
+        match s.plant {
+            PlantArg::Integrator => "point-mass",
+            PlantArg::Quadrotor => "quadrotor",
+        },
+        s.steps,
+        s.duration_s,
+        s.wall_time_s
+    );
+    t += &format!(
+        "smallest cell margin {:.4} m ({}), smallest distance between agents {:.3} m, fallbacks {}, clamped duty cycles {}\n",
+        s.min_cell_margin,
+        if s.min_cell_margin >= 0.0 { "every real position stayed in its cell" } else { "A REAL POSITION LEFT ITS CELL" },
+        s.min_pair_distance,
+        s.fallback_steps,
+        s.clamped_steps
+    );
+    if let Some(a) = s.max_altitude_error {
+        t += &format!("largest altitude error {a:.4} m\n");
+    }
+    t += "\nagent   real x   real y   |x − x̄| [m]   |x̄ − cheb| [m]\n";
+    for f in &s.final_ {
+        t += &format!(
+            "{:>5} {:>8.3} {:>8.3} {:>13.4} {:>16}\n",
+            f.id,
+            f.real[0],
+            f.real[1],
+            f.dist_real_nominal,
+            f.dist_nominal_chebyshev
+                .map_or("-".into(), |d| format!("{d:.2e}"))
+        );
+    }
+    t += "\nwrote:";
+    for w in written {
+        t += &format!(" {}", w.display());
+    }
+    t
+}

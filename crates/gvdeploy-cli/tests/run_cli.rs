@@ -1,0 +1,161 @@
+//! `gvdeploy run` end to end: files, their shapes, the paper's claims in the summary.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gvdeploy-run-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn gvdeploy(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn integrator_run_writes_steps_summary_and_plots() {
+    let dir = out_dir("integrator");
+    let out = gvdeploy(&[
+        "run",
+        "--plant",
+        "integrator",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let steps = std::fs::read_to_string(dir.join("steps.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = steps
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 151);
+    let a = &lines[10]["agents"][3];
+    for key in [
+        "real",
+        "measured",
+        "estimate",
+        "nominal",
+        "objective",
+        "chebyshev",
+        "command",
+    ] {
+        assert_eq!(a[key].as_array().unwrap().len(), 2, "{key}");
+    }
+    assert_eq!(a["id"], 4);
+    assert_eq!(a["qp"], "optimal");
+    assert_eq!(a["plan"].as_array().unwrap().len(), 5);
+    assert!(a["cell"].as_array().unwrap().len() >= 3);
+    assert!(a["chebyshev_radius"].as_f64().unwrap() > 0.5);
+    let s = summary(&dir);
+    assert_eq!(s["agents"], 4);
+    assert_eq!(s["steps"], 151);
+    assert_eq!(s["duration_s"].as_f64(), Some(30.0));
+    assert!(s["min_cell_margin"].as_f64().unwrap() >= 0.0);
+    assert_eq!(s["fallback_steps"], 0);
+    assert_eq!(s["final"].as_array().unwrap().len(), 4);
+    assert!((s["final"][3]["dist_real_nominal"].as_f64().unwrap() - 0.2828).abs() < 1e-3);
+    for f in ["fig3.svg", "fig3.png", "fig4.svg", "fig4.png"] {
+        assert!(std::fs::metadata(dir.join(f)).unwrap().len() > 1000, "{f}");
+    }
+    // nothing left of the staging directory
+    assert!(std::fs::read_dir(&dir).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with('.')));
+}
+
+#[test]
+fn default_run_is_the_papers_quadrotor_scenario() {
+    let dir = out_dir("quadrotor");
+    let out = gvdeploy(&[
+        "run",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+        "--decimation",
+        "10",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = summary(&dir);
+    assert_eq!(printed, s);
+    assert_eq!(s["plant"], "quadrotor");
+    assert!(s["min_cell_margin"].as_f64().unwrap() >= 0.0);
+    assert_eq!(s["fallback_steps"], 0);
+    assert_eq!(s["clamped_steps"], 0);
+    assert!(s["max_altitude_error"].as_f64().unwrap() < 0.05);
+    for f in s["final"].as_array().unwrap() {
+        assert!(f["dist_nominal_chebyshev"].as_f64().unwrap() < 2e-2);
+        let d = f["dist_real_nominal"].as_f64().unwrap();
+        if f["id"] == 4 {
+            assert!((d - 0.283).abs() < 2e-2, "agent 4: {d}");
+        } else {
+            assert!(d < 2e-2);
+        }
+    }
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut rows = csv.lines();
+    assert_eq!(rows.next().unwrap().split(',').count(), 18);
+    // 10 ms decimation: 3001 samples of 4 agents
+    assert_eq!(rows.count(), 3001 * 4);
+}
+
+#[test]
+fn seed_and_duration_change_the_run_and_bad_values_are_refused() {
+    let dir = out_dir("short");
+    let d = dir.to_str().unwrap();
+    let out = gvdeploy(&[
+        "run",
+        "--plant",
+        "integrator",
+        "--out",
+        d,
+        "--seed",
+        "7",
+        "--duration",
+        "4",
+        "--quiet",
+    ]);
+    assert!(out.status.success());
+    let s = summary(&dir);
+    assert_eq!(s["steps"], 21);
+    assert_eq!(s["seed"], 7);
+    let bad = out_dir("bad");
+    for args in [
+        ["--duration", "-1"],
+        ["--duration", "nan"],
+        ["--seed", "x"],
+        ["--decimation", "0"],
+    ] {
+        let mut a = vec![
+            "run",
+            "--plant",
+            "integrator",
+            "--out",
+            bad.to_str().unwrap(),
+        ];
+        a.extend_from_slice(&args);
+        let out = gvdeploy(&a);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+        assert!(!bad.join("summary.json").exists());
+    }
+}
