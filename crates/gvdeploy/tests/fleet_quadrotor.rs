@@ -1,6 +1,6 @@
 //! The paper's scenario end to end on four nonlinear quadrotors (Section IV).
 
-use gvdeploy::plant::{InnerLoopGains, Plant, Quadrotor, QuadrotorParams};
+use gvdeploy::plant::{InnerLoopGains, Quadrotor, QuadrotorParams};
 use gvdeploy::sim::{Scenario, Simulation};
 
 #[test]
