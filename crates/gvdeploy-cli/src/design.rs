@@ -11,6 +11,12 @@ use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
 pub struct DesignArgs {
+    /// A scenario file: design for its data instead of the paper's.
+    #[arg(long)]
+    scenario: Option<std::path::PathBuf>,
+    /// Which agent's tube to print (1-based; agents differ by their rectangles).
+    #[arg(long, default_value_t = 1)]
+    agent: usize,
     /// Draw the paper's Fig. 2 (S̃, S, S̃ ⊕ S and K S scaled by 0.5) to this SVG file.
     #[arg(long)]
     svg: Option<PathBuf>,
@@ -70,7 +76,24 @@ impl DesignOutput {
 }
 
 pub fn run(args: &DesignArgs) -> Result<()> {
-    let design = TubeDesign::paper()?;
+    let design = match &args.scenario {
+        None => TubeDesign::paper()?,
+        Some(path) => {
+            let file = crate::scenario_file::load(path)?;
+            let sc = &file.scenario;
+            let n = sc.agents.len();
+            if args.agent < 1 || args.agent > n {
+                anyhow::bail!(
+                    "--agent {} is not an agent of {}; allowed: 1 to {n}",
+                    args.agent,
+                    path.display()
+                );
+            }
+            let half = sc.agents[args.agent - 1].half_extent;
+            TubeDesign::new(sc.controller.design_params(half, &sc.workspace))
+                .map_err(|e| anyhow::anyhow!("{}: agent {}: {e}", path.display(), args.agent))?
+        }
+    };
     if let Some(path) = &args.svg {
         write_atomic(path, fig2(&design)?.as_bytes())?;
     }

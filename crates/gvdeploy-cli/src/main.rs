@@ -8,6 +8,8 @@ mod files;
 mod outputs;
 mod plot;
 mod run;
+mod scenario_cmd;
+mod scenario_file;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -26,8 +28,12 @@ enum Command {
     Cells(cells::CellsArgs),
     /// The tube of the paper's data: gains, invariant sets and tightened constraints.
     Design(design::DesignArgs),
-    /// Simulate the paper's scenario and write steps, summary, trajectories and figures.
+    /// Simulate a scenario (default: the paper's) and write steps, summary, trajectories, figures.
     Run(run::RunArgs),
+    /// Check a scenario file: every key, every agent's tube design, the start's feasibility.
+    Validate(scenario_cmd::ValidateArgs),
+    /// Write the paper's scenario as a commented file to edit.
+    Init(scenario_cmd::InitArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +49,8 @@ fn main() -> ExitCode {
         Command::Cells(args) => cells::run(&args),
         Command::Design(args) => design::run(&args),
         Command::Run(args) => run::run(&args),
+        Command::Validate(args) => scenario_cmd::validate(&args),
+        Command::Init(args) => scenario_cmd::init(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,9 +3,10 @@
 use crate::figures;
 use crate::files::print_stdout;
 use crate::outputs::{step_line, xy, Staging};
+use crate::scenario_file::{self, ScenarioFile};
 use anyhow::{bail, Context, Result};
-use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor, QuadrotorParams};
-use gvdeploy::sim::{Scenario, Simulation, StepRecord};
+use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor};
+use gvdeploy::sim::{Simulation, StepRecord};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -23,21 +24,24 @@ pub enum PlantArg {
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// The plant the agents drive.
-    #[arg(long, value_enum, default_value = "quadrotor")]
-    plant: PlantArg,
-    /// Output directory.
-    #[arg(long, default_value = "out")]
-    out: PathBuf,
+    /// A scenario file (TOML; `gvdeploy init` writes one to start from). Without it: the paper's
+    /// scenario.
+    scenario: Option<PathBuf>,
+    /// The plant the agents drive (overrides the scenario's).
+    #[arg(long, value_enum)]
+    plant: Option<PlantArg>,
+    /// Output directory (overrides the scenario's; default out/).
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Seed of the random feasible start and of sensor noise.
     #[arg(long)]
     seed: Option<u64>,
     /// Simulated time [s].
     #[arg(long)]
     duration: Option<f64>,
-    /// Write every N-th 1 ms sample of the quadrotors to trajectory.csv.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
-    decimation: u64,
+    /// Write every N-th 1 ms sample of the quadrotors to trajectory.csv (overrides the scenario's).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    decimation: Option<u64>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -75,7 +79,11 @@ struct Summary {
 }
 
 pub fn run(args: &RunArgs) -> Result<()> {
-    let mut scenario = Scenario::paper();
+    let mut file = match &args.scenario {
+        Some(path) => scenario_file::load(path)?,
+        None => ScenarioFile::paper(),
+    };
+    let scenario = &mut file.scenario;
     if let Some(seed) = args.seed {
         scenario.seed = seed;
     }
@@ -88,28 +96,52 @@ pub fn run(args: &RunArgs) -> Result<()> {
         }
         scenario.duration = d;
     }
-    execute(scenario, args)
+    if let Some(p) = args.plant {
+        file.plant = p;
+    }
+    if let Some(o) = &args.out {
+        file.output.directory = o.clone();
+    }
+    if let Some(d) = args.decimation {
+        file.output.decimation = d as usize;
+    }
+    execute(file, args)
 }
 
-/// Runs `scenario`, writes the outputs, prints the summary.
-pub fn execute(scenario: Scenario, args: &RunArgs) -> Result<()> {
+/// Runs a scenario, writes the outputs, prints the summary.
+fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
     let started = Instant::now();
-    let mut staging = Staging::new(&args.out)?;
-    let decimation = args.decimation as usize;
-    let mut sim = match args.plant {
+    let ScenarioFile {
+        scenario,
+        plant,
+        quadrotor,
+        output,
+    } = file;
+    let context = |e: gvdeploy::Error| match &args.scenario {
+        Some(p) => anyhow::anyhow!("{}: {e}", p.display()),
+        None => anyhow::anyhow!("{e}"),
+    };
+    let mut sim = match plant {
         PlantArg::Integrator => {
-            Simulation::new(scenario, |x| Box::new(PointMass::new(x)) as Box<dyn Plant>)?
+            Simulation::new(scenario, |x| Box::new(PointMass::new(x)) as Box<dyn Plant>)
+                .map_err(context)?
         }
         PlantArg::Quadrotor => {
-            let params = QuadrotorParams::default();
-            let gains = InnerLoopGains::design(&params)?;
+            let gains = InnerLoopGains::design(&quadrotor).map_err(context)?;
+            let log = if output.trajectory {
+                output.decimation
+            } else {
+                0
+            };
             Simulation::new(scenario, |x| {
-                Box::new(
-                    Quadrotor::with_gains(params.clone(), gains.clone(), x).log_every(decimation),
-                ) as Box<dyn Plant>
-            })?
+                Box::new(Quadrotor::with_gains(quadrotor.clone(), gains.clone(), x).log_every(log))
+                    as Box<dyn Plant>
+            })
+            .map_err(context)?
         }
     };
+    // created only once the scenario is known to be valid: a refused run leaves nothing behind
+    let mut staging = Staging::new(&output.directory)?;
     let bar = if args.quiet || !std::io::stdout().is_terminal() {
         ProgressBar::hidden()
     } else {
@@ -121,29 +153,35 @@ pub fn execute(scenario: Scenario, args: &RunArgs) -> Result<()> {
         }
         bar
     };
-    let steps_path = staging.path("steps.jsonl");
-    let mut steps_out = BufWriter::new(
-        std::fs::File::create(&steps_path)
-            .with_context(|| format!("cannot write {}", steps_path.display()))?,
-    );
+    let mut steps_out = if output.steps {
+        let path = staging.path("steps.jsonl");
+        let f = std::fs::File::create(&path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Some(BufWriter::new(f))
+    } else {
+        None
+    };
     let mut records: Vec<StepRecord> = Vec::with_capacity(sim.total_steps());
     let mut max_alt_err: Option<f64> = None;
     while !sim.finished() {
         let rec = sim.step();
-        writeln!(steps_out, "{}", step_line(rec)?).context("cannot write steps.jsonl")?;
+        if let Some(w) = steps_out.as_mut() {
+            writeln!(w, "{}", step_line(rec)?).context("cannot write steps.jsonl")?;
+        }
         bar.set_message(format!("{:.1} s", rec.t));
         records.push(rec.clone());
         for p in sim.plants() {
             if let Some(z) = p.altitude() {
-                let e = (z - 5.0).abs();
+                let e = (z - quadrotor.altitude).abs();
                 max_alt_err = Some(max_alt_err.map_or(e, |m: f64| m.max(e)));
             }
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
-    steps_out.flush().context("cannot write steps.jsonl")?;
-    drop(steps_out);
+    if let Some(mut w) = steps_out.take() {
+        w.flush().context("cannot write steps.jsonl")?;
+    }
     let sim_time = started.elapsed().as_secs_f64();
 
     let sc = sim.scenario();
@@ -152,27 +190,29 @@ pub fn execute(scenario: Scenario, args: &RunArgs) -> Result<()> {
         .iter()
         .map(|a| a.design().s_sum.clone())
         .collect();
-    let title = match args.plant {
+    let title = match plant {
         PlantArg::Integrator => "Deployment on the point-mass model",
         PlantArg::Quadrotor => "Deployment of the quadrotor fleet (Fig. 3)",
     };
-    let fig3 = || figures::fig3(&sc.workspace, &records, &s_sums, title);
-    figures::write_both(&mut staging, "fig3", fig3().finish(), |p| {
-        fig3().finish_png(p)
-    })?;
-    let shown = figures::fig4_agents(sc.agents.len());
-    let fig4 = || figures::fig4(&records, &shown);
-    figures::write_both(&mut staging, "fig4", fig4().finish(), |p| {
-        fig4().finish_png(p)
-    })?;
-    if args.plant == PlantArg::Quadrotor {
+    if output.figures {
+        let fig3 = || figures::fig3(&sc.workspace, &records, &s_sums, title);
+        figures::write_both(&mut staging, "fig3", fig3().finish(), |p| {
+            fig3().finish_png(p)
+        })?;
+        let shown = figures::fig4_agents(sc.agents.len());
+        let fig4 = || figures::fig4(&records, &shown);
+        figures::write_both(&mut staging, "fig4", fig4().finish(), |p| {
+            fig4().finish_png(p)
+        })?;
+    }
+    if plant == PlantArg::Quadrotor && output.trajectory {
         write_trajectory(&mut staging, &sim)?;
     }
 
     let m = sim.monitor();
     let last = records.last().context("no step was simulated")?;
     let summary = Summary {
-        plant: args.plant,
+        plant,
         agents: sc.agents.len(),
         steps: records.len(),
         duration_s: last.t,

@@ -57,4 +57,7 @@ pub enum Error {
     /// No feasible start.
     #[error("infeasible start for agent {}: {hint}", agent + 1)]
     InfeasibleStart { agent: usize, hint: String },
+    /// An error in one agent's design.
+    #[error("agent {}: {source}", agent + 1)]
+    ForAgent { agent: usize, source: Box<Error> },
 }

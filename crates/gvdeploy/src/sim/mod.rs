@@ -77,25 +77,7 @@ impl Simulation {
             });
         }
         let c = &scenario.controller;
-        let mut designs: Vec<Arc<TubeDesign>> = Vec::new();
-        let mut agent_designs = Vec::with_capacity(scenario.agents.len());
-        for a in &scenario.agents {
-            let found = designs
-                .iter()
-                .find(|d| d.params.half_extent == a.half_extent)
-                .cloned();
-            let d = match found {
-                Some(d) => d,
-                None => {
-                    let d = Arc::new(TubeDesign::new(
-                        c.design_params(a.half_extent, &scenario.workspace),
-                    )?);
-                    designs.push(d.clone());
-                    d
-                }
-            };
-            agent_designs.push(d);
-        }
+        let agent_designs = design_fleet(&scenario)?;
         let initial = initial_positions(&scenario, &agent_designs)?;
         let mut sensors: Vec<Sensor> = (0..scenario.agents.len())
             .map(|i| {
@@ -223,6 +205,35 @@ impl Simulation {
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
     }
+}
+
+/// Every agent's tube design, computed once per distinct rectangle and shared; an error names
+/// the first agent whose design fails.
+pub fn design_fleet(scenario: &Scenario) -> Result<Vec<Arc<TubeDesign>>, Error> {
+    let c = &scenario.controller;
+    let mut designs: Vec<Arc<TubeDesign>> = Vec::new();
+    scenario
+        .agents
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            if let Some(d) = designs
+                .iter()
+                .find(|d| d.params.half_extent == a.half_extent)
+            {
+                return Ok(d.clone());
+            }
+            let d = TubeDesign::new(c.design_params(a.half_extent, &scenario.workspace)).map_err(
+                |e| Error::ForAgent {
+                    agent: i,
+                    source: Box::new(e),
+                },
+            )?;
+            let d = Arc::new(d);
+            designs.push(d.clone());
+            Ok(d)
+        })
+        .collect()
 }
 
 /// Initial real positions: the given ones, and a seeded random feasible start for the others:

@@ -1,0 +1,75 @@
+//! `gvdeploy validate` and `gvdeploy init`.
+
+use crate::files::{print_stdout, write_atomic};
+use crate::scenario_file::load;
+use anyhow::{bail, Result};
+use gvdeploy::design::TubeDesign;
+use gvdeploy::sim::{design_fleet, initial_positions};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The paper's scenario as a commented file (the same as `examples/paper.toml`).
+pub const PAPER_TOML: &str = include_str!("../../../examples/paper.toml");
+
+#[derive(Debug, clap::Args)]
+pub struct ValidateArgs {
+    /// The scenario file to check.
+    scenario: PathBuf,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct InitArgs {
+    /// Where to write the scenario (default: scenario.toml).
+    #[arg(default_value = "scenario.toml")]
+    file: PathBuf,
+    /// Overwrite an existing file.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Checks everything a run would need: the file, every agent's tube design (LMIs, invariant
+/// sets, non-empty tightened sets) and the feasibility of the start.
+pub fn validate(args: &ValidateArgs) -> Result<()> {
+    let name = args.scenario.display().to_string();
+    let file = load(&args.scenario)?;
+    let designs = design_fleet(&file.scenario).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let start =
+        initial_positions(&file.scenario, &designs).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let mut distinct: Vec<&Arc<TubeDesign>> = Vec::new();
+    for d in &designs {
+        if !distinct.iter().any(|e| Arc::ptr_eq(e, d)) {
+            distinct.push(d);
+        }
+    }
+    let mut out = format!(
+        "{name}: ok — {} agents, {} faults, {:?} plant, {:.1} s at Ts = {} s; the start is feasible",
+        start.len(),
+        file.scenario.faults.len(),
+        file.plant,
+        file.scenario.duration,
+        file.scenario.controller.ts
+    );
+    for d in distinct {
+        let (_, hi) = d.s_sum.bounding_box().unwrap_or_default();
+        out += &format!(
+            "\n  R0 = ±[{}, {}]: K = diag({:.4}, {:.4}), S~ ⊕ S within ±[{:.4}, {:.4}], {} RPI terms",
+            d.params.half_extent.x, d.params.half_extent.y, d.k[(0, 0)], d.k[(1, 1)], hi.x, hi.y, d.rpi.s
+        );
+    }
+    print_stdout(&out)
+}
+
+pub fn init(args: &InitArgs) -> Result<()> {
+    if args.file.exists() && !args.force {
+        bail!(
+            "{} exists; use --force to overwrite it",
+            args.file.display()
+        );
+    }
+    write_atomic(&args.file, PAPER_TOML.as_bytes())?;
+    print_stdout(&format!(
+        "wrote {} (the paper's scenario; edit it, then: gvdeploy run {})",
+        args.file.display(),
+        args.file.display()
+    ))
+}
