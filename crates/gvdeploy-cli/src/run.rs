@@ -111,16 +111,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
 /// Runs a scenario, writes the outputs, prints the summary.
 fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
     let started = Instant::now();
-    let ScenarioFile {
-        scenario,
-        plant,
-        quadrotor,
-        output,
-    } = file;
-    let context = |e: gvdeploy::Error| match &args.scenario {
-        Some(p) => anyhow::anyhow!("{}: {e}", p.display()),
-        None => anyhow::anyhow!("{e}"),
-    };
+    let context = |e: gvdeploy::Error| file.explain(e);
+    let (scenario, plant, quadrotor, output) = (
+        file.scenario.clone(),
+        file.plant,
+        file.quadrotor.clone(),
+        file.output.clone(),
+    );
     let mut sim = match plant {
         PlantArg::Integrator => {
             Simulation::new(scenario, |x| Box::new(PointMass::new(x)) as Box<dyn Plant>)

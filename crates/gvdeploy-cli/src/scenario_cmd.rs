@@ -32,9 +32,8 @@ pub struct InitArgs {
 pub fn validate(args: &ValidateArgs) -> Result<()> {
     let name = args.scenario.display().to_string();
     let file = load(&args.scenario)?;
-    let designs = design_fleet(&file.scenario).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
-    let start =
-        initial_positions(&file.scenario, &designs).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let designs = design_fleet(&file.scenario).map_err(|e| file.explain(e))?;
+    let start = initial_positions(&file.scenario, &designs).map_err(|e| file.explain(e))?;
     let mut distinct: Vec<&Arc<TubeDesign>> = Vec::new();
     for d in &designs {
         if !distinct.iter().any(|e| Arc::ptr_eq(e, d)) {

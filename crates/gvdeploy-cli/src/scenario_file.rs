@@ -20,6 +20,8 @@ pub struct ScenarioFile {
     pub plant: PlantArg,
     pub quadrotor: QuadrotorParams,
     pub output: OutputSpec,
+    /// The file's name and text, to place the errors found after parsing.
+    source: Option<(String, String)>,
 }
 
 /// Which outputs a run writes, and where.
@@ -52,6 +54,32 @@ impl ScenarioFile {
             plant: PlantArg::Quadrotor,
             quadrotor: QuadrotorParams::default(),
             output: OutputSpec::default(),
+            source: None,
+        }
+    }
+
+    /// A library error found while running this scenario, as a one-line message that names the
+    /// file, and the key (with its line) where one is to blame.
+    pub fn explain(&self, e: gvdeploy::Error) -> anyhow::Error {
+        let Some((name, text)) = &self.source else {
+            return anyhow!("{e}");
+        };
+        let c = Ctx { text, name };
+        match &e {
+            gvdeploy::Error::InfeasibleStart { agent, .. }
+                if self.scenario.agents[*agent].initial.is_some() =>
+            {
+                c.err(&format!("agents[{}].initial", agent + 1), &e)
+            }
+            gvdeploy::Error::ForAgent { source, .. } => match source.as_ref() {
+                gvdeploy::Error::LmiInfeasible { .. }
+                    if find_key_line(text, "controller.gain_rho").is_some() =>
+                {
+                    c.err("controller.gain_rho", &e)
+                }
+                _ => anyhow!("{name}: {e}"),
+            },
+            _ => anyhow!("{name}: {e}"),
         }
     }
 }
@@ -179,7 +207,9 @@ pub fn parse(text: &str, name: &str) -> Result<ScenarioFile> {
         }
     })?;
     let ctx = Ctx { text, name };
-    build(raw, &ctx)
+    let mut file = build(raw, &ctx)?;
+    file.source = Some((name.to_string(), text.to_string()));
+    Ok(file)
 }
 
 struct Ctx<'a> {
@@ -389,7 +419,7 @@ fn build(raw: FileToml, c: &Ctx) -> Result<ScenarioFile> {
     };
     let listed = raw.agents.unwrap_or_default();
     let count = match fleet.count {
-        Some(n) if n < 1 || n > 1000 => {
+        Some(n) if !(1..=1000).contains(&n) => {
             return Err(c.err(
                 "fleet.count",
                 format!("{n} is out of range; allowed: 1 to 1000 agents"),

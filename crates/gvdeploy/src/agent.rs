@@ -32,8 +32,11 @@ pub enum StepOutcome {
 pub enum Fallback {
     /// The next input of the previous plan, still admissible in the current sets.
     PlanTail,
-    /// Nominal input zero: the nominal position is held.
+    /// Nominal input zero: the nominal position is held (it is still in `X`).
     Hold,
+    /// The nominal position is outside `X` (the cell moved away from it): it is driven towards
+    /// the cell's Chebyshev centre at the largest admissible speed, to regain `X`.
+    Recover,
 }
 
 /// The agent's tuning beyond the tube design.
@@ -179,7 +182,8 @@ impl Agent {
     }
 
     /// The tail of the previous plan when its next input keeps the nominal state in `X` and is
-    /// admissible, otherwise holding the nominal position. Leaves the plan it applies in `plan`.
+    /// admissible; otherwise holding the nominal position if it is in `X`; otherwise moving it
+    /// towards the Chebyshev centre. Leaves the plan it applies in `plan`.
     fn fallback(&mut self, plan: &mut Vec<Vec2>, x_set: &ConvexPolygon) -> Vec2 {
         if plan.len() >= 2 {
             let v = plan[1];
@@ -194,8 +198,28 @@ impl Agent {
         }
         plan.clear();
         plan.resize(self.mpc.horizon(), Vec2::zeros());
-        self.outcome = StepOutcome::Fallback(Fallback::Hold);
-        Vec2::zeros()
+        let target = self.ball.map(|b| b.center);
+        match target {
+            Some(c) if x_set.margin(self.x_bar) < 0.0 => {
+                // the largest step towards the centre that the tightened input set admits
+                let d = (c - self.x_bar) / self.design.params.ts;
+                let mut s: f64 = 1.0;
+                for h in self.mpc.input_set() {
+                    let nd = h.normal.dot(&d);
+                    if nd > h.offset && nd > 0.0 {
+                        s = s.min(h.offset / nd);
+                    }
+                }
+                let v = d * s.max(0.0);
+                plan[0] = v;
+                self.outcome = StepOutcome::Fallback(Fallback::Recover);
+                v
+            }
+            _ => {
+                self.outcome = StepOutcome::Fallback(Fallback::Hold);
+                Vec2::zeros()
+            }
+        }
     }
 
     /// The estimate `x̂` (after the last step: `x̂(k+1)`).

@@ -79,17 +79,7 @@ impl Simulation {
         let c = &scenario.controller;
         let agent_designs = design_fleet(&scenario)?;
         let initial = initial_positions(&scenario, &agent_designs)?;
-        let mut sensors: Vec<Sensor> = (0..scenario.agents.len())
-            .map(|i| {
-                let faults = scenario
-                    .faults
-                    .iter()
-                    .filter(|f| f.agent == i)
-                    .copied()
-                    .collect();
-                Sensor::new(faults, scenario.seed ^ (0xA5A5_0000 + i as u64))
-            })
-            .collect();
+        let sensors = sensors(&scenario);
         let config = c.agent_config();
         let mut agents = Vec::with_capacity(initial.len());
         for (i, (&x0, d)) in initial.iter().zip(&agent_designs).enumerate() {
@@ -236,9 +226,26 @@ pub fn design_fleet(scenario: &Scenario) -> Result<Vec<Arc<TubeDesign>>, Error> 
         .collect()
 }
 
-/// Initial real positions: the given ones, and a seeded random feasible start for the others:
-/// every agent inside its own GV cell tightened by `S̃ ⊕ S` (Section IV-B). Random agents that are
-/// not feasible are redrawn, round after round.
+/// The agents' sensors, with their faults and noise seeds.
+pub fn sensors(scenario: &Scenario) -> Vec<Sensor> {
+    (0..scenario.agents.len())
+        .map(|i| {
+            let faults = scenario
+                .faults
+                .iter()
+                .filter(|f| f.agent == i)
+                .copied()
+                .collect();
+            Sensor::new(faults, scenario.seed ^ (0xA5A5_0000 + i as u64))
+        })
+        .collect()
+}
+
+/// Initial real positions: the given ones, and a seeded random feasible start for the others.
+/// Feasible (Section IV-B): with the nominal positions the agents start from — their first
+/// measurements `y(0) = x(0) + r(0)` — every nominal lies in its own GV cell tightened by
+/// `S̃ ⊕ S`, which is the `l = 0` constraint of (19); then `x(0) ∈ V^g(0)` follows. Random agents
+/// that are not feasible are redrawn, round after round.
 pub fn initial_positions(
     scenario: &Scenario,
     designs: &[Arc<TubeDesign>],
@@ -267,8 +274,14 @@ pub fn initial_positions(
         .zip(designs)
         .map(|(a, d)| a.initial.unwrap_or_else(|| draw(&mut rng, d)))
         .collect();
+    let sensors = sensors(scenario);
     for _round in 0..2000 {
-        let rects: Vec<UncertainRect> = pos
+        let nominal: Vec<Vec2> = pos
+            .iter()
+            .zip(&sensors)
+            .map(|(&x, s)| s.measure(x, 0.0))
+            .collect();
+        let rects: Vec<UncertainRect> = nominal
             .iter()
             .zip(&scenario.agents)
             .map(|(&c, a)| UncertainRect {
@@ -282,7 +295,7 @@ pub fn initial_positions(
             scenario.controller.approximation,
         );
         let bad: Vec<usize> = (0..n)
-            .filter(|&i| !feasible_start(&cells[i], &designs[i], pos[i]))
+            .filter(|&i| !feasible_start(&cells[i], &designs[i], nominal[i]))
             .collect();
         if bad.is_empty() {
             return Ok(pos);

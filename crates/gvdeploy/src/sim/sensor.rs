@@ -23,23 +23,25 @@ pub struct Fault {
     pub kind: FaultKind,
 }
 
-/// One agent's sensor: its faults and its noise generator.
+/// One agent's sensor: its faults and the seed of its noise.
+///
+/// The noise at time `t` is a pure function of (seed, t): measuring twice at the same instant
+/// gives the same value, so the start can be checked with exactly the measurements the agents
+/// will get.
 #[derive(Debug, Clone)]
 pub struct Sensor {
     faults: Vec<Fault>,
-    rng: SplitMix64,
+    seed: u64,
 }
 
 impl Sensor {
     pub fn new(faults: Vec<Fault>, seed: u64) -> Self {
-        Self {
-            faults,
-            rng: SplitMix64::new(seed),
-        }
+        Self { faults, seed }
     }
 
     /// The measurement bias `r(t)`: the sum of the active faults.
-    pub fn bias(&mut self, t: f64) -> Vec2 {
+    pub fn bias(&self, t: f64) -> Vec2 {
+        let mut rng = SplitMix64::new(self.seed ^ t.to_bits().wrapping_mul(0x2545_F491_4F6C_DD1D));
         let mut r = Vec2::zeros();
         for f in &self.faults {
             if t + 1e-9 < f.start {
@@ -52,8 +54,8 @@ impl Sensor {
                     Vec2::new(d.x.clamp(-limit.x, limit.x), d.y.clamp(-limit.y, limit.y))
                 }
                 FaultKind::UniformNoise { half_extent } => Vec2::new(
-                    self.rng.range(-half_extent.x, half_extent.x),
-                    self.rng.range(-half_extent.y, half_extent.y),
+                    rng.range(-half_extent.x, half_extent.x),
+                    rng.range(-half_extent.y, half_extent.y),
                 ),
             };
         }
@@ -61,7 +63,7 @@ impl Sensor {
     }
 
     /// `y = x + r(t)`.
-    pub fn measure(&mut self, x: Vec2, t: f64) -> Vec2 {
+    pub fn measure(&self, x: Vec2, t: f64) -> Vec2 {
         x + self.bias(t)
     }
 }

@@ -1,0 +1,229 @@
+//! Scenario files: the examples run safely, bad files get exit code 2 with the key named, and
+//! `init` then `run` reproduces the default run.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn gvdeploy(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gvdeploy-sc-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+#[test]
+fn every_example_runs_and_satisfies_the_safety_monitor() {
+    for name in ["paper", "hexagon8", "fleet20", "corridor"] {
+        let file = examples().join(format!("{name}.toml"));
+        let out_dir = tmp(name);
+        let v = gvdeploy(&["validate", file.to_str().unwrap()]);
+        assert!(
+            v.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&v.stderr)
+        );
+        let out = gvdeploy(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+            "--json",
+            "--decimation",
+            "100",
+        ]);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let margin = s["min_cell_margin"].as_f64().unwrap();
+        println!(
+            "{name}: {} agents, margin {margin:.4}, fallbacks {}, clamped {}",
+            s["agents"], s["fallback_steps"], s["clamped_steps"]
+        );
+        assert!(margin >= 0.0, "{name}: margin {margin}");
+        assert_eq!(s["fallback_steps"], 0, "{name}");
+    }
+}
+
+#[test]
+fn init_then_run_gives_the_default_summary() {
+    let dir = tmp("init");
+    let file = dir.join("scenario.toml");
+    let init = gvdeploy(&["init", file.to_str().unwrap()]);
+    assert!(init.status.success());
+    let strip = |o: std::process::Output| {
+        let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("wall_time_s");
+        v
+    };
+    let a = strip(gvdeploy(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        dir.join("a").to_str().unwrap(),
+        "--json",
+        "--decimation",
+        "50",
+    ]));
+    let b = strip(gvdeploy(&[
+        "run",
+        "--out",
+        dir.join("b").to_str().unwrap(),
+        "--json",
+        "--decimation",
+        "50",
+    ]));
+    assert_eq!(a, b);
+    // a second init does not overwrite
+    let again = gvdeploy(&["init", file.to_str().unwrap()]);
+    assert_eq!(again.status.code(), Some(2));
+}
+
+/// (file contents, text the one-line error must contain)
+const BAD: &[(&str, &str)] = &[
+    ("duration = ", "scenario.toml:1"),
+    ("durration = 3.0", "unknown field `durration`"),
+    ("[controller]\nhorizonn = 5", "horizonn"),
+    ("[controller]\nhorizon = \"five\"", "controller.horizon"),
+    ("duration = -1.0", "duration"),
+    ("[controller]\nTs = 0.0", "controller.Ts"),
+    ("[controller]\nhorizon = 0", "controller.horizon"),
+    ("[controller]\nhorizon = 500", "controller.horizon"),
+    (
+        "[workspace]\nvertices = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0], [2.0, 1.0]]",
+        "not convex",
+    ),
+    (
+        "[workspace]\nvertices = [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]",
+        "degenerate",
+    ),
+    (
+        "[workspace]\nvertices = [[0.0, 0.0], [1.0, 1.0]]",
+        "workspace",
+    ),
+    (
+        "[workspace]\nvertices = [[0.0, 0.0], [nan, 1.0], [2.0, 0.0]]",
+        "workspace",
+    ),
+    ("[fleet]\nhalf_extent = [-0.1, 0.2]", "fleet.half_extent"),
+    ("[[agents]]\ninitial = [9.0, 0.0]", "agents[1].initial"),
+    (
+        "[[agents]]\ninitial = [1.0, 1.0]\n[[agents]]\ninitial = [1.1, 1.0]",
+        "agent",
+    ),
+    ("[controller]\ngain_rho = 0.56", "rho = 0.56"),
+    (
+        "[workspace]\nvertices = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]",
+        "workspace",
+    ),
+    (
+        "[[faults]]\nagent = 9\nstart = 1.0\nkind = \"noise\"",
+        "faults[1].agent",
+    ),
+    (
+        "[[faults]]\nagent = 1\nstart = 1.0\nkind = \"gremlins\"",
+        "faults[1].kind",
+    ),
+    (
+        "[[faults]]\nagent = 1\nstart = -1.0\nkind = \"noise\"",
+        "faults[1].start",
+    ),
+    (
+        "[[faults]]\nagent = 1\nstart = 1.0\nkind = \"constant_bias\"\nbias = [0.5, 0.0]",
+        "faults[1].bias",
+    ),
+    (
+        "[[faults]]\nagent = 1\nstart = 1.0\nkind = \"constant_bias\"",
+        "bias",
+    ),
+    (
+        "[controller]\nterminal_lambda = 1.5",
+        "controller.terminal_lambda",
+    ),
+    ("[controller]\ngain_lambda = 1.0", "controller.gain_lambda"),
+    ("[controller]\nR = [[0.0, 0.0], [0.0, 1.0]]", "controller.R"),
+    ("[controller]\nQ = [[1.0, 2.0], [0.0, 1.0]]", "controller.Q"),
+    ("[controller]\nL = [[2.5, 0.0], [0.0, 1.0]]", "controller.L"),
+    ("[plant]\nkind = \"blimp\"", "plant.kind"),
+    ("[controller]\nv_max = [0.0, 5.0]", "controller.v_max"),
+    (
+        "[controller]\nobjective_rate = -0.2",
+        "controller.objective_rate",
+    ),
+    ("[output]\ndecimation = 0", "output.decimation"),
+    ("[fleet]\ncount = 0", "fleet.count"),
+    (
+        "[controller]\nchord_tolerance = 0.0",
+        "controller.chord_tolerance",
+    ),
+    (
+        "[controller]\nqp_solver = \"simplex\"",
+        "controller.qp_solver",
+    ),
+    ("[plant.quadrotor]\nmass = -1.4", "plant.quadrotor.mass"),
+    ("[plant.quadrotor]\nmass = 10.0", "plant.quadrotor.mass"),
+    ("[fleet]\ncount = 1\n[[agents]]\n[[agents]]", "fleet.count"),
+    ("duration = 0.1", "duration"),
+    ("seed = -3", "seed"),
+    (
+        "[controller]\nv_max = [0.5, 0.5]",
+        "rho must be at least about 5.65",
+    ),
+    (
+        "[controller]\nv_max = [0.5, 0.5]\ngain_rho = 6.0",
+        "U ⊖ K S",
+    ),
+];
+
+#[test]
+fn malformed_and_infeasible_scenarios_get_exit_code_2_naming_the_key() {
+    let dir = tmp("bad");
+    assert!(BAD.len() >= 25);
+    for (i, (text, needle)) in BAD.iter().enumerate() {
+        let case = dir.join(format!("case{i}"));
+        std::fs::create_dir_all(&case).unwrap();
+        let file = case.join("scenario.toml");
+        std::fs::write(&file, text).unwrap();
+        let out_dir = case.join("out");
+        for cmd in ["validate", "run"] {
+            let mut args = vec![cmd, file.to_str().unwrap()];
+            if cmd == "run" {
+                args.extend(["--out", out_dir.to_str().unwrap(), "--quiet"]);
+            }
+            let out = gvdeploy(&args);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(
+                out.status.code(),
+                Some(2),
+                "case {i} ({cmd}) `{text}`: {err}"
+            );
+            assert!(
+                err.contains(needle),
+                "case {i} ({cmd}) `{text}`: expected `{needle}` in: {err}"
+            );
+            assert!(
+                err.contains("scenario.toml"),
+                "case {i}: the file is named: {err}"
+            );
+            assert_eq!(err.trim().lines().count(), 1, "case {i}: one line: {err}");
+            assert!(!err.contains("panicked"));
+            assert!(
+                !out_dir.join("summary.json").exists(),
+                "case {i}: no output left"
+            );
+        }
+    }
+}
