@@ -5,6 +5,23 @@
 //! Each step: the GV cell from the broadcasts, its Chebyshev centre (20), the objective point
 //! moved towards it at a bounded rate, the tightened sets and terminal set (21), the MPC (19),
 //! then the control law (11), the observer (12) and the nominal update.
+//!
+//! ```
+//! use gvdeploy::agent::{Agent, AgentConfig};
+//! use gvdeploy::design::TubeDesign;
+//! use gvdeploy::geometry::{ConvexPolygon, Vec2};
+//! use gvdeploy::voronoi::UncertainRect;
+//! use std::sync::Arc;
+//!
+//! let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0));
+//! let design = Arc::new(TubeDesign::paper().unwrap());
+//! let mut agent = Agent::new(0, design, AgentConfig::paper(), w, Vec2::new(-2.0, -2.0)).unwrap();
+//! // one neighbour broadcast its nominal position and rectangle
+//! let others = [UncertainRect::new(Vec2::new(2.0, 2.0), Vec2::new(0.2, 0.2)).unwrap()];
+//! let v = agent.step(Vec2::new(-2.0, -2.0), &others);
+//! assert!(v.x.is_finite() && v.y.is_finite());
+//! assert!(agent.cell().contains(Vec2::new(-2.0, -2.0)));
+//! ```
 
 use crate::chebyshev::{ChebyshevBall, ChebyshevSolver};
 use crate::design::TubeDesign;
@@ -44,7 +61,7 @@ pub enum Fallback {
 pub struct AgentConfig {
     /// The MPC's tuning.
     pub mpc: MpcConfig,
-    /// Largest speed of the objective point per axis [m/s] (0.2 in the paper).
+    /// Largest speed of the objective point per axis (m/s) (0.2 in the paper).
     pub objective_rate: f64,
     /// Chord approximation of the cells.
     pub approximation: CellApproximation,

@@ -10,6 +10,16 @@
 //! The optimum is not unique when two parallel edges bind (any rectangle-like cell has a segment of
 //! optimal centres): the *midpoint* of that segment is returned, a deterministic choice that moves
 //! continuously with the cell, so agents do not jitter between ends of the segment.
+//!
+//! ```
+//! use gvdeploy::chebyshev::chebyshev_center;
+//! use gvdeploy::geometry::{ConvexPolygon, Vec2};
+//!
+//! let strip = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(6.0, 2.0));
+//! let ball = chebyshev_center(&strip).unwrap();
+//! assert_eq!(ball.radius, 1.0);
+//! assert!((ball.center - Vec2::new(3.0, 1.0)).norm() < 1e-12); // the middle of the segment of centres
+//! ```
 
 use crate::geometry::{ConvexPolygon, HalfPlane, Vec2};
 

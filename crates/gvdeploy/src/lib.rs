@@ -7,7 +7,15 @@
 //!   difference, support functions);
 //! * [`voronoi`] — guaranteed Voronoi (GV) cells of uncertain rectangles, (6)–(10), and their
 //!   safe inner polygonal approximations;
-//! * [`chebyshev`] — the Chebyshev centre of a cell, LP (20).
+//! * [`chebyshev`] — the Chebyshev centre of a cell, LP (20);
+//! * [`riccati`] — the discrete Riccati equation and LQR;
+//! * [`sets`] — the ε-approximation of the minimal robust positively invariant set;
+//! * [`design`] — the tube: gain `K` from LMIs (Clarabel), `P`, `S̃`, `S`, tightened sets (21);
+//! * [`qp`] — the dense Goldfarb–Idnani QP solver, and Clarabel as the reference;
+//! * [`mpc`] — the nominal MPC (19) of one agent;
+//! * [`agent`] — one decentralised agent: cell, centre, MPC, control law (11), observer (12);
+//! * [`plant`] — the point-mass model (1) and the nonlinear quadrotor with its inner loops;
+//! * [`sim`] — fleets of agents, plants, sensors with faults, and the safety monitor.
 //!
 //! The library does no I/O. Every fallible operation returns a typed [`Error`].
 //!

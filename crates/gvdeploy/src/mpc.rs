@@ -1,5 +1,21 @@
 //! The nominal MPC (19) of one agent, with the terminal set (21), as a dense QP in the stacked
 //! nominal inputs `z = [v̄(k), …, v̄(k+Np−1)]`.
+//!
+//! ```
+//! use gvdeploy::design::TubeDesign;
+//! use gvdeploy::geometry::{ConvexPolygon, Vec2};
+//! use gvdeploy::mpc::{MpcConfig, TubeMpc};
+//! use gvdeploy::qp::QpStatus;
+//!
+//! let design = TubeDesign::paper().unwrap();
+//! let mut mpc = TubeMpc::new(&design, &MpcConfig::paper()).unwrap();
+//! let cell = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(5.0, 5.0));
+//! let centre = Vec2::new(2.5, 2.5);
+//! let sets = design.tightened_sets(&cell, centre, 0.95);
+//! let mut plan = Vec::new();
+//! assert_eq!(mpc.solve(Vec2::new(1.0, 1.0), centre, &sets.x, &sets.terminal, &mut plan), QpStatus::Optimal);
+//! assert!(plan[0].x > 0.0 && plan[0].y > 0.0); // towards the objective
+//! ```
 
 use crate::design::TubeDesign;
 use crate::geometry::{ConvexPolygon, HalfPlane, Vec2};

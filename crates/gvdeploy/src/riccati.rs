@@ -5,6 +5,16 @@
 //! products and one solve per iteration. The result is then *checked*: its residual must be below
 //! a stated bound and `A − BK` must be Schur, otherwise no stabilising solution is reported.
 //! (No Rust crate provides a DARE solver that gives the right gain; see the project brief.)
+//!
+//! ```
+//! use gvdeploy::riccati::solve_dare;
+//! use nalgebra::DMatrix;
+//!
+//! // the paper's MPC terminal weight: A = I, B = Ts I, Q = 10 I, R = I
+//! let (a, b) = (DMatrix::identity(2, 2), DMatrix::identity(2, 2) * 0.2);
+//! let dare = solve_dare(&a, &b, &(DMatrix::identity(2, 2) * 10.0), &DMatrix::identity(2, 2)).unwrap();
+//! assert!((dare.p[(0, 0)] - 21.5831).abs() < 1e-4);
+//! ```
 
 use crate::Error;
 use nalgebra::DMatrix;

@@ -1,5 +1,15 @@
 //! Tube design (Section III): everything an agent needs before it can run its tube MPC, computed
 //! from its model and its measurement rectangle, never typed in by hand.
+//!
+//! ```
+//! use gvdeploy::design::TubeDesign;
+//!
+//! let d = TubeDesign::paper().unwrap();
+//! assert!((d.k[(0, 0)] + 4.6818).abs() < 1e-3);   // K from the LMIs
+//! assert!((d.p[(0, 0)] - 21.5831).abs() < 1e-4);  // P from the Riccati equation
+//! let (_, hi) = d.s_sum.bounding_box().unwrap();
+//! assert!((hi.x - 0.6272).abs() < 1e-4);          // S̃ ⊕ S
+//! ```
 
 #[cfg(feature = "lmi")]
 mod gain;

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector, Matrix2};
 /// What the design needs: the agent's model (1), its sensor rectangle and its constraints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignParams {
-    /// Sampling period `Ts` of the position layer [s].
+    /// Sampling period `Ts` of the position layer (s).
     pub ts: f64,
     /// Observer gain `L` of (12).
     pub l: Matrix2<f64>,

@@ -7,6 +7,19 @@
 //! neighbours is below `LINEAR_TOL * scale` is dropped as a collinear leftover. Merging can move
 //! the boundary by at most that amount (1e-12 m on a 1 m workspace), far below any guarantee the
 //! library states. Empty results are values (a polygon with no vertices), never panics.
+//!
+//! ```
+//! use gvdeploy::geometry::{ConvexPolygon, HalfPlane, Vec2};
+//!
+//! let square = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(1.0, 1.0));
+//! let disc_ish = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.25, 0.25));
+//! let sum = square.minkowski_sum(&disc_ish);
+//! assert!((sum.area() - 2.5 * 2.5).abs() < 1e-12);
+//! assert_eq!(sum.pontryagin_difference(&disc_ish).area(), square.area());
+//! let half = square.clip(&HalfPlane::new(Vec2::new(1.0, 0.0), 0.0).unwrap());
+//! assert_eq!(half.area(), 2.0);
+//! assert_eq!(square.margin(Vec2::new(0.5, 0.0)), 0.5);
+//! ```
 
 mod clip;
 mod halfplane;

@@ -1,6 +1,19 @@
 //! The plants the agents drive: the paper's position model (1) and, later, quadrotors. A plant
 //! takes the velocity command of its agent, held for one control period, and exposes its real
 //! position only to the sensor and the safety monitor, never to the agent.
+//!
+//! ```
+//! use gvdeploy::geometry::Vec2;
+//! use gvdeploy::plant::{Plant, PointMass, Quadrotor, QuadrotorParams};
+//!
+//! let mut p = PointMass::new(Vec2::zeros());
+//! p.advance(Vec2::new(1.0, 0.0), 0.2);
+//! assert_eq!(p.position(), Vec2::new(0.2, 0.0));
+//!
+//! let mut q = Quadrotor::new(QuadrotorParams::default(), Vec2::zeros()).unwrap();
+//! q.advance(Vec2::new(0.5, 0.0), 0.2); // 200 inner steps of 1 ms
+//! assert!(q.position().x > 0.0);
+//! ```
 
 mod point_mass;
 mod quadrotor;

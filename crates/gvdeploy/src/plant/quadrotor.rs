@@ -17,21 +17,21 @@ pub type Inputs = SVector<f64, 4>;
 /// Physical parameters and inner-loop tuning (spec section 6, the paper's values by default).
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuadrotorParams {
-    /// Mass [kg].
+    /// Mass (kg).
     pub mass: f64,
-    /// Motor gain: thrust `K U_i` [N per unit duty cycle].
+    /// Motor gain: thrust `K U_i` (N per unit duty cycle).
     pub motor_gain: f64,
-    /// Thrust-to-moment coefficient `C` [m].
+    /// Thrust-to-moment coefficient `C` (m).
     pub moment_coeff: f64,
-    /// Arm length `L` [m].
+    /// Arm length `L` (m).
     pub arm: f64,
-    /// Inertia `Ix, Iy, Iz` [kg m²].
+    /// Inertia `Ix, Iy, Iz` (kg m²).
     pub inertia: [f64; 3],
-    /// Gravity [m/s²].
+    /// Gravity (m/s²).
     pub gravity: f64,
-    /// Inner-loop period `Ts'` [s].
+    /// Inner-loop period `Ts'` (s).
     pub inner_dt: f64,
-    /// Altitude held [m].
+    /// Altitude held (m).
     pub altitude: f64,
     /// LQR weights (28): `Q` diagonals and scalar `R` (times `I₄`) per subsystem.
     pub q_z: [f64; 2],

@@ -1,6 +1,18 @@
 //! Dense strictly convex quadratic programs `min ½ zᵀHz + fᵀz  s.t.  G z <= b`, the form of the
 //! MPC (19): a pure-Rust Goldfarb–Idnani dual active-set solver for the hot path, and Clarabel as
 //! the reference.
+//!
+//! ```
+//! use gvdeploy::qp::{DenseQp, GoldfarbIdnani, QpStatus};
+//!
+//! // min ½|z|² − z₁ − z₂  s.t.  z₁ + z₂ <= 1
+//! let h = [1.0, 0.0, 0.0, 1.0];
+//! let mut solver = GoldfarbIdnani::new(2, &h).unwrap();
+//! let qp = DenseQp { n: 2, m: 1, h: &h, f: &[-1.0, -1.0], g: &[1.0, 1.0], b: &[1.0] };
+//! let mut z = [0.0; 2];
+//! assert_eq!(solver.solve(&qp, &mut z), QpStatus::Optimal);
+//! assert!((z[0] - 0.5).abs() < 1e-12 && (z[1] - 0.5).abs() < 1e-12);
+//! ```
 
 #[cfg(feature = "lmi")]
 mod clarabel_qp;

@@ -3,6 +3,20 @@
 //! Data flows one way each control step `k`: every agent broadcasts `{x̄_α(k)} ⊕ R0_α`; each
 //! sensor measures its plant; each agent steps with its measurement and the others' broadcasts;
 //! the monitor checks the real positions against the cells; the plants advance one period.
+//!
+//! ```
+//! use gvdeploy::plant::PointMass;
+//! use gvdeploy::sim::{Scenario, Simulation};
+//!
+//! let mut scenario = Scenario::paper();
+//! scenario.duration = 2.0;
+//! let mut sim = Simulation::new(scenario, |x| Box::new(PointMass::new(x))).unwrap();
+//! while !sim.finished() {
+//!     sim.step();
+//! }
+//! assert!(sim.monitor().min_cell_margin >= 0.0);
+//! assert_eq!(sim.monitor().fallback_steps, 0);
+//! ```
 
 mod monitor;
 mod rng;

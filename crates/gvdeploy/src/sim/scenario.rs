@@ -99,7 +99,7 @@ pub struct Scenario {
     pub seed: u64,
     pub faults: Vec<Fault>,
     pub controller: ControllerParams,
-    /// Simulated time [s].
+    /// Simulated time (s).
     pub duration: f64,
 }
 

@@ -9,7 +9,7 @@ use crate::geometry::Vec2;
 pub enum FaultKind {
     /// A constant bias `r` (the paper's fault: agent 4, `r = [−0.2, 0.2]`).
     ConstantBias(Vec2),
-    /// A bias growing at `rate` [m/s] from the start time, saturated at `limit` per axis.
+    /// A bias growing at `rate` (m/s) from the start time, saturated at `limit` per axis.
     Drift { rate: Vec2, limit: Vec2 },
     /// Noise drawn uniformly in the rectangle `{ |r_i| <= half_extent_i }` every step.
     UniformNoise { half_extent: Vec2 },

@@ -4,6 +4,21 @@
 //!   farthest- and nearest-point distances (9) and (10);
 //! * [`exact_boundary`] — the exact boundary of `H_αβ` as straight and parabolic pieces;
 //! * [`guaranteed_cell`] — the safe inner polygonal approximation of `V^g_α` (6).
+//!
+//! ```
+//! use gvdeploy::geometry::{ConvexPolygon, Vec2};
+//! use gvdeploy::voronoi::{exact_boundary, guaranteed_cell, CellApproximation, UncertainRect};
+//!
+//! let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0));
+//! let me = UncertainRect::new(Vec2::new(-2.0, -1.0), Vec2::new(0.2, 0.2)).unwrap();
+//! let other = UncertainRect::new(Vec2::new(2.0, 1.0), Vec2::new(0.2, 0.3)).unwrap();
+//! let paper = guaranteed_cell(&w, &me, &[other], CellApproximation::PaperChords);
+//! let fine = guaranteed_cell(&w, &me, &[other], CellApproximation::Tolerance(1e-4));
+//! assert!(fine.area() >= paper.area());
+//! // every vertex satisfies the exact inequality (6)
+//! assert!(fine.vertices().iter().all(|&p| me.gv_slack(&other, p) >= -1e-9));
+//! assert!(exact_boundary(&me, &other).unwrap().len() >= 3);
+//! ```
 
 mod boundary;
 mod cell;
