@@ -238,13 +238,7 @@ impl Figure {
                         Rectangle::new([(x, y - 5), (x + 16, y + 5)], c.mix(0.6).filled())
                     });
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(err)?;
+            legend_box(&mut chart).map_err(err)?;
         }
         root.present().map_err(err)?;
         Ok(())
@@ -344,15 +338,25 @@ impl TimeSeries {
                         PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
                     });
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(err)?;
+            legend_box(&mut chart).map_err(err)?;
         }
         root.present().map_err(err)?;
         Ok(())
     }
+}
+
+/// The series labels of a chart, boxed in its upper right corner.
+fn legend_box<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
 }

@@ -148,31 +148,15 @@ impl TubeMpc {
         // x̄(k+l) = x0 + Ts Σ_{i<l} v̄_i ∈ X (l = 1..Np−1) and ∈ X^λ (l = Np)
         for l in 1..=np {
             let set = if l < np { x_set } else { terminal };
+            let (g, b) = (&mut self.g, &mut self.b);
+            let mut push = |hp: HalfPlane| {
+                push_state_row(g, b, n, l, ts, hp.normal, hp.offset - hp.normal.dot(&x0))
+            };
             if set.is_full_dimensional() {
-                for hp in set.halfplanes() {
-                    push_state_row(
-                        &mut self.g,
-                        &mut self.b,
-                        n,
-                        l,
-                        ts,
-                        hp.normal,
-                        hp.offset - hp.normal.dot(&x0),
-                    );
-                }
+                set.halfplanes().for_each(&mut push);
             } else {
-                // a degenerate terminal set (a point or segment): its hull as two-sided rows
-                for hp in degenerate_rows(set) {
-                    push_state_row(
-                        &mut self.g,
-                        &mut self.b,
-                        n,
-                        l,
-                        ts,
-                        hp.normal,
-                        hp.offset - hp.normal.dot(&x0),
-                    );
-                }
+                // a degenerate terminal set (a point or segment): two-sided rows
+                degenerate_rows(set).into_iter().for_each(&mut push);
             }
         }
         for l in 0..np {

@@ -190,12 +190,7 @@ impl GoldfarbIdnani {
             };
             // step 2: directions for the normal n_p = −g_ip (constraint n_pᵀx + b ≥ 0)
             let q = self.active.len();
-            let row = &qp.g[ip * n..(ip + 1) * n];
-            for i in 0..n {
-                self.d[i] = -(0..n).map(|k| self.j[k * n + i] * row[k]).sum::<f64>();
-            }
-            self.primal_direction(q);
-            self.dual_direction(q);
+            let znp = self.directions(qp, ip, q);
             // step lengths
             let mut t1 = f64::INFINITY;
             let mut drop = None;
@@ -208,7 +203,6 @@ impl GoldfarbIdnani {
                     }
                 }
             }
-            let znp: f64 = -(0..n).map(|k| self.z[k] * row[k]).sum::<f64>();
             let t2 = if self.z.iter().map(|v| v * v).sum::<f64>() > EPS {
                 -self.s[ip] / znp
             } else {
@@ -264,13 +258,7 @@ impl GoldfarbIdnani {
     fn force_add(&mut self, qp: &DenseQp, ip: usize, x: &mut [f64], r_norm: &mut f64) -> bool {
         let n = self.n;
         let q = self.active.len();
-        let row = &qp.g[ip * n..(ip + 1) * n];
-        for i in 0..n {
-            self.d[i] = -(0..n).map(|k| self.j[k * n + i] * row[k]).sum::<f64>();
-        }
-        self.primal_direction(q);
-        self.dual_direction(q);
-        let znp: f64 = -(0..n).map(|k| self.z[k] * row[k]).sum::<f64>();
+        let znp = self.directions(qp, ip, q);
         if znp.abs() <= EPS {
             return false;
         }
@@ -289,6 +277,19 @@ impl GoldfarbIdnani {
         self.u[q] = uq;
         self.is_active[ip] = true;
         true
+    }
+
+    /// For constraint `ip` (normal `n_p = −g_ip`) with `q` active: `d = Jᵀ n_p`, the primal
+    /// direction `z` and the dual direction `r`; returns `zᵀ n_p`.
+    fn directions(&mut self, qp: &DenseQp, ip: usize, q: usize) -> f64 {
+        let n = self.n;
+        let row = &qp.g[ip * n..(ip + 1) * n];
+        for i in 0..n {
+            self.d[i] = -(0..n).map(|k| self.j[k * n + i] * row[k]).sum::<f64>();
+        }
+        self.primal_direction(q);
+        self.dual_direction(q);
+        -(0..n).map(|k| self.z[k] * row[k]).sum::<f64>()
     }
 
     /// `z = J[:, q..] d[q..]`.
