@@ -24,7 +24,7 @@
 //! ```
 
 use crate::chebyshev::{ChebyshevBall, ChebyshevSolver};
-use crate::design::TubeDesign;
+use crate::design::{SetsScratch, TightenedSets, TubeDesign};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::mpc::{MpcConfig, TubeMpc};
 use crate::qp::QpStatus;
@@ -96,6 +96,8 @@ pub struct Agent {
     cell_builder: CellBuilder,
     chebyshev_solver: ChebyshevSolver,
     cell: ConvexPolygon,
+    sets: TightenedSets,
+    sets_scratch: SetsScratch,
     ball: Option<ChebyshevBall>,
     command: Vec2,
     outcome: StepOutcome,
@@ -132,6 +134,8 @@ impl Agent {
             cell_builder: CellBuilder::new(),
             chebyshev_solver: ChebyshevSolver::default(),
             cell: ConvexPolygon::empty(),
+            sets: TightenedSets::default(),
+            sets_scratch: SetsScratch::default(),
             ball: None,
             command: Vec2::zeros(),
             outcome: StepOutcome::Optimal,
@@ -170,9 +174,14 @@ impl Agent {
             let d = ball.center - self.x_obj;
             self.x_obj += Vec2::new(d.x.clamp(-max, max), d.y.clamp(-max, max));
         }
-        let sets =
-            self.design
-                .tightened_sets(&self.cell, self.x_obj, self.config.mpc.terminal_lambda);
+        let mut sets = std::mem::take(&mut self.sets);
+        self.design.tightened_sets_into(
+            &self.cell,
+            self.x_obj,
+            self.config.mpc.terminal_lambda,
+            &mut sets,
+            &mut self.sets_scratch,
+        );
         let mut plan = std::mem::take(&mut self.plan);
         let status = self
             .mpc
@@ -185,6 +194,7 @@ impl Agent {
             self.fallback(&mut plan, &sets.x)
         };
         self.plan = plan;
+        self.sets = sets;
         // (11) v = v̄ + K (x̂ − x̄); never a non-finite command
         let mut v = v_bar + self.design.k * (self.x_hat - self.x_bar);
         if !(v.x.is_finite() && v.y.is_finite()) {

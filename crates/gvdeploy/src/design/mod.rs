@@ -19,4 +19,4 @@ mod tube;
 #[cfg(feature = "lmi")]
 pub use gain::{tube_gain, GainProblem, TubeGain};
 #[cfg(feature = "lmi")]
-pub use tube::{DesignParams, TightenedSets, TubeDesign};
+pub use tube::{DesignParams, SetsScratch, TightenedSets, TubeDesign};

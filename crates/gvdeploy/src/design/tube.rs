@@ -86,8 +86,15 @@ pub struct TubeDesign {
     pub w_tightened: ConvexPolygon,
 }
 
+/// Work buffers of [`TubeDesign::tightened_sets_into`].
+#[derive(Debug, Clone, Default)]
+pub struct SetsScratch {
+    points: Vec<Vec2>,
+    scaled: ConvexPolygon,
+}
+
 /// The tightened state set and the terminal set of one step's MPC.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct TightenedSets {
     /// `X = V^g ⊖ (S̃ ⊕ S)`.
     pub x: ConvexPolygon,
@@ -185,12 +192,33 @@ impl TubeDesign {
         x_obj: Vec2,
         terminal_lambda: f64,
     ) -> TightenedSets {
-        TightenedSets {
-            x: cell.pontryagin_difference(&self.s_sum),
-            terminal: cell
-                .scaled_about(x_obj, terminal_lambda)
-                .pontryagin_difference(&self.s_sum),
-        }
+        let mut sets = TightenedSets::default();
+        self.tightened_sets_into(
+            cell,
+            x_obj,
+            terminal_lambda,
+            &mut sets,
+            &mut SetsScratch::default(),
+        );
+        sets
+    }
+
+    /// [`tightened_sets`](Self::tightened_sets) into reused buffers: the hot-path form.
+    pub fn tightened_sets_into(
+        &self,
+        cell: &ConvexPolygon,
+        x_obj: Vec2,
+        terminal_lambda: f64,
+        out: &mut TightenedSets,
+        scratch: &mut SetsScratch,
+    ) {
+        cell.pontryagin_difference_into(&self.s_sum, &mut out.x, &mut scratch.points);
+        cell.scaled_about_into(x_obj, terminal_lambda, &mut scratch.scaled);
+        scratch.scaled.pontryagin_difference_into(
+            &self.s_sum,
+            &mut out.terminal,
+            &mut scratch.points,
+        );
     }
 }
 

@@ -223,6 +223,23 @@ impl ConvexPolygon {
         Self { vertices }
     }
 
+    /// [`scaled_about`](Self::scaled_about) into `out` without allocating once it has grown.
+    pub fn scaled_about_into(&self, c: Vec2, s: f64, out: &mut ConvexPolygon) {
+        out.vertices.clear();
+        if self.is_empty() {
+            return;
+        }
+        if s == 0.0 {
+            out.vertices.push(c);
+            return;
+        }
+        let s = s.abs();
+        out.vertices
+            .extend(self.vertices.iter().map(|v| c + (v - c) * s));
+        let tol = LINEAR_TOL * scale_of(&out.vertices);
+        clean_ring(&mut out.vertices, tol);
+    }
+
     /// The image under a linear map `x -> M x` (the hull of the mapped vertices).
     pub fn linear_image(&self, m: &nalgebra::Matrix2<f64>) -> Self {
         let pts: Vec<Vec2> = self.vertices.iter().map(|v| m * v).collect();
