@@ -71,6 +71,21 @@ impl AffineSym {
         let i = self.at(r, c);
         self.constant[i] += v;
     }
+    /// Adds `coeff · M` on the diagonal block starting at `off` (M symmetric n×n, entry (i, j)
+    /// the variable `var(i, j)`).
+    fn add_m_block(
+        &mut self,
+        off: usize,
+        n: usize,
+        var: impl Fn(usize, usize) -> usize,
+        coeff: f64,
+    ) {
+        for i in 0..n {
+            for j in i..n {
+                self.add_var(off + i, off + j, var(i, j), coeff);
+            }
+        }
+    }
     fn add_var(&mut self, r: usize, c: usize, var: usize, coeff: f64) {
         if coeff != 0.0 {
             let i = self.at(r, c);
@@ -137,12 +152,8 @@ pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, Error> {
     let mut lmis: Vec<AffineSym> = Vec::new();
     for w in &p.disturbance_vertices {
         let mut f = AffineSym::new(2 * n + 1);
-        for i in 0..n {
-            for j in i..n {
-                f.add_var(i, j, m_var(i, j), p.lambda);
-                f.add_var(n + 1 + i, n + 1 + j, m_var(i, j), 1.0);
-            }
-        }
+        f.add_m_block(0, n, m_var, p.lambda);
+        f.add_m_block(n + 1, n, m_var, 1.0);
         f.add_const(n, n, 1.0 - p.lambda);
         for j in 0..n {
             f.add_const(n, n + 1 + j, w[j]);
@@ -165,10 +176,8 @@ pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, Error> {
             for l in 0..m {
                 f.add_var(0, 1 + j, y_var(l, j), g[l]);
             }
-            for i in j..n {
-                f.add_var(1 + j, 1 + i, m_var(j, i), 1.0);
-            }
         }
+        f.add_m_block(1, n, m_var, 1.0);
         lmis.push(f);
     }
     for h in &p.state_rows {
@@ -178,10 +187,8 @@ pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, Error> {
             for l in 0..n {
                 f.add_var(0, 1 + j, m_var(l, j), h[l]);
             }
-            for i in j..n {
-                f.add_var(1 + j, 1 + i, m_var(j, i), 1.0);
-            }
         }
+        f.add_m_block(1, n, m_var, 1.0);
         lmis.push(f);
     }
 
