@@ -64,6 +64,17 @@ pub fn step_line(rec: &StepRecord) -> Result<String> {
     Ok(serde_json::to_string(&StepLine { t: rec.t, agents })?)
 }
 
+/// Every file a run may write.
+const OUTPUT_FILES: [&str; 7] = [
+    "steps.jsonl",
+    "summary.json",
+    "trajectory.csv",
+    "fig3.svg",
+    "fig3.png",
+    "fig4.svg",
+    "fig4.png",
+];
+
 /// A directory whose files are written under temporary names and renamed into place by
 /// [`Staging::commit`]; dropped uncommitted, it removes what it wrote.
 pub struct Staging {
@@ -102,8 +113,19 @@ impl Staging {
         std::fs::write(&p, bytes).with_context(|| format!("cannot write {}", p.display()))
     }
 
-    /// Moves every file into the output directory.
+    /// Moves every file into the output directory, and removes the outputs of an earlier run
+    /// that this run did not write (so that the directory never mixes two runs).
     pub fn commit(mut self) -> Result<Vec<PathBuf>> {
+        for stale in OUTPUT_FILES
+            .iter()
+            .filter(|f| !self.files.iter().any(|w| w == *f))
+        {
+            let p = self.dir.join(stale);
+            if p.exists() {
+                std::fs::remove_file(&p)
+                    .with_context(|| format!("cannot remove the stale {}", p.display()))?;
+            }
+        }
         let mut out = Vec::new();
         for f in &self.files {
             let target = self.dir.join(f);
