@@ -159,3 +159,39 @@ fn seed_and_duration_change_the_run_and_bad_values_are_refused() {
         assert!(!bad.join("summary.json").exists());
     }
 }
+
+#[test]
+fn output_switches_are_obeyed_and_stale_files_removed() {
+    let dir = out_dir("switches");
+    let d = dir.to_str().unwrap();
+    assert!(gvdeploy(&[
+        "run",
+        "--plant",
+        "integrator",
+        "--out",
+        d,
+        "--quiet",
+        "--duration",
+        "1"
+    ])
+    .status
+    .success());
+    assert!(dir.join("fig3.png").exists());
+    let file = dir.join("s.toml");
+    std::fs::write(&file, "duration = 1.0\n[output]\nfigures = false\nsteps = false\n[plant]\nkind = \"integrator\"\n").unwrap();
+    assert!(
+        gvdeploy(&["run", file.to_str().unwrap(), "--out", d, "--quiet"])
+            .status
+            .success()
+    );
+    assert!(dir.join("summary.json").exists());
+    for f in [
+        "fig3.png",
+        "fig3.svg",
+        "fig4.png",
+        "fig4.svg",
+        "steps.jsonl",
+    ] {
+        assert!(!dir.join(f).exists(), "{f} from the earlier run is gone");
+    }
+}
