@@ -98,3 +98,21 @@ fn tightened_sets_for_a_cell() {
         1e-4
     ));
 }
+
+#[test]
+fn a_general_observer_gain_gets_its_invariant_set_by_the_rpi_algorithm() {
+    // L = 0.5 I: x̃⁺ = 0.5 x̃ − 0.5 r, so S̃ = Σ 0.5^(i+1) R0 = R0, and W_e = L (S̃ ⊕ R0) = R0
+    let params = DesignParams {
+        l: nalgebra::Matrix2::identity() * 0.5,
+        ..DesignParams::paper()
+    };
+    let d = TubeDesign::new(params).unwrap();
+    assert!(d.s_tilde_rpi.is_some());
+    assert!(
+        is_box(&d.s_tilde, 0.2, 0.2, 1e-5),
+        "S~ = {:?}",
+        d.s_tilde.bounding_box()
+    );
+    assert!(is_box(&d.w_e, 0.2, 0.2, 1e-5));
+    assert!(d.s_tilde.is_subset_of(&d.s_sum, 1e-12));
+}
