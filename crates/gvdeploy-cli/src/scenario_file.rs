@@ -226,6 +226,31 @@ impl Ctx<'_> {
         }
     }
 
+    /// The value named `name` among `options`, or an error listing them.
+    fn choice<T: Copy>(
+        &self,
+        key: &str,
+        name: &str,
+        what: &str,
+        options: &[(&str, T)],
+    ) -> Result<T> {
+        options
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, v)| v)
+            .ok_or_else(|| {
+                let allowed: Vec<String> =
+                    options.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+                self.err(
+                    key,
+                    format!(
+                        "\"{name}\" is not a {what}; allowed: {}",
+                        allowed.join(", ")
+                    ),
+                )
+            })
+    }
+
     fn positive(&self, key: &str, v: f64) -> Result<f64> {
         if v.is_finite() && v > 0.0 {
             Ok(v)
@@ -387,16 +412,15 @@ fn build(raw: FileToml, c: &Ctx) -> Result<ScenarioFile> {
         p.rpi_epsilon = c.positive("controller.rpi_epsilon", v)?;
     }
     if let Some(s) = ct.qp_solver {
-        p.solver = match s.as_str() {
-            "active-set" => QpSolverKind::ActiveSet,
-            "clarabel" => QpSolverKind::Clarabel,
-            other => {
-                return Err(c.err(
-                    "controller.qp_solver",
-                    format!("\"{other}\" is not a solver; allowed: \"active-set\", \"clarabel\""),
-                ))
-            }
-        };
+        p.solver = c.choice(
+            "controller.qp_solver",
+            &s,
+            "solver",
+            &[
+                ("active-set", QpSolverKind::ActiveSet),
+                ("clarabel", QpSolverKind::Clarabel),
+            ],
+        )?;
     }
     if let Some(t) = ct.chord_tolerance {
         p.approximation =
@@ -519,16 +543,15 @@ fn build(raw: FileToml, c: &Ctx) -> Result<ScenarioFile> {
     // plant
     let plant = raw.plant.unwrap_or_default();
     if let Some(k) = plant.kind {
-        f.plant = match k.as_str() {
-            "quadrotor" => PlantArg::Quadrotor,
-            "integrator" => PlantArg::Integrator,
-            other => {
-                return Err(c.err(
-                    "plant.kind",
-                    format!("\"{other}\" is not a plant; allowed: \"quadrotor\", \"integrator\""),
-                ))
-            }
-        };
+        f.plant = c.choice(
+            "plant.kind",
+            &k,
+            "plant",
+            &[
+                ("quadrotor", PlantArg::Quadrotor),
+                ("integrator", PlantArg::Integrator),
+            ],
+        )?;
     }
     if let Some(q) = plant.quadrotor {
         let qp = &mut f.quadrotor;

@@ -73,6 +73,7 @@ pub struct Simulation {
     steps: usize,
     broadcasts: Vec<Broadcast>,
     others: Vec<Broadcast>,
+    real: Vec<Vec2>,
     record: StepRecord,
 }
 
@@ -119,6 +120,7 @@ impl Simulation {
             steps,
             broadcasts: Vec::new(),
             others: Vec::new(),
+            real: Vec::new(),
             record: StepRecord::default(),
             scenario,
         })
@@ -174,10 +176,11 @@ impl Simulation {
                 cell_margin: agent.cell().margin(real),
             });
         }
-        let real: Vec<Vec2> = self.record.agents.iter().map(|a| a.real).collect();
+        self.real.clear();
+        self.real.extend(self.record.agents.iter().map(|a| a.real));
         self.monitor.observe(
             t,
-            &real,
+            &self.real,
             self.agents.iter().map(Agent::cell),
             self.agents.iter().map(Agent::outcome),
         );
