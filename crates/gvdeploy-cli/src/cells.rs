@@ -94,7 +94,7 @@ fn validate(input: &Input) -> Result<(ConvexPolygon, Vec<UncertainRect>)> {
         .iter()
         .map(|p| Vec2::new(p[0], p[1]))
         .collect();
-    let workspace = ConvexPolygon::from_boundary(&pts, "workspace")?;
+    let workspace = ConvexPolygon::from_boundary(&pts).context("workspace")?;
     let agents = input
         .agents
         .iter()

@@ -10,6 +10,7 @@ mod plot;
 mod run;
 mod scenario_cmd;
 mod scenario_file;
+mod text;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -39,10 +40,14 @@ enum Command {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
+        Err(e) if !e.use_stderr() => {
+            // --help and --version
             let _ = e.print();
-            return ExitCode::from(code);
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("gvdeploy: error: {}", argument_error(&e));
+            return ExitCode::from(2);
         }
     };
     let result = match cli.command {
@@ -57,8 +62,22 @@ fn main() -> ExitCode {
         Err(e) => {
             // one line: the context chain joined
             let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            eprintln!("gvdeploy: error: {}", msg.join(": "));
+            let line = msg.join(": ").replace('\n', " ");
+            eprintln!("gvdeploy: error: {}", text::printable(&line));
             ExitCode::from(2)
         }
     }
+}
+
+/// The argument parser's error as one line: its first line without clap's `error: ` prefix,
+/// control characters escaped, and where to look for what is allowed.
+fn argument_error(e: &clap::Error) -> String {
+    let rendered = e.render().to_string();
+    let first = rendered
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("invalid arguments");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    format!("{}; see gvdeploy --help", text::printable(first))
 }

@@ -1,20 +1,20 @@
-//! `gvdeploy run`: the paper's scenario (or, later, a scenario file) simulated end to end.
+//! `gvdeploy run`: the paper's scenario, or a scenario file, simulated end to end.
 
 use crate::figures;
 use crate::files::print_stdout;
 use crate::outputs::{step_line, xy, Staging};
-use crate::scenario_file::{self, ScenarioFile};
+use crate::scenario_file::{self, OutputSpec, ScenarioFile};
 use anyhow::{bail, Context, Result};
-use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor};
-use gvdeploy::sim::{Simulation, StepRecord};
+use gvdeploy::plant::{Plant, PointMass, Quadrotor};
+use gvdeploy::sim::{PlantModel, Simulation, StepRecord};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 use std::time::Instant;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize)]
-#[serde(rename_all = "lowercase")]
+/// The plant of `--plant`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum PlantArg {
     /// The paper's position model (1): x(k+1) = x(k) + Ts v(k).
     Integrator,
@@ -62,7 +62,7 @@ struct FinalAgent {
 
 #[derive(Debug, Serialize)]
 struct Summary {
-    plant: PlantArg,
+    plant: &'static str,
     agents: usize,
     steps: usize,
     duration_s: f64,
@@ -74,7 +74,8 @@ struct Summary {
     fallback_steps: usize,
     clamped_steps: usize,
     max_altitude_error: Option<f64>,
-    final_: Vec<FinalAgent>,
+    #[serde(rename = "final")]
+    final_agents: Vec<FinalAgent>,
     wall_time_s: f64,
 }
 
@@ -88,16 +89,18 @@ pub fn run(args: &RunArgs) -> Result<()> {
         scenario.seed = seed;
     }
     if let Some(d) = args.duration {
-        if !(d.is_finite() && d >= scenario.controller.ts) {
+        if !(d.is_finite() && d >= scenario.controller.ts()) {
             bail!(
                 "--duration must be a number of seconds >= Ts = {} s, got {d}",
-                scenario.controller.ts
+                scenario.controller.ts()
             );
         }
         scenario.duration = d;
     }
-    if let Some(p) = args.plant {
-        file.plant = p;
+    match args.plant {
+        Some(PlantArg::Integrator) => scenario.plant = PlantModel::PointMass,
+        Some(PlantArg::Quadrotor) => scenario.plant = PlantModel::Quadrotor(file.quadrotor.clone()),
+        None => {}
     }
     if let Some(o) = &args.out {
         file.output.directory = o.clone();
@@ -105,38 +108,68 @@ pub fn run(args: &RunArgs) -> Result<()> {
     if let Some(d) = args.decimation {
         file.output.decimation = d as usize;
     }
-    execute(file, args)
-}
-
-/// Runs a scenario, writes the outputs, prints the summary.
-fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
     let started = Instant::now();
-    let context = |e: gvdeploy::Error| file.explain(e);
-    let (scenario, plant, quadrotor, output) = (
-        file.scenario.clone(),
-        file.plant,
-        file.quadrotor.clone(),
-        file.output.clone(),
-    );
-    let mut sim = match plant {
-        PlantArg::Integrator => {
-            Simulation::new(scenario, |x| Box::new(PointMass::new(x)) as Box<dyn Plant>)
-                .map_err(context)?
-        }
-        PlantArg::Quadrotor => {
-            let gains = InnerLoopGains::design(&quadrotor).map_err(context)?;
+    let plan = file.validate()?;
+    let scenario = file.scenario.clone();
+    let output = file.output.clone();
+    match (&scenario.plant, plan.inner_loops().cloned()) {
+        (PlantModel::Quadrotor(q), Some(gains)) => {
             let log = if output.trajectory {
                 output.decimation
             } else {
                 0
             };
-            Simulation::new(scenario, |x| {
-                Box::new(Quadrotor::with_gains(quadrotor.clone(), gains.clone(), x).log_every(log))
-                    as Box<dyn Plant>
+            let q = q.clone();
+            let sim = Simulation::from_plan(scenario, plan, |x| {
+                Quadrotor::with_gains(q.clone(), gains.clone(), x).log_every(log)
             })
-            .map_err(context)?
+            .map_err(|e| file.explain(&e))?;
+            execute(sim, &output, args, started)
         }
-    };
+        _ => {
+            let sim = Simulation::from_plan(scenario, plan, PointMass::new)
+                .map_err(|e| file.explain(&e))?;
+            execute(sim, &output, args, started)
+        }
+    }
+}
+
+/// What the run's outputs need of a plant beyond [`Plant`]: its saturation count and, for the
+/// quadrotor, its 1 ms log.
+trait Logged: Plant {
+    /// Inner steps with clamped inputs.
+    fn clamped_steps(&self) -> usize {
+        0
+    }
+    /// The full-state log, if the plant keeps one.
+    fn log(&self) -> Option<&[gvdeploy::plant::QuadrotorSample]> {
+        None
+    }
+    /// The title of Fig. 3 for this plant.
+    const TITLE: &'static str;
+}
+
+impl Logged for PointMass {
+    const TITLE: &'static str = "Deployment on the point-mass model";
+}
+
+impl Logged for Quadrotor {
+    fn clamped_steps(&self) -> usize {
+        Quadrotor::clamped_steps(self)
+    }
+    fn log(&self) -> Option<&[gvdeploy::plant::QuadrotorSample]> {
+        Some(self.samples())
+    }
+    const TITLE: &'static str = "Deployment of the quadrotor fleet (Fig. 3)";
+}
+
+/// Runs a simulation, writes the outputs, prints the summary.
+fn execute<P: Logged>(
+    mut sim: Simulation<P>,
+    output: &OutputSpec,
+    args: &RunArgs,
+    started: Instant,
+) -> Result<()> {
     // created only once the scenario is known to be valid: a refused run leaves nothing behind
     let mut staging = Staging::new(&output.directory)?;
     let bar = if args.quiet || !std::io::stdout().is_terminal() {
@@ -159,7 +192,6 @@ fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
         None
     };
     let mut records: Vec<StepRecord> = Vec::with_capacity(sim.total_steps());
-    let mut max_alt_err: Option<f64> = None;
     while !sim.finished() {
         let rec = sim.step();
         if let Some(w) = steps_out.as_mut() {
@@ -167,12 +199,6 @@ fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
         }
         bar.set_message(format!("{:.1} s", rec.t));
         records.push(rec.clone());
-        for p in sim.plants() {
-            if let Some(z) = p.altitude() {
-                let e = (z - quadrotor.altitude).abs();
-                max_alt_err = Some(max_alt_err.map_or(e, |m: f64| m.max(e)));
-            }
-        }
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -187,10 +213,7 @@ fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
         .iter()
         .map(|a| a.design().s_sum.clone())
         .collect();
-    let title = match plant {
-        PlantArg::Integrator => "Deployment on the point-mass model",
-        PlantArg::Quadrotor => "Deployment of the quadrotor fleet (Fig. 3)",
-    };
+    let title = P::TITLE;
     if output.figures {
         let fig3 = || figures::fig3(&sc.workspace, &records, &s_sums, title);
         figures::write_both(&mut staging, "fig3", fig3().finish(), |p| {
@@ -202,14 +225,15 @@ fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
             fig4().finish_png(p)
         })?;
     }
-    if plant == PlantArg::Quadrotor && output.trajectory {
-        write_trajectory(&mut staging, &sim)?;
+    let logs: Vec<_> = sim.plants().iter().filter_map(Logged::log).collect();
+    if output.trajectory && !logs.is_empty() {
+        write_trajectory(&mut staging, &logs)?;
     }
 
     let m = sim.monitor();
     let last = records.last().context("no step was simulated")?;
     let summary = Summary {
-        plant,
+        plant: sc.plant.name(),
         agents: sc.agents.len(),
         steps: records.len(),
         duration_s: last.t,
@@ -219,9 +243,9 @@ fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
         min_cell_margin: m.min_cell_margin,
         min_pair_distance: m.min_pair_distance,
         fallback_steps: m.fallback_steps,
-        clamped_steps: sim.plants().iter().map(|p| p.clamped_steps()).sum(),
-        max_altitude_error: max_alt_err,
-        final_: last
+        clamped_steps: sim.plants().iter().map(Logged::clamped_steps).sum(),
+        max_altitude_error: m.max_altitude_error,
+        final_agents: last
             .agents
             .iter()
             .map(|a| FinalAgent {
@@ -235,7 +259,7 @@ fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
             .collect(),
         wall_time_s: sim_time,
     };
-    let json = serde_json::to_string_pretty(&summary)?.replace("\"final_\"", "\"final\"");
+    let json = serde_json::to_string_pretty(&summary)?;
     staging.write("summary.json", json.as_bytes())?;
     let written = staging.commit()?;
     if args.json {
@@ -245,7 +269,10 @@ fn execute(file: ScenarioFile, args: &RunArgs) -> Result<()> {
     }
 }
 
-fn write_trajectory(staging: &mut Staging, sim: &Simulation) -> Result<()> {
+fn write_trajectory(
+    staging: &mut Staging,
+    logs: &[&[gvdeploy::plant::QuadrotorSample]],
+) -> Result<()> {
     let path = staging.path("trajectory.csv");
     let file =
         std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
@@ -254,12 +281,6 @@ fn write_trajectory(staging: &mut Staging, sim: &Simulation) -> Result<()> {
         w,
         "t,agent,x,y,z,phi,theta,psi,vx,vy,vz,wx,wy,wz,u1,u2,u3,u4"
     )?;
-    let logs: Vec<_> = sim
-        .plants()
-        .iter()
-        .filter_map(|p| p.as_quadrotor())
-        .map(|q| q.samples())
-        .collect();
     let n = logs.iter().map(|l| l.len()).min().unwrap_or(0);
     for k in 0..n {
         for (i, log) in logs.iter().enumerate() {
@@ -280,8 +301,8 @@ fn table(s: &Summary, written: &[PathBuf]) -> String {
         "{} agents, {} plant, {} control steps over {:.1} s (simulated in {:.3} s)\n",
         s.agents,
         match s.plant {
-            PlantArg::Integrator => "point-mass",
-            PlantArg::Quadrotor => "quadrotor",
+            "integrator" => "point-mass",
+            other => other,
         },
         s.steps,
         s.duration_s,
@@ -299,7 +320,7 @@ fn table(s: &Summary, written: &[PathBuf]) -> String {
         t += &format!("largest altitude error {a:.4} m\n");
     }
     t += "\nagent   real x   real y   |x − x̄| [m]   |x̄ − cheb| [m]\n";
-    for f in &s.final_ {
+    for f in &s.final_agents {
         t += &format!(
             "{:>5} {:>8.3} {:>8.3} {:>13.4} {:>16}\n",
             f.id,

@@ -3,10 +3,8 @@
 use crate::files::{print_stdout, write_atomic};
 use crate::scenario_file::load;
 use anyhow::{bail, Result};
-use gvdeploy::design::TubeDesign;
-use gvdeploy::sim::{design_fleet, initial_positions};
+use gvdeploy::sim::PlantModel;
 use std::path::PathBuf;
-use std::sync::Arc;
 
 /// The paper's scenario as a commented file (the same as `examples/paper.toml`).
 pub const PAPER_TOML: &str = include_str!("../../../examples/paper.toml");
@@ -32,23 +30,19 @@ pub struct InitArgs {
 pub fn validate(args: &ValidateArgs) -> Result<()> {
     let name = args.scenario.display().to_string();
     let file = load(&args.scenario)?;
-    let designs = design_fleet(&file.scenario).map_err(|e| file.explain(e))?;
-    let start = initial_positions(&file.scenario, &designs).map_err(|e| file.explain(e))?;
-    let mut distinct: Vec<&Arc<TubeDesign>> = Vec::new();
-    for d in &designs {
-        if !distinct.iter().any(|e| Arc::ptr_eq(e, d)) {
-            distinct.push(d);
-        }
-    }
+    let plan = file.validate()?;
+    let plant = match file.scenario.plant {
+        PlantModel::PointMass => "Integrator",
+        _ => "Quadrotor",
+    };
     let mut out = format!(
-        "{name}: ok — {} agents, {} faults, {:?} plant, {:.1} s at Ts = {} s; the start is feasible",
-        start.len(),
+        "{name}: ok — {} agents, {} faults, {plant} plant, {:.1} s at Ts = {} s; the start is feasible",
+        plan.initial_positions().len(),
         file.scenario.faults.len(),
-        file.plant,
         file.scenario.duration,
-        file.scenario.controller.ts
+        file.scenario.controller.ts()
     );
-    for d in distinct {
+    for d in plan.distinct_designs() {
         let (_, hi) = d.s_sum.bounding_box().unwrap_or_default();
         out += &format!(
             "\n  R0 = ±[{}, {}]: K = diag({:.4}, {:.4}), S~ ⊕ S within ±[{:.4}, {:.4}], {} RPI terms",
@@ -58,6 +52,7 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     print_stdout(&out)
 }
 
+/// Writes the paper's scenario file, refusing to overwrite without `--force`.
 pub fn init(args: &InitArgs) -> Result<()> {
     if args.file.exists() && !args.force {
         bail!(

@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 fn bench_step(c: &mut Criterion) {
     let design = Arc::new(TubeDesign::paper().unwrap());
-    let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0));
+    let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0)).unwrap();
     let r0 = Vec2::new(0.2, 0.2);
     // agent 1 mid-way to its centre, the others where the paper's run has them early on
     let others = [
@@ -36,7 +36,7 @@ fn bench_step(c: &mut Criterion) {
         c.bench_function(&format!("agent_step/{name}/4_agents"), |b| {
             b.iter_batched(
                 || agent.clone(),
-                |mut a| black_box(a.step(black_box(y), black_box(&others))),
+                |mut a| black_box(a.step(black_box(y), black_box(&others)).command),
                 BatchSize::SmallInput,
             )
         });

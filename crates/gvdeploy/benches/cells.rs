@@ -11,7 +11,7 @@ use std::hint::black_box;
 fn fleet(n: usize, side: f64) -> (ConvexPolygon, Vec<UncertainRect>) {
     let k = (n as f64).sqrt().ceil() as usize;
     let h = side / 2.0;
-    let w = ConvexPolygon::rectangle(Vec2::new(-h, -h), Vec2::new(h, h));
+    let w = ConvexPolygon::rectangle(Vec2::new(-h, -h), Vec2::new(h, h)).unwrap();
     let step = side / k as f64;
     let mut seed = 12345u64;
     let mut rnd = || {

@@ -7,29 +7,29 @@
 //! then the control law (11), the observer (12) and the nominal update.
 //!
 //! ```
-//! use gvdeploy::agent::{Agent, AgentConfig};
+//! use gvdeploy::agent::{Agent, AgentConfig, StepOutcome};
 //! use gvdeploy::design::TubeDesign;
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
 //! use gvdeploy::voronoi::UncertainRect;
 //! use std::sync::Arc;
 //!
-//! let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0));
+//! let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0)).unwrap();
 //! let design = Arc::new(TubeDesign::paper().unwrap());
 //! let mut agent = Agent::new(0, design, AgentConfig::paper(), w, Vec2::new(-2.0, -2.0)).unwrap();
 //! // one neighbour broadcast its nominal position and rectangle
 //! let others = [UncertainRect::new(Vec2::new(2.0, 2.0), Vec2::new(0.2, 0.2)).unwrap()];
-//! let v = agent.step(Vec2::new(-2.0, -2.0), &others);
-//! assert!(v.x.is_finite() && v.y.is_finite());
-//! assert!(agent.cell().contains(Vec2::new(-2.0, -2.0)));
+//! let step = agent.step(Vec2::new(-2.0, -2.0), &others);
+//! assert!(step.command.x.is_finite() && step.command.y.is_finite());
+//! assert!(step.cell.contains(Vec2::new(-2.0, -2.0)));
+//! assert_eq!(step.outcome, StepOutcome::Optimal);
 //! ```
 
 use crate::chebyshev::{ChebyshevBall, ChebyshevSolver};
 use crate::design::{SetsScratch, TightenedSets, TubeDesign};
 use crate::geometry::{ConvexPolygon, Vec2};
-use crate::mpc::{MpcConfig, TubeMpc};
-use crate::qp::QpStatus;
+use crate::mpc::{MpcConfig, MpcError, TubeMpc};
+use crate::qp::{QpSolution, QpStatus};
 use crate::voronoi::{CellApproximation, CellBuilder, UncertainRect};
-use crate::Error;
 use std::sync::Arc;
 
 /// What an agent tells the others every step: its nominal position and its rectangle.
@@ -46,6 +46,7 @@ pub enum StepOutcome {
 
 /// The safe fallbacks, in the order they are tried.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Fallback {
     /// The next input of the previous plan, still admissible in the current sets.
     PlanTail,
@@ -78,6 +79,51 @@ impl AgentConfig {
     }
 }
 
+/// What one control step of an agent did, borrowed from the agent until its next step: the
+/// state at step `k` it started from, what it computed, and the command it returned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AgentStep<'a> {
+    /// The estimate `x̂(k)` the step started from.
+    pub estimate: Vec2,
+    /// The nominal position `x̄(k)` the step started from (the one broadcast at `k`).
+    pub nominal: Vec2,
+    /// The objective point `x_obj(k)` after its move towards the centre.
+    pub objective: Vec2,
+    /// The GV cell `V^g(k)`.
+    pub cell: &'a ConvexPolygon,
+    /// Its Chebyshev ball (20); `None` when the cell is empty.
+    pub chebyshev: Option<ChebyshevBall>,
+    /// The nominal inputs planned (the fallback's plan when the MPC failed).
+    pub plan: &'a [Vec2],
+    /// The command `v(k)`, (11).
+    pub command: Vec2,
+    /// How the step ended.
+    pub outcome: StepOutcome,
+    /// The QP solve's status and iterations.
+    pub qp: QpSolution,
+}
+
+/// Why an agent could not be built.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AgentError {
+    /// The objective rate is negative or not finite.
+    #[error("objective_rate = {value} is out of range; allowed: a finite number >= 0")]
+    ObjectiveRate {
+        /// The rate given.
+        value: f64,
+    },
+    /// A chord tolerance is not a finite number > 0.
+    #[error("chord tolerance = {value} is out of range; allowed: a finite number > 0")]
+    ChordTolerance {
+        /// The tolerance given.
+        value: f64,
+    },
+    /// The MPC could not be built.
+    #[error(transparent)]
+    Mpc(#[from] MpcError),
+}
+
 /// One agent's state and its reusable buffers.
 #[derive(Debug, Clone)]
 pub struct Agent {
@@ -101,6 +147,7 @@ pub struct Agent {
     ball: Option<ChebyshevBall>,
     command: Vec2,
     outcome: StepOutcome,
+    qp: QpSolution,
     fallbacks: usize,
 }
 
@@ -113,13 +160,15 @@ impl Agent {
         config: AgentConfig,
         workspace: ConvexPolygon,
         y0: Vec2,
-    ) -> Result<Self, Error> {
-        if !(config.objective_rate.is_finite() && config.objective_rate >= 0.0) {
-            return Err(Error::OutOfRange {
-                what: "objective_rate".into(),
-                value: config.objective_rate,
-                allowed: "a finite number >= 0".into(),
-            });
+    ) -> Result<Self, AgentError> {
+        let rate = config.objective_rate;
+        if !(rate.is_finite() && rate >= 0.0) {
+            return Err(AgentError::ObjectiveRate { value: rate });
+        }
+        if let CellApproximation::Tolerance(t) = config.approximation {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(AgentError::ChordTolerance { value: t });
+            }
         }
         let mpc = TubeMpc::new(&design, &config.mpc)?;
         Ok(Self {
@@ -139,6 +188,10 @@ impl Agent {
             ball: None,
             command: Vec2::zeros(),
             outcome: StepOutcome::Optimal,
+            qp: QpSolution {
+                status: QpStatus::Optimal,
+                iterations: 0,
+            },
             fallbacks: 0,
             config,
         })
@@ -151,15 +204,14 @@ impl Agent {
 
     /// What it broadcasts now: `{x̄(k)} ⊕ R0`.
     pub fn broadcast(&self) -> Broadcast {
-        UncertainRect {
-            center: self.x_bar,
-            half_extent: self.design.params.half_extent,
-        }
+        UncertainRect::new_unchecked(self.x_bar, self.design.params.half_extent)
     }
 
-    /// One control step: measurement `y(k)` and the others' broadcasts in, command `v(k)` out.
-    pub fn step(&mut self, y: Vec2, others: &[Broadcast]) -> Vec2 {
+    /// One control step: measurement `y(k)` and the others' broadcasts in; the record of the
+    /// step, with the command `v(k)`, out.
+    pub fn step(&mut self, y: Vec2, others: &[Broadcast]) -> AgentStep<'_> {
         let own = self.broadcast();
+        let (estimate, nominal) = (self.x_hat, self.x_bar);
         self.cell_builder.cell_into(
             &self.workspace,
             &own,
@@ -174,27 +226,36 @@ impl Agent {
             let d = ball.center - self.x_obj;
             self.x_obj += Vec2::new(d.x.clamp(-max, max), d.y.clamp(-max, max));
         }
-        let mut sets = std::mem::take(&mut self.sets);
         self.design.tightened_sets_into(
             &self.cell,
             self.x_obj,
             self.config.mpc.terminal_lambda,
-            &mut sets,
+            &mut self.sets,
             &mut self.sets_scratch,
         );
-        let mut plan = std::mem::take(&mut self.plan);
-        let status = self
-            .mpc
-            .solve(self.x_bar, self.x_obj, &sets.x, &sets.terminal, &mut plan);
-        let v_bar = if status == QpStatus::Optimal {
+        self.qp = self.mpc.solve(
+            self.x_bar,
+            self.x_obj,
+            &self.sets.x,
+            &self.sets.terminal,
+            &mut self.plan,
+        );
+        let v_bar = if self.qp.status == QpStatus::Optimal {
             self.outcome = StepOutcome::Optimal;
-            plan[0]
+            self.plan[0]
         } else {
             self.fallbacks += 1;
-            self.fallback(&mut plan, &sets.x)
+            let fallback = SafeFallback {
+                x_bar: self.x_bar,
+                ts: self.design.params.ts,
+                input_set: self.mpc.input_set(),
+                horizon: self.mpc.horizon(),
+                centre: self.ball.map(|b| b.center),
+            };
+            let (v, kind) = fallback.apply(&mut self.plan, &self.sets.x);
+            self.outcome = StepOutcome::Fallback(kind);
+            v
         };
-        self.plan = plan;
-        self.sets = sets;
         // (11) v = v̄ + K (x̂ − x̄); never a non-finite command
         let mut v = v_bar + self.design.k * (self.x_hat - self.x_bar);
         if !(v.x.is_finite() && v.y.is_finite()) {
@@ -205,47 +266,16 @@ impl Agent {
         // (12) observer, and the nominal system driven by v̄
         self.x_hat = self.x_hat + v * ts + self.design.params.l * (y - self.x_hat);
         self.x_bar += v_bar * ts;
-        v
-    }
-
-    /// The tail of the previous plan when its next input keeps the nominal state in `X` and is
-    /// admissible; otherwise holding the nominal position if it is in `X`; otherwise moving it
-    /// towards the Chebyshev centre. Leaves the plan it applies in `plan`.
-    fn fallback(&mut self, plan: &mut Vec<Vec2>, x_set: &ConvexPolygon) -> Vec2 {
-        if plan.len() >= 2 {
-            let v = plan[1];
-            let next = self.x_bar + v * self.design.params.ts;
-            let admissible = self.mpc.input_set().iter().all(|h| h.value(v) <= 1e-12);
-            if admissible && x_set.margin(next) >= 0.0 {
-                plan.remove(0);
-                plan.push(Vec2::zeros());
-                self.outcome = StepOutcome::Fallback(Fallback::PlanTail);
-                return v;
-            }
-        }
-        plan.clear();
-        plan.resize(self.mpc.horizon(), Vec2::zeros());
-        let target = self.ball.map(|b| b.center);
-        match target {
-            Some(c) if x_set.margin(self.x_bar) < 0.0 => {
-                // the largest step towards the centre that the tightened input set admits
-                let d = (c - self.x_bar) / self.design.params.ts;
-                let mut s: f64 = 1.0;
-                for h in self.mpc.input_set() {
-                    let nd = h.normal.dot(&d);
-                    if nd > h.offset && nd > 0.0 {
-                        s = s.min(h.offset / nd);
-                    }
-                }
-                let v = d * s.max(0.0);
-                plan[0] = v;
-                self.outcome = StepOutcome::Fallback(Fallback::Recover);
-                v
-            }
-            _ => {
-                self.outcome = StepOutcome::Fallback(Fallback::Hold);
-                Vec2::zeros()
-            }
+        AgentStep {
+            estimate,
+            nominal,
+            objective: self.x_obj,
+            cell: &self.cell,
+            chebyshev: self.ball,
+            plan: &self.plan,
+            command: v,
+            outcome: self.outcome,
+            qp: self.qp,
         }
     }
 
@@ -288,5 +318,51 @@ impl Agent {
     /// The tube design the agent runs.
     pub fn design(&self) -> &TubeDesign {
         &self.design
+    }
+}
+
+/// What the safe fallback needs of the agent at a step where the MPC failed.
+struct SafeFallback<'a> {
+    x_bar: Vec2,
+    ts: f64,
+    input_set: &'a [crate::geometry::HalfPlane],
+    horizon: usize,
+    centre: Option<Vec2>,
+}
+
+impl SafeFallback<'_> {
+    /// The tail of the previous plan when its next input keeps the nominal state in `X` and is
+    /// admissible; otherwise holding the nominal position if it is in `X`; otherwise moving it
+    /// towards the Chebyshev centre. Leaves the plan it applies in `plan`.
+    fn apply(&self, plan: &mut Vec<Vec2>, x_set: &ConvexPolygon) -> (Vec2, Fallback) {
+        if plan.len() >= 2 {
+            let v = plan[1];
+            let next = self.x_bar + v * self.ts;
+            let admissible = self.input_set.iter().all(|h| h.value(v) <= 1e-12);
+            if admissible && x_set.margin(next) >= 0.0 {
+                plan.remove(0);
+                plan.push(Vec2::zeros());
+                return (v, Fallback::PlanTail);
+            }
+        }
+        plan.clear();
+        plan.resize(self.horizon, Vec2::zeros());
+        match self.centre {
+            Some(c) if x_set.margin(self.x_bar) < 0.0 => {
+                // the largest step towards the centre that the tightened input set admits
+                let d = (c - self.x_bar) / self.ts;
+                let mut s: f64 = 1.0;
+                for h in self.input_set {
+                    let nd = h.normal().dot(&d);
+                    if nd > h.offset() && nd > 0.0 {
+                        s = s.min(h.offset() / nd);
+                    }
+                }
+                let v = d * s.max(0.0);
+                plan[0] = v;
+                (v, Fallback::Recover)
+            }
+            _ => (Vec2::zeros(), Fallback::Hold),
+        }
     }
 }

@@ -15,7 +15,7 @@
 //! use gvdeploy::chebyshev::chebyshev_center;
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
 //!
-//! let strip = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(6.0, 2.0));
+//! let strip = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(6.0, 2.0)).unwrap();
 //! let ball = chebyshev_center(&strip).unwrap();
 //! assert_eq!(ball.radius, 1.0);
 //! assert!((ball.center - Vec2::new(3.0, 1.0)).norm() < 1e-12); // the middle of the segment of centres
@@ -111,11 +111,11 @@ impl ChebyshevSolver {
     fn collapse(&self, a: usize, b: usize, c: usize) -> (f64, f64, f64) {
         let (la, lb, lc) = (&self.lines[a], &self.lines[b], &self.lines[c]);
         let m = [
-            [la.normal.x, la.normal.y, 1.0],
-            [lb.normal.x, lb.normal.y, 1.0],
-            [lc.normal.x, lc.normal.y, 1.0],
+            [la.normal().x, la.normal().y, 1.0],
+            [lb.normal().x, lb.normal().y, 1.0],
+            [lc.normal().x, lc.normal().y, 1.0],
         ];
-        let rhs = [la.offset, lb.offset, lc.offset];
+        let rhs = [la.offset(), lb.offset(), lc.offset()];
         let det3 = |m: &[[f64; 3]; 3]| {
             m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
                 - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
@@ -140,7 +140,7 @@ impl ChebyshevSolver {
     /// them: move to its midpoint.
     fn midpoint_of_optimal_segment(&self, c: Vec2, r: f64, poly: &ConvexPolygon) -> Vec2 {
         let tol = 1e-9 * poly.scale();
-        let slack = |h: &HalfPlane| h.offset - r - h.normal.dot(&c);
+        let slack = |h: &HalfPlane| h.offset() - r - h.normal().dot(&c);
         let tight = |h: &HalfPlane| slack(h) <= tol;
         let mut dir = None;
         'outer: for (i, hi) in self.lines.iter().enumerate() {
@@ -148,8 +148,8 @@ impl ChebyshevSolver {
                 continue;
             }
             for hj in &self.lines[i + 1..] {
-                if tight(hj) && hi.normal.dot(&hj.normal) < -1.0 + 1e-12 {
-                    dir = Some(Vec2::new(-hi.normal.y, hi.normal.x));
+                if tight(hj) && hi.normal().dot(&hj.normal()) < -1.0 + 1e-12 {
+                    dir = Some(Vec2::new(-hi.normal().y, hi.normal().x));
                     break 'outer;
                 }
             }
@@ -157,7 +157,7 @@ impl ChebyshevSolver {
         let Some(d) = dir else { return c };
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         for h in &self.lines {
-            let nd = h.normal.dot(&d);
+            let nd = h.normal().dot(&d);
             let s = slack(h).max(0.0);
             if nd > 1e-12 {
                 hi = hi.min(s / nd);

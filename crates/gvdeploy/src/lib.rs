@@ -23,7 +23,7 @@
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
 //! use gvdeploy::voronoi::{guaranteed_cells, CellApproximation, UncertainRect};
 //!
-//! let w = ConvexPolygon::rectangle(Vec2::new(-5.0, -5.0), Vec2::new(5.0, 5.0));
+//! let w = ConvexPolygon::rectangle(Vec2::new(-5.0, -5.0), Vec2::new(5.0, 5.0)).unwrap();
 //! let agents = [
 //!     UncertainRect::new(Vec2::new(-2.0, 0.0), Vec2::new(0.2, 0.2)).unwrap(),
 //!     UncertainRect::new(Vec2::new(2.0, 0.0), Vec2::new(0.2, 0.2)).unwrap(),
@@ -33,24 +33,24 @@
 //! assert!(!cells[0].contains(Vec2::new(0.0, 0.0))); // the corridor belongs to nobody
 //! ```
 
-#[cfg(feature = "lmi")]
+#[cfg(feature = "clarabel")]
 pub mod agent;
 pub mod chebyshev;
 pub mod design;
 pub mod error;
 pub mod geometry;
-#[cfg(feature = "lmi")]
+#[cfg(feature = "clarabel")]
 pub mod mpc;
 pub mod plant;
 pub mod qp;
 pub mod riccati;
 pub mod sets;
-#[cfg(feature = "lmi")]
+#[cfg(feature = "clarabel")]
 pub mod sim;
 pub mod voronoi;
 
 // Links the system OpenBLAS/LAPACK that Clarabel's semidefinite cones call.
-#[cfg(feature = "lmi")]
+#[cfg(feature = "clarabel")]
 extern crate openblas_src;
 
 pub use error::Error;

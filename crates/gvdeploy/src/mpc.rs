@@ -9,18 +9,18 @@
 //!
 //! let design = TubeDesign::paper().unwrap();
 //! let mut mpc = TubeMpc::new(&design, &MpcConfig::paper()).unwrap();
-//! let cell = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(5.0, 5.0));
+//! let cell = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(5.0, 5.0)).unwrap();
 //! let centre = Vec2::new(2.5, 2.5);
 //! let sets = design.tightened_sets(&cell, centre, 0.95);
 //! let mut plan = Vec::new();
-//! assert_eq!(mpc.solve(Vec2::new(1.0, 1.0), centre, &sets.x, &sets.terminal, &mut plan), QpStatus::Optimal);
+//! let solution = mpc.solve(Vec2::new(1.0, 1.0), centre, &sets.x, &sets.terminal, &mut plan);
+//! assert_eq!(solution.status, QpStatus::Optimal);
 //! assert!(plan[0].x > 0.0 && plan[0].y > 0.0); // towards the objective
 //! ```
 
-use crate::design::TubeDesign;
+use crate::design::{DesignParams, TubeDesign};
 use crate::geometry::{ConvexPolygon, HalfPlane, Vec2};
-use crate::qp::{DenseQp, GoldfarbIdnani, QpSolverKind, QpStatus};
-use crate::Error;
+use crate::qp::{DenseQp, GoldfarbIdnani, QpError, QpSettings, QpSolution, QpSolverKind, QpStatus};
 use nalgebra::Matrix2;
 
 /// The MPC's tuning.
@@ -36,22 +36,39 @@ pub struct MpcConfig {
     pub terminal_lambda: f64,
     /// QP solver.
     pub solver: QpSolverKind,
+    /// Settings of the active-set solver.
+    pub qp_settings: QpSettings,
 }
 
 impl MpcConfig {
-    /// The paper's: `Np = 5`, `Q = 10 I`, `R = I`, `λ = 0.95`.
+    /// The paper's: `Np = 5`, the weights of [`DesignParams::paper`] (`Q = 10 I`, `R = I`),
+    /// `λ = 0.95`.
     pub fn paper() -> Self {
+        let weights = DesignParams::paper();
         Self {
             horizon: 5,
-            q: Matrix2::identity() * 10.0,
-            r: Matrix2::identity(),
+            q: weights.q,
+            r: weights.r,
             terminal_lambda: 0.95,
             solver: QpSolverKind::ActiveSet,
+            qp_settings: QpSettings::default(),
         }
     }
 }
 
-/// The MPC of one agent: the constant Hessian factored once, the constraint buffers reused.
+/// The QP data of (19), rebuilt each step in place.
+#[derive(Debug, Clone)]
+struct QpBuffers {
+    /// The constant Hessian, 2Np × 2Np row-major.
+    h: Vec<f64>,
+    f: Vec<f64>,
+    g: Vec<f64>,
+    b: Vec<f64>,
+}
+
+/// The MPC of one agent: the constant Hessian factored once, the constraint buffers reused. The
+/// QP data, the solver and its solution buffer are separate fields, so a solve borrows each on
+/// its own.
 #[derive(Debug, Clone)]
 pub struct TubeMpc {
     np: usize,
@@ -60,24 +77,32 @@ pub struct TubeMpc {
     p: Matrix2<f64>,
     solver: QpSolverKind,
     input_set: Vec<HalfPlane>,
-    h: Vec<f64>,
-    gi: GoldfarbIdnani,
-    f: Vec<f64>,
-    g: Vec<f64>,
-    b: Vec<f64>,
+    qp: QpBuffers,
+    active_set: GoldfarbIdnani,
     z: Vec<f64>,
+}
+
+/// Why an MPC could not be built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MpcError {
+    /// The horizon is outside `1..=50`.
+    #[error("horizon {horizon} is out of range; allowed: an integer from 1 to 50")]
+    Horizon {
+        /// The horizon asked for.
+        horizon: usize,
+    },
+    /// The weights do not give a positive definite Hessian (`R ≻ 0`, `Q, P ⪰ 0` needed).
+    #[error("the MPC weights do not give a positive definite QP; R must be positive definite, Q and P positive semidefinite")]
+    Weights(#[source] QpError),
 }
 
 impl TubeMpc {
     /// The MPC for a designed tube (its `P`, `Ts` and `U ⊖ K S`).
-    pub fn new(design: &TubeDesign, config: &MpcConfig) -> Result<Self, Error> {
+    pub fn new(design: &TubeDesign, config: &MpcConfig) -> Result<Self, MpcError> {
         let np = config.horizon;
         if !(1..=50).contains(&np) {
-            return Err(Error::OutOfRange {
-                what: "horizon".into(),
-                value: np as f64,
-                allowed: "1 to 50".into(),
-            });
+            return Err(MpcError::Horizon { horizon: np });
         }
         let ts = design.params.ts;
         let n = 2 * np;
@@ -95,11 +120,8 @@ impl TubeMpc {
                 }
             }
         }
-        let gi = GoldfarbIdnani::new(n, &h).ok_or_else(|| Error::OutOfRange {
-            what: "MPC weights".into(),
-            value: f64::NAN,
-            allowed: "R positive definite, Q and P positive semidefinite".into(),
-        })?;
+        let active_set =
+            GoldfarbIdnani::new(n, &h, config.qp_settings).map_err(MpcError::Weights)?;
         Ok(Self {
             np,
             ts,
@@ -107,11 +129,13 @@ impl TubeMpc {
             p: design.p,
             solver: config.solver,
             input_set: design.u_tightened.halfplanes().collect(),
-            h,
-            gi,
-            f: vec![0.0; n],
-            g: Vec::new(),
-            b: Vec::new(),
+            qp: QpBuffers {
+                h,
+                f: vec![0.0; n],
+                g: Vec::new(),
+                b: Vec::new(),
+            },
+            active_set,
             z: vec![0.0; n],
         })
     }
@@ -131,26 +155,49 @@ impl TubeMpc {
         x_set: &ConvexPolygon,
         terminal: &ConvexPolygon,
     ) -> Option<DenseQp<'_>> {
-        if !x_set.is_full_dimensional() || terminal.is_empty() || x_set.margin(x0) < -1e-9 {
+        if !self.fill(x0, x_obj, x_set, terminal) {
             return None;
+        }
+        self.qp.problem(2 * self.np)
+    }
+
+    /// Writes the QP data into the buffers; false when trivially infeasible.
+    fn fill(
+        &mut self,
+        x0: Vec2,
+        x_obj: Vec2,
+        x_set: &ConvexPolygon,
+        terminal: &ConvexPolygon,
+    ) -> bool {
+        if !x_set.is_full_dimensional() || terminal.is_empty() || x_set.margin(x0) < -1e-9 {
+            return false;
         }
         let (np, ts) = (self.np, self.ts);
         let n = 2 * np;
         let dx = x0 - x_obj;
+        let qp = &mut self.qp;
         for i in 0..np {
             let w = self.q * ((np - 1 - i) as f64) + self.p;
             let fi = w * dx * (2.0 * ts);
-            self.f[2 * i] = fi.x;
-            self.f[2 * i + 1] = fi.y;
+            qp.f[2 * i] = fi.x;
+            qp.f[2 * i + 1] = fi.y;
         }
-        self.g.clear();
-        self.b.clear();
+        qp.g.clear();
+        qp.b.clear();
         // x̄(k+l) = x0 + Ts Σ_{i<l} v̄_i ∈ X (l = 1..Np−1) and ∈ X^λ (l = Np)
         for l in 1..=np {
             let set = if l < np { x_set } else { terminal };
-            let (g, b) = (&mut self.g, &mut self.b);
+            let (g, b) = (&mut qp.g, &mut qp.b);
             let mut push = |hp: HalfPlane| {
-                push_state_row(g, b, n, l, ts, hp.normal, hp.offset - hp.normal.dot(&x0))
+                push_state_row(
+                    g,
+                    b,
+                    n,
+                    l,
+                    ts,
+                    hp.normal(),
+                    hp.offset() - hp.normal().dot(&x0),
+                )
             };
             if set.is_full_dimensional() {
                 set.halfplanes().for_each(&mut push);
@@ -161,25 +208,18 @@ impl TubeMpc {
         }
         for l in 0..np {
             for hp in &self.input_set {
-                let start = self.g.len();
-                self.g.resize(start + n, 0.0);
-                self.g[start + 2 * l] = hp.normal.x;
-                self.g[start + 2 * l + 1] = hp.normal.y;
-                self.b.push(hp.offset);
+                let start = qp.g.len();
+                qp.g.resize(start + n, 0.0);
+                qp.g[start + 2 * l] = hp.normal().x;
+                qp.g[start + 2 * l + 1] = hp.normal().y;
+                qp.b.push(hp.offset());
             }
         }
-        let m = self.b.len();
-        Some(DenseQp {
-            n,
-            m,
-            h: &self.h,
-            f: &self.f,
-            g: &self.g,
-            b: &self.b,
-        })
+        true
     }
 
-    /// Solves (19); on success writes the optimal nominal inputs into `plan` (Np entries).
+    /// Solves (19); on success writes the optimal nominal inputs into `plan` (Np entries). A
+    /// trivially infeasible problem is [`QpStatus::Infeasible`] after no iteration.
     pub fn solve(
         &mut self,
         x0: Vec2,
@@ -187,38 +227,49 @@ impl TubeMpc {
         x_set: &ConvexPolygon,
         terminal: &ConvexPolygon,
         plan: &mut Vec<Vec2>,
-    ) -> QpStatus {
-        let solver = self.solver;
-        let mut z = std::mem::take(&mut self.z);
-        let mut gi = std::mem::take(&mut self.gi);
-        let status = match self.build(x0, x_obj, x_set, terminal) {
-            None => QpStatus::Infeasible,
-            Some(qp) => match solver {
-                QpSolverKind::ActiveSet => gi.solve(&qp, &mut z),
-                #[cfg(feature = "lmi")]
-                QpSolverKind::Clarabel => crate::qp::solve_with_clarabel(&qp, &mut z),
-                #[cfg(not(feature = "lmi"))]
-                QpSolverKind::Clarabel => QpStatus::Failed,
-            },
+    ) -> QpSolution {
+        let infeasible = QpSolution {
+            status: QpStatus::Infeasible,
+            iterations: 0,
         };
-        if status == QpStatus::Optimal {
-            if z.iter().all(|v| v.is_finite()) {
+        let failed = QpSolution {
+            status: QpStatus::NumericalError,
+            iterations: 0,
+        };
+        if !self.fill(x0, x_obj, x_set, terminal) {
+            return infeasible;
+        }
+        let Some(qp) = self.qp.problem(2 * self.np) else {
+            return failed;
+        };
+        let result = match self.solver {
+            QpSolverKind::ActiveSet => self.active_set.solve(&qp, &mut self.z),
+            #[cfg(feature = "clarabel")]
+            QpSolverKind::Clarabel => crate::qp::solve_with_clarabel(&qp, &mut self.z),
+        };
+        // the buffers were sized from the same n: a dimension error cannot happen here
+        let mut solution = result.unwrap_or(failed);
+        if solution.status == QpStatus::Optimal {
+            if self.z.iter().all(|v| v.is_finite()) {
                 plan.clear();
-                plan.extend(z.chunks(2).map(|c| Vec2::new(c[0], c[1])));
+                plan.extend(self.z.chunks(2).map(|c| Vec2::new(c[0], c[1])));
             } else {
-                self.z = z;
-                self.gi = gi;
-                return QpStatus::Failed;
+                solution.status = QpStatus::NumericalError;
             }
         }
-        self.z = z;
-        self.gi = gi;
-        status
+        solution
     }
 
     /// The tightened input set `U ⊖ K S` as half-planes.
     pub fn input_set(&self) -> &[HalfPlane] {
         &self.input_set
+    }
+}
+
+impl QpBuffers {
+    /// The QP over the buffers, `n` variables.
+    fn problem(&self, n: usize) -> Option<DenseQp<'_>> {
+        DenseQp::new(n, self.b.len(), &self.h, &self.f, &self.g, &self.b).ok()
     }
 }
 
@@ -252,14 +303,8 @@ fn degenerate_rows(set: &ConvexPolygon) -> Vec<HalfPlane> {
     };
     let nrm = Vec2::new(-dir.y, dir.x);
     for (d, p, q) in [(nrm, a, a), (dir, b, a)] {
-        rows.push(HalfPlane {
-            normal: d,
-            offset: d.dot(&p),
-        });
-        rows.push(HalfPlane {
-            normal: -d,
-            offset: -d.dot(&q),
-        });
+        rows.push(HalfPlane::from_unit(d, d.dot(&p)));
+        rows.push(HalfPlane::from_unit(-d, -d.dot(&q)));
     }
     rows
 }

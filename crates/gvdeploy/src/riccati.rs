@@ -16,7 +16,7 @@
 //! assert!((dare.p[(0, 0)] - 21.5831).abs() < 1e-4);
 //! ```
 
-use crate::Error;
+use crate::design::{DesignError, RiccatiFailure};
 use nalgebra::DMatrix;
 
 /// A stabilising solution of the DARE and its LQR gain (`u = −K x`).
@@ -41,17 +41,24 @@ pub fn solve_dare(
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
-) -> Result<Dare, Error> {
+) -> Result<Dare, DesignError> {
     let n = a.nrows();
     let m = b.ncols();
-    if a.ncols() != n || b.nrows() != n || q.shape() != (n, n) || r.shape() != (m, m) {
-        return Err(Error::Dimension(format!(
-            "DARE needs A n×n, B n×m, Q n×n, R m×m; got A {:?}, B {:?}, Q {:?}, R {:?}",
-            a.shape(),
-            b.shape(),
-            q.shape(),
-            r.shape()
-        )));
+    for (what, mat, rows, cols) in [
+        ("A", a, n, n),
+        ("B", b, n, m),
+        ("Q", q, n, n),
+        ("R", r, m, m),
+    ] {
+        if mat.shape() != (rows, cols) {
+            return Err(DesignError::Dimension {
+                what,
+                rows: mat.nrows(),
+                cols: mat.ncols(),
+                expected_rows: rows,
+                expected_cols: cols,
+            });
+        }
     }
     if a.iter()
         .chain(b.iter())
@@ -59,24 +66,21 @@ pub fn solve_dare(
         .chain(r.iter())
         .any(|v| !v.is_finite())
     {
-        return Err(Error::NotFinite {
-            what: "DARE matrices".into(),
-            value: f64::NAN,
+        return Err(DesignError::NotFinite {
+            what: "the DARE data (A, B, Q, R)",
         });
     }
     let r_inv = r
         .clone()
         .try_inverse()
-        .ok_or_else(|| Error::NoStabilisingSolution("R is singular".into()))?;
+        .ok_or_else(|| no_solution(RiccatiFailure::SingularR))?;
     let eye = DMatrix::<f64>::identity(n, n);
     let (mut ak, mut gk, mut hk) = (a.clone(), b * &r_inv * b.transpose(), q.clone());
     let mut converged = false;
     for _ in 0..200 {
         let w = (&eye + &gk * &hk).lu();
         let (Some(w_a), Some(w_g)) = (w.solve(&ak), w.solve(&gk)) else {
-            return Err(Error::NoStabilisingSolution(
-                "singular doubling step".into(),
-            ));
+            return Err(no_solution(RiccatiFailure::SingularDoubling));
         };
         let h_next = &hk + ak.transpose() * &hk * &w_a;
         let g_next = &gk + &ak * w_g * ak.transpose();
@@ -94,23 +98,22 @@ pub fn solve_dare(
         }
     }
     if !converged {
-        return Err(Error::NoStabilisingSolution(
-            "the doubling iteration did not converge".into(),
-        ));
+        return Err(no_solution(RiccatiFailure::NoConvergence));
     }
     let p = hk;
     let btp = b.transpose() * &p;
     let gain = (r + &btp * b)
         .lu()
         .solve(&(&btp * a))
-        .ok_or_else(|| Error::NoStabilisingSolution("R + BᵀPB is singular".into()))?;
+        .ok_or_else(|| no_solution(RiccatiFailure::SingularGain))?;
     let res = a.transpose() * &p * a - &p - a.transpose() * &p * b * &gain + q;
     let residual = res.amax() / p.amax().max(1.0);
     let closed_loop_radius = spectral_radius(&(a - b * &gain));
     if !(residual <= DARE_RESIDUAL_TOL && closed_loop_radius < 1.0) {
-        return Err(Error::NoStabilisingSolution(format!(
-            "residual {residual:.2e}, closed-loop spectral radius {closed_loop_radius:.4}"
-        )));
+        return Err(no_solution(RiccatiFailure::Unverified {
+            residual,
+            closed_loop_radius,
+        }));
     }
     Ok(Dare {
         p,
@@ -126,8 +129,12 @@ pub fn dlqr(
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
-) -> Result<Dare, Error> {
+) -> Result<Dare, DesignError> {
     solve_dare(a, b, q, r)
+}
+
+fn no_solution(reason: RiccatiFailure) -> DesignError {
+    DesignError::NoStabilisingSolution { reason }
 }
 
 /// Largest modulus of the eigenvalues of a square matrix.

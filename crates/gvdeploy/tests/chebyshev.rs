@@ -12,18 +12,18 @@ fn brute_force_radius(p: &ConvexPolygon) -> f64 {
         for j in i + 1..h.len() {
             for k in j + 1..h.len() {
                 let m = nalgebra::Matrix3::new(
-                    h[i].normal.x,
-                    h[i].normal.y,
+                    h[i].normal().x,
+                    h[i].normal().y,
                     1.0,
-                    h[j].normal.x,
-                    h[j].normal.y,
+                    h[j].normal().x,
+                    h[j].normal().y,
                     1.0,
-                    h[k].normal.x,
-                    h[k].normal.y,
+                    h[k].normal().x,
+                    h[k].normal().y,
                     1.0,
                 );
                 let Some(inv) = m.try_inverse() else { continue };
-                let s = inv * nalgebra::Vector3::new(h[i].offset, h[j].offset, h[k].offset);
+                let s = inv * nalgebra::Vector3::new(h[i].offset(), h[j].offset(), h[k].offset());
                 let c = Vec2::new(s.x, s.y);
                 if h.iter().all(|hp| hp.value(c) + s.z <= 1e-9) {
                     best = best.max(s.z);
@@ -48,11 +48,11 @@ proptest! {
 
 #[test]
 fn rectangles_take_the_middle_of_the_segment_of_centres() {
-    let r = ConvexPolygon::rectangle(Vec2::new(-1.0, 0.0), Vec2::new(5.0, 2.0));
+    let r = ConvexPolygon::rectangle(Vec2::new(-1.0, 0.0), Vec2::new(5.0, 2.0)).unwrap();
     let ball = chebyshev_center(&r).unwrap();
     assert!((ball.radius - 1.0).abs() < 1e-12);
     assert!((ball.center - Vec2::new(2.0, 1.0)).norm() < 1e-12);
-    let tall = ConvexPolygon::rectangle(Vec2::new(0.0, -4.0), Vec2::new(1.0, 4.0));
+    let tall = ConvexPolygon::rectangle(Vec2::new(0.0, -4.0), Vec2::new(1.0, 4.0)).unwrap();
     let ball = chebyshev_center(&tall).unwrap();
     assert!((ball.center - Vec2::new(0.5, 0.0)).norm() < 1e-12);
     // a strip closed by a slanted edge: the centre moves continuously with the slant

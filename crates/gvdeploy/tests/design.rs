@@ -1,8 +1,8 @@
 //! Tube design on the paper's data and on others: the spec's [derived] figures.
 
+use gvdeploy::design::DesignError as Error;
 use gvdeploy::design::{DesignParams, TubeDesign};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::Error;
 
 fn is_box(p: &ConvexPolygon, rx: f64, ry: f64, tol: f64) -> bool {
     let (lo, hi) = p.bounding_box().unwrap();
@@ -82,7 +82,7 @@ fn non_square_rectangles() {
 #[test]
 fn tightened_sets_for_a_cell() {
     let d = TubeDesign::paper().unwrap();
-    let cell = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(5.0, 5.0));
+    let cell = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(5.0, 5.0)).unwrap();
     let sets = d.tightened_sets(&cell, Vec2::new(2.5, 2.5), 0.95);
     assert!(is_box(
         &sets.x.translated(Vec2::new(-2.5, -2.5)),

@@ -4,8 +4,8 @@ use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::PointMass;
 use gvdeploy::sim::{AgentSpec, Fault, FaultKind, Scenario, Simulation, StepRecord};
 
-fn run(scenario: Scenario) -> (Simulation, Vec<StepRecord>) {
-    let mut sim = Simulation::new(scenario, |x| Box::new(PointMass::new(x))).unwrap();
+fn run(scenario: Scenario) -> (Simulation<PointMass>, Vec<StepRecord>) {
+    let mut sim = Simulation::new(scenario, PointMass::new).unwrap();
     let mut records = Vec::new();
     while !sim.finished() {
         records.push(sim.step().clone());
@@ -103,7 +103,7 @@ fn randomised_hexagon_fleets_keep_the_guarantees() {
             faults,
             ..Scenario::paper()
         };
-        scenario.controller.gain_rho = 0.64;
+        scenario.controller.tube.gain_rho = 0.64;
         scenario.duration = 20.0;
         let (sim, records) = run(scenario);
         let m = sim.monitor();

@@ -8,18 +8,15 @@ fn papers_claims_hold_on_the_quadrotor_fleet() {
     let params = QuadrotorParams::default();
     let gains = InnerLoopGains::design(&params).unwrap();
     let mut sim = Simulation::new(Scenario::paper(), |x| {
-        Box::new(Quadrotor::with_gains(params.clone(), gains.clone(), x))
+        Quadrotor::with_gains(params.clone(), gains.clone(), x)
     })
     .unwrap();
     let mut last = None;
-    let mut alt_err: f64 = 0.0;
     while !sim.finished() {
         last = Some(sim.step().clone());
-        for p in sim.plants() {
-            alt_err = alt_err.max((p.altitude().unwrap() - 5.0).abs());
-        }
     }
     let m = sim.monitor();
+    let alt_err = m.max_altitude_error.unwrap();
     println!(
         "min margin {} at {:?}, min pair {}, fallbacks {}, max altitude error {alt_err}",
         m.min_cell_margin, m.min_cell_margin_at, m.min_pair_distance, m.fallback_steps

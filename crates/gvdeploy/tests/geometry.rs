@@ -1,7 +1,7 @@
 //! Convex polygon algebra: construction, clipping, sums and differences, on random polygons.
 
+use gvdeploy::geometry::GeometryError as Error;
 use gvdeploy::geometry::{ConvexPolygon, HalfPlane, Vec2};
-use gvdeploy::Error;
 use proptest::prelude::*;
 
 fn poly() -> impl Strategy<Value = ConvexPolygon> {
@@ -56,7 +56,7 @@ proptest! {
 
     #[test]
     fn pontryagin_difference_is_the_set_of_safe_translations(p in poly(), s in 0.05..0.6f64) {
-        let q = ConvexPolygon::centered_box(Vec2::new(0.1, -0.05), Vec2::new(s, 0.5 * s));
+        let q = ConvexPolygon::centered_box(Vec2::new(0.1, -0.05), Vec2::new(s, 0.5 * s)).unwrap();
         let d = p.pontryagin_difference(&q);
         for &x in d.vertices() {
             prop_assert!(q.translated(x).is_subset_of(&p, 1e-9));
@@ -71,7 +71,7 @@ proptest! {
         for &v in c.vertices() {
             prop_assert!(h.value(v) <= 1e-12 && p.margin(v) >= -1e-12);
         }
-        let other = p.clip(&HalfPlane { normal: -h.normal, offset: -h.offset });
+        let other = p.clip(&HalfPlane::new(-h.normal(), -h.offset()).unwrap());
         prop_assert!((c.area() + other.area() - p.area()).abs() < 1e-9);
     }
 
@@ -103,7 +103,7 @@ proptest! {
 
 #[test]
 fn areas_translation_scaling_support() {
-    let r = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(2.0, 1.0));
+    let r = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(2.0, 1.0)).unwrap();
     assert_eq!(r.area(), 2.0);
     assert_eq!(r.centroid(), Some(Vec2::new(1.0, 0.5)));
     assert_eq!(
@@ -122,10 +122,10 @@ fn areas_translation_scaling_support() {
 
 #[test]
 fn empty_and_degenerate_results_are_values() {
-    let r = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(1.0, 1.0));
+    let r = ConvexPolygon::rectangle(Vec2::new(0.0, 0.0), Vec2::new(1.0, 1.0)).unwrap();
     let gone = r.clip(&HalfPlane::new(Vec2::new(1.0, 0.0), -1.0).unwrap());
     assert!(gone.is_empty() && gone.area() == 0.0 && gone.centroid().is_none());
-    let big = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(2.0, 2.0));
+    let big = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(2.0, 2.0)).unwrap();
     assert!(r.pontryagin_difference(&big).is_empty());
     // a point and a segment are polygons too
     let pt = ConvexPolygon::from_points(&[Vec2::new(1.0, 1.0)]).unwrap();
@@ -142,7 +142,9 @@ fn empty_and_degenerate_results_are_values() {
     assert!(r.minkowski_sum(&ConvexPolygon::empty()).is_empty());
     // a zero-size box is a point
     assert_eq!(
-        ConvexPolygon::centered_box(Vec2::zeros(), Vec2::zeros()).len(),
+        ConvexPolygon::centered_box(Vec2::zeros(), Vec2::zeros())
+            .unwrap()
+            .len(),
         1
     );
 }
@@ -155,15 +157,12 @@ fn workspace_checks_name_the_problem() {
         Vec2::new(1.0, 1.0),
         Vec2::new(0.0, 1.0),
     ];
-    assert!(ConvexPolygon::from_boundary(&square, "workspace").is_ok());
+    assert!(ConvexPolygon::from_boundary(&square).is_ok());
     let mut dented = square.to_vec();
     dented.push(Vec2::new(0.5, 0.5));
     assert_eq!(
-        ConvexPolygon::from_boundary(&dented, "workspace"),
-        Err(Error::NonConvex {
-            what: "workspace".into(),
-            index: 4
-        })
+        ConvexPolygon::from_boundary(&dented),
+        Err(Error::NonConvex { index: 4 })
     );
     let line = [
         Vec2::new(0.0, 0.0),
@@ -171,7 +170,7 @@ fn workspace_checks_name_the_problem() {
         Vec2::new(2.0, 2.0),
     ];
     assert!(matches!(
-        ConvexPolygon::from_boundary(&line, "workspace"),
+        ConvexPolygon::from_boundary(&line),
         Err(Error::DegeneratePolygon { .. })
     ));
     let nan = [
@@ -180,7 +179,7 @@ fn workspace_checks_name_the_problem() {
         Vec2::new(0.0, 1.0),
     ];
     assert!(matches!(
-        ConvexPolygon::from_boundary(&nan, "workspace"),
+        ConvexPolygon::from_boundary(&nan),
         Err(Error::NotFinite { .. })
     ));
     let open = [
@@ -188,4 +187,71 @@ fn workspace_checks_name_the_problem() {
         HalfPlane::new(Vec2::new(0.0, 1.0), 1.0).unwrap(),
     ];
     assert_eq!(ConvexPolygon::from_halfplanes(&open), Err(Error::Unbounded));
+}
+
+#[test]
+fn nan_negative_and_inverted_inputs_are_errors_not_geometry() {
+    use gvdeploy::voronoi::UncertainRect;
+    let (o, nan, inf) = (Vec2::zeros(), f64::NAN, f64::INFINITY);
+    for bad in [
+        Vec2::new(nan, 0.0),
+        Vec2::new(0.0, inf),
+        Vec2::new(-inf, 1.0),
+    ] {
+        assert!(matches!(
+            ConvexPolygon::centered_box(bad, Vec2::new(1.0, 1.0)),
+            Err(Error::NotFinite { .. })
+        ));
+        assert!(matches!(
+            ConvexPolygon::centered_box(o, bad),
+            Err(Error::NotFinite { .. })
+        ));
+        assert!(matches!(
+            ConvexPolygon::rectangle(bad, Vec2::new(2.0, 2.0)),
+            Err(Error::NotFinite { .. })
+        ));
+        assert!(matches!(
+            UncertainRect::new(bad, Vec2::new(0.1, 0.1)),
+            Err(Error::NotFinite { .. })
+        ));
+        assert!(matches!(
+            UncertainRect::new(o, bad.abs()),
+            Err(Error::NotFinite { .. })
+        ));
+        assert!(matches!(
+            HalfPlane::new(bad, 1.0),
+            Err(Error::NotFinite { .. })
+        ));
+        assert!(matches!(
+            ConvexPolygon::from_points(&[o, bad, Vec2::new(1.0, 1.0)]),
+            Err(Error::NotFinite { .. })
+        ));
+    }
+    assert!(matches!(
+        HalfPlane::new(Vec2::new(1.0, 0.0), nan),
+        Err(Error::NotFinite { .. })
+    ));
+    assert_eq!(HalfPlane::new(o, 1.0), Err(Error::ZeroNormal));
+    for neg in [Vec2::new(-0.1, 0.2), Vec2::new(0.2, -1e-300)] {
+        assert!(matches!(
+            ConvexPolygon::centered_box(o, neg),
+            Err(Error::NegativeHalfExtent { .. })
+        ));
+        assert!(matches!(
+            UncertainRect::new(o, neg),
+            Err(Error::NegativeHalfExtent { .. })
+        ));
+    }
+    assert!(matches!(
+        ConvexPolygon::rectangle(Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)),
+        Err(Error::InvertedCorners { .. })
+    ));
+    // the valid data still build, and the fields stay behind getters
+    let r = UncertainRect::new(Vec2::new(1.0, 2.0), Vec2::new(0.0, 0.3)).unwrap();
+    assert_eq!(
+        (r.center(), r.half_extent()),
+        (Vec2::new(1.0, 2.0), Vec2::new(0.0, 0.3))
+    );
+    let h = HalfPlane::new(Vec2::new(3.0, 4.0), 10.0).unwrap();
+    assert_eq!((h.normal(), h.offset()), (Vec2::new(0.6, 0.8), 2.0));
 }

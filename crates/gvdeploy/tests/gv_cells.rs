@@ -16,7 +16,7 @@ fn rect(x: f64, y: f64, rx: f64, ry: f64) -> UncertainRect {
 }
 
 fn square(h: f64) -> ConvexPolygon {
-    ConvexPolygon::rectangle(Vec2::new(-h, -h), Vec2::new(h, h))
+    ConvexPolygon::rectangle(Vec2::new(-h, -h), Vec2::new(h, h)).unwrap()
 }
 
 /// Every vertex of every cell inside W and satisfying the exact inequality of (6) within 1e-9;

@@ -3,7 +3,7 @@
 use gvdeploy::design::TubeDesign;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::mpc::{MpcConfig, TubeMpc};
-use gvdeploy::qp::{solve_with_clarabel, GoldfarbIdnani, QpStatus};
+use gvdeploy::qp::{solve_with_clarabel, GoldfarbIdnani, QpSettings, QpStatus};
 
 struct Rng(u64);
 impl Rng {
@@ -72,11 +72,13 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
             trivial += 1;
             continue;
         };
-        let solver = gi.get_or_insert_with(|| GoldfarbIdnani::new(qp.n, qp.h).unwrap());
-        let mut za = vec![0.0; qp.n];
-        let mut zc = vec![0.0; qp.n];
-        let sa = solver.solve(&qp, &mut za);
-        let sc = solve_with_clarabel(&qp, &mut zc);
+        let solver = gi.get_or_insert_with(|| {
+            GoldfarbIdnani::new(qp.n(), qp.h(), QpSettings::default()).unwrap()
+        });
+        let mut za = vec![0.0; qp.n()];
+        let mut zc = vec![0.0; qp.n()];
+        let sa = solver.solve(&qp, &mut za).unwrap().status;
+        let sc = solve_with_clarabel(&qp, &mut zc).unwrap().status;
         assert_eq!(sa, sc, "case {case}: verdicts differ");
         match sa {
             QpStatus::Optimal => {
@@ -88,18 +90,21 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
                     .fold(0.0, f64::max);
                 let obj = |z: &[f64]| {
                     let mut v = 0.0;
-                    for i in 0..qp.n {
-                        v += qp.f[i] * z[i];
-                        for j in 0..qp.n {
-                            v += 0.5 * z[i] * qp.h[i * qp.n + j] * z[j];
+                    for i in 0..qp.n() {
+                        v += qp.f()[i] * z[i];
+                        for j in 0..qp.n() {
+                            v += 0.5 * z[i] * qp.h()[i * qp.n() + j] * z[j];
                         }
                     }
                     v
                 };
                 let viol = |z: &[f64]| {
-                    (0..qp.m)
+                    (0..qp.m())
                         .map(|r| {
-                            (0..qp.n).map(|c| qp.g[r * qp.n + c] * z[c]).sum::<f64>() - qp.b[r]
+                            (0..qp.n())
+                                .map(|c| qp.g()[r * qp.n() + c] * z[c])
+                                .sum::<f64>()
+                                - qp.b()[r]
                         })
                         .fold(f64::NEG_INFINITY, f64::max)
                 };
@@ -113,7 +118,7 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
                 );
             }
             QpStatus::Infeasible => infeasible += 1,
-            QpStatus::Failed => panic!("case {case}: failure"),
+            other => panic!("case {case}: {other:?}"),
         }
     }
     println!("optimal {optimal}, infeasible {infeasible}, trivially infeasible {trivial}");

@@ -1,9 +1,9 @@
 //! The Riccati solver against value iteration, and the RPI sets' invariance on random systems.
 
+use gvdeploy::design::DesignError as Error;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::riccati::{dlqr, solve_dare, spectral_radius};
 use gvdeploy::sets::mrpi;
-use gvdeploy::Error;
 use nalgebra::{DMatrix, Matrix2};
 use proptest::prelude::*;
 
@@ -67,14 +67,17 @@ fn unstabilisable_systems_are_refused() {
     let a = DMatrix::identity(2, 2) * 2.0;
     let b = DMatrix::zeros(2, 1);
     let e = solve_dare(&a, &b, &DMatrix::identity(2, 2), &DMatrix::identity(1, 1));
-    assert!(matches!(e, Err(Error::NoStabilisingSolution(_))), "{e:?}");
+    assert!(
+        matches!(e, Err(Error::NoStabilisingSolution { .. })),
+        "{e:?}"
+    );
     let e = solve_dare(
         &a,
         &DMatrix::zeros(3, 1),
         &DMatrix::identity(2, 2),
         &DMatrix::identity(1, 1),
     );
-    assert!(matches!(e, Err(Error::Dimension(_))));
+    assert!(matches!(e, Err(Error::Dimension { .. })));
 }
 
 fn disturbance() -> impl Strategy<Value = ConvexPolygon> {
@@ -85,12 +88,9 @@ fn disturbance() -> impl Strategy<Value = ConvexPolygon> {
             .collect();
         v.push(Vec2::zeros());
         // the hull of points around the origin plus a small box: 0 in the interior
-        ConvexPolygon::from_points(&v)
-            .unwrap()
-            .minkowski_sum(&ConvexPolygon::centered_box(
-                Vec2::zeros(),
-                Vec2::new(0.01, 0.02),
-            ))
+        ConvexPolygon::from_points(&v).unwrap().minkowski_sum(
+            &ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.01, 0.02)).unwrap(),
+        )
     })
 }
 
@@ -122,7 +122,7 @@ proptest! {
 
 #[test]
 fn rpi_refuses_unstable_matrices_and_caps_iterations() {
-    let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.1, 0.1));
+    let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.1, 0.1)).unwrap();
     assert!(matches!(
         mrpi(&Matrix2::new(1.0, 0.1, 0.0, 0.5), &w, 1e-3),
         Err(Error::NotSchur { .. })
@@ -131,13 +131,13 @@ fn rpi_refuses_unstable_matrices_and_caps_iterations() {
         mrpi(&(Matrix2::identity() * 0.9999), &w, 1e-9),
         Err(Error::IterationCap { .. })
     ));
-    let off = ConvexPolygon::centered_box(Vec2::new(1.0, 1.0), Vec2::new(0.1, 0.1));
-    assert_eq!(
+    let off = ConvexPolygon::centered_box(Vec2::new(1.0, 1.0), Vec2::new(0.1, 0.1)).unwrap();
+    assert!(matches!(
         mrpi(&(Matrix2::identity() * 0.5), &off, 1e-3),
         Err(Error::DisturbanceWithoutOrigin)
-    );
+    ));
     // a segment (a zero half-extent) is padded, not refused
-    let seg = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.1, 0.0));
+    let seg = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.1, 0.0)).unwrap();
     let rpi = mrpi(&(Matrix2::identity() * 0.5), &seg, 1e-6).unwrap();
     assert!((rpi.set.bounding_box().unwrap().1.x - 0.2).abs() < 1e-5);
 }

@@ -13,11 +13,9 @@
 //!
 //! with `E = { e : eᵀM⁻¹e <= 1 }` and `K = Y M⁻¹`.
 
-use crate::Error;
+use super::{DesignError, DesignParam};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector};
 
 /// The data of the gain design.
@@ -115,29 +113,34 @@ impl AffineSym {
     }
 }
 
-/// Solves the LMIs; [`Error::LmiInfeasible`] names `ρ` and `λ` when there is no solution.
-pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, Error> {
+/// Solves the LMIs; [`DesignError::LmiInfeasible`] names `ρ` and `λ` when there is no solution.
+pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, DesignError> {
     let n = p.a.nrows();
     let m = p.b.ncols();
-    if p.a.ncols() != n || p.b.nrows() != n {
-        return Err(Error::Dimension(format!(
-            "A is {:?}, B is {:?}",
-            p.a.shape(),
-            p.b.shape()
-        )));
+    for (what, mat, rows) in [("A", &p.a, n), ("B", &p.b, n)] {
+        let cols = if what == "A" { n } else { m };
+        if mat.shape() != (rows, cols) {
+            return Err(DesignError::Dimension {
+                what,
+                rows: mat.nrows(),
+                cols: mat.ncols(),
+                expected_rows: rows,
+                expected_cols: cols,
+            });
+        }
     }
     if !(p.lambda > 0.0 && p.lambda < 1.0) {
-        return Err(Error::OutOfRange {
-            what: "lambda".into(),
+        return Err(DesignError::OutOfRange {
+            param: DesignParam::GainLambda,
             value: p.lambda,
-            allowed: "0 < lambda < 1".into(),
+            allowed: "0 < lambda < 1",
         });
     }
     if !(p.rho > 0.0 && p.rho.is_finite()) {
-        return Err(Error::OutOfRange {
-            what: "rho".into(),
+        return Err(DesignError::OutOfRange {
+            param: DesignParam::GainRho,
             value: p.rho,
-            allowed: "rho > 0".into(),
+            allowed: "a finite number > 0",
         });
     }
     let n_m = n * (n + 1) / 2;
@@ -203,27 +206,25 @@ pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, Error> {
     let p_mat = CscMatrix::zeros((n_vars, n_vars));
     let mut q = vec![0.0; n_vars];
     q[gamma] = 1.0;
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(500)
-        .build()
-        .map_err(|e| Error::Solver(format!("{e:?}")))?;
+    let settings = DefaultSettings {
+        verbose: false,
+        max_iter: 500,
+        ..DefaultSettings::default()
+    };
     let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings)
-        .map_err(|e| Error::Solver(format!("{e:?}")))?;
+        .map_err(DesignError::Solver)?;
     solver.solve();
-    let infeasible = || {
-        Error::LmiInfeasible {
+    let infeasible = || DesignError::LmiInfeasible {
         rho: p.rho,
         lambda: p.lambda,
-        hint: "increase rho (the share of the input set the tube may use) or lambda (the contraction rate)".into(),
-    }
+        rho_min: None,
     };
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             return Err(infeasible())
         }
-        s => return Err(Error::Solver(format!("Clarabel stopped with status {s:?}"))),
+        status => return Err(DesignError::SolverStopped { status }),
     }
     let x = &solver.solution.x;
     let mm = DMatrix::from_fn(n, n, |i, j| x[m_var(i, j)]);

@@ -11,12 +11,14 @@
 //! assert!((hi.x - 0.6272).abs() < 1e-4);          // S̃ ⊕ S
 //! ```
 
-#[cfg(feature = "lmi")]
+mod error;
+#[cfg(feature = "clarabel")]
 mod gain;
-#[cfg(feature = "lmi")]
+#[cfg(feature = "clarabel")]
 mod tube;
 
-#[cfg(feature = "lmi")]
+pub use error::{DesignError, DesignParam, RiccatiFailure, TightenedSet};
+#[cfg(feature = "clarabel")]
 pub use gain::{tube_gain, GainProblem, TubeGain};
-#[cfg(feature = "lmi")]
-pub use tube::{DesignParams, SetsScratch, TightenedSets, TubeDesign};
+#[cfg(feature = "clarabel")]
+pub use tube::{DesignParams, SetsScratch, TightenedSets, TubeDesign, TubeSettings};

@@ -2,10 +2,10 @@
 //! constraints of the MPC (19), (21).
 
 use super::{tube_gain, GainProblem};
+use super::{DesignError, DesignParam, TightenedSet};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::riccati::solve_dare;
 use crate::sets::{mrpi, RpiSet};
-use crate::Error;
 use nalgebra::{DMatrix, DVector, Matrix2};
 
 /// What the design needs: the agent's model (1), its sensor rectangle and its constraints.
@@ -33,18 +33,32 @@ pub struct DesignParams {
     pub rpi_epsilon: f64,
 }
 
-impl DesignParams {
-    /// The paper's data (Section IV-B): `Ts = 0.2 s`, `L = I`, `R0 = {|r| <= 0.2}`, `v_max = 5`,
-    /// `W = {|x| <= 5}`, `Q = 10 I`, `R = I`, `λ = 0.1`, `ρ = 0.57`.
+/// The design settings every agent of a fleet shares: everything of [`DesignParams`] but the
+/// agent's rectangle, the workspace and the MPC weights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TubeSettings {
+    /// Sampling period `Ts` of the position layer (s).
+    pub ts: f64,
+    /// Observer gain `L` of (12).
+    pub l: Matrix2<f64>,
+    /// Velocity bound per axis: `U = { |v_i| <= v_max_i }`.
+    pub v_max: Vec2,
+    /// Contraction rate `λ` of the gain LMIs.
+    pub gain_lambda: f64,
+    /// Input share `ρ` of the gain LMIs.
+    pub gain_rho: f64,
+    /// Accuracy `ε` of the RPI approximations.
+    pub rpi_epsilon: f64,
+}
+
+impl TubeSettings {
+    /// The paper's (Section IV-B): `Ts = 0.2 s`, `L = I`, `v_max = 5`, `λ = 0.1`, `ρ = 0.57`,
+    /// `ε = 1e-6`.
     pub fn paper() -> Self {
         Self {
             ts: 0.2,
             l: Matrix2::identity(),
-            half_extent: Vec2::new(0.2, 0.2),
             v_max: Vec2::new(5.0, 5.0),
-            workspace: ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0)),
-            q: Matrix2::identity() * 10.0,
-            r: Matrix2::identity(),
             gain_lambda: 0.1,
             gain_rho: 0.57,
             rpi_epsilon: 1e-6,
@@ -52,9 +66,47 @@ impl DesignParams {
     }
 }
 
+impl DesignParams {
+    /// The design data of one agent: the fleet's settings, its rectangle, the workspace and the
+    /// MPC weights (for the terminal weight `P`).
+    pub fn new(
+        settings: &TubeSettings,
+        half_extent: Vec2,
+        workspace: ConvexPolygon,
+        q: Matrix2<f64>,
+        r: Matrix2<f64>,
+    ) -> Self {
+        Self {
+            ts: settings.ts,
+            l: settings.l,
+            half_extent,
+            v_max: settings.v_max,
+            workspace,
+            q,
+            r,
+            gain_lambda: settings.gain_lambda,
+            gain_rho: settings.gain_rho,
+            rpi_epsilon: settings.rpi_epsilon,
+        }
+    }
+
+    /// The paper's data (Section IV-B): [`TubeSettings::paper`], `R0 = {|r| <= 0.2}`,
+    /// `W = {|x| <= 5}`, `Q = 10 I`, `R = I`.
+    pub fn paper() -> Self {
+        Self::new(
+            &TubeSettings::paper(),
+            Vec2::new(0.2, 0.2),
+            ConvexPolygon::box_unchecked(Vec2::new(-5.0, -5.0), Vec2::new(5.0, 5.0)),
+            Matrix2::identity() * 10.0,
+            Matrix2::identity(),
+        )
+    }
+}
+
 /// The designed tube (spec section 4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TubeDesign {
+    /// The data it was designed from.
     pub params: DesignParams,
     /// Tube gain `K` of (11), `K = Y M⁻¹` from the LMIs.
     pub k: Matrix2<f64>,
@@ -104,10 +156,10 @@ pub struct TightenedSets {
 
 impl TubeDesign {
     /// Designs the tube from `params`; each failure names the parameter to change.
-    pub fn new(params: DesignParams) -> Result<Self, Error> {
+    pub fn new(params: DesignParams) -> Result<Self, DesignError> {
         check_params(&params)?;
         let eye = Matrix2::identity();
-        let r0 = ConvexPolygon::centered_box(Vec2::zeros(), params.half_extent);
+        let r0 = ConvexPolygon::centered_box(Vec2::zeros(), params.half_extent)?;
         let (s_tilde, s_tilde_rpi) = if params.l == eye {
             (r0.clone(), None)
         } else {
@@ -122,10 +174,10 @@ impl TubeDesign {
         let w_e = s_tilde.minkowski_sum(&r0).linear_image(&params.l);
 
         let gain = tube_gain(&gain_problem(&params, &w_e)?).map_err(|e| match e {
-            Error::LmiInfeasible { rho, lambda, .. } => Error::LmiInfeasible {
+            DesignError::LmiInfeasible { rho, lambda, .. } => DesignError::LmiInfeasible {
                 rho,
                 lambda,
-                hint: infeasibility_hint(&params, &w_e),
+                rho_min: Some(rho_lower_bound(&params, &w_e)),
             },
             e => e,
         })?;
@@ -135,22 +187,17 @@ impl TubeDesign {
         let s = rpi.set.clone();
         let s_sum = s_tilde.minkowski_sum(&s);
         let ks = s.linear_image(&k);
-        let u = ConvexPolygon::centered_box(Vec2::zeros(), params.v_max);
+        let u = ConvexPolygon::centered_box(Vec2::zeros(), params.v_max)?;
         let u_tightened = u.pontryagin_difference(&ks);
         if !u_tightened.is_full_dimensional() {
-            return Err(Error::EmptyTightenedSet {
-                what: "input set U ⊖ K S".into(),
-                hint: "the tube's feedback needs the whole input set; lower rho or the rectangle"
-                    .into(),
+            return Err(DesignError::EmptyTightenedSet {
+                set: TightenedSet::Input,
             });
         }
         let w_tightened = params.workspace.pontryagin_difference(&s_sum);
         if !w_tightened.is_full_dimensional() {
-            return Err(Error::EmptyTightenedSet {
-                what: "workspace W ⊖ (S̃ ⊕ S)".into(),
-                hint:
-                    "the workspace is too small for the tube; enlarge it or shrink the rectangles"
-                        .into(),
+            return Err(DesignError::EmptyTightenedSet {
+                set: TightenedSet::Workspace,
             });
         }
         let dm = |m: &Matrix2<f64>| DMatrix::from_fn(2, 2, |i, j| m[(i, j)]);
@@ -181,7 +228,7 @@ impl TubeDesign {
     }
 
     /// The paper's design.
-    pub fn paper() -> Result<Self, Error> {
+    pub fn paper() -> Result<Self, DesignError> {
         Self::new(DesignParams::paper())
     }
 
@@ -222,57 +269,67 @@ impl TubeDesign {
     }
 }
 
-fn check_params(p: &DesignParams) -> Result<(), Error> {
-    let positive = |what: &str, v: f64| {
-        if v.is_finite() && v > 0.0 {
+fn check_params(p: &DesignParams) -> Result<(), DesignError> {
+    let check = |param, v: f64, ok: bool, allowed| {
+        if v.is_finite() && ok {
             Ok(())
         } else {
-            Err(Error::OutOfRange {
-                what: what.into(),
+            Err(DesignError::OutOfRange {
+                param,
                 value: v,
-                allowed: "a finite number > 0".into(),
+                allowed,
             })
         }
     };
-    positive("Ts", p.ts)?;
-    positive("v_max.x", p.v_max.x)?;
-    positive("v_max.y", p.v_max.y)?;
-    for (what, v) in [
-        ("half_extent.x", p.half_extent.x),
-        ("half_extent.y", p.half_extent.y),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(Error::OutOfRange {
-                what: what.into(),
-                value: v,
-                allowed: "a finite number >= 0".into(),
-            });
-        }
+    check(DesignParam::Ts, p.ts, p.ts > 0.0, "a finite number > 0")?;
+    for v in p.v_max.iter() {
+        check(DesignParam::VMax, *v, *v > 0.0, "finite numbers > 0")?;
     }
+    for v in p.half_extent.iter() {
+        check(
+            DesignParam::HalfExtent,
+            *v,
+            *v >= 0.0,
+            "finite numbers >= 0",
+        )?;
+    }
+    let (lambda, rho, eps) = (p.gain_lambda, p.gain_rho, p.rpi_epsilon);
+    check(
+        DesignParam::GainLambda,
+        lambda,
+        lambda > 0.0 && lambda < 1.0,
+        "0 < value < 1",
+    )?;
+    check(DesignParam::GainRho, rho, rho > 0.0, "a finite number > 0")?;
+    check(
+        DesignParam::RpiEpsilon,
+        eps,
+        eps > 0.0,
+        "a finite number > 0",
+    )?;
     if !p.workspace.is_full_dimensional() {
-        return Err(Error::DegeneratePolygon {
-            what: "workspace".into(),
+        return Err(crate::geometry::GeometryError::DegeneratePolygon {
             vertices: p.workspace.len(),
-        });
+        }
+        .into());
     }
     Ok(())
 }
 
 /// The LMI data: `A = I`, `B = Ts I` (the error dynamics (14)), the vertices of `W_e`, the
 /// workspace facets normalised about its Chebyshev centre, the velocity box.
-fn gain_problem(p: &DesignParams, w_e: &ConvexPolygon) -> Result<GainProblem, Error> {
+fn gain_problem(p: &DesignParams, w_e: &ConvexPolygon) -> Result<GainProblem, DesignError> {
     let centre = crate::chebyshev::chebyshev_center(&p.workspace)
-        .ok_or_else(|| Error::DegeneratePolygon {
-            what: "workspace".into(),
-            vertices: 0,
+        .ok_or(crate::geometry::GeometryError::DegeneratePolygon {
+            vertices: p.workspace.len(),
         })?
         .center;
     let state_rows = p
         .workspace
         .halfplanes()
         .map(|h| {
-            let theta = h.offset - h.normal.dot(&centre);
-            DVector::from_vec(vec![h.normal.x / theta, h.normal.y / theta])
+            let theta = h.offset() - h.normal().dot(&centre);
+            DVector::from_vec(vec![h.normal().x / theta, h.normal().y / theta])
         })
         .collect();
     let input_rows = vec![
@@ -294,11 +351,8 @@ fn gain_problem(p: &DesignParams, w_e: &ConvexPolygon) -> Result<GainProblem, Er
     })
 }
 
-/// For `A = I, B = Ts I` the LMIs need `ρ >= max_j |w_j| / (Ts v_max)`: say so.
-fn infeasibility_hint(p: &DesignParams, w_e: &ConvexPolygon) -> String {
+/// For `A = I, B = Ts I` the LMIs need `ρ >= max_j |w_j| / (Ts v_max)`.
+fn rho_lower_bound(p: &DesignParams, w_e: &ConvexPolygon) -> f64 {
     let w_max = w_e.vertices().iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let bound = w_max / (p.ts * p.v_max.x.min(p.v_max.y));
-    format!(
-        "with these rectangles, Ts and v_max, rho must be at least about {bound:.4}; increase rho, or lambda, or reduce the rectangles"
-    )
+    w_max / (p.ts * p.v_max.x.min(p.v_max.y))
 }

@@ -11,8 +11,8 @@
 //! ```
 //! use gvdeploy::geometry::{ConvexPolygon, HalfPlane, Vec2};
 //!
-//! let square = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(1.0, 1.0));
-//! let disc_ish = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.25, 0.25));
+//! let square = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(1.0, 1.0)).unwrap();
+//! let disc_ish = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.25, 0.25)).unwrap();
 //! let sum = square.minkowski_sum(&disc_ish);
 //! assert!((sum.area() - 2.5 * 2.5).abs() < 1e-12);
 //! assert_eq!(sum.pontryagin_difference(&disc_ish).area(), square.area());
@@ -22,12 +22,14 @@
 //! ```
 
 mod clip;
+mod error;
 mod halfplane;
 mod hull;
 mod minkowski;
 mod polygon;
 mod pontryagin;
 
+pub use error::GeometryError;
 pub use halfplane::HalfPlane;
 pub use polygon::ConvexPolygon;
 

@@ -1,6 +1,6 @@
 use super::hull::{clean_ring, convex_hull, scale_of};
+use super::GeometryError;
 use super::{cross, HalfPlane, Vec2, LINEAR_TOL};
-use crate::Error;
 
 /// A convex polygon of the plane: vertices in counter-clockwise order, no duplicates, no collinear
 /// leftovers. Degenerate polygons are values too: no vertex (the empty set), one (a point) or two
@@ -19,8 +19,8 @@ impl ConvexPolygon {
     }
 
     /// The convex hull of the points, in any order. Non-finite coordinates are an error.
-    pub fn from_points(points: &[Vec2]) -> Result<Self, Error> {
-        check_finite(points, "polygon vertex")?;
+    pub fn from_points(points: &[Vec2]) -> Result<Self, GeometryError> {
+        check_finite(points)?;
         Ok(Self {
             vertices: convex_hull(points),
         })
@@ -28,51 +28,69 @@ impl ConvexPolygon {
 
     /// A convex polygon from its boundary vertices (any order, collinear points on edges
     /// allowed). Unlike [`from_points`](Self::from_points), a point strictly inside the hull of the
-    /// others is an error ([`Error::NonConvex`]), and fewer than three non-collinear vertices is
-    /// [`Error::DegeneratePolygon`]: this is the check for a user-given workspace.
-    pub fn from_boundary(points: &[Vec2], what: &str) -> Result<Self, Error> {
-        check_finite(points, what)?;
+    /// others is an error ([`GeometryError::NonConvex`]), and fewer than three non-collinear
+    /// vertices is [`GeometryError::DegeneratePolygon`]: this is the check for a user-given
+    /// workspace.
+    pub fn from_boundary(points: &[Vec2]) -> Result<Self, GeometryError> {
+        check_finite(points)?;
         let hull = Self {
             vertices: convex_hull(points),
         };
         if hull.vertices.len() < 3 {
-            return Err(Error::DegeneratePolygon {
-                what: what.into(),
+            return Err(GeometryError::DegeneratePolygon {
                 vertices: hull.vertices.len(),
             });
         }
         let tol = 1e-9 * scale_of(points);
         if let Some(index) = points.iter().position(|&p| hull.margin(p) > tol) {
-            return Err(Error::NonConvex {
-                what: what.into(),
-                index,
-            });
+            return Err(GeometryError::NonConvex { index });
         }
         Ok(hull)
     }
 
-    /// The axis-aligned rectangle with corners `lo` and `hi`.
-    pub fn rectangle(lo: Vec2, hi: Vec2) -> Self {
+    /// The axis-aligned rectangle with corners `lo <= hi` (componentwise); non-finite or inverted
+    /// corners are errors.
+    pub fn rectangle(lo: Vec2, hi: Vec2) -> Result<Self, GeometryError> {
+        check_finite(&[lo, hi])?;
+        if lo.x > hi.x || lo.y > hi.y {
+            return Err(GeometryError::InvertedCorners {
+                lo_x: lo.x,
+                lo_y: lo.y,
+                hi_x: hi.x,
+                hi_y: hi.y,
+            });
+        }
+        Ok(Self::box_unchecked(lo, hi))
+    }
+
+    /// The box `{ x : |x - c| <= r }` (componentwise) of centre `c` and half-extents `r >= 0`;
+    /// non-finite values and negative half-extents are errors.
+    pub fn centered_box(c: Vec2, r: Vec2) -> Result<Self, GeometryError> {
+        check_finite(&[c, r])?;
+        if let Some(&value) = r.iter().find(|v| **v < 0.0) {
+            return Err(GeometryError::NegativeHalfExtent { value });
+        }
+        Ok(Self::box_unchecked(c - r, c + r))
+    }
+
+    /// The rectangle of corners `lo <= hi`, for data the caller has checked.
+    pub(crate) fn box_unchecked(lo: Vec2, hi: Vec2) -> Self {
         let v = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)];
         Self {
             vertices: convex_hull(&v),
         }
     }
 
-    /// The box `{ x : |x - c| <= r }` (componentwise) of centre `c` and half-extents `r >= 0`.
-    pub fn centered_box(c: Vec2, r: Vec2) -> Self {
-        Self::rectangle(c - r, c + r)
-    }
-
-    /// The bounded intersection of half-planes; [`Error::Unbounded`] when it is not bounded.
-    pub fn from_halfplanes(hps: &[HalfPlane]) -> Result<Self, Error> {
+    /// The bounded intersection of half-planes; [`GeometryError::Unbounded`] when it is not
+    /// bounded.
+    pub fn from_halfplanes(hps: &[HalfPlane]) -> Result<Self, GeometryError> {
         if !positively_spanning(hps) {
-            return Err(Error::Unbounded);
+            return Err(GeometryError::Unbounded);
         }
         // Every vertex of the intersection is the crossing of two boundary lines: collect the
         // crossings that satisfy all constraints (O(n^3), fine for the tens of constraints here)
         // and take their hull. Robust where angle-sorted sweeps need special cases.
-        let scale = hps.iter().fold(1.0_f64, |s, h| s.max(h.offset.abs()));
+        let scale = hps.iter().fold(1.0_f64, |s, h| s.max(h.offset().abs()));
         let tol = 1e-9 * scale;
         let mut pts = Vec::new();
         for i in 0..hps.len() {
@@ -155,10 +173,7 @@ impl ConvexPolygon {
             let b = self.vertices[(i + 1) % n];
             let e = b - a;
             let normal = Vec2::new(e.y, -e.x) / e.norm();
-            HalfPlane {
-                normal,
-                offset: normal.dot(&a),
-            }
+            HalfPlane::from_unit(normal, normal.dot(&a))
         })
     }
 
@@ -269,18 +284,15 @@ impl ConvexPolygon {
     }
 }
 
-fn check_finite(points: &[Vec2], what: &str) -> Result<(), Error> {
-    for p in points {
-        for &value in p.iter() {
-            if !value.is_finite() {
-                return Err(Error::NotFinite {
-                    what: what.into(),
-                    value,
-                });
-            }
-        }
+fn check_finite(points: &[Vec2]) -> Result<(), GeometryError> {
+    match points
+        .iter()
+        .flat_map(|p| p.iter())
+        .find(|v| !v.is_finite())
+    {
+        Some(&value) => Err(GeometryError::NotFinite { value }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Distance from `p` to the segment `[a, b]`.
@@ -297,13 +309,14 @@ pub(crate) fn segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
 
 /// The crossing point of the boundary lines of two half-planes; `None` when (nearly) parallel.
 fn line_crossing(h: &HalfPlane, k: &HalfPlane) -> Option<Vec2> {
-    let det = cross(h.normal, k.normal);
+    let (hn, kn) = (h.normal(), k.normal());
+    let det = cross(hn, kn);
     if det.abs() < 1e-14 {
         return None;
     }
     Some(Vec2::new(
-        (h.offset * k.normal.y - k.offset * h.normal.y) / det,
-        (h.normal.x * k.offset - k.normal.x * h.offset) / det,
+        (h.offset() * kn.y - k.offset() * hn.y) / det,
+        (hn.x * k.offset() - kn.x * h.offset()) / det,
     ))
 }
 
@@ -313,7 +326,10 @@ fn positively_spanning(hps: &[HalfPlane]) -> bool {
     if hps.len() < 3 {
         return false;
     }
-    let mut angles: Vec<f64> = hps.iter().map(|h| h.normal.y.atan2(h.normal.x)).collect();
+    let mut angles: Vec<f64> = hps
+        .iter()
+        .map(|h| h.normal().y.atan2(h.normal().x))
+        .collect();
     angles.sort_by(f64::total_cmp);
     let n = angles.len();
     let max_gap = (0..n)

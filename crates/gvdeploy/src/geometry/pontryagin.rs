@@ -36,7 +36,7 @@ impl ConvexPolygon {
                 return;
             }
             for h in self.halfplanes() {
-                let shift = other.support(h.normal) - h.normal.dot(&q0);
+                let shift = other.support(h.normal()) - h.normal().dot(&q0);
                 out.clip_in_place(&h.shrunk(shift), scratch);
             }
         }

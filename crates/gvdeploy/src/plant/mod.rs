@@ -1,4 +1,4 @@
-//! The plants the agents drive: the paper's position model (1) and, later, quadrotors. A plant
+//! The plants the agents drive: the paper's position model (1) and the quadrotor. A plant
 //! takes the velocity command of its agent, held for one control period, and exposes its real
 //! position only to the sensor and the safety monitor, never to the agent.
 //!
@@ -13,6 +13,7 @@
 //! let mut q = Quadrotor::new(QuadrotorParams::default(), Vec2::zeros()).unwrap();
 //! q.advance(Vec2::new(0.5, 0.0), 0.2); // 200 inner steps of 1 ms
 //! assert!(q.position().x > 0.0);
+//! assert!(q.altitude_error().unwrap() < 0.01);
 //! ```
 
 mod point_mass;
@@ -25,22 +26,16 @@ pub use quadrotor::{
 
 use crate::geometry::Vec2;
 
-/// A vehicle driven by velocity commands held over a control period.
+/// A vehicle driven by velocity commands held over a control period. The simulation is generic
+/// over it, so a plant's own data (a quadrotor's log, its saturation count) stay on its type.
 pub trait Plant: Send {
     /// The real x-y position.
     fn position(&self) -> Vec2;
     /// Applies `command` (a velocity reference, m/s) held for `dt` seconds.
     fn advance(&mut self, command: Vec2, dt: f64);
-    /// Inputs clamped so far (actuator saturation), for plants that have any.
-    fn clamped_steps(&self) -> usize {
-        0
-    }
-    /// The altitude, for plants that fly.
-    fn altitude(&self) -> Option<f64> {
-        None
-    }
-    /// The quadrotor behind this plant, if it is one (for its full-state log).
-    fn as_quadrotor(&self) -> Option<&Quadrotor> {
+    /// How far a flying plant is from the altitude it holds (m), for the safety monitor; `None`
+    /// for plants that move in the plane only.
+    fn altitude_error(&self) -> Option<f64> {
         None
     }
 }

@@ -4,9 +4,9 @@
 //! (29).
 
 use super::Plant;
+use crate::design::DesignError;
 use crate::geometry::Vec2;
 use crate::riccati::dlqr;
-use crate::Error;
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// The 12-state vector `[x y z φ θ ψ vx vy vz ωx ωy ωz]`.
@@ -33,12 +33,17 @@ pub struct QuadrotorParams {
     pub inner_dt: f64,
     /// Altitude held (m).
     pub altitude: f64,
-    /// LQR weights (28): `Q` diagonals and scalar `R` (times `I₄`) per subsystem.
+    /// LQR weights (28) of the altitude loop: `Q` diagonal.
     pub q_z: [f64; 2],
+    /// LQR weight of the altitude loop: `R`.
     pub r_z: f64,
+    /// LQR weights of the yaw loop: `Q` diagonal.
     pub q_yaw: [f64; 2],
+    /// LQR weight of the yaw loop: `R`.
     pub r_yaw: f64,
+    /// LQR weights of the pitch and roll loops: `Q` diagonal.
     pub q_tilt: [f64; 3],
+    /// LQR weight of the pitch and roll loops: `R`.
     pub r_tilt: f64,
 }
 
@@ -169,7 +174,7 @@ pub struct InnerLoopGains {
 impl InnerLoopGains {
     /// Discretises (24)–(27) at `inner_dt` and solves the four LQRs with the project's Riccati
     /// solver.
-    pub fn design(p: &QuadrotorParams) -> Result<Self, Error> {
+    pub fn design(p: &QuadrotorParams) -> Result<Self, DesignError> {
         let [pitch, roll, alt, yaw] = p.subsystems();
         let weights = |q: &[f64], r: f64| {
             (
@@ -204,8 +209,11 @@ impl InnerLoopGains {
 /// One logged sample of a quadrotor: time, state, duty cycles.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QuadrotorSample {
+    /// Time (s).
     pub t: f64,
+    /// The state.
     pub state: State,
+    /// The duty cycles applied over the inner step that ended at `t`.
     pub duty: Inputs,
 }
 
@@ -224,7 +232,7 @@ pub struct Quadrotor {
 
 impl Quadrotor {
     /// A quadrotor hovering at the held altitude above `position`, with its gains designed.
-    pub fn new(params: QuadrotorParams, position: Vec2) -> Result<Self, Error> {
+    pub fn new(params: QuadrotorParams, position: Vec2) -> Result<Self, DesignError> {
         let gains = InnerLoopGains::design(&params)?;
         Ok(Self::with_gains(params, gains, position))
     }
@@ -268,6 +276,16 @@ impl Quadrotor {
     /// The logged samples.
     pub fn samples(&self) -> &[QuadrotorSample] {
         &self.log
+    }
+
+    /// Inner steps whose duty cycles were clamped to `[0, 1]` (actuator saturation) so far.
+    pub fn clamped_steps(&self) -> usize {
+        self.clamped
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &QuadrotorParams {
+        &self.params
     }
 
     /// The inner loops' duty cycles (29) for the velocity reference `v_ref`, before clamping.
@@ -331,15 +349,7 @@ impl Plant for Quadrotor {
         }
     }
 
-    fn clamped_steps(&self) -> usize {
-        self.clamped
-    }
-
-    fn altitude(&self) -> Option<f64> {
-        Some(self.state[2])
-    }
-
-    fn as_quadrotor(&self) -> Option<&Quadrotor> {
-        Some(self)
+    fn altitude_error(&self) -> Option<f64> {
+        Some((self.state[2] - self.params.altitude).abs())
     }
 }

@@ -15,14 +15,15 @@
 // Index loops mirror the algorithm's matrix notation (J, R, d, z): clearer than iterators here.
 #![allow(clippy::needless_range_loop)]
 
-use super::{DenseQp, QpStatus};
-
-const EPS: f64 = 1e-14;
+use super::givens::Givens;
+use super::problem::check_len;
+use super::{DenseQp, QpError, QpSettings, QpSolution, QpStatus};
 
 /// Reusable solver state: the factor of a constant Hessian and the work buffers.
 #[derive(Debug, Clone, Default)]
 pub struct GoldfarbIdnani {
     n: usize,
+    settings: QpSettings,
     /// `L⁻ᵀ` of the Hessian `H = L Lᵀ`, row-major n×n.
     j0: Vec<f64>,
     j: Vec<f64>,
@@ -35,13 +36,17 @@ pub struct GoldfarbIdnani {
     is_active: Vec<bool>,
     s: Vec<f64>,
     prev_active: Vec<usize>,
-    /// Iterations of the last solve.
-    pub iterations: usize,
+    iterations: usize,
 }
 
 impl GoldfarbIdnani {
-    /// Factors the Hessian (n×n, row-major). Returns `None` when it is not positive definite.
-    pub fn new(n: usize, h: &[f64]) -> Option<Self> {
+    /// Factors the Hessian (n×n, row-major); an error when its length is not `n²` or it is not
+    /// positive definite.
+    pub fn new(n: usize, h: &[f64], settings: QpSettings) -> Result<Self, QpError> {
+        if n == 0 {
+            return Err(QpError::NoVariables);
+        }
+        check_len("H", h.len(), n * n)?;
         // Cholesky H = L Lᵀ
         let mut l = vec![0.0; n * n];
         for i in 0..n {
@@ -52,7 +57,7 @@ impl GoldfarbIdnani {
                 }
                 if i == k {
                     if sum <= 0.0 || !sum.is_finite() {
-                        return None;
+                        return Err(QpError::NotPositiveDefinite { pivot: i });
                     }
                     l[i * n + i] = sum.sqrt();
                 } else {
@@ -71,11 +76,17 @@ impl GoldfarbIdnani {
                 j0[i * n + c] = sum / l[i * n + i];
             }
         }
-        Some(Self {
+        Ok(Self {
             n,
+            settings,
             j0,
             ..Self::default()
         })
+    }
+
+    /// The settings it solves with.
+    pub fn settings(&self) -> &QpSettings {
+        &self.settings
     }
 
     /// Forgets the warm-start active set.
@@ -83,23 +94,43 @@ impl GoldfarbIdnani {
         self.prev_active.clear();
     }
 
-    /// Solves `min ½ zᵀHz + fᵀz s.t. G z <= b` (H the factored Hessian) into `x`.
-    pub fn solve(&mut self, qp: &DenseQp, x: &mut [f64]) -> QpStatus {
-        debug_assert_eq!(qp.n, self.n);
-        self.ensure(qp.m);
-        if self.prev_active.iter().any(|&i| i >= qp.m) {
+    /// Solves `min ½ zᵀHz + fᵀz s.t. G z <= b` (H the factored Hessian, `qp.h()` is not read)
+    /// into `x`; an error when `qp` or `x` does not have the factored Hessian's `n` variables.
+    pub fn solve(&mut self, qp: &DenseQp, x: &mut [f64]) -> Result<QpSolution, QpError> {
+        check_len("f", qp.n(), self.n)?;
+        check_len("z", x.len(), self.n)?;
+        self.ensure(qp.m());
+        if !self.settings.warm_start || self.prev_active.iter().any(|&i| i >= qp.m()) {
             self.prev_active.clear();
         }
         let warm = !self.prev_active.is_empty();
         let mut status = self.run(qp, x, warm);
-        if status == QpStatus::Failed && warm {
+        let mut iterations = self.iterations;
+        // any breakdown from the warm start is retried cold
+        if warm
+            && status != Run::Done(QpStatus::Optimal)
+            && status != Run::Done(QpStatus::Infeasible)
+        {
             status = self.run(qp, x, false);
+            iterations += self.iterations;
         }
         self.prev_active.clear();
+        let status = match status {
+            Run::Done(QpStatus::Optimal) if x.iter().any(|v| !v.is_finite()) => {
+                QpStatus::NumericalError
+            }
+            Run::Done(status) => status,
+            Run::WarmStartRejected => QpStatus::NumericalError,
+        };
         if status == QpStatus::Optimal {
             self.prev_active.extend_from_slice(&self.active);
         }
-        status
+        Ok(QpSolution { status, iterations })
+    }
+
+    /// The 0-based rows active at the last optimal solution.
+    pub fn active_set(&self) -> &[usize] {
+        &self.prev_active
     }
 
     fn ensure(&mut self, m: usize) {
@@ -118,12 +149,13 @@ impl GoldfarbIdnani {
     /// `s_i = b_i − g_iᵀ x` (>= 0 when satisfied).
     #[inline]
     fn slack(qp: &DenseQp, i: usize, x: &[f64]) -> f64 {
-        let row = &qp.g[i * qp.n..(i + 1) * qp.n];
-        qp.b[i] - row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>()
+        qp.b()[i] - qp.row(i).iter().zip(x).map(|(a, b)| a * b).sum::<f64>()
     }
 
-    fn run(&mut self, qp: &DenseQp, x: &mut [f64], warm: bool) -> QpStatus {
-        let (n, m) = (self.n, qp.m);
+    fn run(&mut self, qp: &DenseQp, x: &mut [f64], warm: bool) -> Run {
+        let (n, m) = (self.n, qp.m());
+        let eps = self.settings.pivot_tol;
+        self.iterations = 0;
         self.j.copy_from_slice(&self.j0);
         self.r.iter_mut().for_each(|v| *v = 0.0);
         self.active.clear();
@@ -131,7 +163,7 @@ impl GoldfarbIdnani {
         let mut r_norm = 1.0;
         // unconstrained minimum x = −H⁻¹ f = −J0 J0ᵀ f
         for i in 0..n {
-            self.d[i] = (0..n).map(|k| self.j0[k * n + i] * qp.f[k]).sum();
+            self.d[i] = (0..n).map(|k| self.j0[k * n + i] * qp.f()[k]).sum();
         }
         for i in 0..n {
             x[i] = -(0..n).map(|k| self.j0[i * n + k] * self.d[k]).sum::<f64>();
@@ -149,17 +181,16 @@ impl GoldfarbIdnani {
             self.prev_active = prev;
             let q = self.active.len();
             if !ok || self.u[..q].iter().any(|&u| u < 0.0) {
-                return QpStatus::Failed; // caller restarts cold
+                return Run::WarmStartRejected; // caller restarts cold
             }
         }
-        let max_iter = 50 * (n + m) + 100;
-        self.iterations = 0;
+        let max_iter = self.settings.max_iter_per_row * (n + m) + 100;
         // the constraint being added in an unfinished (partial or dual) step
         let mut pending: Option<usize> = None;
         loop {
             self.iterations += 1;
             if self.iterations > max_iter {
-                return QpStatus::Failed;
+                return Run::Done(QpStatus::MaxIterations);
             }
             let ip = match pending {
                 Some(ip) => ip,
@@ -174,14 +205,14 @@ impl GoldfarbIdnani {
                         }
                         let s = Self::slack(qp, i, x);
                         self.s[i] = s;
-                        let row_norm = 1.0 + qp.b[i].abs();
-                        if s < worst && s < -1e-12 * scale * row_norm {
+                        let row_norm = 1.0 + qp.b()[i].abs();
+                        if s < worst && s < -self.settings.violation_tol * scale * row_norm {
                             worst = s;
                             pick = Some(i);
                         }
                     }
                     let Some(ip) = pick else {
-                        return QpStatus::Optimal;
+                        return Run::Done(QpStatus::Optimal);
                     };
                     let q = self.active.len();
                     self.u[q] = 0.0;
@@ -195,7 +226,7 @@ impl GoldfarbIdnani {
             let mut t1 = f64::INFINITY;
             let mut drop = None;
             for k in 0..q {
-                if self.rv[k] > EPS {
+                if self.rv[k] > eps {
                     let t = self.u[k] / self.rv[k];
                     if t < t1 {
                         t1 = t;
@@ -203,14 +234,14 @@ impl GoldfarbIdnani {
                     }
                 }
             }
-            let t2 = if self.z.iter().map(|v| v * v).sum::<f64>() > EPS {
+            let t2 = if self.z.iter().map(|v| v * v).sum::<f64>() > eps {
                 -self.s[ip] / znp
             } else {
                 f64::INFINITY
             };
             let t = t1.min(t2);
             if t == f64::INFINITY {
-                return QpStatus::Infeasible;
+                return Run::Done(QpStatus::Infeasible);
             }
             if t2 == f64::INFINITY {
                 // dual step only
@@ -237,7 +268,7 @@ impl GoldfarbIdnani {
                 if !self.add(&mut r_norm) {
                     // numerically dependent on the active set: cannot happen with a non-zero
                     // primal step in exact arithmetic; give up and let the caller decide
-                    return QpStatus::Failed;
+                    return Run::Done(QpStatus::NumericalError);
                 }
                 self.active.push(ip);
                 self.u[self.active.len() - 1] = uq;
@@ -259,7 +290,7 @@ impl GoldfarbIdnani {
         let n = self.n;
         let q = self.active.len();
         let znp = self.directions(qp, ip, q);
-        if znp.abs() <= EPS {
+        if znp.abs() <= self.settings.pivot_tol {
             return false;
         }
         let t = -Self::slack(qp, ip, x) / znp;
@@ -283,7 +314,7 @@ impl GoldfarbIdnani {
     /// direction `z` and the dual direction `r`; returns `zᵀ n_p`.
     fn directions(&mut self, qp: &DenseQp, ip: usize, q: usize) -> f64 {
         let n = self.n;
-        let row = &qp.g[ip * n..(ip + 1) * n];
+        let row = qp.row(ip);
         for i in 0..n {
             self.d[i] = -(0..n).map(|k| self.j[k * n + i] * row[k]).sum::<f64>();
         }
@@ -320,34 +351,17 @@ impl GoldfarbIdnani {
             return false;
         }
         for jj in (q + 1..n).rev() {
-            let (mut cc, mut ss) = (self.d[jj - 1], self.d[jj]);
-            let h = cc.hypot(ss);
-            if h == 0.0 {
+            let Some((rot, h)) = Givens::zeroing(self.d[jj - 1], self.d[jj]) else {
                 continue;
-            }
+            };
+            self.d[jj - 1] = h;
             self.d[jj] = 0.0;
-            ss /= h;
-            cc /= h;
-            if cc < 0.0 {
-                cc = -cc;
-                ss = -ss;
-                self.d[jj - 1] = -h;
-            } else {
-                self.d[jj - 1] = h;
-            }
-            let xny = ss / (1.0 + cc);
-            for k in 0..n {
-                let t1 = self.j[k * n + jj - 1];
-                let t2 = self.j[k * n + jj];
-                let a = t1 * cc + t2 * ss;
-                self.j[k * n + jj - 1] = a;
-                self.j[k * n + jj] = xny * (t1 + a) - t2;
-            }
+            self.rotate_j_columns(&rot, jj - 1);
         }
         for i in 0..=q {
             self.r[i * n + q] = self.d[i];
         }
-        if self.d[q].abs() <= EPS * *r_norm {
+        if self.d[q].abs() <= self.settings.pivot_tol * *r_norm {
             for i in 0..=q {
                 self.r[i * n + q] = 0.0;
             }
@@ -377,36 +391,44 @@ impl GoldfarbIdnani {
         }
         let q = q - 1;
         for jj in k..q {
-            let (mut cc, mut ss) = (self.r[jj * n + jj], self.r[(jj + 1) * n + jj]);
-            let h = cc.hypot(ss);
-            if h == 0.0 {
+            let Some((rot, h)) = Givens::zeroing(self.r[jj * n + jj], self.r[(jj + 1) * n + jj])
+            else {
                 continue;
-            }
-            cc /= h;
-            ss /= h;
+            };
+            self.r[jj * n + jj] = h;
             self.r[(jj + 1) * n + jj] = 0.0;
-            if cc < 0.0 {
-                self.r[jj * n + jj] = -h;
-                cc = -cc;
-                ss = -ss;
-            } else {
-                self.r[jj * n + jj] = h;
-            }
-            let xny = ss / (1.0 + cc);
             for c in jj + 1..q {
-                let t1 = self.r[jj * n + c];
-                let t2 = self.r[(jj + 1) * n + c];
-                let a = t1 * cc + t2 * ss;
-                self.r[jj * n + c] = a;
-                self.r[(jj + 1) * n + c] = xny * (t1 + a) - t2;
+                let (top, bottom) = pair_mut(&mut self.r, jj * n + c, (jj + 1) * n + c);
+                rot.apply(top, bottom);
             }
-            for row in 0..n {
-                let t1 = self.j[row * n + jj];
-                let t2 = self.j[row * n + jj + 1];
-                let a = t1 * cc + t2 * ss;
-                self.j[row * n + jj] = a;
-                self.j[row * n + jj + 1] = xny * (a + t1) - t2;
-            }
+            self.rotate_j_columns(&rot, jj);
+        }
+    }
+
+    /// Rotates columns `c` and `c + 1` of `J`.
+    fn rotate_j_columns(&mut self, rot: &Givens, c: usize) {
+        let n = self.n;
+        for row in 0..n {
+            let (left, right) = pair_mut(&mut self.j, row * n + c, row * n + c + 1);
+            rot.apply(left, right);
         }
     }
 }
+
+/// How one pass of the dual iteration ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Run {
+    Done(QpStatus),
+    /// The previous active set does not fit this problem: start cold.
+    WarmStartRejected,
+}
+
+/// Two distinct entries of a slice, mutably (`i < j`).
+#[inline]
+fn pair_mut(v: &mut [f64], i: usize, j: usize) -> (&mut f64, &mut f64) {
+    let (a, b) = v.split_at_mut(j);
+    (&mut a[i], &mut b[0])
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,55 +1,94 @@
 //! Dense strictly convex quadratic programs `min ½ zᵀHz + fᵀz  s.t.  G z <= b`, the form of the
-//! MPC (19): a pure-Rust Goldfarb–Idnani dual active-set solver for the hot path, and Clarabel as
-//! the reference.
+//! MPC (19): a pure-Rust Goldfarb–Idnani dual active-set solver for the hot path, and (with the
+//! `clarabel` feature) Clarabel as the reference.
+//!
+//! The types follow Clarabel's: [`QpSettings`] with documented defaults, a [`QpStatus`] that
+//! tells the ways a solve can end apart, and a [`QpSolution`] with the iteration count.
 //!
 //! ```
-//! use gvdeploy::qp::{DenseQp, GoldfarbIdnani, QpStatus};
+//! use gvdeploy::qp::{DenseQp, GoldfarbIdnani, QpSettings, QpStatus};
 //!
 //! // min ½|z|² − z₁ − z₂  s.t.  z₁ + z₂ <= 1
 //! let h = [1.0, 0.0, 0.0, 1.0];
-//! let mut solver = GoldfarbIdnani::new(2, &h).unwrap();
-//! let qp = DenseQp { n: 2, m: 1, h: &h, f: &[-1.0, -1.0], g: &[1.0, 1.0], b: &[1.0] };
+//! let mut solver = GoldfarbIdnani::new(2, &h, QpSettings::default()).unwrap();
+//! let qp = DenseQp::new(2, 1, &h, &[-1.0, -1.0], &[1.0, 1.0], &[1.0]).unwrap();
 //! let mut z = [0.0; 2];
-//! assert_eq!(solver.solve(&qp, &mut z), QpStatus::Optimal);
+//! let solution = solver.solve(&qp, &mut z).unwrap();
+//! assert_eq!(solution.status, QpStatus::Optimal);
 //! assert!((z[0] - 0.5).abs() < 1e-12 && (z[1] - 0.5).abs() < 1e-12);
 //! ```
 
-#[cfg(feature = "lmi")]
+#[cfg(feature = "clarabel")]
 mod clarabel_qp;
+mod error;
+mod givens;
 mod goldfarb_idnani;
+mod problem;
 
-#[cfg(feature = "lmi")]
+#[cfg(feature = "clarabel")]
 pub use clarabel_qp::solve_with_clarabel;
+pub use error::QpError;
 pub use goldfarb_idnani::GoldfarbIdnani;
+pub use problem::DenseQp;
 
 /// Which solver an MPC uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum QpSolverKind {
     /// The project's dense Goldfarb–Idnani active-set solver (default).
     #[default]
     ActiveSet,
     /// Clarabel's interior-point solver (reference).
+    #[cfg(feature = "clarabel")]
     Clarabel,
 }
 
-/// Outcome of a QP solve.
+/// How a solve ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum QpStatus {
-    /// Optimal solution found.
+    /// An optimal solution was found.
     Optimal,
     /// The constraints have no common point.
     Infeasible,
-    /// The solver gave up (iteration cap or numerical failure).
-    Failed,
+    /// The iteration cap of [`QpSettings::max_iter`] was reached.
+    MaxIterations,
+    /// The solver met a numerical breakdown (a dependent constraint, a non-finite iterate).
+    NumericalError,
 }
 
-/// A QP in dense row-major storage: `h` is n×n, `g` is m×n.
-#[derive(Debug, Clone, Copy)]
-pub struct DenseQp<'a> {
-    pub n: usize,
-    pub m: usize,
-    pub h: &'a [f64],
-    pub f: &'a [f64],
-    pub g: &'a [f64],
-    pub b: &'a [f64],
+/// The outcome of a solve: its status and its cost. The solution itself is written into the
+/// caller's buffer, so the hot path allocates nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct QpSolution {
+    /// How the solve ended.
+    pub status: QpStatus,
+    /// Iterations taken (for the active-set solver: constraints added or dropped).
+    pub iterations: usize,
+}
+
+/// Settings of the active-set solver, with their defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QpSettings {
+    /// Iteration cap: `max_iter_per_row · (n + m) + 100` for `n` variables and `m` rows.
+    /// Default 50.
+    pub max_iter_per_row: usize,
+    /// A constraint counts as violated when its slack is below
+    /// `−violation_tol · (1 + ‖z‖∞) · (1 + |b_i|)`. Default `1e-12`.
+    pub violation_tol: f64,
+    /// Pivots and step directions smaller than this are treated as zero. Default `1e-14`.
+    pub pivot_tol: f64,
+    /// Re-impose the previous solve's active set first. Default `true`.
+    pub warm_start: bool,
+}
+
+impl Default for QpSettings {
+    fn default() -> Self {
+        Self {
+            max_iter_per_row: 50,
+            violation_tol: 1e-12,
+            pivot_tol: 1e-14,
+            warm_start: true,
+        }
+    }
 }

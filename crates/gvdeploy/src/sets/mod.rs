@@ -6,7 +6,7 @@
 //! use gvdeploy::sets::mrpi;
 //! use nalgebra::Matrix2;
 //!
-//! let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.4, 0.4));
+//! let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.4, 0.4)).unwrap();
 //! let rpi = mrpi(&(Matrix2::identity() * 0.0636), &w, 1e-6).unwrap();
 //! let (_, hi) = rpi.set.bounding_box().unwrap();
 //! assert!((hi.x - 0.4 / (1.0 - 0.0636)).abs() < 1e-5);

@@ -7,8 +7,8 @@
 //! `α(s) <= ε / (ε + M(s))` gives `S = (1 − α)⁻¹ F_s`, robustly positively invariant and within `ε`
 //! (∞-norm) of the minimal RPI set.
 
+use crate::design::{DesignError, DesignParam};
 use crate::geometry::{ConvexPolygon, Vec2};
-use crate::Error;
 use nalgebra::Matrix2;
 
 /// Iteration cap of [`mrpi`].
@@ -32,18 +32,17 @@ pub struct RpiSet {
 /// `W` must contain 0. A `W` with 0 on its boundary or with no interior (a segment, a point: a
 /// rectangle with a zero half-extent) is first enlarged by a box of half-side `1e-9·scale`, so the
 /// result is RPI for the enlarged set and hence for `W` (an outer, safe answer).
-pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet, Error> {
+pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet, DesignError> {
     if !(epsilon.is_finite() && epsilon > 0.0) {
-        return Err(Error::OutOfRange {
-            what: "RPI epsilon".into(),
+        return Err(DesignError::OutOfRange {
+            param: DesignParam::RpiEpsilon,
             value: epsilon,
-            allowed: "> 0".into(),
+            allowed: "a finite number > 0",
         });
     }
     if a.iter().any(|v| !v.is_finite()) {
-        return Err(Error::NotFinite {
-            what: "RPI matrix".into(),
-            value: f64::NAN,
+        return Err(DesignError::NotFinite {
+            what: "the invariant set's matrix A",
         });
     }
     let radius = a
@@ -52,19 +51,19 @@ pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet,
         .map(|z| z.norm())
         .fold(0.0, f64::max);
     if radius >= 1.0 {
-        return Err(Error::NotSchur {
+        return Err(DesignError::NotSchur {
             spectral_radius: radius,
         });
     }
     if w.is_empty() || w.margin(Vec2::zeros()) < -1e-12 * w.scale() {
-        return Err(Error::DisturbanceWithoutOrigin);
+        return Err(DesignError::DisturbanceWithoutOrigin);
     }
     let pad = 1e-9 * w.scale();
     let w = if w.margin(Vec2::zeros()) <= pad {
         w.minkowski_sum(&ConvexPolygon::centered_box(
             Vec2::zeros(),
             Vec2::new(pad, pad),
-        ))
+        )?)
     } else {
         w.clone()
     };
@@ -84,7 +83,7 @@ pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet,
         power *= a; // now Aˢ
         let alpha = facets
             .iter()
-            .map(|f| w.support(power.transpose() * f.normal) / f.offset)
+            .map(|f| w.support(power.transpose() * f.normal()) / f.offset())
             .fold(0.0, f64::max);
         let m = m_sums.iter().flatten().fold(0.0f64, |x, &y| x.max(y));
         if alpha <= epsilon / (epsilon + m) {
@@ -97,8 +96,7 @@ pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet,
             });
         }
     }
-    Err(Error::IterationCap {
-        what: "RPI approximation".into(),
+    Err(DesignError::IterationCap {
         cap: RPI_MAX_ITERATIONS,
     })
 }

@@ -19,6 +19,9 @@ pub struct SafetyMonitor {
     pub violations: usize,
     /// Control steps observed.
     pub steps: usize,
+    /// Largest distance of a flying plant from its held altitude (m); `None` for plants in the
+    /// plane.
+    pub max_altitude_error: Option<f64>,
 }
 
 impl Default for SafetyMonitor {
@@ -30,6 +33,7 @@ impl Default for SafetyMonitor {
             fallback_steps: 0,
             violations: 0,
             steps: 0,
+            max_altitude_error: None,
         }
     }
 }
@@ -62,5 +66,12 @@ impl SafetyMonitor {
         self.fallback_steps += outcomes
             .filter(|o| matches!(o, StepOutcome::Fallback(_)))
             .count();
+    }
+
+    /// Observes the plants' altitude errors at the same step.
+    pub fn observe_altitudes(&mut self, errors: impl Iterator<Item = Option<f64>>) {
+        for e in errors.flatten() {
+            self.max_altitude_error = Some(self.max_altitude_error.map_or(e, |m| m.max(e)));
+        }
     }
 }

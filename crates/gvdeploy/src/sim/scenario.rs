@@ -1,13 +1,12 @@
-//! A scenario: everything a run needs, with the paper's values as defaults.
+//! A scenario: everything a run needs, with the paper's values as defaults. Each default is
+//! defined once, in the layer it belongs to ([`TubeSettings::paper`], [`MpcConfig::paper`],
+//! [`AgentConfig::paper`], [`DesignParams::paper`]); this module only assembles them.
 
 use super::sensor::{Fault, FaultKind};
 use crate::agent::AgentConfig;
-use crate::design::DesignParams;
+use crate::design::{DesignParams, TubeSettings};
 use crate::geometry::{ConvexPolygon, Vec2};
-use crate::mpc::MpcConfig;
-use crate::qp::QpSolverKind;
-use crate::voronoi::CellApproximation;
-use nalgebra::Matrix2;
+use crate::plant::QuadrotorParams;
 
 /// One agent of a scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,103 +17,90 @@ pub struct AgentSpec {
     pub half_extent: Vec2,
 }
 
-/// The position layer's parameters, shared by all agents (Sections III–IV).
+/// The position layer's parameters, shared by all agents (Sections III–IV): the tube design's
+/// settings and the agents' (MPC, objective, cells), each held once.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerParams {
-    pub ts: f64,
-    pub horizon: usize,
-    pub q: Matrix2<f64>,
-    pub r: Matrix2<f64>,
-    pub terminal_lambda: f64,
-    pub v_max: Vec2,
-    pub objective_rate: f64,
-    pub l: Matrix2<f64>,
-    pub gain_lambda: f64,
-    pub gain_rho: f64,
-    pub rpi_epsilon: f64,
-    pub solver: QpSolverKind,
-    pub approximation: CellApproximation,
+    /// `Ts`, `L`, `v_max` and the gain and invariant-set settings.
+    pub tube: TubeSettings,
+    /// The MPC (horizon, `Q`, `R`, terminal `λ`, solver), the objective rate, the cells.
+    pub agent: AgentConfig,
 }
 
 impl ControllerParams {
     /// The paper's (Section IV-B).
     pub fn paper() -> Self {
-        let mpc = MpcConfig::paper();
-        let d = DesignParams::paper();
         Self {
-            ts: d.ts,
-            horizon: mpc.horizon,
-            q: mpc.q,
-            r: mpc.r,
-            terminal_lambda: mpc.terminal_lambda,
-            v_max: d.v_max,
-            objective_rate: 0.2,
-            l: d.l,
-            gain_lambda: d.gain_lambda,
-            gain_rho: d.gain_rho,
-            rpi_epsilon: d.rpi_epsilon,
-            solver: QpSolverKind::ActiveSet,
-            approximation: CellApproximation::PaperChords,
+            tube: TubeSettings::paper(),
+            agent: AgentConfig::paper(),
         }
+    }
+
+    /// The sampling period `Ts`.
+    pub fn ts(&self) -> f64 {
+        self.tube.ts
     }
 
     /// The tube design data of an agent with rectangle `half_extent` in `workspace`.
     pub fn design_params(&self, half_extent: Vec2, workspace: &ConvexPolygon) -> DesignParams {
-        DesignParams {
-            ts: self.ts,
-            l: self.l,
-            half_extent,
-            v_max: self.v_max,
-            workspace: workspace.clone(),
-            q: self.q,
-            r: self.r,
-            gain_lambda: self.gain_lambda,
-            gain_rho: self.gain_rho,
-            rpi_epsilon: self.rpi_epsilon,
-        }
+        let mpc = &self.agent.mpc;
+        DesignParams::new(&self.tube, half_extent, workspace.clone(), mpc.q, mpc.r)
     }
+}
 
-    /// The agents' configuration.
-    pub fn agent_config(&self) -> AgentConfig {
-        AgentConfig {
-            mpc: MpcConfig {
-                horizon: self.horizon,
-                q: self.q,
-                r: self.r,
-                terminal_lambda: self.terminal_lambda,
-                solver: self.solver,
-            },
-            objective_rate: self.objective_rate,
-            approximation: self.approximation,
+/// The vehicle model a scenario declares.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum PlantModel {
+    /// The paper's position model (1).
+    PointMass,
+    /// The nonlinear quadrotor with its inner loops (Section IV).
+    Quadrotor(QuadrotorParams),
+}
+
+impl PlantModel {
+    /// Its name: `"integrator"` or `"quadrotor"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlantModel::PointMass => "integrator",
+            PlantModel::Quadrotor(_) => "quadrotor",
         }
     }
 }
 
-/// A whole run: workspace, fleet, faults, controller, duration.
+/// A whole run: workspace, fleet, faults, controller, plant, duration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
+    /// The workspace `W`.
     pub workspace: ConvexPolygon,
+    /// The agents, in fleet order.
     pub agents: Vec<AgentSpec>,
     /// Seed of the random start and of the sensor noise.
     pub seed: u64,
+    /// The sensor faults.
     pub faults: Vec<Fault>,
+    /// The position layer.
     pub controller: ControllerParams,
+    /// The vehicles.
+    pub plant: PlantModel,
     /// Simulated time (s).
     pub duration: f64,
 }
 
 impl Scenario {
-    /// The paper's scenario (Section IV-B, C): 4 agents in `{|x| <= 5}`, `R0 = {|r| <= 0.2}`, a
-    /// random feasible start, agent 4's sensor biased by `[−0.2, 0.2]` from 13 s, 30 s.
+    /// The paper's scenario (Section IV-B, C): 4 quadrotors in `{|x| <= 5}` with
+    /// `R0 = {|r| <= 0.2}` ([`DesignParams::paper`]), a random feasible start, agent 4's sensor
+    /// (index 3) biased by `[−0.2, 0.2]` from 13 s, 30 s.
     pub fn paper() -> Self {
+        let design = DesignParams::paper();
         Self {
-            workspace: ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0)),
             agents: (0..4)
                 .map(|_| AgentSpec {
                     initial: None,
-                    half_extent: Vec2::new(0.2, 0.2),
+                    half_extent: design.half_extent,
                 })
                 .collect(),
+            workspace: design.workspace,
             seed: 1,
             faults: vec![Fault {
                 agent: 3,
@@ -122,7 +108,13 @@ impl Scenario {
                 kind: FaultKind::ConstantBias(Vec2::new(-0.2, 0.2)),
             }],
             controller: ControllerParams::paper(),
+            plant: PlantModel::Quadrotor(QuadrotorParams::default()),
             duration: 30.0,
         }
+    }
+
+    /// Control steps after `t = 0` of a run: `duration / Ts`, rounded.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.controller.ts()).round() as usize
     }
 }

@@ -10,16 +10,27 @@ pub enum FaultKind {
     /// A constant bias `r` (the paper's fault: agent 4, `r = [−0.2, 0.2]`).
     ConstantBias(Vec2),
     /// A bias growing at `rate` (m/s) from the start time, saturated at `limit` per axis.
-    Drift { rate: Vec2, limit: Vec2 },
+    Drift {
+        /// Growth per axis (m/s).
+        rate: Vec2,
+        /// Saturation per axis (m, >= 0).
+        limit: Vec2,
+    },
     /// Noise drawn uniformly in the rectangle `{ |r_i| <= half_extent_i }` every step.
-    UniformNoise { half_extent: Vec2 },
+    UniformNoise {
+        /// Bound per axis (m, >= 0).
+        half_extent: Vec2,
+    },
 }
 
 /// A fault of one agent's sensor from `start` on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fault {
+    /// The agent (0-based).
     pub agent: usize,
+    /// When it starts (s).
     pub start: f64,
+    /// What it adds.
     pub kind: FaultKind,
 }
 
@@ -35,6 +46,7 @@ pub struct Sensor {
 }
 
 impl Sensor {
+    /// A sensor with these faults whose noise is drawn from `seed`.
     pub fn new(faults: Vec<Fault>, seed: u64) -> Self {
         Self { faults, seed }
     }

@@ -13,13 +13,16 @@
 //! Chords between points of the graph of a concave function lie below it, so every polygonal
 //! boundary built here from exact boundary points is inside H_αβ: the cells are guaranteed.
 
+use super::frame::{Kind, PairFrame, MAX_NODES};
 use super::UncertainRect;
 use crate::geometry::{HalfPlane, Vec2};
 
 /// The directrix of a parabolic piece: the line through `point` with unit `direction`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Directrix {
+    /// A point of the line.
     pub point: Vec2,
+    /// Its unit direction.
     pub direction: Vec2,
 }
 
@@ -27,17 +30,31 @@ pub struct Directrix {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum BoundaryPiece {
     /// Part of the bisector of a vertex of R_α and a vertex of R_β.
-    Segment { a: Vec2, b: Vec2 },
+    Segment {
+        /// Start.
+        a: Vec2,
+        /// End.
+        b: Vec2,
+    },
     /// Part of the parabola of points equidistant from `focus` (a vertex of R_α) and `directrix`
     /// (the line of an edge of R_β), from `a` to `b`.
     Parabola {
+        /// The focus: a vertex of R_α.
         focus: Vec2,
+        /// The directrix: the line of an edge of R_β.
         directrix: Directrix,
+        /// Start.
         a: Vec2,
+        /// End.
         b: Vec2,
     },
     /// An unbounded bisector ray from `origin` along the unit `direction`.
-    Ray { origin: Vec2, direction: Vec2 },
+    Ray {
+        /// Where it starts (the outermost node).
+        origin: Vec2,
+        /// Its unit direction.
+        direction: Vec2,
+    },
 }
 
 impl BoundaryPiece {
@@ -71,53 +88,102 @@ impl BoundaryPiece {
     }
 }
 
+/// One piece of the boundary in the frame: an end ray from node `w = from` through `w = to`,
+/// or the piece between two consecutive nodes.
+#[derive(Debug, Clone, Copy)]
+enum FramePiece {
+    Ray { from: f64, to: f64 },
+    Span { wa: f64, wb: f64, kind: Kind },
+}
+
+/// The pieces of the boundary in order of increasing `w`: the left ray, the spans between
+/// consecutive nodes, the right ray. Both the exact boundary and the chords walk this.
+struct Pieces {
+    nodes: [f64; MAX_NODES],
+    n: usize,
+    ray: f64,
+    next: usize,
+}
+
+impl Pieces {
+    fn new(frame: &PairFrame) -> Self {
+        let mut nodes = [0.0; MAX_NODES];
+        let n = frame.nodes(&mut nodes);
+        let ray = frame.ray_length(&nodes[..n]);
+        Self {
+            nodes,
+            n,
+            ray,
+            next: 0,
+        }
+    }
+
+    fn next(&mut self, frame: &PairFrame) -> Option<FramePiece> {
+        let (k, n, nodes) = (self.next, self.n, &self.nodes);
+        self.next += 1;
+        Some(match k {
+            0 => FramePiece::Ray {
+                from: nodes[0],
+                to: nodes[0] - self.ray,
+            },
+            k if k < n => {
+                let (wa, wb) = (nodes[k - 1], nodes[k]);
+                FramePiece::Span {
+                    wa,
+                    wb,
+                    kind: frame.kind(0.5 * (wa + wb)),
+                }
+            }
+            k if k == n => FramePiece::Ray {
+                from: nodes[n - 1],
+                to: nodes[n - 1] + self.ray,
+            },
+            _ => return None,
+        })
+    }
+}
+
 /// The exact boundary of `H_αβ` as pieces ordered along it, starting and ending with a ray.
 /// `None` when the rectangles intersect (then `H_αβ` is empty).
 pub fn exact_boundary(alpha: &UncertainRect, beta: &UncertainRect) -> Option<Vec<BoundaryPiece>> {
-    let pair = Pair::new(alpha, beta)?;
-    let mut nodes = [0.0; MAX_NODES];
-    let n = pair.nodes(&mut nodes);
-    let nodes = &nodes[..n];
-    let mut pieces = Vec::with_capacity(n + 1);
-    let d = pair.ray_length(nodes);
-    let first = pair.point(nodes[0]);
-    let before = pair.point(nodes[0] - d);
-    pieces.push(BoundaryPiece::Ray {
-        origin: first,
-        direction: (before - first).normalize(),
-    });
-    for k in 0..n - 1 {
-        let (wa, wb) = (nodes[k], nodes[k + 1]);
-        let (a, b) = (pair.point(wa), pair.point(wb));
-        pieces.push(match pair.kind(0.5 * (wa + wb)) {
-            Kind::Straight => BoundaryPiece::Segment { a, b },
-            Kind::Parabola {
-                focus_uw,
-                directrix_along_w,
-                e,
-            } => {
-                let focus = pair.to_xy(focus_uw.0, focus_uw.1);
-                // a directrix `u = e` runs along w; a directrix `w = e` runs along u
-                let (point, direction) = if directrix_along_w {
-                    (pair.to_xy(e, 0.0), pair.to_xy(0.0, 1.0))
-                } else {
-                    (pair.to_xy(0.0, e), pair.to_xy(1.0, 0.0))
-                };
-                BoundaryPiece::Parabola {
-                    focus,
-                    directrix: Directrix { point, direction },
-                    a,
-                    b,
+    let frame = PairFrame::new(alpha, beta)?;
+    let mut walk = Pieces::new(&frame);
+    let mut pieces = Vec::with_capacity(walk.n + 1);
+    while let Some(piece) = walk.next(&frame) {
+        pieces.push(match piece {
+            FramePiece::Ray { from, to } => {
+                let origin = frame.point(from);
+                BoundaryPiece::Ray {
+                    origin,
+                    direction: (frame.point(to) - origin).normalize(),
+                }
+            }
+            FramePiece::Span { wa, wb, kind } => {
+                let (a, b) = (frame.point(wa), frame.point(wb));
+                match kind {
+                    Kind::Straight => BoundaryPiece::Segment { a, b },
+                    Kind::Parabola {
+                        focus_uw,
+                        directrix_along_w,
+                        e,
+                    } => {
+                        // a directrix `u = e` runs along w; a directrix `w = e` runs along u
+                        let (point, direction) = if directrix_along_w {
+                            (frame.to_xy(e, 0.0), frame.to_xy(0.0, 1.0))
+                        } else {
+                            (frame.to_xy(0.0, e), frame.to_xy(1.0, 0.0))
+                        };
+                        BoundaryPiece::Parabola {
+                            focus: frame.to_xy(focus_uw.0, focus_uw.1),
+                            directrix: Directrix { point, direction },
+                            a,
+                            b,
+                        }
+                    }
                 }
             }
         });
     }
-    let last = pair.point(nodes[n - 1]);
-    let after = pair.point(nodes[n - 1] + d);
-    pieces.push(BoundaryPiece::Ray {
-        origin: last,
-        direction: (after - last).normalize(),
-    });
     Some(pieces)
 }
 
@@ -131,46 +197,62 @@ pub(crate) fn inner_halfplanes(
     tolerance: Option<f64>,
     mut emit: impl FnMut(HalfPlane),
 ) -> bool {
-    let Some(pair) = Pair::new(alpha, beta) else {
+    let Some(frame) = PairFrame::new(alpha, beta) else {
         return false;
     };
-    let mut nodes = [0.0; MAX_NODES];
-    let n = pair.nodes(&mut nodes);
-    let nodes = &nodes[..n];
-    let d = pair.ray_length(nodes);
-    // the left ray
-    let mut prev = (nodes[0], pair.s(nodes[0]));
-    let start = (nodes[0] - d, pair.s(nodes[0] - d));
-    emit(pair.halfplane(start, prev));
+    let mut walk = Pieces::new(&frame);
+    // the start of the chord being built: every boundary point up to it has been covered
+    let mut prev = (0.0, 0.0);
     let mut run_open = false; // inside a run of arcs whose chord starts at `prev`
-    for k in 0..n - 1 {
-        let (wa, wb) = (nodes[k], nodes[k + 1]);
-        let kind = pair.kind(0.5 * (wa + wb));
-        let end = (wb, pair.s(wb));
-        match (kind, tolerance) {
-            (Kind::Straight, _) => {
+    while let Some(piece) = walk.next(&frame) {
+        match (piece, tolerance) {
+            (FramePiece::Ray { from, to }, _) if to < from => {
+                prev = frame.at(from);
+                emit(frame.halfplane(frame.at(to), prev));
+            }
+            (FramePiece::Ray { from, to }, _) => {
+                let last = frame.at(from);
+                if run_open {
+                    emit(frame.halfplane(prev, last));
+                }
+                emit(frame.halfplane(last, frame.at(to)));
+            }
+            (
+                FramePiece::Span {
+                    wa,
+                    wb,
+                    kind: Kind::Straight,
+                },
+                _,
+            ) => {
                 if run_open {
                     // close the pending chord at the start of this segment
-                    let here = (wa, pair.s(wa));
-                    emit(pair.halfplane(prev, here));
+                    let here = frame.at(wa);
+                    emit(frame.halfplane(prev, here));
                     prev = here;
                     run_open = false;
                 }
-                emit(pair.halfplane(prev, end));
+                let end = frame.at(wb);
+                emit(frame.halfplane(prev, end));
                 prev = end;
             }
-            (Kind::Parabola { .. }, None) => run_open = true,
+            (FramePiece::Span { .. }, None) => run_open = true,
             (
-                Kind::Parabola {
-                    focus_uw,
-                    directrix_along_w,
-                    e,
+                FramePiece::Span {
+                    wa,
+                    wb,
+                    kind:
+                        Kind::Parabola {
+                            focus_uw,
+                            directrix_along_w,
+                            e,
+                        },
                 },
                 Some(tol),
             ) => {
-                let start_pt = (wa, pair.s(wa));
-                pair.arc_chords(
-                    start_pt,
+                let end = frame.at(wb);
+                frame.arc_chords(
+                    frame.at(wa),
                     end,
                     focus_uw,
                     directrix_along_w,
@@ -182,312 +264,5 @@ pub(crate) fn inner_halfplanes(
             }
         }
     }
-    let last = (nodes[n - 1], pair.s(nodes[n - 1]));
-    if run_open {
-        emit(pair.halfplane(prev, last));
-    }
-    emit(pair.halfplane(last, (nodes[n - 1] + d, pair.s(nodes[n - 1] + d))));
     true
-}
-
-const MAX_NODES: usize = 16;
-
-#[derive(Debug, Clone, Copy)]
-enum Kind {
-    Straight,
-    /// Focus `(u, w)`; directrix `u = e` (runs along w) or `w = e` (runs along u).
-    Parabola {
-        focus_uw: (f64, f64),
-        directrix_along_w: bool,
-        e: f64,
-    },
-}
-
-/// A pair (α, β) in the separating frame `(u, w)`.
-struct Pair {
-    s: usize,
-    t: usize,
-    sigma: f64,
-    /// α: centre and half-extents in the frame.
-    cu: f64,
-    cw: f64,
-    au: f64,
-    aw: f64,
-    /// β: centre and half-extents in the frame.
-    du: f64,
-    dw: f64,
-    bu: f64,
-    bw: f64,
-    scale: f64,
-}
-
-impl Pair {
-    fn new(alpha: &UncertainRect, beta: &UncertainRect) -> Option<Self> {
-        let gap = |i: usize| {
-            (beta.center[i] - alpha.center[i]).abs() - alpha.half_extent[i] - beta.half_extent[i]
-        };
-        let (gx, gy) = (gap(0), gap(1));
-        if gx <= 0.0 && gy <= 0.0 {
-            return None;
-        }
-        let (s, t) = if gx >= gy { (0, 1) } else { (1, 0) };
-        let sigma = if beta.center[s] >= alpha.center[s] {
-            1.0
-        } else {
-            -1.0
-        };
-        let scale = [
-            alpha.center,
-            beta.center,
-            alpha.half_extent,
-            beta.half_extent,
-        ]
-        .iter()
-        .fold(1.0_f64, |m, v| m.max(v.x.abs()).max(v.y.abs()));
-        Some(Self {
-            s,
-            t,
-            sigma,
-            cu: sigma * alpha.center[s],
-            cw: alpha.center[t],
-            au: alpha.half_extent[s],
-            aw: alpha.half_extent[t],
-            du: sigma * beta.center[s],
-            dw: beta.center[t],
-            bu: beta.half_extent[s],
-            bw: beta.half_extent[t],
-            scale,
-        })
-    }
-
-    fn to_xy(&self, u: f64, w: f64) -> Vec2 {
-        let mut p = Vec2::zeros();
-        p[self.s] = self.sigma * u;
-        p[self.t] = w;
-        p
-    }
-
-    fn point(&self, w: f64) -> Vec2 {
-        self.to_xy(self.s(w), w)
-    }
-
-    /// The far and near squared distances' contributions along w: `far_w² − near_w²`.
-    #[inline]
-    fn k_w(&self, w: f64) -> f64 {
-        let far = (w - self.cw).abs() + self.aw;
-        let near = ((w - self.dw).abs() - self.bw).max(0.0);
-        far * far - near * near
-    }
-
-    /// The same along u.
-    #[inline]
-    fn k_u(&self, u: f64) -> f64 {
-        let far = (u - self.cu).abs() + self.au;
-        let near = ((u - self.du).abs() - self.bu).max(0.0);
-        far * far - near * near
-    }
-
-    /// The boundary `u = s(w)`: the root of the increasing `u -> f(u, w)`, in closed form on the
-    /// interval between the `u` lines where it lies.
-    #[inline]
-    fn s(&self, w: f64) -> f64 {
-        let k = self.k_w(w);
-        let (elo, ehi) = (self.du - self.bu, self.du + self.bu);
-        if self.k_u(self.cu) + k >= 0.0 {
-            linear_root(self.cu + self.au, elo, k)
-        } else if self.k_u(elo) + k >= 0.0 {
-            linear_root(self.cu - self.au, elo, k)
-        } else if self.k_u(ehi) + k >= 0.0 {
-            (self.cu - self.au) + (-k).max(0.0).sqrt()
-        } else {
-            linear_root(self.cu - self.au, ehi, k)
-        }
-    }
-
-    /// The nodes of the boundary, sorted and deduplicated, into `out`; returns their count (>= 1).
-    fn nodes(&self, out: &mut [f64; MAX_NODES]) -> usize {
-        let grid = sorted3(self.cw, self.dw - self.bw, self.dw + self.bw);
-        let mut n = 0;
-        for g in grid {
-            out[n] = g;
-            n += 1;
-        }
-        // where s(w) crosses each u line: roots of k_u(c) + k_w(w) = 0, piecewise in w
-        for c in [self.cu, self.du - self.bu, self.du + self.bu] {
-            let ku = self.k_u(c);
-            for j in 0..4 {
-                let lo = if j == 0 {
-                    f64::NEG_INFINITY
-                } else {
-                    grid[j - 1]
-                };
-                let hi = if j == 3 { f64::INFINITY } else { grid[j] };
-                let rep = match j {
-                    0 => grid[0] - 1.0,
-                    3 => grid[2] + 1.0,
-                    _ => 0.5 * (lo + hi),
-                };
-                let v = if rep >= self.cw {
-                    self.cw - self.aw
-                } else {
-                    self.cw + self.aw
-                };
-                let near_edge = if rep < self.dw - self.bw {
-                    Some(self.dw - self.bw)
-                } else if rep > self.dw + self.bw {
-                    Some(self.dw + self.bw)
-                } else {
-                    None
-                };
-                let mut push = |w: f64| {
-                    let slack = 1e-12 * self.scale;
-                    if w.is_finite() && w >= lo - slack && w <= hi + slack && n < MAX_NODES {
-                        out[n] = w;
-                        n += 1;
-                    }
-                };
-                match near_edge {
-                    Some(e) if (e - v).abs() > 1e-15 * self.scale => push(linear_root(v, e, ku)),
-                    Some(_) => {}
-                    None if ku <= 0.0 => {
-                        let r = (-ku).sqrt();
-                        push(v - r);
-                        push(v + r);
-                    }
-                    None => {}
-                }
-            }
-        }
-        let nodes = &mut out[..n];
-        nodes.sort_by(f64::total_cmp);
-        let tol = 1e-12 * self.scale;
-        let mut m = 1;
-        for i in 1..n {
-            if nodes[i] - nodes[m - 1] > tol {
-                nodes[m] = nodes[i];
-                m += 1;
-            }
-        }
-        m
-    }
-
-    /// A length for the end rays: beyond every node, the boundary is straight.
-    fn ray_length(&self, nodes: &[f64]) -> f64 {
-        (nodes[nodes.len() - 1] - nodes[0]).max(self.scale)
-    }
-
-    /// The kind of the piece through `(s(w), w)`, w strictly between two nodes.
-    fn kind(&self, w: f64) -> Kind {
-        let u = self.s(w);
-        let (elo, ehi) = (self.du - self.bu, self.du + self.bu);
-        let near_u = if u < elo {
-            Some(elo)
-        } else if u > ehi {
-            Some(ehi)
-        } else {
-            None
-        };
-        let near_w = if w < self.dw - self.bw {
-            Some(self.dw - self.bw)
-        } else if w > self.dw + self.bw {
-            Some(self.dw + self.bw)
-        } else {
-            None
-        };
-        let vu = if u >= self.cu {
-            self.cu - self.au
-        } else {
-            self.cu + self.au
-        };
-        let vw = if w >= self.cw {
-            self.cw - self.aw
-        } else {
-            self.cw + self.aw
-        };
-        match (near_u, near_w) {
-            (Some(e), None) => Kind::Parabola {
-                focus_uw: (vu, vw),
-                directrix_along_w: true,
-                e,
-            },
-            (None, Some(e)) => Kind::Parabola {
-                focus_uw: (vu, vw),
-                directrix_along_w: false,
-                e,
-            },
-            _ => Kind::Straight,
-        }
-    }
-
-    /// `{ u <= line through a and b }` with `a.w < b.w`, points given as `(w, u)`, in xy.
-    fn halfplane(&self, a: (f64, f64), b: (f64, f64)) -> HalfPlane {
-        let (dw, du) = (b.0 - a.0, b.1 - a.1);
-        // (u - u_a) dw - (w - w_a) du <= 0
-        let mut normal = Vec2::zeros();
-        normal[self.s] = self.sigma * dw;
-        normal[self.t] = -du;
-        let offset = dw * a.1 - du * a.0;
-        let len = normal.norm();
-        HalfPlane {
-            normal: normal / len,
-            offset: offset / len,
-        }
-    }
-
-    /// Chords of the arc from `a` to `b` (as `(w, u)`) whose gap to the arc is at most `tol`.
-    /// The arc is `u = (e+v_u)/2 − (w−v_w)² / (2(e−v_u))` (directrix along w) or
-    /// `w = (e+v_w)/2 − (u−v_u)² / (2(e−v_w))`: a chord over a parameter interval Δ is at most
-    /// `Δ² / (8|e − v|)` away from the arc, measured along the other axis (an upper bound of the
-    /// Euclidean gap).
-    #[allow(clippy::too_many_arguments)]
-    fn arc_chords(
-        &self,
-        a: (f64, f64),
-        b: (f64, f64),
-        focus: (f64, f64),
-        directrix_along_w: bool,
-        e: f64,
-        tol: f64,
-        emit: &mut impl FnMut(HalfPlane),
-    ) {
-        let (vu, vw) = focus;
-        let (p0, p1, h) = if directrix_along_w {
-            (a.0, b.0, e - vu)
-        } else {
-            (a.1, b.1, e - vw)
-        };
-        let pieces = ((p1 - p0).abs() / (8.0 * h.abs() * tol).sqrt()).ceil();
-        let pieces = if pieces.is_finite() {
-            (pieces as usize).clamp(1, 1 << 16)
-        } else {
-            1
-        };
-        let mut prev = a;
-        for i in 1..=pieces {
-            let next = if i == pieces {
-                b
-            } else {
-                let p = p0 + (p1 - p0) * i as f64 / pieces as f64;
-                if directrix_along_w {
-                    (p, 0.5 * (e + vu) - (p - vw) * (p - vw) / (2.0 * h))
-                } else {
-                    (0.5 * (e + vw) - (p - vu) * (p - vu) / (2.0 * h), p)
-                }
-            };
-            emit(self.halfplane(prev, next));
-            prev = next;
-        }
-    }
-}
-
-/// The root of `(x − v)² − (x − e)² + k = 0`, i.e. `x = (e + v)/2 − k / (2(e − v))`.
-#[inline]
-fn linear_root(v: f64, e: f64, k: f64) -> f64 {
-    0.5 * (e + v) - k / (2.0 * (e - v))
-}
-
-fn sorted3(a: f64, b: f64, c: f64) -> [f64; 3] {
-    let mut v = [a, b, c];
-    v.sort_by(f64::total_cmp);
-    v
 }

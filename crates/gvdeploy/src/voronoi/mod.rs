@@ -9,7 +9,7 @@
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
 //! use gvdeploy::voronoi::{exact_boundary, guaranteed_cell, CellApproximation, UncertainRect};
 //!
-//! let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0));
+//! let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(5.0, 5.0)).unwrap();
 //! let me = UncertainRect::new(Vec2::new(-2.0, -1.0), Vec2::new(0.2, 0.2)).unwrap();
 //! let other = UncertainRect::new(Vec2::new(2.0, 1.0), Vec2::new(0.2, 0.3)).unwrap();
 //! let paper = guaranteed_cell(&w, &me, &[other], CellApproximation::PaperChords);
@@ -22,6 +22,7 @@
 
 mod boundary;
 mod cell;
+mod frame;
 mod rect;
 
 pub use boundary::{exact_boundary, BoundaryPiece, Directrix};

@@ -1,37 +1,55 @@
-use crate::geometry::{ConvexPolygon, Vec2};
-use crate::Error;
+//! The uncertain rectangle of an agent and its distance functions.
+
+use crate::geometry::{ConvexPolygon, GeometryError, Vec2};
 
 /// The uncertain rectangle `R_α = {c} ⊕ { r : |r_x| <= a_x, |r_y| <= a_y }` of an agent, (3):
-/// centre `c` (the broadcast nominal position) and half-extents `a >= 0` (the sensor's bias bound).
+/// centre `c` (the broadcast nominal position) and half-extents `a >= 0` (the sensor's bias
+/// bound). The fields are private: every rectangle is finite with non-negative half-extents.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UncertainRect {
-    pub center: Vec2,
-    pub half_extent: Vec2,
+    center: Vec2,
+    half_extent: Vec2,
 }
 
 impl UncertainRect {
     /// A rectangle; non-finite values and negative half-extents are errors.
-    pub fn new(center: Vec2, half_extent: Vec2) -> Result<Self, Error> {
-        for &value in center.iter().chain(half_extent.iter()) {
-            if !value.is_finite() {
-                return Err(Error::NotFinite {
-                    what: "rectangle".into(),
-                    value,
-                });
-            }
+    pub fn new(center: Vec2, half_extent: Vec2) -> Result<Self, GeometryError> {
+        if let Some(&value) = center
+            .iter()
+            .chain(half_extent.iter())
+            .find(|v| !v.is_finite())
+        {
+            return Err(GeometryError::NotFinite { value });
         }
-        for &value in half_extent.iter() {
-            if value < 0.0 {
-                return Err(Error::NegativeHalfExtent {
-                    what: "rectangle".into(),
-                    value,
-                });
-            }
+        if let Some(&value) = half_extent.iter().find(|v| **v < 0.0) {
+            return Err(GeometryError::NegativeHalfExtent { value });
         }
         Ok(Self {
             center,
             half_extent,
         })
+    }
+
+    /// A rectangle from data the caller has checked (a designed half-extent, a finite nominal).
+    #[inline]
+    pub(crate) fn new_unchecked(center: Vec2, half_extent: Vec2) -> Self {
+        debug_assert!(Self::new(center, half_extent).is_ok());
+        Self {
+            center,
+            half_extent,
+        }
+    }
+
+    /// The centre `c`: the broadcast nominal position.
+    #[inline]
+    pub fn center(&self) -> Vec2 {
+        self.center
+    }
+
+    /// The half-extents `a >= 0`.
+    #[inline]
+    pub fn half_extent(&self) -> Vec2 {
+        self.half_extent
     }
 
     /// `max_{y ∈ R} |p - y|²`, (9).
@@ -66,6 +84,9 @@ impl UncertainRect {
 
     /// The rectangle as a polygon.
     pub fn polygon(&self) -> ConvexPolygon {
-        ConvexPolygon::centered_box(self.center, self.half_extent)
+        ConvexPolygon::box_unchecked(
+            self.center - self.half_extent,
+            self.center + self.half_extent,
+        )
     }
 }

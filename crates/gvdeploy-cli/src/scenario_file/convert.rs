@@ -1,0 +1,315 @@
+//! TOML → [`Scenario`], section by section. Only what the file format itself decides is checked
+//! here (names of choices, integers that must fit, the fleet's count against its list, a fault's
+//! required keys); every rule of the scenario is the library's, in `Scenario::validate`.
+
+use super::keys::KeyLines;
+use super::schema::{
+    ControllerToml, FaultToml, FileToml, FleetToml, OutputToml, PlantToml, QuadrotorToml,
+};
+use super::{OutputSpec, ScenarioFile};
+use anyhow::Result;
+use gvdeploy::design::DesignParams;
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::plant::QuadrotorParams;
+use gvdeploy::qp::QpSolverKind;
+use gvdeploy::sim::{AgentSpec, Fault, FaultKind, PlantModel, Scenario};
+use gvdeploy::voronoi::CellApproximation;
+use nalgebra::Matrix2;
+use std::path::PathBuf;
+use toml::Spanned;
+
+/// Most agents a file may declare.
+pub const MAX_AGENTS: i64 = 1000;
+
+/// The scenario of a parsed file; `keys` learns where each key stands.
+pub fn build(raw: FileToml, keys: &mut KeyLines) -> Result<ScenarioFile> {
+    let mut file = ScenarioFile::paper();
+    let sc = &mut file.scenario;
+    if let Some(d) = raw.duration {
+        sc.duration = keys.take("duration", d);
+    }
+    if let Some(s) = raw.seed {
+        let s = keys.take("seed", s);
+        sc.seed = u64::try_from(s).map_err(|_| {
+            keys.err(
+                "seed",
+                format!("{s} is out of range; allowed: an integer >= 0"),
+            )
+        })?;
+    }
+    if let Some(w) = raw.workspace {
+        let pts: Vec<Vec2> = keys
+            .take("workspace.vertices", w.vertices)
+            .iter()
+            .map(|p| Vec2::new(p[0], p[1]))
+            .collect();
+        sc.workspace = ConvexPolygon::from_boundary(&pts)
+            .map_err(|e| keys.err("workspace.vertices", super::explain::geometry(&e)))?;
+    }
+    controller(raw.controller.unwrap_or_default(), sc, keys)?;
+    let listed = raw.agents.unwrap_or_default();
+    fleet(raw.fleet.unwrap_or_default(), listed, sc, keys)?;
+    sc.faults = raw
+        .faults
+        .unwrap_or_default()
+        .into_iter()
+        .enumerate()
+        .map(|(k, f)| fault(k, f, sc, keys))
+        .collect::<Result<_>>()?;
+    plant(raw.plant.unwrap_or_default(), &mut file, keys)?;
+    if let Some(o) = raw.output {
+        file.output = output(o, keys)?;
+    }
+    Ok(file)
+}
+
+fn matrix(m: [[f64; 2]; 2]) -> Matrix2<f64> {
+    Matrix2::new(m[0][0], m[0][1], m[1][0], m[1][1])
+}
+
+fn vec2(v: [f64; 2]) -> Vec2 {
+    Vec2::new(v[0], v[1])
+}
+
+/// The value named `name` among `options`, or an error listing them.
+fn choice<T: Copy>(
+    keys: &KeyLines,
+    key: &str,
+    name: &str,
+    what: &str,
+    options: &[(&str, T)],
+) -> Result<T> {
+    options
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|&(_, v)| v)
+        .ok_or_else(|| {
+            let allowed: Vec<String> = options.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+            let name = crate::text::printable(name);
+            let msg = format!(
+                "\"{name}\" is not a {what}; allowed: {}",
+                allowed.join(", ")
+            );
+            keys.err(key, msg)
+        })
+}
+
+fn controller(ct: ControllerToml, sc: &mut Scenario, keys: &mut KeyLines) -> Result<()> {
+    let (tube, agent) = (&mut sc.controller.tube, &mut sc.controller.agent);
+    let mpc = &mut agent.mpc;
+    let mut set = |key: &str, v: Option<Spanned<f64>>, slot: &mut f64| {
+        if let Some(v) = v {
+            *slot = keys.take(&format!("controller.{key}"), v);
+        }
+    };
+    set("Ts", ct.ts, &mut tube.ts);
+    set(
+        "terminal_lambda",
+        ct.terminal_lambda,
+        &mut mpc.terminal_lambda,
+    );
+    set(
+        "objective_rate",
+        ct.objective_rate,
+        &mut agent.objective_rate,
+    );
+    set("gain_lambda", ct.gain_lambda, &mut tube.gain_lambda);
+    set("gain_rho", ct.gain_rho, &mut tube.gain_rho);
+    set("rpi_epsilon", ct.rpi_epsilon, &mut tube.rpi_epsilon);
+    if let Some(h) = ct.horizon {
+        let h = keys.take("controller.horizon", h);
+        mpc.horizon = usize::try_from(h).map_err(|_| {
+            keys.err(
+                "controller.horizon",
+                format!("{h} is out of range; allowed: an integer from 1 to 50"),
+            )
+        })?;
+    }
+    let mut set_matrix = |key: &str, v: Option<Spanned<[[f64; 2]; 2]>>, slot: &mut Matrix2<f64>| {
+        if let Some(v) = v {
+            *slot = matrix(keys.take(&format!("controller.{key}"), v));
+        }
+    };
+    set_matrix("Q", ct.q, &mut mpc.q);
+    set_matrix("R", ct.r, &mut mpc.r);
+    set_matrix("L", ct.l, &mut tube.l);
+    if let Some(v) = ct.v_max {
+        tube.v_max = vec2(keys.take("controller.v_max", v));
+    }
+    if let Some(s) = ct.qp_solver {
+        let s = keys.take("controller.qp_solver", s);
+        let options = [
+            ("active-set", QpSolverKind::ActiveSet),
+            ("clarabel", QpSolverKind::Clarabel),
+        ];
+        mpc.solver = choice(keys, "controller.qp_solver", &s, "solver", &options)?;
+    }
+    if let Some(t) = ct.chord_tolerance {
+        let t = keys.take("controller.chord_tolerance", t);
+        agent.approximation = CellApproximation::Tolerance(t);
+    }
+    Ok(())
+}
+
+fn fleet(
+    fleet: FleetToml,
+    listed: Vec<Spanned<super::schema::AgentToml>>,
+    sc: &mut Scenario,
+    keys: &mut KeyLines,
+) -> Result<()> {
+    let default_half = match fleet.half_extent {
+        Some(h) => vec2(keys.take("fleet.half_extent", h)),
+        None => DesignParams::paper().half_extent,
+    };
+    let count = match fleet.count {
+        Some(n) => {
+            let n = keys.take("fleet.count", n);
+            if !(1..=MAX_AGENTS).contains(&n) {
+                let msg = format!("{n} is out of range; allowed: 1 to {MAX_AGENTS} agents");
+                return Err(keys.err("fleet.count", msg));
+            }
+            if (n as usize) < listed.len() {
+                let msg = format!("{n} is fewer than the {} [[agents]] listed", listed.len());
+                return Err(keys.err("fleet.count", msg));
+            }
+            n as usize
+        }
+        None if listed.is_empty() => Scenario::paper().agents.len(),
+        None => listed.len(),
+    };
+    let mut listed = listed.into_iter();
+    sc.agents = (0..count)
+        .map(|i| {
+            let key = format!("agents[{}]", i + 1);
+            let a = listed
+                .next()
+                .map(|a| keys.take(&key, a))
+                .unwrap_or_default();
+            AgentSpec {
+                initial: a
+                    .initial
+                    .map(|x| vec2(keys.take(&format!("{key}.initial"), x))),
+                half_extent: a.half_extent.map_or(default_half, |h| {
+                    vec2(keys.take(&format!("{key}.half_extent"), h))
+                }),
+            }
+        })
+        .collect();
+    Ok(())
+}
+
+fn fault(k: usize, f: Spanned<FaultToml>, sc: &Scenario, keys: &mut KeyLines) -> Result<Fault> {
+    let key = format!("faults[{}]", k + 1);
+    let ft = keys.take(&key, f);
+    let count = sc.agents.len();
+    let agent = keys.take(&format!("{key}.agent"), ft.agent);
+    if agent < 1 {
+        let msg = format!("{agent} is not an agent; allowed: 1 to {count}");
+        return Err(keys.err(&format!("{key}.agent"), msg));
+    }
+    let agent = usize::try_from(agent - 1).unwrap_or(usize::MAX);
+    let r0 = sc
+        .agents
+        .get(agent)
+        .map_or(Vec2::zeros(), |a| a.half_extent);
+    let start = keys.take(&format!("{key}.start"), ft.start);
+    let kind = keys.take(&format!("{key}.kind"), ft.kind);
+    let mut take = |name: &str, v: Option<Spanned<[f64; 2]>>| {
+        v.map(|v| vec2(keys.take(&format!("{key}.{name}"), v)))
+    };
+    let (bias, rate) = (take("bias", ft.bias), take("rate", ft.rate));
+    let (limit, noise) = (take("limit", ft.limit), take("half_extent", ft.half_extent));
+    let need = |name: &str, v: Option<Vec2>| {
+        v.ok_or_else(|| keys.err(&key, format!("kind \"{kind}\" needs `{name}`")))
+    };
+    let kind = match kind.as_str() {
+        "constant_bias" => FaultKind::ConstantBias(need("bias", bias)?),
+        "drift" => FaultKind::Drift {
+            rate: need("rate", rate)?,
+            limit: limit.unwrap_or(r0),
+        },
+        "noise" => FaultKind::UniformNoise {
+            half_extent: noise.unwrap_or(r0),
+        },
+        other => {
+            let other = crate::text::printable(other);
+            let msg = format!(
+                "\"{other}\" is not a fault kind; allowed: \"constant_bias\", \"drift\", \"noise\""
+            );
+            return Err(keys.err(&format!("{key}.kind"), msg));
+        }
+    };
+    Ok(Fault { agent, start, kind })
+}
+
+fn plant(p: PlantToml, file: &mut ScenarioFile, keys: &mut KeyLines) -> Result<()> {
+    if let Some(q) = p.quadrotor {
+        quadrotor(q, &mut file.quadrotor, keys);
+    }
+    let kind = match p.kind {
+        Some(k) => {
+            let k = keys.take("plant.kind", k);
+            let options = [("quadrotor", true), ("integrator", false)];
+            choice(keys, "plant.kind", &k, "plant", &options)?
+        }
+        None => true,
+    };
+    file.scenario.plant = if kind {
+        PlantModel::Quadrotor(file.quadrotor.clone())
+    } else {
+        PlantModel::PointMass
+    };
+    Ok(())
+}
+
+fn quadrotor(q: QuadrotorToml, qp: &mut QuadrotorParams, keys: &mut KeyLines) {
+    let mut set = |key: &str, v: Option<Spanned<f64>>, slot: &mut f64| {
+        if let Some(v) = v {
+            *slot = keys.take(&format!("plant.quadrotor.{key}"), v);
+        }
+    };
+    set("mass", q.mass, &mut qp.mass);
+    set("motor_gain", q.motor_gain, &mut qp.motor_gain);
+    set("moment_coeff", q.moment_coeff, &mut qp.moment_coeff);
+    set("arm", q.arm, &mut qp.arm);
+    set("gravity", q.gravity, &mut qp.gravity);
+    set("altitude", q.altitude, &mut qp.altitude);
+    set("r_z", q.r_z, &mut qp.r_z);
+    set("r_yaw", q.r_yaw, &mut qp.r_yaw);
+    set("r_tilt", q.r_tilt, &mut qp.r_tilt);
+    if let Some(v) = q.inertia {
+        qp.inertia = keys.take("plant.quadrotor.inertia", v);
+    }
+    if let Some(v) = q.q_z {
+        qp.q_z = keys.take("plant.quadrotor.q_z", v);
+    }
+    if let Some(v) = q.q_yaw {
+        qp.q_yaw = keys.take("plant.quadrotor.q_yaw", v);
+    }
+    if let Some(v) = q.q_tilt {
+        qp.q_tilt = keys.take("plant.quadrotor.q_tilt", v);
+    }
+}
+
+fn output(o: OutputToml, keys: &mut KeyLines) -> Result<OutputSpec> {
+    let mut out = OutputSpec::default();
+    if let Some(d) = o.directory {
+        out.directory = PathBuf::from(keys.take("output.directory", d));
+    }
+    let mut flag = |key: &str, v: Option<Spanned<bool>>| {
+        v.map_or(true, |v| keys.take(&format!("output.{key}"), v))
+    };
+    out.steps = flag("steps", o.steps);
+    out.trajectory = flag("trajectory", o.trajectory);
+    out.figures = flag("figures", o.figures);
+    if let Some(d) = o.decimation {
+        let d = keys.take("output.decimation", d);
+        out.decimation = usize::try_from(d).ok().filter(|&d| d >= 1).ok_or_else(|| {
+            keys.err(
+                "output.decimation",
+                format!("{d} is out of range; allowed: an integer >= 1"),
+            )
+        })?;
+    }
+    Ok(out)
+}

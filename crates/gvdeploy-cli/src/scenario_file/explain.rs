@@ -1,0 +1,75 @@
+//! The library's typed errors as the command line shows them: one line naming the file, the key
+//! and its line, what is wrong and what is allowed, with agents counted from 1.
+
+use super::keys::KeyLines;
+use gvdeploy::design::DesignError;
+use gvdeploy::geometry::GeometryError;
+use gvdeploy::sim::{Invalid, ScenarioError, INITIAL_HINT};
+
+/// A scenario error as one line.
+pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Error {
+    let name = keys.name();
+    match e {
+        ScenarioError::Invalid { param, reason } => keys.err(&keys.key_of(*param), invalid(reason)),
+        ScenarioError::Design { agent, source } => {
+            let what = format!("agent {}: {source}", agent + 1);
+            match source {
+                DesignError::LmiInfeasible { .. } if keys.line("controller.gain_rho").is_some() => {
+                    keys.err("controller.gain_rho", what)
+                }
+                _ => anyhow::anyhow!("{name}: {what}"),
+            }
+        }
+        ScenarioError::InfeasibleStart { agent: Some(i) } => keys.err(
+            &format!("agents[{}].initial", i + 1),
+            format!("infeasible start for agent {}: {INITIAL_HINT}", i + 1),
+        ),
+        ScenarioError::InfeasibleStart { agent: None } => anyhow::anyhow!(
+            "{name}: no random feasible start found for {agents} agents; give initial positions, shrink the rectangles or enlarge the workspace"
+        ),
+        ScenarioError::Agent { agent, source } => {
+            anyhow::anyhow!("{name}: agent {}: {source}", agent + 1)
+        }
+        ScenarioError::InnerLoops(source) => keys.err(
+            "plant.quadrotor",
+            format!("the inner loops cannot be designed: {source}"),
+        ),
+        other => anyhow::anyhow!("{name}: {other}"),
+    }
+}
+
+/// What is wrong with a value, agents counted from 1.
+fn invalid(reason: &Invalid) -> String {
+    match *reason {
+        Invalid::NotAnAgent { agent, count } => {
+            format!("{} is not an agent; allowed: 1 to {count}", agent + 1)
+        }
+        Invalid::ExceedsRectangle {
+            value,
+            agent,
+            bound,
+        } => format!(
+            "[{}, {}] exceeds agent {}'s rectangle R0 = ±[{}, {}]; the guarantees assume |r| <= R0",
+            value[0],
+            value[1],
+            agent + 1,
+            bound[0],
+            bound[1]
+        ),
+        ref other => other.to_string(),
+    }
+}
+
+/// A workspace's geometry error, vertices counted from 1.
+pub fn geometry(e: &GeometryError) -> String {
+    match e {
+        GeometryError::NonConvex { index } => format!(
+            "the workspace is not convex: vertex {} lies inside the hull of the others; give the vertices of a convex polygon",
+            index + 1
+        ),
+        GeometryError::DegeneratePolygon { vertices } => format!(
+            "the workspace is degenerate: it needs at least 3 non-collinear vertices (got {vertices} distinct)"
+        ),
+        other => format!("the workspace: {other}"),
+    }
+}

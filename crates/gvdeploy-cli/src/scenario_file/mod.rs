@@ -1,0 +1,122 @@
+//! The TOML scenario format: every number the paper fixes is a field, with the paper's value as
+//! default, so a file holds only what differs. The file is read into the library's
+//! [`Scenario`]; the library validates it, and its typed errors are shown with the file, the key
+//! and its line.
+
+mod convert;
+mod explain;
+mod keys;
+mod schema;
+#[cfg(test)]
+mod tests;
+
+use crate::text::printable;
+use anyhow::{anyhow, Result};
+use gvdeploy::plant::QuadrotorParams;
+use gvdeploy::sim::{FleetPlan, Scenario, ScenarioError};
+use keys::KeyLines;
+use schema::FileToml;
+use std::path::{Path, PathBuf};
+
+/// A parsed scenario file.
+#[derive(Debug, Clone)]
+pub struct ScenarioFile {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The quadrotor parameters the file declares (used when `--plant quadrotor` overrides an
+    /// integrator file, too).
+    pub quadrotor: QuadrotorParams,
+    /// The outputs of a run.
+    pub output: OutputSpec,
+    /// Where each key stands, to place the library's errors.
+    keys: KeyLines,
+}
+
+/// Which outputs a run writes, and where.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputSpec {
+    /// The directory.
+    pub directory: PathBuf,
+    /// `steps.jsonl`.
+    pub steps: bool,
+    /// `trajectory.csv` (quadrotors).
+    pub trajectory: bool,
+    /// The figures.
+    pub figures: bool,
+    /// Every how many 1 ms samples a trajectory row is written.
+    pub decimation: usize,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            directory: PathBuf::from("out"),
+            steps: true,
+            trajectory: true,
+            figures: true,
+            decimation: 1,
+        }
+    }
+}
+
+impl ScenarioFile {
+    /// The paper's scenario, as `gvdeploy run` with no file runs it.
+    pub fn paper() -> Self {
+        Self {
+            scenario: Scenario::paper(),
+            quadrotor: QuadrotorParams::default(),
+            output: OutputSpec::default(),
+            keys: KeyLines::default(),
+        }
+    }
+
+    /// Validates the scenario in the library; its error as one line naming the file and key.
+    pub fn validate(&self) -> Result<FleetPlan> {
+        self.scenario.validate().map_err(|e| self.explain(&e))
+    }
+
+    /// A library error about this scenario as a one-line message.
+    pub fn explain(&self, e: &ScenarioError) -> anyhow::Error {
+        if self.keys.name().is_empty() {
+            return anyhow!("{e}");
+        }
+        explain::scenario(e, &self.keys, self.scenario.agents.len())
+    }
+}
+
+/// Reads a scenario file.
+pub fn load(path: &Path) -> Result<ScenarioFile> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
+    parse(&text, &path.display().to_string())
+}
+
+/// Parses scenario text; `name` is the file name for the messages. The scenario is not yet
+/// validated: [`ScenarioFile::validate`] does that.
+pub fn parse(text: &str, name: &str) -> Result<ScenarioFile> {
+    let mut keys = KeyLines::new(name, text);
+    let raw: FileToml = toml::from_str(text).map_err(|e| toml_error(e, &keys))?;
+    let mut file = convert::build(raw, &mut keys)?;
+    file.keys = keys;
+    Ok(file)
+}
+
+/// A TOML error as one line: the line of its span, the dotted key toml names, its message.
+fn toml_error(mut e: toml::de::Error, keys: &KeyLines) -> anyhow::Error {
+    let line = e.span().map(|s| keys.line_of(s.start));
+    let msg = printable(&e.message().replace('\n', " "));
+    // without the input, toml's own rendering names the key path on a line `in `a.b``
+    e.set_input(None);
+    let rendered = e.to_string();
+    let key = rendered
+        .lines()
+        .find_map(|l| l.strip_prefix("in `").and_then(|k| k.strip_suffix('`')))
+        .map(printable);
+    let name = keys.name();
+    match (line, key) {
+        (Some(l), Some(k)) => anyhow!("{name}:{l}: {k}: {msg}"),
+        (Some(l), None) => anyhow!("{name}:{l}: {msg}"),
+        (None, Some(k)) => anyhow!("{name}: {k}: {msg}"),
+        (None, None) => anyhow!("{name}: {msg}"),
+    }
+}

@@ -1,0 +1,136 @@
+//! Scenario parsing without a process: the paper's file is the paper's scenario, keys are
+//! placed on their lines, and the library's errors come back naming the file's keys.
+
+use super::*;
+use gvdeploy::sim::{FaultKind, Param, PlantModel};
+
+const PAPER: &str = include_str!("../../../../examples/paper.toml");
+
+#[test]
+fn the_papers_file_is_the_papers_scenario() {
+    let file = parse(PAPER, "paper.toml").unwrap();
+    assert_eq!(file.scenario, Scenario::paper());
+    assert_eq!(file.output, OutputSpec::default());
+}
+
+#[test]
+fn keys_are_placed_on_their_lines() {
+    let text = "seed = 3\n\n[controller]\nhorizon = 7\n[[agents]]\nhalf_extent = [0.1, 0.1]\n[[agents]]\ninitial = [1.0, 2.0]\n";
+    let file = parse(text, "s.toml").unwrap();
+    assert_eq!(file.keys.line("seed"), Some(1));
+    assert_eq!(file.keys.line("controller.horizon"), Some(4));
+    assert_eq!(file.keys.line("agents[1].half_extent"), Some(6));
+    assert_eq!(file.keys.line("agents[2].initial"), Some(8));
+    assert_eq!(file.scenario.controller.agent.mpc.horizon, 7);
+    assert_eq!(file.scenario.agents.len(), 2);
+    // agent 2 takes the fleet's (the paper's) rectangle; its key is the fleet's
+    assert_eq!(
+        file.keys.key_of(Param::HalfExtent { agent: 1 }),
+        "fleet.half_extent"
+    );
+    assert_eq!(
+        file.keys.key_of(Param::HalfExtent { agent: 0 }),
+        "agents[1].half_extent"
+    );
+}
+
+#[test]
+fn sections_convert_to_the_library_types() {
+    let text = r#"
+[plant]
+kind = "integrator"
+[fleet]
+count = 3
+half_extent = [0.1, 0.2]
+[[faults]]
+agent = 2
+start = 1.5
+kind = "drift"
+rate = [0.01, 0.0]
+[controller]
+chord_tolerance = 0.01
+"#;
+    let file = parse(text, "s.toml").unwrap();
+    let sc = &file.scenario;
+    assert_eq!(sc.plant, PlantModel::PointMass);
+    assert_eq!(sc.agents.len(), 3);
+    assert_eq!(sc.faults[0].agent, 1);
+    assert_eq!(
+        sc.faults[0].kind,
+        FaultKind::Drift {
+            rate: gvdeploy::geometry::Vec2::new(0.01, 0.0),
+            limit: gvdeploy::geometry::Vec2::new(0.1, 0.2)
+        }
+    );
+}
+
+/// (text, the error line must contain) for errors found before any design runs.
+const BAD: &[(&str, &str)] = &[
+    (
+        "[controller]\nTs = 0.0",
+        "s.toml:2: controller.Ts: 0 is out of range; allowed: a finite number > 0",
+    ),
+    (
+        "\n[controller]\nhorizon = 0",
+        "s.toml:3: controller.horizon: 0 is out of range",
+    ),
+    (
+        "[fleet]\nhalf_extent = [-0.1, 0.2]",
+        "s.toml:2: fleet.half_extent: [-0.1, 0.2] is out of range",
+    ),
+    (
+        "[[agents]]\ninitial = [9.0, 0.0]",
+        "s.toml:2: agents[1].initial: [9, 0] is outside the workspace",
+    ),
+    (
+        "[[faults]]\nagent = 9\nstart = 1.0\nkind = \"noise\"",
+        "s.toml:2: faults[1].agent: 9 is not an agent; allowed: 1 to 4",
+    ),
+    (
+        "[[faults]]\nagent = 1\nstart = 1.0\nkind = \"constant_bias\"\nbias = [0.5, 0.0]",
+        "s.toml:5: faults[1].bias: [0.5, 0] exceeds agent 1's rectangle",
+    ),
+    (
+        "[controller]\nL = [[2.5, 0.0], [0.0, 1.0]]",
+        "s.toml:2: controller.L: I − L must be Schur stable",
+    ),
+    (
+        "duration = 0.1",
+        "s.toml:1: duration: 0.1 s is shorter than one control period Ts = 0.2 s",
+    ),
+    (
+        "[plant.quadrotor]\nmass = 10.0",
+        "s.toml:2: plant.quadrotor.mass: hover needs duty cycles of 2.044 > 1",
+    ),
+    (
+        "[controller]\nR = [[0.0, 0.0], [0.0, 1.0]]",
+        "s.toml:2: controller.R: must be positive definite",
+    ),
+];
+
+#[test]
+fn library_errors_name_the_files_keys() {
+    for (text, want) in BAD {
+        let file = parse(text, "s.toml").unwrap();
+        let err = file.validate().unwrap_err().to_string();
+        assert!(err.contains(want), "`{text}`: {err}");
+        assert_eq!(err.lines().count(), 1);
+    }
+}
+
+#[test]
+fn toml_errors_are_one_line_with_the_key() {
+    let err = parse("[controller]\nhorizon = \"five\"", "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("s.toml:2: controller.horizon: "), "{err}");
+    let err = parse("durration = 3.0\n", "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("unknown field `durration`"), "{err}");
+    let err = parse("[plant]\nkind = \"bl\u{7}imp\"", "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(!err.chars().any(|c| c.is_control()), "{err:?}");
+    assert_eq!(err.lines().count(), 1);
+}

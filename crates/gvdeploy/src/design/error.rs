@@ -1,0 +1,179 @@
+//! Errors of the design layer: the Riccati equation, the invariant sets, the gain LMIs and the
+//! tightened sets.
+
+use crate::geometry::GeometryError;
+use thiserror::Error;
+
+/// A design parameter, named as in [`DesignParams`](super::DesignParams).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum DesignParam {
+    /// The sampling period `Ts`.
+    Ts,
+    /// The velocity bound `v_max` (either axis).
+    VMax,
+    /// The half-extents of `R0` (either axis).
+    HalfExtent,
+    /// The contraction rate `λ` of the gain LMIs.
+    GainLambda,
+    /// The input share `ρ` of the gain LMIs.
+    GainRho,
+    /// The accuracy `ε` of the invariant-set approximations.
+    RpiEpsilon,
+    /// The workspace `W`.
+    Workspace,
+}
+
+impl std::fmt::Display for DesignParam {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            DesignParam::Ts => "Ts",
+            DesignParam::VMax => "v_max",
+            DesignParam::HalfExtent => "half_extent",
+            DesignParam::GainLambda => "gain_lambda",
+            DesignParam::GainRho => "gain_rho",
+            DesignParam::RpiEpsilon => "rpi_epsilon",
+            DesignParam::Workspace => "workspace",
+        })
+    }
+}
+
+/// A set that the tube tightens and that must keep an interior.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum TightenedSet {
+    /// The nominal input set `U ⊖ K S`.
+    Input,
+    /// The nominal workspace `W ⊖ (S̃ ⊕ S)`.
+    Workspace,
+}
+
+/// Why a tube could not be designed.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum DesignError {
+    /// A parameter is outside its range.
+    #[error("{param} = {value} is out of range; allowed: {allowed}")]
+    OutOfRange {
+        /// The parameter.
+        param: DesignParam,
+        /// Its value.
+        value: f64,
+        /// What is allowed, in words.
+        allowed: &'static str,
+    },
+    /// Matrix dimensions do not fit together.
+    #[error(
+        "dimension mismatch: {what} is {rows}×{cols}, expected {expected_rows}×{expected_cols}"
+    )]
+    Dimension {
+        /// The matrix.
+        what: &'static str,
+        /// Its rows.
+        rows: usize,
+        /// Its columns.
+        cols: usize,
+        /// The rows expected.
+        expected_rows: usize,
+        /// The columns expected.
+        expected_cols: usize,
+    },
+    /// A matrix entry is NaN or infinite.
+    #[error("{what} has an entry that is not a finite number")]
+    NotFinite {
+        /// The matrix.
+        what: &'static str,
+    },
+    /// The Riccati equation has no stabilising solution.
+    #[error("the Riccati equation has no stabilising solution ({reason}); check that (A, B) is stabilisable, Q >= 0 and R > 0")]
+    NoStabilisingSolution {
+        /// Which check failed.
+        reason: RiccatiFailure,
+    },
+    /// A matrix that must be Schur stable is not.
+    #[error("the matrix is not Schur stable (spectral radius {spectral_radius:.6} >= 1); an invariant set needs all eigenvalues inside the unit disc")]
+    NotSchur {
+        /// Its spectral radius.
+        spectral_radius: f64,
+    },
+    /// The disturbance set of an RPI computation does not contain the origin.
+    #[error("the disturbance set must contain the origin")]
+    DisturbanceWithoutOrigin,
+    /// An iterative algorithm hit its cap.
+    #[error("the invariant-set approximation did not reach the accuracy within {cap} terms")]
+    IterationCap {
+        /// The cap.
+        cap: usize,
+    },
+    /// The tube-gain LMIs are infeasible.
+    #[error("the tube-gain LMIs are infeasible for rho = {rho} and lambda = {lambda}: {}", lmi_hint(*rho_min))]
+    LmiInfeasible {
+        /// The input share `ρ` tried.
+        rho: f64,
+        /// The contraction rate `λ` tried.
+        lambda: f64,
+        /// The lower bound `max_j |w_j| / (Ts min v_max)` that `ρ` must exceed, known for the
+        /// agents' model `A = I`, `B = Ts I`.
+        rho_min: Option<f64>,
+    },
+    /// Clarabel refused the problem data.
+    #[cfg(feature = "clarabel")]
+    #[error("the conic solver refused the gain LMIs")]
+    Solver(#[source] clarabel::solver::SolverError),
+    /// Clarabel stopped without a solution or an infeasibility certificate.
+    #[cfg(feature = "clarabel")]
+    #[error("the conic solver stopped with status {status:?} on the gain LMIs")]
+    SolverStopped {
+        /// Clarabel's status.
+        status: clarabel::solver::SolverStatus,
+    },
+    /// A tightened set is empty.
+    #[error("{}", tightened_message(*set))]
+    EmptyTightenedSet {
+        /// Which set.
+        set: TightenedSet,
+    },
+    /// A set could not be built from the parameters.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+}
+
+/// Which check of the Riccati solver failed.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum RiccatiFailure {
+    /// `R` is singular.
+    #[error("R is singular")]
+    SingularR,
+    /// `R + BᵀPB` is singular.
+    #[error("R + BᵀPB is singular")]
+    SingularGain,
+    /// A doubling step met a singular matrix.
+    #[error("singular doubling step")]
+    SingularDoubling,
+    /// The doubling iteration did not converge.
+    #[error("the doubling iteration did not converge")]
+    NoConvergence,
+    /// The candidate failed the checks: residual above the bound, or `A − BK` not Schur.
+    #[error("residual {residual:.2e}, closed-loop spectral radius {closed_loop_radius:.4}")]
+    Unverified {
+        /// Relative residual of the equation.
+        residual: f64,
+        /// Spectral radius of `A − BK`.
+        closed_loop_radius: f64,
+    },
+}
+
+fn lmi_hint(rho_min: Option<f64>) -> String {
+    match rho_min {
+        Some(bound) => format!("with these rectangles, Ts and v_max, rho must be at least about {bound:.4}; increase rho, or lambda, or reduce the rectangles"),
+        None => "increase rho (the share of the input set the tube may use) or lambda (the contraction rate)".into(),
+    }
+}
+
+fn tightened_message(set: TightenedSet) -> &'static str {
+    match set {
+        TightenedSet::Input => "the tightened input set U ⊖ K S is empty: the tube's feedback needs the whole input set; lower rho or the rectangle",
+        TightenedSet::Workspace => "the tightened workspace W ⊖ (S̃ ⊕ S) is empty: the workspace is too small for the tube; enlarge it or shrink the rectangles",
+    }
+}

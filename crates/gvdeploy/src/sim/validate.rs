@@ -1,0 +1,363 @@
+//! [`Scenario::validate`]: every rule the guarantees rest on, checked once in the library, and
+//! the planning step that designs the fleet, builds the sensors and draws the feasible start.
+
+use super::error::{Allowed, Invalid, Param, QuadrotorParam, ScenarioError};
+use super::scenario::{PlantModel, Scenario};
+use super::sensor::{FaultKind, Sensor};
+use super::start::initial_positions;
+use crate::design::TubeDesign;
+use crate::geometry::Vec2;
+use crate::plant::{InnerLoopGains, QuadrotorParams};
+use crate::voronoi::CellApproximation;
+use nalgebra::Matrix2;
+use std::sync::Arc;
+
+/// A validated scenario's plan: every agent's tube, its sensor and its initial position, and the
+/// quadrotors' inner-loop gains where the plant is a quadrotor.
+#[derive(Debug, Clone)]
+pub struct FleetPlan {
+    pub(super) designs: Vec<Arc<TubeDesign>>,
+    pub(super) sensors: Vec<Sensor>,
+    pub(super) initial: Vec<Vec2>,
+    pub(super) inner_loops: Option<InnerLoopGains>,
+}
+
+impl FleetPlan {
+    /// Every agent's tube design; agents with equal rectangles share one.
+    pub fn designs(&self) -> &[Arc<TubeDesign>] {
+        &self.designs
+    }
+
+    /// The distinct designs, in the order of the first agent that uses each.
+    pub fn distinct_designs(&self) -> Vec<&Arc<TubeDesign>> {
+        let mut out: Vec<&Arc<TubeDesign>> = Vec::new();
+        for d in &self.designs {
+            if !out.iter().any(|e| Arc::ptr_eq(e, d)) {
+                out.push(d);
+            }
+        }
+        out
+    }
+
+    /// The agents' initial real positions (given or drawn), feasible for (19).
+    pub fn initial_positions(&self) -> &[Vec2] {
+        &self.initial
+    }
+
+    /// The agents' sensors, with their faults and noise seeds.
+    pub fn sensors(&self) -> &[Sensor] {
+        &self.sensors
+    }
+
+    /// The quadrotors' inner-loop gains, for a quadrotor scenario.
+    pub fn inner_loops(&self) -> Option<&InnerLoopGains> {
+        self.inner_loops.as_ref()
+    }
+}
+
+impl Scenario {
+    /// Checks the whole scenario — every parameter's range, the faults within their agents'
+    /// rectangles, `I − L` Schur, `Q ⪰ 0`, `R ≻ 0`, the plant, every agent's tube design with
+    /// non-empty tightened sets, and the feasibility of the start — and returns the plan a
+    /// [`Simulation`](super::Simulation) runs. The first rule broken is the error.
+    pub fn validate(&self) -> Result<FleetPlan, ScenarioError> {
+        self.check_parameters()?;
+        let inner_loops = match &self.plant {
+            PlantModel::Quadrotor(q) => {
+                check_quadrotor(q)?;
+                Some(InnerLoopGains::design(q).map_err(ScenarioError::InnerLoops)?)
+            }
+            PlantModel::PointMass => None,
+        };
+        let designs = self.design_fleet()?;
+        let sensors = self.sensors();
+        let initial = initial_positions(self, &designs, &sensors)?;
+        Ok(FleetPlan {
+            designs,
+            sensors,
+            initial,
+            inner_loops,
+        })
+    }
+
+    fn check_parameters(&self) -> Result<(), ScenarioError> {
+        if self.agents.is_empty() {
+            return Err(ScenarioError::NoAgents);
+        }
+        let ts = self.controller.tube.ts;
+        number(Param::Ts, ts, Allowed::Positive)?;
+        number(Param::Duration, self.duration, Allowed::Positive)?;
+        if self.duration < ts {
+            return Err(ScenarioError::invalid(
+                Param::Duration,
+                Invalid::ShorterThanTs {
+                    duration: self.duration,
+                    ts,
+                },
+            ));
+        }
+        if !self.workspace.is_full_dimensional() {
+            let vertices = self.workspace.len();
+            return Err(ScenarioError::invalid(
+                Param::Workspace,
+                Invalid::DegenerateWorkspace { vertices },
+            ));
+        }
+        self.check_controller()?;
+        self.check_agents()?;
+        self.check_faults()
+    }
+
+    fn check_controller(&self) -> Result<(), ScenarioError> {
+        let (tube, agent) = (&self.controller.tube, &self.controller.agent);
+        let mpc = &agent.mpc;
+        if !(1..=50).contains(&mpc.horizon) {
+            let value = mpc.horizon as f64;
+            let reason = Invalid::OutOfRange {
+                value,
+                allowed: Allowed::Horizon,
+            };
+            return Err(ScenarioError::invalid(Param::Horizon, reason));
+        }
+        weight(Param::Q, &mpc.q, false)?;
+        weight(Param::R, &mpc.r, true)?;
+        observer(&tube.l)?;
+        number(
+            Param::TerminalLambda,
+            mpc.terminal_lambda,
+            Allowed::UnitLeftOpen,
+        )?;
+        vector(Param::VMax, tube.v_max, Allowed::PositiveEntries)?;
+        number(
+            Param::ObjectiveRate,
+            agent.objective_rate,
+            Allowed::NonNegative,
+        )?;
+        number(Param::GainLambda, tube.gain_lambda, Allowed::OpenUnit)?;
+        number(Param::GainRho, tube.gain_rho, Allowed::Positive)?;
+        number(Param::RpiEpsilon, tube.rpi_epsilon, Allowed::Positive)?;
+        if let CellApproximation::Tolerance(t) = agent.approximation {
+            number(Param::ChordTolerance, t, Allowed::Positive)?;
+        }
+        Ok(())
+    }
+
+    fn check_agents(&self) -> Result<(), ScenarioError> {
+        for (agent, a) in self.agents.iter().enumerate() {
+            let param = Param::HalfExtent { agent };
+            vector(param, a.half_extent, Allowed::NonNegativeEntries)?;
+            if let Some(x) = a.initial {
+                let param = Param::Initial { agent };
+                vector(param, x, Allowed::FiniteEntries)?;
+                if self.workspace.margin(x) < 0.0 {
+                    let point = [x.x, x.y];
+                    return Err(ScenarioError::invalid(
+                        param,
+                        Invalid::OutsideWorkspace { point },
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn check_faults(&self) -> Result<(), ScenarioError> {
+        let count = self.agents.len();
+        for (fault, f) in self.faults.iter().enumerate() {
+            if f.agent >= count {
+                let reason = Invalid::NotAnAgent {
+                    agent: f.agent,
+                    count,
+                };
+                return Err(ScenarioError::invalid(Param::FaultAgent { fault }, reason));
+            }
+            number(Param::FaultStart { fault }, f.start, Allowed::NonNegative)?;
+            let r0 = self.agents[f.agent].half_extent;
+            let within = |param: Param, v: Vec2| -> Result<(), ScenarioError> {
+                if v.x.abs() <= r0.x + 1e-12 && v.y.abs() <= r0.y + 1e-12 {
+                    return Ok(());
+                }
+                let reason = Invalid::ExceedsRectangle {
+                    value: [v.x, v.y],
+                    agent: f.agent,
+                    bound: [r0.x, r0.y],
+                };
+                Err(ScenarioError::invalid(param, reason))
+            };
+            match f.kind {
+                FaultKind::ConstantBias(b) => {
+                    let param = Param::FaultBias { fault };
+                    vector(param, b, Allowed::FiniteEntries)?;
+                    within(param, b)?;
+                }
+                FaultKind::Drift { rate, limit } => {
+                    vector(Param::FaultRate { fault }, rate, Allowed::FiniteEntries)?;
+                    let param = Param::FaultLimit { fault };
+                    vector(param, limit, Allowed::NonNegativeEntries)?;
+                    within(param, limit)?;
+                }
+                FaultKind::UniformNoise { half_extent } => {
+                    let param = Param::FaultNoise { fault };
+                    vector(param, half_extent, Allowed::NonNegativeEntries)?;
+                    within(param, half_extent)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Every agent's tube design, computed once per distinct rectangle and shared; an error names
+    /// the first agent whose design fails.
+    fn design_fleet(&self) -> Result<Vec<Arc<TubeDesign>>, ScenarioError> {
+        let mut designs: Vec<Arc<TubeDesign>> = Vec::new();
+        let mut out = Vec::with_capacity(self.agents.len());
+        for (agent, a) in self.agents.iter().enumerate() {
+            let shared = designs
+                .iter()
+                .find(|d| d.params.half_extent == a.half_extent);
+            let d = match shared {
+                Some(d) => d.clone(),
+                None => {
+                    let params = self
+                        .controller
+                        .design_params(a.half_extent, &self.workspace);
+                    let d = TubeDesign::new(params)
+                        .map_err(|source| ScenarioError::Design { agent, source })?;
+                    let d = Arc::new(d);
+                    designs.push(d.clone());
+                    d
+                }
+            };
+            out.push(d);
+        }
+        Ok(out)
+    }
+
+    /// The agents' sensors, with their faults and noise seeds.
+    fn sensors(&self) -> Vec<Sensor> {
+        (0..self.agents.len())
+            .map(|i| {
+                let faults = self
+                    .faults
+                    .iter()
+                    .filter(|f| f.agent == i)
+                    .copied()
+                    .collect();
+                Sensor::new(faults, self.seed ^ (0xA5A5_0000 + i as u64))
+            })
+            .collect()
+    }
+}
+
+fn number(param: Param, value: f64, allowed: Allowed) -> Result<(), ScenarioError> {
+    let ok = value.is_finite()
+        && match allowed {
+            Allowed::Positive => value > 0.0,
+            Allowed::NonNegative => value >= 0.0,
+            Allowed::OpenUnit => value > 0.0 && value < 1.0,
+            Allowed::UnitLeftOpen => value > 0.0 && value <= 1.0,
+            _ => true,
+        };
+    if ok {
+        Ok(())
+    } else {
+        Err(ScenarioError::invalid(
+            param,
+            Invalid::OutOfRange { value, allowed },
+        ))
+    }
+}
+
+fn vector(param: Param, v: Vec2, allowed: Allowed) -> Result<(), ScenarioError> {
+    let ok = v.iter().all(|&x| {
+        x.is_finite()
+            && match allowed {
+                Allowed::PositiveEntries => x > 0.0,
+                Allowed::NonNegativeEntries => x >= 0.0,
+                _ => true,
+            }
+    });
+    if ok {
+        Ok(())
+    } else {
+        let value = [v.x, v.y];
+        Err(ScenarioError::invalid(
+            param,
+            Invalid::VectorOutOfRange { value, allowed },
+        ))
+    }
+}
+
+/// `Q ⪰ 0` (`definite = false`) or `R ≻ 0` (`definite = true`), symmetric and finite.
+fn weight(param: Param, m: &Matrix2<f64>, definite: bool) -> Result<(), ScenarioError> {
+    let fail = |reason| Err(ScenarioError::invalid(param, reason));
+    if m.iter().any(|v| !v.is_finite()) {
+        return fail(Invalid::NotFiniteMatrix);
+    }
+    if (m[(0, 1)] - m[(1, 0)]).abs() > 1e-12 {
+        return fail(Invalid::NotSymmetric);
+    }
+    let (tr, det) = (m.trace(), m.determinant());
+    let min_eigenvalue = tr / 2.0 - ((tr / 2.0).powi(2) - det).max(0.0).sqrt();
+    match definite {
+        true if min_eigenvalue <= 0.0 => fail(Invalid::NotPositiveDefinite { min_eigenvalue }),
+        false if min_eigenvalue < -1e-12 => {
+            fail(Invalid::NotPositiveSemidefinite { min_eigenvalue })
+        }
+        _ => Ok(()),
+    }
+}
+
+/// `I − L` Schur: the observer error (13) contracts.
+fn observer(l: &Matrix2<f64>) -> Result<(), ScenarioError> {
+    if l.iter().any(|v| !v.is_finite()) {
+        return Err(ScenarioError::invalid(Param::L, Invalid::NotFiniteMatrix));
+    }
+    let spectral_radius = (Matrix2::identity() - l)
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
+    if spectral_radius >= 1.0 {
+        let reason = Invalid::ObserverNotSchur { spectral_radius };
+        return Err(ScenarioError::invalid(Param::L, reason));
+    }
+    Ok(())
+}
+
+/// Positive physical parameters, non-negative LQR state weights, and a hover duty below 1.
+fn check_quadrotor(q: &QuadrotorParams) -> Result<(), ScenarioError> {
+    use QuadrotorParam as P;
+    let positive = [
+        (P::Mass, q.mass),
+        (P::MotorGain, q.motor_gain),
+        (P::MomentCoeff, q.moment_coeff),
+        (P::Arm, q.arm),
+        (P::Gravity, q.gravity),
+        (P::InnerDt, q.inner_dt),
+        (P::Altitude, q.altitude),
+        (P::RZ, q.r_z),
+        (P::RYaw, q.r_yaw),
+        (P::RTilt, q.r_tilt),
+    ];
+    let inertia = q.inertia.iter().map(|&v| (P::Inertia, v));
+    for (p, v) in positive.into_iter().chain(inertia) {
+        number(Param::Quadrotor(p), v, Allowed::Positive)?;
+    }
+    let weights = [
+        (P::QZ, &q.q_z[..]),
+        (P::QYaw, &q.q_yaw[..]),
+        (P::QTilt, &q.q_tilt[..]),
+    ];
+    for (p, values) in weights {
+        for &v in values {
+            number(Param::Quadrotor(p), v, Allowed::NonNegative)?;
+        }
+    }
+    let duty = q.hover_duty();
+    if duty >= 1.0 {
+        let reason = Invalid::HoverDutyTooHigh { duty };
+        return Err(ScenarioError::invalid(Param::Quadrotor(P::Mass), reason));
+    }
+    Ok(())
+}
