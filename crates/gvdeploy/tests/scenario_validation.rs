@@ -1,0 +1,472 @@
+//! `Scenario::validate` in the library: each invalid scenario of the command line's list of
+//! malformed files, built as a `Scenario` struct, gets its typed error from `validate()` and the
+//! same from `Simulation::new`; and a seeded campaign of single-parameter mutations checks every
+//! range rule against an independent statement of it.
+
+use gvdeploy::design::{DesignError, TightenedSet};
+use gvdeploy::geometry::{ConvexPolygon, GeometryError, Vec2};
+use gvdeploy::plant::PointMass;
+use gvdeploy::sim::{
+    AgentSpec, Fault, FaultKind, Invalid, Param, PlantModel, QuadrotorParam, Scenario,
+    ScenarioError, Simulation, SplitMix64,
+};
+use gvdeploy::voronoi::CellApproximation;
+use nalgebra::Matrix2;
+
+type Check = fn(&ScenarioError) -> bool;
+
+fn with(edit: impl FnOnce(&mut Scenario)) -> Scenario {
+    let mut s = Scenario::paper();
+    edit(&mut s);
+    s
+}
+
+fn invalid(e: &ScenarioError, want: Param) -> Option<Invalid> {
+    match e {
+        ScenarioError::Invalid { param, reason } if *param == want => Some(*reason),
+        _ => None,
+    }
+}
+
+fn out_of_range(e: &ScenarioError, want: Param) -> bool {
+    matches!(
+        invalid(e, want),
+        Some(Invalid::OutOfRange { .. } | Invalid::VectorOutOfRange { .. })
+    )
+}
+
+fn square(h: f64) -> ConvexPolygon {
+    ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(h, h)).unwrap()
+}
+
+/// The command line's cases that a `Scenario` can hold, by their index in its list, with the
+/// typed error each must give.
+fn cases() -> Vec<(usize, Scenario, Check)> {
+    let fault = |kind| Fault {
+        agent: 0,
+        start: 1.0,
+        kind,
+    };
+    let noise = FaultKind::UniformNoise {
+        half_extent: Vec2::new(0.2, 0.2),
+    };
+    vec![
+        (4, with(|s| s.duration = -1.0), |e| {
+            out_of_range(e, Param::Duration)
+        }),
+        (5, with(|s| s.controller.tube.ts = 0.0), |e| {
+            out_of_range(e, Param::Ts)
+        }),
+        (6, with(|s| s.controller.agent.mpc.horizon = 0), |e| {
+            out_of_range(e, Param::Horizon)
+        }),
+        (7, with(|s| s.controller.agent.mpc.horizon = 500), |e| {
+            out_of_range(e, Param::Horizon)
+        }),
+        (
+            9,
+            with(|s| {
+                let line = [
+                    Vec2::new(0.0, 0.0),
+                    Vec2::new(1.0, 1.0),
+                    Vec2::new(2.0, 2.0),
+                ];
+                s.workspace = ConvexPolygon::from_points(&line).unwrap();
+            }),
+            |e| {
+                matches!(
+                    invalid(e, Param::Workspace),
+                    Some(Invalid::DegenerateWorkspace { vertices: 2 })
+                )
+            },
+        ),
+        (
+            10,
+            with(|s| {
+                let two = [Vec2::new(0.0, 0.0), Vec2::new(1.0, 1.0)];
+                s.workspace = ConvexPolygon::from_points(&two).unwrap();
+            }),
+            |e| {
+                matches!(
+                    invalid(e, Param::Workspace),
+                    Some(Invalid::DegenerateWorkspace { .. })
+                )
+            },
+        ),
+        (
+            12,
+            with(|s| {
+                s.agents
+                    .iter_mut()
+                    .for_each(|a| a.half_extent = Vec2::new(-0.1, 0.2))
+            }),
+            |e| out_of_range(e, Param::HalfExtent { agent: 0 }),
+        ),
+        (
+            13,
+            with(|s| s.agents[0].initial = Some(Vec2::new(9.0, 0.0))),
+            |e| {
+                matches!(
+                    invalid(e, Param::Initial { agent: 0 }),
+                    Some(Invalid::OutsideWorkspace { .. })
+                )
+            },
+        ),
+        (
+            14,
+            with(|s| {
+                s.agents.truncate(2);
+                s.agents[0].initial = Some(Vec2::new(1.0, 1.0));
+                s.agents[1].initial = Some(Vec2::new(1.1, 1.0));
+                s.faults.clear();
+            }),
+            |e| matches!(e, ScenarioError::InfeasibleStart { agent: Some(_) }),
+        ),
+        (
+            15,
+            with(|s| s.controller.tube.gain_rho = 0.56),
+            |e| match e {
+                ScenarioError::Design {
+                    agent: 0,
+                    source:
+                        DesignError::LmiInfeasible {
+                            rho,
+                            lambda,
+                            rho_min: Some(min),
+                        },
+                } => *rho == 0.56 && *lambda == 0.1 && (min - 0.5657).abs() < 1e-3,
+                _ => false,
+            },
+        ),
+        (
+            16,
+            with(|s| {
+                s.workspace = ConvexPolygon::rectangle(Vec2::zeros(), Vec2::new(1.0, 1.0)).unwrap()
+            }),
+            |e| {
+                matches!(
+                    e,
+                    ScenarioError::Design {
+                        agent: 0,
+                        source: DesignError::EmptyTightenedSet {
+                            set: TightenedSet::Workspace
+                        }
+                    }
+                )
+            },
+        ),
+        (
+            17,
+            with(|s| {
+                s.faults = vec![Fault {
+                    agent: 8,
+                    ..fault(noise)
+                }]
+            }),
+            |e| {
+                matches!(
+                    invalid(e, Param::FaultAgent { fault: 0 }),
+                    Some(Invalid::NotAnAgent { agent: 8, count: 4 })
+                )
+            },
+        ),
+        (
+            19,
+            with(|s| {
+                s.faults = vec![Fault {
+                    start: -1.0,
+                    ..fault(noise)
+                }]
+            }),
+            |e| out_of_range(e, Param::FaultStart { fault: 0 }),
+        ),
+        (
+            20,
+            with(|s| s.faults = vec![fault(FaultKind::ConstantBias(Vec2::new(0.5, 0.0)))]),
+            |e| {
+                matches!(
+                    invalid(e, Param::FaultBias { fault: 0 }),
+                    Some(Invalid::ExceedsRectangle { agent: 0, .. })
+                )
+            },
+        ),
+        (
+            22,
+            with(|s| s.controller.agent.mpc.terminal_lambda = 1.5),
+            |e| out_of_range(e, Param::TerminalLambda),
+        ),
+        (23, with(|s| s.controller.tube.gain_lambda = 1.0), |e| {
+            out_of_range(e, Param::GainLambda)
+        }),
+        (
+            24,
+            with(|s| s.controller.agent.mpc.r = Matrix2::new(0.0, 0.0, 0.0, 1.0)),
+            |e| {
+                matches!(
+                    invalid(e, Param::R),
+                    Some(Invalid::NotPositiveDefinite { .. })
+                )
+            },
+        ),
+        (
+            25,
+            with(|s| s.controller.agent.mpc.q = Matrix2::new(1.0, 2.0, 0.0, 1.0)),
+            |e| matches!(invalid(e, Param::Q), Some(Invalid::NotSymmetric)),
+        ),
+        (
+            26,
+            with(|s| s.controller.tube.l = Matrix2::new(2.5, 0.0, 0.0, 1.0)),
+            |e| matches!(invalid(e, Param::L), Some(Invalid::ObserverNotSchur { spectral_radius }) if (spectral_radius - 1.5).abs() < 1e-12),
+        ),
+        (
+            28,
+            with(|s| s.controller.tube.v_max = Vec2::new(0.0, 5.0)),
+            |e| out_of_range(e, Param::VMax),
+        ),
+        (
+            29,
+            with(|s| s.controller.agent.objective_rate = -0.2),
+            |e| out_of_range(e, Param::ObjectiveRate),
+        ),
+        (31, with(|s| s.agents.clear()), |e| {
+            matches!(e, ScenarioError::NoAgents)
+        }),
+        (
+            32,
+            with(|s| s.controller.agent.approximation = CellApproximation::Tolerance(0.0)),
+            |e| out_of_range(e, Param::ChordTolerance),
+        ),
+        (
+            34,
+            with(|s| {
+                if let PlantModel::Quadrotor(q) = &mut s.plant {
+                    q.mass = -1.4;
+                }
+            }),
+            |e| out_of_range(e, Param::Quadrotor(QuadrotorParam::Mass)),
+        ),
+        (
+            35,
+            with(|s| {
+                if let PlantModel::Quadrotor(q) = &mut s.plant {
+                    q.mass = 10.0;
+                }
+            }),
+            |e| matches!(invalid(e, Param::Quadrotor(QuadrotorParam::Mass)), Some(Invalid::HoverDutyTooHigh { duty }) if duty > 1.0),
+        ),
+        (37, with(|s| s.duration = 0.1), |e| {
+            matches!(
+                invalid(e, Param::Duration),
+                Some(Invalid::ShorterThanTs { .. })
+            )
+        }),
+        (
+            39,
+            with(|s| s.controller.tube.v_max = Vec2::new(0.5, 0.5)),
+            |e| match e {
+                ScenarioError::Design {
+                    source:
+                        DesignError::LmiInfeasible {
+                            rho_min: Some(min), ..
+                        },
+                    ..
+                } => (min - 5.657).abs() < 1e-2,
+                _ => false,
+            },
+        ),
+        (
+            40,
+            with(|s| {
+                s.controller.tube.v_max = Vec2::new(0.5, 0.5);
+                s.controller.tube.gain_rho = 6.0;
+            }),
+            |e| {
+                matches!(
+                    e,
+                    ScenarioError::Design {
+                        source: DesignError::EmptyTightenedSet {
+                            set: TightenedSet::Input
+                        },
+                        ..
+                    }
+                )
+            },
+        ),
+    ]
+}
+
+#[test]
+fn each_invalid_scenario_gets_its_typed_error_without_the_cli() {
+    let cases = cases();
+    for (index, scenario, check) in &cases {
+        let e = scenario
+            .validate()
+            .expect_err(&format!("case {index} accepted"));
+        assert!(check(&e), "case {index}: validate gave {e:?}");
+        let e = Simulation::new(scenario.clone(), PointMass::new)
+            .err()
+            .unwrap_or_else(|| panic!("case {index}: Simulation::new accepted"));
+        assert!(check(&e), "case {index}: Simulation::new gave {e:?}");
+        // every error is one line that names what is wrong
+        assert_eq!(e.to_string().lines().count(), 1, "case {index}: {e}");
+    }
+    // the rest of the list cannot be written as a `Scenario`: TOML syntax and unknown keys
+    // (0–2), a string where a number goes (3), unknown names of a fault kind, plant or solver
+    // (18, 27, 33), a fault without its bias (21), an output setting (30), a count below the
+    // agents listed (36), a negative seed (38, a u64); and a workspace the geometry refuses to
+    // build (8, 11), which is the constructor's error:
+    let dented = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(4.0, 0.0),
+        Vec2::new(4.0, 4.0),
+        Vec2::new(0.0, 4.0),
+        Vec2::new(2.0, 1.0),
+    ];
+    assert_eq!(
+        ConvexPolygon::from_boundary(&dented),
+        Err(GeometryError::NonConvex { index: 4 })
+    );
+    let nan = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(f64::NAN, 1.0),
+        Vec2::new(2.0, 0.0),
+    ];
+    assert!(matches!(
+        ConvexPolygon::from_boundary(&nan),
+        Err(GeometryError::NotFinite { .. })
+    ));
+    // together, the whole list of 41
+    let unrepresentable = [0, 1, 2, 3, 18, 21, 27, 30, 33, 36, 38];
+    let mut all: Vec<usize> = cases.iter().map(|c| c.0).collect();
+    all.extend([8, 11]);
+    all.extend(unrepresentable);
+    all.sort_unstable();
+    assert_eq!(all, (0..41).collect::<Vec<_>>());
+}
+
+#[test]
+fn the_fleet_wide_failure_blames_no_agent() {
+    // 30 agents with large rectangles in a small square: no random start exists
+    let s = with(|s| {
+        s.workspace = square(2.5);
+        s.agents = vec![
+            AgentSpec {
+                initial: None,
+                half_extent: Vec2::new(0.2, 0.2),
+            };
+            30
+        ];
+        s.faults.clear();
+        s.plant = PlantModel::PointMass;
+    });
+    let e = s.validate().unwrap_err();
+    assert!(
+        matches!(e, ScenarioError::InfeasibleStart { agent: None }),
+        "{e:?}"
+    );
+    assert_eq!(e.param(), None);
+}
+
+/// One parameter drawn from a range that straddles its rule: (the mutation, whether the rule
+/// allows it, the parameter to blame).
+fn mutation(rng: &mut SplitMix64) -> (Box<dyn Fn(&mut Scenario)>, bool, Param) {
+    let pick = (rng.next_u64() % 8) as usize;
+    let x = rng.range(-1.5, 1.5);
+    match pick {
+        0 => (
+            Box::new(move |s| s.controller.tube.ts = x),
+            x > 0.0,
+            Param::Ts,
+        ),
+        1 => (
+            Box::new(move |s| s.controller.agent.mpc.terminal_lambda = x),
+            x > 0.0 && x <= 1.0,
+            Param::TerminalLambda,
+        ),
+        2 => (
+            Box::new(move |s| s.controller.tube.gain_lambda = x),
+            x > 0.0 && x < 1.0,
+            Param::GainLambda,
+        ),
+        3 => (
+            Box::new(move |s| s.controller.agent.objective_rate = x),
+            x >= 0.0,
+            Param::ObjectiveRate,
+        ),
+        4 => {
+            // L = diag(x + 1, x + 1): I − L = −x I, Schur iff |x| < 1
+            let l = Matrix2::identity() * (x + 1.0);
+            (
+                Box::new(move |s| s.controller.tube.l = l),
+                x.abs() < 1.0,
+                Param::L,
+            )
+        }
+        5 => {
+            let r = Matrix2::new(1.0, x, x, 1.0); // eigenvalues 1 ± x
+            (
+                Box::new(move |s| s.controller.agent.mpc.r = r),
+                x.abs() < 1.0,
+                Param::R,
+            )
+        }
+        6 => {
+            let b = Vec2::new(0.3 * x, 0.1);
+            let f = Fault {
+                agent: 1,
+                start: 2.0,
+                kind: FaultKind::ConstantBias(b),
+            };
+            (
+                Box::new(move |s| s.faults = vec![f]),
+                (0.3 * x).abs() <= 0.2,
+                Param::FaultBias { fault: 0 },
+            )
+        }
+        _ => {
+            let h = (20.0 * x).round() as i64;
+            let horizon = h.unsigned_abs() as usize;
+            (
+                Box::new(move |s| s.controller.agent.mpc.horizon = horizon),
+                (1..=50).contains(&horizon),
+                Param::Horizon,
+            )
+        }
+    }
+}
+
+#[test]
+fn every_range_rule_matches_its_statement_on_random_mutations() {
+    let mut rng = SplitMix64::new(2026);
+    let (mut refused, mut accepted) = (0, 0);
+    for case in 0..160 {
+        let (edit, allowed, param) = mutation(&mut rng);
+        let mut s = Scenario::paper();
+        s.plant = PlantModel::PointMass;
+        s.duration = 1.0;
+        edit(&mut s);
+        let blamed = match s.validate() {
+            Err(ScenarioError::Invalid { param: p, .. }) => Some(p),
+            _ => None,
+        };
+        if allowed {
+            assert_ne!(
+                blamed,
+                Some(param),
+                "case {case}: {param} refused though allowed"
+            );
+            accepted += 1;
+        } else {
+            assert_eq!(
+                blamed,
+                Some(param),
+                "case {case}: {param} accepted though not allowed"
+            );
+            refused += 1;
+        }
+    }
+    assert!(
+        refused > 40 && accepted > 40,
+        "{refused} refused, {accepted} accepted"
+    );
+}
