@@ -36,7 +36,7 @@ pub struct RunArgs {
     /// Seed of the random feasible start and of sensor noise.
     #[arg(long)]
     seed: Option<u64>,
-    /// Simulated time [s].
+    /// Simulated time (s).
     #[arg(long)]
     duration: Option<f64>,
     /// Write every N-th 1 ms sample of the quadrotors to trajectory.csv (overrides the scenario's).

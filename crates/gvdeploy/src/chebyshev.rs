@@ -26,7 +26,9 @@ use crate::geometry::{ConvexPolygon, HalfPlane, Vec2};
 /// Centre and radius of the largest disc inside a polygon.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChebyshevBall {
+    /// The Chebyshev centre.
     pub center: Vec2,
+    /// The radius of the largest inscribed disc.
     pub radius: f64,
 }
 

@@ -1,7 +1,13 @@
 //! # gvdeploy
 //!
-//! Guaranteed Voronoi-based deployment of multi-agent systems under uncertain measurements,
-//! after Chevet, Stoica Maniu, Vlad and Zhang. The crate is layered the way the paper is:
+//! Guaranteed Voronoi-based deployment of multi-agent systems under uncertain measurements, after
+//!
+//! > Thomas Chevet, Cristina Stoica Maniu, Cristina Vlad and Youmin Zhang, *Guaranteed
+//! > Voronoi-based Deployment for Multi-Agent Systems under Uncertain Measurements*, European
+//! > Control Conference (ECC), 2019.
+//!
+//! Equation numbers `(n)` in the documentation are the paper's. The crate is layered the way the
+//! paper is, and data flows one way, from the top of this list to the bottom:
 //!
 //! * [`geometry`] — convex polygon algebra in the plane (clipping, Minkowski sum, Pontryagin
 //!   difference, support functions);
@@ -15,9 +21,14 @@
 //! * [`mpc`] — the nominal MPC (19) of one agent;
 //! * [`agent`] — one decentralised agent: cell, centre, MPC, control law (11), observer (12);
 //! * [`plant`] — the point-mass model (1) and the nonlinear quadrotor with its inner loops;
-//! * [`sim`] — fleets of agents, plants, sensors with faults, and the safety monitor.
+//! * [`sim`] — scenarios and their validation, fleets of agents, plants, sensors with faults, and
+//!   the safety monitor.
 //!
-//! The library does no I/O. Every fallible operation returns a typed [`Error`].
+//! The library does no I/O. Every fallible operation returns the typed error of its layer
+//! ([`geometry::GeometryError`], [`design::DesignError`], [`qp::QpError`], [`mpc::MpcError`],
+//! [`agent::AgentError`], [`sim::ScenarioError`]), each of which converts into [`Error`].
+//! The feature `clarabel` (on by default) brings the LMI tube design, the agents and the
+//! simulation, and Clarabel as the reference QP solver.
 //!
 //! ```
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
@@ -32,6 +43,8 @@
 //! assert!(cells[0].contains(Vec2::new(-2.0, 0.0)));
 //! assert!(!cells[0].contains(Vec2::new(0.0, 0.0))); // the corridor belongs to nobody
 //! ```
+
+#![warn(missing_docs)]
 
 #[cfg(feature = "clarabel")]
 pub mod agent;

@@ -4,7 +4,8 @@
 //! (Chu, Fan, Lin, Wang 2004): quadratically convergent, no eigen-decomposition, a few matrix
 //! products and one solve per iteration. The result is then *checked*: its residual must be below
 //! a stated bound and `A − BK` must be Schur, otherwise no stabilising solution is reported.
-//! (No Rust crate provides a DARE solver that gives the right gain; see the project brief.)
+//! (Written here because the Rust DARE solvers that were tried do not give the right gain: the
+//! `lqr` crate returns a wrong one.)
 //!
 //! ```
 //! use gvdeploy::riccati::solve_dare;
@@ -35,7 +36,8 @@ pub struct Dare {
 /// Residual bound accepted by [`solve_dare`] (relative to `max(1, ‖P‖)`).
 pub const DARE_RESIDUAL_TOL: f64 = 1e-9;
 
-/// Solves the DARE of `(A, B, Q, R)` for its stabilising solution.
+/// Solves the DARE of `(A, B, Q, R)` for its stabilising solution, with the discrete LQR gain
+/// `K` of `u = −K x` minimising `Σ xᵀQx + uᵀRu`.
 pub fn solve_dare(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
@@ -121,16 +123,6 @@ pub fn solve_dare(
         residual,
         closed_loop_radius,
     })
-}
-
-/// Discrete LQR: the gain `K` of `u = −K x` minimising `Σ xᵀQx + uᵀRu`, with the DARE solution.
-pub fn dlqr(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    q: &DMatrix<f64>,
-    r: &DMatrix<f64>,
-) -> Result<Dare, DesignError> {
-    solve_dare(a, b, q, r)
 }
 
 fn no_solution(reason: RiccatiFailure) -> DesignError {

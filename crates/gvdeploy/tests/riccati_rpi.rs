@@ -2,7 +2,7 @@
 
 use gvdeploy::design::DesignError as Error;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::riccati::{dlqr, solve_dare, spectral_radius};
+use gvdeploy::riccati::{solve_dare, spectral_radius};
 use gvdeploy::sets::mrpi;
 use nalgebra::{DMatrix, Matrix2};
 use proptest::prelude::*;
@@ -56,7 +56,7 @@ fn three_states_four_inputs() {
     );
     let q = DMatrix::identity(3, 3);
     let r = DMatrix::identity(4, 4) * 2.0;
-    let lqr = dlqr(&a, &b, &q, &r).unwrap();
+    let lqr = solve_dare(&a, &b, &q, &r).unwrap();
     assert_eq!(lqr.gain.shape(), (4, 3));
     assert!((&lqr.p - value_iteration(&a, &b, &q, &r)).amax() < 1e-9);
     assert!(spectral_radius(&(&a - &b * &lqr.gain)) < 1.0);

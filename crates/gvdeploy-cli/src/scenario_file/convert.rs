@@ -297,7 +297,7 @@ fn output(o: OutputToml, keys: &mut KeyLines) -> Result<OutputSpec> {
         out.directory = PathBuf::from(keys.take("output.directory", d));
     }
     let mut flag = |key: &str, v: Option<Spanned<bool>>| {
-        v.map_or(true, |v| keys.take(&format!("output.{key}"), v))
+        v.is_none_or(|v| keys.take(&format!("output.{key}"), v))
     };
     out.steps = flag("steps", o.steps);
     out.trajectory = flag("trajectory", o.trajectory);

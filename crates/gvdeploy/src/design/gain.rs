@@ -1,4 +1,4 @@
-//! The tube gain `K` of Limon, Alvarado, Alamo and Camacho (spec section 4), from LMIs solved with
+//! The tube gain `K` of Limon, Alvarado, Alamo and Camacho (Section III), from LMIs solved with
 //! Clarabel's semidefinite cones.
 //!
 //! With the state constraint normalised as `h_kᵀx <= 1` and the input constraint as `g_kᵀv <= 1`,
@@ -21,7 +21,9 @@ use nalgebra::{DMatrix, DVector};
 /// The data of the gain design.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GainProblem {
+    /// The error dynamics' `A` (n×n).
     pub a: DMatrix<f64>,
+    /// The error dynamics' `B` (n×m).
     pub b: DMatrix<f64>,
     /// Contraction rate of the invariant ellipsoid, in (0, 1).
     pub lambda: f64,

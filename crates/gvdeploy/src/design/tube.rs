@@ -103,7 +103,7 @@ impl DesignParams {
     }
 }
 
-/// The designed tube (spec section 4).
+/// The designed tube (Section III): gains, invariant sets and tightened constraints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TubeDesign {
     /// The data it was designed from.

@@ -85,3 +85,70 @@ pub(crate) fn clean_ring(ring: &mut Vec<Vec2>, tol: f64) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f64, y: f64) -> Vec2 {
+        Vec2::new(x, y)
+    }
+
+    #[test]
+    fn clean_ring_drops_duplicates_and_collinear_leftovers_only() {
+        let tol = 1e-12;
+        // a square with a duplicate corner and a point in the middle of an edge
+        let mut ring = vec![
+            v(0.0, 0.0),
+            v(0.0, 0.0),
+            v(1.0, 0.0),
+            v(2.0, 0.0),
+            v(2.0, 2.0),
+            v(0.0, 2.0),
+        ];
+        clean_ring(&mut ring, tol);
+        assert_eq!(
+            ring,
+            vec![v(0.0, 0.0), v(2.0, 0.0), v(2.0, 2.0), v(0.0, 2.0)]
+        );
+        // within the tolerance counts as collinear, beyond it does not
+        let mut nearly = vec![v(0.0, 0.0), v(1.0, 5e-13), v(2.0, 0.0), v(1.0, 1.0)];
+        clean_ring(&mut nearly, tol);
+        assert_eq!(nearly.len(), 3);
+        let mut kink = vec![v(0.0, 0.0), v(1.0, 1e-6), v(2.0, 0.0), v(1.0, 1.0)];
+        clean_ring(&mut kink, tol);
+        assert_eq!(kink.len(), 4);
+        // a spike back along an edge is not "collinear between its neighbours": it stays
+        let mut spike = vec![v(0.0, 0.0), v(2.0, 0.0), v(1.0, 0.0)];
+        clean_ring(&mut spike, tol);
+        assert!(spike.len() >= 2);
+        // degenerate rings: a repeated point collapses to one
+        let mut point = vec![v(3.0, 3.0), v(3.0, 3.0), v(3.0, 3.0)];
+        clean_ring(&mut point, tol);
+        assert_eq!(point, vec![v(3.0, 3.0)]);
+        let mut empty: Vec<Vec2> = Vec::new();
+        clean_ring(&mut empty, tol);
+        assert!(empty.is_empty());
+    }
+
+    #[test]
+    fn hull_of_random_points_contains_them_all() {
+        let mut seed = 11u64;
+        let mut r = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..200 {
+            let pts: Vec<Vec2> = (0..12).map(|_| v(r(), r())).collect();
+            let hull = convex_hull(&pts);
+            let n = hull.len();
+            for i in 0..n {
+                let (a, b) = (hull[i], hull[(i + 1) % n]);
+                // counter-clockwise: every point on the left of every edge
+                for p in &pts {
+                    assert!(cross(b - a, p - a) >= -1e-12);
+                }
+            }
+        }
+    }
+}

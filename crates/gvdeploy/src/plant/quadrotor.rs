@@ -1,4 +1,4 @@
-//! The nonlinear quadrotor of Section IV (spec section 6): a 12-state rigid body driven by four
+//! The nonlinear quadrotor of Section IV: a 12-state rigid body driven by four
 //! motor duty cycles, stabilised by four discrete LQR inner loops at 1 ms (24)–(28) that track the
 //! velocity reference of the position layer, altitude 5 m and yaw 0, with the thrust compensation
 //! (29).
@@ -6,7 +6,7 @@
 use super::Plant;
 use crate::design::DesignError;
 use crate::geometry::Vec2;
-use crate::riccati::dlqr;
+use crate::riccati::solve_dare;
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// The 12-state vector `[x y z φ θ ψ vx vy vz ωx ωy ωz]`.
@@ -14,7 +14,7 @@ pub type State = SVector<f64, 12>;
 /// The four duty cycles `[U1 U2 U3 U4]`.
 pub type Inputs = SVector<f64, 4>;
 
-/// Physical parameters and inner-loop tuning (spec section 6, the paper's values by default).
+/// Physical parameters and inner-loop tuning (Section IV, the paper's values by default).
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuadrotorParams {
     /// Mass (kg).
@@ -163,9 +163,13 @@ pub fn zero_order_hold(
 /// The four discrete LQR gains of (28) (each 4 × subsystem states, `u = −K (x − x_ref)`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct InnerLoopGains {
+    /// Pitch loop on `[vx − v_ref,x, θ, ωy]`.
     pub pitch: SMatrix<f64, 4, 3>,
+    /// Roll loop on `[vy − v_ref,y, φ, ωx]`.
     pub roll: SMatrix<f64, 4, 3>,
+    /// Altitude loop on `[z − z_ref, vz]`.
     pub altitude: SMatrix<f64, 4, 2>,
+    /// Yaw loop on `[ψ, ωz]`.
     pub yaw: SMatrix<f64, 4, 2>,
     /// Spectral radius of each closed loop (pitch, roll, altitude, yaw).
     pub closed_loop_radius: [f64; 4],
@@ -185,7 +189,7 @@ impl InnerLoopGains {
         let solve = |(a, b): &(DMatrix<f64>, DMatrix<f64>), q: &[f64], r: f64| {
             let (ad, bd) = zero_order_hold(a, b, p.inner_dt);
             let (qm, rm) = weights(q, r);
-            dlqr(&ad, &bd, &qm, &rm)
+            solve_dare(&ad, &bd, &qm, &rm)
         };
         let lp = solve(&pitch, &p.q_tilt, p.r_tilt)?;
         let lr = solve(&roll, &p.q_tilt, p.r_tilt)?;

@@ -51,7 +51,7 @@ pub enum QpStatus {
     Optimal,
     /// The constraints have no common point.
     Infeasible,
-    /// The iteration cap of [`QpSettings::max_iter`] was reached.
+    /// The iteration cap of [`QpSettings::max_iter_per_row`] was reached.
     MaxIterations,
     /// The solver met a numerical breakdown (a dependent constraint, a non-finite iterate).
     NumericalError,

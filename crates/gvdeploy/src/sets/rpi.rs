@@ -1,5 +1,5 @@
 //! The ε-outer approximation of the minimal RPI set, Raković, Kerrigan, Kouramas and Mayne,
-//! IEEE TAC 50(3), 2005 (spec section 4).
+//! IEEE TAC 50(3), 2005.
 //!
 //! For Schur `A` and a polytope `W` with 0 in its interior and facets `f_iᵀw <= g_i`:
 //! `F_s = ⊕_{i<s} AⁱW`, `α(s) = max_i h_W((Aˢ)ᵀ f_i) / g_i`,
