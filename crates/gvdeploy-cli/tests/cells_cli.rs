@@ -1,25 +1,8 @@
 //! `gvdeploy cells` end to end: output shape, the SVG, and clear errors with exit code 2.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
 
-fn gvdeploy(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // the program may exit before reading its input (bad arguments): ignore a closed pipe
-    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::gvdeploy_with_input as gvdeploy;
 
 const TWO: &str = r#"{"workspace": [[-5,-5],[5,-5],[5,5],[-5,5]],
   "agents": [{"center": [-2, -1], "half_extent": [0.2, 0.2]}, {"center": [2, 1], "half_extent": [0.2, 0.3]}]}"#;

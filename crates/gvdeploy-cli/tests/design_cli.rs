@@ -1,15 +1,13 @@
 //! `gvdeploy design` prints the paper's tube and draws Fig. 2.
 
-use std::process::Command;
+mod common;
+
+use common::gvdeploy;
 
 #[test]
 fn prints_the_papers_tube() {
     let svg = std::env::temp_dir().join(format!("gvdeploy-fig2-{}.svg", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
-        .args(["design", "--svg"])
-        .arg(&svg)
-        .output()
-        .unwrap();
+    let out = gvdeploy(&["design", "--svg", svg.to_str().unwrap()]);
     assert!(
         out.status.success(),
         "{}",

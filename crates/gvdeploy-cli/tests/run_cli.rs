@@ -1,23 +1,15 @@
 //! `gvdeploy run` end to end: files, their shapes, the paper's claims in the summary.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use common::{gvdeploy, summary};
+use std::path::PathBuf;
+
+/// A fresh output directory (not created: the run creates it).
 fn out_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gvdeploy-run-{name}-{}", std::process::id()));
+    let d = common::scratch(&format!("run-{name}"));
     let _ = std::fs::remove_dir_all(&d);
     d
-}
-
-fn gvdeploy(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
 #[test]

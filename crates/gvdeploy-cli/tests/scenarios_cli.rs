@@ -1,26 +1,9 @@
 //! Scenario files: the examples run safely, bad files get exit code 2 with the key named, and
 //! `init` then `run` reproduces the default run.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn gvdeploy(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("gvdeploy-sc-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn examples() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
+use common::{examples, gvdeploy, scratch as tmp};
 
 #[test]
 fn every_example_runs_and_satisfies_the_safety_monitor() {

@@ -1,0 +1,61 @@
+//! What every command-line test needs: running the binary, a fresh scratch directory, the
+//! examples.
+
+#![allow(dead_code)] // each test binary uses its own share of the helpers
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+/// Runs `gvdeploy ARGS`.
+pub fn gvdeploy(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
+        .args(args)
+        .output()
+        .expect("the gvdeploy binary runs")
+}
+
+/// Runs `gvdeploy ARGS` with `stdin` as its standard input: (exit code, stdout, stderr).
+pub fn gvdeploy_with_input(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the gvdeploy binary runs");
+    // the program may exit before reading its input (bad arguments): ignore a closed pipe
+    if let Some(mut pipe) = child.stdin.take() {
+        let _ = pipe.write_all(stdin.as_bytes());
+    }
+    let out = child.wait_with_output().expect("gvdeploy finishes");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// An empty scratch directory for the test `name` (removed first if an earlier run left it).
+pub fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gvdeploy-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("a scratch directory");
+    d
+}
+
+/// The repository's examples folder.
+pub fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+/// A run's `summary.json`.
+pub fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}
+
+/// Standard error as text.
+pub fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}

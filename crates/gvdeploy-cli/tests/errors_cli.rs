@@ -1,0 +1,68 @@
+//! Every refusal is one line that begins with `gvdeploy: error:`, exits with 2, and echoes no
+//! control character: argument errors, TOML errors and the library's errors alike.
+
+mod common;
+
+use common::{gvdeploy, scratch, stderr};
+
+fn assert_one_clean_line(out: &std::process::Output, what: &str) -> String {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "{what}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{what}: one line: {err}");
+    assert!(err.starts_with("gvdeploy: error: "), "{what}: {err}");
+    assert!(
+        !err.trim_end().chars().any(|c| c.is_control()),
+        "{what}: control characters in {err:?}"
+    );
+    err
+}
+
+#[test]
+fn argument_errors_are_one_line() {
+    let cases: &[&[&str]] = &[
+        &["run", "--bogus"],
+        &["nonesuch"],
+        &["cells", "--tolerance", "abc"],
+        &["run", "--decimation", "0"],
+        &["run", "--plant", "blimp\u{1b}[31m"],
+        &[],
+    ];
+    for args in cases {
+        let err = assert_one_clean_line(&gvdeploy(args), &format!("{args:?}"));
+        assert!(err.contains("gvdeploy --help"), "{args:?}: {err}");
+    }
+    // help and version still print in full, with success
+    let help = gvdeploy(&["--help"]);
+    assert!(help.status.success());
+    assert!(String::from_utf8_lossy(&help.stdout).lines().count() > 3);
+}
+
+#[test]
+fn toml_and_library_errors_are_one_line_without_control_characters() {
+    let dir = scratch("errors");
+    let cases = [
+        ("controller_type", "[controller]\nhorizon = \"five\"\n"),
+        ("unknown_key", "[controller]\nhorizon\u{7}n = 5\n"),
+        ("bad_name", "[plant]\nkind = \"blimp\\u001b[31m\"\n"),
+        ("unterminated", "duration = \"3\n"),
+        ("library", "[controller]\nTs = -1.0\n"),
+    ];
+    for (name, text) in cases {
+        let file = dir.join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        for cmd in ["validate", "run"] {
+            let out_dir = dir.join(format!("{name}-out"));
+            let mut args = vec![cmd, file.to_str().unwrap()];
+            if cmd == "run" {
+                args.extend(["--out", out_dir.to_str().unwrap()]);
+            }
+            let out = gvdeploy(&args);
+            assert!(
+                !out_dir.join("summary.json").exists(),
+                "{name}: no output left"
+            );
+            let err = assert_one_clean_line(&out, &format!("{name} ({cmd})"));
+            assert!(err.contains(&format!("{name}.toml")), "{name}: {err}");
+        }
+    }
+}
