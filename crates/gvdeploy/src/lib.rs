@@ -67,3 +67,8 @@ pub mod voronoi;
 extern crate openblas_src;
 
 pub use error::Error;
+
+/// The README's Rust examples, compiled and run as doctests so they stay true.
+#[cfg(all(doctest, feature = "clarabel"))]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
