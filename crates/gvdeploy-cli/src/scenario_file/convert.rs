@@ -38,6 +38,7 @@ pub fn build(raw: FileToml, keys: &mut KeyLines) -> Result<ScenarioFile> {
         })?;
     }
     if let Some(w) = raw.workspace {
+        let w = keys.take("workspace", w);
         let pts: Vec<Vec2> = keys
             .take("workspace.vertices", w.vertices)
             .iter()
@@ -46,9 +47,11 @@ pub fn build(raw: FileToml, keys: &mut KeyLines) -> Result<ScenarioFile> {
         sc.workspace = ConvexPolygon::from_boundary(&pts)
             .map_err(|e| keys.err("workspace.vertices", super::explain::geometry(&e)))?;
     }
-    controller(raw.controller.unwrap_or_default(), sc, keys)?;
+    let controller_toml = raw.controller.map(|c| keys.take("controller", c));
+    controller(controller_toml.unwrap_or_default(), sc, keys)?;
     let listed = raw.agents.unwrap_or_default();
-    fleet(raw.fleet.unwrap_or_default(), listed, sc, keys)?;
+    let fleet_toml = raw.fleet.map(|f| keys.take("fleet", f));
+    fleet(fleet_toml.unwrap_or_default(), listed, sc, keys)?;
     sc.faults = raw
         .faults
         .unwrap_or_default()
@@ -56,9 +59,10 @@ pub fn build(raw: FileToml, keys: &mut KeyLines) -> Result<ScenarioFile> {
         .enumerate()
         .map(|(k, f)| fault(k, f, sc, keys))
         .collect::<Result<_>>()?;
-    plant(raw.plant.unwrap_or_default(), &mut file, keys)?;
+    let plant_toml = raw.plant.map(|p| keys.take("plant", p));
+    plant(plant_toml.unwrap_or_default(), &mut file, keys)?;
     if let Some(o) = raw.output {
-        file.output = output(o, keys)?;
+        file.output = output(keys.take("output", o), keys)?;
     }
     Ok(file)
 }
@@ -244,6 +248,7 @@ fn fault(k: usize, f: Spanned<FaultToml>, sc: &Scenario, keys: &mut KeyLines) ->
 
 fn plant(p: PlantToml, file: &mut ScenarioFile, keys: &mut KeyLines) -> Result<()> {
     if let Some(q) = p.quadrotor {
+        let q = keys.take("plant.quadrotor", q);
         quadrotor(q, &mut file.quadrotor, keys);
     }
     let kind = match p.kind {

@@ -14,9 +14,8 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
         ScenarioError::Design { agent, source } => {
             let what = format!("agent {}: {source}", agent + 1);
             match source {
-                DesignError::LmiInfeasible { .. } if keys.line("controller.gain_rho").is_some() => {
-                    keys.err("controller.gain_rho", what)
-                }
+                // rho is what to change, whether the file sets it or not
+                DesignError::LmiInfeasible { .. } => keys.err("controller.gain_rho", what),
                 _ => anyhow::anyhow!("{name}: {what}"),
             }
         }
@@ -70,6 +69,9 @@ pub fn geometry(e: &GeometryError) -> String {
         GeometryError::DegeneratePolygon { vertices } => format!(
             "the workspace is degenerate: it needs at least 3 non-collinear vertices (got {vertices} distinct)"
         ),
+        GeometryError::NotFinite { value } => {
+            format!("the workspace's vertices must be finite numbers, got {value}")
+        }
         other => format!("the workspace: {other}"),
     }
 }

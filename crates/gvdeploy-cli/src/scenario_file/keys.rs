@@ -56,10 +56,22 @@ impl KeyLines {
         self.lines.iter().find(|(k, _)| k == key).map(|&(_, l)| l)
     }
 
-    /// An error about `key`: `file:line: key: what`, or `file: key: what` for a key the file
-    /// does not set (a default).
+    /// The line of `key`, or else of the nearest table above it that the file has (where the
+    /// key would go).
+    fn line_or_table(&self, key: &str) -> Option<usize> {
+        let mut k = key;
+        loop {
+            if let Some(l) = self.line(k) {
+                return Some(l);
+            }
+            k = &k[..k.rfind('.')?];
+        }
+    }
+
+    /// An error about `key`: `file:line: key: what`, at the key's line or its table's, or
+    /// `file: key: what` when the file has neither (a default).
     pub fn err(&self, key: &str, what: impl std::fmt::Display) -> anyhow::Error {
-        match self.line(key) {
+        match self.line_or_table(key) {
             Some(l) => anyhow::anyhow!("{}:{l}: {key}: {what}", self.name),
             None => anyhow::anyhow!("{}: {key}: {what}", self.name),
         }

@@ -95,28 +95,38 @@ pub fn load(path: &Path) -> Result<ScenarioFile> {
 /// validated: [`ScenarioFile::validate`] does that.
 pub fn parse(text: &str, name: &str) -> Result<ScenarioFile> {
     let mut keys = KeyLines::new(name, text);
-    let raw: FileToml = toml::from_str(text).map_err(|e| toml_error(e, &keys))?;
+    let raw: FileToml = toml::from_str(text).map_err(|e| toml_error(e, &keys, text))?;
     let mut file = convert::build(raw, &mut keys)?;
     file.keys = keys;
     Ok(file)
 }
 
-/// A TOML error as one line: the line of its span, the dotted key toml names, its message.
-fn toml_error(mut e: toml::de::Error, keys: &KeyLines) -> anyhow::Error {
+/// A TOML error as one line: the line of its span, the dotted key toml names (with the field
+/// of an unknown-field error), its message; a syntax error, which names no key, quotes its line.
+fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Error {
     let line = e.span().map(|s| keys.line_of(s.start));
-    let msg = printable(&e.message().replace('\n', " "));
+    let message = e.message().replace('\n', " ");
     // without the input, toml's own rendering names the key path on a line `in `a.b``
     e.set_input(None);
     let rendered = e.to_string();
-    let key = rendered
+    let table = rendered
         .lines()
-        .find_map(|l| l.strip_prefix("in `").and_then(|k| k.strip_suffix('`')))
-        .map(printable);
-    let name = keys.name();
+        .find_map(|l| l.strip_prefix("in `").and_then(|k| k.strip_suffix('`')));
+    let field = message
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split('`').next());
+    let key = match (table, field) {
+        (Some(t), Some(f)) => Some(format!("{t}.{f}")),
+        (t, f) => t.or(f).map(str::to_string),
+    };
+    let (name, msg) = (keys.name(), printable(&message));
     match (line, key) {
-        (Some(l), Some(k)) => anyhow!("{name}:{l}: {k}: {msg}"),
-        (Some(l), None) => anyhow!("{name}:{l}: {msg}"),
-        (None, Some(k)) => anyhow!("{name}: {k}: {msg}"),
+        (Some(l), Some(k)) => anyhow!("{name}:{l}: {}: {msg}", printable(&k)),
+        (Some(l), None) => {
+            let quoted = text.lines().nth(l - 1).unwrap_or("").trim();
+            anyhow!("{name}:{l}: {msg} (in `{}`)", printable(quoted))
+        }
+        (None, Some(k)) => anyhow!("{name}: {}: {msg}", printable(&k)),
         (None, None) => anyhow!("{name}: {msg}"),
     }
 }

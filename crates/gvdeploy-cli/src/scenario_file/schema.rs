@@ -13,13 +13,13 @@ pub type Field<T> = Option<Spanned<T>>;
 pub struct FileToml {
     pub duration: Field<f64>,
     pub seed: Field<i64>,
-    pub workspace: Option<WorkspaceToml>,
-    pub fleet: Option<FleetToml>,
+    pub workspace: Field<WorkspaceToml>,
+    pub fleet: Field<FleetToml>,
     pub agents: Option<Vec<Spanned<AgentToml>>>,
     pub faults: Option<Vec<Spanned<FaultToml>>>,
-    pub controller: Option<ControllerToml>,
-    pub plant: Option<PlantToml>,
-    pub output: Option<OutputToml>,
+    pub controller: Field<ControllerToml>,
+    pub plant: Field<PlantToml>,
+    pub output: Field<OutputToml>,
 }
 
 /// `[workspace]`.
@@ -86,7 +86,7 @@ pub struct ControllerToml {
 #[serde(deny_unknown_fields)]
 pub struct PlantToml {
     pub kind: Field<String>,
-    pub quadrotor: Option<QuadrotorToml>,
+    pub quadrotor: Field<QuadrotorToml>,
 }
 
 /// `[plant.quadrotor]`.

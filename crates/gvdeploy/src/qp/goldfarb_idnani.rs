@@ -170,15 +170,15 @@ impl GoldfarbIdnani {
         }
         if warm {
             // re-impose the previous active set as equalities
-            let prev = std::mem::take(&mut self.prev_active);
+            // (force_add leaves prev_active alone: index it rather than borrow it)
             let mut ok = true;
-            for &ip in &prev {
+            for k in 0..self.prev_active.len() {
+                let ip = self.prev_active[k];
                 if !self.force_add(qp, ip, x, &mut r_norm) {
                     ok = false;
                     break;
                 }
             }
-            self.prev_active = prev;
             let q = self.active.len();
             if !ok || self.u[..q].iter().any(|&u| u < 0.0) {
                 return Run::WarmStartRejected; // caller restarts cold

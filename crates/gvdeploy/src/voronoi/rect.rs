@@ -32,6 +32,7 @@ impl UncertainRect {
 
     /// A rectangle from data the caller has checked (a designed half-extent, a finite nominal).
     #[inline]
+    #[cfg_attr(not(feature = "clarabel"), allow(dead_code))] // the agents and the start use it
     pub(crate) fn new_unchecked(center: Vec2, half_extent: Vec2) -> Self {
         debug_assert!(Self::new(center, half_extent).is_ok());
         Self {
