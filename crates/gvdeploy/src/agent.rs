@@ -145,8 +145,6 @@ pub struct Agent {
     sets: TightenedSets,
     sets_scratch: SetsScratch,
     ball: Option<ChebyshevBall>,
-    command: Vec2,
-    outcome: StepOutcome,
     qp: QpSolution,
     fallbacks: usize,
 }
@@ -186,8 +184,6 @@ impl Agent {
             sets: TightenedSets::default(),
             sets_scratch: SetsScratch::default(),
             ball: None,
-            command: Vec2::zeros(),
-            outcome: StepOutcome::Optimal,
             qp: QpSolution {
                 status: QpStatus::Optimal,
                 iterations: 0,
@@ -240,9 +236,8 @@ impl Agent {
             &self.sets.terminal,
             &mut self.plan,
         );
-        let v_bar = if self.qp.status == QpStatus::Optimal {
-            self.outcome = StepOutcome::Optimal;
-            self.plan[0]
+        let (v_bar, outcome) = if self.qp.status == QpStatus::Optimal {
+            (self.plan[0], StepOutcome::Optimal)
         } else {
             self.fallbacks += 1;
             let fallback = SafeFallback {
@@ -253,15 +248,13 @@ impl Agent {
                 centre: self.ball.map(|b| b.center),
             };
             let (v, kind) = fallback.apply(&mut self.plan, &self.sets.x);
-            self.outcome = StepOutcome::Fallback(kind);
-            v
+            (v, StepOutcome::Fallback(kind))
         };
         // (11) v = v̄ + K (x̂ − x̄); never a non-finite command
         let mut v = v_bar + self.design.k * (self.x_hat - self.x_bar);
         if !(v.x.is_finite() && v.y.is_finite()) {
             v = Vec2::zeros();
         }
-        self.command = v;
         let ts = self.design.params.ts;
         // (12) observer, and the nominal system driven by v̄
         self.x_hat = self.x_hat + v * ts + self.design.params.l * (y - self.x_hat);
@@ -274,7 +267,7 @@ impl Agent {
             chebyshev: self.ball,
             plan: &self.plan,
             command: v,
-            outcome: self.outcome,
+            outcome,
             qp: self.qp,
         }
     }
@@ -287,29 +280,9 @@ impl Agent {
     pub fn nominal(&self) -> Vec2 {
         self.x_bar
     }
-    /// The objective point of the last step.
-    pub fn objective(&self) -> Vec2 {
-        self.x_obj
-    }
     /// The GV cell of the last step.
     pub fn cell(&self) -> &ConvexPolygon {
         &self.cell
-    }
-    /// The Chebyshev ball of the last step's cell.
-    pub fn chebyshev(&self) -> Option<ChebyshevBall> {
-        self.ball
-    }
-    /// The nominal inputs planned at the last step.
-    pub fn plan(&self) -> &[Vec2] {
-        &self.plan
-    }
-    /// The last command `v(k)`.
-    pub fn command(&self) -> Vec2 {
-        self.command
-    }
-    /// How the last step ended.
-    pub fn outcome(&self) -> StepOutcome {
-        self.outcome
     }
     /// Steps that used the fallback so far.
     pub fn fallbacks(&self) -> usize {

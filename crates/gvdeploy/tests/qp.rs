@@ -127,3 +127,46 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
         "optimal {optimal}, infeasible {infeasible}"
     );
 }
+
+#[test]
+fn mismatched_dimensions_are_errors_for_both_solvers() {
+    use gvdeploy::qp::{DenseQp, QpError};
+    let h = [2.0, 0.0, 0.0, 2.0];
+    let (f, g, b) = ([1.0, -1.0], [1.0, 1.0, -1.0, 0.0], [1.0, 0.0]);
+    for (n, m, hh, ff, gg, bb, what) in [
+        (2, 2, &h[..3], &f[..], &g[..], &b[..], "H"),
+        (2, 2, &h[..], &f[..1], &g[..], &b[..], "f"),
+        (2, 2, &h[..], &f[..], &g[..3], &b[..], "G"),
+        (2, 3, &h[..], &f[..], &g[..], &b[..], "G"),
+        (2, 2, &h[..], &f[..], &g[..], &b[..1], "b"),
+    ] {
+        match DenseQp::new(n, m, hh, ff, gg, bb) {
+            Err(QpError::Dimension { what: w, .. }) => assert_eq!(w, what),
+            other => panic!("{what}: {other:?}"),
+        }
+    }
+    assert_eq!(
+        DenseQp::new(0, 0, &[], &[], &[], &[]).unwrap_err(),
+        QpError::NoVariables
+    );
+    let qp = DenseQp::new(2, 2, &h, &f, &g, &b).unwrap();
+    let mut wrong = [0.0; 3];
+    assert!(matches!(
+        solve_with_clarabel(&qp, &mut wrong),
+        Err(QpError::Dimension { what: "z", .. })
+    ));
+    let mut solver = GoldfarbIdnani::new(2, &h, QpSettings::default()).unwrap();
+    assert!(solver.solve(&qp, &mut wrong).is_err());
+    let mut three = GoldfarbIdnani::new(
+        3,
+        &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        QpSettings::default(),
+    )
+    .unwrap();
+    assert!(three.solve(&qp, &mut [0.0; 3]).is_err());
+    // the right sizes solve
+    let mut z = [0.0; 2];
+    let sol = solver.solve(&qp, &mut z).unwrap();
+    assert_eq!(sol.status, QpStatus::Optimal);
+    assert!(sol.iterations >= 1);
+}

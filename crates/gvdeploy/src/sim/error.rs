@@ -322,6 +322,15 @@ pub enum ScenarioError {
         #[source]
         source: AgentError,
     },
+    /// A plan given to [`Simulation::from_plan`](super::Simulation::from_plan) is not the
+    /// scenario's: it plans for another number of agents.
+    #[error("the plan is for {planned} agents, the scenario has {agents}")]
+    PlanMismatch {
+        /// Agents of the scenario.
+        agents: usize,
+        /// Agents of the plan.
+        planned: usize,
+    },
     /// No feasible start: `Some(agent)` when that agent's given initial position is not
     /// feasible, `None` when no random start was found for the fleet.
     #[error("{}", infeasible_start(*agent))]

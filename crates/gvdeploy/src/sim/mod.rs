@@ -138,6 +138,10 @@ impl<P: Plant> Simulation<P> {
         plan: FleetPlan,
         make_plant: impl FnMut(Vec2) -> P,
     ) -> Result<Self, ScenarioError> {
+        let (agents, planned) = (scenario.agents.len(), plan.initial.len());
+        if agents != planned {
+            return Err(ScenarioError::PlanMismatch { agents, planned });
+        }
         let config = &scenario.controller.agent;
         let mut agents = Vec::with_capacity(plan.initial.len());
         for (i, (&x0, d)) in plan.initial.iter().zip(&plan.designs).enumerate() {
