@@ -46,22 +46,8 @@ pub fn solve_dare(
 ) -> Result<Dare, DesignError> {
     let n = a.nrows();
     let m = b.ncols();
-    for (what, mat, rows, cols) in [
-        ("A", a, n, n),
-        ("B", b, n, m),
-        ("Q", q, n, n),
-        ("R", r, m, m),
-    ] {
-        if mat.shape() != (rows, cols) {
-            return Err(DesignError::Dimension {
-                what,
-                rows: mat.nrows(),
-                cols: mat.ncols(),
-                expected_rows: rows,
-                expected_cols: cols,
-            });
-        }
-    }
+    let shapes = [("A", a, n, n), ("B", b, n, m), ("Q", q, n, n), ("R", r, m, m)];
+    DesignError::check_shapes(&shapes)?;
     if a.iter()
         .chain(b.iter())
         .chain(q.iter())

@@ -306,8 +306,12 @@ fn each_invalid_scenario_gets_its_typed_error_without_the_cli() {
             .err()
             .unwrap_or_else(|| panic!("case {index}: Simulation::new accepted"));
         assert!(check(&e), "case {index}: Simulation::new gave {e:?}");
-        // every error is one line that names what is wrong
+        // every error is one line that names what is wrong; a wrapped error is its source
         assert_eq!(e.to_string().lines().count(), 1, "case {index}: {e}");
+        if let ScenarioError::Design { source, .. } = &e {
+            let cause = std::error::Error::source(&e).map(|c| c.to_string());
+            assert_eq!(cause, Some(source.to_string()), "case {index}");
+        }
     }
     // the rest of the list cannot be written as a `Scenario`: TOML syntax and unknown keys
     // (0–2), a string where a number goes (3), unknown names of a fault kind, plant or solver

@@ -138,6 +138,26 @@ pub enum DesignError {
     Geometry(#[from] GeometryError),
 }
 
+impl DesignError {
+    /// An error unless every `(name, matrix, rows, columns)` has its expected shape.
+    pub(crate) fn check_shapes(
+        shapes: &[(&'static str, &nalgebra::DMatrix<f64>, usize, usize)],
+    ) -> Result<(), DesignError> {
+        for &(what, mat, expected_rows, expected_cols) in shapes {
+            if mat.shape() != (expected_rows, expected_cols) {
+                return Err(DesignError::Dimension {
+                    what,
+                    rows: mat.nrows(),
+                    cols: mat.ncols(),
+                    expected_rows,
+                    expected_cols,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Which check of the Riccati solver failed.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 #[non_exhaustive]

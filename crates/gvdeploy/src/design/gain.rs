@@ -119,18 +119,7 @@ impl AffineSym {
 pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, DesignError> {
     let n = p.a.nrows();
     let m = p.b.ncols();
-    for (what, mat, rows) in [("A", &p.a, n), ("B", &p.b, n)] {
-        let cols = if what == "A" { n } else { m };
-        if mat.shape() != (rows, cols) {
-            return Err(DesignError::Dimension {
-                what,
-                rows: mat.nrows(),
-                cols: mat.ncols(),
-                expected_rows: rows,
-                expected_cols: cols,
-            });
-        }
-    }
+    DesignError::check_shapes(&[("A", &p.a, n, n), ("B", &p.b, n, m)])?;
     if !(p.lambda > 0.0 && p.lambda < 1.0) {
         return Err(DesignError::OutOfRange {
             param: DesignParam::GainLambda,

@@ -1,6 +1,7 @@
 //! Errors of the simulation layer: what [`Scenario::validate`](super::Scenario::validate) finds,
 //! as data. Agent indices are 0-based; each parameter is named by a [`Param`], so a front end can
-//! point at the place in its own file format.
+//! point at the place in its own file format. An error that wraps another layer's keeps it as
+//! its `source()` and says only its own part, so a chain of causes prints each once.
 
 use crate::agent::AgentError;
 use crate::design::DesignError;
@@ -301,8 +302,8 @@ pub enum ScenarioError {
         /// What is wrong with it.
         reason: Invalid,
     },
-    /// An agent's tube cannot be designed.
-    #[error("agent index {agent}: {source}")]
+    /// An agent's tube cannot be designed (the reason is the source).
+    #[error("agent index {agent}: its tube cannot be designed")]
     Design {
         /// The first agent with that rectangle.
         agent: usize,
@@ -310,11 +311,11 @@ pub enum ScenarioError {
         #[source]
         source: DesignError,
     },
-    /// The quadrotor's inner loops cannot be designed.
-    #[error("the quadrotor's inner loops: {0}")]
+    /// The quadrotor's inner loops cannot be designed (the reason is the source).
+    #[error("the quadrotor's inner loops cannot be designed")]
     InnerLoops(#[source] DesignError),
-    /// An agent cannot be built.
-    #[error("agent index {agent}: {source}")]
+    /// An agent cannot be built (the reason is the source).
+    #[error("agent index {agent}: the agent cannot be built")]
     Agent {
         /// The agent.
         agent: usize,
