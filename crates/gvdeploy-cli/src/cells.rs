@@ -64,7 +64,7 @@ pub fn run(args: &CellsArgs) -> Result<()> {
     let text = read_input(args.input.as_deref())?;
     let input: Input =
         serde_json::from_str(&text).with_context(|| format!("{source}: malformed input"))?;
-    let (workspace, agents) = validate(&input).with_context(|| source.clone())?;
+    let (workspace, agents) = geometry(&input).with_context(|| source.clone())?;
 
     let cells = guaranteed_cells(&workspace, &agents, approximation);
     let out = Output {
@@ -88,7 +88,8 @@ pub fn run(args: &CellsArgs) -> Result<()> {
     crate::files::print_stdout(&serde_json::to_string(&out)?)
 }
 
-fn validate(input: &Input) -> Result<(ConvexPolygon, Vec<UncertainRect>)> {
+/// The input as the library's geometry; its constructors refuse what is not allowed.
+fn geometry(input: &Input) -> Result<(ConvexPolygon, Vec<UncertainRect>)> {
     let pts: Vec<Vec2> = input
         .workspace
         .iter()

@@ -1,5 +1,6 @@
 //! `gvdeploy`: the command line over the `gvdeploy` library. A thin shell: it parses arguments,
-//! reads and validates files, calls the library and writes results.
+//! reads files into the library's types, lets the library validate and compute, shows its typed
+//! errors as one line naming the file and key, and writes the results.
 
 mod cells;
 mod design;

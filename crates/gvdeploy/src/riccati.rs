@@ -46,7 +46,12 @@ pub fn solve_dare(
 ) -> Result<Dare, DesignError> {
     let n = a.nrows();
     let m = b.ncols();
-    let shapes = [("A", a, n, n), ("B", b, n, m), ("Q", q, n, n), ("R", r, m, m)];
+    let shapes = [
+        ("A", a, n, n),
+        ("B", b, n, m),
+        ("Q", q, n, n),
+        ("R", r, m, m),
+    ];
     DesignError::check_shapes(&shapes)?;
     if a.iter()
         .chain(b.iter())

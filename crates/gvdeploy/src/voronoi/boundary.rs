@@ -189,16 +189,35 @@ pub fn exact_boundary(alpha: &UncertainRect, beta: &UncertainRect) -> Option<Vec
 
 /// Calls `emit` with the half-planes whose intersection is the inner approximation `H̃_αβ`:
 /// with `tolerance = None` the paper's (every maximal run of arcs replaced by one chord), with
-/// `Some(tol)` every arc split into chords whose gap to the arc is at most `tol`. Returns `false`
-/// (and emits nothing) when the rectangles intersect, i.e. `H_αβ` is empty.
+/// `Some(tol)` every arc split into chords whose gap to the arc is at most `tol` where the arc
+/// crosses `window` (the box of the workspace), and replaced by one chord where it does not.
+/// Returns `false` (and emits nothing) when the rectangles intersect, i.e. `H_αβ` is empty.
+///
+/// Why the window: the boundary's nodes can lie millions of metres away (nearly collinear
+/// pairs), and a short chord there, whose end points carry rounding errors of the far
+/// coordinates, has a slope error that its line carries back into the workspace — far enough
+/// to cut away the agent's own centre. A chord is exactly as safe the longer it is (chords of a
+/// concave function lie below it), and its slope error shrinks with its length, so outside the
+/// window one chord per arc is both safe and accurate; inside it, the arcs are subdivided.
 pub(crate) fn inner_halfplanes(
     alpha: &UncertainRect,
     beta: &UncertainRect,
     tolerance: Option<f64>,
+    window: (Vec2, Vec2),
     mut emit: impl FnMut(HalfPlane),
 ) -> bool {
     let Some(frame) = PairFrame::new(alpha, beta) else {
         return false;
+    };
+    let (lo, hi) = frame.w_range(window.0, window.1);
+    let eps = frame.w_tolerance();
+    // a chord over `[a.w, b.w]`, unless that interval misses the window: the pieces tile the
+    // line, so those that meet the window cover it, and (s concave) the others' lines pass
+    // above s over the window, so they are redundant there in exact arithmetic
+    let chord = |emit: &mut dyn FnMut(HalfPlane), a: (f64, f64), b: (f64, f64)| {
+        if b.0 >= lo - eps && a.0 <= hi + eps {
+            emit(frame.halfplane(a, b));
+        }
     };
     let mut walk = Pieces::new(&frame);
     // the start of the chord being built: every boundary point up to it has been covered
@@ -206,16 +225,21 @@ pub(crate) fn inner_halfplanes(
     let mut run_open = false; // inside a run of arcs whose chord starts at `prev`
     while let Some(piece) = walk.next(&frame) {
         match (piece, tolerance) {
+            // the left ray covers (−∞, from], the right one [from, ∞)
             (FramePiece::Ray { from, to }, _) if to < from => {
                 prev = frame.at(from);
-                emit(frame.halfplane(frame.at(to), prev));
+                if from >= lo - eps {
+                    emit(frame.halfplane(frame.at(to), prev));
+                }
             }
             (FramePiece::Ray { from, to }, _) => {
                 let last = frame.at(from);
                 if run_open {
-                    emit(frame.halfplane(prev, last));
+                    chord(&mut emit, prev, last);
                 }
-                emit(frame.halfplane(last, frame.at(to)));
+                if from <= hi + eps {
+                    emit(frame.halfplane(last, frame.at(to)));
+                }
             }
             (
                 FramePiece::Span {
@@ -228,12 +252,12 @@ pub(crate) fn inner_halfplanes(
                 if run_open {
                     // close the pending chord at the start of this segment
                     let here = frame.at(wa);
-                    emit(frame.halfplane(prev, here));
+                    chord(&mut emit, prev, here);
                     prev = here;
                     run_open = false;
                 }
                 let end = frame.at(wb);
-                emit(frame.halfplane(prev, end));
+                chord(&mut emit, prev, end);
                 prev = end;
             }
             (FramePiece::Span { .. }, None) => run_open = true,
@@ -250,16 +274,25 @@ pub(crate) fn inner_halfplanes(
                 },
                 Some(tol),
             ) => {
+                // subdivided over the window, one chord on each side of it
+                let (ia, ib) = (wa.max(lo), wb.min(hi));
                 let end = frame.at(wb);
-                frame.arc_chords(
-                    frame.at(wa),
-                    end,
-                    focus_uw,
-                    directrix_along_w,
-                    e,
-                    tol,
-                    &mut emit,
-                );
+                if ib - ia <= eps {
+                    chord(&mut emit, frame.at(wa), end);
+                } else {
+                    let mut start = frame.at(wa);
+                    if ia - wa > eps {
+                        let entry = frame.at(ia);
+                        chord(&mut emit, start, entry);
+                        start = entry;
+                    }
+                    let split_exit = wb - ib > eps;
+                    let exit = if split_exit { frame.at(ib) } else { end };
+                    frame.arc_chords(start, exit, focus_uw, directrix_along_w, e, tol, &mut emit);
+                    if split_exit {
+                        chord(&mut emit, exit, end);
+                    }
+                }
                 prev = end;
             }
         }

@@ -49,13 +49,17 @@ impl CellBuilder {
     ) {
         out.vertices.clear();
         out.vertices.extend_from_slice(workspace.vertices());
+        let Some(window) = workspace.bounding_box() else {
+            return;
+        };
         let tol = approximation.tolerance();
         for beta in others {
             if out.is_empty() {
                 return;
             }
             let scratch = &mut self.scratch;
-            let nonempty = inner_halfplanes(own, beta, tol, |h| out.clip_in_place(&h, scratch));
+            let clip = |h| out.clip_in_place(&h, scratch);
+            let nonempty = inner_halfplanes(own, beta, tol, window, clip);
             if !nonempty {
                 out.vertices.clear();
                 return;

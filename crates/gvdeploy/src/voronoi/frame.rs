@@ -91,6 +91,16 @@ impl PairFrame {
         self.to_xy(self.boundary_u(w), w)
     }
 
+    /// The range of `w` over the box `lo..hi` of the plane.
+    pub(crate) fn w_range(&self, lo: Vec2, hi: Vec2) -> (f64, f64) {
+        (lo[self.other_axis], hi[self.other_axis])
+    }
+
+    /// Lengths in `w` below this are one point (the nodes' merging tolerance).
+    pub(crate) fn w_tolerance(&self) -> f64 {
+        1e-12 * self.scale
+    }
+
     /// The boundary point at `w` as `(w, u)`.
     pub(crate) fn at(&self, w: f64) -> (f64, f64) {
         (w, self.boundary_u(w))
