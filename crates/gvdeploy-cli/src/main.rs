@@ -11,6 +11,7 @@ mod plot;
 mod run;
 mod scenario_cmd;
 mod scenario_file;
+mod summary;
 mod text;
 
 use clap::{Parser, Subcommand};
@@ -65,7 +66,12 @@ fn main() -> ExitCode {
             let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
             let line = msg.join(": ").replace('\n', " ");
             eprintln!("gvdeploy: error: {}", text::printable(&line));
-            ExitCode::from(2)
+            let unsafe_run = e.downcast_ref::<summary::UnsafeRun>().is_some();
+            ExitCode::from(if unsafe_run {
+                summary::UNSAFE_EXIT_CODE
+            } else {
+                2
+            })
         }
     }
 }

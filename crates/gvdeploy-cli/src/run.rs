@@ -2,13 +2,13 @@
 
 use crate::figures;
 use crate::files::print_stdout;
-use crate::outputs::{step_line, xy, Staging};
+use crate::outputs::{step_line, Staging};
 use crate::scenario_file::{self, OutputSpec, ScenarioFile};
+use crate::summary::Summary;
 use anyhow::{bail, Context, Result};
 use gvdeploy::plant::{Plant, PointMass, Quadrotor};
 use gvdeploy::sim::{PlantModel, Simulation, StepRecord};
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::Serialize;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -48,35 +48,6 @@ pub struct RunArgs {
     /// Print the summary as JSON instead of a table.
     #[arg(long)]
     json: bool,
-}
-
-#[derive(Debug, Serialize)]
-struct FinalAgent {
-    id: usize,
-    real: [f64; 2],
-    nominal: [f64; 2],
-    chebyshev: Option<[f64; 2]>,
-    dist_real_nominal: f64,
-    dist_nominal_chebyshev: Option<f64>,
-}
-
-#[derive(Debug, Serialize)]
-struct Summary {
-    plant: &'static str,
-    agents: usize,
-    steps: usize,
-    duration_s: f64,
-    seed: u64,
-    workspace: Vec<[f64; 2]>,
-    half_extents: Vec<[f64; 2]>,
-    min_cell_margin: f64,
-    min_pair_distance: f64,
-    fallback_steps: usize,
-    clamped_steps: usize,
-    max_altitude_error: Option<f64>,
-    #[serde(rename = "final")]
-    final_agents: Vec<FinalAgent>,
-    wall_time_s: f64,
 }
 
 pub fn run(args: &RunArgs) -> Result<()> {
@@ -230,42 +201,21 @@ fn execute<P: Logged>(
         write_trajectory(&mut staging, &logs)?;
     }
 
-    let m = sim.monitor();
     let last = records.last().context("no step was simulated")?;
-    let summary = Summary {
-        plant: sc.plant.name(),
-        agents: sc.agents.len(),
-        steps: records.len(),
-        duration_s: last.t,
-        seed: sc.seed,
-        workspace: sc.workspace.vertices().iter().copied().map(xy).collect(),
-        half_extents: sc.agents.iter().map(|a| xy(a.half_extent)).collect(),
-        min_cell_margin: m.min_cell_margin,
-        min_pair_distance: m.min_pair_distance,
-        fallback_steps: m.fallback_steps,
-        clamped_steps: sim.plants().iter().map(Logged::clamped_steps).sum(),
-        max_altitude_error: m.max_altitude_error,
-        final_agents: last
-            .agents
-            .iter()
-            .map(|a| FinalAgent {
-                id: a.id + 1,
-                real: xy(a.real),
-                nominal: xy(a.nominal),
-                chebyshev: a.chebyshev.map(xy),
-                dist_real_nominal: (a.real - a.nominal).norm(),
-                dist_nominal_chebyshev: a.chebyshev.map(|c| (a.nominal - c).norm()),
-            })
-            .collect(),
-        wall_time_s: sim_time,
-    };
+    let clamped = sim.plants().iter().map(Logged::clamped_steps).sum();
+    let summary = Summary::new(sc, sim.monitor(), last, records.len(), clamped, sim_time);
     let json = serde_json::to_string_pretty(&summary)?;
     staging.write("summary.json", json.as_bytes())?;
     let written = staging.commit()?;
     if args.json {
-        print_stdout(&json)
+        print_stdout(&json)?;
     } else {
-        print_stdout(&table(&summary, &written))
+        print_stdout(&summary.table(&written))?;
+    }
+    // the outputs are written either way: they are what shows how the run broke
+    match summary.unsafe_run(&output.directory) {
+        Some(e) => Err(e.into()),
+        None => Ok(()),
     }
 }
 
@@ -293,47 +243,4 @@ fn write_trajectory(
         }
     }
     w.flush().context("cannot write trajectory.csv")
-}
-
-fn table(s: &Summary, written: &[PathBuf]) -> String {
-    let mut t = String::new();
-    t += &format!(
-        "{} agents, {} plant, {} control steps over {:.1} s (simulated in {:.3} s)\n",
-        s.agents,
-        match s.plant {
-            "integrator" => "point-mass",
-            other => other,
-        },
-        s.steps,
-        s.duration_s,
-        s.wall_time_s
-    );
-    t += &format!(
-        "smallest cell margin {:.4} m ({}), smallest distance between agents {:.3} m, fallbacks {}, clamped duty cycles {}\n",
-        s.min_cell_margin,
-        if s.min_cell_margin >= 0.0 { "every real position stayed in its cell" } else { "A REAL POSITION LEFT ITS CELL" },
-        s.min_pair_distance,
-        s.fallback_steps,
-        s.clamped_steps
-    );
-    if let Some(a) = s.max_altitude_error {
-        t += &format!("largest altitude error {a:.4} m\n");
-    }
-    t += "\nagent   real x   real y   |x − x̄| [m]   |x̄ − cheb| [m]\n";
-    for f in &s.final_agents {
-        t += &format!(
-            "{:>5} {:>8.3} {:>8.3} {:>13.4} {:>16}\n",
-            f.id,
-            f.real[0],
-            f.real[1],
-            f.dist_real_nominal,
-            f.dist_nominal_chebyshev
-                .map_or("-".into(), |d| format!("{d:.2e}"))
-        );
-    }
-    t += "\nwrote:";
-    for w in written {
-        t += &format!(" {}", w.display());
-    }
-    t
 }

@@ -187,3 +187,70 @@ fn output_switches_are_obeyed_and_stale_files_removed() {
         assert!(!dir.join(f).exists(), "{f} from the earlier run is gone");
     }
 }
+
+/// A quadrotor fleet that `validate` accepts and that diverges in flight (the deadbeat tube gain
+/// of a small rectangle with the observer `L = I`): the run writes its outputs, reports the first
+/// breach, and exits with code 3.
+const DIVERGING: &str = r#"duration = 18.12
+seed = 235130259
+[workspace]
+vertices = [[-4.509, 3.5398], [0.8111, 5.6748], [5.3201, 2.135], [4.509, -3.5398], [-0.8111, -5.6748], [-5.3201, -2.135]]
+[fleet]
+count = 3
+half_extent = [0.0, 0.1594]
+[controller]
+Ts = 0.25
+v_max = [2.136, 2.87]
+gain_rho = 0.597701
+chord_tolerance = 0.01
+[plant]
+kind = "quadrotor"
+"#;
+
+#[test]
+fn an_unsafe_run_exits_3_and_says_where_it_broke() {
+    let dir = common::scratch("unsafe");
+    let file = dir.join("diverging.toml");
+    std::fs::write(&file, DIVERGING).unwrap();
+    let out_dir = dir.join("out");
+    let args = [
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--quiet",
+        "--decimation",
+        "100",
+    ];
+    let out = gvdeploy(&args);
+    let err = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(
+        err.starts_with("gvdeploy: error: the run was unsafe: agent "),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1);
+    let s = summary(&out_dir);
+    assert_eq!(s["safe"], false);
+    let v = &s["first_violation"];
+    assert!(v["t"].as_f64().unwrap() > 0.0 && v["agent"].as_u64().unwrap() >= 1);
+    assert!(["outside_cell", "non_finite", "altitude"].contains(&v["kind"].as_str().unwrap()));
+    // the paper's run is safe, and says so
+    let paper = out_dir.with_file_name("paper");
+    let ok = gvdeploy(&[
+        "run",
+        "--out",
+        paper.to_str().unwrap(),
+        "--quiet",
+        "--decimation",
+        "100",
+    ]);
+    assert!(ok.status.success());
+    let s = summary(&paper);
+    assert_eq!(s["safe"], true);
+    assert!(s["first_violation"].is_null());
+    for a in s["final"].as_array().unwrap() {
+        let d = a["max_model_deviation"].as_f64().unwrap();
+        assert!(d > 0.0 && d < 0.3, "agent {}: {d}", a["id"]);
+    }
+}

@@ -31,7 +31,7 @@ mod validate;
 pub use error::{
     Allowed, Invalid, Param, QuadrotorParam, ScenarioError, INITIAL_HINT, NO_RANDOM_START,
 };
-pub use monitor::SafetyMonitor;
+pub use monitor::{SafetyMonitor, Violation, ViolationKind};
 pub use rng::SplitMix64;
 pub use scenario::{AgentSpec, ControllerParams, PlantModel, Scenario};
 pub use sensor::{Fault, FaultKind, Sensor};
@@ -206,11 +206,15 @@ impl<P: Plant> Simulation<P> {
             self.agents.iter().map(Agent::cell),
             self.record.agents.iter().map(|a| a.outcome),
         );
-        self.monitor
-            .observe_altitudes(self.plants.iter().map(Plant::altitude_error));
+        let altitudes = self.plants.iter().map(Plant::altitude_error);
+        self.monitor.observe_altitudes(t, altitudes);
         if self.k < self.steps {
-            for (plant, a) in self.plants.iter_mut().zip(&self.record.agents) {
+            let plants = self.plants.iter_mut().zip(&self.record.agents);
+            for (i, (plant, a)) in plants.enumerate() {
                 plant.advance(a.command, ts);
+                // model (1): x(k+1) = x(k) + Ts v(k)
+                let predicted = a.real + a.command * ts;
+                self.monitor.observe_model(i, predicted, plant.position());
             }
         }
         self.k += 1;

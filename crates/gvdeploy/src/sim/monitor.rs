@@ -1,8 +1,39 @@
 //! The safety monitor: outside the agents, it sees the real positions and checks the paper's
-//! guarantees at every control step.
+//! guarantees at every control step. A run is *safe* when no real position ever left its cell,
+//! every real position stayed finite, and every flying plant stayed within
+//! [`SafetyMonitor::ALTITUDE_BOUND`] of its altitude; the first breach is kept.
 
 use crate::agent::StepOutcome;
 use crate::geometry::{ConvexPolygon, Vec2};
+
+/// What broke a run's guarantee.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum ViolationKind {
+    /// The real position left its agent's cell, by `-margin` metres.
+    OutsideCell {
+        /// Its signed margin in the cell (< 0).
+        margin: f64,
+    },
+    /// The real position is not a finite number (the plant diverged).
+    NonFinite,
+    /// A flying plant is farther than the bound from its altitude.
+    Altitude {
+        /// Its altitude error (m).
+        error: f64,
+    },
+}
+
+/// The first breach of a run's guarantee.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Violation {
+    /// When (s).
+    pub t: f64,
+    /// Which agent (0-based).
+    pub agent: usize,
+    /// What.
+    pub kind: ViolationKind,
+}
 
 /// Running safety figures of a simulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -15,13 +46,19 @@ pub struct SafetyMonitor {
     pub min_pair_distance: f64,
     /// Agent-steps that used the fallback.
     pub fallback_steps: usize,
-    /// Steps where some real position was outside its cell.
+    /// Steps where some real position was outside its cell or not finite.
     pub violations: usize,
     /// Control steps observed.
     pub steps: usize,
     /// Largest distance of a flying plant from its held altitude (m); `None` for plants in the
     /// plane.
     pub max_altitude_error: Option<f64>,
+    /// The first breach of the guarantee, if any.
+    pub first_violation: Option<Violation>,
+    /// Per agent, the largest distance over one control period between the real position and
+    /// the prediction of model (1), `x(k) + Ts v(k)`: how far the plant strayed from what the
+    /// tube assumes (0 up to rounding on the point mass).
+    pub max_model_deviation: Vec<f64>,
 }
 
 impl Default for SafetyMonitor {
@@ -34,11 +71,28 @@ impl Default for SafetyMonitor {
             violations: 0,
             steps: 0,
             max_altitude_error: None,
+            first_violation: None,
+            max_model_deviation: Vec::new(),
         }
     }
 }
 
 impl SafetyMonitor {
+    /// The altitude error (m) beyond which a flying plant's run is unsafe: a hundred times what
+    /// the paper's quadrotors show (3 mm), far below anything that still tracks a plan.
+    pub const ALTITUDE_BOUND: f64 = 0.5;
+
+    /// Whether the run has kept its guarantee so far.
+    pub fn safe(&self) -> bool {
+        self.first_violation.is_none()
+    }
+
+    fn breach(&mut self, t: f64, agent: usize, kind: ViolationKind) {
+        if self.first_violation.is_none() {
+            self.first_violation = Some(Violation { t, agent, kind });
+        }
+    }
+
     /// Observes one control step: real positions, each agent's cell and step outcome.
     pub fn observe<'a>(
         &mut self,
@@ -50,17 +104,33 @@ impl SafetyMonitor {
         self.steps += 1;
         let mut violated = false;
         for (i, (cell, x)) in cells.zip(real).enumerate() {
-            let m = cell.margin(*x);
-            if m < self.min_cell_margin {
-                self.min_cell_margin = m;
+            if !(x.x.is_finite() && x.y.is_finite()) {
+                violated = true;
+                self.min_cell_margin = f64::NEG_INFINITY;
+                self.min_cell_margin_at = (t, i);
+                self.breach(t, i, ViolationKind::NonFinite);
+                continue;
+            }
+            let margin = cell.margin(*x);
+            if margin < self.min_cell_margin {
+                self.min_cell_margin = margin;
                 self.min_cell_margin_at = (t, i);
             }
-            violated |= m < 0.0;
+            if margin < 0.0 {
+                violated = true;
+                self.breach(t, i, ViolationKind::OutsideCell { margin });
+            }
         }
         self.violations += usize::from(violated);
         for i in 0..real.len() {
             for j in i + 1..real.len() {
-                self.min_pair_distance = self.min_pair_distance.min((real[i] - real[j]).norm());
+                let d = (real[i] - real[j]).norm();
+                // a NaN distance counts as a collision: min would skip it
+                self.min_pair_distance = if d.is_nan() {
+                    f64::NEG_INFINITY
+                } else {
+                    self.min_pair_distance.min(d)
+                };
             }
         }
         self.fallback_steps += outcomes
@@ -69,9 +139,26 @@ impl SafetyMonitor {
     }
 
     /// Observes the plants' altitude errors at the same step.
-    pub fn observe_altitudes(&mut self, errors: impl Iterator<Item = Option<f64>>) {
-        for e in errors.flatten() {
+    pub fn observe_altitudes(&mut self, t: f64, errors: impl Iterator<Item = Option<f64>>) {
+        for (i, e) in errors.enumerate() {
+            let Some(e) = e else { continue };
+            let e = if e.is_nan() { f64::INFINITY } else { e };
             self.max_altitude_error = Some(self.max_altitude_error.map_or(e, |m| m.max(e)));
+            if e > Self::ALTITUDE_BOUND {
+                self.breach(t, i, ViolationKind::Altitude { error: e });
+            }
         }
+    }
+
+    /// Observes how far agent `agent`'s real position `actual` ended one period from the
+    /// prediction `predicted` of model (1).
+    pub fn observe_model(&mut self, agent: usize, predicted: Vec2, actual: Vec2) {
+        if self.max_model_deviation.len() <= agent {
+            self.max_model_deviation.resize(agent + 1, 0.0);
+        }
+        let d = (actual - predicted).norm();
+        let d = if d.is_nan() { f64::INFINITY } else { d };
+        let slot = &mut self.max_model_deviation[agent];
+        *slot = slot.max(d);
     }
 }
