@@ -5,6 +5,7 @@ use crate::plot::{self, Figure};
 use anyhow::{bail, Context, Result};
 use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::sim::MAX_WORKSPACE_VERTICES;
 use gvdeploy::voronoi::{exact_boundary, guaranteed_cells, CellApproximation, UncertainRect};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -65,6 +66,12 @@ pub fn run(args: &CellsArgs) -> Result<()> {
     let input: Input =
         serde_json::from_str(&text).with_context(|| format!("{source}: malformed input"))?;
     let (workspace, agents) = geometry(&input).with_context(|| source.clone())?;
+    if let CellApproximation::Tolerance(t) = approximation {
+        let min = CellApproximation::finest(&workspace);
+        if t < min {
+            bail!("--tolerance {t:e} is finer than this workspace allows; allowed: at least {min:.3e} (1e-6 times its size)");
+        }
+    }
 
     let cells = guaranteed_cells(&workspace, &agents, approximation);
     let out = Output {
@@ -90,6 +97,12 @@ pub fn run(args: &CellsArgs) -> Result<()> {
 
 /// The input as the library's geometry; its constructors refuse what is not allowed.
 fn geometry(input: &Input) -> Result<(ConvexPolygon, Vec<UncertainRect>)> {
+    if input.workspace.len() > MAX_WORKSPACE_VERTICES {
+        bail!(
+            "workspace: {} vertices; allowed: at most {MAX_WORKSPACE_VERTICES}",
+            input.workspace.len()
+        );
+    }
     let pts: Vec<Vec2> = input
         .workspace
         .iter()

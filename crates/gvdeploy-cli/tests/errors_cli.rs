@@ -66,3 +66,48 @@ fn toml_and_library_errors_are_one_line_without_control_characters() {
         }
     }
 }
+
+/// Inputs that used to run for minutes: a chord tolerance of 1e-12, a workspace of 100,000
+/// vertices, 1,000 agents in a 10 m square. Each is refused with one line and exit 2, long
+/// before the guard's limit.
+#[test]
+fn inputs_that_used_to_hang_are_refused() {
+    let dir = scratch("hang");
+    let ring: Vec<String> = (0..100_000)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / 100_000.0;
+            format!("[{}, {}]", 10.0 * t.cos(), 10.0 * t.sin())
+        })
+        .collect();
+    let cases = [
+        (
+            "fine",
+            "[controller]\nchord_tolerance = 1e-12\n".to_string(),
+            "controller.chord_tolerance",
+        ),
+        (
+            "ring",
+            format!("[workspace]\nvertices = [{}]\n", ring.join(", ")),
+            "at most 1024",
+        ),
+        (
+            "crowd",
+            "[workspace]\nvertices = [[0,0],[10,0],[10,10],[0,10]]\n[fleet]\ncount = 1000\n"
+                .to_string(),
+            "cannot fit",
+        ),
+    ];
+    for (name, text, needle) in cases {
+        let file = dir.join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = common::gvdeploy_within(&["validate", file.to_str().unwrap()], 30.0);
+        let err = assert_one_clean_line(&out, name);
+        assert!(err.contains(needle), "{name}: {err}");
+    }
+    let (code, _, err) = common::gvdeploy_with_input(
+        &["cells", "--tolerance", "1e-300"],
+        r#"{"workspace": [[0,0],[10,0],[10,10]], "agents": [{"center": [1,1], "half_extent": [0.1, 0.1]}]}"#,
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--tolerance 1e-300 is finer"), "{err}");
+}

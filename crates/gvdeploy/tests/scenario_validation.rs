@@ -349,7 +349,8 @@ fn each_invalid_scenario_gets_its_typed_error_without_the_cli() {
 
 #[test]
 fn the_fleet_wide_failure_blames_no_agent() {
-    // 30 agents with large rectangles in a small square: no random start exists
+    // 12 agents in a 5 m square: their tubes fit by area (18.9 of 25 m²), but no random start
+    // with disjoint tightened cells is found
     let s = with(|s| {
         s.workspace = square(2.5);
         s.agents = vec![
@@ -357,7 +358,7 @@ fn the_fleet_wide_failure_blames_no_agent() {
                 initial: None,
                 half_extent: Vec2::new(0.2, 0.2),
             };
-            30
+            12
         ];
         s.faults.clear();
         s.plant = PlantModel::PointMass;
@@ -368,4 +369,51 @@ fn the_fleet_wide_failure_blames_no_agent() {
         "{e:?}"
     );
     assert_eq!(e.param(), None);
+}
+
+#[test]
+fn expensive_inputs_are_refused_before_the_expensive_work() {
+    // a finer chord tolerance than the workspace's size allows
+    let s = with(|s| s.controller.agent.approximation = CellApproximation::Tolerance(1e-12));
+    let e = s.validate().unwrap_err();
+    assert!(
+        matches!(invalid(&e, Param::ChordTolerance), Some(Invalid::ToleranceTooFine { min, .. }) if (min - 1e-6 * 200f64.sqrt()).abs() < 1e-12),
+        "{e:?}"
+    );
+    // a workspace of 2,000 vertices
+    let ring: Vec<Vec2> = (0..2000)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / 2000.0;
+            Vec2::new(10.0 * t.cos(), 10.0 * t.sin())
+        })
+        .collect();
+    let s = with(|s| s.workspace = ConvexPolygon::from_points(&ring).unwrap());
+    let e = s.validate().unwrap_err();
+    assert!(
+        matches!(
+            invalid(&e, Param::Workspace),
+            Some(Invalid::TooManyVertices {
+                vertices: 2000,
+                max: 1024
+            })
+        ),
+        "{e:?}"
+    );
+    // 1,000 agents whose tubes alone cover more than the workspace
+    let s = with(|s| {
+        s.workspace = ConvexPolygon::rectangle(Vec2::zeros(), Vec2::new(10.0, 10.0)).unwrap();
+        s.agents = vec![s.agents[0].clone(); 1000];
+        s.faults.clear();
+    });
+    match s.validate().unwrap_err() {
+        ScenarioError::FleetDoesNotFit {
+            agents,
+            needed,
+            area,
+        } => {
+            assert_eq!(agents, 1000);
+            assert!((area - 100.0).abs() < 1e-9 && needed > 1500.0, "{needed}");
+        }
+        e => panic!("{e:?}"),
+    }
 }

@@ -12,7 +12,7 @@ use gvdeploy::design::DesignParams;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::qp::QpSolverKind;
-use gvdeploy::sim::{AgentSpec, Fault, FaultKind, PlantModel, Scenario};
+use gvdeploy::sim::{AgentSpec, Fault, FaultKind, PlantModel, Scenario, MAX_WORKSPACE_VERTICES};
 use gvdeploy::voronoi::CellApproximation;
 use nalgebra::Matrix2;
 use std::path::PathBuf;
@@ -44,6 +44,14 @@ pub fn build(raw: FileToml, keys: &mut KeyLines) -> Result<ScenarioFile> {
             .iter()
             .map(|p| Vec2::new(p[0], p[1]))
             .collect();
+        // before the hull, whose convexity check grows with the square of the count
+        if pts.len() > MAX_WORKSPACE_VERTICES {
+            let msg = format!(
+                "{} vertices; allowed: at most {MAX_WORKSPACE_VERTICES}",
+                pts.len()
+            );
+            return Err(keys.err("workspace.vertices", msg));
+        }
         sc.workspace = ConvexPolygon::from_boundary(&pts)
             .map_err(|e| keys.err("workspace.vertices", super::explain::geometry(&e)))?;
     }

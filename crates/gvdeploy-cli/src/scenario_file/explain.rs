@@ -26,6 +26,7 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
         ScenarioError::InfeasibleStart { agent: None } => anyhow::anyhow!(
             "{name}: no random feasible start found for {agents} agents; give initial positions, shrink the rectangles or enlarge the workspace"
         ),
+        ScenarioError::FleetDoesNotFit { .. } => keys.err("fleet.count", e),
         ScenarioError::Agent { agent, source } => {
             anyhow::anyhow!("{name}: agent {}: {source}", agent + 1)
         }

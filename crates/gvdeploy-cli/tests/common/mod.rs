@@ -59,3 +59,25 @@ pub fn summary(dir: &Path) -> serde_json::Value {
 pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
+
+/// Runs `gvdeploy ARGS`, killing it and failing the test if it runs past `limit` seconds: a
+/// guard against hangs, not a timing.
+pub fn gvdeploy_within(args: &[&str], limit: f64) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the gvdeploy binary runs");
+    let start = std::time::Instant::now();
+    loop {
+        match child.try_wait().expect("gvdeploy can be waited for") {
+            Some(_) => return child.wait_with_output().expect("its output"),
+            None if start.elapsed().as_secs_f64() > limit => {
+                let _ = child.kill();
+                panic!("gvdeploy {args:?} still running after {limit} s");
+            }
+            None => std::thread::sleep(std::time::Duration::from_millis(20)),
+        }
+    }
+}

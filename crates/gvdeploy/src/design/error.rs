@@ -116,13 +116,16 @@ pub enum DesignError {
         /// agents' model `A = I`, `B = Ts I`.
         rho_min: Option<f64>,
     },
-    /// Clarabel refused the problem data.
+    /// Clarabel refused the problem data (its settings or dimensions: a defect of this library,
+    /// not of the scenario).
     #[cfg(feature = "clarabel")]
-    #[error("the conic solver refused the gain LMIs")]
+    #[error(
+        "the conic solver refused the gain LMIs (a defect of gvdeploy: please report the scenario)"
+    )]
     Solver(#[source] clarabel::solver::SolverError),
     /// Clarabel stopped without a solution or an infeasibility certificate.
     #[cfg(feature = "clarabel")]
-    #[error("the conic solver stopped with status {status:?} on the gain LMIs")]
+    #[error("{}", solver_hint(*status))]
     SolverStopped {
         /// Clarabel's status.
         status: clarabel::solver::SolverStatus,
@@ -182,6 +185,19 @@ pub enum RiccatiFailure {
         /// Spectral radius of `A − BK`.
         closed_loop_radius: f64,
     },
+}
+
+#[cfg(feature = "clarabel")]
+fn solver_hint(status: clarabel::solver::SolverStatus) -> String {
+    use clarabel::solver::SolverStatus as S;
+    let what = match status {
+        S::MaxIterations | S::MaxTime => "did not converge",
+        S::DualInfeasible | S::AlmostDualInfeasible => "found them unbounded",
+        _ => "ran into numerical trouble",
+    };
+    format!(
+        "the conic solver {what} on the tube-gain LMIs (status {status:?}): the data are badly scaled or on the edge of feasibility; move rho and lambda away from their bounds (rho further above its minimum, lambda further from 0 and 1), or make the rectangles, Ts and v_max less extreme"
+    )
 }
 
 fn lmi_hint(rho_min: Option<f64>) -> String {

@@ -255,6 +255,22 @@ pub enum Invalid {
         /// Its vertices.
         vertices: usize,
     },
+    /// The workspace has more vertices than a cell computation should carry.
+    #[error("{vertices} vertices; allowed: at most {max}")]
+    TooManyVertices {
+        /// Its vertices.
+        vertices: usize,
+        /// The cap, [`MAX_WORKSPACE_VERTICES`](super::MAX_WORKSPACE_VERTICES).
+        max: usize,
+    },
+    /// A chord tolerance finer than the workspace's size allows.
+    #[error("{value:e} is finer than this workspace allows; allowed: at least {min:.3e} (1e-6 times its size)")]
+    ToleranceTooFine {
+        /// The tolerance given.
+        value: f64,
+        /// The finest allowed.
+        min: f64,
+    },
     /// A given position lies outside the workspace.
     #[error("[{}, {}] is outside the workspace", point[0], point[1])]
     OutsideWorkspace {
@@ -322,6 +338,17 @@ pub enum ScenarioError {
         /// The agent's error.
         #[source]
         source: AgentError,
+    },
+    /// The fleet cannot fit: the agents' cells are disjoint, each must hold its tube
+    /// `S̃ ⊕ S` around its nominal position, and their areas add up to more than the workspace's.
+    #[error("{agents} agents cannot fit: their tubes S̃ ⊕ S cover {needed:.1} m², the workspace has {area:.1} m²; use fewer agents, smaller rectangles or a larger workspace")]
+    FleetDoesNotFit {
+        /// The agents.
+        agents: usize,
+        /// The sum of their tubes' areas (m²).
+        needed: f64,
+        /// The workspace's area (m²).
+        area: f64,
     },
     /// A plan given to [`Simulation::from_plan`](super::Simulation::from_plan) is not the
     /// scenario's: it plans for another number of agents.

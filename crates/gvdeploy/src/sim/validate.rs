@@ -12,6 +12,10 @@ use crate::voronoi::CellApproximation;
 use nalgebra::Matrix2;
 use std::sync::Arc;
 
+/// The most vertices a workspace may have: every cell starts as the workspace, so its vertex
+/// count is the cost of every clip of every agent at every step.
+pub const MAX_WORKSPACE_VERTICES: usize = 1024;
+
 /// A validated scenario's plan: every agent's tube, its sensor and its initial position, and the
 /// quadrotors' inner-loop gains where the plant is a quadrotor.
 #[derive(Debug, Clone)]
@@ -70,6 +74,7 @@ impl Scenario {
             PlantModel::PointMass => None,
         };
         let designs = self.design_fleet()?;
+        self.check_room(&designs)?;
         let sensors = self.sensors();
         let initial = initial_positions(self, &designs, &sensors)?;
         Ok(FleetPlan {
@@ -95,6 +100,13 @@ impl Scenario {
                     ts,
                 },
             ));
+        }
+        if self.workspace.len() > MAX_WORKSPACE_VERTICES {
+            let reason = Invalid::TooManyVertices {
+                vertices: self.workspace.len(),
+                max: MAX_WORKSPACE_VERTICES,
+            };
+            return Err(ScenarioError::invalid(Param::Workspace, reason));
         }
         if !self.workspace.is_full_dimensional() {
             let vertices = self.workspace.len();
@@ -138,6 +150,11 @@ impl Scenario {
         number(Param::RpiEpsilon, tube.rpi_epsilon, Allowed::Positive)?;
         if let CellApproximation::Tolerance(t) = agent.approximation {
             number(Param::ChordTolerance, t, Allowed::Positive)?;
+            let min = CellApproximation::finest(&self.workspace);
+            if t < min {
+                let reason = Invalid::ToleranceTooFine { value: t, min };
+                return Err(ScenarioError::invalid(Param::ChordTolerance, reason));
+            }
         }
         Ok(())
     }
@@ -231,6 +248,22 @@ impl Scenario {
             out.push(d);
         }
         Ok(out)
+    }
+
+    /// A necessary condition for a feasible start, checked before the search for one: the cells
+    /// are pairwise disjoint and each holds `{x̄} ⊕ S̃ ⊕ S`, so those areas must fit in `W`.
+    fn check_room(&self, designs: &[Arc<TubeDesign>]) -> Result<(), ScenarioError> {
+        let needed: f64 = designs.iter().map(|d| d.s_sum.area()).sum();
+        let area = self.workspace.area();
+        if needed > area {
+            let agents = designs.len();
+            return Err(ScenarioError::FleetDoesNotFit {
+                agents,
+                needed,
+                area,
+            });
+        }
+        Ok(())
     }
 
     /// The agents' sensors, with their faults and noise seeds.

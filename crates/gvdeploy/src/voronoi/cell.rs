@@ -11,16 +11,32 @@ pub enum CellApproximation {
     /// The paper's: every maximal run of consecutive parabolic arcs replaced by one chord.
     #[default]
     PaperChords,
-    /// Every arc split into chords whose gap to the arc is at most this tolerance (> 0).
+    /// Every arc split into chords whose gap to the arc is at most this tolerance (> 0), and at
+    /// least [`MIN_RELATIVE_TOLERANCE`] times the workspace's size (a finer one is taken as
+    /// that: the cell stays an inner approximation, and its cost stays bounded).
     Tolerance(f64),
 }
 
+/// The finest chord tolerance, relative to the diagonal of the workspace's bounding box: 1e-6
+/// (10 µm on a 10 m workspace), a few hundred chords per arc at most. Finer chords would add
+/// nothing a vehicle can use and cost without bound (`1e-12` made a step take minutes).
+pub const MIN_RELATIVE_TOLERANCE: f64 = 1e-6;
+
 impl CellApproximation {
-    fn tolerance(self) -> Option<f64> {
+    /// The tolerance in effect in a workspace whose bounding box has diagonal `size`.
+    fn tolerance(self, size: f64) -> Option<f64> {
         match self {
             CellApproximation::PaperChords => None,
-            CellApproximation::Tolerance(t) => Some(t.max(1e-12)),
+            CellApproximation::Tolerance(t) => Some(t.max(MIN_RELATIVE_TOLERANCE * size)),
         }
+    }
+
+    /// The finest tolerance allowed in a workspace (see [`MIN_RELATIVE_TOLERANCE`]).
+    pub fn finest(workspace: &ConvexPolygon) -> f64 {
+        let size = workspace
+            .bounding_box()
+            .map_or(0.0, |(lo, hi)| (hi - lo).norm());
+        MIN_RELATIVE_TOLERANCE * size
     }
 }
 
@@ -52,7 +68,7 @@ impl CellBuilder {
         let Some(window) = workspace.bounding_box() else {
             return;
         };
-        let tol = approximation.tolerance();
+        let tol = approximation.tolerance((window.1 - window.0).norm());
         for beta in others {
             if out.is_empty() {
                 return;

@@ -26,5 +26,7 @@ mod frame;
 mod rect;
 
 pub use boundary::{exact_boundary, BoundaryPiece, Directrix};
-pub use cell::{guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder};
+pub use cell::{
+    guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder, MIN_RELATIVE_TOLERANCE,
+};
 pub use rect::UncertainRect;
