@@ -53,46 +53,66 @@ struct CellOutput {
 }
 
 pub fn run(args: &CellsArgs) -> Result<()> {
-    let approximation = match args.tolerance {
-        None => CellApproximation::PaperChords,
-        Some(t) if t.is_finite() && t > 0.0 => CellApproximation::Tolerance(t),
-        Some(t) => bail!("--tolerance must be a finite number > 0, got {t}"),
-    };
     let source = args
         .input
         .as_ref()
         .map_or("standard input".to_string(), |p| p.display().to_string());
     let text = read_input(args.input.as_deref())?;
+    let computed = compute(&text, &source, args.tolerance)?;
+    if let Some(path) = &args.svg {
+        let svg = draw(&computed.workspace, &computed.agents, &computed.cells)?;
+        write_atomic(path, svg.as_bytes())?;
+    }
+    crate::files::print_stdout(&serde_json::to_string(&computed.output())?)
+}
+
+/// The cells of a JSON input, and what they were computed from.
+pub struct Computed {
+    workspace: ConvexPolygon,
+    agents: Vec<UncertainRect>,
+    cells: Vec<ConvexPolygon>,
+}
+
+impl Computed {
+    fn output(&self) -> Output {
+        let cells = self.cells.iter().map(|c| {
+            let ball = chebyshev_center(c);
+            CellOutput {
+                vertices: c.vertices().iter().map(|v| [v.x, v.y]).collect(),
+                area: c.area(),
+                chebyshev_center: ball.map(|b| [b.center.x, b.center.y]),
+                chebyshev_radius: ball.map_or(0.0, |b| b.radius),
+            }
+        });
+        Output {
+            cells: cells.collect(),
+        }
+    }
+}
+
+/// Parses the JSON `text` (from `source`, for the messages) and computes its cells with the
+/// chord `tolerance`, if any; every refusal is an error naming what is wrong.
+pub fn compute(text: &str, source: &str, tolerance: Option<f64>) -> Result<Computed> {
+    let approximation = match tolerance {
+        None => CellApproximation::PaperChords,
+        Some(t) if t.is_finite() && t > 0.0 => CellApproximation::Tolerance(t),
+        Some(t) => bail!("--tolerance must be a finite number > 0, got {t}"),
+    };
     let input: Input =
-        serde_json::from_str(&text).with_context(|| format!("{source}: malformed input"))?;
-    let (workspace, agents) = geometry(&input).with_context(|| source.clone())?;
+        serde_json::from_str(text).with_context(|| format!("{source}: malformed input"))?;
+    let (workspace, agents) = geometry(&input).with_context(|| source.to_string())?;
     if let CellApproximation::Tolerance(t) = approximation {
         let min = CellApproximation::finest(&workspace);
         if t < min {
             bail!("--tolerance {t:e} is finer than this workspace allows; allowed: at least {min:.3e} (1e-6 times its size)");
         }
     }
-
     let cells = guaranteed_cells(&workspace, &agents, approximation);
-    let out = Output {
-        cells: cells
-            .iter()
-            .map(|c| {
-                let ball = chebyshev_center(c);
-                CellOutput {
-                    vertices: c.vertices().iter().map(|v| [v.x, v.y]).collect(),
-                    area: c.area(),
-                    chebyshev_center: ball.map(|b| [b.center.x, b.center.y]),
-                    chebyshev_radius: ball.map_or(0.0, |b| b.radius),
-                }
-            })
-            .collect(),
-    };
-    if let Some(path) = &args.svg {
-        let svg = draw(&workspace, &agents, &cells)?;
-        write_atomic(path, svg.as_bytes())?;
-    }
-    crate::files::print_stdout(&serde_json::to_string(&out)?)
+    Ok(Computed {
+        workspace,
+        agents,
+        cells,
+    })
 }
 
 /// The input as the library's geometry; its constructors refuse what is not allowed.

@@ -6,6 +6,8 @@ mod cells;
 mod design;
 mod figures;
 mod files;
+#[cfg(test)]
+mod fuzz;
 mod outputs;
 mod plot;
 mod run;

@@ -12,6 +12,15 @@ pub enum GeometryError {
         /// The offending value.
         value: f64,
     },
+    /// A coordinate or length beyond [`MAX_COORDINATE`](super::MAX_COORDINATE): its square
+    /// would overflow the distance computations.
+    #[error("coordinate {value:e} is beyond the {max:e} m the geometry computes with")]
+    OutOfScale {
+        /// The offending value.
+        value: f64,
+        /// The bound.
+        max: f64,
+    },
     /// A rectangle half-extent is negative (or NaN).
     #[error("half-extent {value} is negative; half-extents must be finite numbers >= 0")]
     NegativeHalfExtent {

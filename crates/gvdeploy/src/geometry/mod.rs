@@ -31,10 +31,16 @@ mod pontryagin;
 
 pub use error::GeometryError;
 pub use halfplane::HalfPlane;
+pub(crate) use polygon::check_finite as check_coordinates;
 pub use polygon::ConvexPolygon;
 
 /// A point or vector of the plane.
 pub type Vec2 = nalgebra::Vector2<f64>;
+
+/// The largest coordinate or length (m) the constructors accept: a million kilometres, far
+/// beyond any fleet, and small enough that squared distances (the GV cells' (9)–(10)) stay far
+/// from overflow. Larger values are a [`GeometryError::OutOfScale`].
+pub const MAX_COORDINATE: f64 = 1e9;
 
 /// Relative tolerance of the geometric predicates (see the module documentation).
 pub const LINEAR_TOL: f64 = 1e-12;

@@ -284,15 +284,18 @@ impl ConvexPolygon {
     }
 }
 
-fn check_finite(points: &[Vec2]) -> Result<(), GeometryError> {
-    match points
-        .iter()
-        .flat_map(|p| p.iter())
-        .find(|v| !v.is_finite())
-    {
-        Some(&value) => Err(GeometryError::NotFinite { value }),
-        None => Ok(()),
+/// Every coordinate finite and within [`MAX_COORDINATE`](super::MAX_COORDINATE).
+pub(crate) fn check_finite(points: &[Vec2]) -> Result<(), GeometryError> {
+    for &value in points.iter().flat_map(|p| p.iter()) {
+        if !value.is_finite() {
+            return Err(GeometryError::NotFinite { value });
+        }
+        if value.abs() > super::MAX_COORDINATE {
+            let max = super::MAX_COORDINATE;
+            return Err(GeometryError::OutOfScale { value, max });
+        }
     }
+    Ok(())
 }
 
 /// Distance from `p` to the segment `[a, b]`.

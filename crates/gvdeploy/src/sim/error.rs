@@ -178,6 +178,10 @@ pub enum Allowed {
     NonNegativeEntries,
     /// Finite numbers (each entry).
     FiniteEntries,
+    /// Numbers from 0 to [`MAX_COORDINATE`](crate::geometry::MAX_COORDINATE) (each entry).
+    Extents,
+    /// Numbers within ±[`MAX_COORDINATE`](crate::geometry::MAX_COORDINATE) (each entry).
+    Coordinates,
 }
 
 impl fmt::Display for Allowed {
@@ -191,6 +195,8 @@ impl fmt::Display for Allowed {
             Allowed::PositiveEntries => "finite numbers > 0",
             Allowed::NonNegativeEntries => "finite numbers >= 0",
             Allowed::FiniteEntries => "finite numbers",
+            Allowed::Extents => "numbers from 0 to 1e9",
+            Allowed::Coordinates => "numbers from -1e9 to 1e9",
         })
     }
 }
@@ -240,6 +246,14 @@ pub enum Invalid {
     ObserverNotSchur {
         /// The spectral radius of `I − L`.
         spectral_radius: f64,
+    },
+    /// The run would take more control steps than [`MAX_STEPS`](super::MAX_STEPS).
+    #[error("{steps:e} control steps of Ts; allowed: at most {max:e}")]
+    TooManySteps {
+        /// `duration / Ts`.
+        steps: f64,
+        /// The cap.
+        max: f64,
     },
     /// The duration is shorter than one control period.
     #[error("{duration} s is shorter than one control period Ts = {ts} s")]

@@ -35,7 +35,7 @@ pub use monitor::{SafetyMonitor, Violation, ViolationKind};
 pub use rng::SplitMix64;
 pub use scenario::{AgentSpec, ControllerParams, PlantModel, Scenario};
 pub use sensor::{Fault, FaultKind, Sensor};
-pub use validate::{FleetPlan, MAX_WORKSPACE_VERTICES};
+pub use validate::{FleetPlan, MAX_STEPS, MAX_WORKSPACE_VERTICES};
 
 use crate::agent::{Agent, AgentStep, Broadcast, StepOutcome};
 use crate::geometry::Vec2;

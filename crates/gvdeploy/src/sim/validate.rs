@@ -6,7 +6,7 @@ use super::scenario::{PlantModel, Scenario};
 use super::sensor::{FaultKind, Sensor};
 use super::start::initial_positions;
 use crate::design::TubeDesign;
-use crate::geometry::Vec2;
+use crate::geometry::{Vec2, MAX_COORDINATE};
 use crate::plant::{InnerLoopGains, QuadrotorParams};
 use crate::voronoi::CellApproximation;
 use nalgebra::Matrix2;
@@ -15,6 +15,10 @@ use std::sync::Arc;
 /// The most vertices a workspace may have: every cell starts as the workspace, so its vertex
 /// count is the cost of every clip of every agent at every step.
 pub const MAX_WORKSPACE_VERTICES: usize = 1024;
+
+/// The most control steps a run may take (`duration / Ts`): ten million, 23 days at the paper's
+/// `Ts`.
+pub const MAX_STEPS: usize = 10_000_000;
 
 /// A validated scenario's plan: every agent's tube, its sensor and its initial position, and the
 /// quadrotors' inner-loop gains where the plant is a quadrotor.
@@ -101,6 +105,14 @@ impl Scenario {
                 },
             ));
         }
+        let steps = self.duration / ts;
+        if steps > MAX_STEPS as f64 {
+            let reason = Invalid::TooManySteps {
+                steps,
+                max: MAX_STEPS as f64,
+            };
+            return Err(ScenarioError::invalid(Param::Duration, reason));
+        }
         if self.workspace.len() > MAX_WORKSPACE_VERTICES {
             let reason = Invalid::TooManyVertices {
                 vertices: self.workspace.len(),
@@ -162,10 +174,10 @@ impl Scenario {
     fn check_agents(&self) -> Result<(), ScenarioError> {
         for (agent, a) in self.agents.iter().enumerate() {
             let param = Param::HalfExtent { agent };
-            vector(param, a.half_extent, Allowed::NonNegativeEntries)?;
+            vector(param, a.half_extent, Allowed::Extents)?;
             if let Some(x) = a.initial {
                 let param = Param::Initial { agent };
-                vector(param, x, Allowed::FiniteEntries)?;
+                vector(param, x, Allowed::Coordinates)?;
                 if self.workspace.margin(x) < 0.0 {
                     let point = [x.x, x.y];
                     return Err(ScenarioError::invalid(
@@ -307,6 +319,8 @@ fn vector(param: Param, v: Vec2, allowed: Allowed) -> Result<(), ScenarioError> 
             && match allowed {
                 Allowed::PositiveEntries => x > 0.0,
                 Allowed::NonNegativeEntries => x >= 0.0,
+                Allowed::Extents => (0.0..=MAX_COORDINATE).contains(&x),
+                Allowed::Coordinates => x.abs() <= MAX_COORDINATE,
                 _ => true,
             }
     });

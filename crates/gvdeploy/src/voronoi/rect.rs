@@ -12,15 +12,10 @@ pub struct UncertainRect {
 }
 
 impl UncertainRect {
-    /// A rectangle; non-finite values and negative half-extents are errors.
+    /// A rectangle; non-finite values, values beyond
+    /// [`MAX_COORDINATE`](crate::geometry::MAX_COORDINATE) and negative half-extents are errors.
     pub fn new(center: Vec2, half_extent: Vec2) -> Result<Self, GeometryError> {
-        if let Some(&value) = center
-            .iter()
-            .chain(half_extent.iter())
-            .find(|v| !v.is_finite())
-        {
-            return Err(GeometryError::NotFinite { value });
-        }
+        crate::geometry::check_coordinates(&[center, half_extent])?;
         if let Some(&value) = half_extent.iter().find(|v| **v < 0.0) {
             return Err(GeometryError::NegativeHalfExtent { value });
         }
