@@ -188,9 +188,8 @@ fn output_switches_are_obeyed_and_stale_files_removed() {
     }
 }
 
-/// A quadrotor fleet that `validate` accepts and that diverges in flight (the deadbeat tube gain
-/// of a small rectangle with the observer `L = I`): the run writes its outputs, reports the first
-/// breach, and exits with code 3.
+/// A quadrotor fleet that diverges in flight (the deadbeat tube gain of a small rectangle with
+/// the observer `L = I`): `validate` and `run` refuse it, naming `L` and a value that passes.
 const DIVERGING: &str = r#"duration = 18.12
 seed = 235130259
 [workspace]
@@ -207,11 +206,55 @@ chord_tolerance = 0.01
 kind = "quadrotor"
 "#;
 
+/// A fleet whose objective points may move at 10 m/s: the nominal inputs jump, the motors
+/// saturate, and the quadrotors leave the model — a case the cascade check (measurement errors
+/// only) does not yet see. The run must then say so.
+const JUMPY: &str = r#"duration = 10.0
+seed = 5
+[workspace]
+vertices = [[-20.0, -20.0], [20.0, -20.0], [20.0, 20.0], [-20.0, 20.0]]
+[fleet]
+count = 6
+[controller]
+v_max = [10.0, 10.0]
+objective_rate = 10.0
+gain_rho = 0.6
+L = [[0.5, 0.0], [0.0, 0.5]]
+[plant]
+kind = "quadrotor"
+"#;
+
+#[test]
+fn a_diverging_quadrotor_fleet_is_refused_before_flight() {
+    let dir = common::scratch("diverging");
+    let file = dir.join("diverging.toml");
+    std::fs::write(&file, DIVERGING).unwrap();
+    for cmd in ["validate", "run"] {
+        let out_dir = dir.join("out");
+        let mut args = vec![cmd, file.to_str().unwrap()];
+        if cmd == "run" {
+            args.extend(["--out", out_dir.to_str().unwrap(), "--quiet"]);
+        }
+        let out = gvdeploy(&args);
+        let err = common::stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
+        assert!(
+            err.contains(": controller.L: agent 1: the quadrotor cascade"),
+            "{err}"
+        );
+        assert!(
+            err.contains("is unstable") && err.contains("I passes"),
+            "{err}"
+        );
+        assert!(!out_dir.join("summary.json").exists());
+    }
+}
+
 #[test]
 fn an_unsafe_run_exits_3_and_says_where_it_broke() {
     let dir = common::scratch("unsafe");
-    let file = dir.join("diverging.toml");
-    std::fs::write(&file, DIVERGING).unwrap();
+    let file = dir.join("jumpy.toml");
+    std::fs::write(&file, JUMPY).unwrap();
     let out_dir = dir.join("out");
     let args = [
         "run",

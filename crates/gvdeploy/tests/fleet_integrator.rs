@@ -2,7 +2,7 @@
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::PointMass;
-use gvdeploy::sim::{AgentSpec, Fault, FaultKind, Scenario, Simulation, StepRecord};
+use gvdeploy::sim::{AgentSpec, Fault, FaultKind, PlantModel, Scenario, Simulation, StepRecord};
 
 fn run(scenario: Scenario) -> (Simulation<PointMass>, Vec<StepRecord>) {
     let mut sim = Simulation::new(scenario, PointMass::new).unwrap();
@@ -101,6 +101,7 @@ fn randomised_hexagon_fleets_keep_the_guarantees() {
             agents,
             seed,
             faults,
+            plant: PlantModel::PointMass,
             ..Scenario::paper()
         };
         scenario.controller.tube.gain_rho = 0.64;

@@ -27,6 +27,9 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
             "{name}: no random feasible start found for {agents} agents; give initial positions, shrink the rectangles or enlarge the workspace"
         ),
         ScenarioError::FleetDoesNotFit { .. } => keys.err("fleet.count", e),
+        ScenarioError::Cascade { agent, problem } => {
+            keys.err("controller.L", format!("agent {}: {problem}", agent + 1))
+        }
         ScenarioError::Agent { agent, source } => {
             anyhow::anyhow!("{name}: agent {}: {source}", agent + 1)
         }

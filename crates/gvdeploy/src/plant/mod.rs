@@ -16,9 +16,11 @@
 //! assert!(q.altitude_error().unwrap() < 0.01);
 //! ```
 
+mod cascade;
 mod point_mass;
 mod quadrotor;
 
+pub use cascade::{analyse_cascade, CascadeReport, MAX_INNER_STEPS};
 pub use point_mass::PointMass;
 pub use quadrotor::{
     zero_order_hold, InnerLoopGains, Inputs, Quadrotor, QuadrotorParams, QuadrotorSample, State,

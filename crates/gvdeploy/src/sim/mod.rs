@@ -20,18 +20,19 @@
 //! assert_eq!(sim.monitor().fallback_steps, 0);
 //! ```
 
+mod cascade_check;
 mod error;
 mod monitor;
+mod param;
 mod rng;
 mod scenario;
 mod sensor;
 mod start;
 mod validate;
 
-pub use error::{
-    Allowed, Invalid, Param, QuadrotorParam, ScenarioError, INITIAL_HINT, NO_RANDOM_START,
-};
+pub use error::{CascadeProblem, Invalid, ScenarioError, INITIAL_HINT, NO_RANDOM_START};
 pub use monitor::{SafetyMonitor, Violation, ViolationKind};
+pub use param::{Allowed, Param, QuadrotorParam};
 pub use rng::SplitMix64;
 pub use scenario::{AgentSpec, ControllerParams, PlantModel, Scenario};
 pub use sensor::{Fault, FaultKind, Sensor};

@@ -1,13 +1,15 @@
 //! [`Scenario::validate`]: every rule the guarantees rest on, checked once in the library, and
 //! the planning step that designs the fleet, builds the sensors and draws the feasible start.
 
-use super::error::{Allowed, Invalid, Param, QuadrotorParam, ScenarioError};
+use super::cascade_check::check_cascades;
+use super::error::{Invalid, ScenarioError};
+use super::param::{Allowed, Param, QuadrotorParam};
 use super::scenario::{PlantModel, Scenario};
 use super::sensor::{FaultKind, Sensor};
 use super::start::initial_positions;
 use crate::design::TubeDesign;
 use crate::geometry::{Vec2, MAX_COORDINATE};
-use crate::plant::{InnerLoopGains, QuadrotorParams};
+use crate::plant::{InnerLoopGains, QuadrotorParams, MAX_INNER_STEPS};
 use crate::voronoi::CellApproximation;
 use nalgebra::Matrix2;
 use std::sync::Arc;
@@ -73,11 +75,22 @@ impl Scenario {
         let inner_loops = match &self.plant {
             PlantModel::Quadrotor(q) => {
                 check_quadrotor(q)?;
+                let steps = self.controller.tube.ts / q.inner_dt;
+                if steps > MAX_INNER_STEPS as f64 {
+                    let reason = Invalid::InnerStepsPerPeriod {
+                        steps,
+                        max: MAX_INNER_STEPS,
+                    };
+                    return Err(ScenarioError::invalid(Param::Ts, reason));
+                }
                 Some(InnerLoopGains::design(q).map_err(ScenarioError::InnerLoops)?)
             }
             PlantModel::PointMass => None,
         };
         let designs = self.design_fleet()?;
+        if let (PlantModel::Quadrotor(q), Some(gains)) = (&self.plant, &inner_loops) {
+            check_cascades(self, &designs, q, gains)?;
+        }
         self.check_room(&designs)?;
         let sensors = self.sensors();
         let initial = initial_positions(self, &designs, &sensors)?;

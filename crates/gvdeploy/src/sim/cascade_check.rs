@@ -1,0 +1,108 @@
+//! The quadrotor cascade checked before flight (see [`analyse_cascade`]): every agent's loop
+//! must be Schur stable at `Ts`, and the duty-cycle deviation that its declared measurement
+//! errors can cause — bias steps by the step-response peak, noise by the ℓ1 gain — must stay
+//! inside the room around hover. A refusal names a diagonal observer gain `L = l I` that passes,
+//! found by redesigning the tube for `l = 0.9, 0.8, …, 0.1`.
+
+use super::error::{CascadeProblem, ScenarioError};
+use super::scenario::Scenario;
+use super::sensor::FaultKind;
+use crate::design::TubeDesign;
+use crate::plant::{analyse_cascade, CascadeReport, InnerLoopGains, QuadrotorParams};
+use nalgebra::Matrix2;
+use std::sync::Arc;
+
+/// The largest duty-cycle deviation of any motor that an agent's declared faults can cause:
+/// per motor, the sum over faults and axes of (bias step × step peak) and (noise bound × ℓ1
+/// gain).
+fn fault_duty(
+    scenario: &Scenario,
+    agent: usize,
+    step: &[[f64; 4]; 2],
+    noise: &[[f64; 4]; 2],
+) -> f64 {
+    let mut motors = [0.0f64; 4];
+    for f in scenario.faults.iter().filter(|f| f.agent == agent) {
+        let (s, n) = match f.kind {
+            FaultKind::ConstantBias(b) => ([b.x.abs(), b.y.abs()], [0.0; 2]),
+            // a drift is slower than a step to its limit: the step bounds it
+            FaultKind::Drift { limit, .. } => ([limit.x, limit.y], [0.0; 2]),
+            FaultKind::UniformNoise { half_extent } => ([0.0; 2], [half_extent.x, half_extent.y]),
+        };
+        for (m, duty) in motors.iter_mut().enumerate() {
+            *duty += (0..2)
+                .map(|a| step[a][m] * s[a] + noise[a][m] * n[a])
+                .sum::<f64>();
+        }
+    }
+    motors.iter().fold(0.0, |m, &d| m.max(d))
+}
+
+/// The cascade of a tube `design`.
+fn report(design: &TubeDesign, q: &QuadrotorParams, gains: &InnerLoopGains) -> CascadeReport {
+    analyse_cascade(q, gains, design.params.ts, &design.k, &design.params.l)
+}
+
+/// The problem of one agent's cascade `r`, if any.
+fn problem(scenario: &Scenario, agent: usize, r: &CascadeReport) -> Option<CascadeProblem> {
+    if r.spectral_radius >= 1.0 {
+        let spectral_radius = r.spectral_radius;
+        return Some(CascadeProblem::Unstable {
+            spectral_radius,
+            passing_l: None,
+        });
+    }
+    if !r.settled {
+        let spectral_radius = r.spectral_radius;
+        return Some(CascadeProblem::TooSlow {
+            spectral_radius,
+            passing_l: None,
+        });
+    }
+    let duty = fault_duty(scenario, agent, &r.step_peak, &r.noise_gain);
+    (duty >= r.headroom).then_some(CascadeProblem::Saturates {
+        duty,
+        headroom: r.headroom,
+        passing_l: None,
+    })
+}
+
+/// Checks every agent's cascade; the first that fails is the error, with a passing `L` if the
+/// search finds one.
+pub(super) fn check_cascades(
+    scenario: &Scenario,
+    designs: &[Arc<TubeDesign>],
+    q: &QuadrotorParams,
+    gains: &InnerLoopGains,
+) -> Result<(), ScenarioError> {
+    // one analysis per distinct design: agents differ only by their faults
+    let mut reports: Vec<(&Arc<TubeDesign>, CascadeReport)> = Vec::new();
+    for (agent, design) in designs.iter().enumerate() {
+        let cached = reports.iter().position(|(d, _)| Arc::ptr_eq(d, design));
+        let index = cached.unwrap_or_else(|| {
+            reports.push((design, report(design, q, gains)));
+            reports.len() - 1
+        });
+        let Some(mut found) = problem(scenario, agent, &reports[index].1) else {
+            continue;
+        };
+        let passing_l = (1..=9).rev().map(|t| t as f64 / 10.0).find(|&l| {
+            let params = crate::design::DesignParams {
+                l: Matrix2::identity() * l,
+                ..design.params.clone()
+            };
+            TubeDesign::new(params)
+                .is_ok_and(|d| problem(scenario, agent, &report(&d, q, gains)).is_none())
+        });
+        match &mut found {
+            CascadeProblem::Unstable { passing_l: p, .. }
+            | CascadeProblem::TooSlow { passing_l: p, .. }
+            | CascadeProblem::Saturates { passing_l: p, .. } => *p = passing_l,
+        }
+        return Err(ScenarioError::Cascade {
+            agent,
+            problem: found,
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,135 @@
+//! The cascade's bounds against the nonlinear simulation: one agent (its real MPC, law (11) and
+//! observer (12)) flying one quadrotor at the centre of an empty workspace, so that the nominal
+//! input stays 0 and the measurement error alone moves the motors. A small bias step must move
+//! the duty cycles by the step-response peak times its size; a worst-case noise sequence (the
+//! signs of the impulse response) by the ℓ1 gain times its bound.
+
+use gvdeploy::agent::{Agent, AgentConfig};
+use gvdeploy::design::{DesignParams, TubeDesign};
+use gvdeploy::geometry::Vec2;
+use gvdeploy::plant::{analyse_cascade, InnerLoopGains, Plant, Quadrotor, QuadrotorParams};
+use nalgebra::Matrix2;
+use std::sync::Arc;
+
+/// Flies one agent for `periods` with measurement error `r(k)`; the largest duty deviation from
+/// hover over the flight, and at the first inner step of the last period.
+fn fly(l: f64, r: impl Fn(usize) -> Vec2, periods: usize) -> (f64, f64, TubeDesign) {
+    let params = QuadrotorParams::default();
+    let design = TubeDesign::new(DesignParams {
+        l: Matrix2::identity() * l,
+        ..DesignParams::paper()
+    })
+    .unwrap();
+    let workspace = design.params.workspace.clone();
+    let mut agent = Agent::new(
+        0,
+        Arc::new(design.clone()),
+        AgentConfig::paper(),
+        workspace,
+        Vec2::zeros(),
+    )
+    .unwrap();
+    let mut q = Quadrotor::new(params.clone(), Vec2::zeros())
+        .unwrap()
+        .log_every(1);
+    for k in 0..periods {
+        let y = q.position() + r(k);
+        let v = agent.step(y, &[]).command;
+        q.advance(v, design.params.ts);
+    }
+    let hover = params.hover_duty();
+    let dev = |s: &gvdeploy::plant::QuadrotorSample| {
+        s.duty.iter().fold(0.0f64, |m, u| m.max((u - hover).abs()))
+    };
+    let samples = q.samples();
+    let peak = samples.iter().map(dev).fold(0.0, f64::max);
+    let per = (design.params.ts / params.inner_dt).round() as usize;
+    // sample i holds the duty of inner step i (the first sample is the hover at t = 0)
+    let last_first = dev(&samples[(periods - 1) * per + 1]);
+    (peak, last_first, design)
+}
+
+#[test]
+fn a_small_bias_step_moves_the_motors_by_the_step_peak() {
+    for l in [1.0, 0.5] {
+        let b = 0.02;
+        let (peak, _, design) = fly(l, |k| Vec2::new(if k >= 5 { b } else { 0.0 }, 0.0), 120);
+        let p = QuadrotorParams::default();
+        let g = InnerLoopGains::design(&p).unwrap();
+        let report = analyse_cascade(&p, &g, design.params.ts, &design.k, &design.params.l);
+        let predicted = report.step_peak[0].iter().fold(0.0f64, |m, &x| m.max(x)) * b;
+        println!("L = {l}: simulated peak {peak:.5}, predicted {predicted:.5}");
+        assert!(
+            (peak - predicted).abs() <= 0.05 * predicted,
+            "L = {l}: {peak} vs {predicted}"
+        );
+    }
+}
+
+#[test]
+fn worst_case_noise_moves_the_motors_by_the_l1_gain() {
+    let l = 0.5;
+    let amplitude = 0.002;
+    let p = QuadrotorParams::default();
+    let g = InnerLoopGains::design(&p).unwrap();
+    let design = TubeDesign::new(DesignParams {
+        l: Matrix2::identity() * l,
+        ..DesignParams::paper()
+    })
+    .unwrap();
+    let report = analyse_cascade(&p, &g, design.params.ts, &design.k, &design.params.l);
+    // the signs that add up at the first inner step of period T, on the motor that peaks: found
+    // from the simulated impulse response of a small noise pulse
+    let periods = 60;
+    let pulse = 1e-3;
+    let hover = p.hover_duty();
+    let response: Vec<[f64; 4]> = {
+        let params = p.clone();
+        let mut agent = Agent::new(
+            0,
+            Arc::new(design.clone()),
+            AgentConfig::paper(),
+            design.params.workspace.clone(),
+            Vec2::zeros(),
+        )
+        .unwrap();
+        let mut q = Quadrotor::new(params, Vec2::zeros()).unwrap().log_every(1);
+        for k in 0..periods {
+            let r = if k == 0 {
+                Vec2::new(pulse, 0.0)
+            } else {
+                Vec2::zeros()
+            };
+            let v = agent.step(q.position() + r, &[]).command;
+            q.advance(v, design.params.ts);
+        }
+        let per = (design.params.ts / p.inner_dt).round() as usize;
+        (0..periods)
+            .map(|k| {
+                let d = q.samples()[k * per + 1].duty;
+                [0, 1, 2, 3].map(|i| (d[i] - hover) / pulse)
+            })
+            .collect()
+    };
+    // the impulse response h(n) is seen at period n + 1 (r(0) enters the estimate at 1)
+    let motor = (0..4)
+        .max_by(|&a, &b| {
+            let s = |m: usize| response.iter().map(|h| h[m].abs()).sum::<f64>();
+            s(a).total_cmp(&s(b))
+        })
+        .unwrap_or(0);
+    let t = periods - 1;
+    // duty at period t = Σ_k r(k) h(t − k): each r(k) takes the sign of its weight
+    let sign = |k: usize| response[t - k][motor].signum();
+    let (_, last_first, _) = fly(l, |k| Vec2::new(amplitude * sign(k.min(t)), 0.0), periods);
+    let predicted = report.noise_gain[0][motor] * amplitude;
+    println!("worst-case noise: simulated {last_first:.5}, ℓ1 bound {predicted:.5}");
+    assert!(
+        last_first <= predicted * 1.02,
+        "the bound holds: {last_first} vs {predicted}"
+    );
+    assert!(
+        last_first >= 0.98 * predicted,
+        "and is reached: {last_first} vs {predicted}"
+    );
+}
