@@ -14,6 +14,7 @@ mod run;
 mod scenario_cmd;
 mod scenario_file;
 mod summary;
+mod sweep;
 mod text;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +36,9 @@ enum Command {
     Design(design::DesignArgs),
     /// Simulate a scenario (default: the paper's) and write steps, summary, trajectories, figures.
     Run(run::RunArgs),
+    /// A Monte-Carlo campaign on a scenario: seeds and `[sweep]` draws, in parallel; exit 3 if a
+    /// run was unsafe.
+    Sweep(sweep::SweepArgs),
     /// Check a scenario file: every key, every agent's tube design, the start's feasibility.
     Validate(scenario_cmd::ValidateArgs),
     /// Write the paper's scenario as a commented file to edit.
@@ -58,6 +62,7 @@ fn main() -> ExitCode {
         Command::Cells(args) => cells::run(&args),
         Command::Design(args) => design::run(&args),
         Command::Run(args) => run::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Validate(args) => scenario_cmd::validate(&args),
         Command::Init(args) => scenario_cmd::init(&args),
     };

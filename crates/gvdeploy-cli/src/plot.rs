@@ -360,3 +360,90 @@ fn legend_box<'a, DB: DrawingBackend + 'a>(
         .border_style(BLACK)
         .draw()
 }
+
+/// A histogram of `values` in `bins` equal bins, titled, with `x_label` under its axis.
+pub fn histogram(values: &[f64], bins: usize, title: &str, x_label: &str) -> Histogram {
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi) = if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else {
+        (lo.min(0.0), lo.max(0.0) + 1.0)
+    };
+    let width = (hi - lo) / bins.max(1) as f64;
+    let mut counts = vec![0usize; bins.max(1)];
+    for &v in values.iter().filter(|v| v.is_finite()) {
+        let i = (((v - lo) / width) as usize).min(counts.len() - 1);
+        counts[i] += 1;
+    }
+    Histogram {
+        title: title.into(),
+        x_label: x_label.into(),
+        lo,
+        width,
+        counts,
+    }
+}
+
+/// Counts in equal bins, drawn as bars.
+pub struct Histogram {
+    title: String,
+    x_label: String,
+    lo: f64,
+    width: f64,
+    counts: Vec<usize>,
+}
+
+impl Histogram {
+    /// As SVG text.
+    pub fn finish(&self) -> Result<String> {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
+            self.draw_on(root)?;
+        }
+        Ok(svg)
+    }
+
+    /// As a PNG file.
+    pub fn finish_png(&self, path: &std::path::Path) -> Result<()> {
+        let root = BitMapBackend::new(path, (1200, 750)).into_drawing_area();
+        self.draw_on(root)
+    }
+
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("cannot draw the figure: {e}");
+        root.fill(&WHITE).map_err(err)?;
+        let hi = self.lo + self.width * self.counts.len() as f64;
+        let top = self.counts.iter().copied().max().unwrap_or(1).max(1) as f64 * 1.1;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&self.title, ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(self.lo..hi, 0.0..top)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(self.x_label.as_str())
+            .y_desc("runs")
+            .draw()
+            .map_err(err)?;
+        let bars = self.counts.iter().enumerate().map(|(i, &c)| {
+            let x0 = self.lo + self.width * i as f64;
+            Rectangle::new(
+                [(x0, 0.0), (x0 + self.width, c as f64)],
+                palette(0).mix(0.7).filled(),
+            )
+        });
+        chart.draw_series(bars).map_err(err)?;
+        root.present().map_err(err)?;
+        Ok(())
+    }
+}

@@ -17,6 +17,16 @@ pub struct UnsafeRun {
     directory: PathBuf,
 }
 
+impl UnsafeRun {
+    /// `what` broke, the outputs in `directory`.
+    pub fn new(what: String, directory: &Path) -> Self {
+        Self {
+            what,
+            directory: directory.to_path_buf(),
+        }
+    }
+}
+
 #[derive(Debug, Serialize)]
 struct FinalAgent {
     id: usize,

@@ -72,6 +72,9 @@ pub fn build(raw: FileToml, keys: &mut KeyLines) -> Result<ScenarioFile> {
     if let Some(o) = raw.output {
         file.output = output(keys.take("output", o), keys)?;
     }
+    if let Some(s) = raw.sweep {
+        file.sweep = sweep(keys.take("sweep", s), keys)?;
+    }
     Ok(file)
 }
 
@@ -325,4 +328,29 @@ fn output(o: OutputToml, keys: &mut KeyLines) -> Result<OutputSpec> {
         })?;
     }
     Ok(out)
+}
+
+fn sweep(s: super::schema::SweepToml, keys: &mut KeyLines) -> Result<super::SweepSpec> {
+    let mut range = |key: &str, v: Option<Spanned<[f64; 2]>>, max: f64| -> Result<_> {
+        let Some(v) = v else { return Ok(None) };
+        let key = format!("sweep.{key}");
+        let [lo, hi] = keys.take(&key, v);
+        if lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi <= max {
+            Ok(Some((lo, hi)))
+        } else {
+            let allowed = if max.is_finite() {
+                format!("0 <= lo <= hi <= {max}")
+            } else {
+                "0 <= lo <= hi, finite".into()
+            };
+            Err(keys.err(
+                &key,
+                format!("[{lo}, {hi}] is out of range; allowed: {allowed}"),
+            ))
+        }
+    };
+    Ok(super::SweepSpec {
+        fault_start: range("fault_start", s.fault_start, f64::INFINITY)?,
+        fault_magnitude: range("fault_magnitude", s.fault_magnitude, 1.0)?,
+    })
 }

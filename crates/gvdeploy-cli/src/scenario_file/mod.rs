@@ -28,8 +28,20 @@ pub struct ScenarioFile {
     pub quadrotor: QuadrotorParams,
     /// The outputs of a run.
     pub output: OutputSpec,
+    /// What `gvdeploy sweep` randomises beyond the seed.
+    pub sweep: SweepSpec,
     /// Where each key stands, to place the library's errors.
     keys: KeyLines,
+}
+
+/// The `[sweep]` section: ranges drawn anew for every run of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SweepSpec {
+    /// Each fault's start time (s), uniform in `[lo, hi]`.
+    pub fault_start: Option<(f64, f64)>,
+    /// Each fault's size as a fraction of its agent's `R0`, uniform in `[lo, hi]` within
+    /// `[0, 1]` (a constant bias also gets a random sign per axis).
+    pub fault_magnitude: Option<(f64, f64)>,
 }
 
 /// Which outputs a run writes, and where.
@@ -66,6 +78,7 @@ impl ScenarioFile {
             scenario: Scenario::paper(),
             quadrotor: QuadrotorParams::default(),
             output: OutputSpec::default(),
+            sweep: SweepSpec::default(),
             keys: KeyLines::default(),
         }
     }

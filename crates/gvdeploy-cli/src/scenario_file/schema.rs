@@ -20,6 +20,15 @@ pub struct FileToml {
     pub controller: Field<ControllerToml>,
     pub plant: Field<PlantToml>,
     pub output: Field<OutputToml>,
+    pub sweep: Field<SweepToml>,
+}
+
+/// `[sweep]`.
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SweepToml {
+    pub fault_start: Field<[f64; 2]>,
+    pub fault_magnitude: Field<[f64; 2]>,
 }
 
 /// `[workspace]`.

@@ -1,0 +1,340 @@
+//! `gvdeploy sweep`: a Monte-Carlo campaign on the user's own scenario. Run `i` takes the seed
+//! `seed + i` (the random start and the noise draws) and, per the `[sweep]` section, fault start
+//! times and magnitudes within `R0`; runs go in parallel on all cores, one CSV row each as it
+//! finishes, then a summary with percentiles and a histogram of the margins. An unsafe run makes
+//! the sweep exit with code 3, naming its seed for `gvdeploy run FILE --seed S`.
+
+use crate::files::print_stdout;
+use crate::outputs::Staging;
+use crate::plot;
+use crate::scenario_file::{self, ScenarioFile};
+use crate::summary::UnsafeRun;
+use anyhow::{Context, Result};
+use gvdeploy::plant::{Plant, PointMass, Quadrotor};
+use gvdeploy::sim::{FaultKind, PlantModel, Scenario, Simulation, SplitMix64};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::io::{BufWriter, IsTerminal, Write};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// The scenario file (its `[sweep]` section says what else to randomise).
+    scenario: PathBuf,
+    /// Number of runs.
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    runs: u64,
+    /// Parallel workers (default: the machine's cores).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+    jobs: Option<u64>,
+    /// Output directory (default: the scenario's output directory, then `sweep/`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// A run counts as converged once every nominal stays this close to its Chebyshev centre (m).
+const CONVERGED: f64 = 0.05;
+
+/// One run's figures.
+#[derive(Debug, Clone)]
+struct Row {
+    seed: u64,
+    /// `None`: refused by `validate` (the reason); else whether it was safe.
+    outcome: Result<bool, String>,
+    min_cell_margin: f64,
+    fallback_steps: usize,
+    clamped_steps: usize,
+    time_to_converge: Option<f64>,
+    max_altitude_error: Option<f64>,
+    max_model_deviation: f64,
+}
+
+impl Row {
+    fn csv(&self) -> String {
+        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+        let (status, reason) = match &self.outcome {
+            Ok(true) => ("safe", String::new()),
+            Ok(false) => ("unsafe", String::new()),
+            Err(r) => ("refused", format!("\"{}\"", r.replace('"', "'"))),
+        };
+        format!(
+            "{},{status},{:.6},{},{},{},{},{:.6},{reason}",
+            self.seed,
+            self.min_cell_margin,
+            self.fallback_steps,
+            self.clamped_steps,
+            opt(self.time_to_converge),
+            opt(self.max_altitude_error),
+            self.max_model_deviation
+        )
+    }
+}
+
+/// The scenario of run `seed`: the file's, reseeded, its faults redrawn per `[sweep]`.
+fn draw(file: &ScenarioFile, seed: u64) -> Scenario {
+    let mut sc = file.scenario.clone();
+    sc.seed = seed;
+    let mut rng = SplitMix64::new(seed ^ 0x5EE9_0000_0000_0000);
+    let agents = sc.agents.clone();
+    for f in &mut sc.faults {
+        if let Some((lo, hi)) = file.sweep.fault_start {
+            f.start = rng.range(lo, hi);
+        }
+        let (Some((lo, hi)), Some(a)) = (file.sweep.fault_magnitude, agents.get(f.agent)) else {
+            continue;
+        };
+        let r0 = a.half_extent * rng.range(lo, hi);
+        f.kind = match f.kind {
+            FaultKind::ConstantBias(_) => {
+                let sign = |rng: &mut SplitMix64| if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+                FaultKind::ConstantBias(r0.component_mul(&gvdeploy::geometry::Vec2::new(
+                    sign(&mut rng),
+                    sign(&mut rng),
+                )))
+            }
+            FaultKind::Drift { rate, .. } => FaultKind::Drift { rate, limit: r0 },
+            FaultKind::UniformNoise { .. } => FaultKind::UniformNoise { half_extent: r0 },
+        };
+    }
+    sc
+}
+
+/// Runs a validated simulation to its end; the row of its figures.
+fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) -> usize) -> Row {
+    let ts = sim.scenario().controller.ts();
+    let mut unconverged_at = None;
+    let mut last_t = 0.0;
+    while !sim.finished() {
+        let step = sim.step();
+        last_t = step.t;
+        let far = step.agents.iter().any(|a| {
+            a.chebyshev
+                .is_none_or(|c| (a.nominal - c).norm() > CONVERGED)
+        });
+        if far {
+            unconverged_at = Some(step.t);
+        }
+    }
+    let m = sim.monitor();
+    let time_to_converge = match unconverged_at {
+        None => Some(0.0),
+        Some(t) if t + ts <= last_t + 1e-9 => Some(t + ts),
+        Some(_) => None,
+    };
+    Row {
+        seed,
+        outcome: Ok(m.safe()),
+        min_cell_margin: m.min_cell_margin,
+        fallback_steps: m.fallback_steps,
+        clamped_steps: clamped(sim.plants()),
+        time_to_converge,
+        max_altitude_error: m.max_altitude_error,
+        max_model_deviation: m.max_model_deviation.iter().copied().fold(0.0, f64::max),
+    }
+}
+
+fn one_run(file: &ScenarioFile, seed: u64) -> Row {
+    let sc = draw(file, seed);
+    let refused = |reason: String| Row {
+        seed,
+        outcome: Err(reason),
+        min_cell_margin: f64::NAN,
+        fallback_steps: 0,
+        clamped_steps: 0,
+        time_to_converge: None,
+        max_altitude_error: None,
+        max_model_deviation: f64::NAN,
+    };
+    let plan = match sc.validate() {
+        Ok(plan) => plan,
+        Err(e) => return refused(e.to_string()),
+    };
+    let result = match (&sc.plant, plan.inner_loops().cloned()) {
+        (PlantModel::Quadrotor(q), Some(gains)) => {
+            let q = q.clone();
+            Simulation::from_plan(sc, plan, |x| {
+                Quadrotor::with_gains(q.clone(), gains.clone(), x)
+            })
+            .map(|sim| simulate(sim, seed, |p| p.iter().map(Quadrotor::clamped_steps).sum()))
+        }
+        _ => Simulation::from_plan(sc, plan, PointMass::new).map(|sim| simulate(sim, seed, |_| 0)),
+    };
+    result.unwrap_or_else(|e| refused(e.to_string()))
+}
+
+/// Nearest-rank percentiles 0, 5, 50, 95, 100 of the finite values.
+#[derive(Debug, Serialize)]
+struct Percentiles {
+    p0: f64,
+    p5: f64,
+    p50: f64,
+    p95: f64,
+    p100: f64,
+}
+
+fn percentiles(values: impl Iterator<Item = f64>) -> Option<Percentiles> {
+    let mut v: Vec<f64> = values.filter(|v| v.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    let at = |q: f64| v[((q * (v.len() - 1) as f64).round() as usize).min(v.len() - 1)];
+    (!v.is_empty()).then(|| Percentiles {
+        p0: at(0.0),
+        p5: at(0.05),
+        p50: at(0.5),
+        p95: at(0.95),
+        p100: at(1.0),
+    })
+}
+
+#[derive(Debug, Serialize)]
+struct SweepSummary {
+    runs: u64,
+    safe: usize,
+    unsafe_runs: usize,
+    refused: usize,
+    /// The seeds of the unsafe runs (the first 100).
+    unsafe_seeds: Vec<u64>,
+    min_cell_margin: Option<Percentiles>,
+    time_to_converge_s: Option<Percentiles>,
+    max_model_deviation: Option<Percentiles>,
+    max_altitude_error: Option<Percentiles>,
+    fallback_steps: usize,
+    clamped_steps: usize,
+    wall_time_s: f64,
+}
+
+pub fn run(args: &SweepArgs) -> Result<()> {
+    let file = scenario_file::load(&args.scenario)?;
+    // the scenario itself must be valid; each run's draw is validated again
+    file.validate()?;
+    let started = Instant::now();
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| file.output.directory.join("sweep"));
+    let mut staging = Staging::new(&dir)?;
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    );
+    let bar = if args.quiet || !std::io::stdout().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let bar = ProgressBar::new(args.runs);
+        if let Ok(style) =
+            ProgressStyle::with_template("{spinner} sweeping [{bar:40}] {pos}/{len} runs, {msg}")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar
+    };
+    let path = staging.path("sweep.csv");
+    let csv =
+        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut csv = BufWriter::new(csv);
+    writeln!(csv, "seed,status,min_cell_margin,fallback_steps,clamped_steps,time_to_converge_s,max_altitude_error,max_model_deviation,reason")?;
+    let base = file.scenario.seed;
+    let next = AtomicU64::new(0);
+    let mut rows: Vec<Row> = Vec::with_capacity(args.runs as usize);
+    let (tx, rx) = std::sync::mpsc::sync_channel::<Row>(4 * jobs);
+    let written: Result<()> = std::thread::scope(|s| {
+        for _ in 0..jobs {
+            let tx = tx.clone();
+            let (file, next) = (&file, &next);
+            s.spawn(move || loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= args.runs || tx.send(one_run(file, base.wrapping_add(i))).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(tx);
+        for row in rx {
+            writeln!(csv, "{}", row.csv()).context("cannot write sweep.csv")?;
+            bar.inc(1);
+            let unsafe_so_far = rows.iter().filter(|r| r.outcome == Ok(false)).count();
+            bar.set_message(format!("{unsafe_so_far} unsafe"));
+            rows.push(row);
+        }
+        Ok(())
+    });
+    written?;
+    csv.flush().context("cannot write sweep.csv")?;
+    bar.finish_and_clear();
+    rows.sort_by_key(|r| r.seed);
+    let flown: Vec<&Row> = rows.iter().filter(|r| r.outcome.is_ok()).collect();
+    let unsafe_seeds: Vec<u64> = rows
+        .iter()
+        .filter(|r| r.outcome == Ok(false))
+        .map(|r| r.seed)
+        .collect();
+    let summary = SweepSummary {
+        runs: args.runs,
+        safe: rows.iter().filter(|r| r.outcome == Ok(true)).count(),
+        unsafe_runs: unsafe_seeds.len(),
+        refused: rows.len() - flown.len(),
+        unsafe_seeds: unsafe_seeds.iter().copied().take(100).collect(),
+        min_cell_margin: percentiles(flown.iter().map(|r| r.min_cell_margin)),
+        time_to_converge_s: percentiles(flown.iter().filter_map(|r| r.time_to_converge)),
+        max_model_deviation: percentiles(flown.iter().map(|r| r.max_model_deviation)),
+        max_altitude_error: percentiles(flown.iter().filter_map(|r| r.max_altitude_error)),
+        fallback_steps: flown.iter().map(|r| r.fallback_steps).sum(),
+        clamped_steps: flown.iter().map(|r| r.clamped_steps).sum(),
+        wall_time_s: started.elapsed().as_secs_f64(),
+    };
+    let margins: Vec<f64> = flown.iter().map(|r| r.min_cell_margin).collect();
+    let title = format!("Smallest cell margin over {} runs", flown.len());
+    let hist = plot::histogram(
+        &margins,
+        30,
+        &title,
+        "smallest margin of a real position in its cell [m]",
+    );
+    staging.write("margins.svg", hist.finish()?.as_bytes())?;
+    hist.finish_png(&staging.path("margins.png"))?;
+    let json = serde_json::to_string_pretty(&summary)?;
+    staging.write("sweep_summary.json", json.as_bytes())?;
+    let written = staging.commit()?;
+    print_stdout(&table(&summary, &written))?;
+    match unsafe_seeds.first() {
+        None => Ok(()),
+        Some(seed) => Err(UnsafeRun::new(
+            format!(
+                "{} of {} runs broke their guarantee; replay the first with `gvdeploy run {} --seed {seed}`",
+                unsafe_seeds.len(),
+                args.runs,
+                args.scenario.display()
+            ),
+            &dir,
+        )
+        .into()),
+    }
+}
+
+fn table(s: &SweepSummary, written: &[PathBuf]) -> String {
+    let mut t = format!(
+        "{} runs in {:.1} s: {} safe, {} unsafe, {} refused by validate; fallbacks {}, clamped duty cycles {}\n",
+        s.runs, s.wall_time_s, s.safe, s.unsafe_runs, s.refused, s.fallback_steps, s.clamped_steps
+    );
+    let mut line = |name: &str, p: &Option<Percentiles>| {
+        if let Some(p) = p {
+            t += &format!(
+                "{name:<32} p0 {:.4}  p5 {:.4}  p50 {:.4}  p95 {:.4}  p100 {:.4}\n",
+                p.p0, p.p5, p.p50, p.p95, p.p100
+            );
+        }
+    };
+    line("smallest cell margin [m]", &s.min_cell_margin);
+    line("time to converge [s]", &s.time_to_converge_s);
+    line("largest deviation from (1) [m]", &s.max_model_deviation);
+    line("largest altitude error [m]", &s.max_altitude_error);
+    t += "wrote:";
+    for w in written {
+        t += &format!(" {}", w.display());
+    }
+    t
+}

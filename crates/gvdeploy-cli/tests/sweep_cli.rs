@@ -1,0 +1,130 @@
+//! `gvdeploy sweep`: one CSV row per run, a summary with percentiles, the margins' histogram,
+//! `[sweep]` draws, exit 3 naming the seed of an unsafe run, and clear refusals.
+
+mod common;
+
+use common::{examples, gvdeploy, scratch, stderr};
+
+#[test]
+fn a_sweep_of_the_papers_scenario_writes_rows_summary_and_histogram() {
+    let dir = scratch("sweep");
+    let file = dir.join("paper.toml");
+    let text = std::fs::read_to_string(examples().join("paper.toml")).unwrap();
+    // the fault's start and size drawn anew for every run
+    std::fs::write(
+        &file,
+        format!("{text}\n[sweep]\nfault_start = [5.0, 20.0]\nfault_magnitude = [0.5, 1.0]\n"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let run = gvdeploy(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--runs",
+        "6",
+        "--jobs",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 7, "{csv}");
+    assert!(rows[0].starts_with("seed,status,min_cell_margin"));
+    let mut seeds: Vec<u64> = rows[1..]
+        .iter()
+        .map(|r| r.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    seeds.sort_unstable();
+    assert_eq!(seeds, vec![1, 2, 3, 4, 5, 6]);
+    assert!(
+        rows[1..]
+            .iter()
+            .all(|r| r.split(',').nth(1) == Some("safe")),
+        "{csv}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep_summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["runs"], 6);
+    assert_eq!(s["safe"], 6);
+    let p = &s["min_cell_margin"];
+    assert!(
+        p["p0"].as_f64().unwrap() <= p["p50"].as_f64().unwrap()
+            && p["p50"].as_f64().unwrap() <= p["p100"].as_f64().unwrap()
+    );
+    assert!(out.join("margins.svg").exists() && out.join("margins.png").exists());
+    // the same seeds give the same rows, whatever the number of workers
+    let again = dir.join("again");
+    let run = gvdeploy(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--runs",
+        "6",
+        "--jobs",
+        "1",
+        "--out",
+        again.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(run.status.success());
+    let sorted = |p: &std::path::Path| {
+        let mut v: Vec<String> = std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .map(String::from)
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(
+        sorted(&out.join("sweep.csv")),
+        sorted(&again.join("sweep.csv"))
+    );
+}
+
+#[test]
+fn an_unsafe_run_fails_the_sweep_and_names_its_seed() {
+    let dir = scratch("sweep-unsafe");
+    let file = dir.join("jumpy.toml");
+    std::fs::write(
+        &file,
+        "duration = 4.0\nseed = 5\n[workspace]\nvertices = [[-20.0, -20.0], [20.0, -20.0], [20.0, 20.0], [-20.0, 20.0]]\n[fleet]\ncount = 6\n[controller]\nv_max = [10.0, 10.0]\nobjective_rate = 10.0\ngain_rho = 0.6\nL = [[0.5, 0.0], [0.0, 0.5]]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let run = gvdeploy(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--runs",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let err = stderr(&run);
+    assert_eq!(run.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("replay the first with `gvdeploy run") && err.contains("--seed 5`"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1);
+}
+
+#[test]
+fn bad_sweep_settings_are_refused() {
+    let dir = scratch("sweep-bad");
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, "[sweep]\nfault_magnitude = [0.5, 1.5]\n").unwrap();
+    let run = gvdeploy(&["sweep", file.to_str().unwrap(), "--runs", "2", "--quiet"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(
+        stderr(&run).contains("bad.toml:2: sweep.fault_magnitude: [0.5, 1.5] is out of range"),
+        "{}",
+        stderr(&run)
+    );
+    let run = gvdeploy(&["sweep", file.to_str().unwrap(), "--runs", "0"]);
+    assert_eq!(run.status.code(), Some(2));
+}
