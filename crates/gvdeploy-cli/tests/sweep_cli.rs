@@ -4,6 +4,23 @@
 mod common;
 
 use common::{examples, gvdeploy, scratch, stderr};
+use std::path::Path;
+use std::process::Output;
+
+/// `gvdeploy sweep FILE --runs RUNS --out OUT --quiet` with `extra` arguments.
+fn sweep(file: &Path, runs: &str, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "sweep",
+        file.to_str().unwrap(),
+        "--runs",
+        runs,
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    gvdeploy(&args)
+}
 
 #[test]
 fn a_sweep_of_the_papers_scenario_writes_rows_summary_and_histogram() {
@@ -17,17 +34,7 @@ fn a_sweep_of_the_papers_scenario_writes_rows_summary_and_histogram() {
     )
     .unwrap();
     let out = dir.join("out");
-    let run = gvdeploy(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--runs",
-        "6",
-        "--jobs",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let run = sweep(&file, "6", &out, &["--jobs", "2"]);
     assert!(run.status.success(), "{}", stderr(&run));
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
@@ -58,17 +65,7 @@ fn a_sweep_of_the_papers_scenario_writes_rows_summary_and_histogram() {
     assert!(out.join("margins.svg").exists() && out.join("margins.png").exists());
     // the same seeds give the same rows, whatever the number of workers
     let again = dir.join("again");
-    let run = gvdeploy(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--runs",
-        "6",
-        "--jobs",
-        "1",
-        "--out",
-        again.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let run = sweep(&file, "6", &again, &["--jobs", "1"]);
     assert!(run.status.success());
     let sorted = |p: &std::path::Path| {
         let mut v: Vec<String> = std::fs::read_to_string(p)
@@ -95,15 +92,7 @@ fn an_unsafe_run_fails_the_sweep_and_names_its_seed() {
     )
     .unwrap();
     let out = dir.join("out");
-    let run = gvdeploy(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--runs",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let run = sweep(&file, "2", &out, &[]);
     let err = stderr(&run);
     assert_eq!(run.status.code(), Some(3), "{err}");
     assert!(
