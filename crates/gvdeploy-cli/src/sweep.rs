@@ -10,6 +10,7 @@ use crate::plot;
 use crate::scenario_file::{self, ScenarioFile};
 use crate::summary::UnsafeRun;
 use anyhow::{Context, Result};
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{Plant, PointMass, Quadrotor};
 use gvdeploy::sim::{FaultKind, PlantModel, Scenario, Simulation, SplitMix64};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -80,6 +81,18 @@ fn draw(file: &ScenarioFile, seed: u64) -> Scenario {
     let mut sc = file.scenario.clone();
     sc.seed = seed;
     let mut rng = SplitMix64::new(seed ^ 0x5EE9_0000_0000_0000);
+    if let Some(j) = file.sweep.workspace_jitter {
+        let moved: Vec<Vec2> = sc
+            .workspace
+            .vertices()
+            .iter()
+            .map(|v| v + Vec2::new(rng.range(-j, j), rng.range(-j, j)))
+            .collect();
+        // a hull that lost its interior is refused by validate, as that run's reason
+        if let Ok(w) = ConvexPolygon::from_points(&moved) {
+            sc.workspace = w;
+        }
+    }
     let agents = sc.agents.clone();
     for f in &mut sc.faults {
         if let Some((lo, hi)) = file.sweep.fault_start {
@@ -92,10 +105,9 @@ fn draw(file: &ScenarioFile, seed: u64) -> Scenario {
         f.kind = match f.kind {
             FaultKind::ConstantBias(_) => {
                 let sign = |rng: &mut SplitMix64| if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
-                FaultKind::ConstantBias(r0.component_mul(&gvdeploy::geometry::Vec2::new(
-                    sign(&mut rng),
-                    sign(&mut rng),
-                )))
+                FaultKind::ConstantBias(
+                    r0.component_mul(&Vec2::new(sign(&mut rng), sign(&mut rng))),
+                )
             }
             FaultKind::Drift { rate, .. } => FaultKind::Drift { rate, limit: r0 },
             FaultKind::UniformNoise { .. } => FaultKind::UniformNoise { half_extent: r0 },

@@ -30,7 +30,7 @@ fn a_sweep_of_the_papers_scenario_writes_rows_summary_and_histogram() {
     // the fault's start and size drawn anew for every run
     std::fs::write(
         &file,
-        format!("{text}\n[sweep]\nfault_start = [5.0, 20.0]\nfault_magnitude = [0.5, 1.0]\n"),
+        format!("{text}\n[sweep]\nfault_start = [5.0, 20.0]\nfault_magnitude = [0.5, 1.0]\nworkspace_jitter = 0.3\n"),
     )
     .unwrap();
     let out = dir.join("out");

@@ -349,8 +349,22 @@ fn sweep(s: super::schema::SweepToml, keys: &mut KeyLines) -> Result<super::Swee
             ))
         }
     };
+    let fault_start = range("fault_start", s.fault_start, f64::INFINITY)?;
+    let fault_magnitude = range("fault_magnitude", s.fault_magnitude, 1.0)?;
+    let workspace_jitter = match s.workspace_jitter {
+        None => None,
+        Some(j) => {
+            let j = keys.take("sweep.workspace_jitter", j);
+            if !(j.is_finite() && j >= 0.0) {
+                let msg = format!("{j} is out of range; allowed: a finite number >= 0");
+                return Err(keys.err("sweep.workspace_jitter", msg));
+            }
+            Some(j)
+        }
+    };
     Ok(super::SweepSpec {
-        fault_start: range("fault_start", s.fault_start, f64::INFINITY)?,
-        fault_magnitude: range("fault_magnitude", s.fault_magnitude, 1.0)?,
+        fault_start,
+        fault_magnitude,
+        workspace_jitter,
     })
 }

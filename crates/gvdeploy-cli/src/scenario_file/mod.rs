@@ -42,6 +42,9 @@ pub struct SweepSpec {
     /// Each fault's size as a fraction of its agent's `R0`, uniform in `[lo, hi]` within
     /// `[0, 1]` (a constant bias also gets a random sign per axis).
     pub fault_magnitude: Option<(f64, f64)>,
+    /// Each workspace vertex moved by up to this much per axis (m); the run's workspace is the
+    /// hull of the moved vertices.
+    pub workspace_jitter: Option<f64>,
 }
 
 /// Which outputs a run writes, and where.

@@ -29,6 +29,7 @@ pub struct FileToml {
 pub struct SweepToml {
     pub fault_start: Field<[f64; 2]>,
     pub fault_magnitude: Field<[f64; 2]>,
+    pub workspace_jitter: Field<f64>,
 }
 
 /// `[workspace]`.
