@@ -1,14 +1,16 @@
-//! A seeded campaign of random quadrotor fleets: every scenario that `validate` accepts must fly
-//! without breaking its guarantee (the monitor's verdict, and an independent look at the record:
-//! every real position inside its agent's cell, finite, at every step). The refusals are counted
-//! by reason. `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios (default 40).
+//! Seeded campaigns of random fleets, on quadrotors and on point masses: every scenario that `validate` accepts must fly
+//! without breaking its guarantee — the monitor's verdict, checked against the record (every real
+//! position finite and inside its agent's cell) and against an oracle independent of the cell
+//! code (the exact inequality (6) on the logged nominals). The refusals are counted by reason.
+//! `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios (default 40).
 
 use gvdeploy::design::DesignError;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::plant::{InnerLoopGains, Quadrotor, QuadrotorParams};
+use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor, QuadrotorParams};
 use gvdeploy::sim::{
     AgentSpec, Fault, FaultKind, PlantModel, Scenario, ScenarioError, Simulation, SplitMix64,
 };
+use gvdeploy::voronoi::UncertainRect;
 use nalgebra::Matrix2;
 use std::collections::BTreeMap;
 
@@ -94,20 +96,20 @@ fn reason(e: &ScenarioError) -> String {
     }
 }
 
-#[test]
-fn every_accepted_quadrotor_fleet_flies_safely() {
-    let n: usize = std::env::var("GVDEPLOY_CAMPAIGN")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(40);
+/// Runs `n` random fleets on quadrotors (or point masses); panics on an accepted unsafe run.
+fn campaign(n: usize, seed: u64, quadrotors: bool) {
     let params = QuadrotorParams::default();
     let gains = InnerLoopGains::design(&params).unwrap();
-    let mut rng = SplitMix64::new(4242);
+    let mut rng = SplitMix64::new(seed);
     let (mut accepted, mut refused) = (0, BTreeMap::<String, usize>::new());
     let mut unsafe_runs = Vec::new();
     for case in 0..n {
         let mut scenario = random_scenario(&mut rng);
-        scenario.plant = PlantModel::Quadrotor(params.clone());
+        scenario.plant = if quadrotors {
+            PlantModel::Quadrotor(params.clone())
+        } else {
+            PlantModel::PointMass
+        };
         let plan = match scenario.validate() {
             Ok(plan) => plan,
             Err(e) => {
@@ -116,30 +118,72 @@ fn every_accepted_quadrotor_fleet_flies_safely() {
             }
         };
         accepted += 1;
+        // the point-mass runs drive a quadrotor-free stand-in: the same generic simulation
         let mut sim = Simulation::from_plan(scenario, plan, |x| {
-            Quadrotor::with_gains(params.clone(), gains.clone(), x)
+            if quadrotors {
+                Vehicle::Quadrotor(Box::new(Quadrotor::with_gains(
+                    params.clone(),
+                    gains.clone(),
+                    x,
+                )))
+            } else {
+                Vehicle::PointMass(PointMass::new(x))
+            }
         })
         .unwrap();
-        let mut outside = false;
+        let halves: Vec<Vec2> = sim
+            .scenario()
+            .agents
+            .iter()
+            .map(|a| a.half_extent)
+            .collect();
+        let workspace = sim.scenario().workspace.clone();
+        let (mut outside, mut outside_exact) = (false, false);
         while !sim.finished() {
             let step = sim.step();
             outside |= step
                 .agents
                 .iter()
                 .any(|a| !(a.real.x.is_finite() && a.real.y.is_finite()) || a.cell_margin < 0.0);
+            // an oracle that shares no code with the cells: the exact inequality (6) with
+            // (9)–(10) against the rectangles the others broadcast at this step
+            let rects: Vec<UncertainRect> = step
+                .agents
+                .iter()
+                .zip(&halves)
+                .map(|(a, &h)| UncertainRect::new(a.nominal, h).unwrap())
+                .collect();
+            for (i, a) in step.agents.iter().enumerate() {
+                let in_w = workspace.margin(a.real) >= -1e-9;
+                let in_h = rects
+                    .iter()
+                    .enumerate()
+                    .all(|(j, r)| j == i || rects[i].gv_slack(r, a.real) >= -1e-9);
+                outside_exact |= !(in_w && in_h);
+            }
         }
         let m = sim.monitor();
-        // what the record shows, the monitor must have seen
+        // what the record shows, the monitor must have seen; the exact cell contains the
+        // agent's (inner) cell, so a safe run stays in it too
         assert!(
             !outside || !m.safe(),
             "case {case}: the monitor missed a breach"
+        );
+        assert!(
+            !outside_exact || !m.safe(),
+            "case {case}: outside the exact cell, monitor silent"
         );
         if !m.safe() {
             unsafe_runs.push(format!("case {case}: {:?}", m.first_violation));
         }
     }
+    let kind = if quadrotors {
+        "quadrotor"
+    } else {
+        "point-mass"
+    };
     println!(
-        "{n} random quadrotor fleets: {accepted} accepted, refused {refused:?}, {} unsafe",
+        "{n} random {kind} fleets: {accepted} accepted, refused {refused:?}, {} unsafe",
         unsafe_runs.len()
     );
     assert!(
@@ -147,4 +191,48 @@ fn every_accepted_quadrotor_fleet_flies_safely() {
         "accepted but unsafe: {unsafe_runs:?}"
     );
     assert!(accepted > 0);
+}
+
+#[test]
+fn every_accepted_quadrotor_fleet_flies_safely() {
+    campaign(cases(40), 4242, true);
+}
+
+#[test]
+fn every_accepted_point_mass_fleet_stays_safe() {
+    campaign(cases(100), 77, false);
+}
+
+fn cases(default: usize) -> usize {
+    std::env::var("GVDEPLOY_CAMPAIGN")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// Either plant, so one campaign serves both.
+enum Vehicle {
+    Quadrotor(Box<Quadrotor>),
+    PointMass(PointMass),
+}
+
+impl Plant for Vehicle {
+    fn position(&self) -> Vec2 {
+        match self {
+            Vehicle::Quadrotor(q) => q.position(),
+            Vehicle::PointMass(p) => p.position(),
+        }
+    }
+    fn advance(&mut self, command: Vec2, dt: f64) {
+        match self {
+            Vehicle::Quadrotor(q) => q.advance(command, dt),
+            Vehicle::PointMass(p) => p.advance(command, dt),
+        }
+    }
+    fn altitude_error(&self) -> Option<f64> {
+        match self {
+            Vehicle::Quadrotor(q) => q.altitude_error(),
+            Vehicle::PointMass(p) => p.altitude_error(),
+        }
+    }
 }
