@@ -10,8 +10,14 @@ use crate::geometry::{ConvexPolygon, Vec2};
 use crate::voronoi::{guaranteed_cells, UncertainRect};
 use std::sync::Arc;
 
-/// Rounds of redrawing the infeasible random agents before giving up.
-const MAX_ROUNDS: usize = 2000;
+/// Rounds of redrawing the infeasible random agents before giving up: 2000 for fleets of up to
+/// 32 agents; beyond, a round computes every cell against every agent, so the rounds shrink with
+/// the square of the fleet (787 for 51 agents, 50 at least) to keep `validate` within seconds.
+fn max_rounds(agents: usize) -> usize {
+    const FULL: usize = 2000;
+    const BUDGET: usize = FULL * 32 * 32;
+    (BUDGET / (agents * agents).max(1)).clamp(50, FULL)
+}
 
 /// Initial real positions: the given ones, and a seeded random feasible start for the others.
 /// Feasible: with the nominal positions the agents start from — their first measurements
@@ -46,7 +52,7 @@ pub(super) fn initial_positions(
         .collect();
     let mut nominal = Vec::with_capacity(n);
     let mut rects = Vec::with_capacity(n);
-    for _round in 0..MAX_ROUNDS {
+    for _round in 0..max_rounds(n) {
         nominal.clear();
         nominal.extend(pos.iter().zip(sensors).map(|(&x, s)| s.measure(x, 0.0)));
         rects.clear();
