@@ -68,7 +68,12 @@ fn a_small_bias_step_moves_the_motors_by_the_step_peak() {
 
 #[test]
 fn worst_case_noise_moves_the_motors_by_the_l1_gain() {
-    let l = 0.5;
+    for l in [0.5, 1.0] {
+        worst_case_noise(l);
+    }
+}
+
+fn worst_case_noise(l: f64) {
     let amplitude = 0.002;
     let p = QuadrotorParams::default();
     let g = InnerLoopGains::design(&p).unwrap();
@@ -80,7 +85,8 @@ fn worst_case_noise_moves_the_motors_by_the_l1_gain() {
     let report = analyse_cascade(&p, &g, design.params.ts, &design.k, &design.params.l);
     // the signs that add up at the first inner step of period T, on the motor that peaks: found
     // from the simulated impulse response of a small noise pulse
-    let periods = 60;
+    // long enough for the impulse response to die out (0.964^300 ~ 2e-5 with L = I)
+    let periods = 300;
     let pulse = 1e-3;
     let hover = p.hover_duty();
     let response: Vec<[f64; 4]> = {
@@ -123,7 +129,7 @@ fn worst_case_noise_moves_the_motors_by_the_l1_gain() {
     let sign = |k: usize| response[t - k][motor].signum();
     let (_, last_first, _) = fly(l, |k| Vec2::new(amplitude * sign(k.min(t)), 0.0), periods);
     let predicted = report.noise_gain[0][motor] * amplitude;
-    println!("worst-case noise: simulated {last_first:.5}, ℓ1 bound {predicted:.5}");
+    println!("L = {l}: worst-case noise: simulated {last_first:.5}, ℓ1 bound {predicted:.5}");
     assert!(
         last_first <= predicted * 1.02,
         "the bound holds: {last_first} vs {predicted}"
