@@ -31,7 +31,7 @@ mod pontryagin;
 
 pub use error::GeometryError;
 pub use halfplane::HalfPlane;
-pub(crate) use polygon::check_finite as check_coordinates;
+pub(crate) use polygon::check_coordinates;
 pub use polygon::ConvexPolygon;
 
 /// A point or vector of the plane.

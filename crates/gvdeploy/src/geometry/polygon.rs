@@ -20,7 +20,7 @@ impl ConvexPolygon {
 
     /// The convex hull of the points, in any order. Non-finite coordinates are an error.
     pub fn from_points(points: &[Vec2]) -> Result<Self, GeometryError> {
-        check_finite(points)?;
+        check_coordinates(points)?;
         Ok(Self {
             vertices: convex_hull(points),
         })
@@ -32,7 +32,7 @@ impl ConvexPolygon {
     /// vertices is [`GeometryError::DegeneratePolygon`]: this is the check for a user-given
     /// workspace.
     pub fn from_boundary(points: &[Vec2]) -> Result<Self, GeometryError> {
-        check_finite(points)?;
+        check_coordinates(points)?;
         let hull = Self {
             vertices: convex_hull(points),
         };
@@ -51,7 +51,7 @@ impl ConvexPolygon {
     /// The axis-aligned rectangle with corners `lo <= hi` (componentwise); non-finite or inverted
     /// corners are errors.
     pub fn rectangle(lo: Vec2, hi: Vec2) -> Result<Self, GeometryError> {
-        check_finite(&[lo, hi])?;
+        check_coordinates(&[lo, hi])?;
         if lo.x > hi.x || lo.y > hi.y {
             return Err(GeometryError::InvertedCorners {
                 lo_x: lo.x,
@@ -66,7 +66,7 @@ impl ConvexPolygon {
     /// The box `{ x : |x - c| <= r }` (componentwise) of centre `c` and half-extents `r >= 0`;
     /// non-finite values and negative half-extents are errors.
     pub fn centered_box(c: Vec2, r: Vec2) -> Result<Self, GeometryError> {
-        check_finite(&[c, r])?;
+        check_coordinates(&[c, r])?;
         if let Some(&value) = r.iter().find(|v| **v < 0.0) {
             return Err(GeometryError::NegativeHalfExtent { value });
         }
@@ -285,7 +285,7 @@ impl ConvexPolygon {
 }
 
 /// Every coordinate finite and within [`MAX_COORDINATE`](super::MAX_COORDINATE).
-pub(crate) fn check_finite(points: &[Vec2]) -> Result<(), GeometryError> {
+pub(crate) fn check_coordinates(points: &[Vec2]) -> Result<(), GeometryError> {
     for &value in points.iter().flat_map(|p| p.iter()) {
         if !value.is_finite() {
             return Err(GeometryError::NotFinite { value });

@@ -23,21 +23,23 @@ pub enum CellApproximation {
 pub const MIN_RELATIVE_TOLERANCE: f64 = 1e-6;
 
 impl CellApproximation {
-    /// The tolerance in effect in a workspace whose bounding box has diagonal `size`.
-    fn tolerance(self, size: f64) -> Option<f64> {
+    /// The tolerance in effect in a workspace whose bounding box is `window`.
+    fn tolerance(self, window: (Vec2, Vec2)) -> Option<f64> {
         match self {
             CellApproximation::PaperChords => None,
-            CellApproximation::Tolerance(t) => Some(t.max(MIN_RELATIVE_TOLERANCE * size)),
+            CellApproximation::Tolerance(t) => Some(t.max(finest_in(window))),
         }
     }
 
     /// The finest tolerance allowed in a workspace (see [`MIN_RELATIVE_TOLERANCE`]).
     pub fn finest(workspace: &ConvexPolygon) -> f64 {
-        let size = workspace
-            .bounding_box()
-            .map_or(0.0, |(lo, hi)| (hi - lo).norm());
-        MIN_RELATIVE_TOLERANCE * size
+        workspace.bounding_box().map_or(0.0, finest_in)
     }
+}
+
+/// [`MIN_RELATIVE_TOLERANCE`] times the diagonal of the bounding box `(lo, hi)`.
+fn finest_in((lo, hi): (Vec2, Vec2)) -> f64 {
+    MIN_RELATIVE_TOLERANCE * (hi - lo).norm()
 }
 
 /// Reusable buffers for computing cells without allocating once warmed up.
@@ -68,7 +70,7 @@ impl CellBuilder {
         let Some(window) = workspace.bounding_box() else {
             return;
         };
-        let tol = approximation.tolerance((window.1 - window.0).norm());
+        let tol = approximation.tolerance(window);
         for beta in others {
             if out.is_empty() {
                 return;
