@@ -42,6 +42,9 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
         file.scenario.duration,
         file.scenario.controller.ts()
     );
+    if let Some(d) = plan.input_change() {
+        out += &format!("; v̄ changes by at most {d:.4} m/s per period");
+    }
     for d in plan.distinct_designs() {
         let (_, hi) = d.s_sum.bounding_box().unwrap_or_default();
         out += &format!(

@@ -138,6 +138,9 @@ pub struct Agent {
     x_bar: Vec2,
     /// Objective point `x_obj(k)`.
     x_obj: Vec2,
+    /// The nominal input applied last, `v̄(k−1)` (zero before the first step: the vehicle
+    /// starts at rest).
+    v_bar_prev: Vec2,
     plan: Vec<Vec2>,
     cell_builder: CellBuilder,
     chebyshev_solver: ChebyshevSolver,
@@ -177,6 +180,7 @@ impl Agent {
             x_hat: y0,
             x_bar: y0,
             x_obj: y0,
+            v_bar_prev: Vec2::zeros(),
             plan: Vec::new(),
             cell_builder: CellBuilder::new(),
             chebyshev_solver: ChebyshevSolver::default(),
@@ -231,6 +235,7 @@ impl Agent {
         );
         self.qp = self.mpc.solve(
             self.x_bar,
+            self.v_bar_prev,
             self.x_obj,
             &self.sets.x,
             &self.sets.terminal,
@@ -244,6 +249,7 @@ impl Agent {
                 x_bar: self.x_bar,
                 ts: self.design.params.ts,
                 input_set: self.mpc.input_set(),
+                change: self.mpc.input_change().map(|d| (self.v_bar_prev, d)),
                 horizon: self.mpc.horizon(),
                 centre: self.ball.map(|b| b.center),
             };
@@ -259,6 +265,7 @@ impl Agent {
         // (12) observer, and the nominal system driven by v̄
         self.x_hat = self.x_hat + v * ts + self.design.params.l * (y - self.x_hat);
         self.x_bar += v_bar * ts;
+        self.v_bar_prev = v_bar;
         AgentStep {
             estimate,
             nominal,
@@ -299,6 +306,8 @@ struct SafeFallback<'a> {
     x_bar: Vec2,
     ts: f64,
     input_set: &'a [crate::geometry::HalfPlane],
+    /// The input applied last and the limit on its change, if the MPC has one.
+    change: Option<(Vec2, f64)>,
     horizon: usize,
     centre: Option<Vec2>,
 }
@@ -306,12 +315,17 @@ struct SafeFallback<'a> {
 impl SafeFallback<'_> {
     /// The tail of the previous plan when its next input keeps the nominal state in `X` and is
     /// admissible; otherwise holding the nominal position if it is in `X`; otherwise moving it
-    /// towards the Chebyshev centre. Leaves the plan it applies in `plan`.
+    /// towards the Chebyshev centre. With a limit on the input's change, the hold and the
+    /// recovery move from the last input towards theirs by at most that limit (a quadrotor
+    /// brakes rather than stops). Leaves the plan it applies in `plan`.
     fn apply(&self, plan: &mut Vec<Vec2>, x_set: &ConvexPolygon) -> (Vec2, Fallback) {
         if plan.len() >= 2 {
             let v = plan[1];
             let next = self.x_bar + v * self.ts;
-            let admissible = self.input_set.iter().all(|h| h.value(v) <= 1e-12);
+            let admissible = self.input_set.iter().all(|h| h.value(v) <= 1e-12)
+                && self
+                    .change
+                    .is_none_or(|(prev, d)| (v - prev).amax() <= d * (1.0 + 1e-9));
             if admissible && x_set.margin(next) >= 0.0 {
                 plan.remove(0);
                 plan.push(Vec2::zeros());
@@ -331,11 +345,32 @@ impl SafeFallback<'_> {
                         s = s.min(h.offset() / nd);
                     }
                 }
-                let v = d * s.max(0.0);
+                let v = self.limited(d * s.max(0.0));
                 plan[0] = v;
                 (v, Fallback::Recover)
             }
-            _ => (Vec2::zeros(), Fallback::Hold),
+            _ => {
+                let v = self.limited(Vec2::zeros());
+                plan[0] = v;
+                (v, Fallback::Hold)
+            }
+        }
+    }
+
+    /// `target` when the change limit allows it, else the point of the segment from the last
+    /// input to `target` that changes by exactly the limit (a convex combination of two
+    /// admissible inputs: admissible).
+    fn limited(&self, target: Vec2) -> Vec2 {
+        match self.change {
+            Some((prev, d)) => {
+                let change = (target - prev).amax();
+                if change <= d {
+                    target
+                } else {
+                    prev + (target - prev) * (d / change)
+                }
+            }
+            None => target,
         }
     }
 }

@@ -13,7 +13,7 @@
 //! let centre = Vec2::new(2.5, 2.5);
 //! let sets = design.tightened_sets(&cell, centre, 0.95);
 //! let mut plan = Vec::new();
-//! let solution = mpc.solve(Vec2::new(1.0, 1.0), centre, &sets.x, &sets.terminal, &mut plan);
+//! let solution = mpc.solve(Vec2::new(1.0, 1.0), Vec2::zeros(), centre, &sets.x, &sets.terminal, &mut plan);
 //! assert_eq!(solution.status, QpStatus::Optimal);
 //! assert!(plan[0].x > 0.0 && plan[0].y > 0.0); // towards the objective
 //! ```
@@ -38,6 +38,12 @@ pub struct MpcConfig {
     pub solver: QpSolverKind,
     /// Settings of the active-set solver.
     pub qp_settings: QpSettings,
+    /// Largest change of the nominal input `v̄` from one period to the next, per axis (m/s):
+    /// `|v̄(k) − v̄(k−1)| ≤ δ` on the input to apply, `v̄(k−1)` the input applied last.
+    /// `None`: unlimited, the paper's (19). A quadrotor's validation sets it so that one change
+    /// of the velocity reference keeps the motors in range (see
+    /// [`CascadeReport::input_change_limit`](crate::plant::CascadeReport::input_change_limit)).
+    pub input_change: Option<f64>,
 }
 
 impl MpcConfig {
@@ -52,6 +58,7 @@ impl MpcConfig {
             terminal_lambda: 0.95,
             solver: QpSolverKind::ActiveSet,
             qp_settings: QpSettings::default(),
+            input_change: None,
         }
     }
 }
@@ -77,13 +84,14 @@ pub struct TubeMpc {
     p: Matrix2<f64>,
     solver: QpSolverKind,
     input_set: Vec<HalfPlane>,
+    input_change: Option<f64>,
     qp: QpBuffers,
     active_set: GoldfarbIdnani,
     z: Vec<f64>,
 }
 
 /// Why an MPC could not be built.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum MpcError {
     /// The horizon is outside `1..=50`.
@@ -91,6 +99,12 @@ pub enum MpcError {
     Horizon {
         /// The horizon asked for.
         horizon: usize,
+    },
+    /// The input change limit is not a finite number > 0.
+    #[error("input change limit = {value} m/s is out of range; allowed: a finite number > 0")]
+    InputChange {
+        /// The limit given.
+        value: f64,
     },
     /// The weights do not give a positive definite Hessian (`R ≻ 0`, `Q, P ⪰ 0` needed).
     #[error("the MPC weights do not give a positive definite QP; R must be positive definite, Q and P positive semidefinite")]
@@ -103,6 +117,11 @@ impl TubeMpc {
         let np = config.horizon;
         if !(1..=50).contains(&np) {
             return Err(MpcError::Horizon { horizon: np });
+        }
+        if let Some(value) = config.input_change {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(MpcError::InputChange { value });
+            }
         }
         let ts = design.params.ts;
         let n = 2 * np;
@@ -129,6 +148,7 @@ impl TubeMpc {
             p: design.p,
             solver: config.solver,
             input_set: design.u_tightened.halfplanes().collect(),
+            input_change: config.input_change,
             qp: QpBuffers {
                 h,
                 f: vec![0.0; n],
@@ -145,17 +165,24 @@ impl TubeMpc {
         self.np
     }
 
-    /// Builds the QP of (19) for the nominal start `x0`, the objective `x_obj`, the tightened
-    /// state set `X` and the terminal set `X^λ`; `None` when it is trivially infeasible (empty
-    /// sets, or `x0 ∉ X`, the `l = 0` constraint).
+    /// Largest change of `v̄` per period and axis, if limited.
+    pub fn input_change(&self) -> Option<f64> {
+        self.input_change
+    }
+
+    /// Builds the QP of (19) for the nominal start `x0`, the input applied last `v_prev` (it
+    /// matters only with an [input change limit](MpcConfig::input_change)), the objective
+    /// `x_obj`, the tightened state set `X` and the terminal set `X^λ`; `None` when it is
+    /// trivially infeasible (empty sets, or `x0 ∉ X`, the `l = 0` constraint).
     pub fn build(
         &mut self,
         x0: Vec2,
+        v_prev: Vec2,
         x_obj: Vec2,
         x_set: &ConvexPolygon,
         terminal: &ConvexPolygon,
     ) -> Option<DenseQp<'_>> {
-        if !self.fill(x0, x_obj, x_set, terminal) {
+        if !self.fill(x0, v_prev, x_obj, x_set, terminal) {
             return None;
         }
         self.qp.problem(2 * self.np)
@@ -165,6 +192,7 @@ impl TubeMpc {
     fn fill(
         &mut self,
         x0: Vec2,
+        v_prev: Vec2,
         x_obj: Vec2,
         x_set: &ConvexPolygon,
         terminal: &ConvexPolygon,
@@ -215,14 +243,19 @@ impl TubeMpc {
                 qp.b.push(hp.offset());
             }
         }
+        if let Some(delta) = self.input_change {
+            push_change_rows(&mut qp.g, &mut qp.b, np, v_prev, delta);
+        }
         true
     }
 
-    /// Solves (19); on success writes the optimal nominal inputs into `plan` (Np entries). A
-    /// trivially infeasible problem is [`QpStatus::Infeasible`] after no iteration.
+    /// Solves (19) (arguments as for [`build`](Self::build)); on success writes the optimal
+    /// nominal inputs into `plan` (Np entries). A trivially infeasible problem is
+    /// [`QpStatus::Infeasible`] after no iteration.
     pub fn solve(
         &mut self,
         x0: Vec2,
+        v_prev: Vec2,
         x_obj: Vec2,
         x_set: &ConvexPolygon,
         terminal: &ConvexPolygon,
@@ -236,7 +269,7 @@ impl TubeMpc {
             status: QpStatus::NumericalError,
             iterations: 0,
         };
-        if !self.fill(x0, x_obj, x_set, terminal) {
+        if !self.fill(x0, v_prev, x_obj, x_set, terminal) {
             return infeasible;
         }
         let Some(qp) = self.qp.problem(2 * self.np) else {
@@ -289,6 +322,20 @@ fn push_state_row(
         g[start + 2 * i + 1] = ts * normal.y;
     }
     b.push(rhs);
+}
+
+/// `±(v̄_0 − v_prev)_axis ≤ δ`: 4 rows. Only the input applied is limited: the later ones are
+/// re-planned each period from the input applied (and the plan-tail fallback checks its own).
+fn push_change_rows(g: &mut Vec<f64>, b: &mut Vec<f64>, np: usize, v_prev: Vec2, delta: f64) {
+    let n = 2 * np;
+    for axis in 0..2 {
+        for sign in [1.0, -1.0] {
+            let start = g.len();
+            g.resize(start + n, 0.0);
+            g[start + axis] = sign;
+            b.push(delta + sign * v_prev[axis]);
+        }
+    }
 }
 
 /// Half-planes whose intersection is a point or a segment.

@@ -139,3 +139,46 @@ fn worst_case_noise(l: f64) {
         "and is reached: {last_first} vs {predicted}"
     );
 }
+
+/// The paper's scenario with seed 321 flew away before the MPC limited the change of `v̄`: at
+/// t = 1.2 s a fallback switched agent 3's reference by 2.8 m/s in one period, the motors
+/// saturated and the saturated loop diverged (margin −0.26 m). With the limit the validator
+/// derives, the same run is safe and no applied `v̄` — read off the logged nominals, not the
+/// agents' state — changes by more than it.
+#[test]
+fn the_papers_seed_321_flies_safely_with_the_input_change_limit() {
+    use gvdeploy::sim::{PlantModel, Scenario, Simulation};
+    let mut scenario = Scenario::paper();
+    scenario.seed = 321;
+    let PlantModel::Quadrotor(params) = scenario.plant.clone() else {
+        panic!("the paper's plant is a quadrotor")
+    };
+    let plan = scenario.validate().unwrap();
+    let limit = plan.input_change().unwrap();
+    // 90% of the room above hover (0.2861) over the LQR's direct reaction (0.222 per m/s)
+    assert!((limit - 1.1601).abs() < 1e-3, "{limit}");
+    let gains = plan.inner_loops().unwrap().clone();
+    let ts = scenario.controller.ts();
+    let mut sim = Simulation::from_plan(scenario, plan, |x| {
+        Quadrotor::with_gains(params.clone(), gains.clone(), x)
+    })
+    .unwrap();
+    let mut nominals: Vec<Vec<Vec2>> = Vec::new();
+    while !sim.finished() {
+        let step = sim.step();
+        nominals.push(step.agents.iter().map(|a| a.nominal).collect());
+    }
+    assert!(sim.monitor().safe(), "{:?}", sim.monitor().first_violation);
+    let mut largest: f64 = 0.0;
+    for agent in 0..4 {
+        let mut prev = Vec2::zeros();
+        for w in nominals.windows(2) {
+            let v = (w[1][agent] - w[0][agent]) / ts;
+            largest = largest.max((v - prev).amax());
+            prev = v;
+        }
+    }
+    assert!(largest <= limit * (1.0 + 1e-9), "{largest} > {limit}");
+    // the limit was reached (at the fallback), so it is what made the difference
+    assert!(largest > 0.9 * limit, "{largest}");
+}

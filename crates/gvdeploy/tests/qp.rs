@@ -23,9 +23,16 @@ impl Rng {
 fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
     let design = TubeDesign::paper().unwrap();
     let mut mpc = TubeMpc::new(&design, &MpcConfig::paper()).unwrap();
+    // the same with a limit on the change of v̄ per period (a quadrotor's)
+    let delta = 0.4;
+    let limited_config = MpcConfig {
+        input_change: Some(delta),
+        ..MpcConfig::paper()
+    };
+    let mut limited = TubeMpc::new(&design, &limited_config).unwrap();
     let mut gi: Option<GoldfarbIdnani> = None;
     let mut rng = Rng(7);
-    let (mut optimal, mut infeasible, mut trivial) = (0, 0, 0);
+    let (mut optimal, mut infeasible, mut trivial, mut limited_optimal) = (0, 0, 0, 0);
     for case in 0..12_000 {
         // a random convex cell of 3 to 12 vertices around a random centre, 1 to 5 m across
         let c = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
@@ -68,7 +75,10 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
         } else {
             c + Vec2::new(rng.range(-1.2, 1.2), rng.range(-1.2, 1.2)) * size
         };
-        let Some(qp) = mpc.build(x0, obj, &sets.x, &sets.terminal) else {
+        let with_limit = rng.next() < 0.4;
+        let v_prev = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+        let target = if with_limit { &mut limited } else { &mut mpc };
+        let Some(qp) = target.build(x0, v_prev, obj, &sets.x, &sets.terminal) else {
             trivial += 1;
             continue;
         };
@@ -116,14 +126,23 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
                     viol(&za),
                     viol(&zc)
                 );
+                if with_limit {
+                    // the limit read off the input, not off the rows that encode it
+                    let change = (za[0] - v_prev.x).abs().max((za[1] - v_prev.y).abs());
+                    assert!(change <= delta + 1e-7, "case {case}: change {change}");
+                    limited_optimal += 1;
+                }
             }
             QpStatus::Infeasible => infeasible += 1,
             other => panic!("case {case}: {other:?}"),
         }
     }
-    println!("optimal {optimal}, infeasible {infeasible}, trivially infeasible {trivial}");
+    println!(
+        "optimal {optimal} ({limited_optimal} with a change limit), infeasible {infeasible}, \
+         trivially infeasible {trivial}"
+    );
     assert!(
-        optimal > 3000 && infeasible > 250,
+        optimal > 3000 && infeasible > 250 && limited_optimal > 1000,
         "optimal {optimal}, infeasible {infeasible}"
     );
 }

@@ -159,6 +159,9 @@ fn controller(ct: ControllerToml, sc: &mut Scenario, keys: &mut KeyLines) -> Res
         ];
         mpc.solver = choice(keys, "controller.qp_solver", &s, "solver", &options)?;
     }
+    if let Some(d) = ct.input_change {
+        mpc.input_change = Some(keys.take("controller.input_change", d));
+    }
     if let Some(t) = ct.chord_tolerance {
         let t = keys.take("controller.chord_tolerance", t);
         agent.approximation = CellApproximation::Tolerance(t);

@@ -92,6 +92,7 @@ impl KeyLines {
             Param::TerminalLambda => "controller.terminal_lambda".into(),
             Param::VMax => "controller.v_max".into(),
             Param::ObjectiveRate => "controller.objective_rate".into(),
+            Param::InputChange => "controller.input_change".into(),
             Param::GainLambda => "controller.gain_lambda".into(),
             Param::GainRho => "controller.gain_rho".into(),
             Param::RpiEpsilon => "controller.rpi_epsilon".into(),

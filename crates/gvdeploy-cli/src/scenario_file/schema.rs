@@ -82,6 +82,7 @@ pub struct ControllerToml {
     pub terminal_lambda: Field<f64>,
     pub v_max: Field<[f64; 2]>,
     pub objective_rate: Field<f64>,
+    pub input_change: Field<f64>,
     #[serde(rename = "L")]
     pub l: Field<[[f64; 2]; 2]>,
     pub gain_lambda: Field<f64>,

@@ -18,13 +18,21 @@
 //! by the **peak-to-peak gain**, the ℓ1 norm of the impulse response. Both are computed on the
 //! lifted 1 ms outputs, so peaks between samples count.
 //!
-//! The nominal input `v̄` is reported the same way ([`CascadeReport::nominal_gain`]) but not
-//! bounded by it in validation: an arbitrary `v̄ ∈ U ⊖ K S` at every step is far from what the
-//! MPC commands (the paper's own run would be refused: 7.7 per m/s with `L = I`, against 3 m/s
-//! of `v̄` and 0.29 of room), and a bound on how fast `v̄` can change is still to be derived.
+//! The nominal input `v̄` is the inner loops' velocity reference too. Arbitrary at every step in
+//! `U ⊖ K S` it would saturate the paper's own quadrotors ([`CascadeReport::nominal_gain`]: 7.7
+//! per m/s with `L = I`, against 3 m/s of `v̄` and 0.29 of room), and so would arbitrary changes
+//! of at most δ per period ([`CascadeReport::increment_gain`], 3.9 per m/s: the paper's run
+//! changes `v̄` by up to 0.185 m/s in one period). What a quadrotor cannot survive is one large
+//! jump of the reference — an MPC fallback that switches from cruising to full speed the other
+//! way, 3 m/s in one period, saturates the motors and the saturated loop diverges — so the MPC
+//! limits the change of `v̄` per period ([`MpcConfig::input_change`](crate::mpc::MpcConfig)) to
+//! [`CascadeReport::input_change_limit`]: one change's peak response
+//! ([`CascadeReport::increment_peak`], the LQR's direct reaction, 0.22 per m/s) within 90% of the
+//! room. This is a limit on each change, not a worst-case bound over sequences of changes; the
+//! campaigns (`docs/trust.md`) measure what it leaves.
 
 use super::quadrotor::{zero_order_hold, InnerLoopGains, QuadrotorParams};
-use nalgebra::{DMatrix, Matrix2};
+use nalgebra::{DMatrix, Matrix2, SMatrix, SVector};
 
 /// The most inner steps per position period the analysis takes: `Ts` up to 2 s at the paper's
 /// 1 ms inner loops.
@@ -44,6 +52,13 @@ pub struct CascadeReport {
     /// Per axis and motor: the largest duty-cycle deviation of that motor for a nominal input
     /// `v̄` of unit bound (1 m/s) on that axis, arbitrary at every step: its ℓ1 gain.
     pub nominal_gain: [[f64; 4]; 2],
+    /// Per axis and motor: the largest duty-cycle deviation of that motor when `v̄` changes by
+    /// at most 1 m/s per period on that axis, arbitrarily at every period: the ℓ1 norm of the
+    /// response to one unit change of `v̄` (its step response).
+    pub increment_gain: [[f64; 4]; 2],
+    /// Per axis and motor: the peak duty-cycle deviation of that motor after one change of `v̄`
+    /// by 1 m/s on that axis (the peak of the step response of `v̄`).
+    pub increment_peak: [[f64; 4]; 2],
     /// The duty-cycle room around hover: `min(U_eq, 1 − U_eq)`.
     pub headroom: f64,
     /// Whether the responses settled (to `ρ^k < 1e-12`) within the analysis's budget; when not,
@@ -51,16 +66,21 @@ pub struct CascadeReport {
     pub settled: bool,
 }
 
-/// Lifted system: `z⁺ = A z + B_r r + B_v v̄`, duties `u_j = C_j z + D_j v̄` at the inner steps.
-struct Lifted {
-    a: DMatrix<f64>,
-    b_r: DMatrix<f64>,
-    b_v: DMatrix<f64>,
-    c: Vec<DMatrix<f64>>,
-    d_v: Vec<DMatrix<f64>>,
-}
-
 const STATES: usize = 10; // [e_x, vx, θ, ωy, e_y, vy, φ, ωx, ê_x, ê_y]
+
+/// A state of the lifted system.
+type State = SVector<f64, STATES>;
+
+/// Lifted system: `z⁺ = A z + B_r r + B_v v̄`, duties `u_j = C_j z + D_j v̄` at the inner steps.
+/// Fixed-size: the responses take hundreds of thousands of products per analysis, and a
+/// validation (one per run of a sweep) should not spend them allocating.
+struct Lifted {
+    a: SMatrix<f64, STATES, STATES>,
+    b_r: SMatrix<f64, STATES, 2>,
+    b_v: SMatrix<f64, STATES, 2>,
+    c: Vec<SMatrix<f64, 4, STATES>>,
+    d_v: Vec<SMatrix<f64, 4, 2>>,
+}
 
 /// The cascade of a quadrotor with inner gains `gains`, sampled at `ts`, with tube gain `k` and
 /// observer gain `l`.
@@ -72,18 +92,21 @@ pub fn analyse_cascade(
     l: &Matrix2<f64>,
 ) -> CascadeReport {
     let sys = lift(p, gains, ts, k, l);
-    let spectral_radius = crate::riccati::spectral_radius(&sys.a);
+    let a = DMatrix::from_column_slice(STATES, STATES, sys.a.as_slice());
+    let spectral_radius = crate::riccati::spectral_radius(&a);
     let periods = settle_periods(spectral_radius, sys.c.len());
     let mut step_peak = [[f64::INFINITY; 4]; 2];
     let mut noise_gain = [[f64::INFINITY; 4]; 2];
     let mut nominal_gain = [[f64::INFINITY; 4]; 2];
+    let mut increment_gain = [[f64::INFINITY; 4]; 2];
+    let mut increment_peak = [[f64::INFINITY; 4]; 2];
     for axis in 0..2 {
-        let b = DMatrix::from_column_slice(STATES, 1, sys.b_r.column(axis).as_slice());
+        let b: State = sys.b_r.column(axis).into_owned();
         let Some(periods) = periods else { break };
         step_peak[axis] = step_response_peak(&sys, &b, periods);
         if spectral_radius < 1.0 {
             noise_gain[axis] = impulse_l1(&sys, &b, periods);
-            let bv = DMatrix::from_column_slice(STATES, 1, sys.b_v.column(axis).as_slice());
+            let bv: State = sys.b_v.column(axis).into_owned();
             let mut with_feedthrough = impulse_l1(&sys, &bv, periods);
             for (m, w) in with_feedthrough.iter_mut().enumerate() {
                 let direct = sys
@@ -94,6 +117,7 @@ pub fn analyse_cascade(
                 *w += direct;
             }
             nominal_gain[axis] = with_feedthrough;
+            (increment_gain[axis], increment_peak[axis]) = nominal_step(&sys, axis, periods);
         }
     }
     let hover = p.hover_duty();
@@ -102,6 +126,8 @@ pub fn analyse_cascade(
         step_peak,
         noise_gain,
         nominal_gain,
+        increment_gain,
+        increment_peak,
         headroom: hover.min(1.0 - hover),
         settled: periods.is_some(),
     }
@@ -199,23 +225,28 @@ fn lift(
         }
     }
     Lifted {
-        a,
-        b_r,
-        b_v,
-        c,
-        d_v,
+        a: SMatrix::from_column_slice(a.as_slice()),
+        b_r: SMatrix::from_column_slice(b_r.as_slice()),
+        b_v: SMatrix::from_column_slice(b_v.as_slice()),
+        c: c.iter()
+            .map(|m| SMatrix::from_column_slice(m.as_slice()))
+            .collect(),
+        d_v: d_v
+            .iter()
+            .map(|m| SMatrix::from_column_slice(m.as_slice()))
+            .collect(),
     }
 }
 
 /// Per motor, the largest |duty deviation| along the response to `z(0) = 0`, `r` a unit step in
 /// direction `b` (so `z⁺ = A z + b`), over enough periods to settle (or to diverge).
-fn step_response_peak(sys: &Lifted, b: &DMatrix<f64>, periods: usize) -> [f64; 4] {
-    let mut z = DMatrix::zeros(STATES, 1);
+fn step_response_peak(sys: &Lifted, b: &State, periods: usize) -> [f64; 4] {
+    let mut z = State::zeros();
     let mut peak = [0.0f64; 4];
     for _ in 0..periods {
-        z = &sys.a * &z + b;
+        z = sys.a * z + b;
         for cj in &sys.c {
-            let u = cj * &z;
+            let u = cj * z;
             for (p, v) in peak.iter_mut().zip(u.iter()) {
                 *p = p.max(v.abs());
             }
@@ -229,17 +260,17 @@ fn step_response_peak(sys: &Lifted, b: &DMatrix<f64>, periods: usize) -> [f64; 4
 
 /// Per motor, `max_j Σ_k |C_j A^k b|`: the ℓ1 norm of the impulse response of the duty at inner
 /// step `j` of a period (the noise of every earlier period adds up there), worst over `j`.
-fn impulse_l1(sys: &Lifted, b: &DMatrix<f64>, periods: usize) -> [f64; 4] {
-    let mut z = b.clone();
+fn impulse_l1(sys: &Lifted, b: &State, periods: usize) -> [f64; 4] {
+    let mut z = *b;
     let mut sums = vec![[0.0f64; 4]; sys.c.len()];
     for _ in 0..periods {
         for (cj, sum) in sys.c.iter().zip(sums.iter_mut()) {
-            let u = cj * &z;
+            let u = cj * z;
             for (s, v) in sum.iter_mut().zip(u.iter()) {
                 *s += v.abs();
             }
         }
-        z = &sys.a * &z;
+        z = sys.a * z;
     }
     let mut worst = [0.0f64; 4];
     for sum in &sums {
@@ -248,6 +279,49 @@ fn impulse_l1(sys: &Lifted, b: &DMatrix<f64>, periods: usize) -> [f64; 4] {
         }
     }
     worst
+}
+
+impl CascadeReport {
+    /// The largest change of `v̄` per period and axis whose peak response alone stays within
+    /// 90% of the room around hover: `0.9 · headroom / max increment_peak` (m/s). `None` when
+    /// the loop is unstable or unsettled (the cascade is refused then).
+    pub fn input_change_limit(&self) -> Option<f64> {
+        let peak = self
+            .increment_peak
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, &p| m.max(p));
+        (self.spectral_radius < 1.0 && self.settled && peak.is_finite() && peak > 0.0)
+            .then(|| 0.9 * self.headroom / peak)
+    }
+}
+
+/// Along the response to `v̄ = 1` on `axis` from period 0 on (`z(0) = 0`), per motor: the ℓ1
+/// norm `max_j Σ_k |u_j(k)|` (the response to one unit change of `v̄` is this step response, so
+/// the ℓ1 norm bounds the duty for changes of unit bound at every period) and the peak
+/// `max_{j,k} |u_j(k)|`.
+fn nominal_step(sys: &Lifted, axis: usize, periods: usize) -> ([f64; 4], [f64; 4]) {
+    let bv: State = sys.b_v.column(axis).into_owned();
+    let mut z = State::zeros();
+    let mut sums = vec![[0.0f64; 4]; sys.c.len()];
+    let mut peak = [0.0f64; 4];
+    for _ in 0..periods {
+        for ((cj, dj), sum) in sys.c.iter().zip(&sys.d_v).zip(sums.iter_mut()) {
+            let u = cj * z + dj.column(axis);
+            for ((s, p), v) in sum.iter_mut().zip(peak.iter_mut()).zip(u.iter()) {
+                *s += v.abs();
+                *p = p.max(v.abs());
+            }
+        }
+        z = sys.a * z + bv;
+    }
+    let mut worst = [0.0f64; 4];
+    for sum in &sums {
+        for (w, s) in worst.iter_mut().zip(sum) {
+            *w = w.max(*s);
+        }
+    }
+    (worst, peak)
 }
 
 /// Inner steps evaluated per analysis at most (periods × inner steps per period): a bound on
@@ -302,11 +376,27 @@ mod tests {
         assert!((max(half.noise_gain[0]) - 2.3).abs() < 0.05, "{half:?}");
         // the nominal input is the inner loops' reference: it moves the motors of its axis
         assert!(paper.nominal_gain[0][0] < 1e-9 && paper.nominal_gain[0][2] > 1.0);
+        // one change of v̄ moves the motors at once by the LQR's velocity gain (whatever L);
+        // a sequence of changes adds up, and rings with L = I
+        for r in [&paper, &half] {
+            assert!((max(r.increment_peak[0]) - 0.222).abs() < 1e-3, "{r:?}");
+        }
+        assert!(
+            (max(paper.increment_gain[0]) - 3.87).abs() < 0.01,
+            "{paper:?}"
+        );
+        assert!(
+            (max(half.increment_gain[0]) - 0.526).abs() < 0.01,
+            "{half:?}"
+        );
+        let limit = paper.input_change_limit().unwrap();
+        assert!((limit - 0.9 * 0.286125 / 0.22197).abs() < 1e-3, "{limit}");
         let deadbeat = report(1.0, -1.0 / 0.2);
         assert!(
             (deadbeat.spectral_radius - 1.03).abs() < 1e-3,
             "{deadbeat:?}"
         );
         assert_eq!(max(deadbeat.noise_gain[0]), f64::INFINITY);
+        assert_eq!(deadbeat.input_change_limit(), None);
     }
 }

@@ -68,13 +68,14 @@ fn problem(scenario: &Scenario, agent: usize, r: &CascadeReport) -> Option<Casca
 }
 
 /// Checks every agent's cascade; the first that fails is the error, with a passing `L` if the
-/// search finds one.
+/// search finds one. Returns the fleet's limit on the change of `v̄` per period (the smallest
+/// [`CascadeReport::input_change_limit`]).
 pub(super) fn check_cascades(
     scenario: &Scenario,
     designs: &[Arc<TubeDesign>],
     q: &QuadrotorParams,
     gains: &InnerLoopGains,
-) -> Result<(), ScenarioError> {
+) -> Result<f64, ScenarioError> {
     // one analysis per distinct design: agents differ only by their faults
     let mut reports: Vec<(&Arc<TubeDesign>, CascadeReport)> = Vec::new();
     for (agent, design) in designs.iter().enumerate() {
@@ -104,5 +105,7 @@ pub(super) fn check_cascades(
             problem: found,
         });
     }
-    Ok(())
+    let limits = reports.iter().map(|(_, r)| r.input_change_limit());
+    // every report passed `problem`, so each is stable and settled: each has a limit
+    Ok(limits.flatten().fold(f64::INFINITY, f64::min))
 }

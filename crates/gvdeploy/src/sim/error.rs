@@ -70,6 +70,14 @@ pub enum Invalid {
         /// [`MAX_INNER_STEPS`](crate::plant::MAX_INNER_STEPS).
         max: usize,
     },
+    /// A limit on the change of `v̄` that lets one change saturate a quadrotor's motors.
+    #[error("{value} m/s per period lets one change of the velocity reference saturate the motors; allowed: at most {max:.4} m/s (or leave it out for that)")]
+    InputChangeTooLarge {
+        /// The limit given.
+        value: f64,
+        /// [`CascadeReport::input_change_limit`](crate::plant::CascadeReport::input_change_limit).
+        max: f64,
+    },
     /// The duration is shorter than one control period.
     #[error("{duration} s is shorter than one control period Ts = {ts} s")]
     ShorterThanTs {

@@ -143,7 +143,8 @@ impl<P: Plant> Simulation<P> {
         if agents != planned {
             return Err(ScenarioError::PlanMismatch { agents, planned });
         }
-        let config = &scenario.controller.agent;
+        let mut config = scenario.controller.agent.clone();
+        config.mpc.input_change = plan.input_change;
         let mut agents = Vec::with_capacity(plan.initial.len());
         for (i, (&x0, d)) in plan.initial.iter().zip(&plan.designs).enumerate() {
             // the estimate and nominal start at the first measurement

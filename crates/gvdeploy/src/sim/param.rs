@@ -27,6 +27,8 @@ pub enum Param {
     VMax,
     /// The objective point's rate.
     ObjectiveRate,
+    /// The limit on the change of `v̄` per period.
+    InputChange,
     /// The contraction rate `λ` of the gain LMIs.
     GainLambda,
     /// The input share `ρ` of the gain LMIs.
@@ -136,6 +138,7 @@ impl fmt::Display for Param {
             Param::TerminalLambda => write!(f, "terminal_lambda"),
             Param::VMax => write!(f, "v_max"),
             Param::ObjectiveRate => write!(f, "objective_rate"),
+            Param::InputChange => write!(f, "input_change"),
             Param::GainLambda => write!(f, "gain_lambda"),
             Param::GainRho => write!(f, "gain_rho"),
             Param::RpiEpsilon => write!(f, "rpi_epsilon"),

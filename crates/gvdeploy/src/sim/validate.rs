@@ -30,6 +30,7 @@ pub struct FleetPlan {
     pub(super) sensors: Vec<Sensor>,
     pub(super) initial: Vec<Vec2>,
     pub(super) inner_loops: Option<InnerLoopGains>,
+    pub(super) input_change: Option<f64>,
 }
 
 impl FleetPlan {
@@ -63,6 +64,13 @@ impl FleetPlan {
     pub fn inner_loops(&self) -> Option<&InnerLoopGains> {
         self.inner_loops.as_ref()
     }
+
+    /// The limit on the change of `v̄` per period that the agents' MPCs apply: the scenario's
+    /// [`MpcConfig::input_change`](crate::mpc::MpcConfig::input_change), or for a quadrotor
+    /// without one, [`CascadeReport::input_change_limit`](crate::plant::CascadeReport).
+    pub fn input_change(&self) -> Option<f64> {
+        self.input_change
+    }
 }
 
 impl Scenario {
@@ -88,8 +96,16 @@ impl Scenario {
             PlantModel::PointMass => None,
         };
         let designs = self.design_fleet()?;
+        let mut input_change = self.controller.agent.mpc.input_change;
         if let (PlantModel::Quadrotor(q), Some(gains)) = (&self.plant, &inner_loops) {
-            check_cascades(self, &designs, q, gains)?;
+            let max = check_cascades(self, &designs, q, gains)?;
+            input_change = match input_change {
+                Some(value) if value > max => {
+                    let reason = Invalid::InputChangeTooLarge { value, max };
+                    return Err(ScenarioError::invalid(Param::InputChange, reason));
+                }
+                given => given.or(max.is_finite().then_some(max)),
+            };
         }
         self.check_room(&designs)?;
         let sensors = self.sensors();
@@ -99,6 +115,7 @@ impl Scenario {
             sensors,
             initial,
             inner_loops,
+            input_change,
         })
     }
 
@@ -170,6 +187,9 @@ impl Scenario {
             agent.objective_rate,
             Allowed::NonNegative,
         )?;
+        if let Some(d) = mpc.input_change {
+            number(Param::InputChange, d, Allowed::Positive)?;
+        }
         number(Param::GainLambda, tube.gain_lambda, Allowed::OpenUnit)?;
         number(Param::GainRho, tube.gain_rho, Allowed::Positive)?;
         number(Param::RpiEpsilon, tube.rpi_epsilon, Allowed::Positive)?;
