@@ -155,8 +155,8 @@ fn the_papers_seed_321_flies_safely_with_the_input_change_limit() {
     };
     let plan = scenario.validate().unwrap();
     let limit = plan.input_change().unwrap();
-    // 90% of the room above hover (0.2861) over the LQR's direct reaction (0.222 per m/s)
-    assert!((limit - 1.1601).abs() < 1e-3, "{limit}");
+    // the 15° tilt's acceleration over one period: 0.2 · 9.81 · tan 15°
+    assert!((limit - 0.5257).abs() < 1e-4, "{limit}");
     let gains = plan.inner_loops().unwrap().clone();
     let ts = scenario.controller.ts();
     let mut sim = Simulation::from_plan(scenario, plan, |x| {

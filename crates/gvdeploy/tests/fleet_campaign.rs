@@ -33,7 +33,7 @@ fn random_scenario(rng: &mut SplitMix64) -> Scenario {
         })
         .collect();
     s.workspace = ConvexPolygon::from_points(&pts).unwrap();
-    let count = 2 + (rng.next_u64() % 4) as usize;
+    let count = 2 + (rng.next_u64() % 7) as usize;
     let shared = Vec2::new(extent(rng), extent(rng));
     s.agents = (0..count)
         .map(|_| AgentSpec {
@@ -64,9 +64,11 @@ fn random_scenario(rng: &mut SplitMix64) -> Scenario {
     }
     let tube = &mut s.controller.tube;
     tube.ts = [0.1, 0.2, 0.25, 0.3][(rng.next_u64() % 4) as usize];
-    tube.v_max = Vec2::new(rng.range(1.0, 6.0), rng.range(1.0, 6.0));
+    tube.v_max = Vec2::new(rng.range(1.0, 10.0), rng.range(1.0, 10.0));
     tube.gain_rho = rng.range(0.5, 1.0);
     tube.l = Matrix2::identity() * [1.0, 0.8, 0.5, 0.3][(rng.next_u64() % 4) as usize];
+    // objective points from the paper's 0.2 m/s to 10 m/s (large jumps of the nominal input)
+    s.controller.agent.objective_rate = [0.2, 0.2, 1.0, 5.0, 10.0][(rng.next_u64() % 5) as usize];
     s.seed = rng.next_u64() % 100_000;
     s.duration = 12.0;
     s
@@ -174,7 +176,20 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
             "case {case}: outside the exact cell, monitor silent"
         );
         if !m.safe() {
-            unsafe_runs.push(format!("case {case}: {:?}", m.first_violation));
+            let (sc, c) = (sim.scenario(), &sim.scenario().controller);
+            unsafe_runs.push(format!(
+                "case {case}: {:?}; {} agents, Ts {}, L {}, v_max {:?}, objective_rate {}, rho {}, seed {}, rectangles {:?}, faults {:?}",
+                m.first_violation,
+                sc.agents.len(),
+                c.tube.ts,
+                c.tube.l[(0, 0)],
+                c.tube.v_max,
+                c.agent.objective_rate,
+                c.tube.gain_rho,
+                sc.seed,
+                sc.agents.iter().map(|a| a.half_extent).collect::<Vec<_>>(),
+                sc.faults,
+            ));
         }
     }
     let kind = if quadrotors {

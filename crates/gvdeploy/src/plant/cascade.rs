@@ -28,7 +28,10 @@
 //! limits the change of `v̄` per period ([`MpcConfig::input_change`](crate::mpc::MpcConfig)) to
 //! [`CascadeReport::input_change_limit`]: one change's peak response
 //! ([`CascadeReport::increment_peak`], the LQR's direct reaction, 0.22 per m/s) within 90% of the
-//! room. This is a limit on each change, not a worst-case bound over sequences of changes; the
+//! room, and changes sustained over periods asking at most the acceleration of a
+//! [`MAX_TILT`] tilt, where the hover linearisation holds (sin θ within 1.2% of θ, cos θ within
+//! 3.5% of 1; beyond it the altitude sags: six quadrotors accelerating at 5.8 m/s² lost 2.4 m).
+//! This limits each change, it is not a worst-case bound over sequences of changes; the
 //! campaigns (`docs/trust.md`) measure what it leaves.
 
 use super::quadrotor::{zero_order_hold, InnerLoopGains, QuadrotorParams};
@@ -37,6 +40,9 @@ use nalgebra::{DMatrix, Matrix2, SMatrix, SVector};
 /// The most inner steps per position period the analysis takes: `Ts` up to 2 s at the paper's
 /// 1 ms inner loops.
 pub const MAX_INNER_STEPS: usize = 2000;
+
+/// The largest tilt that changes of `v̄` sustained over periods may ask for: 15°.
+pub const MAX_TILT: f64 = std::f64::consts::PI / 12.0;
 
 /// The figures of one cascade.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,6 +65,9 @@ pub struct CascadeReport {
     /// Per axis and motor: the peak duty-cycle deviation of that motor after one change of `v̄`
     /// by 1 m/s on that axis (the peak of the step response of `v̄`).
     pub increment_peak: [[f64; 4]; 2],
+    /// The change of `v̄` per period that, sustained, asks for the acceleration of a
+    /// [`MAX_TILT`] tilt: `Ts g tan(MAX_TILT)` (m/s).
+    pub tilt_change_limit: f64,
     /// The duty-cycle room around hover: `min(U_eq, 1 − U_eq)`.
     pub headroom: f64,
     /// Whether the responses settled (to `ρ^k < 1e-12`) within the analysis's budget; when not,
@@ -128,6 +137,7 @@ pub fn analyse_cascade(
         nominal_gain,
         increment_gain,
         increment_peak,
+        tilt_change_limit: ts * p.gravity * MAX_TILT.tan(),
         headroom: hover.min(1.0 - hover),
         settled: periods.is_some(),
     }
@@ -283,8 +293,9 @@ fn impulse_l1(sys: &Lifted, b: &State, periods: usize) -> [f64; 4] {
 
 impl CascadeReport {
     /// The largest change of `v̄` per period and axis whose peak response alone stays within
-    /// 90% of the room around hover: `0.9 · headroom / max increment_peak` (m/s). `None` when
-    /// the loop is unstable or unsettled (the cascade is refused then).
+    /// 90% of the room around hover and whose sustained acceleration tilts by at most
+    /// [`MAX_TILT`]: `min(0.9 · headroom / max increment_peak, tilt_change_limit)` (m/s). `None`
+    /// when the loop is unstable or unsettled (the cascade is refused then).
     pub fn input_change_limit(&self) -> Option<f64> {
         let peak = self
             .increment_peak
@@ -292,7 +303,7 @@ impl CascadeReport {
             .flatten()
             .fold(0.0f64, |m, &p| m.max(p));
         (self.spectral_radius < 1.0 && self.settled && peak.is_finite() && peak > 0.0)
-            .then(|| 0.9 * self.headroom / peak)
+            .then(|| (0.9 * self.headroom / peak).min(self.tilt_change_limit))
     }
 }
 
@@ -389,14 +400,17 @@ mod tests {
             (max(half.increment_gain[0]) - 0.526).abs() < 0.01,
             "{half:?}"
         );
+        // the room would allow 1.16 m/s per period, the 15° tilt 0.2 · 9.81 · tan 15° = 0.5257
         let limit = paper.input_change_limit().unwrap();
-        assert!((limit - 0.9 * 0.286125 / 0.22197).abs() < 1e-3, "{limit}");
+        assert!(0.9 * 0.286125 / 0.22197 > 1.15);
+        assert!((limit - 0.5257).abs() < 1e-4, "{limit}");
         let deadbeat = report(1.0, -1.0 / 0.2);
         assert!(
             (deadbeat.spectral_radius - 1.03).abs() < 1e-3,
             "{deadbeat:?}"
         );
         assert_eq!(max(deadbeat.noise_gain[0]), f64::INFINITY);
+        assert_eq!(deadbeat.input_change_limit(), None);
         assert_eq!(deadbeat.input_change_limit(), None);
     }
 }
