@@ -42,6 +42,14 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
         file.scenario.duration,
         file.scenario.controller.ts()
     );
+    for &f in plan.beyond_guarantees() {
+        let fault = &file.scenario.faults[f];
+        out += &format!(
+            "; OUTSIDE THE GUARANTEES: fault {} may exceed agent {}'s rectangle (beyond_rectangle = true)",
+            f + 1,
+            fault.agent + 1
+        );
+    }
     if let Some(d) = plan.input_change() {
         out += &format!("; v̄ changes by at most {d:.4} m/s per period");
     }

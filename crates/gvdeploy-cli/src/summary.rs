@@ -99,6 +99,8 @@ pub struct Summary {
     half_extents: Vec<[f64; 2]>,
     /// No real position left its cell or diverged, no altitude beyond the bound.
     safe: bool,
+    /// The faults (1-based) declared beyond their rectangles: outside the guarantees on purpose.
+    beyond_guarantees: Vec<usize>,
     first_violation: Option<ViolationOut>,
     min_cell_margin: f64,
     min_pair_distance: f64,
@@ -130,6 +132,9 @@ impl Summary {
             workspace: sc.workspace.vertices().iter().copied().map(xy).collect(),
             half_extents: sc.agents.iter().map(|a| xy(a.half_extent)).collect(),
             safe: m.safe(),
+            beyond_guarantees: (sc.faults.iter().enumerate())
+                .filter_map(|(i, f)| f.beyond_rectangle.then_some(i + 1))
+                .collect(),
             first_violation: m.first_violation.as_ref().map(ViolationOut::new),
             min_cell_margin: m.min_cell_margin,
             min_pair_distance: m.min_pair_distance,

@@ -209,6 +209,19 @@ kind = "quadrotor"
 /// A fleet whose objective points may move at 10 m/s: the nominal inputs jump, the motors
 /// saturate, and the quadrotors leave the model — a case the cascade check (measurement errors
 /// only) does not yet see. The run must then say so.
+/// The paper's fleet on the integrator, agent 4's sensor biased by 3 m from 13 s: beyond its
+/// rectangle, declared so — a failure the guarantees do not cover, which the run must report.
+const BEYOND: &str = r#"seed = 1
+[[faults]]
+agent = 4
+start = 13.0
+kind = "constant_bias"
+bias = [3.0, 0.0]
+beyond_rectangle = true
+[plant]
+kind = "integrator"
+"#;
+
 const JUMPY: &str = r#"duration = 10.0
 seed = 5
 [workspace]
@@ -250,11 +263,39 @@ fn a_diverging_quadrotor_fleet_is_refused_before_flight() {
     }
 }
 
+/// Six quadrotors chasing objectives at 10 m/s: once validated, then flown away (altitude lost,
+/// cells left); now refused for the lag behind model (1) that such speeds cause, with an
+/// objective rate that passes — and that rate does pass.
+#[test]
+fn a_fast_quadrotor_fleet_is_refused_for_its_lag_with_a_rate_that_passes() {
+    let dir = common::scratch("jumpy");
+    let file = dir.join("jumpy.toml");
+    std::fs::write(&file, JUMPY).unwrap();
+    let out = gvdeploy(&["validate", file.to_str().unwrap()]);
+    let err = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(":9: controller.objective_rate: agent 1: the quadrotor can lag"),
+        "{err}"
+    );
+    let rate: f64 = err
+        .split("objective_rate = ")
+        .nth(1)
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+        .unwrap();
+    assert!(rate > 0.5 && rate < 10.0, "{err}");
+    let passing = JUMPY.replace("objective_rate = 10.0", &format!("objective_rate = {rate}"));
+    std::fs::write(&file, passing).unwrap();
+    let out = gvdeploy(&["validate", file.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+}
+
 #[test]
 fn an_unsafe_run_exits_3_and_says_where_it_broke() {
     let dir = common::scratch("unsafe");
-    let file = dir.join("jumpy.toml");
-    std::fs::write(&file, JUMPY).unwrap();
+    let file = dir.join("beyond.toml");
+    std::fs::write(&file, BEYOND).unwrap();
     let out_dir = dir.join("out");
     let args = [
         "run",
@@ -275,6 +316,7 @@ fn an_unsafe_run_exits_3_and_says_where_it_broke() {
     assert_eq!(err.trim_end().lines().count(), 1);
     let s = summary(&out_dir);
     assert_eq!(s["safe"], false);
+    assert_eq!(s["beyond_guarantees"], serde_json::json!([1]));
     let v = &s["first_violation"];
     assert!(v["t"].as_f64().unwrap() > 0.0 && v["agent"].as_u64().unwrap() >= 1);
     assert!(["outside_cell", "non_finite", "altitude"].contains(&v["kind"].as_str().unwrap()));

@@ -85,10 +85,11 @@ fn a_sweep_of_the_papers_scenario_writes_rows_summary_and_histogram() {
 #[test]
 fn an_unsafe_run_fails_the_sweep_and_names_its_seed() {
     let dir = scratch("sweep-unsafe");
-    let file = dir.join("jumpy.toml");
+    // agent 4's sensor biased by 3 m, declared beyond its rectangle: unsafe whatever the seed
+    let file = dir.join("beyond.toml");
     std::fs::write(
         &file,
-        "duration = 4.0\nseed = 5\n[workspace]\nvertices = [[-20.0, -20.0], [20.0, -20.0], [20.0, 20.0], [-20.0, 20.0]]\n[fleet]\ncount = 6\n[controller]\nv_max = [10.0, 10.0]\nobjective_rate = 10.0\ngain_rho = 0.6\nL = [[0.5, 0.0], [0.0, 0.5]]\n",
+        "duration = 15.0\nseed = 5\n[[faults]]\nagent = 4\nstart = 13.0\nkind = \"constant_bias\"\nbias = [3.0, 0.0]\nbeyond_rectangle = true\n[plant]\nkind = \"integrator\"\n",
     )
     .unwrap();
     let out = dir.join("out");

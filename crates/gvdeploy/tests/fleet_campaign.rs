@@ -8,7 +8,8 @@ use gvdeploy::design::DesignError;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor, QuadrotorParams};
 use gvdeploy::sim::{
-    AgentSpec, Fault, FaultKind, PlantModel, Scenario, ScenarioError, Simulation, SplitMix64,
+    AgentSpec, CascadeProblem, Fault, FaultKind, PlantModel, Scenario, ScenarioError, Simulation,
+    SplitMix64,
 };
 use gvdeploy::voronoi::UncertainRect;
 use nalgebra::Matrix2;
@@ -60,7 +61,12 @@ fn random_scenario(rng: &mut SplitMix64) -> Scenario {
             },
             _ => continue,
         };
-        s.faults.push(Fault { agent, start, kind });
+        s.faults.push(Fault {
+            agent,
+            start,
+            kind,
+            beyond_rectangle: false,
+        });
     }
     let tube = &mut s.controller.tube;
     tube.ts = [0.1, 0.2, 0.25, 0.3][(rng.next_u64() % 4) as usize];
@@ -82,16 +88,13 @@ fn reason(e: &ScenarioError) -> String {
             DesignError::EmptyTightenedSet { .. } => "tightened set empty".into(),
             other => format!("design: {other}"),
         },
-        ScenarioError::Cascade { problem, .. } => {
-            let text = problem.to_string();
-            if text.contains("unstable") {
-                "cascade unstable".into()
-            } else if text.contains("saturate") {
-                "cascade saturates".into()
-            } else {
-                "cascade too slow".into()
-            }
-        }
+        ScenarioError::Cascade { problem, .. } => match problem {
+            CascadeProblem::Unstable { .. } => "cascade unstable".into(),
+            CascadeProblem::Saturates { .. } => "cascade saturates".into(),
+            CascadeProblem::TooSlow { .. } => "cascade too slow".into(),
+            CascadeProblem::Lags { .. } => "quadrotor lags beyond its tube".into(),
+            other => format!("cascade: {other}"),
+        },
         ScenarioError::InfeasibleStart { .. } => "no feasible start".into(),
         ScenarioError::FleetDoesNotFit { .. } => "fleet does not fit".into(),
         other => format!("{other}"),

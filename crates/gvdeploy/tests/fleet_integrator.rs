@@ -91,6 +91,7 @@ fn randomised_hexagon_fleets_keep_the_guarantees() {
                 _ => continue,
             };
             faults.push(Fault {
+                beyond_rectangle: false,
                 agent: i,
                 start: rng.range(0.0, 15.0),
                 kind,

@@ -55,6 +55,7 @@ fn mutation(rng: &mut SplitMix64) -> (Edit, bool, Param) {
         6 => {
             let b = Vec2::new(0.3 * x, 0.1);
             let f = Fault {
+                beyond_rectangle: false,
                 agent: 1,
                 start: 2.0,
                 kind: FaultKind::ConstantBias(b),

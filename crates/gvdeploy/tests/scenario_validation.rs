@@ -42,6 +42,7 @@ fn square(h: f64) -> ConvexPolygon {
 /// typed error each must give.
 fn cases() -> Vec<(usize, Scenario, Check)> {
     let fault = |kind| Fault {
+        beyond_rectangle: false,
         agent: 0,
         start: 1.0,
         kind,
@@ -158,6 +159,7 @@ fn cases() -> Vec<(usize, Scenario, Check)> {
             17,
             with(|s| {
                 s.faults = vec![Fault {
+                    beyond_rectangle: false,
                     agent: 8,
                     ..fault(noise)
                 }]
@@ -173,6 +175,7 @@ fn cases() -> Vec<(usize, Scenario, Check)> {
             19,
             with(|s| {
                 s.faults = vec![Fault {
+                    beyond_rectangle: false,
                     start: -1.0,
                     ..fault(noise)
                 }]

@@ -257,7 +257,15 @@ fn fault(k: usize, f: Spanned<FaultToml>, sc: &Scenario, keys: &mut KeyLines) ->
             return Err(keys.err(&format!("{key}.kind"), msg));
         }
     };
-    Ok(Fault { agent, start, kind })
+    let beyond_rectangle = ft
+        .beyond_rectangle
+        .is_some_and(|b| keys.take(&format!("{key}.beyond_rectangle"), b));
+    Ok(Fault {
+        agent,
+        start,
+        kind,
+        beyond_rectangle,
+    })
 }
 
 fn plant(p: PlantToml, file: &mut ScenarioFile, keys: &mut KeyLines) -> Result<()> {

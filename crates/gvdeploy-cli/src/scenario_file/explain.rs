@@ -4,7 +4,7 @@
 use super::keys::KeyLines;
 use gvdeploy::design::DesignError;
 use gvdeploy::geometry::GeometryError;
-use gvdeploy::sim::{Invalid, ScenarioError, INITIAL_HINT};
+use gvdeploy::sim::{CascadeProblem, Invalid, ScenarioError, INITIAL_HINT};
 
 /// A scenario error as one line.
 pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Error {
@@ -28,7 +28,11 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
         ),
         ScenarioError::FleetDoesNotFit { .. } => keys.err("fleet.count", e),
         ScenarioError::Cascade { agent, problem } => {
-            keys.err("controller.L", format!("agent {}: {problem}", agent + 1))
+            let key = match problem {
+                CascadeProblem::Lags { .. } => "controller.objective_rate",
+                _ => "controller.L",
+            };
+            keys.err(key, format!("agent {}: {problem}", agent + 1))
         }
         ScenarioError::Agent { agent, source } => {
             anyhow::anyhow!("{name}: agent {}: {source}", agent + 1)

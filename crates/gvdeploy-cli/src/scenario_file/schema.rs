@@ -66,6 +66,7 @@ pub struct FaultToml {
     pub rate: Field<[f64; 2]>,
     pub limit: Field<[f64; 2]>,
     pub half_extent: Field<[f64; 2]>,
+    pub beyond_rectangle: Field<bool>,
 }
 
 /// `[controller]`.

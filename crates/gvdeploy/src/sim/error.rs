@@ -274,6 +274,26 @@ pub enum CascadeProblem {
         /// An `l` with `L = l I` that passes, if one does.
         passing_l: Option<f64>,
     },
+    /// The real position can lag behind the nominal, as its nominal speeds up to the objective's
+    /// rate, beyond the tube `S̃ ⊕ S` that the cell constraint (19) keeps clear.
+    #[error("the quadrotor can lag its nominal position by up to ±[{:.3}, {:.3}] m speeding up to objective_rate, beyond its tube S̃ ⊕ S ±[{:.3}, {:.3}] m; {}", lag[0], lag[1], tube[0], tube[1], rate_hint(*passing_rate))]
+    Lags {
+        /// The bound on `|x − x̄|` per axis.
+        lag: [f64; 2],
+        /// The half-widths of the box inside `S̃ ⊕ S` (per axis).
+        tube: [f64; 2],
+        /// The largest objective rate that passes, if one does.
+        passing_rate: Option<f64>,
+    },
+}
+
+fn rate_hint(rate: Option<f64>) -> String {
+    match rate {
+        Some(r) => format!("objective_rate = {r:.3} passes"),
+        None => {
+            "no objective rate passes: widen the agent's rectangle or declare smaller faults".into()
+        }
+    }
 }
 
 fn passing(l: Option<f64>) -> String {

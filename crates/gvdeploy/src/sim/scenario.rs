@@ -103,6 +103,7 @@ impl Scenario {
             workspace: design.workspace,
             seed: 1,
             faults: vec![Fault {
+                beyond_rectangle: false,
                 agent: 3,
                 start: 13.0,
                 kind: FaultKind::ConstantBias(Vec2::new(-0.2, 0.2)),

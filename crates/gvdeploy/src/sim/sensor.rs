@@ -32,6 +32,10 @@ pub struct Fault {
     pub start: f64,
     /// What it adds.
     pub kind: FaultKind,
+    /// Whether it may exceed its agent's rectangle `R0`: a failure the guarantees do not cover,
+    /// declared to study it. Validation then accepts the fault and the plan lists it
+    /// ([`FleetPlan::beyond_guarantees`](super::FleetPlan::beyond_guarantees)).
+    pub beyond_rectangle: bool,
 }
 
 /// One agent's sensor: its faults and the seed of its noise.

@@ -4,6 +4,7 @@
 use super::cascade_check::check_cascades;
 use super::error::{Invalid, ScenarioError};
 use super::param::{Allowed, Param, QuadrotorParam};
+use super::plan::FleetPlan;
 use super::scenario::{PlantModel, Scenario};
 use super::sensor::{FaultKind, Sensor};
 use super::start::initial_positions;
@@ -21,57 +22,6 @@ pub const MAX_WORKSPACE_VERTICES: usize = 1024;
 /// The most control steps a run may take (`duration / Ts`): ten million, 23 days at the paper's
 /// `Ts`.
 pub const MAX_STEPS: usize = 10_000_000;
-
-/// A validated scenario's plan: every agent's tube, its sensor and its initial position, and the
-/// quadrotors' inner-loop gains where the plant is a quadrotor.
-#[derive(Debug, Clone)]
-pub struct FleetPlan {
-    pub(super) designs: Vec<Arc<TubeDesign>>,
-    pub(super) sensors: Vec<Sensor>,
-    pub(super) initial: Vec<Vec2>,
-    pub(super) inner_loops: Option<InnerLoopGains>,
-    pub(super) input_change: Option<f64>,
-}
-
-impl FleetPlan {
-    /// Every agent's tube design; agents with equal rectangles share one.
-    pub fn designs(&self) -> &[Arc<TubeDesign>] {
-        &self.designs
-    }
-
-    /// The distinct designs, in the order of the first agent that uses each.
-    pub fn distinct_designs(&self) -> Vec<&Arc<TubeDesign>> {
-        let mut out: Vec<&Arc<TubeDesign>> = Vec::new();
-        for d in &self.designs {
-            if !out.iter().any(|e| Arc::ptr_eq(e, d)) {
-                out.push(d);
-            }
-        }
-        out
-    }
-
-    /// The agents' initial real positions (given or drawn), feasible for (19).
-    pub fn initial_positions(&self) -> &[Vec2] {
-        &self.initial
-    }
-
-    /// The agents' sensors, with their faults and noise seeds.
-    pub fn sensors(&self) -> &[Sensor] {
-        &self.sensors
-    }
-
-    /// The quadrotors' inner-loop gains, for a quadrotor scenario.
-    pub fn inner_loops(&self) -> Option<&InnerLoopGains> {
-        self.inner_loops.as_ref()
-    }
-
-    /// The limit on the change of `v̄` per period that the agents' MPCs apply: the scenario's
-    /// [`MpcConfig::input_change`](crate::mpc::MpcConfig::input_change), or for a quadrotor
-    /// without one, [`CascadeReport::input_change_limit`](crate::plant::CascadeReport).
-    pub fn input_change(&self) -> Option<f64> {
-        self.input_change
-    }
-}
 
 impl Scenario {
     /// Checks the whole scenario — every parameter's range, the faults within their agents'
@@ -116,6 +66,9 @@ impl Scenario {
             initial,
             inner_loops,
             input_change,
+            beyond_guarantees: (self.faults.iter().enumerate())
+                .filter_map(|(i, f)| f.beyond_rectangle.then_some(i))
+                .collect(),
         })
     }
 
@@ -236,7 +189,8 @@ impl Scenario {
             number(Param::FaultStart { fault }, f.start, Allowed::NonNegative)?;
             let r0 = self.agents[f.agent].half_extent;
             let within = |param: Param, v: Vec2| -> Result<(), ScenarioError> {
-                if v.x.abs() <= r0.x + 1e-12 && v.y.abs() <= r0.y + 1e-12 {
+                let inside = v.x.abs() <= r0.x + 1e-12 && v.y.abs() <= r0.y + 1e-12;
+                if inside || f.beyond_rectangle {
                     return Ok(());
                 }
                 let reason = Invalid::ExceedsRectangle {

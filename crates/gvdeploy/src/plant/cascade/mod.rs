@@ -36,6 +36,11 @@
 
 use super::quadrotor::{zero_order_hold, InnerLoopGains, QuadrotorParams};
 use nalgebra::{DMatrix, Matrix2, SMatrix, SVector};
+use responses::{
+    impulse_l1, lag_gains, nominal_step, settle_periods, step_response_peak, LagGains,
+};
+
+mod responses;
 
 /// The most inner steps per position period the analysis takes: `Ts` up to 2 s at the paper's
 /// 1 ms inner loops.
@@ -65,6 +70,15 @@ pub struct CascadeReport {
     /// Per axis and motor: the peak duty-cycle deviation of that motor after one change of `v̄`
     /// by 1 m/s on that axis (the peak of the step response of `v̄`).
     pub increment_peak: [[f64; 4]; 2],
+    /// The real position's lag behind the nominal, `e = x − x̄` at the control steps (where the
+    /// guarantee `e ∈ S̃ ⊕ S` is checked): per axis `i` of `e` and axis `j` of the input, its
+    /// peak after a unit bias step on `r_j`.
+    pub lag_step_peak: [[f64; 2]; 2],
+    /// The same for noise of unit bound on `r_j`: the ℓ1 norm of `e_i`'s impulse response.
+    pub lag_noise_gain: [[f64; 2]; 2],
+    /// The same after a unit step of the nominal input `v̄_j` (m per m/s): how far the
+    /// quadrotor falls behind model (1) when its nominal speeds up to a given speed.
+    pub lag_per_speed: [[f64; 2]; 2],
     /// The change of `v̄` per period that, sustained, asks for the acceleration of a
     /// [`MAX_TILT`] tilt: `Ts g tan(MAX_TILT)` (m/s).
     pub tilt_change_limit: f64,
@@ -75,15 +89,15 @@ pub struct CascadeReport {
     pub settled: bool,
 }
 
-const STATES: usize = 10; // [e_x, vx, θ, ωy, e_y, vy, φ, ωx, ê_x, ê_y]
+pub(super) const STATES: usize = 10; // [e_x, vx, θ, ωy, e_y, vy, φ, ωx, ê_x, ê_y]
 
 /// A state of the lifted system.
-type State = SVector<f64, STATES>;
+pub(super) type State = SVector<f64, STATES>;
 
 /// Lifted system: `z⁺ = A z + B_r r + B_v v̄`, duties `u_j = C_j z + D_j v̄` at the inner steps.
 /// Fixed-size: the responses take hundreds of thousands of products per analysis, and a
 /// validation (one per run of a sweep) should not spend them allocating.
-struct Lifted {
+pub(super) struct Lifted {
     a: SMatrix<f64, STATES, STATES>,
     b_r: SMatrix<f64, STATES, 2>,
     b_v: SMatrix<f64, STATES, 2>,
@@ -109,6 +123,7 @@ pub fn analyse_cascade(
     let mut nominal_gain = [[f64::INFINITY; 4]; 2];
     let mut increment_gain = [[f64::INFINITY; 4]; 2];
     let mut increment_peak = [[f64::INFINITY; 4]; 2];
+    let mut lag = LagGains::unbounded();
     for axis in 0..2 {
         let b: State = sys.b_r.column(axis).into_owned();
         let Some(periods) = periods else { break };
@@ -129,6 +144,9 @@ pub fn analyse_cascade(
             (increment_gain[axis], increment_peak[axis]) = nominal_step(&sys, axis, periods);
         }
     }
+    if let (Some(periods), true) = (periods, spectral_radius < 1.0) {
+        lag = lag_gains(&sys, periods);
+    }
     let hover = p.hover_duty();
     CascadeReport {
         spectral_radius,
@@ -137,6 +155,9 @@ pub fn analyse_cascade(
         nominal_gain,
         increment_gain,
         increment_peak,
+        lag_step_peak: lag.step_peak,
+        lag_noise_gain: lag.noise_gain,
+        lag_per_speed: lag.per_speed,
         tilt_change_limit: ts * p.gravity * MAX_TILT.tan(),
         headroom: hover.min(1.0 - hover),
         settled: periods.is_some(),
@@ -248,49 +269,6 @@ fn lift(
     }
 }
 
-/// Per motor, the largest |duty deviation| along the response to `z(0) = 0`, `r` a unit step in
-/// direction `b` (so `z⁺ = A z + b`), over enough periods to settle (or to diverge).
-fn step_response_peak(sys: &Lifted, b: &State, periods: usize) -> [f64; 4] {
-    let mut z = State::zeros();
-    let mut peak = [0.0f64; 4];
-    for _ in 0..periods {
-        z = sys.a * z + b;
-        for cj in &sys.c {
-            let u = cj * z;
-            for (p, v) in peak.iter_mut().zip(u.iter()) {
-                *p = p.max(v.abs());
-            }
-        }
-        if peak.iter().any(|p| !p.is_finite()) {
-            return [f64::INFINITY; 4];
-        }
-    }
-    peak
-}
-
-/// Per motor, `max_j Σ_k |C_j A^k b|`: the ℓ1 norm of the impulse response of the duty at inner
-/// step `j` of a period (the noise of every earlier period adds up there), worst over `j`.
-fn impulse_l1(sys: &Lifted, b: &State, periods: usize) -> [f64; 4] {
-    let mut z = *b;
-    let mut sums = vec![[0.0f64; 4]; sys.c.len()];
-    for _ in 0..periods {
-        for (cj, sum) in sys.c.iter().zip(sums.iter_mut()) {
-            let u = cj * z;
-            for (s, v) in sum.iter_mut().zip(u.iter()) {
-                *s += v.abs();
-            }
-        }
-        z = sys.a * z;
-    }
-    let mut worst = [0.0f64; 4];
-    for sum in &sums {
-        for (w, s) in worst.iter_mut().zip(sum) {
-            *w = w.max(*s);
-        }
-    }
-    worst
-}
-
 impl CascadeReport {
     /// The largest change of `v̄` per period and axis whose peak response alone stays within
     /// 90% of the room around hover and whose sustained acceleration tilts by at most
@@ -305,50 +283,6 @@ impl CascadeReport {
         (self.spectral_radius < 1.0 && self.settled && peak.is_finite() && peak > 0.0)
             .then(|| (0.9 * self.headroom / peak).min(self.tilt_change_limit))
     }
-}
-
-/// Along the response to `v̄ = 1` on `axis` from period 0 on (`z(0) = 0`), per motor: the ℓ1
-/// norm `max_j Σ_k |u_j(k)|` (the response to one unit change of `v̄` is this step response, so
-/// the ℓ1 norm bounds the duty for changes of unit bound at every period) and the peak
-/// `max_{j,k} |u_j(k)|`.
-fn nominal_step(sys: &Lifted, axis: usize, periods: usize) -> ([f64; 4], [f64; 4]) {
-    let bv: State = sys.b_v.column(axis).into_owned();
-    let mut z = State::zeros();
-    let mut sums = vec![[0.0f64; 4]; sys.c.len()];
-    let mut peak = [0.0f64; 4];
-    for _ in 0..periods {
-        for ((cj, dj), sum) in sys.c.iter().zip(&sys.d_v).zip(sums.iter_mut()) {
-            let u = cj * z + dj.column(axis);
-            for ((s, p), v) in sum.iter_mut().zip(peak.iter_mut()).zip(u.iter()) {
-                *s += v.abs();
-                *p = p.max(v.abs());
-            }
-        }
-        z = sys.a * z + bv;
-    }
-    let mut worst = [0.0f64; 4];
-    for sum in &sums {
-        for (w, s) in worst.iter_mut().zip(sum) {
-            *w = w.max(*s);
-        }
-    }
-    (worst, peak)
-}
-
-/// Inner steps evaluated per analysis at most (periods × inner steps per period): a bound on
-/// its cost (about a second).
-const BUDGET: usize = 4_000_000;
-
-/// Periods after which `ρ^k` is below 1e-12, within the budget for `steps` inner steps per
-/// period; `None` when the loop settles too slowly for that (or is unstable: 200 periods, enough
-/// to see it grow).
-fn settle_periods(radius: f64, steps: usize) -> Option<usize> {
-    if radius >= 1.0 {
-        return Some(200);
-    }
-    let needed = (-12.0 * std::f64::consts::LN_10 / radius.max(1e-9).ln()).ceil();
-    let cap = (BUDGET / steps.max(1)).max(10);
-    (needed <= cap as f64).then(|| (needed as usize).max(10))
 }
 
 #[cfg(test)]
@@ -402,7 +336,7 @@ mod tests {
         );
         // the room would allow 1.16 m/s per period, the 15° tilt 0.2 · 9.81 · tan 15° = 0.5257
         let limit = paper.input_change_limit().unwrap();
-        assert!(0.9 * 0.286125 / 0.22197 > 1.15);
+        assert!((0.9 * paper.headroom / max(paper.increment_peak[0]) - 1.160).abs() < 1e-3);
         assert!((limit - 0.5257).abs() < 1e-4, "{limit}");
         let deadbeat = report(1.0, -1.0 / 0.2);
         assert!(

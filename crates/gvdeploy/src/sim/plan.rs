@@ -1,0 +1,66 @@
+//! [`FleetPlan`]: what [`Scenario::validate`](super::Scenario::validate) returns and a
+//! [`Simulation`](super::Simulation) runs.
+
+use super::sensor::Sensor;
+use crate::design::TubeDesign;
+use crate::geometry::Vec2;
+use crate::plant::InnerLoopGains;
+use std::sync::Arc;
+
+/// A validated scenario's plan: every agent's tube, its sensor and its initial position, and the
+/// quadrotors' inner-loop gains where the plant is a quadrotor.
+#[derive(Debug, Clone)]
+pub struct FleetPlan {
+    pub(super) designs: Vec<Arc<TubeDesign>>,
+    pub(super) sensors: Vec<Sensor>,
+    pub(super) initial: Vec<Vec2>,
+    pub(super) inner_loops: Option<InnerLoopGains>,
+    pub(super) input_change: Option<f64>,
+    pub(super) beyond_guarantees: Vec<usize>,
+}
+
+impl FleetPlan {
+    /// Every agent's tube design; agents with equal rectangles share one.
+    pub fn designs(&self) -> &[Arc<TubeDesign>] {
+        &self.designs
+    }
+
+    /// The distinct designs, in the order of the first agent that uses each.
+    pub fn distinct_designs(&self) -> Vec<&Arc<TubeDesign>> {
+        let mut out: Vec<&Arc<TubeDesign>> = Vec::new();
+        for d in &self.designs {
+            if !out.iter().any(|e| Arc::ptr_eq(e, d)) {
+                out.push(d);
+            }
+        }
+        out
+    }
+
+    /// The agents' initial real positions (given or drawn), feasible for (19).
+    pub fn initial_positions(&self) -> &[Vec2] {
+        &self.initial
+    }
+
+    /// The agents' sensors, with their faults and noise seeds.
+    pub fn sensors(&self) -> &[Sensor] {
+        &self.sensors
+    }
+
+    /// The faults (indices) declared beyond their agents' rectangles: where the run leaves the
+    /// guarantees on purpose. Empty for a scenario the guarantees cover.
+    pub fn beyond_guarantees(&self) -> &[usize] {
+        &self.beyond_guarantees
+    }
+
+    /// The quadrotors' inner-loop gains, for a quadrotor scenario.
+    pub fn inner_loops(&self) -> Option<&InnerLoopGains> {
+        self.inner_loops.as_ref()
+    }
+
+    /// The limit on the change of `v̄` per period that the agents' MPCs apply: the scenario's
+    /// [`MpcConfig::input_change`](crate::mpc::MpcConfig::input_change), or for a quadrotor
+    /// without one, [`CascadeReport::input_change_limit`](crate::plant::CascadeReport).
+    pub fn input_change(&self) -> Option<f64> {
+        self.input_change
+    }
+}
