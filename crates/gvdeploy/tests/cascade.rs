@@ -182,3 +182,43 @@ fn the_papers_seed_321_flies_safely_with_the_input_change_limit() {
     // the limit was reached (at the fallback), so it is what made the difference
     assert!(largest > 0.9 * limit, "{largest}");
 }
+
+/// The lag figure against the nonlinear quadrotor: the tube law (11) and observer (12) written
+/// out here (not the agent's code), the nominal stepping from rest to 0.1 m/s on x, no
+/// measurement error. The largest `|x − x̄|` at the control steps must be the lag's step peak
+/// (`lag_per_speed`) times 0.1 m/s, within 5 %; and a step on x must leave y alone.
+#[test]
+fn a_nominal_speeding_up_lags_by_the_lag_per_speed() {
+    for l in [1.0, 0.5] {
+        let params = QuadrotorParams::default();
+        let gains = InnerLoopGains::design(&params).unwrap();
+        let design = TubeDesign::new(DesignParams {
+            l: Matrix2::identity() * l,
+            ..DesignParams::paper()
+        })
+        .unwrap();
+        let (ts, k, lg) = (design.params.ts, design.k, design.params.l);
+        let report = analyse_cascade(&params, &gains, ts, &k, &lg);
+        let speed = Vec2::new(0.1, 0.0);
+        let mut q = Quadrotor::with_gains(params.clone(), gains.clone(), Vec2::zeros());
+        let (mut x_hat, mut x_bar) = (Vec2::zeros(), Vec2::zeros());
+        let (mut lag_x, mut lag_y) = (0.0f64, 0.0f64);
+        for _ in 0..200 {
+            let y = q.position();
+            let e = y - x_bar;
+            lag_x = lag_x.max(e.x.abs());
+            lag_y = lag_y.max(e.y.abs());
+            let v = speed + k * (x_hat - x_bar);
+            x_hat = x_hat + v * ts + lg * (y - x_hat);
+            x_bar += speed * ts;
+            q.advance(v, ts);
+        }
+        let predicted = report.lag_per_speed[0][0] * speed.x;
+        println!("L = {l}: simulated lag {lag_x:.5}, predicted {predicted:.5}");
+        assert!(
+            (lag_x - predicted).abs() <= 0.05 * predicted,
+            "L = {l}: {lag_x} vs {predicted}"
+        );
+        assert!(lag_y < 1e-3 * lag_x && report.lag_per_speed[1][0] < 1e-9);
+    }
+}
