@@ -29,7 +29,7 @@ use crate::design::{SetsScratch, TightenedSets, TubeDesign};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::mpc::{MpcConfig, MpcError, TubeMpc};
 use crate::qp::{QpSolution, QpStatus};
-use crate::voronoi::{CellApproximation, CellBuilder, UncertainRect};
+use crate::voronoi::{CellApproximation, CellBuilder, Neighbourhood, UncertainRect};
 use std::sync::Arc;
 
 /// What an agent tells the others every step: its nominal position and its rectangle.
@@ -211,7 +211,6 @@ impl Agent {
     /// step, with the command `v(k)`, out.
     pub fn step(&mut self, y: Vec2, others: &[Broadcast]) -> AgentStep<'_> {
         let own = self.broadcast();
-        let (estimate, nominal) = (self.x_hat, self.x_bar);
         self.cell_builder.cell_into(
             &self.workspace,
             &own,
@@ -219,6 +218,28 @@ impl Agent {
             self.config.approximation,
             &mut self.cell,
         );
+        self.step_in_cell(y)
+    }
+
+    /// The same step with the cell built from the agent's neighbourhood only
+    /// ([`CellBuilder::local_cell_into`]: far agents pruned exactly, and a communication range
+    /// if the neighbourhood has one); `me` is the agent's index in `hood.rects`, which must hold
+    /// its current [`broadcast`](Self::broadcast).
+    pub fn step_local(&mut self, y: Vec2, me: usize, hood: &Neighbourhood<'_>) -> AgentStep<'_> {
+        self.cell_builder.local_cell_into(
+            &self.workspace,
+            me,
+            hood,
+            self.config.approximation,
+            &mut self.cell,
+        );
+        self.step_in_cell(y)
+    }
+
+    /// The step after the cell: Chebyshev centre, objective, tightened sets, MPC, law (11),
+    /// observer (12).
+    fn step_in_cell(&mut self, y: Vec2) -> AgentStep<'_> {
+        let (estimate, nominal) = (self.x_hat, self.x_bar);
         self.ball = self.chebyshev_solver.solve(&self.cell);
         if let Some(ball) = self.ball {
             // the objective moves towards the centre by at most rate·Ts per axis

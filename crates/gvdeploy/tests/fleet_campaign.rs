@@ -2,7 +2,7 @@
 //! without breaking its guarantee — the monitor's verdict, checked against the record (every real
 //! position finite and inside its agent's cell) and against an oracle independent of the cell
 //! code (the exact inequality (6) on the logged nominals). The refusals are counted by reason.
-//! `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios (default 40).
+//! `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios per plant (default 300, what CI runs).
 
 use gvdeploy::design::DesignError;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
@@ -213,12 +213,12 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
 
 #[test]
 fn every_accepted_quadrotor_fleet_flies_safely() {
-    campaign(cases(40), 4242, true);
+    campaign(cases(300), 4242, true);
 }
 
 #[test]
 fn every_accepted_point_mass_fleet_stays_safe() {
-    campaign(cases(100), 77, false);
+    campaign(cases(300), 77, false);
 }
 
 fn cases(default: usize) -> usize {

@@ -30,7 +30,8 @@ use crate::geometry::Vec2;
 
 /// A vehicle driven by velocity commands held over a control period. The simulation is generic
 /// over it, so a plant's own data (a quadrotor's log, its saturation count) stay on its type.
-pub trait Plant: Send {
+/// `Send + Sync`: the simulation steps the agents, which read their plants, in parallel.
+pub trait Plant: Send + Sync {
     /// The real x-y position.
     fn position(&self) -> Vec2;
     /// Applies `command` (a velocity reference, m/s) held for `dt` seconds.

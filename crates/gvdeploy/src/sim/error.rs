@@ -78,6 +78,24 @@ pub enum Invalid {
         /// [`CascadeReport::input_change_limit`](crate::plant::CascadeReport::input_change_limit).
         max: f64,
     },
+    /// A declared bound on half-diagonals below an agent's.
+    #[error("{value} is below agent index {agent}'s half-diagonal {largest:.6}; allowed: at least the largest half-diagonal (or leave it out for that)")]
+    BelowHalfDiagonal {
+        /// The bound given.
+        value: f64,
+        /// The agent with the largest half-diagonal.
+        agent: usize,
+        /// Its half-diagonal.
+        largest: f64,
+    },
+    /// A communication range too short to leave a disc around an agent's rectangle.
+    #[error("{value} m leaves no room around the rectangles; allowed: more than {min:.6} m (the largest half-diagonal plus h_max)")]
+    RangeTooShort {
+        /// The range given.
+        value: f64,
+        /// `max ‖h_i‖ + h_max`.
+        min: f64,
+    },
     /// The duration is shorter than one control period.
     #[error("{duration} s is shorter than one control period Ts = {ts} s")]
     ShorterThanTs {

@@ -41,7 +41,15 @@ pub use sensor::{Fault, FaultKind, Sensor};
 pub use validate::{MAX_STEPS, MAX_WORKSPACE_VERTICES};
 
 use crate::agent::{Agent, AgentStep, Broadcast, StepOutcome};
-use crate::geometry::Vec2;
+use crate::geometry::{ConvexPolygon, Vec2};
+use crate::voronoi::{closest_pair_distance, Neighbourhood, PointGrid};
+use rayon::prelude::*;
+
+/// The mean spacing of `n` agents in `workspace`: `sqrt(area / n)`, the side of the grid's
+/// cells (about one agent per cell).
+pub(crate) fn mean_spacing(workspace: &ConvexPolygon, n: usize) -> f64 {
+    (workspace.area() / n.max(1) as f64).sqrt()
+}
 use crate::plant::Plant;
 use crate::qp::QpStatus;
 
@@ -79,23 +87,44 @@ pub struct AgentRecord {
 }
 
 impl AgentRecord {
-    fn new(id: usize, real: Vec2, measured: Vec2, step: &AgentStep<'_>) -> Self {
+    /// A record to be filled by [`update`](Self::update).
+    fn empty(id: usize) -> Self {
+        let z = Vec2::zeros();
         Self {
             id,
-            real,
-            measured,
-            estimate: step.estimate,
-            nominal: step.nominal,
-            objective: step.objective,
-            chebyshev: step.chebyshev.map(|b| b.center),
-            chebyshev_radius: step.chebyshev.map_or(0.0, |b| b.radius),
-            cell: step.cell.vertices().to_vec(),
-            plan: step.plan.to_vec(),
-            command: step.command,
-            outcome: step.outcome,
-            qp_status: step.qp.status,
-            cell_margin: step.cell.margin(real),
+            real: z,
+            measured: z,
+            estimate: z,
+            nominal: z,
+            objective: z,
+            chebyshev: None,
+            chebyshev_radius: 0.0,
+            cell: Vec::new(),
+            plan: Vec::new(),
+            command: z,
+            outcome: StepOutcome::Optimal,
+            qp_status: QpStatus::Optimal,
+            cell_margin: 0.0,
         }
+    }
+
+    /// Overwrites the record with a step, reusing its buffers.
+    fn update(&mut self, real: Vec2, measured: Vec2, step: &AgentStep<'_>) {
+        self.real = real;
+        self.measured = measured;
+        self.estimate = step.estimate;
+        self.nominal = step.nominal;
+        self.objective = step.objective;
+        self.chebyshev = step.chebyshev.map(|b| b.center);
+        self.chebyshev_radius = step.chebyshev.map_or(0.0, |b| b.radius);
+        self.cell.clear();
+        self.cell.extend_from_slice(step.cell.vertices());
+        self.plan.clear();
+        self.plan.extend_from_slice(step.plan);
+        self.command = step.command;
+        self.outcome = step.outcome;
+        self.qp_status = step.qp.status;
+        self.cell_margin = step.cell.margin(real);
     }
 }
 
@@ -108,7 +137,10 @@ pub struct StepRecord {
     pub agents: Vec<AgentRecord>,
 }
 
-/// A running simulation over plants of type `P`.
+/// A running simulation over plants of type `P`. The agents step in parallel (on rayon's
+/// current thread pool), each from the broadcasts of its neighbourhood only
+/// ([`Agent::step_local`]); every agent's step depends only on the broadcasts, so a run is
+/// bit-identical for any number of threads.
 pub struct Simulation<P: Plant> {
     scenario: Scenario,
     agents: Vec<Agent>,
@@ -118,7 +150,12 @@ pub struct Simulation<P: Plant> {
     k: usize,
     steps: usize,
     broadcasts: Vec<Broadcast>,
-    others: Vec<Broadcast>,
+    centres: Vec<Vec2>,
+    grid: PointGrid,
+    real_grid: PointGrid,
+    /// The grid's cell size: the fleet's mean spacing.
+    spacing: f64,
+    h_max: f64,
     real: Vec<Vec2>,
     record: StepRecord,
 }
@@ -157,17 +194,26 @@ impl<P: Plant> Simulation<P> {
         }
         // the first measurement is taken again in step 0 (same bias; noise redrawn)
         let plants = plan.initial.iter().copied().map(make_plant).collect();
+        let n = agents.len();
+        let record = StepRecord {
+            t: 0.0,
+            agents: (0..n).map(AgentRecord::empty).collect(),
+        };
         Ok(Self {
+            spacing: mean_spacing(&scenario.workspace, n),
+            h_max: plan.h_max,
+            centres: Vec::with_capacity(n),
+            grid: PointGrid::new(),
+            real_grid: PointGrid::new(),
             agents,
             plants,
             sensors: plan.sensors,
             monitor: SafetyMonitor::default(),
             k: 0,
             steps: scenario.steps(),
-            broadcasts: Vec::new(),
-            others: Vec::new(),
-            real: Vec::new(),
-            record: StepRecord::default(),
+            broadcasts: Vec::with_capacity(n),
+            real: Vec::with_capacity(n),
+            record,
             scenario,
         })
     }
@@ -189,19 +235,27 @@ impl<P: Plant> Simulation<P> {
         self.broadcasts.clear();
         self.broadcasts
             .extend(self.agents.iter().map(Agent::broadcast));
+        self.centres.clear();
+        self.centres
+            .extend(self.broadcasts.iter().map(|b| b.center()));
+        self.grid.rebuild(&self.centres, self.spacing);
+        let hood = Neighbourhood {
+            rects: &self.broadcasts,
+            grid: &self.grid,
+            h_max: self.h_max,
+            range: self.scenario.controller.comm_range,
+        };
         self.record.t = t;
-        self.record.agents.clear();
-        for (i, agent) in self.agents.iter_mut().enumerate() {
-            let real = self.plants[i].position();
-            let measured = self.sensors[i].measure(real, t);
-            self.others.clear();
-            let others = self.broadcasts.iter().enumerate().filter(|&(j, _)| j != i);
-            self.others.extend(others.map(|(_, b)| *b));
-            let step = agent.step(measured, &self.others);
-            self.record
-                .agents
-                .push(AgentRecord::new(i, real, measured, &step));
-        }
+        let sensors = &self.sensors;
+        (self.agents.par_iter_mut())
+            .zip(self.plants.par_iter())
+            .zip(self.record.agents.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((agent, plant), rec))| {
+                let real = plant.position();
+                let measured = sensors[i].measure(real, t);
+                rec.update(real, measured, &agent.step_local(measured, i, &hood));
+            });
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
         self.monitor.observe(
@@ -209,13 +263,15 @@ impl<P: Plant> Simulation<P> {
             &self.real,
             self.agents.iter().map(Agent::cell),
             self.record.agents.iter().map(|a| a.outcome),
+            closest_pair_distance(&self.real, &mut self.real_grid, self.spacing),
         );
         let altitudes = self.plants.iter().map(Plant::altitude_error);
         self.monitor.observe_altitudes(t, altitudes);
         if self.k < self.steps {
-            let plants = self.plants.iter_mut().zip(&self.record.agents);
-            for (i, (plant, a)) in plants.enumerate() {
-                plant.advance(a.command, ts);
+            (self.plants.par_iter_mut())
+                .zip(self.record.agents.par_iter())
+                .for_each(|(plant, a)| plant.advance(a.command, ts));
+            for (i, (plant, a)) in self.plants.iter().zip(&self.record.agents).enumerate() {
                 // model (1): x(k+1) = x(k) + Ts v(k)
                 let predicted = a.real + a.command * ts;
                 self.monitor.observe_model(i, predicted, plant.position());

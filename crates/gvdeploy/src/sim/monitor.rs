@@ -93,13 +93,15 @@ impl SafetyMonitor {
         }
     }
 
-    /// Observes one control step: real positions, each agent's cell and step outcome.
+    /// Observes one control step: real positions, each agent's cell and step outcome, and the
+    /// smallest distance between two real positions ([`closest_pair_distance`](crate::voronoi::closest_pair_distance)).
     pub fn observe<'a>(
         &mut self,
         t: f64,
         real: &[Vec2],
         cells: impl Iterator<Item = &'a ConvexPolygon>,
         outcomes: impl Iterator<Item = StepOutcome>,
+        pair_distance: f64,
     ) {
         self.steps += 1;
         let mut violated = false;
@@ -122,17 +124,12 @@ impl SafetyMonitor {
             }
         }
         self.violations += usize::from(violated);
-        for i in 0..real.len() {
-            for j in i + 1..real.len() {
-                let d = (real[i] - real[j]).norm();
-                // a NaN distance counts as a collision: min would skip it
-                self.min_pair_distance = if d.is_nan() {
-                    f64::NEG_INFINITY
-                } else {
-                    self.min_pair_distance.min(d)
-                };
-            }
-        }
+        // a NaN distance counts as a collision: min would skip it
+        self.min_pair_distance = if pair_distance.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            self.min_pair_distance.min(pair_distance)
+        };
         self.fallback_steps += outcomes
             .filter(|o| matches!(o, StepOutcome::Fallback(_)))
             .count();

@@ -29,6 +29,10 @@ pub enum Param {
     ObjectiveRate,
     /// The limit on the change of `v̄` per period.
     InputChange,
+    /// The communication range.
+    CommRange,
+    /// The fleet-wide bound on half-diagonals.
+    HMax,
     /// The contraction rate `λ` of the gain LMIs.
     GainLambda,
     /// The input share `ρ` of the gain LMIs.
@@ -139,6 +143,8 @@ impl fmt::Display for Param {
             Param::VMax => write!(f, "v_max"),
             Param::ObjectiveRate => write!(f, "objective_rate"),
             Param::InputChange => write!(f, "input_change"),
+            Param::CommRange => write!(f, "comm_range"),
+            Param::HMax => write!(f, "h_max"),
             Param::GainLambda => write!(f, "gain_lambda"),
             Param::GainRho => write!(f, "gain_rho"),
             Param::RpiEpsilon => write!(f, "rpi_epsilon"),

@@ -14,6 +14,8 @@ pub struct FleetPlan {
     pub(super) designs: Vec<Arc<TubeDesign>>,
     pub(super) sensors: Vec<Sensor>,
     pub(super) initial: Vec<Vec2>,
+    /// The fleet-wide bound on half-diagonals (declared, or the largest).
+    pub(super) h_max: f64,
     pub(super) inner_loops: Option<InnerLoopGains>,
     pub(super) input_change: Option<f64>,
     pub(super) beyond_guarantees: Vec<usize>,

@@ -25,6 +25,13 @@ pub struct ControllerParams {
     pub tube: TubeSettings,
     /// The MPC (horizon, `Q`, `R`, terminal `λ`, solver), the objective rate, the cells.
     pub agent: AgentConfig,
+    /// Communication range (m): each agent uses only the broadcasts of agents whose nominal is
+    /// within it, and keeps its cell inside the disc of radius `(range − ‖h_i‖ − h_max)/2`
+    /// (see [`Neighbourhood`](crate::voronoi::Neighbourhood)). `None`: unlimited.
+    pub comm_range: Option<f64>,
+    /// The fleet-wide bound `h_max` on the rectangles' half-diagonals that a limited range
+    /// relies on; `None`: the validator derives it (the largest in the fleet).
+    pub h_max: Option<f64>,
 }
 
 impl ControllerParams {
@@ -33,6 +40,8 @@ impl ControllerParams {
         Self {
             tube: TubeSettings::paper(),
             agent: AgentConfig::paper(),
+            comm_range: None,
+            h_max: None,
         }
     }
 

@@ -2,32 +2,34 @@
 //! the others, redrawn until every agent can start its MPC.
 
 use super::error::ScenarioError;
+use super::mean_spacing;
 use super::rng::SplitMix64;
 use super::scenario::Scenario;
 use super::sensor::Sensor;
 use crate::design::TubeDesign;
 use crate::geometry::{ConvexPolygon, Vec2};
-use crate::voronoi::{guaranteed_cells, UncertainRect};
+use crate::voronoi::{CellBuilder, Neighbourhood, PointGrid, UncertainRect};
 use std::sync::Arc;
 
-/// Rounds of redrawing the infeasible random agents before giving up: 2000 for fleets of up to
-/// 32 agents; beyond, a round computes every cell against every agent, so the rounds shrink with
-/// the square of the fleet (787 for 51 agents, 50 at least) to keep `validate` within seconds.
-fn max_rounds(agents: usize) -> usize {
-    const FULL: usize = 2000;
-    const BUDGET: usize = FULL * 32 * 32;
-    (BUDGET / (agents * agents).max(1)).clamp(50, FULL)
+/// Cell computations the search may spend before giving up: 2000 rounds of 32 agents, plus 100
+/// per agent (each round recomputes only the cells a redraw can have changed).
+fn budget(agents: usize) -> usize {
+    2000 * 32 + 100 * agents
 }
 
 /// Initial real positions: the given ones, and a seeded random feasible start for the others.
 /// Feasible: with the nominal positions the agents start from — their first measurements
-/// `y(0) = x(0) + r(0)` — every nominal lies in its own GV cell tightened by `S̃ ⊕ S`, which is
-/// the `l = 0` constraint of (19); then `x(0) ∈ V^g(0)` follows. Random agents that are not
-/// feasible are redrawn, round after round.
+/// `y(0) = x(0) + r(0)` — every nominal lies in its own GV cell (the local cell the agents
+/// compute, with the scenario's range) tightened by `S̃ ⊕ S`, which is the `l = 0` constraint of
+/// (19); then `x(0) ∈ V^g(0)` follows. Random agents that are not feasible are redrawn, round
+/// after round; a round recomputes the cells of the redrawn agents and of those whose cells a
+/// redrawn one could cut before or after its move (by the pruning test of
+/// [`Neighbourhood`]), found through a grid: O(N) per round.
 pub(super) fn initial_positions(
     scenario: &Scenario,
     designs: &[Arc<TubeDesign>],
     sensors: &[Sensor],
+    h_max: f64,
 ) -> Result<Vec<Vec2>, ScenarioError> {
     let n = scenario.agents.len();
     let mut rng = SplitMix64::new(scenario.seed);
@@ -50,34 +52,125 @@ pub(super) fn initial_positions(
         .zip(designs)
         .map(|(a, d)| a.initial.unwrap_or_else(|| draw(&mut rng, d)))
         .collect();
-    let mut nominal = Vec::with_capacity(n);
-    let mut rects = Vec::with_capacity(n);
-    for _round in 0..max_rounds(n) {
-        nominal.clear();
-        nominal.extend(pos.iter().zip(sensors).map(|(&x, s)| s.measure(x, 0.0)));
-        rects.clear();
-        rects.extend(
-            nominal
-                .iter()
-                .zip(&scenario.agents)
-                .map(|(&c, a)| UncertainRect::new_unchecked(c, a.half_extent)),
-        );
-        let approximation = scenario.controller.agent.approximation;
-        let cells = guaranteed_cells(&scenario.workspace, &rects, approximation);
-        let bad: Vec<usize> = (0..n)
-            .filter(|&i| !feasible_start(&cells[i], &designs[i], nominal[i]))
-            .collect();
+    let mut search = Search::new(scenario, h_max);
+    let mut nominal: Vec<Vec2> = (pos.iter().zip(sensors))
+        .map(|(&x, s)| s.measure(x, 0.0))
+        .collect();
+    let mut dirty: Vec<usize> = (0..n).collect();
+    let mut spent = 0;
+    while spent < budget(n) {
+        spent += dirty.len();
+        let bad = search.check(&nominal, designs, &dirty);
         if bad.is_empty() {
             return Ok(pos);
         }
         if let Some(&i) = bad.iter().find(|&&i| scenario.agents[i].initial.is_some()) {
             return Err(ScenarioError::InfeasibleStart { agent: Some(i) });
         }
-        for i in bad {
+        search.moved.clear();
+        for &i in &bad {
+            search.moved.push(nominal[i]);
             pos[i] = draw(&mut rng, &designs[i]);
+            nominal[i] = sensors[i].measure(pos[i], 0.0);
+            search.moved.push(nominal[i]);
         }
+        dirty = search.concerned(&nominal, &bad);
     }
     Err(ScenarioError::InfeasibleStart { agent: None })
+}
+
+/// The state of the search: each agent's verdict and cell radius, and the grids.
+struct Search<'a> {
+    scenario: &'a Scenario,
+    h_max: f64,
+    spacing: f64,
+    ok: Vec<bool>,
+    rho: Vec<f64>,
+    grid: PointGrid,
+    moved: Vec<Vec2>,
+    moved_grid: PointGrid,
+    builder: CellBuilder,
+    cell: ConvexPolygon,
+    ring: Vec<u32>,
+}
+
+impl<'a> Search<'a> {
+    fn new(scenario: &'a Scenario, h_max: f64) -> Self {
+        let n = scenario.agents.len();
+        Self {
+            scenario,
+            h_max,
+            spacing: mean_spacing(&scenario.workspace, n),
+            ok: vec![false; n],
+            rho: vec![0.0; n],
+            grid: PointGrid::new(),
+            moved: Vec::new(),
+            moved_grid: PointGrid::new(),
+            builder: CellBuilder::new(),
+            cell: ConvexPolygon::empty(),
+            ring: Vec::new(),
+        }
+    }
+
+    /// Recomputes the verdicts of the `dirty` agents; returns every agent that is not feasible.
+    fn check(
+        &mut self,
+        nominal: &[Vec2],
+        designs: &[Arc<TubeDesign>],
+        dirty: &[usize],
+    ) -> Vec<usize> {
+        let sc = self.scenario;
+        let rects: Vec<UncertainRect> = (nominal.iter().zip(&sc.agents))
+            .map(|(&c, a)| UncertainRect::new_unchecked(c, a.half_extent))
+            .collect();
+        self.grid.rebuild(nominal, self.spacing);
+        let hood = Neighbourhood {
+            rects: &rects,
+            grid: &self.grid,
+            h_max: self.h_max,
+            range: sc.controller.comm_range,
+        };
+        let approximation = sc.controller.agent.approximation;
+        for &i in dirty {
+            let cell = &mut self.cell;
+            self.builder
+                .local_cell_into(&sc.workspace, i, &hood, approximation, cell);
+            let far = cell.vertices().iter().map(|v| (v - nominal[i]).norm());
+            self.rho[i] = far.fold(0.0, f64::max);
+            self.ok[i] = feasible_start(cell, &designs[i], nominal[i]);
+        }
+        (0..nominal.len()).filter(|&i| !self.ok[i]).collect()
+    }
+
+    /// The redrawn agents and every agent a redrawn one could cut, before or after its move:
+    /// some moved centre (old or new, in `self.moved`) within `2ρ_k + ‖h_k‖ + h_max` of `c_k`.
+    fn concerned(&mut self, nominal: &[Vec2], redrawn: &[usize]) -> Vec<usize> {
+        self.moved_grid.rebuild(&self.moved, self.spacing);
+        let mut out = redrawn.to_vec();
+        for (k, &c) in nominal.iter().enumerate() {
+            if !self.ok[k] {
+                continue; // redrawn
+            }
+            let reach = 2.0 * self.rho[k] + self.scenario.agents[k].half_extent.norm() + self.h_max;
+            let reach = reach * (1.0 + 1e-9) + 1e-9;
+            let mut near = false;
+            for r in 0..=self.moved_grid.max_ring(c) {
+                if near || r.saturating_sub(1) as f64 * self.moved_grid.cell_size() > reach {
+                    break;
+                }
+                self.ring.clear();
+                self.moved_grid.ring_into(c, r, &mut self.ring);
+                near = self
+                    .ring
+                    .iter()
+                    .any(|&j| (self.moved[j as usize] - c).norm() <= reach);
+            }
+            if near {
+                out.push(k);
+            }
+        }
+        out
+    }
 }
 
 fn feasible_start(cell: &ConvexPolygon, design: &TubeDesign, x: Vec2) -> bool {

@@ -58,12 +58,14 @@ impl Scenario {
             };
         }
         self.check_room(&designs)?;
+        let h_max = self.check_range()?;
         let sensors = self.sensors();
-        let initial = initial_positions(self, &designs, &sensors)?;
+        let initial = initial_positions(self, &designs, &sensors, h_max)?;
         Ok(FleetPlan {
             designs,
             sensors,
             initial,
+            h_max,
             inner_loops,
             input_change,
             beyond_guarantees: (self.faults.iter().enumerate())
@@ -155,6 +157,39 @@ impl Scenario {
             }
         }
         Ok(())
+    }
+
+    /// The fleet-wide bound on half-diagonals (declared or derived) and the range's rules.
+    fn check_range(&self) -> Result<f64, ScenarioError> {
+        let diagonals = self.agents.iter().map(|a| a.half_extent.norm());
+        let (agent, largest) =
+            diagonals
+                .enumerate()
+                .fold((0, 0.0), |m, (i, d)| if d > m.1 { (i, d) } else { m });
+        let h_max = match self.controller.h_max {
+            Some(value) => {
+                number(Param::HMax, value, Allowed::NonNegative)?;
+                if value < largest {
+                    let reason = Invalid::BelowHalfDiagonal {
+                        value,
+                        agent,
+                        largest,
+                    };
+                    return Err(ScenarioError::invalid(Param::HMax, reason));
+                }
+                value
+            }
+            None => largest,
+        };
+        if let Some(value) = self.controller.comm_range {
+            number(Param::CommRange, value, Allowed::Positive)?;
+            let min = largest + h_max;
+            if value <= min {
+                let reason = Invalid::RangeTooShort { value, min };
+                return Err(ScenarioError::invalid(Param::CommRange, reason));
+            }
+        }
+        Ok(h_max)
     }
 
     fn check_agents(&self) -> Result<(), ScenarioError> {

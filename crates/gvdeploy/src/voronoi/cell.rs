@@ -24,7 +24,7 @@ pub const MIN_RELATIVE_TOLERANCE: f64 = 1e-6;
 
 impl CellApproximation {
     /// The tolerance in effect in a workspace whose bounding box is `window`.
-    fn tolerance(self, window: (Vec2, Vec2)) -> Option<f64> {
+    pub(super) fn tolerance(self, window: (Vec2, Vec2)) -> Option<f64> {
         match self {
             CellApproximation::PaperChords => None,
             CellApproximation::Tolerance(t) => Some(t.max(finest_in(window))),
@@ -45,7 +45,15 @@ fn finest_in((lo, hi): (Vec2, Vec2)) -> f64 {
 /// Reusable buffers for computing cells without allocating once warmed up.
 #[derive(Debug, Default, Clone)]
 pub struct CellBuilder {
-    scratch: Vec<Vec2>,
+    pub(super) scratch: Vec<Vec2>,
+    pub(super) local: LocalScratch,
+}
+
+/// The buffers of [`CellBuilder::local_cell_into`]'s search.
+#[derive(Debug, Clone, Default)]
+pub(super) struct LocalScratch {
+    pub(super) ring: Vec<u32>,
+    pub(super) sorted: Vec<(f64, u32)>,
 }
 
 impl CellBuilder {

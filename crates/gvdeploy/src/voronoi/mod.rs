@@ -3,7 +3,9 @@
 //! * [`UncertainRect`] — an agent's uncertain rectangle `R_α = {x̄_α} ⊕ R0_α`, (3), with the
 //!   farthest- and nearest-point distances (9) and (10);
 //! * [`exact_boundary`] — the exact boundary of `H_αβ` as straight and parabolic pieces;
-//! * [`guaranteed_cell`] — the safe inner polygonal approximation of `V^g_α` (6).
+//! * [`guaranteed_cell`] — the safe inner polygonal approximation of `V^g_α` (6);
+//! * [`CellBuilder::local_cell_into`] — the same from the agent's [`Neighbourhood`] only: far
+//!   agents pruned exactly through a [`PointGrid`], optionally a limited communication range.
 //!
 //! ```
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
@@ -23,10 +25,14 @@
 mod boundary;
 mod cell;
 mod frame;
+mod grid;
+mod local;
 mod rect;
 
 pub use boundary::{exact_boundary, BoundaryPiece, Directrix};
 pub use cell::{
     guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder, MIN_RELATIVE_TOLERANCE,
 };
+pub use grid::{closest_pair_distance, PointGrid};
+pub use local::Neighbourhood;
 pub use rect::UncertainRect;
