@@ -46,12 +46,43 @@ pub(super) fn initial_positions(
         }
         d.w_tightened.centroid().unwrap_or(lo)
     };
-    let mut pos: Vec<Vec2> = scenario
-        .agents
+    // draws at least `spacing` apart where they can be: two agents that far apart have cells
+    // that hold their tubes (2 t + ‖h_i‖ + ‖h_j‖, t the tubes' half-diagonal), so the rounds
+    // below have little to redraw; the exact check decides in any case
+    let tube = designs
         .iter()
-        .zip(designs)
-        .map(|(a, d)| a.initial.unwrap_or_else(|| draw(&mut rng, d)))
-        .collect();
+        .filter_map(|d| d.s_sum.bounding_box())
+        .map(|(_, t)| t.norm());
+    let spacing = (2.0 * tube.fold(0.0, f64::max) + 2.0 * h_max) * 1.01;
+    let mut spaced = SpacedGrid::new(lo, hi, spacing, n);
+    let tries = if n > UNIFORM_UP_TO { SPACED_TRIES } else { 0 };
+    let spaced_draw = |rng: &mut SplitMix64, d: &TubeDesign, spaced: &mut SpacedGrid, i: usize| {
+        let mut p = draw(rng, d);
+        for _ in 0..tries {
+            if spaced.clear_of(p) {
+                break;
+            }
+            p = draw(rng, d);
+        }
+        spaced.insert(i, p);
+        p
+    };
+    let mut pos = Vec::with_capacity(n);
+    for (i, (a, d)) in scenario.agents.iter().zip(designs).enumerate() {
+        let p = match a.initial {
+            Some(p) => {
+                spaced.insert(i, p);
+                p
+            }
+            // the first draw as the paper's (uniform): the spacing serves the redraws
+            None => {
+                let p = draw(&mut rng, d);
+                spaced.insert(i, p);
+                p
+            }
+        };
+        pos.push(p);
+    }
     let mut search = Search::new(scenario, h_max);
     let mut nominal: Vec<Vec2> = (pos.iter().zip(sensors))
         .map(|(&x, s)| s.measure(x, 0.0))
@@ -70,13 +101,91 @@ pub(super) fn initial_positions(
         search.moved.clear();
         for &i in &bad {
             search.moved.push(nominal[i]);
-            pos[i] = draw(&mut rng, &designs[i]);
+            spaced.remove(i, pos[i]);
+            pos[i] = spaced_draw(&mut rng, &designs[i], &mut spaced, i);
             nominal[i] = sensors[i].measure(pos[i], 0.0);
             search.moved.push(nominal[i]);
         }
         dirty = search.concerned(&nominal, &bad);
     }
     Err(ScenarioError::InfeasibleStart { agent: None })
+}
+
+/// Draws tried per agent for one at the spacing before taking the last.
+const SPACED_TRIES: usize = 30;
+
+/// Fleets up to this size draw and redraw uniformly, as they always did (the same seed gives
+/// the same start as before: the paper's figures); larger ones redraw at the spacing, without
+/// which a dense fleet of thousands keeps a fixed share of infeasible agents round after round.
+const UNIFORM_UP_TO: usize = 32;
+
+/// The positions drawn so far, in square cells at least the spacing wide: a draw is checked
+/// against the 3 × 3 cells around its own.
+struct SpacedGrid {
+    lo: Vec2,
+    spacing: f64,
+    size: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<(usize, Vec2)>>,
+}
+
+impl SpacedGrid {
+    fn new(lo: Vec2, hi: Vec2, spacing: f64, n: usize) -> Self {
+        let extent = hi - lo;
+        let spacing = if spacing.is_finite() && spacing > 0.0 {
+            spacing
+        } else {
+            0.0
+        };
+        // at most about four cells per agent: a spacing small for its workspace gets wider cells
+        let cap = (4 * n).max(1) as f64;
+        let mut size = spacing.max(extent.amax() * 1e-6).max(1e-9);
+        while (extent.x / size + 1.0) * (extent.y / size + 1.0) > cap {
+            size *= 2.0;
+        }
+        let nx = (extent.x / size) as usize + 1;
+        let ny = (extent.y / size) as usize + 1;
+        Self {
+            lo,
+            spacing,
+            size,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        }
+    }
+
+    fn coords(&self, p: Vec2) -> (usize, usize) {
+        let g = (p - self.lo) / self.size;
+        let c = |v: f64, n: usize| if v > 0.0 { (v as usize).min(n - 1) } else { 0 };
+        (c(g.x, self.nx), c(g.y, self.ny))
+    }
+
+    /// Whether no position drawn so far is within the spacing of `p`.
+    fn clear_of(&self, p: Vec2) -> bool {
+        let (x, y) = self.coords(p);
+        let near = |c: usize, r: usize| c.saturating_sub(1)..=(c + 1).min(r - 1);
+        near(y, self.ny).all(|j| {
+            near(x, self.nx).all(|i| {
+                let cell = &self.cells[j * self.nx + i];
+                cell.iter().all(|(_, q)| (q - p).norm() >= self.spacing)
+            })
+        })
+    }
+
+    fn insert(&mut self, agent: usize, p: Vec2) {
+        let (x, y) = self.coords(p);
+        self.cells[y * self.nx + x].push((agent, p));
+    }
+
+    fn remove(&mut self, agent: usize, p: Vec2) {
+        let (x, y) = self.coords(p);
+        let cell = &mut self.cells[y * self.nx + x];
+        if let Some(k) = cell.iter().position(|&(a, _)| a == agent) {
+            cell.swap_remove(k);
+        }
+    }
 }
 
 /// The state of the search: each agent's verdict and cell radius, and the grids.
