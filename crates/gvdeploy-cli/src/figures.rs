@@ -4,36 +4,58 @@
 use crate::plot::{self, Figure, TimeSeries};
 use anyhow::Result;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::sim::StepRecord;
+use gvdeploy::sim::{AgentRecord, StepRecord};
 
-/// Fig. 3 from the run's records; `s_sums[i]` is agent i's `S̃ ⊕ S`.
+/// Agent `id`'s record in a step that holds a subset of the agents, sorted by id.
+fn agent(r: &StepRecord, id: usize) -> Option<&AgentRecord> {
+    let k = r.agents.binary_search_by_key(&id, |a| a.id).ok()?;
+    r.agents.get(k)
+}
+
+/// More agents than this: Fig. 3 draws the cells as thin outlines, without the tightened sets
+/// and the legend, so that thousands of cells stay readable.
+const CROWDED: usize = 100;
+
+/// Fig. 3: every agent's final cell (from `last`, the whole fleet's last step) with its
+/// tightened set `S̃ ⊕ S` (`s_sums[i]`), and the paths (real, nominal, Chebyshev centres) of the
+/// agents that `tracks` holds (each step's record of those agents, sorted by id).
 pub fn fig3(
     workspace: &ConvexPolygon,
-    records: &[StepRecord],
+    last: &StepRecord,
+    tracks: &[StepRecord],
     s_sums: &[ConvexPolygon],
     title: &str,
 ) -> Figure {
     let mut fig = Figure::new(workspace, title);
     fig.polygon_outline(workspace, &plot::BLACK, 2);
-    let Some(last) = records.last() else {
-        return fig;
-    };
-    for (i, a) in last.agents.iter().enumerate() {
-        let c = plot::palette(i);
+    let crowded = last.agents.len() > CROWDED;
+    for a in &last.agents {
+        let c = plot::palette(a.id);
         let cell = ConvexPolygon::from_points(&a.cell).unwrap_or_default();
+        if crowded {
+            fig.polygon_outline(&cell, c, 1);
+            fig.dotted(&[a.real], c);
+            continue;
+        }
         fig.polygon_filled(&cell, c, 0.12);
-        if let Some(s) = s_sums.get(i) {
+        if let Some(s) = s_sums.get(a.id) {
             fig.polygon_dashed(&cell.pontryagin_difference(s), c);
         }
     }
-    for i in 0..last.agents.len() {
+    let ids: Vec<usize> = tracks
+        .first()
+        .map_or(Vec::new(), |r| r.agents.iter().map(|a| a.id).collect());
+    for &i in &ids {
         let c = plot::palette(i);
-        let real: Vec<Vec2> = records.iter().map(|r| r.agents[i].real).collect();
-        let nominal: Vec<Vec2> = records.iter().map(|r| r.agents[i].nominal).collect();
-        let centres: Vec<Vec2> = records
-            .iter()
-            .filter_map(|r| r.agents[i].chebyshev)
-            .collect();
+        let path = |f: fn(&AgentRecord) -> Option<Vec2>| -> Vec<Vec2> {
+            tracks
+                .iter()
+                .filter_map(|r| agent(r, i).and_then(f))
+                .collect()
+        };
+        let real = path(|a| Some(a.real));
+        let nominal = path(|a| Some(a.nominal));
+        let centres = path(|a| a.chebyshev);
         fig.dashed_line(&nominal, c);
         fig.line(&real, c, 2);
         fig.dotted(&centres, c);
@@ -43,29 +65,30 @@ pub fn fig3(
         if let Some(p) = centres.last() {
             fig.marker(*p, c);
         }
-        fig.legend(&format!("agent {}", i + 1), c);
+        if ids.len() <= CROWDED {
+            fig.legend(&format!("agent {}", i + 1), c);
+        }
     }
     fig
 }
 
-/// Fig. 4: `|x − x̄|` and `|x̄ − x_cheb|` against time for `agents` (0-based).
-pub fn fig4(records: &[StepRecord], agents: &[usize]) -> TimeSeries {
+/// Fig. 4: `|x − x̄|` and `|x̄ − x_cheb|` against time for `agents` (0-based), from `tracks`.
+pub fn fig4(tracks: &[StepRecord], agents: &[usize]) -> TimeSeries {
     let mut ts = TimeSeries::new(
         "Distances to the nominal and to the Chebyshev centre (Fig. 4)",
         2,
     );
     for &i in agents {
         let c = plot::palette(i);
-        let real_nominal: Vec<(f64, f64)> = records
+        let real_nominal: Vec<(f64, f64)> = tracks
             .iter()
-            .map(|r| (r.t, (r.agents[i].real - r.agents[i].nominal).norm()))
+            .filter_map(|r| agent(r, i).map(|a| (r.t, (a.real - a.nominal).norm())))
             .collect();
-        let nominal_centre: Vec<(f64, f64)> = records
+        let nominal_centre: Vec<(f64, f64)> = tracks
             .iter()
             .filter_map(|r| {
-                r.agents[i]
-                    .chebyshev
-                    .map(|ch| (r.t, (r.agents[i].nominal - ch).norm()))
+                let a = agent(r, i)?;
+                a.chebyshev.map(|ch| (r.t, (a.nominal - ch).norm()))
             })
             .collect();
         ts.series(
@@ -86,9 +109,12 @@ pub fn fig4(records: &[StepRecord], agents: &[usize]) -> TimeSeries {
     ts
 }
 
-/// The agents Fig. 4 shows: the paper's 2 and 4 when present, else the first two.
-pub fn fig4_agents(n: usize) -> Vec<usize> {
-    if n >= 4 {
+/// The agents Fig. 4 shows: the paper's 2 and 4 when present, else the first two; in a fleet
+/// recorded in part, the first two recorded (`detail`).
+pub fn fig4_agents(n: usize, detail: &[usize]) -> Vec<usize> {
+    if n > CROWDED {
+        detail.iter().take(2).copied().collect()
+    } else if n >= 4 {
         vec![1, 3]
     } else {
         (0..n.min(2)).collect()

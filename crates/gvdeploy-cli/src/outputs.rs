@@ -42,10 +42,10 @@ fn outcome_name(o: StepOutcome) -> &'static str {
 }
 
 /// One line of `steps.jsonl` (agent ids from 1, as in the paper).
-pub fn step_line(rec: &StepRecord) -> Result<String> {
-    let agents = rec
-        .agents
+pub fn step_line(rec: &StepRecord, detail: &[usize]) -> Result<String> {
+    let agents = detail
         .iter()
+        .filter_map(|&i| rec.agents.get(i))
         .map(|a: &AgentRecord| AgentLine {
             id: a.id + 1,
             real: xy(a.real),
@@ -65,8 +65,9 @@ pub fn step_line(rec: &StepRecord) -> Result<String> {
 }
 
 /// Every file a run may write.
-const OUTPUT_FILES: [&str; 7] = [
+const OUTPUT_FILES: [&str; 8] = [
     "steps.jsonl",
+    "positions.csv",
     "summary.json",
     "trajectory.csv",
     "fig3.svg",

@@ -42,6 +42,9 @@ pub struct RunArgs {
     /// Write every N-th 1 ms sample of the quadrotors to trajectory.csv (overrides the scenario's).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     decimation: Option<u64>,
+    /// Threads the agents step on (default: one per core); the run is the same for any number.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    threads: Option<u64>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -51,6 +54,17 @@ pub struct RunArgs {
 }
 
 pub fn run(args: &RunArgs) -> Result<()> {
+    match args.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .build()
+            .context("cannot start the threads")?
+            .install(|| run_here(args)),
+        None => run_here(args),
+    }
+}
+
+fn run_here(args: &RunArgs) -> Result<()> {
     let mut file = match &args.scenario {
         Some(path) => scenario_file::load(path)?,
         None => ScenarioFile::paper(),
@@ -148,7 +162,7 @@ fn execute<P: Logged>(
     } else {
         let bar = ProgressBar::new(sim.total_steps() as u64);
         if let Ok(style) = ProgressStyle::with_template(
-            "{spinner} simulating [{bar:40}] {pos}/{len} steps, t = {msg}",
+            "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}), t = {msg}",
         ) {
             bar.set_style(style.progress_chars("=> "));
         }
@@ -162,19 +176,53 @@ fn execute<P: Logged>(
     } else {
         None
     };
-    let mut records: Vec<StepRecord> = Vec::with_capacity(sim.total_steps());
-    while !sim.finished() {
+    let mut positions_out = if output.positions {
+        let path = staging.path("positions.csv");
+        let f = std::fs::File::create(&path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        let mut w = BufWriter::new(f);
+        writeln!(w, "t,agent,real_x,real_y,nominal_x,nominal_y")
+            .context("cannot write positions.csv")?;
+        Some(w)
+    } else {
+        None
+    };
+    // the full record of the detail agents (and Fig. 4's) stays in memory, the fleet's last step
+    let n = sim.agents().len();
+    let detail = output.detail(n);
+    let shown = figures::fig4_agents(n, &detail);
+    let mut tracked: Vec<usize> = detail.iter().chain(&shown).copied().collect();
+    tracked.sort_unstable();
+    tracked.dedup();
+    let total = sim.total_steps();
+    let mut tracks: Vec<StepRecord> = Vec::with_capacity(total);
+    let mut last = StepRecord::default();
+    for k in 0..total {
         let rec = sim.step();
         if let Some(w) = steps_out.as_mut() {
-            writeln!(w, "{}", step_line(rec)?).context("cannot write steps.jsonl")?;
+            writeln!(w, "{}", step_line(rec, &detail)?).context("cannot write steps.jsonl")?;
+        }
+        if let Some(w) = positions_out.as_mut() {
+            write_positions(w, rec).context("cannot write positions.csv")?;
         }
         bar.set_message(format!("{:.1} s", rec.t));
-        records.push(rec.clone());
+        tracks.push(StepRecord {
+            t: rec.t,
+            agents: tracked.iter().map(|&i| rec.agents[i].clone()).collect(),
+        });
+        if k + 1 == total {
+            last = rec.clone();
+        }
         bar.inc(1);
     }
     bar.finish_and_clear();
-    if let Some(mut w) = steps_out.take() {
-        w.flush().context("cannot write steps.jsonl")?;
+    for (w, name) in [
+        (steps_out.take(), "steps.jsonl"),
+        (positions_out.take(), "positions.csv"),
+    ] {
+        if let Some(mut w) = w {
+            w.flush().with_context(|| format!("cannot write {name}"))?;
+        }
     }
     let sim_time = started.elapsed().as_secs_f64();
 
@@ -186,12 +234,11 @@ fn execute<P: Logged>(
         .collect();
     let title = P::TITLE;
     if output.figures {
-        let fig3 = || figures::fig3(&sc.workspace, &records, &s_sums, title);
+        let fig3 = || figures::fig3(&sc.workspace, &last, &tracks, &s_sums, title);
         figures::write_both(&mut staging, "fig3", fig3().finish(), |p| {
             fig3().finish_png(p)
         })?;
-        let shown = figures::fig4_agents(sc.agents.len());
-        let fig4 = || figures::fig4(&records, &shown);
+        let fig4 = || figures::fig4(&tracks, &shown);
         figures::write_both(&mut staging, "fig4", fig4().finish(), |p| {
             fig4().finish_png(p)
         })?;
@@ -201,9 +248,8 @@ fn execute<P: Logged>(
         write_trajectory(&mut staging, &logs)?;
     }
 
-    let last = records.last().context("no step was simulated")?;
     let clamped = sim.plants().iter().map(Logged::clamped_steps).sum();
-    let summary = Summary::new(sc, sim.monitor(), last, records.len(), clamped, sim_time);
+    let summary = Summary::new(sc, sim.monitor(), &last, total, clamped, sim_time);
     let json = serde_json::to_string_pretty(&summary)?;
     staging.write("summary.json", json.as_bytes())?;
     let written = staging.commit()?;
@@ -217,6 +263,15 @@ fn execute<P: Logged>(
         Some(e) => Err(e.into()),
         None => Ok(()),
     }
+}
+
+/// One row per agent: `t, agent (1-based), real, nominal`.
+fn write_positions(w: &mut impl Write, rec: &StepRecord) -> std::io::Result<()> {
+    for a in &rec.agents {
+        let (r, m) = (a.real, a.nominal);
+        writeln!(w, "{},{},{},{},{},{}", rec.t, a.id + 1, r.x, r.y, m.x, m.y)?;
+    }
+    Ok(())
 }
 
 fn write_trajectory(

@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use toml::Spanned;
 
 /// Most agents a file may declare.
-pub const MAX_AGENTS: i64 = 1000;
+pub const MAX_AGENTS: i64 = 100_000;
 
 /// The scenario of a parsed file; `keys` learns where each key stands.
 pub fn build(raw: FileToml, keys: &mut KeyLines) -> Result<ScenarioFile> {
@@ -70,7 +70,8 @@ pub fn build(raw: FileToml, keys: &mut KeyLines) -> Result<ScenarioFile> {
     let plant_toml = raw.plant.map(|p| keys.take("plant", p));
     plant(plant_toml.unwrap_or_default(), &mut file, keys)?;
     if let Some(o) = raw.output {
-        file.output = output(keys.take("output", o), keys)?;
+        let count = file.scenario.agents.len();
+        file.output = output(keys.take("output", o), count, keys)?;
     }
     if let Some(s) = raw.sweep {
         file.sweep = sweep(keys.take("sweep", s), keys)?;
@@ -110,6 +111,12 @@ fn choice<T: Copy>(
 }
 
 fn controller(ct: ControllerToml, sc: &mut Scenario, keys: &mut KeyLines) -> Result<()> {
+    if let Some(r) = ct.comm_range {
+        sc.controller.comm_range = Some(keys.take("controller.comm_range", r));
+    }
+    if let Some(h) = ct.h_max {
+        sc.controller.h_max = Some(keys.take("controller.h_max", h));
+    }
     let (tube, agent) = (&mut sc.controller.tube, &mut sc.controller.agent);
     let mpc = &mut agent.mpc;
     let mut set = |key: &str, v: Option<Spanned<f64>>, slot: &mut f64| {
@@ -318,7 +325,7 @@ fn quadrotor(q: QuadrotorToml, qp: &mut QuadrotorParams, keys: &mut KeyLines) {
     }
 }
 
-fn output(o: OutputToml, keys: &mut KeyLines) -> Result<OutputSpec> {
+fn output(o: OutputToml, count: usize, keys: &mut KeyLines) -> Result<OutputSpec> {
     let mut out = OutputSpec::default();
     if let Some(d) = o.directory {
         out.directory = PathBuf::from(keys.take("output.directory", d));
@@ -329,6 +336,19 @@ fn output(o: OutputToml, keys: &mut KeyLines) -> Result<OutputSpec> {
     out.steps = flag("steps", o.steps);
     out.trajectory = flag("trajectory", o.trajectory);
     out.figures = flag("figures", o.figures);
+    out.positions = flag("positions", o.positions);
+    if let Some(list) = o.detail_agents {
+        let list = keys.take("output.detail_agents", list);
+        let mut agents = Vec::with_capacity(list.len());
+        for a in list {
+            if !(1..=count as i64).contains(&a) {
+                let msg = format!("{a} is not an agent; allowed: 1 to {count}");
+                return Err(keys.err("output.detail_agents", msg));
+            }
+            agents.push(a as usize - 1);
+        }
+        out.detail_agents = Some(agents);
+    }
     if let Some(d) = o.decimation {
         let d = keys.take("output.decimation", d);
         out.decimation = usize::try_from(d).ok().filter(|&d| d >= 1).ok_or_else(|| {

@@ -93,6 +93,8 @@ impl KeyLines {
             Param::VMax => "controller.v_max".into(),
             Param::ObjectiveRate => "controller.objective_rate".into(),
             Param::InputChange => "controller.input_change".into(),
+            Param::CommRange => "controller.comm_range".into(),
+            Param::HMax => "controller.h_max".into(),
             Param::GainLambda => "controller.gain_lambda".into(),
             Param::GainRho => "controller.gain_rho".into(),
             Param::RpiEpsilon => "controller.rpi_epsilon".into(),

@@ -60,6 +60,31 @@ pub struct OutputSpec {
     pub figures: bool,
     /// Every how many 1 ms samples a trajectory row is written.
     pub decimation: usize,
+    /// `positions.csv`: every agent's real and nominal position at every step (compact).
+    pub positions: bool,
+    /// The agents (0-based) whose full record (cells, plans) goes to `steps.jsonl` and whose
+    /// paths the figures draw; `None`: every agent of a fleet of up to
+    /// [`DETAIL_ALL_UP_TO`] agents, none beyond.
+    pub detail_agents: Option<Vec<usize>>,
+}
+
+/// Fleets up to this size are recorded in full by default.
+pub const DETAIL_ALL_UP_TO: usize = 100;
+
+impl OutputSpec {
+    /// The agents recorded in full in a fleet of `n`, sorted.
+    pub fn detail(&self, n: usize) -> Vec<usize> {
+        match &self.detail_agents {
+            Some(list) => {
+                let mut v: Vec<usize> = list.iter().copied().filter(|&i| i < n).collect();
+                v.sort_unstable();
+                v.dedup();
+                v
+            }
+            None if n <= DETAIL_ALL_UP_TO => (0..n).collect(),
+            None => Vec::new(),
+        }
+    }
 }
 
 impl Default for OutputSpec {
@@ -70,6 +95,8 @@ impl Default for OutputSpec {
             trajectory: true,
             figures: true,
             decimation: 1,
+            positions: true,
+            detail_agents: None,
         }
     }
 }

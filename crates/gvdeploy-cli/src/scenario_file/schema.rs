@@ -84,6 +84,8 @@ pub struct ControllerToml {
     pub v_max: Field<[f64; 2]>,
     pub objective_rate: Field<f64>,
     pub input_change: Field<f64>,
+    pub comm_range: Field<f64>,
+    pub h_max: Field<f64>,
     #[serde(rename = "L")]
     pub l: Field<[[f64; 2]; 2]>,
     pub gain_lambda: Field<f64>,
@@ -129,4 +131,6 @@ pub struct OutputToml {
     pub trajectory: Field<bool>,
     pub figures: Field<bool>,
     pub decimation: Field<i64>,
+    pub positions: Field<bool>,
+    pub detail_agents: Field<Vec<i64>>,
 }

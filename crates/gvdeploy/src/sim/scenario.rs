@@ -123,6 +123,35 @@ impl Scenario {
         }
     }
 
+    /// A large fleet for scale studies: `n` point-mass agents with the paper's tuning and
+    /// rectangles, no faults, in the square that holds a `⌈√n⌉`-column grid of `pitch` m with
+    /// half a pitch around it. With `jitter: Some(j)`, the agents start on that grid, each moved
+    /// by up to `j` m per axis (seeded); with `None`, from the random feasible start.
+    pub fn grid_fleet(n: usize, pitch: f64, jitter: Option<f64>, seed: u64) -> Self {
+        let mut s = Self::paper();
+        s.plant = PlantModel::PointMass;
+        s.faults.clear();
+        s.seed = seed;
+        let cols = (n as f64).sqrt().ceil().max(1.0) as usize;
+        let side = cols as f64 * pitch;
+        s.workspace = ConvexPolygon::box_unchecked(Vec2::zeros(), Vec2::repeat(side));
+        let half_extent = s.agents[0].half_extent;
+        let mut rng = super::rng::SplitMix64::new(seed ^ 0x9e37_79b9_7f4a_7c15);
+        s.agents = (0..n)
+            .map(|k| {
+                let initial = jitter.map(|j| {
+                    let cell = Vec2::new((k % cols) as f64 + 0.5, (k / cols) as f64 + 0.5);
+                    cell * pitch + Vec2::new(rng.range(-j, j), rng.range(-j, j))
+                });
+                AgentSpec {
+                    initial,
+                    half_extent,
+                }
+            })
+            .collect();
+        s
+    }
+
     /// Control steps after `t = 0` of a run: `duration / Ts`, rounded.
     pub fn steps(&self) -> usize {
         (self.duration / self.controller.ts()).round() as usize
