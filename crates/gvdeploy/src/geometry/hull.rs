@@ -62,13 +62,15 @@ pub(crate) fn clean_ring(ring: &mut Vec<Vec2>, tol: f64) {
             let prev = ring[(i + n - 1) % n];
             let cur = ring[i];
             let next = ring[(i + 1) % n];
-            let dup = (cur - prev).norm() <= tol;
+            // squared forms of |cur − prev| <= tol and |cross| / |base| <= tol: no square
+            // roots on the hot path (this runs after every clip of every cell)
+            let tol2 = tol * tol;
+            let dup = (cur - prev).norm_squared() <= tol2;
             let collinear = n >= 3 && {
                 let base = next - prev;
-                let len = base.norm();
-                len > tol
-                    && cross(base, cur - prev).abs() / len <= tol
-                    && (cur - prev).dot(&(next - cur)) >= 0.0
+                let len2 = base.norm_squared();
+                let c = cross(base, cur - prev);
+                len2 > tol2 && c * c <= tol2 * len2 && (cur - prev).dot(&(next - cur)) >= 0.0
             };
             if dup || collinear {
                 ring.remove(i);
