@@ -255,8 +255,10 @@ fn a_diverging_quadrotor_fleet_is_refused_before_flight() {
             err.contains(": controller.L: agent 1: the quadrotor cascade"),
             "{err}"
         );
+        // no observer gain alone passes: with L = 0.9 I the loop is stable, but the rectangle
+        // has no width on x for the lag (the lag check's own refusal, tested below)
         assert!(
-            err.contains("is unstable") && err.contains("I passes"),
+            err.contains("is unstable") && err.contains("no L = l I with l from 0.9 to 0.1 passes"),
             "{err}"
         );
         assert!(!out_dir.join("summary.json").exists());

@@ -163,8 +163,11 @@ pub(super) fn check_cascades(
                 l: Matrix2::identity() * l,
                 ..design.params.clone()
             };
-            TubeDesign::new(params)
-                .is_ok_and(|d| problem(scenario, agent, &report(&d, q, gains)).is_none())
+            // passing means every check, the lag's too
+            TubeDesign::new(params).is_ok_and(|d| {
+                let r = report(&d, q, gains);
+                problem(scenario, agent, &r).is_none() && lag_problem(scenario, &d, &r).is_none()
+            })
         });
         match &mut found {
             CascadeProblem::Unstable { passing_l: p, .. }
