@@ -63,14 +63,28 @@ impl MpcConfig {
     }
 }
 
-/// The QP data of (19), rebuilt each step in place.
+/// The QP data of (19) that an agent keeps: the constant Hessian and the linear term.
 #[derive(Debug, Clone)]
 struct QpBuffers {
     /// The constant Hessian, 2Np × 2Np row-major.
     h: Vec<f64>,
     f: Vec<f64>,
+    /// The rows of the last [`TubeMpc::build`] (empty unless it was called).
+    rows: Rows,
+}
+
+/// The constraint rows `G z <= b` of (19), rebuilt every solve.
+#[derive(Debug, Clone, Default)]
+struct Rows {
     g: Vec<f64>,
     b: Vec<f64>,
+}
+
+thread_local! {
+    /// The rows of the MPC being solved on this thread. They are rebuilt at every solve, so one
+    /// buffer per thread serves every agent: kept per agent, the dense `G` was most of an
+    /// agent's memory (8.5 of 18.5 KB, measured with massif at 1000 agents).
+    static ROWS: std::cell::RefCell<Rows> = std::cell::RefCell::new(Rows::default());
 }
 
 /// The MPC of one agent: the constant Hessian factored once, the constraint buffers reused. The
@@ -152,8 +166,7 @@ impl TubeMpc {
             qp: QpBuffers {
                 h,
                 f: vec![0.0; n],
-                g: Vec::new(),
-                b: Vec::new(),
+                rows: Rows::default(),
             },
             active_set,
             z: vec![0.0; n],
@@ -182,10 +195,13 @@ impl TubeMpc {
         x_set: &ConvexPolygon,
         terminal: &ConvexPolygon,
     ) -> Option<DenseQp<'_>> {
-        if !self.fill(x0, v_prev, x_obj, x_set, terminal) {
+        let mut rows = std::mem::take(&mut self.qp.rows);
+        let filled = self.fill(x0, v_prev, x_obj, x_set, terminal, &mut rows);
+        self.qp.rows = rows;
+        if !filled {
             return None;
         }
-        self.qp.problem(2 * self.np)
+        self.qp.problem(2 * self.np, &self.qp.rows)
     }
 
     /// Writes the QP data into the buffers; false when trivially infeasible.
@@ -196,6 +212,7 @@ impl TubeMpc {
         x_obj: Vec2,
         x_set: &ConvexPolygon,
         terminal: &ConvexPolygon,
+        rows: &mut Rows,
     ) -> bool {
         if !x_set.is_full_dimensional() || terminal.is_empty() || x_set.margin(x0) < -1e-9 {
             return false;
@@ -210,12 +227,12 @@ impl TubeMpc {
             qp.f[2 * i] = fi.x;
             qp.f[2 * i + 1] = fi.y;
         }
-        qp.g.clear();
-        qp.b.clear();
+        rows.g.clear();
+        rows.b.clear();
         // x̄(k+l) = x0 + Ts Σ_{i<l} v̄_i ∈ X (l = 1..Np−1) and ∈ X^λ (l = Np)
         for l in 1..=np {
             let set = if l < np { x_set } else { terminal };
-            let (g, b) = (&mut qp.g, &mut qp.b);
+            let (g, b) = (&mut rows.g, &mut rows.b);
             let mut push = |hp: HalfPlane| {
                 push_state_row(
                     g,
@@ -236,15 +253,15 @@ impl TubeMpc {
         }
         for l in 0..np {
             for hp in &self.input_set {
-                let start = qp.g.len();
-                qp.g.resize(start + n, 0.0);
-                qp.g[start + 2 * l] = hp.normal().x;
-                qp.g[start + 2 * l + 1] = hp.normal().y;
-                qp.b.push(hp.offset());
+                let start = rows.g.len();
+                rows.g.resize(start + n, 0.0);
+                rows.g[start + 2 * l] = hp.normal().x;
+                rows.g[start + 2 * l + 1] = hp.normal().y;
+                rows.b.push(hp.offset());
             }
         }
         if let Some(delta) = self.input_change {
-            push_change_rows(&mut qp.g, &mut qp.b, np, v_prev, delta);
+            push_change_rows(&mut rows.g, &mut rows.b, np, v_prev, delta);
         }
         true
     }
@@ -269,17 +286,19 @@ impl TubeMpc {
             status: QpStatus::NumericalError,
             iterations: 0,
         };
-        if !self.fill(x0, v_prev, x_obj, x_set, terminal) {
-            return infeasible;
-        }
-        let Some(qp) = self.qp.problem(2 * self.np) else {
-            return failed;
-        };
-        let result = match self.solver {
-            QpSolverKind::ActiveSet => self.active_set.solve(&qp, &mut self.z),
-            #[cfg(feature = "clarabel")]
-            QpSolverKind::Clarabel => crate::qp::solve_with_clarabel(&qp, &mut self.z),
-        };
+        let result = ROWS.with_borrow_mut(|rows| {
+            if !self.fill(x0, v_prev, x_obj, x_set, terminal, rows) {
+                return Ok(infeasible);
+            }
+            let Some(qp) = self.qp.problem(2 * self.np, rows) else {
+                return Ok(failed);
+            };
+            match self.solver {
+                QpSolverKind::ActiveSet => self.active_set.solve(&qp, &mut self.z),
+                #[cfg(feature = "clarabel")]
+                QpSolverKind::Clarabel => crate::qp::solve_with_clarabel(&qp, &mut self.z),
+            }
+        });
         // the buffers were sized from the same n: a dimension error cannot happen here
         let mut solution = result.unwrap_or(failed);
         if solution.status == QpStatus::Optimal {
@@ -301,8 +320,8 @@ impl TubeMpc {
 
 impl QpBuffers {
     /// The QP over the buffers, `n` variables.
-    fn problem(&self, n: usize) -> Option<DenseQp<'_>> {
-        DenseQp::new(n, self.b.len(), &self.h, &self.f, &self.g, &self.b).ok()
+    fn problem<'a>(&'a self, n: usize, rows: &'a Rows) -> Option<DenseQp<'a>> {
+        DenseQp::new(n, rows.b.len(), &self.h, &self.f, &rows.g, &rows.b).ok()
     }
 }
 
