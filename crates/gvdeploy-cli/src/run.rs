@@ -94,9 +94,11 @@ fn run_here(args: &RunArgs) -> Result<()> {
         file.output.decimation = d as usize;
     }
     let started = Instant::now();
+    check_memory(&file.scenario, &file.output)?;
     let plan = file.validate()?;
     let scenario = file.scenario.clone();
     let output = file.output.clone();
+    let detail = output.detail(scenario.agents.len());
     match (&scenario.plant, plan.inner_loops().cloned()) {
         (PlantModel::Quadrotor(q), Some(gains)) => {
             let log = if output.trajectory {
@@ -105,8 +107,13 @@ fn run_here(args: &RunArgs) -> Result<()> {
                 0
             };
             let q = q.clone();
+            // the 1 ms log of the detail agents only (a thousand samples a second each)
+            let mut next = 0;
             let sim = Simulation::from_plan(scenario, plan, |x| {
-                Quadrotor::with_gains(q.clone(), gains.clone(), x).log_every(log)
+                let logged = detail.binary_search(&next).is_ok();
+                next += 1;
+                let every = if logged { log } else { 0 };
+                Quadrotor::with_gains(q.clone(), gains.clone(), x).log_every(every)
             })
             .map_err(|e| file.explain(&e))?;
             execute(sim, &output, args, started)
@@ -243,7 +250,10 @@ fn execute<P: Logged>(
             fig4().finish_png(p)
         })?;
     }
-    let logs: Vec<_> = sim.plants().iter().filter_map(Logged::log).collect();
+    let logs: Vec<(usize, &[gvdeploy::plant::QuadrotorSample])> = (sim.plants().iter())
+        .enumerate()
+        .filter_map(|(i, p)| p.log().filter(|l| !l.is_empty()).map(|l| (i, l)))
+        .collect();
     if output.trajectory && !logs.is_empty() {
         write_trajectory(&mut staging, &logs)?;
     }
@@ -265,6 +275,49 @@ fn execute<P: Logged>(
     }
 }
 
+/// Bytes a simulated agent takes, with margin: the scaling benchmark measured a peak of
+/// 991 MiB for 100,000 point-mass agents (10.4 KB each; docs/benchmarks.md).
+const BYTES_PER_AGENT: f64 = 12.0 * 1024.0;
+/// Bytes of one agent's full record of one step kept for the figures (cell, plan and the rest).
+const BYTES_PER_RECORD: f64 = 512.0;
+
+/// Refuses a run whose memory estimate exceeds what the machine has available (Linux's
+/// `MemAvailable`; no check where it cannot be read): before any work, with the figures.
+fn check_memory(sc: &gvdeploy::sim::Scenario, output: &scenario_file::OutputSpec) -> Result<()> {
+    let n = sc.agents.len();
+    // before validation: a value it will refuse makes no estimate
+    let steps = (sc.duration / sc.controller.ts()).round() + 1.0;
+    let detail = output.detail(n).len() as f64;
+    let mut need = n as f64 * BYTES_PER_AGENT + (detail + 2.0) * steps * BYTES_PER_RECORD;
+    if let PlantModel::Quadrotor(q) = &sc.plant {
+        if output.trajectory {
+            let samples = sc.duration / q.inner_dt / output.decimation as f64;
+            let sample = std::mem::size_of::<gvdeploy::plant::QuadrotorSample>() as f64;
+            need += detail * samples * sample;
+        }
+    }
+    let Some(available) = available_bytes().filter(|_| need.is_finite()) else {
+        return Ok(());
+    };
+    if need > available {
+        let gib = |b: f64| b / (1u64 << 30) as f64;
+        bail!(
+            "{n} agents over {steps} steps need about {:.1} GiB, and {:.1} GiB are available; use fewer agents, fewer detail_agents, a shorter duration or a larger decimation",
+            gib(need),
+            gib(available)
+        );
+    }
+    Ok(())
+}
+
+/// `MemAvailable` of `/proc/meminfo`, in bytes.
+fn available_bytes() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
 /// One row per agent: `t, agent (1-based), real, nominal`.
 fn write_positions(w: &mut impl Write, rec: &StepRecord) -> std::io::Result<()> {
     for a in &rec.agents {
@@ -276,7 +329,7 @@ fn write_positions(w: &mut impl Write, rec: &StepRecord) -> std::io::Result<()> 
 
 fn write_trajectory(
     staging: &mut Staging,
-    logs: &[&[gvdeploy::plant::QuadrotorSample]],
+    logs: &[(usize, &[gvdeploy::plant::QuadrotorSample])],
 ) -> Result<()> {
     let path = staging.path("trajectory.csv");
     let file =
@@ -286,9 +339,9 @@ fn write_trajectory(
         w,
         "t,agent,x,y,z,phi,theta,psi,vx,vy,vz,wx,wy,wz,u1,u2,u3,u4"
     )?;
-    let n = logs.iter().map(|l| l.len()).min().unwrap_or(0);
+    let n = logs.iter().map(|(_, l)| l.len()).min().unwrap_or(0);
     for k in 0..n {
-        for (i, log) in logs.iter().enumerate() {
+        for (i, log) in logs {
             let s = &log[k];
             write!(w, "{:.3},{}", s.t, i + 1)?;
             for v in s.state.iter().chain(s.duty.iter()) {

@@ -65,5 +65,34 @@ fn bench_cells(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_cells);
+/// The spatial index of the broadcasts, rebuilt every step: a counting sort into a uniform grid
+/// of the fleet's spacing, for 10,000 and 100,000 centres on a jittered 3 m grid.
+fn bench_grid(c: &mut Criterion) {
+    use gvdeploy::voronoi::PointGrid;
+    for n in [10_000usize, 100_000] {
+        let cols = (n as f64).sqrt().ceil() as usize;
+        let mut seed = 7u64;
+        let mut jitter = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.6
+        };
+        let points: Vec<Vec2> = (0..n)
+            .map(|k| {
+                Vec2::new(
+                    (k % cols) as f64 * 3.0 + jitter(),
+                    (k / cols) as f64 * 3.0 + jitter(),
+                )
+            })
+            .collect();
+        let mut grid = PointGrid::new();
+        grid.rebuild(&points, 3.0);
+        c.bench_function(&format!("point_grid/rebuild/{n}"), |b| {
+            b.iter(|| grid.rebuild(std::hint::black_box(&points), 3.0))
+        });
+    }
+}
+
+criterion_group!(benches, bench_cells, bench_grid);
 criterion_main!(benches);
