@@ -232,6 +232,13 @@ impl TubeDesign {
         Self::new(DesignParams::paper())
     }
 
+    /// The per-axis bound on the nominal inputs, `max |v̄|` over `U ⊖ K S` (m/s): how fast the
+    /// nominal can move, which a late broadcast is grown by ([`Heard`](crate::voronoi::Heard)).
+    pub fn nominal_speed_bound(&self) -> Vec2 {
+        let v = self.u_tightened.vertices().iter();
+        v.fold(Vec2::zeros(), |m, p| m.sup(&p.abs()))
+    }
+
     /// The state set and terminal set of (19) for a cell and an objective point, (21).
     pub fn tightened_sets(
         &self,

@@ -5,7 +5,8 @@
 //! * [`exact_boundary`] — the exact boundary of `H_αβ` as straight and parabolic pieces;
 //! * [`guaranteed_cell`] — the safe inner polygonal approximation of `V^g_α` (6);
 //! * [`CellBuilder::local_cell_into`] — the same from the agent's [`Neighbourhood`] only: far
-//!   agents pruned exactly through a [`PointGrid`], optionally a limited communication range.
+//!   agents pruned exactly through a [`PointGrid`], optionally a limited communication range;
+//! * [`Heard`] — a broadcast received late or not at all, grown to stay safe.
 //!
 //! ```
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
@@ -26,6 +27,7 @@ mod boundary;
 mod cell;
 mod frame;
 mod grid;
+mod heard;
 mod local;
 mod rect;
 
@@ -34,5 +36,6 @@ pub use cell::{
     guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder, MIN_RELATIVE_TOLERANCE,
 };
 pub use grid::{closest_pair_distance, PointGrid};
+pub use heard::Heard;
 pub use local::Neighbourhood;
 pub use rect::UncertainRect;
