@@ -6,7 +6,8 @@
 //! * [`guaranteed_cell`] — the safe inner polygonal approximation of `V^g_α` (6);
 //! * [`CellBuilder::local_cell_into`] — the same from the agent's [`Neighbourhood`] only: far
 //!   agents pruned exactly through a [`PointGrid`], optionally a limited communication range;
-//! * [`Heard`] — a broadcast received late or not at all, grown to stay safe.
+//! * [`Heard`] — a broadcast received late or not at all, grown to stay safe; [`WireBroadcast`]
+//!   its bytes (`docs/protocol.md`).
 //!
 //! ```
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
@@ -30,6 +31,7 @@ mod grid;
 mod heard;
 mod local;
 mod rect;
+mod wire;
 
 pub use boundary::{exact_boundary, BoundaryPiece, Directrix};
 pub use cell::{
@@ -39,3 +41,4 @@ pub use grid::{closest_pair_distance, PointGrid};
 pub use heard::Heard;
 pub use local::Neighbourhood;
 pub use rect::UncertainRect;
+pub use wire::{WireBroadcast, WireError, MAGIC, WIRE_LEN};

@@ -1,0 +1,223 @@
+//! The broadcast payload of `docs/protocol.md`, version 1: 104 little-endian bytes, decoded
+//! without allocation and never trusted — another version, another fleet, an unknown sender,
+//! a non-finite or negative field is a [`WireError`], not a broadcast.
+
+use super::{Heard, UncertainRect};
+use crate::geometry::{Vec2, MAX_COORDINATE};
+
+/// The protocol's magic and version.
+pub const MAGIC: [u8; 4] = *b"GVD1";
+
+/// Bytes of an encoded broadcast.
+pub const WIRE_LEN: usize = 104;
+
+/// A broadcast as sent on the wire (see `docs/protocol.md`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WireBroadcast {
+    /// The fleet's id.
+    pub fleet: u64,
+    /// The sender (0-based).
+    pub id: u32,
+    /// The control step of the broadcast.
+    pub step: u64,
+    /// The sender's wall clock at sending (ns), for latency figures only.
+    pub sent_ns: u64,
+    /// `x̄_id(step)`.
+    pub nominal: Vec2,
+    /// `R0_id`.
+    pub half_extent: Vec2,
+    /// The per-axis bound of the sender's `U ⊖ K S`.
+    pub speed: Vec2,
+    /// The half-extents of the box bounding the sender's `S̃ ⊕ S`.
+    pub tube: Vec2,
+    /// The sender's declared bound on half-diagonals.
+    pub h_bound: f64,
+}
+
+/// Why bytes are not a broadcast of this fleet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WireError {
+    /// Not 104 bytes.
+    #[error("a broadcast has {WIRE_LEN} bytes, this message {len}")]
+    Length {
+        /// The message's length.
+        len: usize,
+    },
+    /// Another protocol or version.
+    #[error("not a gvdeploy broadcast of version 1")]
+    Version,
+    /// Another fleet's.
+    #[error("a broadcast of another fleet")]
+    OtherFleet,
+    /// A sender outside the fleet.
+    #[error("sender {id} is not in a fleet of {agents}")]
+    UnknownSender {
+        /// The sender.
+        id: u32,
+        /// The fleet's size.
+        agents: u32,
+    },
+    /// A non-finite, out-of-range or negative number.
+    #[error("a field is not finite, beyond 1e9 or negative where it may not be")]
+    BadNumber,
+}
+
+impl WireBroadcast {
+    /// The 104 bytes.
+    pub fn encode(&self) -> [u8; WIRE_LEN] {
+        let mut out = [0u8; WIRE_LEN];
+        let mut at = 0;
+        let mut put = |bytes: &[u8]| {
+            out[at..at + bytes.len()].copy_from_slice(bytes);
+            at += bytes.len();
+        };
+        put(&MAGIC);
+        put(&self.fleet.to_le_bytes());
+        put(&self.id.to_le_bytes());
+        put(&self.step.to_le_bytes());
+        put(&self.sent_ns.to_le_bytes());
+        for v in [self.nominal, self.half_extent, self.speed, self.tube] {
+            put(&v.x.to_le_bytes());
+            put(&v.y.to_le_bytes());
+        }
+        put(&self.h_bound.to_le_bytes());
+        out
+    }
+
+    /// Decodes and checks a message for fleet `fleet` of `agents` agents.
+    pub fn decode(bytes: &[u8], fleet: u64, agents: u32) -> Result<Self, WireError> {
+        let len = bytes.len();
+        if len != WIRE_LEN {
+            return Err(WireError::Length { len });
+        }
+        if bytes[..4] != MAGIC {
+            return Err(WireError::Version);
+        }
+        let u64_at = |i: usize| {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(&bytes[i..i + 8]);
+            u64::from_le_bytes(b)
+        };
+        let f64_at = |i: usize| f64::from_bits(u64_at(i));
+        let vec_at = |i: usize| Vec2::new(f64_at(i), f64_at(i + 8));
+        let mut id = [0u8; 4];
+        id.copy_from_slice(&bytes[12..16]);
+        let msg = Self {
+            fleet: u64_at(4),
+            id: u32::from_le_bytes(id),
+            step: u64_at(16),
+            sent_ns: u64_at(24),
+            nominal: vec_at(32),
+            half_extent: vec_at(48),
+            speed: vec_at(64),
+            tube: vec_at(80),
+            h_bound: f64_at(96),
+        };
+        if msg.fleet != fleet {
+            return Err(WireError::OtherFleet);
+        }
+        if msg.id >= agents {
+            return Err(WireError::UnknownSender { id: msg.id, agents });
+        }
+        let ok = |v: f64, signed: bool| {
+            v.is_finite() && v.abs() <= MAX_COORDINATE && (signed || v >= 0.0)
+        };
+        let vectors = [
+            (msg.nominal, true),
+            (msg.half_extent, false),
+            (msg.speed, false),
+            (msg.tube, false),
+        ];
+        let numbers_ok =
+            vectors.iter().all(|&(v, s)| ok(v.x, s) && ok(v.y, s)) && ok(msg.h_bound, false);
+        if !numbers_ok {
+            return Err(WireError::BadNumber);
+        }
+        Ok(msg)
+    }
+
+    /// The broadcast as heard, for [`Heard::at_step`].
+    pub fn heard(&self) -> Heard {
+        Heard {
+            step: self.step,
+            rect: UncertainRect::new_unchecked(self.nominal, self.half_extent),
+            speed: self.speed,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> WireBroadcast {
+        WireBroadcast {
+            fleet: 0xfeed,
+            id: 3,
+            step: 65,
+            sent_ns: 1_700_000_000_123_456_789,
+            nominal: Vec2::new(-2.607_669_064_677_837, 0.1 + 0.2),
+            half_extent: Vec2::new(0.2, 0.0),
+            speed: Vec2::new(3.0, 3.0),
+            tube: Vec2::new(0.6272, 0.6272),
+            h_bound: 0.282_842_712_474_619,
+        }
+    }
+
+    #[test]
+    fn a_broadcast_survives_the_wire_to_the_last_bit() {
+        let m = sample();
+        let bytes = m.encode();
+        assert_eq!(WireBroadcast::decode(&bytes, 0xfeed, 4), Ok(m));
+        assert_eq!(m.heard().rect.center(), m.nominal);
+    }
+
+    #[test]
+    fn foreign_and_broken_messages_are_refused_never_trusted() {
+        let bytes = sample().encode();
+        assert_eq!(
+            WireBroadcast::decode(&bytes, 0xbeef, 4),
+            Err(WireError::OtherFleet)
+        );
+        assert!(matches!(
+            WireBroadcast::decode(&bytes, 0xfeed, 3),
+            Err(WireError::UnknownSender { id: 3, .. })
+        ));
+        assert_eq!(
+            WireBroadcast::decode(&bytes[..50], 0xfeed, 4),
+            Err(WireError::Length { len: 50 })
+        );
+        let mut v2 = bytes;
+        v2[3] = b'2';
+        assert_eq!(
+            WireBroadcast::decode(&v2, 0xfeed, 4),
+            Err(WireError::Version)
+        );
+        let mut neg = sample();
+        neg.half_extent.x = -0.1;
+        assert_eq!(
+            WireBroadcast::decode(&neg.encode(), 0xfeed, 4),
+            Err(WireError::BadNumber)
+        );
+        let mut nan = sample();
+        nan.nominal.y = f64::NAN;
+        assert_eq!(
+            WireBroadcast::decode(&nan.encode(), 0xfeed, 4),
+            Err(WireError::BadNumber)
+        );
+        // every single-byte corruption decodes or is refused, never panics
+        let mut seed = 99u64;
+        for _ in 0..20_000 {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let mut b = bytes;
+            let at = (seed >> 33) as usize % WIRE_LEN;
+            b[at] ^= (seed >> 7) as u8 | 1;
+            if let Ok(m) = WireBroadcast::decode(&b, 0xfeed, 4) {
+                assert!(m.half_extent.x >= 0.0 && m.nominal.x.is_finite());
+            }
+        }
+    }
+}
