@@ -21,6 +21,7 @@
 //! ```
 
 mod cascade_check;
+mod channel;
 mod error;
 mod monitor;
 mod param;
@@ -31,6 +32,7 @@ mod sensor;
 mod start;
 mod validate;
 
+pub use channel::LossyChannel;
 pub use error::{CascadeProblem, Invalid, ScenarioError, INITIAL_HINT, NO_RANDOM_START};
 pub use monitor::{SafetyMonitor, Violation, ViolationKind};
 pub use param::{Allowed, Param, QuadrotorParam};
@@ -137,6 +139,9 @@ pub struct StepRecord {
     pub agents: Vec<AgentRecord>,
 }
 
+/// The most agents a [`LossyChannel`] run takes (its views are all pairs).
+pub const MAX_CHANNEL_AGENTS: usize = 1000;
+
 /// A running simulation over plants of type `P`. The agents step in parallel (on rayon's
 /// current thread pool), each from the broadcasts of its neighbourhood only
 /// ([`Agent::step_local`]); every agent's step depends only on the broadcasts, so a run is
@@ -158,6 +163,10 @@ pub struct Simulation<P: Plant> {
     h_max: f64,
     real: Vec<Vec2>,
     record: StepRecord,
+    /// A lossy channel between the agents, if one is set.
+    channel: Option<LossyChannel>,
+    views: Vec<Vec<Broadcast>>,
+    speeds: Vec<Vec2>,
 }
 
 impl<P: Plant> Simulation<P> {
@@ -214,8 +223,31 @@ impl<P: Plant> Simulation<P> {
             broadcasts: Vec::with_capacity(n),
             real: Vec::with_capacity(n),
             record,
+            channel: None,
+            views: Vec::new(),
+            speeds: Vec::new(),
             scenario,
         })
+    }
+
+    /// The same run over a [`LossyChannel`]: every agent uses the last broadcasts it heard,
+    /// grown (for fleets of up to [`MAX_CHANNEL_AGENTS`] agents: each agent keeps a view of
+    /// every other). `None` when the fleet is larger or has a communication range.
+    pub fn with_channel(mut self, channel: LossyChannel) -> Option<Self> {
+        // a limited range is the transport's to model (who hears whom), not this channel's
+        if self.agents.len() > MAX_CHANNEL_AGENTS || self.scenario.controller.comm_range.is_some() {
+            return None;
+        }
+        self.speeds = (self.agents.iter())
+            .map(|a| a.design().nominal_speed_bound())
+            .collect();
+        self.channel = Some(channel);
+        Some(self)
+    }
+
+    /// The lossy channel, if the run has one.
+    pub fn channel(&self) -> Option<&LossyChannel> {
+        self.channel.as_ref()
     }
 
     /// Control steps of a full run: `t = 0, Ts, …, duration` (the last one closes the run).
@@ -247,15 +279,35 @@ impl<P: Plant> Simulation<P> {
         };
         self.record.t = t;
         let sensors = &self.sensors;
-        (self.agents.par_iter_mut())
-            .zip(self.plants.par_iter())
-            .zip(self.record.agents.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, ((agent, plant), rec))| {
-                let real = plant.position();
-                let measured = sensors[i].measure(real, t);
-                rec.update(real, measured, &agent.step_local(measured, i, &hood));
-            });
+        if let Some(channel) = self.channel.as_mut() {
+            // every agent from its own, stale view (all pairs: the channel is for small fleets)
+            let k = self.k as u64;
+            channel.deliver(k, &self.broadcasts, &self.speeds);
+            self.views.resize_with(self.agents.len(), Vec::new);
+            for (i, view) in self.views.iter_mut().enumerate() {
+                channel.view_into(i, k, ts, view);
+            }
+            let views = &self.views;
+            (self.agents.par_iter_mut())
+                .zip(self.plants.par_iter())
+                .zip(self.record.agents.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, ((agent, plant), rec))| {
+                    let real = plant.position();
+                    let measured = sensors[i].measure(real, t);
+                    rec.update(real, measured, &agent.step(measured, &views[i]));
+                });
+        } else {
+            (self.agents.par_iter_mut())
+                .zip(self.plants.par_iter())
+                .zip(self.record.agents.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, ((agent, plant), rec))| {
+                    let real = plant.position();
+                    let measured = sensors[i].measure(real, t);
+                    rec.update(real, measured, &agent.step_local(measured, i, &hood));
+                });
+        }
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
         self.monitor.observe(
