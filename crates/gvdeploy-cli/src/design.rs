@@ -79,7 +79,7 @@ pub fn run(args: &DesignArgs) -> Result<()> {
     let design = match &args.scenario {
         None => TubeDesign::paper()?,
         Some(path) => {
-            let file = crate::scenario_file::load(path)?;
+            let file = gvdeploy_scenario::load(path)?;
             let sc = &file.scenario;
             let n = sc.agents.len();
             if args.agent < 1 || args.agent > n {

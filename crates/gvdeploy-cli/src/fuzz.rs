@@ -366,7 +366,7 @@ fn fuzz_the_scenario_parser_and_validator() {
             }
         },
         |text| {
-            crate::scenario_file::parse(text, "fuzz.toml")
+            gvdeploy_scenario::parse(text, "fuzz.toml")
                 .and_then(|file| file.validate().map(|_| ()))
                 .is_ok()
         },

@@ -12,10 +12,8 @@ mod outputs;
 mod plot;
 mod run;
 mod scenario_cmd;
-mod scenario_file;
 mod summary;
 mod sweep;
-mod text;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -72,7 +70,10 @@ fn main() -> ExitCode {
             // one line: the context chain joined
             let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
             let line = msg.join(": ").replace('\n', " ");
-            eprintln!("gvdeploy: error: {}", text::printable(&line));
+            eprintln!(
+                "gvdeploy: error: {}",
+                gvdeploy_scenario::text::printable(&line)
+            );
             let unsafe_run = e.downcast_ref::<summary::UnsafeRun>().is_some();
             ExitCode::from(if unsafe_run {
                 summary::UNSAFE_EXIT_CODE
@@ -93,5 +94,8 @@ fn argument_error(e: &clap::Error) -> String {
         .find(|l| !l.is_empty())
         .unwrap_or("invalid arguments");
     let first = first.strip_prefix("error: ").unwrap_or(first);
-    format!("{}; see gvdeploy --help", text::printable(first))
+    format!(
+        "{}; see gvdeploy --help",
+        gvdeploy_scenario::text::printable(first)
+    )
 }

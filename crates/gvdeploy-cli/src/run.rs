@@ -3,11 +3,11 @@
 use crate::figures;
 use crate::files::print_stdout;
 use crate::outputs::{step_line, Staging};
-use crate::scenario_file::{self, OutputSpec, ScenarioFile};
 use crate::summary::Summary;
 use anyhow::{bail, Context, Result};
 use gvdeploy::plant::{Plant, PointMass, Quadrotor};
 use gvdeploy::sim::{PlantModel, Simulation, StepRecord};
+use gvdeploy_scenario::{self as scenario_file, OutputSpec, ScenarioFile};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
@@ -66,7 +66,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
 
 fn run_here(args: &RunArgs) -> Result<()> {
     let mut file = match &args.scenario {
-        Some(path) => scenario_file::load(path)?,
+        Some(path) => gvdeploy_scenario::load(path)?,
         None => ScenarioFile::paper(),
     };
     let scenario = &mut file.scenario;

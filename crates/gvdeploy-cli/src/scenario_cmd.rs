@@ -1,9 +1,9 @@
 //! `gvdeploy validate` and `gvdeploy init`.
 
 use crate::files::{print_stdout, write_atomic};
-use crate::scenario_file::load;
 use anyhow::{bail, Result};
 use gvdeploy::sim::PlantModel;
+use gvdeploy_scenario::load;
 use std::path::PathBuf;
 
 /// The paper's scenario as a commented file (the same as `examples/paper.toml`).

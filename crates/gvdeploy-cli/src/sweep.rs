@@ -7,12 +7,12 @@
 use crate::files::print_stdout;
 use crate::outputs::Staging;
 use crate::plot;
-use crate::scenario_file::{self, ScenarioFile};
 use crate::summary::UnsafeRun;
 use anyhow::{Context, Result};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{Plant, PointMass, Quadrotor};
 use gvdeploy::sim::{FaultKind, PlantModel, Scenario, Simulation, SplitMix64};
+use gvdeploy_scenario::ScenarioFile;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -220,7 +220,7 @@ struct SweepSummary {
 }
 
 pub fn run(args: &SweepArgs) -> Result<()> {
-    let file = scenario_file::load(&args.scenario)?;
+    let file = gvdeploy_scenario::load(&args.scenario)?;
     // the scenario itself must be valid; each run's draw is validated again
     file.validate()?;
     let started = Instant::now();

@@ -4,7 +4,7 @@
 use super::*;
 use gvdeploy::sim::{FaultKind, Param, PlantModel};
 
-const PAPER: &str = include_str!("../../../../examples/paper.toml");
+const PAPER: &str = include_str!("../../../examples/paper.toml");
 
 #[test]
 fn the_papers_file_is_the_papers_scenario() {

@@ -1,4 +1,7 @@
-//! The TOML scenario format: every number the paper fixes is a field, with the paper's value as
+//! # gvdeploy-scenario
+//!
+//! The TOML scenario format of `gvdeploy`, as a library for every front end (the command line,
+//! and the agent processes and Python package to come): every number the paper fixes is a field, with the paper's value as
 //! default, so a file holds only what differs. The file is read into the library's
 //! [`Scenario`]; the library validates it, and its typed errors are shown with the file, the key
 //! and its line.
@@ -9,6 +12,7 @@ mod keys;
 mod schema;
 #[cfg(test)]
 mod tests;
+pub mod text;
 
 use crate::text::printable;
 use anyhow::{anyhow, Result};
