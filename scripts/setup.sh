@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs the system packages gvdeploy needs on a fresh Debian machine (idempotent):
-# OpenBLAS/LAPACK for Clarabel's semidefinite cones, fontconfig/freetype and a font for figures.
+# OpenBLAS/LAPACK for Clarabel's semidefinite cones, fontconfig/freetype and a font for figures,
+# iproute2 and util-linux for the transport tests' private network namespace (ip, unshare).
 set -euo pipefail
-pkgs=(libopenblas-dev libgfortran-12-dev libfontconfig1-dev libfreetype-dev fonts-dejavu-core pkg-config)
+pkgs=(libopenblas-dev libgfortran-12-dev libfontconfig1-dev libfreetype-dev fonts-dejavu-core pkg-config iproute2 util-linux)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -1,0 +1,104 @@
+//! The bus on loopback: four agents' sessions (one listening on a port the system chose, the
+//! others connecting to it) exchange 30 lockstep steps of broadcasts; every one arrives equal
+//! to the bit; a foreign fleet's and a broken message are ignored and counted; the sessions'
+//! configuration has multicast scouting off and loopback-only endpoints. CI runs it inside a
+//! private network namespace that has only the loopback interface (`.ci/run`).
+
+use gvdeploy::geometry::Vec2;
+use gvdeploy::voronoi::WireBroadcast;
+use gvdeploy_zenoh::{free_loopback_port, session_config, BroadcastBus};
+use std::time::Duration;
+
+fn broadcast(fleet: u64, id: u32, step: u64) -> WireBroadcast {
+    WireBroadcast {
+        fleet,
+        id,
+        step,
+        sent_ns: 0,
+        nominal: Vec2::new(id as f64 + step as f64 * 0.1, 1.0 / (1.0 + step as f64)),
+        half_extent: Vec2::new(0.2, 0.2),
+        speed: Vec2::new(3.0, 3.0),
+        tube: Vec2::new(0.6272, 0.6272),
+        h_bound: 0.2829,
+    }
+}
+
+#[test]
+fn four_agents_exchange_lockstep_broadcasts_to_the_last_bit() {
+    let fleet = 0x5eed_0001;
+    let port = free_loopback_port().unwrap();
+    let hub = format!("tcp/127.0.0.1:{port}");
+    let config = |i: u32| {
+        let (listen, connect) = if i == 0 {
+            (vec![hub.clone()], vec![])
+        } else {
+            (
+                vec![format!("tcp/127.0.0.1:{}", free_loopback_port().unwrap())],
+                vec![hub.clone()],
+            )
+        };
+        let c = session_config(&listen, &connect).unwrap();
+        // hygiene, read back from the configuration itself
+        assert_eq!(c.get_json("scouting/multicast/enabled").unwrap(), "false");
+        let endpoints = c.get_json("listen/endpoints").unwrap();
+        assert!(
+            endpoints.contains("127.0.0.1") && !endpoints.contains("[::]"),
+            "{endpoints}"
+        );
+        c
+    };
+    let buses: Vec<BroadcastBus> = (0..4)
+        .map(|i| BroadcastBus::open(config(i), fleet, i, 4).unwrap())
+        .collect();
+    // let the peers meet: publish step 0 until everyone has heard everyone
+    let senders: Vec<u32> = (0..4).collect();
+    let mut met = false;
+    for _ in 0..100 {
+        for (i, b) in buses.iter().enumerate() {
+            b.publish(&broadcast(fleet, i as u32, 0)).unwrap();
+        }
+        met = buses.iter().all(|b| {
+            b.wait_for_step(0, &senders, Duration::from_millis(50))
+                .iter()
+                .all(|m| m.is_some())
+        });
+        if met {
+            break;
+        }
+    }
+    assert!(met, "the sessions did not meet");
+    for k in 1..30u64 {
+        for (i, b) in buses.iter().enumerate() {
+            b.publish(&broadcast(fleet, i as u32, k)).unwrap();
+        }
+        for b in &buses {
+            let heard = b.wait_for_step(k, &senders, Duration::from_secs(5));
+            for (j, m) in heard.iter().enumerate() {
+                assert_eq!(
+                    *m,
+                    Some(broadcast(fleet, j as u32, k)),
+                    "step {k}, sender {j}"
+                );
+            }
+        }
+    }
+    // on this fleet's key: a message of another fleet, and bytes that are no broadcast
+    use zenoh::Wait;
+    let key = format!("gvdeploy/{fleet:016x}/broadcast/3");
+    let mut foreign = broadcast(fleet, 3, 99);
+    foreign.fleet = 0xbad;
+    let before = buses[0].ignored();
+    for _ in 0..50 {
+        let s = buses[3].session();
+        s.put(&key, foreign.encode().to_vec()).wait().unwrap();
+        s.put(&key, b"not a broadcast".to_vec()).wait().unwrap();
+        std::thread::sleep(Duration::from_millis(20));
+        if buses[0].ignored() >= before + 2 {
+            break;
+        }
+    }
+    assert!(buses[0].ignored() >= before + 2, "{}", buses[0].ignored());
+    // and never used: sender 3 is still at its step 29
+    let heard = buses[0].wait_for_step(29, &senders, Duration::from_millis(10));
+    assert_eq!(heard[3], Some(broadcast(fleet, 3, 29)));
+}
