@@ -14,6 +14,7 @@
 //! port the operating system chose.
 
 use gvdeploy::voronoi::WireBroadcast;
+use std::collections::VecDeque;
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
@@ -65,11 +66,14 @@ pub fn session_config(listen: &[String], connect: &[String]) -> Result<zenoh::Co
     Ok(c)
 }
 
+/// Broadcasts kept per sender: a neighbour runs at most one step ahead in lockstep.
+const HISTORY: usize = 8;
+
 /// What the subscription has heard.
 #[derive(Debug, Default)]
 struct Heard {
-    /// The latest broadcast of each sender (by step).
-    latest: Vec<Option<WireBroadcast>>,
+    /// The last [`HISTORY`] broadcasts of each sender, by step.
+    history: Vec<VecDeque<WireBroadcast>>,
     /// Messages dropped, by reason.
     ignored: u64,
 }
@@ -92,7 +96,7 @@ impl BroadcastBus {
         let publisher = session.declare_publisher(key).wait().map_err(zenoh_err)?;
         let heard = Arc::new((
             Mutex::new(Heard {
-                latest: vec![None; agents as usize],
+                history: vec![VecDeque::new(); agents as usize],
                 ignored: 0,
             }),
             Condvar::new(),
@@ -108,9 +112,13 @@ impl BroadcastBus {
                 let Ok(mut h) = lock.lock() else { return };
                 match decoded {
                     Ok(m) => {
-                        let slot = &mut h.latest[m.id as usize];
-                        if slot.is_none_or(|old| old.step < m.step) {
-                            *slot = Some(m);
+                        let kept = &mut h.history[m.id as usize];
+                        if !kept.iter().any(|old| old.step == m.step) {
+                            let at = kept.iter().position(|old| old.step > m.step);
+                            kept.insert(at.unwrap_or(kept.len()), m);
+                            if kept.len() > HISTORY {
+                                kept.pop_front();
+                            }
                         }
                         ready.notify_all();
                     }
@@ -138,8 +146,8 @@ impl BroadcastBus {
     }
 
     /// Lockstep: waits until every sender in `senders` has been heard at step `k` or later, or
-    /// until `deadline`; returns the latest broadcast heard of every agent (`None`: never
-    /// heard).
+    /// until `deadline`; returns for every agent its step-`k` broadcast if it was heard, else
+    /// the latest one (`None`: never heard).
     pub fn wait_for_step(
         &self,
         k: u64,
@@ -153,13 +161,16 @@ impl BroadcastBus {
         };
         loop {
             let done = senders.iter().all(|&s| {
-                h.latest
-                    .get(s as usize)
-                    .is_some_and(|m| m.is_some_and(|m| m.step >= k))
+                (h.history.get(s as usize))
+                    .and_then(|kept| kept.back())
+                    .is_some_and(|m| m.step >= k)
             });
             let now = Instant::now();
             if done || now >= until {
-                return h.latest.clone();
+                let at_k = |kept: &VecDeque<WireBroadcast>| {
+                    kept.iter().find(|m| m.step == k).or(kept.back()).copied()
+                };
+                return h.history.iter().map(at_k).collect();
             }
             match ready.wait_timeout(h, until - now) {
                 Ok((guard, _)) => h = guard,

@@ -48,8 +48,9 @@ use crate::voronoi::{closest_pair_distance, Neighbourhood, PointGrid};
 use rayon::prelude::*;
 
 /// The mean spacing of `n` agents in `workspace`: `sqrt(area / n)`, the side of the grid's
-/// cells (about one agent per cell).
-pub(crate) fn mean_spacing(workspace: &ConvexPolygon, n: usize) -> f64 {
+/// cells (about one agent per cell). A front end that steps one agent alone (a process of its
+/// own) builds its grid with it, so that its cell is the in-process one to the bit.
+pub fn mean_spacing(workspace: &ConvexPolygon, n: usize) -> f64 {
     (workspace.area() / n.max(1) as f64).sqrt()
 }
 use crate::plant::Plant;
@@ -191,16 +192,9 @@ impl<P: Plant> Simulation<P> {
         if agents != planned {
             return Err(ScenarioError::PlanMismatch { agents, planned });
         }
-        let mut config = scenario.controller.agent.clone();
-        config.mpc.input_change = plan.input_change;
-        let mut agents = Vec::with_capacity(plan.initial.len());
-        for (i, (&x0, d)) in plan.initial.iter().zip(&plan.designs).enumerate() {
-            // the estimate and nominal start at the first measurement
-            let y0 = plan.sensors[i].measure(x0, 0.0);
-            let agent = Agent::new(i, d.clone(), config.clone(), scenario.workspace.clone(), y0)
-                .map_err(|source| ScenarioError::Agent { agent: i, source })?;
-            agents.push(agent);
-        }
+        let agents = (0..planned)
+            .map(|i| plan.agent(&scenario, i))
+            .collect::<Result<Vec<_>, _>>()?;
         // the first measurement is taken again in step 0 (same bias; noise redrawn)
         let plants = plan.initial.iter().copied().map(make_plant).collect();
         let n = agents.len();

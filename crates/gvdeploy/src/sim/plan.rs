@@ -38,6 +38,36 @@ impl FleetPlan {
         out
     }
 
+    /// Agent `i` of `scenario` (the scenario this plan was validated for), as the simulation
+    /// builds it: its design, the validated input-change limit, the estimate and nominal at its
+    /// first measurement. A front end that runs one agent per process builds it the same way.
+    pub fn agent(
+        &self,
+        scenario: &super::Scenario,
+        i: usize,
+    ) -> Result<crate::agent::Agent, super::ScenarioError> {
+        let (Some(&x0), Some(design), Some(sensor)) = (
+            self.initial.get(i),
+            self.designs.get(i),
+            self.sensors.get(i),
+        ) else {
+            let (agents, planned) = (i + 1, self.initial.len());
+            return Err(super::ScenarioError::PlanMismatch { agents, planned });
+        };
+        let mut config = scenario.controller.agent.clone();
+        config.mpc.input_change = self.input_change;
+        // the estimate and nominal start at the first measurement
+        let y0 = sensor.measure(x0, 0.0);
+        let workspace = scenario.workspace.clone();
+        crate::agent::Agent::new(i, design.clone(), config, workspace, y0)
+            .map_err(|source| super::ScenarioError::Agent { agent: i, source })
+    }
+
+    /// The fleet-wide bound on half-diagonals the cells use (declared, or the largest).
+    pub fn h_max(&self) -> f64 {
+        self.h_max
+    }
+
     /// The agents' initial real positions (given or drawn), feasible for (19).
     pub fn initial_positions(&self) -> &[Vec2] {
         &self.initial
