@@ -1,26 +1,50 @@
-//! One agent per process: the paper's fleet on the integrator, four `gvdeploy-agent` processes
+//! One agent per process: the paper's fleet, on the integrator and on quadrotors, four
+//! `gvdeploy-agent` processes
 //! in lockstep over the bus on loopback (inside a private network namespace in CI), against the
 //! in-process run of the same file: every real position at every step equal to the last bit.
 
 use gvdeploy::geometry::Vec2;
-use gvdeploy::plant::PointMass;
-use gvdeploy::sim::Simulation;
+use gvdeploy::plant::{Plant, PointMass, Quadrotor};
+use gvdeploy::sim::{PlantModel, Simulation};
 use gvdeploy_zenoh::free_loopback_port;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+/// Every real position at every step of an in-process run.
+fn record<P: Plant>(mut sim: Simulation<P>) -> Vec<Vec<Vec2>> {
+    let mut real = Vec::new();
+    while !sim.finished() {
+        real.push(sim.step().agents.iter().map(|a| a.real).collect());
+    }
+    real
+}
+
 #[test]
-fn four_agent_processes_in_lockstep_equal_the_in_process_run() {
-    let dir = std::env::temp_dir().join(format!("gvdeploy-agents-{}", std::process::id()));
+fn four_point_mass_processes_in_lockstep_equal_the_in_process_run() {
+    lockstep_equals_in_process("integrator", "a5", 6.0);
+}
+
+#[test]
+fn four_quadrotor_processes_in_lockstep_equal_the_in_process_run() {
+    // the paper's whole run: 30 s, agent 4's fault at 13 s
+    lockstep_equals_in_process("quadrotor", "a6", 30.0);
+}
+
+fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64) {
+    let dir = std::env::temp_dir().join(format!("gvdeploy-agents-{}-{plant}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("paper.toml");
-    std::fs::write(&file, "duration = 6.0\n[plant]\nkind = \"integrator\"\n").unwrap();
+    std::fs::write(
+        &file,
+        format!("duration = {duration:?}\n[plant]\nkind = \"{plant}\"\n"),
+    )
+    .unwrap();
     let hub = format!("tcp/127.0.0.1:{}", free_loopback_port().unwrap());
     let mut children = Vec::new();
     for id in 1..=4 {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_gvdeploy-agent"));
         cmd.arg(&file)
-            .args(["--id", &id.to_string(), "--fleet", "a5"]);
+            .args(["--id", &id.to_string(), "--fleet", fleet]);
         cmd.arg("--out").arg(&dir);
         if id == 1 {
             cmd.args(["--listen", &hub]);
@@ -47,11 +71,15 @@ fn four_agent_processes_in_lockstep_equal_the_in_process_run() {
     // the in-process run of the same file
     let loaded = gvdeploy_scenario::load(&file).unwrap();
     let plan = loaded.validate().unwrap();
-    let mut sim = Simulation::from_plan(loaded.scenario.clone(), plan, PointMass::new).unwrap();
-    let mut real: Vec<Vec<Vec2>> = Vec::new();
-    while !sim.finished() {
-        real.push(sim.step().agents.iter().map(|a| a.real).collect());
-    }
+    let sc = loaded.scenario.clone();
+    let real = match (&sc.plant, plan.inner_loops().cloned()) {
+        (PlantModel::Quadrotor(q), Some(g)) => {
+            let q = q.clone();
+            let make = |x| Quadrotor::with_gains(q.clone(), g.clone(), x);
+            record(Simulation::from_plan(sc.clone(), plan, make).unwrap())
+        }
+        _ => record(Simulation::from_plan(sc.clone(), plan, PointMass::new).unwrap()),
+    };
     for id in 1..=4 {
         let text = std::fs::read_to_string(dir.join(format!("agent-{id}.csv"))).unwrap();
         let rows: Vec<Vec<f64>> = (text.lines().skip(1))

@@ -4,11 +4,12 @@
 //! in-process simulation does, and at each control step publishes its broadcast, waits for the
 //! others' of the same step (republishing its own while it waits, for late joiners), builds its
 //! cell from them with the same grid as the in-process run, steps, and appends its record to
-//! `agent-N.csv` (flushed every step). Point-mass plant only in this first slice.
+//! `agent-N.csv` (flushed every step). Its plant is the scenario's (point mass or quadrotor),
+//! simulated in the process: the library's `Plant` boundary, where a vehicle's autopilot goes.
 //!
 //! Exit codes: 0 done, 2 bad input, 4 a neighbour stayed silent past the deadline.
 
-use gvdeploy::plant::{Plant, PointMass};
+use gvdeploy::plant::{Plant, PointMass, Quadrotor};
 use gvdeploy::sim::{mean_spacing, PlantModel};
 use gvdeploy::voronoi::{Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
 use gvdeploy_zenoh::{session_config, BroadcastBus};
@@ -83,17 +84,17 @@ fn run() -> Result<ExitCode, String> {
             a.id + 1
         ));
     }
-    if !matches!(sc.plant, PlantModel::PointMass) {
-        return Err(
-            "this first slice runs the integrator plant only ([plant] kind = \"integrator\")"
-                .into(),
-        );
-    }
     let plan = file.validate().map_err(|e| e.to_string())?;
     let i = a.id;
     let mut agent = plan.agent(sc, i).map_err(|e| e.to_string())?;
     let sensor = plan.sensors()[i].clone();
-    let mut plant = PointMass::new(plan.initial_positions()[i]);
+    let x0 = plan.initial_positions()[i];
+    let mut plant: Box<dyn Plant> = match (&sc.plant, plan.inner_loops()) {
+        (PlantModel::Quadrotor(q), Some(gains)) => {
+            Box::new(Quadrotor::with_gains(q.clone(), gains.clone(), x0))
+        }
+        _ => Box::new(PointMass::new(x0)),
+    };
     let design = agent.design().clone();
     let (ts, steps) = (sc.controller.ts(), sc.steps());
     let speed = design.nominal_speed_bound();
@@ -119,6 +120,7 @@ fn run() -> Result<ExitCode, String> {
     let senders: Vec<u32> = (0..n as u32).collect();
     let spacing = mean_spacing(&sc.workspace, n);
     let (mut grid, mut centres, mut rects) = (PointGrid::new(), Vec::new(), Vec::new());
+    let mut previous: Option<WireBroadcast> = None;
     for k in 0..=steps as u64 {
         let t = k as f64 * ts;
         let own = agent.broadcast();
@@ -133,15 +135,21 @@ fn run() -> Result<ExitCode, String> {
             tube,
             h_bound: plan.h_max(),
         };
-        // publish, and again while waiting: a peer that joined late missed the first one
+        // publish, and again while waiting, with the previous step's: a neighbour one step
+        // behind (it cannot be more: this agent heard its step k − 1) may have missed it, and
+        // it needs exactly that broadcast to run its step as the in-process run does
         let mut heard = Vec::new();
         for _ in 0..1500 {
+            if let Some(p) = &previous {
+                bus.publish(p).map_err(|e| e.to_string())?;
+            }
             bus.publish(&msg).map_err(|e| e.to_string())?;
             heard = bus.wait_for_step(k, &senders, Duration::from_millis(20));
             if heard.iter().all(|m| m.is_some_and(|m| m.step >= k)) {
                 break;
             }
         }
+        previous = Some(msg);
         rects.clear();
         for (j, m) in heard.iter().enumerate() {
             let Some(m) = m else {
