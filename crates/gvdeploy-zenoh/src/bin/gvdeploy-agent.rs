@@ -11,7 +11,7 @@
 
 use gvdeploy::plant::{Plant, PointMass, Quadrotor};
 use gvdeploy::sim::{mean_spacing, PlantModel};
-use gvdeploy::voronoi::{Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
+use gvdeploy::voronoi::{Neighbourhood, PointGrid, WireBroadcast};
 use gvdeploy_zenoh::{session_config, BroadcastBus};
 use std::io::Write;
 use std::process::ExitCode;
@@ -161,7 +161,8 @@ fn run() -> Result<ExitCode, String> {
             } else {
                 m.heard().at_step(k, ts)
             };
-            rects.push(UncertainRect::new(r.center(), r.half_extent()).map_err(|e| e.to_string())?);
+            // decoded broadcasts were checked (finite, non-negative): no second check here
+            rects.push(r);
         }
         centres.clear();
         centres.extend(rects.iter().map(|r| r.center()));

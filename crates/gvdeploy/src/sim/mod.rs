@@ -261,47 +261,47 @@ impl<P: Plant> Simulation<P> {
         self.broadcasts.clear();
         self.broadcasts
             .extend(self.agents.iter().map(Agent::broadcast));
-        self.centres.clear();
-        self.centres
-            .extend(self.broadcasts.iter().map(|b| b.center()));
-        self.grid.rebuild(&self.centres, self.spacing);
+        self.record.t = t;
+        // with a lossy channel every agent has its own, stale view (all pairs: the channel is
+        // for small fleets); without, every agent's neighbourhood comes from one grid
+        let views = match self.channel.as_mut() {
+            Some(channel) => {
+                let k = self.k as u64;
+                channel.deliver(k, &self.broadcasts, &self.speeds);
+                self.views.resize_with(self.agents.len(), Vec::new);
+                for (i, view) in self.views.iter_mut().enumerate() {
+                    channel.view_into(i, k, ts, view);
+                }
+                Some(&self.views)
+            }
+            None => {
+                self.centres.clear();
+                self.centres
+                    .extend(self.broadcasts.iter().map(|b| b.center()));
+                self.grid.rebuild(&self.centres, self.spacing);
+                None
+            }
+        };
         let hood = Neighbourhood {
             rects: &self.broadcasts,
             grid: &self.grid,
             h_max: self.h_max,
             range: self.scenario.controller.comm_range,
         };
-        self.record.t = t;
         let sensors = &self.sensors;
-        if let Some(channel) = self.channel.as_mut() {
-            // every agent from its own, stale view (all pairs: the channel is for small fleets)
-            let k = self.k as u64;
-            channel.deliver(k, &self.broadcasts, &self.speeds);
-            self.views.resize_with(self.agents.len(), Vec::new);
-            for (i, view) in self.views.iter_mut().enumerate() {
-                channel.view_into(i, k, ts, view);
-            }
-            let views = &self.views;
-            (self.agents.par_iter_mut())
-                .zip(self.plants.par_iter())
-                .zip(self.record.agents.par_iter_mut())
-                .enumerate()
-                .for_each(|(i, ((agent, plant), rec))| {
-                    let real = plant.position();
-                    let measured = sensors[i].measure(real, t);
-                    rec.update(real, measured, &agent.step(measured, &views[i]));
-                });
-        } else {
-            (self.agents.par_iter_mut())
-                .zip(self.plants.par_iter())
-                .zip(self.record.agents.par_iter_mut())
-                .enumerate()
-                .for_each(|(i, ((agent, plant), rec))| {
-                    let real = plant.position();
-                    let measured = sensors[i].measure(real, t);
-                    rec.update(real, measured, &agent.step_local(measured, i, &hood));
-                });
-        }
+        (self.agents.par_iter_mut())
+            .zip(self.plants.par_iter())
+            .zip(self.record.agents.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, ((agent, plant), rec))| {
+                let real = plant.position();
+                let measured = sensors[i].measure(real, t);
+                let step = match views {
+                    Some(views) => agent.step(measured, &views[i]),
+                    None => agent.step_local(measured, i, &hood),
+                };
+                rec.update(real, measured, &step);
+            });
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
         self.monitor.observe(

@@ -264,7 +264,7 @@ impl<'a> Search<'a> {
             let reach = reach * (1.0 + 1e-9) + 1e-9;
             let mut near = false;
             for r in 0..=self.moved_grid.max_ring(c) {
-                if near || r.saturating_sub(1) as f64 * self.moved_grid.cell_size() > reach {
+                if near || self.moved_grid.unvisited_distance(r) > reach {
                     break;
                 }
                 self.ring.clear();

@@ -104,6 +104,12 @@ impl PointGrid {
         y * self.nx + x
     }
 
+    /// Before ring `r` is visited: every point not in rings `0..r` is at least this far from
+    /// the query point, `(r − 1) · cell_size()` — the bound every ring search stops on.
+    pub fn unvisited_distance(&self, r: usize) -> f64 {
+        r.saturating_sub(1) as f64 * self.size
+    }
+
     /// The rings needed to visit every cell from `p`'s: beyond it nothing is left.
     pub fn max_ring(&self, p: Vec2) -> usize {
         let (x, y) = self.coords(p);
@@ -156,7 +162,7 @@ pub fn closest_pair_distance(points: &[Vec2], grid: &mut PointGrid, size: f64) -
     let mut ring = Vec::new();
     for (i, &p) in points.iter().enumerate() {
         for r in 0..=grid.max_ring(p) {
-            if r.saturating_sub(1) as f64 * grid.cell_size() >= best {
+            if grid.unvisited_distance(r) >= best {
                 break;
             }
             ring.clear();

@@ -104,8 +104,7 @@ impl CellBuilder {
         let mut rho = radius_about(out, c);
         let mut scratch = std::mem::take(&mut self.local);
         for ring in 0..=hood.grid.max_ring(c) {
-            // every centre not yet visited is at least this far
-            let unvisited = ring.saturating_sub(1) as f64 * hood.grid.cell_size();
+            let unvisited = hood.grid.unvisited_distance(ring);
             if out.is_empty() || cannot_cut(unvisited, rho, h_i, hood.h_max) {
                 break;
             }
