@@ -9,6 +9,8 @@
 mod convert;
 mod explain;
 mod keys;
+mod overrides;
+pub mod record;
 mod schema;
 #[cfg(test)]
 mod tests;
@@ -19,6 +21,7 @@ use anyhow::{anyhow, Result};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::sim::{FleetPlan, Scenario, ScenarioError};
 use keys::KeyLines;
+pub use overrides::{Overrides, PlantChoice};
 use schema::FileToml;
 use std::path::{Path, PathBuf};
 

@@ -1,17 +1,21 @@
 //! # gvdeploy-zenoh
 //!
-//! The broadcast transport of `docs/protocol.md` over Zenoh: each agent publishes its
-//! [`WireBroadcast`] under `gvdeploy/<fleet>/broadcast/<id>` every control step and hears the
-//! others' through one subscription, keeping the latest broadcast of each sender. Messages of
-//! another fleet or protocol version, of unknown senders or with broken numbers are counted and
-//! dropped, never used.
+//! gvdeploy's agents as separate processes over Zenoh (`docs/protocol.md`): each agent publishes
+//! its [`WireBroadcast`] under `gvdeploy/<fleet>/broadcast/<id>` every control step, hears the
+//! others' through one subscription, and declares its membership with a liveliness token under
+//! `gvdeploy/<fleet>/alive/<id>`. Messages of another fleet or protocol version, of unknown
+//! senders or with broken numbers are counted and dropped, never used. [`agent`] runs one agent
+//! of a scenario on this bus (the `gvdeploy-agent` binary); `gvdeploy-router` hosts the router
+//! that `gvdeploy run --transport zenoh` starts.
 //!
-//! **Status**: the bus (sessions, hygiene, publish, lockstep wait) is built and tested on
-//! loopback; the agent processes and the launcher of issue 12 build on it next.
-//!
-//! **Network hygiene**: every session is a peer with multicast scouting off and its listen
-//! endpoints set explicitly ([`session_config`]); by default it listens on loopback only, on a
-//! port the operating system chose.
+//! **Network hygiene**: every session has multicast scouting off and its listen endpoints set
+//! explicitly ([`session_config`]); the launcher listens on loopback only, on a port the
+//! operating system chose.
+
+pub mod agent;
+mod faults;
+
+pub use faults::LinkFaults;
 
 use gvdeploy::voronoi::WireBroadcast;
 use std::collections::VecDeque;
@@ -42,9 +46,24 @@ pub fn free_loopback_port() -> Result<u16, BusError> {
     Ok(l.local_addr().map_err(zenoh_err)?.port())
 }
 
-/// The configuration of every session: a peer, multicast scouting off, listening exactly on
-/// `listen` and connecting to `connect` (each `tcp/<address>:<port>`).
-pub fn session_config(listen: &[String], connect: &[String]) -> Result<zenoh::Config, BusError> {
+/// A session's role.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Listens and connects to other peers (agents on several machines without a router).
+    Peer,
+    /// Connects to a router only, listens on nothing (the launcher's agents).
+    Client,
+    /// Routes between clients and peers (`gvdeploy-router`).
+    Router,
+}
+
+/// The configuration of every session: its mode, multicast scouting off, listening exactly on
+/// `listen` (nothing for a client) and connecting to `connect` (each `tcp/<address>:<port>`).
+pub fn session_config(
+    mode: Mode,
+    listen: &[String],
+    connect: &[String],
+) -> Result<zenoh::Config, BusError> {
     for e in listen.iter().chain(connect) {
         if !e.starts_with("tcp/") || !e.contains(':') {
             return Err(BusError::Endpoint(e.clone()));
@@ -54,11 +73,16 @@ pub fn session_config(listen: &[String], connect: &[String]) -> Result<zenoh::Co
         let quoted: Vec<String> = v.iter().map(|e| format!("\"{e}\"")).collect();
         format!("[{}]", quoted.join(","))
     };
+    let (mode, listen) = match mode {
+        Mode::Peer => ("\"peer\"", list(listen)),
+        Mode::Client => ("\"client\"", "[]".to_string()),
+        Mode::Router => ("\"router\"", list(listen)),
+    };
     let mut c = zenoh::Config::default();
     for (key, value) in [
-        ("mode", "\"peer\"".to_string()),
+        ("mode", mode.to_string()),
         ("scouting/multicast/enabled", "false".to_string()),
-        ("listen/endpoints", list(listen)),
+        ("listen/endpoints", listen),
         ("connect/endpoints", list(connect)),
     ] {
         c.insert_json5(key, &value).map_err(zenoh_err)?;
@@ -69,13 +93,35 @@ pub fn session_config(listen: &[String], connect: &[String]) -> Result<zenoh::Co
 /// Broadcasts kept per sender: a neighbour runs at most one step ahead in lockstep.
 const HISTORY: usize = 8;
 
-/// What the subscription has heard.
+/// A broadcast as it arrived, visible from `visible` (the injected delay).
+#[derive(Debug, Clone, Copy)]
+struct Arrived {
+    msg: WireBroadcast,
+    visible: Instant,
+}
+
+/// What the subscriptions have heard.
 #[derive(Debug, Default)]
 struct Heard {
     /// The last [`HISTORY`] broadcasts of each sender, by step.
-    history: Vec<VecDeque<WireBroadcast>>,
-    /// Messages dropped, by reason.
+    history: Vec<VecDeque<Arrived>>,
+    /// Senders whose liveliness token is gone.
+    dead: Vec<bool>,
+    /// Messages dropped as foreign or broken.
     ignored: u64,
+    /// Broadcasts lost by the injected faults.
+    lost: u64,
+}
+
+/// What an agent knows of the others at one step.
+#[derive(Debug, Clone, Default)]
+pub struct StepView {
+    /// Per agent, its broadcast of the step if it was heard, else its latest (`None`: never).
+    pub latest: Vec<Option<WireBroadcast>>,
+    /// Per agent, whether its liveliness token is gone.
+    pub dead: Vec<bool>,
+    /// Whether every live agent's broadcast of the step (or a later one) was heard.
+    pub complete: bool,
 }
 
 /// One agent's end of the bus.
@@ -84,47 +130,87 @@ pub struct BroadcastBus {
     session: zenoh::Session,
     publisher: zenoh::pubsub::Publisher<'static>,
     _subscriber: zenoh::pubsub::Subscriber<()>,
+    _liveliness: zenoh::pubsub::Subscriber<()>,
+    _token: zenoh::liveliness::LivelinessToken,
     heard: Arc<(Mutex<Heard>, Condvar)>,
 }
 
 impl BroadcastBus {
     /// Opens agent `id`'s session of fleet `fleet` (of `agents` agents) with `config`
-    /// ([`session_config`]).
-    pub fn open(config: zenoh::Config, fleet: u64, id: u32, agents: u32) -> Result<Self, BusError> {
+    /// ([`session_config`]), declares its liveliness token, and subscribes to the others'
+    /// broadcasts and tokens; `faults` are applied to what it hears.
+    pub fn open(
+        config: zenoh::Config,
+        fleet: u64,
+        id: u32,
+        agents: u32,
+        faults: LinkFaults,
+    ) -> Result<Self, BusError> {
         let session = zenoh::open(config).wait().map_err(zenoh_err)?;
-        let key = format!("gvdeploy/{fleet:016x}/broadcast/{id}");
-        let publisher = session.declare_publisher(key).wait().map_err(zenoh_err)?;
+        let root = format!("gvdeploy/{fleet:016x}");
+        let publisher = (session.declare_publisher(format!("{root}/broadcast/{id}")))
+            .wait()
+            .map_err(zenoh_err)?;
         let heard = Arc::new((
             Mutex::new(Heard {
                 history: vec![VecDeque::new(); agents as usize],
-                ignored: 0,
+                dead: vec![false; agents as usize],
+                ..Heard::default()
             }),
             Condvar::new(),
         ));
         let sink = heard.clone();
-        let all = format!("gvdeploy/{fleet:016x}/broadcast/*");
-        let subscriber = session
-            .declare_subscriber(all)
+        let subscriber = (session.declare_subscriber(format!("{root}/broadcast/*")))
             .callback(move |sample| {
                 let bytes = sample.payload().to_bytes();
                 let decoded = WireBroadcast::decode(&bytes, fleet, agents);
                 let (lock, ready) = &*sink;
                 let Ok(mut h) = lock.lock() else { return };
-                match decoded {
-                    Ok(m) => {
-                        let kept = &mut h.history[m.id as usize];
-                        if !kept.iter().any(|old| old.step == m.step) {
-                            let at = kept.iter().position(|old| old.step > m.step);
-                            kept.insert(at.unwrap_or(kept.len()), m);
-                            if kept.len() > HISTORY {
-                                kept.pop_front();
-                            }
-                        }
-                        ready.notify_all();
+                let Ok(m) = decoded else {
+                    h.ignored += 1;
+                    return;
+                };
+                let Some(delay) = faults.draw(m.id, id, m.step) else {
+                    h.lost += 1;
+                    return;
+                };
+                let kept = &mut h.history[m.id as usize];
+                if !kept.iter().any(|old| old.msg.step == m.step) {
+                    let at = kept.iter().position(|old| old.msg.step > m.step);
+                    let arrived = Arrived {
+                        msg: m,
+                        visible: Instant::now() + delay,
+                    };
+                    kept.insert(at.unwrap_or(kept.len()), arrived);
+                    if kept.len() > HISTORY {
+                        kept.pop_front();
                     }
-                    Err(_) => h.ignored += 1,
                 }
+                ready.notify_all();
             })
+            .wait()
+            .map_err(zenoh_err)?;
+        let sink = heard.clone();
+        let liveliness = (session.liveliness())
+            .declare_subscriber(format!("{root}/alive/*"))
+            .history(true)
+            .callback(move |sample| {
+                let who = sample.key_expr().as_str().rsplit('/').next();
+                let Some(j) = who.and_then(|s| s.parse::<usize>().ok()) else {
+                    return;
+                };
+                let (lock, ready) = &*sink;
+                let Ok(mut h) = lock.lock() else { return };
+                if let Some(d) = h.dead.get_mut(j) {
+                    *d = sample.kind() == zenoh::sample::SampleKind::Delete;
+                }
+                ready.notify_all();
+            })
+            .wait()
+            .map_err(zenoh_err)?;
+        // membership: the token lives as long as this session (docs/protocol.md)
+        let token = (session.liveliness())
+            .declare_token(format!("{root}/alive/{id}"))
             .wait()
             .map_err(zenoh_err)?;
         Ok(Self {
@@ -132,6 +218,8 @@ impl BroadcastBus {
             session,
             publisher,
             _subscriber: subscriber,
+            _liveliness: liveliness,
+            _token: token,
             heard,
         })
     }
@@ -145,46 +233,55 @@ impl BroadcastBus {
             .map_err(zenoh_err)
     }
 
-    /// Lockstep: waits until every sender in `senders` has been heard at step `k` or later, or
-    /// until `deadline`; returns for every agent its step-`k` broadcast if it was heard, else
-    /// the latest one (`None`: never heard).
-    pub fn wait_for_step(
-        &self,
-        k: u64,
-        senders: &[u32],
-        deadline: Duration,
-    ) -> Vec<Option<WireBroadcast>> {
+    /// Lockstep: waits until every live sender has been heard at step `k` or later, or for
+    /// `wait` at most; returns what is known then.
+    pub fn wait_for_step(&self, k: u64, wait: Duration) -> StepView {
         let (lock, ready) = &*self.heard;
-        let until = Instant::now() + deadline;
+        let until = Instant::now() + wait;
         let Ok(mut h) = lock.lock() else {
-            return Vec::new();
+            return StepView::default();
         };
         loop {
-            let done = senders.iter().all(|&s| {
-                (h.history.get(s as usize))
-                    .and_then(|kept| kept.back())
-                    .is_some_and(|m| m.step >= k)
-            });
             let now = Instant::now();
+            let visible = |a: &&Arrived| a.visible <= now;
+            let done = (h.history.iter().zip(&h.dead))
+                .all(|(kept, &dead)| dead || kept.iter().filter(visible).any(|a| a.msg.step >= k));
             if done || now >= until {
-                let at_k = |kept: &VecDeque<WireBroadcast>| {
-                    kept.iter().find(|m| m.step == k).or(kept.back()).copied()
+                let at_k = |kept: &VecDeque<Arrived>| {
+                    let mut seen = kept.iter().filter(visible);
+                    let latest = kept.iter().filter(visible).last();
+                    seen.find(|a| a.msg.step == k).or(latest).map(|a| a.msg)
                 };
-                return h.history.iter().map(at_k).collect();
+                return StepView {
+                    latest: h.history.iter().map(at_k).collect(),
+                    dead: h.dead.clone(),
+                    complete: done,
+                };
             }
-            match ready.wait_timeout(h, until - now) {
+            // wake for the next delayed message to become visible, or the deadline
+            let next = (h.history.iter().flatten())
+                .map(|a| a.visible)
+                .filter(|&v| v > now)
+                .min()
+                .map_or(until, |v| v.min(until));
+            match ready.wait_timeout(h, next - now) {
                 Ok((guard, _)) => h = guard,
-                Err(_) => return Vec::new(),
+                Err(_) => return StepView::default(),
             }
         }
     }
 
-    /// Messages dropped so far (another fleet or version, an unknown sender, broken numbers).
-    pub fn ignored(&self) -> u64 {
-        self.heard.0.lock().map_or(0, |h| h.ignored)
+    /// Real time: what is known now (no waiting).
+    pub fn view(&self, k: u64) -> StepView {
+        self.wait_for_step(k, Duration::ZERO)
     }
 
-    /// The session (for liveliness tokens and the like).
+    /// Messages dropped as foreign or broken, and broadcasts lost by the injected faults.
+    pub fn counts(&self) -> (u64, u64) {
+        self.heard.0.lock().map_or((0, 0), |h| (h.ignored, h.lost))
+    }
+
+    /// The session.
     pub fn session(&self) -> &zenoh::Session {
         &self.session
     }

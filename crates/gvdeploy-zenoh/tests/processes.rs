@@ -81,13 +81,11 @@ fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64) {
         _ => record(Simulation::from_plan(sc.clone(), plan, PointMass::new).unwrap()),
     };
     for id in 1..=4 {
-        let text = std::fs::read_to_string(dir.join(format!("agent-{id}.csv"))).unwrap();
-        let rows: Vec<Vec<f64>> = (text.lines().skip(1))
-            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-            .collect();
+        let path = gvdeploy_scenario::record::agent_record_path(&dir, id);
+        let rows = gvdeploy_scenario::record::read_agent_record(&path).unwrap();
         assert_eq!(rows.len(), real.len(), "agent {id}");
         for (k, row) in rows.iter().enumerate() {
-            let x = Vec2::new(row[2], row[3]);
+            let x = Vec2::new(row.real[0], row.real[1]);
             assert!(
                 x == real[k][id - 1],
                 "agent {id}, step {k}: {x:?} vs {:?}",

@@ -29,7 +29,7 @@ use crate::design::{SetsScratch, TightenedSets, TubeDesign};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::mpc::{MpcConfig, MpcError, TubeMpc};
 use crate::qp::{QpSolution, QpStatus};
-use crate::voronoi::{CellApproximation, CellBuilder, Neighbourhood, UncertainRect};
+use crate::voronoi::{CellApproximation, CellBuilder, Heard, Neighbourhood, UncertainRect};
 use std::sync::Arc;
 
 /// What an agent tells the others every step: its nominal position and its rectangle.
@@ -205,6 +205,20 @@ impl Agent {
     /// What it broadcasts now: `{x̄(k)} ⊕ R0`.
     pub fn broadcast(&self) -> Broadcast {
         UncertainRect::new_unchecked(self.x_bar, self.design.params.half_extent)
+    }
+
+    /// Its broadcast of step `step` as a neighbour hears it: the rectangle, and the bounds that
+    /// let a neighbour grow it when later broadcasts are lost ([`Heard`]): the nominal input
+    /// box `σ`, the last nominal input and the limit on its change (`2 max σ` without one).
+    pub fn heard(&self, step: u64) -> Heard {
+        let speed = self.design.nominal_speed_bound();
+        Heard {
+            step,
+            rect: self.broadcast(),
+            speed,
+            input: self.v_bar_prev,
+            input_change: self.mpc.input_change().unwrap_or(2.0 * speed.amax()),
+        }
     }
 
     /// One control step: measurement `y(k)` and the others' broadcasts in; the record of the

@@ -2,9 +2,11 @@
 //! their senders can have made. The cells stay pairwise disjoint at every step (checked from the
 //! record, not from the cell code) and the real positions inside the exact cells of the true
 //! broadcasts; the run is the same for any number of threads, and without loss it is the
-//! in-process run. A finding, not yet fixed: in a dense fleet (16 agents at 4 m) the growth of
-//! `Ts · (U ⊖ K S)` = 0.6 m per lost step shrinks a cell faster than its agent can follow, so the
-//! monitor sees real positions outside their own (shrunken) cells, though inside the exact ones.
+//! in-process run. Without a limit on the input change, a dense fleet (16 agents at 4 m) grows a
+//! lost broadcast by `Ts · (U ⊖ K S)` = 0.6 m per step, which shrinks a cell faster than its
+//! agent can follow: the monitor sees real positions outside their own (shrunken) cells, though
+//! inside the exact ones. With a limit δ (here 0.5 m/s) the growth is `Ts δ` per step and the
+//! same fleet stays inside its own cells.
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{PointMass, Quadrotor};
@@ -111,6 +113,22 @@ fn sixteen_point_masses_stay_in_their_exact_cells_with_ten_percent_loss_on_any_t
     let (records, safe, (lost, _)) = go(2);
     let (own, exact) = margins(&records, s.agents[0].half_extent);
     println!("16 agents, 10 % loss: safe per the monitor: {safe}; own-cell margin {own:.4}, exact slack {exact:.4}");
+    {
+        // with a limit on the input change the growth per lost step is Ts δ, not Ts σ
+        let mut limited = s.clone();
+        limited.controller.agent.mpc.input_change = Some(0.5);
+        let sim = Simulation::new(limited, PointMass::new).unwrap();
+        let (records, safe, (lost, _)) = run(sim
+            .with_channel(LossyChannel::new(0.1, 11).unwrap())
+            .unwrap());
+        let (own, exact) = margins(&records, s.agents[0].half_extent);
+        let far = check(&records);
+        println!("16 agents, δ = 0.5 m/s, 10 % loss: {lost} lost; safe per the monitor: {safe}; own-cell margin {own:.4}, exact slack {exact:.4}, final |x̄ − centre| {far:.4}");
+        assert!(
+            safe && own > 0.0 && exact > 0.0 && far < 0.2,
+            "{own} {exact} {far}"
+        );
+    }
     // the real positions stay inside the exact cells of the true broadcasts, far from each other
     assert!(exact > 0.0, "{exact}");
 

@@ -1,193 +1,157 @@
-//! `gvdeploy-agent FILE --id N --fleet HEX [--listen EP]... [--connect EP]... [--out DIR]`: one
-//! agent of a scenario in a process of its own, in lockstep over the Zenoh bus. It validates
-//! the scenario (deterministic: every process plans the same fleet), builds its agent as the
-//! in-process simulation does, and at each control step publishes its broadcast, waits for the
-//! others' of the same step (republishing its own while it waits, for late joiners), builds its
-//! cell from them with the same grid as the in-process run, steps, and appends its record to
-//! `agent-N.csv` (flushed every step). Its plant is the scenario's (point mass or quadrotor),
-//! simulated in the process: the library's `Plant` boundary, where a vehicle's autopilot goes.
+//! `gvdeploy-agent FILE --id N --fleet HEX [--connect EP]... [--listen EP]... [--out DIR]`: one
+//! agent of a scenario in a process of its own, over Zenoh ([`gvdeploy_zenoh::agent`]). `gvdeploy
+//! agent` runs this binary; `gvdeploy run --transport zenoh` starts one per agent.
 //!
-//! Exit codes: 0 done, 2 bad input, 4 a neighbour stayed silent past the deadline.
+//! Exit codes: 0 done, 2 bad input, 4 the transport or the record failed.
 
-use gvdeploy::plant::{Plant, PointMass, Quadrotor};
-use gvdeploy::sim::{mean_spacing, PlantModel};
-use gvdeploy::voronoi::{Neighbourhood, PointGrid, WireBroadcast};
-use gvdeploy_zenoh::{session_config, BroadcastBus};
-use std::io::Write;
+use clap::Parser;
+use gvdeploy_scenario::{Overrides, PlantChoice};
+use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock};
+use gvdeploy_zenoh::{LinkFaults, Mode};
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
-use zenoh::Wait;
+use std::time::{Duration, SystemTime};
 
+/// One gvdeploy agent in a process of its own, over Zenoh (docs/protocol.md).
+#[derive(Debug, Parser)]
+#[command(name = "gvdeploy-agent", version)]
 struct Args {
-    file: String,
-    id: usize,
+    /// The scenario file (TOML).
+    file: PathBuf,
+    /// The agent, from 1.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    id: u64,
+    /// The fleet's id, hexadecimal: every agent of a run uses the same.
+    #[arg(long, value_parser = parse_hex)]
     fleet: u64,
+    /// Endpoints to listen on (tcp/<address>:<port>); none by default.
+    #[arg(long)]
     listen: Vec<String>,
+    /// Endpoints to connect to (another agent, or a router).
+    #[arg(long)]
     connect: Vec<String>,
-    out: std::path::PathBuf,
+    /// Session mode: peer (listens and connects) or client (connects to a router only).
+    #[arg(long, default_value = "peer", value_parser = ["peer", "client"])]
+    mode: String,
+    /// Where agent-N.jsonl goes.
+    #[arg(long, default_value = ".")]
+    out: PathBuf,
+    /// lockstep (a simulation) or realtime (a wall-clock period Ts).
+    #[arg(long, default_value = "lockstep", value_parser = ["lockstep", "realtime"])]
+    clock: String,
+    /// Lockstep: how long a step waits for missing broadcasts (ms).
+    #[arg(long, default_value_t = 500)]
+    deadline_ms: u64,
+    /// Lockstep: how long step 0 waits for every agent to join (ms).
+    #[arg(long, default_value_t = 30_000)]
+    join_ms: u64,
+    /// Real time: step 0's wall-clock time (ns since the Unix epoch); default: in one second.
+    #[arg(long)]
+    start_ns: Option<u64>,
+    /// Injected loss: probability that a broadcast is lost on a link, in [0, 1).
+    #[arg(long, default_value_t = 0.0)]
+    loss: f64,
+    /// Injected delay of every broadcast (ms).
+    #[arg(long, default_value_t = 0)]
+    delay_ms: u64,
+    /// Injected jitter: largest extra delay, uniform (ms).
+    #[arg(long, default_value_t = 0)]
+    jitter_ms: u64,
+    /// Seed of the injected faults.
+    #[arg(long, default_value_t = 0)]
+    fault_seed: u64,
+    /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
+    #[arg(long, default_value_t = 2)]
+    hold_steps: u64,
+    /// Seed override (as gvdeploy run --seed).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Duration override (s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Plant override: integrator or quadrotor.
+    #[arg(long, value_parser = ["integrator", "quadrotor"])]
+    plant: Option<String>,
+    /// Decimation override of the 1 ms log.
+    #[arg(long)]
+    decimation: Option<usize>,
 }
 
-fn parse() -> Result<Args, String> {
-    let mut it = std::env::args().skip(1);
-    let mut a = Args {
-        file: String::new(),
-        id: usize::MAX,
-        fleet: 0,
-        listen: Vec::new(),
-        connect: Vec::new(),
-        out: ".".into(),
-    };
-    while let Some(arg) = it.next() {
-        let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value"));
-        match arg.as_str() {
-            "--id" => {
-                a.id = value("--id")?
-                    .parse()
-                    .map_err(|_| "--id: an agent number from 1")?
-            }
-            "--fleet" => {
-                let v = value("--fleet")?;
-                a.fleet = u64::from_str_radix(&v, 16).map_err(|_| "--fleet: a hexadecimal id")?;
-            }
-            "--listen" => a.listen.push(value("--listen")?),
-            "--connect" => a.connect.push(value("--connect")?),
-            "--out" => a.out = value("--out")?.into(),
-            f if a.file.is_empty() && !f.starts_with("--") => a.file = f.into(),
-            other => return Err(format!("unexpected argument {other}")),
-        }
+fn parse_hex(s: &str) -> Result<u64, String> {
+    u64::from_str_radix(s, 16).map_err(|_| format!("{s:?} is not a hexadecimal fleet id"))
+}
+
+fn options(a: Args) -> Result<AgentOptions, String> {
+    if !(0.0..1.0).contains(&a.loss) {
+        return Err(format!("--loss must be in [0, 1), got {}", a.loss));
     }
-    if a.file.is_empty() || a.id == usize::MAX || a.id == 0 {
-        return Err("usage: gvdeploy-agent FILE --id N --fleet HEX [--listen EP]... [--connect EP]... [--out DIR]".into());
-    }
-    a.id -= 1;
-    Ok(a)
+    let plant = a.plant.as_deref().map(|p| match p {
+        "quadrotor" => PlantChoice::Quadrotor,
+        _ => PlantChoice::Integrator,
+    });
+    Ok(AgentOptions {
+        file: a.file,
+        overrides: Overrides {
+            seed: a.seed,
+            duration: a.duration,
+            plant,
+            decimation: a.decimation,
+        },
+        id: a.id as usize - 1,
+        fleet: a.fleet,
+        mode: if a.mode == "client" {
+            Mode::Client
+        } else {
+            Mode::Peer
+        },
+        listen: a.listen,
+        connect: a.connect,
+        out: a.out,
+        clock: if a.clock == "realtime" {
+            Clock::RealTime
+        } else {
+            Clock::Lockstep
+        },
+        deadline: Duration::from_millis(a.deadline_ms),
+        join: Duration::from_millis(a.join_ms),
+        start: a
+            .start_ns
+            .map(|ns| SystemTime::UNIX_EPOCH + Duration::from_nanos(ns)),
+        faults: LinkFaults {
+            loss: a.loss,
+            delay: Duration::from_millis(a.delay_ms),
+            jitter: Duration::from_millis(a.jitter_ms),
+            seed: a.fault_seed,
+        },
+        hold_steps: a.hold_steps,
+    })
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(code) => code,
+    let args = match Args::try_parse() {
+        Ok(a) => a,
+        Err(e) if !e.use_stderr() => {
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            eprintln!("gvdeploy-agent: {first}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = options(args)
+        .map_err(AgentError::Input)
+        .and_then(|o| run_agent(&o));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("gvdeploy-agent: error: {e}");
-            ExitCode::from(2)
+            ExitCode::from(match e {
+                AgentError::Input(_) => 2,
+                AgentError::Transport(_) => 4,
+            })
         }
     }
-}
-
-fn run() -> Result<ExitCode, String> {
-    let a = parse()?;
-    let file = gvdeploy_scenario::load(std::path::Path::new(&a.file)).map_err(|e| e.to_string())?;
-    let sc = &file.scenario;
-    let n = sc.agents.len();
-    if a.id >= n {
-        return Err(format!(
-            "--id {} is not an agent; allowed: 1 to {n}",
-            a.id + 1
-        ));
-    }
-    let plan = file.validate().map_err(|e| e.to_string())?;
-    let i = a.id;
-    let mut agent = plan.agent(sc, i).map_err(|e| e.to_string())?;
-    let sensor = plan.sensors()[i].clone();
-    let x0 = plan.initial_positions()[i];
-    let mut plant: Box<dyn Plant> = match (&sc.plant, plan.inner_loops()) {
-        (PlantModel::Quadrotor(q), Some(gains)) => {
-            Box::new(Quadrotor::with_gains(q.clone(), gains.clone(), x0))
-        }
-        _ => Box::new(PointMass::new(x0)),
-    };
-    let design = agent.design().clone();
-    let (ts, steps) = (sc.controller.ts(), sc.steps());
-    let speed = design.nominal_speed_bound();
-    let tube = design.s_sum.bounding_box().map_or(speed, |(_, hi)| hi);
-    let config = session_config(&a.listen, &a.connect).map_err(|e| e.to_string())?;
-    let bus = BroadcastBus::open(config, a.fleet, i as u32, n as u32).map_err(|e| e.to_string())?;
-    // membership: the token lives as long as this process (liveliness rules: docs/protocol.md)
-    let _alive = bus
-        .session()
-        .liveliness()
-        .declare_token(format!("gvdeploy/{:016x}/alive/{i}", a.fleet))
-        .wait()
-        .map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(&a.out).map_err(|e| e.to_string())?;
-    let path = a.out.join(format!("agent-{}.csv", i + 1));
-    let mut log = std::fs::File::create(&path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    writeln!(
-        log,
-        "k,t,real_x,real_y,nominal_x,nominal_y,command_x,command_y"
-    )
-    .map_err(|e| e.to_string())?;
-    let senders: Vec<u32> = (0..n as u32).collect();
-    let spacing = mean_spacing(&sc.workspace, n);
-    let (mut grid, mut centres, mut rects) = (PointGrid::new(), Vec::new(), Vec::new());
-    let mut previous: Option<WireBroadcast> = None;
-    for k in 0..=steps as u64 {
-        let t = k as f64 * ts;
-        let own = agent.broadcast();
-        let msg = WireBroadcast {
-            fleet: a.fleet,
-            id: i as u32,
-            step: k,
-            sent_ns: 0,
-            nominal: own.center(),
-            half_extent: own.half_extent(),
-            speed,
-            tube,
-            h_bound: plan.h_max(),
-        };
-        // publish, and again while waiting, with the previous step's: a neighbour one step
-        // behind (it cannot be more: this agent heard its step k − 1) may have missed it, and
-        // it needs exactly that broadcast to run its step as the in-process run does
-        let mut heard = Vec::new();
-        for _ in 0..1500 {
-            if let Some(p) = &previous {
-                bus.publish(p).map_err(|e| e.to_string())?;
-            }
-            bus.publish(&msg).map_err(|e| e.to_string())?;
-            heard = bus.wait_for_step(k, &senders, Duration::from_millis(20));
-            if heard.iter().all(|m| m.is_some_and(|m| m.step >= k)) {
-                break;
-            }
-        }
-        previous = Some(msg);
-        rects.clear();
-        for (j, m) in heard.iter().enumerate() {
-            let Some(m) = m else {
-                eprintln!("gvdeploy-agent: error: agent {} silent at step {k}", j + 1);
-                return Ok(ExitCode::from(4));
-            };
-            let r = if j == i {
-                own
-            } else {
-                m.heard().at_step(k, ts)
-            };
-            // decoded broadcasts were checked (finite, non-negative): no second check here
-            rects.push(r);
-        }
-        centres.clear();
-        centres.extend(rects.iter().map(|r| r.center()));
-        grid.rebuild(&centres, spacing);
-        let hood = Neighbourhood {
-            rects: &rects,
-            grid: &grid,
-            h_max: plan.h_max(),
-            range: sc.controller.comm_range,
-        };
-        let real = plant.position();
-        let y = sensor.measure(real, t);
-        let step = agent.step_local(y, i, &hood);
-        let (nominal, v) = (step.nominal, step.command);
-        // `{:?}` prints the shortest representation that reads back to the same f64
-        writeln!(
-            log,
-            "{k},{t:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            real.x, real.y, nominal.x, nominal.y, v.x, v.y
-        )
-        .and_then(|()| log.flush())
-        .map_err(|e| e.to_string())?;
-        if (k as usize) < steps {
-            plant.advance(v, ts);
-        }
-    }
-    Ok(ExitCode::SUCCESS)
 }

@@ -7,7 +7,6 @@
 
 use super::rng::SplitMix64;
 use crate::agent::Broadcast;
-use crate::geometry::Vec2;
 use crate::voronoi::Heard;
 
 /// The channel's state: every agent's last heard broadcast of every other.
@@ -38,10 +37,10 @@ impl LossyChannel {
         })
     }
 
-    /// Delivers the step-`k` broadcasts (senders' speed bounds `speeds`): each reaches each
-    /// other agent unless lost; at the first step every one arrives (the start every agent is
-    /// given).
-    pub(super) fn deliver(&mut self, k: u64, broadcasts: &[Broadcast], speeds: &[Vec2]) {
+    /// Delivers the step-`k` broadcasts ([`Agent::heard`](crate::agent::Agent::heard)): each
+    /// reaches each other agent unless lost; at the first step every one arrives (the start
+    /// every agent is given).
+    pub(super) fn deliver(&mut self, broadcasts: &[Heard]) {
         let n = broadcasts.len();
         let first = self.n != n;
         if first {
@@ -49,12 +48,7 @@ impl LossyChannel {
             self.last.clear();
         }
         for i in 0..n {
-            for (j, (b, &speed)) in broadcasts.iter().zip(speeds).enumerate() {
-                let heard = Heard {
-                    step: k,
-                    rect: *b,
-                    speed,
-                };
+            for (j, &heard) in broadcasts.iter().enumerate() {
                 if first {
                     self.last.push(heard);
                 } else if i != j && self.rng.uniform() < self.loss {

@@ -111,6 +111,14 @@ impl AgentRecord {
         }
     }
 
+    /// The record of agent `id`'s step, from its real position `x(k)` and measurement `y(k)`
+    /// (for a front end that steps one agent alone, as a process of its own).
+    pub fn from_step(id: usize, real: Vec2, measured: Vec2, step: &AgentStep<'_>) -> Self {
+        let mut r = Self::empty(id);
+        r.update(real, measured, step);
+        r
+    }
+
     /// Overwrites the record with a step, reusing its buffers.
     fn update(&mut self, real: Vec2, measured: Vec2, step: &AgentStep<'_>) {
         self.real = real;
@@ -167,7 +175,7 @@ pub struct Simulation<P: Plant> {
     /// A lossy channel between the agents, if one is set.
     channel: Option<LossyChannel>,
     views: Vec<Vec<Broadcast>>,
-    speeds: Vec<Vec2>,
+    heard: Vec<crate::voronoi::Heard>,
 }
 
 impl<P: Plant> Simulation<P> {
@@ -219,7 +227,7 @@ impl<P: Plant> Simulation<P> {
             record,
             channel: None,
             views: Vec::new(),
-            speeds: Vec::new(),
+            heard: Vec::new(),
             scenario,
         })
     }
@@ -232,9 +240,6 @@ impl<P: Plant> Simulation<P> {
         if self.agents.len() > MAX_CHANNEL_AGENTS || self.scenario.controller.comm_range.is_some() {
             return None;
         }
-        self.speeds = (self.agents.iter())
-            .map(|a| a.design().nominal_speed_bound())
-            .collect();
         self.channel = Some(channel);
         Some(self)
     }
@@ -267,7 +272,9 @@ impl<P: Plant> Simulation<P> {
         let views = match self.channel.as_mut() {
             Some(channel) => {
                 let k = self.k as u64;
-                channel.deliver(k, &self.broadcasts, &self.speeds);
+                self.heard.clear();
+                self.heard.extend(self.agents.iter().map(|a| a.heard(k)));
+                channel.deliver(&self.heard);
                 self.views.resize_with(self.agents.len(), Vec::new);
                 for (i, view) in self.views.iter_mut().enumerate() {
                     channel.view_into(i, k, ts, view);

@@ -103,9 +103,26 @@ impl SafetyMonitor {
         outcomes: impl Iterator<Item = StepOutcome>,
         pair_distance: f64,
     ) {
+        let margins = (cells.zip(real).enumerate()).map(|(i, (cell, &x))| {
+            let finite = x.x.is_finite() && x.y.is_finite();
+            (i, x, if finite { cell.margin(x) } else { f64::NAN })
+        });
+        self.observe_margins(t, margins, outcomes, pair_distance);
+    }
+
+    /// The same from each observed agent's index, real position and signed margin in its cell
+    /// (as its record has them): for a record merged from agent processes, where some agents
+    /// may be gone.
+    pub fn observe_margins(
+        &mut self,
+        t: f64,
+        margins: impl Iterator<Item = (usize, Vec2, f64)>,
+        outcomes: impl Iterator<Item = StepOutcome>,
+        pair_distance: f64,
+    ) {
         self.steps += 1;
         let mut violated = false;
-        for (i, (cell, x)) in cells.zip(real).enumerate() {
+        for (i, x, margin) in margins {
             if !(x.x.is_finite() && x.y.is_finite()) {
                 violated = true;
                 self.min_cell_margin = f64::NEG_INFINITY;
@@ -113,12 +130,11 @@ impl SafetyMonitor {
                 self.breach(t, i, ViolationKind::NonFinite);
                 continue;
             }
-            let margin = cell.margin(*x);
             if margin < self.min_cell_margin {
                 self.min_cell_margin = margin;
                 self.min_cell_margin_at = (t, i);
             }
-            if margin < 0.0 {
+            if margin < 0.0 || margin.is_nan() {
                 violated = true;
                 self.breach(t, i, ViolationKind::OutsideCell { margin });
             }

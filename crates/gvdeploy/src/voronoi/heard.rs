@@ -2,19 +2,31 @@
 //! each is used at the current step with its rectangle grown by how far the sender's nominal
 //! can have moved since it was sent.
 //!
-//! The sender `j` broadcast `{x̄_j(s)} ⊕ R0_j` at step `s`, with `σ_j` the per-axis bound on its
-//! nominal inputs (the box of its `U ⊖ K S`). Its nominal moves by `Ts v̄` per step, so at step
-//! `k`, `|x̄_j(k) − x̄_j(s)| ≤ |k − s| Ts σ_j` per axis and its true rectangle lies inside
-//! `{x̄_j(s)} ⊕ (R0_j + |k − s| Ts σ_j)`. A larger rectangle of `j` only shrinks `H_ij` (every
-//! point nearer to the smaller rectangle's farthest point stays so), so a cell built from the
-//! grown rectangles lies inside the exact cell of the true ones: the cells of a fleet whose
-//! agents hear different, stale subsets stay inside their exact cells, hence pairwise disjoint.
+//! The sender `j` broadcast `{x̄_j(s)} ⊕ R0_j` at step `s`, with its last nominal input
+//! `a = v̄_j(s − 1)`, the per-axis bound `σ_j` on its nominal inputs (the box of its `U ⊖ K S`)
+//! and its limit `δ_j` on their change per period (`|v̄(k) − v̄(k − 1)| ≤ δ`, rows of its MPC
+//! and of its fallbacks). Its nominal moves by `Ts v̄` per step, so per axis
+//! `x̄_j(s + m) − x̄_j(s) = Ts Σ_{i<m} v̄_j(s + i)` with
+//! `v̄_j(s + i) ∈ [max(−σ, a − (i + 1) δ), min(σ, a + (i + 1) δ)]`: the true rectangle at step
+//! `s + m` lies in `{x̄_j(s)} ⊕ R0_j` moved by that interval of displacements (and likewise
+//! backwards for a broadcast from a later step). A sender without a change limit declares
+//! `δ = 2σ`, which never binds: then the bound is `m Ts σ`. A larger rectangle of `j` only
+//! shrinks `H_ij` (every point nearer to the smaller rectangle's farthest point stays so), so a
+//! cell built from the grown rectangles lies inside the exact cell of the true ones: the cells
+//! of a fleet whose agents hear different, stale subsets stay inside their exact cells, hence
+//! pairwise disjoint.
+//!
+//! The limit `δ` tightens the growth where it matters, for a converged or slowly moving agent:
+//! one lost step grows the paper's rectangle by `Ts δ` = 0.105 m instead of `Ts σ` = 0.6 m.
 //!
 //! A sender that has gone silent for good (its process lost) is kept by [`Heard::held`]: the
 //! rule states what its vehicle does then (see its documentation).
 
 use super::UncertainRect;
 use crate::geometry::Vec2;
+
+/// Relative slack on the declared bounds: the QP meets its rows to its tolerance only.
+const SLACK: f64 = 1e-6;
 
 /// One broadcast as received.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,30 +37,88 @@ pub struct Heard {
     pub rect: UncertainRect,
     /// The per-axis bound `σ_j` on the sender's nominal inputs (m/s): the box of its `U ⊖ K S`.
     pub speed: Vec2,
+    /// The sender's last nominal input `v̄_j(step − 1)` (m/s; zero before its first step).
+    pub input: Vec2,
+    /// The sender's limit `δ_j` on the change of its nominal input per period (m/s; `2σ` when
+    /// it has none).
+    pub input_change: f64,
 }
 
 impl Heard {
-    /// The rectangle to use at step `k`: grown per axis by `|k − step| · ts · speed` (see the
-    /// module); exactly `rect` when `k == step`.
+    /// A broadcast of a sender without a change limit (`δ = 2σ`, `v̄(s − 1)` unknown: zero
+    /// with that `δ` still covers every admissible input).
+    pub fn without_change_limit(step: u64, rect: UncertainRect, speed: Vec2) -> Self {
+        Self {
+            step,
+            rect,
+            speed,
+            input: Vec2::zeros(),
+            input_change: 2.0 * speed.amax(),
+        }
+    }
+
+    /// The rectangle to use at step `k`: moved by every displacement the sender's nominal can
+    /// have made between `step` and `k` (see the module); exactly `rect` when `k == step`.
     pub fn at_step(&self, k: u64, ts: f64) -> UncertainRect {
-        let missed = k.abs_diff(self.step) as f64;
-        if missed == 0.0 {
+        if k == self.step {
             return self.rect;
         }
-        let grown = self.rect.half_extent() + self.speed * (missed * ts);
-        UncertainRect::new_unchecked(self.rect.center(), grown)
+        let forward = k > self.step;
+        let (lo, hi) = self.displacement(k.abs_diff(self.step), forward, ts);
+        // the nominal at k lies in x̄(s) + [lo, hi] per axis
+        let centre = self.rect.center() + (lo + hi) * 0.5;
+        let grown = self.rect.half_extent() + (hi - lo) * 0.5;
+        UncertainRect::new_unchecked(centre, grown)
+    }
+
+    /// Per axis, the interval `[lo, hi]` of `x̄(s ± m) − x̄(s)` over `m` periods, forwards or
+    /// backwards in time.
+    fn displacement(&self, m: u64, forward: bool, ts: f64) -> (Vec2, Vec2) {
+        let sigma = self.speed * (1.0 + SLACK);
+        let delta = self.input_change * (1.0 + SLACK) + 1e-12;
+        let a = self.input;
+        let (mut lo, mut hi) = (Vec2::zeros(), Vec2::zeros());
+        for i in 0..m {
+            // forwards: v̄(s + i), i + 1 changes after a; backwards: v̄(s − 1 − i), i changes
+            // before a, counted as i + 1 so that an unknown input (zero, with δ = 2σ) is covered
+            let changes = (i + 1) as f64 * delta;
+            let bound = |a: f64, s: f64| {
+                let (l, h) = ((a - changes).max(-s), (a + changes).min(s));
+                // a sender that broke its own bounds: fall back to the input box
+                if l <= h {
+                    (l, h)
+                } else {
+                    (-s, s)
+                }
+            };
+            let (lx, hx) = bound(a.x, sigma.x);
+            let (ly, hy) = bound(a.y, sigma.y);
+            if forward {
+                lo += Vec2::new(lx, ly) * ts;
+                hi += Vec2::new(hx, hy) * ts;
+            } else {
+                lo -= Vec2::new(hx, hy) * ts;
+                hi -= Vec2::new(lx, ly) * ts;
+            }
+            if lx <= -sigma.x && ly <= -sigma.y && hx >= sigma.x && hy >= sigma.y {
+                // every later period adds the whole box
+                let rest = (m - i - 1) as f64 * ts;
+                return (lo - sigma * rest, hi + sigma * rest);
+            }
+        }
+        (lo, hi)
     }
 
     /// The rectangle of a sender whose process is gone (its liveliness lost), under the rule
     /// that its vehicle's autopilot then holds position: the vehicle's real position stays within
-    /// the last tube `{x̄} ⊕ S̃ ⊕ S` around the last nominal grown by the motion possible until
-    /// the hold takes effect (`hold_steps` periods at `speed`, counted from the last broadcast),
-    /// and then stops. So the rectangle is `{x̄(step)} ⊕ (R0 + tube + hold_steps · ts · speed)`,
-    /// for every later step. `tube` is the half-extent of the box bounding the sender's
-    /// `S̃ ⊕ S`. What this assumes — a hold on loss that a vehicle really performs — is the
-    /// operator's to guarantee.
-    pub fn held(&self, tube: Vec2, hold_steps: f64, ts: f64) -> UncertainRect {
-        let grown = self.rect.half_extent() + tube + self.speed * (hold_steps.max(0.0) * ts);
-        UncertainRect::new_unchecked(self.rect.center(), grown)
+    /// the last tube `{x̄} ⊕ S̃ ⊕ S` around its nominal when the hold takes effect, `hold_steps`
+    /// periods after its last broadcast (the nominal moved as [`at_step`](Self::at_step)
+    /// allows until then), and then stops. So the rectangle is `at_step(step + hold_steps)`
+    /// grown by the half-extents `tube` of the box bounding the sender's `S̃ ⊕ S`, for every
+    /// later step. What this assumes — a hold on loss that a vehicle really performs, within
+    /// its tube — is the operator's to guarantee.
+    pub fn held(&self, tube: Vec2, hold_steps: u64, ts: f64) -> UncertainRect {
+        let moved = self.at_step(self.step + hold_steps, ts);
+        UncertainRect::new_unchecked(moved.center(), moved.half_extent() + tube)
     }
 }

@@ -1,4 +1,4 @@
-//! The broadcast payload of `docs/protocol.md`, version 1: 104 little-endian bytes, decoded
+//! The broadcast payload of `docs/protocol.md`, version 2: 128 little-endian bytes, decoded
 //! without allocation and never trusted — another version, another fleet, an unknown sender,
 //! a non-finite or negative field is a [`WireError`], not a broadcast.
 
@@ -6,10 +6,10 @@ use super::{Heard, UncertainRect};
 use crate::geometry::{Vec2, MAX_COORDINATE};
 
 /// The protocol's magic and version.
-pub const MAGIC: [u8; 4] = *b"GVD1";
+pub const MAGIC: [u8; 4] = *b"GVD2";
 
 /// Bytes of an encoded broadcast.
-pub const WIRE_LEN: usize = 104;
+pub const WIRE_LEN: usize = 128;
 
 /// A broadcast as sent on the wire (see `docs/protocol.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,20 +32,25 @@ pub struct WireBroadcast {
     pub tube: Vec2,
     /// The sender's declared bound on half-diagonals.
     pub h_bound: f64,
+    /// The sender's last nominal input `v̄(step − 1)` (zero before its first step).
+    pub input: Vec2,
+    /// The sender's limit on the change of its nominal input per period (`2 max σ` when it has
+    /// none).
+    pub input_change: f64,
 }
 
 /// Why bytes are not a broadcast of this fleet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum WireError {
-    /// Not 104 bytes.
+    /// Not 128 bytes.
     #[error("a broadcast has {WIRE_LEN} bytes, this message {len}")]
     Length {
         /// The message's length.
         len: usize,
     },
     /// Another protocol or version.
-    #[error("not a gvdeploy broadcast of version 1")]
+    #[error("not a gvdeploy broadcast of version 2")]
     Version,
     /// Another fleet's.
     #[error("a broadcast of another fleet")]
@@ -64,7 +69,7 @@ pub enum WireError {
 }
 
 impl WireBroadcast {
-    /// The 104 bytes.
+    /// The 128 bytes.
     pub fn encode(&self) -> [u8; WIRE_LEN] {
         let mut out = [0u8; WIRE_LEN];
         let mut at = 0;
@@ -82,6 +87,9 @@ impl WireBroadcast {
             put(&v.y.to_le_bytes());
         }
         put(&self.h_bound.to_le_bytes());
+        put(&self.input.x.to_le_bytes());
+        put(&self.input.y.to_le_bytes());
+        put(&self.input_change.to_le_bytes());
         out
     }
 
@@ -113,6 +121,8 @@ impl WireBroadcast {
             speed: vec_at(64),
             tube: vec_at(80),
             h_bound: f64_at(96),
+            input: vec_at(104),
+            input_change: f64_at(120),
         };
         if msg.fleet != fleet {
             return Err(WireError::OtherFleet);
@@ -128,9 +138,11 @@ impl WireBroadcast {
             (msg.half_extent, false),
             (msg.speed, false),
             (msg.tube, false),
+            (msg.input, true),
         ];
-        let numbers_ok =
-            vectors.iter().all(|&(v, s)| ok(v.x, s) && ok(v.y, s)) && ok(msg.h_bound, false);
+        let numbers_ok = vectors.iter().all(|&(v, s)| ok(v.x, s) && ok(v.y, s))
+            && ok(msg.h_bound, false)
+            && ok(msg.input_change, false);
         if !numbers_ok {
             return Err(WireError::BadNumber);
         }
@@ -143,6 +155,8 @@ impl WireBroadcast {
             step: self.step,
             rect: UncertainRect::new_unchecked(self.nominal, self.half_extent),
             speed: self.speed,
+            input: self.input,
+            input_change: self.input_change,
         }
     }
 }
@@ -162,6 +176,8 @@ mod tests {
             speed: Vec2::new(3.0, 3.0),
             tube: Vec2::new(0.6272, 0.6272),
             h_bound: 0.282_842_712_474_619,
+            input: Vec2::new(0.25, -0.125),
+            input_change: 0.525_7,
         }
     }
 
@@ -189,7 +205,7 @@ mod tests {
             Err(WireError::Length { len: 50 })
         );
         let mut v2 = bytes;
-        v2[3] = b'2';
+        v2[3] = b'1';
         assert_eq!(
             WireBroadcast::decode(&v2, 0xfeed, 4),
             Err(WireError::Version)

@@ -1,0 +1,235 @@
+//! `agent-N.jsonl`: one agent's record of a run, written by its own process one control step
+//! per line (each line flushed as it is written, so a killed process loses nothing it had
+//! logged) and merged by the launcher into a run's outputs (`steps.jsonl`, `summary.json`,
+//! figures). Floats are written as the shortest text that reads back to the same `f64` and read
+//! back exactly (serde_json's `float_roundtrip`), so a merged run equals the in-process run to
+//! the bit. A non-finite number (a diverged plant) is written `null` and read back as NaN.
+
+use anyhow::{bail, Context, Result};
+use gvdeploy::agent::{Fallback, StepOutcome};
+use gvdeploy::geometry::Vec2;
+use gvdeploy::plant::QuadrotorSample;
+use gvdeploy::qp::QpStatus;
+use gvdeploy::sim::AgentRecord;
+use serde::{Deserialize, Deserializer, Serialize};
+use std::path::Path;
+
+/// The record file of agent `id` (from 1) in `dir`.
+pub fn agent_record_path(dir: &Path, id: usize) -> std::path::PathBuf {
+    dir.join(format!("agent-{id}.jsonl"))
+}
+
+fn num<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+fn pair<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    let [x, y] = <[Option<f64>; 2]>::deserialize(d)?;
+    Ok([x.unwrap_or(f64::NAN), y.unwrap_or(f64::NAN)])
+}
+
+/// One agent at one control step, as its process logged it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AgentLine {
+    /// The control step.
+    pub k: u64,
+    /// `k Ts` (s).
+    pub t: f64,
+    /// The agent, from 1.
+    pub agent: usize,
+    /// The real position (the simulated plant's; only the monitor uses it).
+    #[serde(deserialize_with = "pair")]
+    pub real: [f64; 2],
+    /// The measurement.
+    #[serde(deserialize_with = "pair")]
+    pub measured: [f64; 2],
+    /// The estimate.
+    #[serde(deserialize_with = "pair")]
+    pub estimate: [f64; 2],
+    /// The nominal position.
+    #[serde(deserialize_with = "pair")]
+    pub nominal: [f64; 2],
+    /// The objective point.
+    #[serde(deserialize_with = "pair")]
+    pub objective: [f64; 2],
+    /// The Chebyshev centre of the cell (`null`: an empty cell).
+    pub chebyshev: Option<[f64; 2]>,
+    /// Its radius.
+    #[serde(deserialize_with = "num")]
+    pub chebyshev_radius: f64,
+    /// The cell's vertices.
+    pub cell: Vec<[f64; 2]>,
+    /// The nominal inputs planned.
+    pub plan: Vec<[f64; 2]>,
+    /// The command.
+    #[serde(deserialize_with = "pair")]
+    pub command: [f64; 2],
+    /// `optimal`, or the fallback: `plan_tail`, `hold`, `recover`.
+    pub outcome: String,
+    /// `optimal`, `infeasible`, `max_iterations`, `numerical_error`.
+    pub qp_status: String,
+    /// The real position's signed margin in the cell.
+    #[serde(deserialize_with = "num")]
+    pub cell_margin: f64,
+    /// A flying plant's altitude error (m).
+    #[serde(default)]
+    pub altitude_error: Option<f64>,
+    /// Inner steps with clamped inputs so far (a quadrotor's).
+    #[serde(default)]
+    pub clamped: usize,
+    /// The 1 ms samples the plant logged since the previous line: `t`, the 12 states, the 4
+    /// duty cycles.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub samples: Vec<Vec<f64>>,
+    /// Neighbours taken from a stale (grown) broadcast at this step.
+    #[serde(default)]
+    pub stale: u32,
+    /// Neighbours held after their liveliness was lost.
+    #[serde(default)]
+    pub held: u32,
+    /// Wall clock at the end of the step (ns since the Unix epoch).
+    #[serde(default)]
+    pub wall_ns: u64,
+    /// Time spent waiting for the neighbours' broadcasts (ns).
+    #[serde(default)]
+    pub wait_ns: u64,
+}
+
+fn xy(v: Vec2) -> [f64; 2] {
+    [v.x, v.y]
+}
+
+fn vec2(p: [f64; 2]) -> Vec2 {
+    Vec2::new(p[0], p[1])
+}
+
+/// The names of the step outcomes and QP statuses in the record.
+fn outcome_name(o: StepOutcome) -> &'static str {
+    match o {
+        StepOutcome::Optimal => "optimal",
+        StepOutcome::Fallback(Fallback::PlanTail) => "plan_tail",
+        StepOutcome::Fallback(Fallback::Hold) => "hold",
+        StepOutcome::Fallback(Fallback::Recover) => "recover",
+        StepOutcome::Fallback(_) => "fallback",
+    }
+}
+
+fn status_name(s: QpStatus) -> &'static str {
+    match s {
+        QpStatus::Optimal => "optimal",
+        QpStatus::Infeasible => "infeasible",
+        QpStatus::MaxIterations => "max_iterations",
+        QpStatus::NumericalError => "numerical_error",
+        _ => "other",
+    }
+}
+
+impl AgentLine {
+    /// The line of `rec` at step `k`; the plant's and the transport's fields are left at zero.
+    pub fn new(k: u64, t: f64, rec: &AgentRecord) -> Self {
+        Self {
+            k,
+            t,
+            agent: rec.id + 1,
+            real: xy(rec.real),
+            measured: xy(rec.measured),
+            estimate: xy(rec.estimate),
+            nominal: xy(rec.nominal),
+            objective: xy(rec.objective),
+            chebyshev: rec.chebyshev.map(xy),
+            chebyshev_radius: rec.chebyshev_radius,
+            cell: rec.cell.iter().copied().map(xy).collect(),
+            plan: rec.plan.iter().copied().map(xy).collect(),
+            command: xy(rec.command),
+            outcome: outcome_name(rec.outcome).into(),
+            qp_status: status_name(rec.qp_status).into(),
+            cell_margin: rec.cell_margin,
+            altitude_error: None,
+            clamped: 0,
+            samples: Vec::new(),
+            stale: 0,
+            held: 0,
+            wall_ns: 0,
+            wait_ns: 0,
+        }
+    }
+
+    /// The library's record of the line.
+    pub fn record(&self) -> Result<AgentRecord> {
+        let outcome = match self.outcome.as_str() {
+            "optimal" => StepOutcome::Optimal,
+            "plan_tail" => StepOutcome::Fallback(Fallback::PlanTail),
+            "hold" => StepOutcome::Fallback(Fallback::Hold),
+            "recover" => StepOutcome::Fallback(Fallback::Recover),
+            other => bail!("outcome {other:?}; allowed: optimal, plan_tail, hold, recover"),
+        };
+        let qp_status = match self.qp_status.as_str() {
+            "optimal" => QpStatus::Optimal,
+            "infeasible" => QpStatus::Infeasible,
+            "max_iterations" => QpStatus::MaxIterations,
+            "numerical_error" => QpStatus::NumericalError,
+            other => bail!(
+                "qp_status {other:?}; allowed: optimal, infeasible, max_iterations, numerical_error"
+            ),
+        };
+        if self.agent == 0 {
+            bail!("agent 0; agents count from 1");
+        }
+        Ok(AgentRecord {
+            id: self.agent - 1,
+            real: vec2(self.real),
+            measured: vec2(self.measured),
+            estimate: vec2(self.estimate),
+            nominal: vec2(self.nominal),
+            objective: vec2(self.objective),
+            chebyshev: self.chebyshev.map(vec2),
+            chebyshev_radius: self.chebyshev_radius,
+            cell: self.cell.iter().copied().map(vec2).collect(),
+            plan: self.plan.iter().copied().map(vec2).collect(),
+            command: vec2(self.command),
+            outcome,
+            qp_status,
+            cell_margin: self.cell_margin,
+        })
+    }
+
+    /// The plant's samples of the line.
+    pub fn quadrotor_samples(&self) -> Result<Vec<QuadrotorSample>> {
+        (self.samples.iter())
+            .map(|row| match row.as_slice() {
+                [t, rest @ ..] if rest.len() == 16 => Ok(QuadrotorSample {
+                    t: *t,
+                    state: gvdeploy::plant::State::from_column_slice(&rest[..12]),
+                    duty: gvdeploy::plant::Inputs::from_column_slice(&rest[12..]),
+                }),
+                _ => bail!("a sample has 17 numbers (t, 12 states, 4 duty cycles)"),
+            })
+            .collect()
+    }
+}
+
+/// A sample as a row of the record: `t`, the 12 states, the 4 duty cycles.
+pub fn sample_row(s: &QuadrotorSample) -> Vec<f64> {
+    let mut row = Vec::with_capacity(17);
+    row.push(s.t);
+    row.extend(s.state.iter().chain(s.duty.iter()));
+    row
+}
+
+/// Reads an agent's record. A last line cut short (its process killed while writing it) is
+/// dropped; any other broken line is an error naming the file and the line.
+pub fn read_agent_record(path: &Path) -> Result<Vec<AgentLine>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let complete = text.ends_with('\n');
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::with_capacity(lines.len());
+    for (n, line) in lines.iter().enumerate() {
+        match serde_json::from_str::<AgentLine>(line) {
+            Ok(l) => out.push(l),
+            Err(_) if n + 1 == lines.len() && !complete => break,
+            Err(e) => bail!("{} line {}: {e}", path.display(), n + 1),
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,313 @@
+//! One agent of a scenario in a process of its own, over the [`BroadcastBus`]: it validates the
+//! scenario (deterministic: every process plans the same fleet, so each knows every agent's
+//! start, design and tube), builds its agent as the in-process simulation does, and at each
+//! control step builds its cell from what it heard, steps, and appends its line to
+//! `agent-N.jsonl` (flushed every step). Its plant is the scenario's (point mass or quadrotor),
+//! simulated in the process behind the library's `Plant` boundary, where a vehicle's autopilot
+//! goes.
+//!
+//! What it does on each kind of silence (`docs/protocol.md`):
+//! - a neighbour's broadcast of step `k` missing (lost, late, or the neighbour paused): its
+//!   last broadcast heard, grown by [`Heard::at_step`] (never heard: its start, from the plan);
+//! - a neighbour's liveliness token gone (its process died): its last broadcast held by
+//!   [`Heard::held`] after `hold_steps` periods, for the rest of the run, and no more waiting
+//!   for it.
+
+use crate::{session_config, BroadcastBus, LinkFaults, Mode, StepView};
+use gvdeploy::geometry::Vec2;
+use gvdeploy::plant::{Plant, PointMass, Quadrotor};
+use gvdeploy::sim::{mean_spacing, AgentRecord, PlantModel};
+use gvdeploy::voronoi::{Heard, Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
+use gvdeploy_scenario::record::{agent_record_path, sample_row, AgentLine};
+use gvdeploy_scenario::Overrides;
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::{Duration, Instant, SystemTime};
+
+/// How the agents keep time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Clock {
+    /// Step `k` runs when every live agent's step-`k` broadcast has arrived, or a deadline
+    /// passes: a simulation, equal to the in-process run when nothing is lost.
+    Lockstep,
+    /// Step `k` runs at wall-clock time `start + k Ts` with whatever has arrived.
+    RealTime,
+}
+
+/// Everything one agent process needs.
+#[derive(Debug, Clone)]
+pub struct AgentOptions {
+    /// The scenario file.
+    pub file: PathBuf,
+    /// The run's overrides of the file (as `gvdeploy run` applies them).
+    pub overrides: Overrides,
+    /// The agent (0-based).
+    pub id: usize,
+    /// The fleet's id (every agent of a run shares it).
+    pub fleet: u64,
+    /// The session's mode.
+    pub mode: Mode,
+    /// Listen endpoints.
+    pub listen: Vec<String>,
+    /// Endpoints to connect to.
+    pub connect: Vec<String>,
+    /// Where `agent-N.jsonl` goes.
+    pub out: PathBuf,
+    /// The clock.
+    pub clock: Clock,
+    /// Lockstep: how long a step waits for missing broadcasts.
+    pub deadline: Duration,
+    /// Lockstep: how long step 0 waits for every agent to join.
+    pub join: Duration,
+    /// Real time: the wall-clock time of step 0 (`None`: one second after start-up).
+    pub start: Option<SystemTime>,
+    /// The faults injected into what this agent hears.
+    pub faults: LinkFaults,
+    /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
+    pub hold_steps: u64,
+}
+
+/// Why an agent process stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum AgentError {
+    /// The scenario or an option is wrong (exit code 2).
+    #[error("{0}")]
+    Input(String),
+    /// The bus or the record failed (exit code 4).
+    #[error("{0}")]
+    Transport(String),
+}
+
+fn input(e: impl std::fmt::Display) -> AgentError {
+    AgentError::Input(e.to_string())
+}
+
+fn transport(e: impl std::fmt::Display) -> AgentError {
+    AgentError::Transport(e.to_string())
+}
+
+/// The plant of the process, with what its record needs beyond [`Plant`].
+enum AgentPlant {
+    Point(PointMass),
+    Quad(Box<Quadrotor>),
+}
+
+impl AgentPlant {
+    fn plant(&mut self) -> &mut dyn Plant {
+        match self {
+            Self::Point(p) => p,
+            Self::Quad(q) => q.as_mut(),
+        }
+    }
+}
+
+fn unix_ns(t: SystemTime) -> u64 {
+    t.duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64)
+}
+
+/// Runs agent `opts.id` to the end of the scenario.
+pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
+    let mut file = gvdeploy_scenario::load(&opts.file).map_err(input)?;
+    opts.overrides.apply(&mut file).map_err(input)?;
+    let sc = file.scenario.clone();
+    let n = sc.agents.len();
+    let i = opts.id;
+    if i >= n {
+        return Err(input(format!(
+            "--id {} is not an agent; allowed: 1 to {n}",
+            i + 1
+        )));
+    }
+    let plan = file.validate().map_err(input)?;
+    let mut agent = plan.agent(&sc, i).map_err(input)?;
+    // every agent's start and tube, from the plan: what a never-heard neighbour is taken as
+    let mut known: Vec<Heard> = Vec::with_capacity(n);
+    let mut tubes: Vec<Vec2> = Vec::with_capacity(n);
+    for j in 0..n {
+        let a = if j == i {
+            None
+        } else {
+            Some(plan.agent(&sc, j).map_err(input)?)
+        };
+        let a = a.as_ref().unwrap_or(&agent);
+        known.push(a.heard(0));
+        let tube = a.design().s_sum.bounding_box();
+        tubes.push(tube.map_or(Vec2::zeros(), |(lo, hi)| (hi - lo) * 0.5));
+    }
+    let sensor = plan.sensors()[i].clone();
+    let x0 = plan.initial_positions()[i];
+    let detail = file.output.detail(n).binary_search(&i).is_ok();
+    let mut plant = match (&sc.plant, plan.inner_loops()) {
+        (PlantModel::Quadrotor(q), Some(gains)) => {
+            let every = if detail && file.output.trajectory {
+                file.output.decimation
+            } else {
+                0
+            };
+            let q = Quadrotor::with_gains(q.clone(), gains.clone(), x0).log_every(every);
+            AgentPlant::Quad(Box::new(q))
+        }
+        _ => AgentPlant::Point(PointMass::new(x0)),
+    };
+    let (ts, steps) = (sc.controller.ts(), sc.steps());
+    let config = session_config(opts.mode, &opts.listen, &opts.connect).map_err(input)?;
+    let bus = BroadcastBus::open(config, opts.fleet, i as u32, n as u32, opts.faults)
+        .map_err(transport)?;
+    std::fs::create_dir_all(&opts.out).map_err(transport)?;
+    let path = agent_record_path(&opts.out, i + 1);
+    let mut log = std::fs::File::create(&path)
+        .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
+    let spacing = mean_spacing(&sc.workspace, n);
+    let (mut grid, mut centres, mut rects) = (PointGrid::new(), Vec::new(), Vec::new());
+    let wire = |h: &Heard, k: u64| WireBroadcast {
+        fleet: opts.fleet,
+        id: i as u32,
+        step: k,
+        sent_ns: unix_ns(SystemTime::now()),
+        nominal: h.rect.center(),
+        half_extent: h.rect.half_extent(),
+        speed: h.speed,
+        tube: tubes[i],
+        h_bound: plan.h_max(),
+        input: h.input,
+        input_change: h.input_change,
+    };
+    let start = opts
+        .start
+        .unwrap_or_else(|| SystemTime::now() + Duration::from_secs(1));
+    let mut previous: Option<WireBroadcast> = None;
+    let mut logged_samples = 0;
+    for k in 0..=steps as u64 {
+        let waited = Instant::now();
+        let view = match opts.clock {
+            Clock::Lockstep => {
+                let msg = wire(&agent.heard(k), k);
+                let wait = if k == 0 { opts.join } else { opts.deadline };
+                let view = lockstep_wait(&bus, k, &msg, previous.as_ref(), wait)?;
+                previous = Some(msg);
+                view
+            }
+            Clock::RealTime => {
+                let tick = start + Duration::from_secs_f64(k as f64 * ts);
+                if let Ok(d) = tick.duration_since(SystemTime::now()) {
+                    std::thread::sleep(d);
+                }
+                bus.view(k)
+            }
+        };
+        let wait_ns = waited.elapsed().as_nanos() as u64;
+        let own = agent.broadcast();
+        let (stale, held) = neighbours(&view, &mut known, &tubes, i, k, ts, opts, own, &mut rects);
+        centres.clear();
+        centres.extend(rects.iter().map(UncertainRect::center));
+        grid.rebuild(&centres, spacing);
+        let hood = Neighbourhood {
+            rects: &rects,
+            grid: &grid,
+            h_max: plan.h_max(),
+            range: sc.controller.comm_range,
+        };
+        let p = plant.plant();
+        let real = p.position();
+        let t = k as f64 * ts;
+        let y = sensor.measure(real, t);
+        let step = agent.step_local(y, i, &hood);
+        let rec = AgentRecord::from_step(i, real, y, &step);
+        let command = rec.command;
+        let altitude_error = p.altitude_error();
+        if (k as usize) < steps {
+            p.advance(command, ts);
+        }
+        if opts.clock == Clock::RealTime && (k as usize) < steps {
+            // the next step's broadcast is known now: send it for the neighbours' next tick
+            bus.publish(&wire(&agent.heard(k + 1), k + 1))
+                .map_err(transport)?;
+        }
+        let mut line = AgentLine::new(k, t, &rec);
+        line.altitude_error = altitude_error;
+        line.stale = stale;
+        line.held = held;
+        line.wait_ns = wait_ns;
+        line.wall_ns = unix_ns(SystemTime::now());
+        if let AgentPlant::Quad(q) = &plant {
+            line.clamped = q.clamped_steps();
+            let samples = q.samples();
+            line.samples = samples[logged_samples..].iter().map(sample_row).collect();
+            logged_samples = samples.len();
+        }
+        let mut text = serde_json::to_string(&line).map_err(transport)?;
+        text.push('\n');
+        log.write_all(text.as_bytes())
+            .and_then(|()| log.flush())
+            .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
+    }
+    Ok(())
+}
+
+/// Lockstep: publishes step `k`'s broadcast, and again while waiting, with the previous step's
+/// (a neighbour one step behind may have missed it, and it needs exactly that broadcast to run
+/// its step as the in-process run does), until every live agent's step `k` is heard or `wait`
+/// has passed.
+fn lockstep_wait(
+    bus: &BroadcastBus,
+    k: u64,
+    msg: &WireBroadcast,
+    previous: Option<&WireBroadcast>,
+    wait: Duration,
+) -> Result<StepView, AgentError> {
+    let until = Instant::now() + wait;
+    loop {
+        if let Some(p) = previous {
+            bus.publish(p).map_err(transport)?;
+        }
+        bus.publish(msg).map_err(transport)?;
+        let left = until.saturating_duration_since(Instant::now());
+        let view = bus.wait_for_step(k, left.min(Duration::from_millis(20)));
+        if view.complete || left.is_zero() {
+            return Ok(view);
+        }
+    }
+}
+
+/// The rectangles of step `k` into `rects` (the agent's own at `i`): each neighbour's step-`k`
+/// broadcast if heard, else its last one grown, or held when it is dead. Returns how many were
+/// stale and how many held.
+#[allow(clippy::too_many_arguments)]
+fn neighbours(
+    view: &StepView,
+    known: &mut [Heard],
+    tubes: &[Vec2],
+    i: usize,
+    k: u64,
+    ts: f64,
+    opts: &AgentOptions,
+    own: UncertainRect,
+    rects: &mut Vec<UncertainRect>,
+) -> (u32, u32) {
+    rects.clear();
+    let (mut stale, mut held) = (0, 0);
+    for (j, last) in known.iter_mut().enumerate() {
+        if j == i {
+            rects.push(own);
+            continue;
+        }
+        if let Some(m) = view.latest.get(j).copied().flatten() {
+            // the broadcast heard closest to step k (the newer of two as close)
+            let (new, old) = (m.step.abs_diff(k), last.step.abs_diff(k));
+            if new < old || (new == old && m.step > last.step) {
+                *last = m.heard();
+            }
+        }
+        let dead = view.dead.get(j).copied().unwrap_or(false);
+        let r = if dead {
+            held += 1;
+            last.held(tubes[j], opts.hold_steps, ts)
+        } else {
+            last.at_step(k, ts)
+        };
+        stale += u32::from(!dead && last.step != k);
+        rects.push(r);
+    }
+    (stale, held)
+}
