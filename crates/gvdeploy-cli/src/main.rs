@@ -6,14 +6,17 @@ mod cells;
 mod design;
 mod figures;
 mod files;
+mod fleet_run;
 #[cfg(test)]
 mod fuzz;
+mod merge;
 mod outputs;
 mod plot;
 mod run;
 mod scenario_cmd;
 mod summary;
 mod sweep;
+mod transport;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -41,6 +44,36 @@ enum Command {
     Validate(scenario_cmd::ValidateArgs),
     /// Write the paper's scenario as a commented file to edit.
     Init(scenario_cmd::InitArgs),
+    /// One agent of a scenario in a process of its own, over Zenoh (runs gvdeploy-agent; see
+    /// `gvdeploy agent --help` and docs/protocol.md).
+    #[command(disable_help_flag = true)]
+    Agent(AgentArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct AgentArgs {
+    /// gvdeploy-agent's arguments: FILE --id N --fleet HEX [--connect EP]... [--listen EP]...
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+    args: Vec<String>,
+}
+
+/// `gvdeploy agent …`: runs `gvdeploy-agent …` (the Zenoh crate's binary, so that this one
+/// does not link Zenoh) and exits with its code.
+fn agent(args: &AgentArgs) -> ExitCode {
+    let bin = match transport::binary("gvdeploy-agent") {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("gvdeploy: error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    match std::process::Command::new(bin).args(&args.args).status() {
+        Ok(s) => ExitCode::from(s.code().map_or(4, |c| c.clamp(0, 255) as u8)),
+        Err(e) => {
+            eprintln!("gvdeploy: error: cannot run gvdeploy-agent: {e}");
+            ExitCode::from(2)
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -63,6 +96,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(&args),
         Command::Validate(args) => scenario_cmd::validate(&args),
         Command::Init(args) => scenario_cmd::init(&args),
+        Command::Agent(args) => return agent(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -64,8 +64,9 @@ pub fn step_line(rec: &StepRecord, detail: &[usize]) -> Result<String> {
     Ok(serde_json::to_string(&StepLine { t: rec.t, agents })?)
 }
 
-/// Every file a run may write.
-const OUTPUT_FILES: [&str; 8] = [
+/// Every file a run may write (`agents`: the directory of the agent processes' records).
+const OUTPUT_FILES: [&str; 9] = [
+    "agents",
     "steps.jsonl",
     "positions.csv",
     "summary.json",
@@ -122,7 +123,10 @@ impl Staging {
             .filter(|f| !self.files.iter().any(|w| w == *f))
         {
             let p = self.dir.join(stale);
-            if p.exists() {
+            if p.is_dir() {
+                std::fs::remove_dir_all(&p)
+                    .with_context(|| format!("cannot remove the stale {}", p.display()))?;
+            } else if p.exists() {
                 std::fs::remove_file(&p)
                     .with_context(|| format!("cannot remove the stale {}", p.display()))?;
             }
@@ -130,6 +134,11 @@ impl Staging {
         let mut out = Vec::new();
         for f in &self.files {
             let target = self.dir.join(f);
+            if target.is_dir() {
+                // a directory is replaced whole (rename cannot replace a non-empty one)
+                std::fs::remove_dir_all(&target)
+                    .with_context(|| format!("cannot replace {}", target.display()))?;
+            }
             std::fs::rename(self.tmp.join(f), &target)
                 .with_context(|| format!("cannot write {}", target.display()))?;
             out.push(target);

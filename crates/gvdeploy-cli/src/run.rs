@@ -1,15 +1,13 @@
 //! `gvdeploy run`: the paper's scenario, or a scenario file, simulated end to end.
 
-use crate::figures;
-use crate::files::print_stdout;
-use crate::outputs::{step_line, Staging};
-use crate::summary::Summary;
+use crate::fleet_run::{execute, FleetRun, Shown};
+use crate::outputs::Staging;
+use crate::transport::{self, TransportArgs};
 use anyhow::{bail, Context, Result};
-use gvdeploy::plant::{Plant, PointMass, Quadrotor};
-use gvdeploy::sim::{PlantModel, Simulation, StepRecord};
-use gvdeploy_scenario::{self as scenario_file, OutputSpec, ScenarioFile};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::{BufWriter, IsTerminal, Write};
+use gvdeploy::geometry::ConvexPolygon;
+use gvdeploy::plant::{Plant, PointMass, Quadrotor, QuadrotorSample};
+use gvdeploy::sim::{PlantModel, SafetyMonitor, Scenario, Simulation, StepRecord};
+use gvdeploy_scenario::{self as scenario_file, Overrides, PlantChoice, ScenarioFile};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -51,6 +49,8 @@ pub struct RunArgs {
     /// Print the summary as JSON instead of a table.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    transport: TransportArgs,
 }
 
 pub fn run(args: &RunArgs) -> Result<()> {
@@ -64,40 +64,49 @@ pub fn run(args: &RunArgs) -> Result<()> {
     }
 }
 
+/// The run's overrides of the scenario file.
+fn overrides(args: &RunArgs) -> Overrides {
+    Overrides {
+        seed: args.seed,
+        duration: args.duration,
+        plant: args.plant.map(|p| match p {
+            PlantArg::Integrator => PlantChoice::Integrator,
+            PlantArg::Quadrotor => PlantChoice::Quadrotor,
+        }),
+        decimation: args.decimation.map(|d| d as usize),
+    }
+}
+
 fn run_here(args: &RunArgs) -> Result<()> {
+    args.transport.check()?;
     let mut file = match &args.scenario {
         Some(path) => gvdeploy_scenario::load(path)?,
         None => ScenarioFile::paper(),
     };
-    let scenario = &mut file.scenario;
-    if let Some(seed) = args.seed {
-        scenario.seed = seed;
-    }
-    if let Some(d) = args.duration {
-        if !(d.is_finite() && d >= scenario.controller.ts()) {
-            bail!(
-                "--duration must be a number of seconds >= Ts = {} s, got {d}",
-                scenario.controller.ts()
-            );
-        }
-        scenario.duration = d;
-    }
-    match args.plant {
-        Some(PlantArg::Integrator) => scenario.plant = PlantModel::PointMass,
-        Some(PlantArg::Quadrotor) => scenario.plant = PlantModel::Quadrotor(file.quadrotor.clone()),
-        None => {}
-    }
+    let overrides = overrides(args);
+    overrides.apply(&mut file)?;
     if let Some(o) = &args.out {
         file.output.directory = o.clone();
-    }
-    if let Some(d) = args.decimation {
-        file.output.decimation = d as usize;
     }
     let started = Instant::now();
     check_memory(&file.scenario, &file.output)?;
     let plan = file.validate()?;
-    let scenario = file.scenario.clone();
+    let shown = Shown {
+        quiet: args.quiet,
+        json: args.json,
+    };
     let output = file.output.clone();
+    if args.transport.distributed() {
+        let staging = Staging::new(&output.directory)?;
+        let source = transport::Source {
+            path: args.scenario.as_deref(),
+            overrides: &overrides,
+        };
+        let (mut merged, staging) =
+            transport::launch(&args.transport, source, &file, plan, staging, args.quiet)?;
+        return execute(&mut merged, staging, &output, &shown, started);
+    }
+    let scenario = file.scenario.clone();
     let detail = output.detail(scenario.agents.len());
     match (&scenario.plant, plan.inner_loops().cloned()) {
         (PlantModel::Quadrotor(q), Some(gains)) => {
@@ -116,12 +125,15 @@ fn run_here(args: &RunArgs) -> Result<()> {
                 Quadrotor::with_gains(q.clone(), gains.clone(), x).log_every(every)
             })
             .map_err(|e| file.explain(&e))?;
-            execute(sim, &output, args, started)
+            // created only once the scenario is known to be valid: a refused run leaves nothing
+            let staging = Staging::new(&output.directory)?;
+            execute(&mut Local(sim), staging, &output, &shown, started)
         }
         _ => {
             let sim = Simulation::from_plan(scenario, plan, PointMass::new)
                 .map_err(|e| file.explain(&e))?;
-            execute(sim, &output, args, started)
+            let staging = Staging::new(&output.directory)?;
+            execute(&mut Local(sim), staging, &output, &shown, started)
         }
     }
 }
@@ -134,144 +146,55 @@ trait Logged: Plant {
         0
     }
     /// The full-state log, if the plant keeps one.
-    fn log(&self) -> Option<&[gvdeploy::plant::QuadrotorSample]> {
+    fn log(&self) -> Option<&[QuadrotorSample]> {
         None
     }
-    /// The title of Fig. 3 for this plant.
-    const TITLE: &'static str;
 }
 
-impl Logged for PointMass {
-    const TITLE: &'static str = "Deployment on the point-mass model";
-}
+impl Logged for PointMass {}
 
 impl Logged for Quadrotor {
     fn clamped_steps(&self) -> usize {
         Quadrotor::clamped_steps(self)
     }
-    fn log(&self) -> Option<&[gvdeploy::plant::QuadrotorSample]> {
+    fn log(&self) -> Option<&[QuadrotorSample]> {
         Some(self.samples())
     }
-    const TITLE: &'static str = "Deployment of the quadrotor fleet (Fig. 3)";
 }
 
-/// Runs a simulation, writes the outputs, prints the summary.
-fn execute<P: Logged>(
-    mut sim: Simulation<P>,
-    output: &OutputSpec,
-    args: &RunArgs,
-    started: Instant,
-) -> Result<()> {
-    // created only once the scenario is known to be valid: a refused run leaves nothing behind
-    let mut staging = Staging::new(&output.directory)?;
-    let bar = if args.quiet || !std::io::stdout().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        let bar = ProgressBar::new(sim.total_steps() as u64);
-        if let Ok(style) = ProgressStyle::with_template(
-            "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}), t = {msg}",
-        ) {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        bar
-    };
-    let mut steps_out = if output.steps {
-        let path = staging.path("steps.jsonl");
-        let f = std::fs::File::create(&path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        Some(BufWriter::new(f))
-    } else {
-        None
-    };
-    let mut positions_out = if output.positions {
-        let path = staging.path("positions.csv");
-        let f = std::fs::File::create(&path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        let mut w = BufWriter::new(f);
-        writeln!(w, "t,agent,real_x,real_y,nominal_x,nominal_y")
-            .context("cannot write positions.csv")?;
-        Some(w)
-    } else {
-        None
-    };
-    // the full record of the detail agents (and Fig. 4's) stays in memory, the fleet's last step
-    let n = sim.agents().len();
-    let detail = output.detail(n);
-    let shown = figures::fig4_agents(n, &detail);
-    let mut tracked: Vec<usize> = detail.iter().chain(&shown).copied().collect();
-    tracked.sort_unstable();
-    tracked.dedup();
-    let total = sim.total_steps();
-    let mut tracks: Vec<StepRecord> = Vec::with_capacity(total);
-    let mut last = StepRecord::default();
-    for k in 0..total {
-        let rec = sim.step();
-        if let Some(w) = steps_out.as_mut() {
-            writeln!(w, "{}", step_line(rec, &detail)?).context("cannot write steps.jsonl")?;
-        }
-        if let Some(w) = positions_out.as_mut() {
-            write_positions(w, rec).context("cannot write positions.csv")?;
-        }
-        bar.set_message(format!("{:.1} s", rec.t));
-        tracks.push(StepRecord {
-            t: rec.t,
-            agents: tracked.iter().map(|&i| rec.agents[i].clone()).collect(),
-        });
-        if k + 1 == total {
-            last = rec.clone();
-        }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    for (w, name) in [
-        (steps_out.take(), "steps.jsonl"),
-        (positions_out.take(), "positions.csv"),
-    ] {
-        if let Some(mut w) = w {
-            w.flush().with_context(|| format!("cannot write {name}"))?;
-        }
-    }
-    let sim_time = started.elapsed().as_secs_f64();
+/// The in-process run.
+struct Local<P: Logged>(Simulation<P>);
 
-    let sc = sim.scenario();
-    let s_sums: Vec<_> = sim
-        .agents()
-        .iter()
-        .map(|a| a.design().s_sum.clone())
-        .collect();
-    let title = P::TITLE;
-    if output.figures {
-        let fig3 = || figures::fig3(&sc.workspace, &last, &tracks, &s_sums, title);
-        figures::write_both(&mut staging, "fig3", fig3().finish(), |p| {
-            fig3().finish_png(p)
-        })?;
-        let fig4 = || figures::fig4(&tracks, &shown);
-        figures::write_both(&mut staging, "fig4", fig4().finish(), |p| {
-            fig4().finish_png(p)
-        })?;
+impl<P: Logged> FleetRun for Local<P> {
+    fn total_steps(&self) -> usize {
+        self.0.total_steps()
     }
-    let logs: Vec<(usize, &[gvdeploy::plant::QuadrotorSample])> = (sim.plants().iter())
-        .enumerate()
-        .filter_map(|(i, p)| p.log().filter(|l| !l.is_empty()).map(|l| (i, l)))
-        .collect();
-    if output.trajectory && !logs.is_empty() {
-        write_trajectory(&mut staging, &logs)?;
+    fn advance(&mut self) -> Result<()> {
+        self.0.step();
+        Ok(())
     }
-
-    let clamped = sim.plants().iter().map(Logged::clamped_steps).sum();
-    let summary = Summary::new(sc, sim.monitor(), &last, total, clamped, sim_time);
-    let json = serde_json::to_string_pretty(&summary)?;
-    staging.write("summary.json", json.as_bytes())?;
-    let written = staging.commit()?;
-    if args.json {
-        print_stdout(&json)?;
-    } else {
-        print_stdout(&summary.table(&written))?;
+    fn record(&self) -> &StepRecord {
+        self.0.last_record()
     }
-    // the outputs are written either way: they are what shows how the run broke
-    match summary.unsafe_run(&output.directory) {
-        Some(e) => Err(e.into()),
-        None => Ok(()),
+    fn scenario(&self) -> &Scenario {
+        self.0.scenario()
+    }
+    fn monitor(&self) -> &SafetyMonitor {
+        self.0.monitor()
+    }
+    fn s_sums(&self) -> Vec<ConvexPolygon> {
+        (self.0.agents().iter())
+            .map(|a| a.design().s_sum.clone())
+            .collect()
+    }
+    fn logs(&self) -> Vec<(usize, &[QuadrotorSample])> {
+        (self.0.plants().iter())
+            .enumerate()
+            .filter_map(|(i, p)| p.log().filter(|l| !l.is_empty()).map(|l| (i, l)))
+            .collect()
+    }
+    fn clamped_steps(&self) -> usize {
+        self.0.plants().iter().map(Logged::clamped_steps).sum()
     }
 }
 
@@ -316,39 +239,4 @@ fn available_bytes() -> Option<f64> {
     let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
     let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib * 1024.0)
-}
-
-/// One row per agent: `t, agent (1-based), real, nominal`.
-fn write_positions(w: &mut impl Write, rec: &StepRecord) -> std::io::Result<()> {
-    for a in &rec.agents {
-        let (r, m) = (a.real, a.nominal);
-        writeln!(w, "{},{},{},{},{},{}", rec.t, a.id + 1, r.x, r.y, m.x, m.y)?;
-    }
-    Ok(())
-}
-
-fn write_trajectory(
-    staging: &mut Staging,
-    logs: &[(usize, &[gvdeploy::plant::QuadrotorSample])],
-) -> Result<()> {
-    let path = staging.path("trajectory.csv");
-    let file =
-        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut w = BufWriter::new(file);
-    writeln!(
-        w,
-        "t,agent,x,y,z,phi,theta,psi,vx,vy,vz,wx,wy,wz,u1,u2,u3,u4"
-    )?;
-    let n = logs.iter().map(|(_, l)| l.len()).min().unwrap_or(0);
-    for k in 0..n {
-        for (i, log) in logs {
-            let s = &log[k];
-            write!(w, "{:.3},{}", s.t, i + 1)?;
-            for v in s.state.iter().chain(s.duty.iter()) {
-                write!(w, ",{v:.6}")?;
-            }
-            writeln!(w)?;
-        }
-    }
-    w.flush().context("cannot write trajectory.csv")
 }

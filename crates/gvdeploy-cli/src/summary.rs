@@ -110,6 +110,41 @@ pub struct Summary {
     #[serde(rename = "final")]
     final_agents: Vec<FinalAgent>,
     wall_time_s: f64,
+    /// The transport of a run over a network (absent for an in-process run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transport: Option<TransportOut>,
+}
+
+/// An agent process that died during the run.
+#[derive(Debug, Clone, Serialize)]
+pub struct LostAgent {
+    /// The agent, from 1.
+    pub agent: usize,
+    /// Its last logged step and time (s).
+    pub last_step: usize,
+    pub last_t: f64,
+}
+
+/// `summary.json`'s figures of a run over the Zenoh transport.
+#[derive(Debug, Clone, Serialize)]
+pub struct TransportOut {
+    pub kind: &'static str,
+    pub clock: &'static str,
+    /// Agent processes started.
+    pub processes: usize,
+    /// The injected faults.
+    pub loss: f64,
+    pub delay_ms: u64,
+    pub jitter_ms: u64,
+    pub fault_seed: u64,
+    /// Agent processes that died (killed, or failed) before the end.
+    pub lost_agents: Vec<LostAgent>,
+    /// Neighbour-steps taken from a stale (grown) broadcast, and held after a death.
+    pub stale_broadcasts: u64,
+    pub held_broadcasts: u64,
+    /// The fleet's wall time per control step (ms): median and 99th percentile.
+    pub step_ms_median: f64,
+    pub step_ms_p99: f64,
 }
 
 impl Summary {
@@ -155,6 +190,7 @@ impl Summary {
                 })
                 .collect(),
             wall_time_s,
+            transport: None,
         }
     }
 

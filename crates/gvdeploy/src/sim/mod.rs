@@ -334,6 +334,11 @@ impl<P: Plant> Simulation<P> {
         &self.record
     }
 
+    /// The record of the last step run (empty before the first).
+    pub fn last_record(&self) -> &StepRecord {
+        &self.record
+    }
+
     /// The safety figures so far.
     pub fn monitor(&self) -> &SafetyMonitor {
         &self.monitor

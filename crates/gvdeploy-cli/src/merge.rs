@@ -1,0 +1,252 @@
+//! The records of a fleet's agent processes (`agents/agent-N.jsonl`) merged into the steps of
+//! one run, with the safety monitor run over them exactly as the in-process simulation runs it
+//! (the same margins, the same closest-pair search, the same model check, in the same order),
+//! so that a lossless lockstep run gives the in-process `summary.json` to the bit.
+//!
+//! An agent whose process died stays in the record at its last logged state (its vehicle holds
+//! position: the rule of `docs/protocol.md`); it is left out of `steps.jsonl`, `positions.csv`
+//! and the monitor's cell checks from then on, kept in the distance between agents (its vehicle
+//! is still there), and listed in `summary.json`'s `transport.lost_agents`.
+
+use crate::fleet_run::FleetRun;
+use crate::summary::{LostAgent, TransportOut};
+use crate::transport::TransportArgs;
+use anyhow::{bail, Result};
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::plant::QuadrotorSample;
+use gvdeploy::sim::{mean_spacing, FleetPlan, SafetyMonitor, Scenario, StepRecord};
+use gvdeploy::voronoi::{closest_pair_distance, PointGrid};
+use gvdeploy_scenario::record::{agent_record_path, read_agent_record, AgentLine};
+use gvdeploy_scenario::ScenarioFile;
+use std::path::Path;
+
+/// A run merged from its agents' records.
+pub struct Merged {
+    scenario: Scenario,
+    plan: FleetPlan,
+    lines: Vec<Vec<AgentLine>>,
+    k: usize,
+    record: StepRecord,
+    monitor: SafetyMonitor,
+    grid: PointGrid,
+    real: Vec<Vec2>,
+    logs: Vec<(usize, Vec<QuadrotorSample>)>,
+    transport: TransportOut,
+}
+
+/// The `p`-quantile of sorted values.
+fn quantile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return 0.0;
+    }
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+impl Merged {
+    /// Reads every agent's record from `dir`; `killed[i]` says the launcher killed agent `i`.
+    pub fn read(
+        file: &ScenarioFile,
+        plan: FleetPlan,
+        dir: &Path,
+        killed: Vec<bool>,
+        args: &TransportArgs,
+    ) -> Result<Self> {
+        let sc = file.scenario.clone();
+        let (n, total) = (sc.agents.len(), sc.steps() + 1);
+        let mut lines = Vec::with_capacity(n);
+        let mut lost_agents = Vec::new();
+        for i in 0..n {
+            let l = read_agent_record(&agent_record_path(dir, i + 1))?;
+            for (k, line) in l.iter().enumerate() {
+                if line.k != k as u64 || line.agent != i + 1 {
+                    bail!(
+                        "agent {}'s record: line {} is step {} of agent {}, expected step {k}",
+                        i + 1,
+                        k + 1,
+                        line.k,
+                        line.agent
+                    );
+                }
+            }
+            if l.is_empty() {
+                bail!("agent {}'s process logged no step", i + 1);
+            }
+            if l.len() < total {
+                if !killed[i] {
+                    bail!(
+                        "agent {}'s record stops at step {} of {total}",
+                        i + 1,
+                        l.len()
+                    );
+                }
+                lost_agents.push(LostAgent {
+                    agent: i + 1,
+                    last_step: l.len() - 1,
+                    last_t: l[l.len() - 1].t,
+                });
+            }
+            lines.push(l);
+        }
+        let detail = file.output.detail(n);
+        let mut logs = Vec::new();
+        for &i in &detail {
+            let samples: Vec<QuadrotorSample> = (lines[i].iter())
+                .map(AgentLine::quadrotor_samples)
+                .collect::<Result<Vec<_>>>()?
+                .concat();
+            if !samples.is_empty() {
+                logs.push((i, samples));
+            }
+        }
+        let transport = transport_figures(args, &lines, lost_agents, total);
+        Ok(Self {
+            record: StepRecord::default(),
+            monitor: SafetyMonitor::default(),
+            grid: PointGrid::new(),
+            real: Vec::with_capacity(n),
+            k: 0,
+            scenario: sc,
+            plan,
+            lines,
+            logs,
+            transport,
+        })
+    }
+}
+
+/// The transport's figures: stale and held neighbour-steps, and the fleet's wall time per step
+/// (from the latest end of each step over the agents alive through the run).
+fn transport_figures(
+    args: &TransportArgs,
+    lines: &[Vec<AgentLine>],
+    lost_agents: Vec<LostAgent>,
+    total: usize,
+) -> TransportOut {
+    let ends: Vec<u64> = (0..total)
+        .map(|k| {
+            (lines.iter().filter_map(|l| l.get(k)))
+                .map(|l| l.wall_ns)
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut per_step: Vec<f64> = (ends.windows(2))
+        .map(|w| w[1].saturating_sub(w[0]) as f64 * 1e-6)
+        .collect();
+    per_step.sort_by(f64::total_cmp);
+    let all = lines.iter().flatten();
+    let (clock, loss, delay_ms, jitter_ms, fault_seed) = args.summary_fields();
+    TransportOut {
+        kind: "zenoh",
+        clock,
+        processes: lines.len(),
+        loss,
+        delay_ms,
+        jitter_ms,
+        fault_seed,
+        lost_agents,
+        stale_broadcasts: all.clone().map(|l| u64::from(l.stale)).sum(),
+        held_broadcasts: all.map(|l| u64::from(l.held)).sum(),
+        step_ms_median: quantile(&per_step, 0.5),
+        step_ms_p99: quantile(&per_step, 0.99),
+    }
+}
+
+impl FleetRun for Merged {
+    fn total_steps(&self) -> usize {
+        self.scenario.steps() + 1
+    }
+
+    fn advance(&mut self) -> Result<()> {
+        let k = self.k;
+        let ts = self.scenario.controller.ts();
+        let n = self.lines.len();
+        self.record.t = k as f64 * ts;
+        if self.record.agents.len() != n {
+            // every record has step 0 (checked when read)
+            self.record.agents = (self.lines.iter())
+                .map(|l| l[0].record())
+                .collect::<Result<_>>()?;
+        }
+        for (i, l) in self.lines.iter().enumerate() {
+            if let Some(line) = l.get(k) {
+                self.record.agents[i] = line.record()?;
+            } else {
+                // dead: its vehicle holds its last logged state
+                let held = &mut self.record.agents[i];
+                held.command = Vec2::zeros();
+            }
+        }
+        let t = self.record.t;
+        let live = |i: usize| k < self.lines[i].len();
+        self.real.clear();
+        self.real.extend(self.record.agents.iter().map(|a| a.real));
+        let spacing = mean_spacing(&self.scenario.workspace, n);
+        let pair = closest_pair_distance(&self.real, &mut self.grid, spacing);
+        let agents = &self.record.agents;
+        self.monitor.observe_margins(
+            t,
+            (agents.iter().enumerate())
+                .filter(|(i, _)| live(*i))
+                .map(|(i, a)| (i, a.real, a.cell_margin)),
+            (agents.iter().enumerate())
+                .filter(|(i, _)| live(*i))
+                .map(|(_, a)| a.outcome),
+            pair,
+        );
+        let altitudes = (self.lines.iter()).map(|l| l.get(k).and_then(|line| line.altitude_error));
+        self.monitor.observe_altitudes(t, altitudes);
+        if k + 1 < self.total_steps() {
+            for (i, (a, l)) in agents.iter().zip(&self.lines).enumerate() {
+                // model (1): x(k+1) = x(k) + Ts v(k)
+                if let Some(next) = l.get(k + 1) {
+                    let predicted = a.real + a.command * ts;
+                    let actual = Vec2::new(next.real[0], next.real[1]);
+                    self.monitor.observe_model(i, predicted, actual);
+                }
+            }
+        }
+        self.k += 1;
+        Ok(())
+    }
+
+    fn record(&self) -> &StepRecord {
+        &self.record
+    }
+
+    fn live(&self, i: usize) -> bool {
+        self.k <= self.lines[i].len()
+    }
+
+    fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    fn monitor(&self) -> &SafetyMonitor {
+        &self.monitor
+    }
+
+    fn s_sums(&self) -> Vec<ConvexPolygon> {
+        self.plan
+            .designs()
+            .iter()
+            .map(|d| d.s_sum.clone())
+            .collect()
+    }
+
+    fn logs(&self) -> Vec<(usize, &[QuadrotorSample])> {
+        self.logs.iter().map(|(i, l)| (*i, l.as_slice())).collect()
+    }
+
+    fn clamped_steps(&self) -> usize {
+        self.lines
+            .iter()
+            .filter_map(|l| l.last())
+            .map(|l| l.clamped)
+            .sum()
+    }
+
+    fn transport(&self) -> Option<TransportOut> {
+        Some(self.transport.clone())
+    }
+}

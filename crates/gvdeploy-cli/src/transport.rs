@@ -1,0 +1,404 @@
+//! `gvdeploy run --transport zenoh`: one `gvdeploy-agent` process per agent and a
+//! `gvdeploy-router` process, on loopback unless told otherwise; faults injected on request
+//! (loss, delay, jitter in the agents' transport; SIGKILL and SIGSTOP/SIGCONT of agent
+//! processes by this launcher at given simulated times); the agents' records merged into the
+//! outputs of an in-process run ([`crate::merge`]).
+//!
+//! The command line does not link Zenoh: the two binaries come from the `gvdeploy-zenoh`
+//! crate, found beside this executable (or in `GVDEPLOY_BIN_DIR`), so the default build stays
+//! as light as before.
+
+use crate::merge::Merged;
+use crate::outputs::Staging;
+use anyhow::{bail, Context, Result};
+use gvdeploy::sim::FleetPlan;
+use gvdeploy_scenario::{Overrides, ScenarioFile};
+use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant, SystemTime};
+
+/// How a run's agents talk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TransportKind {
+    /// Every agent in this process (the default).
+    Local,
+    /// One process per agent over Zenoh, with a router process.
+    Zenoh,
+}
+
+/// The agents' clock over Zenoh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ClockArg {
+    /// Step k runs when every live agent's step-k broadcast arrived, or a deadline passed.
+    Lockstep,
+    /// Step k runs at wall-clock time start + k Ts with whatever has arrived.
+    Realtime,
+}
+
+/// The transport options of `gvdeploy run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct TransportArgs {
+    /// local: one process; zenoh: one process per agent over Zenoh (docs/protocol.md).
+    #[arg(long, value_enum, default_value = "local")]
+    transport: TransportKind,
+    /// Zenoh: lockstep (a simulation) or realtime (a wall-clock period Ts).
+    #[arg(long, value_enum, default_value = "lockstep")]
+    clock: ClockArg,
+    /// Zenoh: the router's listen endpoint (default: loopback, a free port).
+    #[arg(long, value_name = "ENDPOINT")]
+    router: Option<String>,
+    /// Zenoh: probability that a broadcast is lost on a link, in [0, 1).
+    #[arg(long, default_value_t = 0.0)]
+    loss: f64,
+    /// Zenoh: delay added to every broadcast (ms).
+    #[arg(long, default_value_t = 0)]
+    delay_ms: u64,
+    /// Zenoh: largest extra delay, uniform per broadcast and link (ms).
+    #[arg(long, default_value_t = 0)]
+    jitter_ms: u64,
+    /// Zenoh: seed of the injected loss and jitter.
+    #[arg(long, default_value_t = 1)]
+    fault_seed: u64,
+    /// Zenoh, lockstep: how long a step waits for missing broadcasts (ms; default 500 + twice
+    /// the delay and jitter).
+    #[arg(long)]
+    deadline_ms: Option<u64>,
+    /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
+    #[arg(long, default_value_t = 2)]
+    hold_steps: u64,
+    /// Zenoh: SIGKILL agent N's process once it has logged time T (s); repeatable.
+    #[arg(long, value_name = "N@T", value_parser = parse_at)]
+    kill: Vec<(usize, f64, f64)>,
+    /// Zenoh: SIGSTOP agent N's process once it has logged time T (s), SIGCONT D seconds of wall
+    /// time later; repeatable.
+    #[arg(long, value_name = "N@T+D", value_parser = parse_at)]
+    pause: Vec<(usize, f64, f64)>,
+}
+
+/// `N@T` or `N@T+D`.
+fn parse_at(s: &str) -> Result<(usize, f64, f64), String> {
+    let bad = || format!("{s:?}: expected AGENT@TIME (e.g. 3@10) or AGENT@TIME+SECONDS (3@10+2)");
+    let (agent, rest) = s.split_once('@').ok_or_else(bad)?;
+    let (t, d) = rest.split_once('+').unwrap_or((rest, "0"));
+    let agent: usize = agent.trim().parse().map_err(|_| bad())?;
+    let (t, d): (f64, f64) = (
+        t.trim().parse().map_err(|_| bad())?,
+        d.trim().parse().map_err(|_| bad())?,
+    );
+    if agent == 0 || !(t.is_finite() && t >= 0.0 && d.is_finite() && d >= 0.0) {
+        return Err(bad());
+    }
+    Ok((agent, t, d))
+}
+
+impl TransportArgs {
+    /// Whether the run goes over Zenoh.
+    pub fn distributed(&self) -> bool {
+        self.transport == TransportKind::Zenoh
+    }
+
+    /// Refuses transport options without `--transport zenoh`, and values out of range.
+    pub fn check(&self) -> Result<()> {
+        let zenoh_only = self.loss != 0.0
+            || self.delay_ms != 0
+            || self.jitter_ms != 0
+            || self.deadline_ms.is_some()
+            || self.router.is_some()
+            || !self.kill.is_empty()
+            || !self.pause.is_empty()
+            || self.clock != ClockArg::Lockstep;
+        if zenoh_only && !self.distributed() {
+            bail!("--clock, --router, --loss, --delay-ms, --jitter-ms, --deadline-ms, --kill and --pause need --transport zenoh");
+        }
+        if !(0.0..1.0).contains(&self.loss) {
+            bail!("--loss must be a probability in [0, 1), got {}", self.loss);
+        }
+        Ok(())
+    }
+
+    fn deadline_ms(&self) -> u64 {
+        (self.deadline_ms).unwrap_or(500 + 2 * (self.delay_ms + self.jitter_ms))
+    }
+
+    /// The figures of the transport for `summary.json`.
+    pub fn summary_fields(&self) -> (&'static str, f64, u64, u64, u64) {
+        let clock = match self.clock {
+            ClockArg::Lockstep => "lockstep",
+            ClockArg::Realtime => "realtime",
+        };
+        (
+            clock,
+            self.loss,
+            self.delay_ms,
+            self.jitter_ms,
+            self.fault_seed,
+        )
+    }
+}
+
+/// Where the scenario comes from: its file (`None`: the paper's) and the run's overrides.
+pub struct Source<'a> {
+    pub path: Option<&'a Path>,
+    pub overrides: &'a Overrides,
+}
+
+/// A binary of the `gvdeploy-zenoh` crate.
+pub fn binary(name: &str) -> Result<PathBuf> {
+    let dir = match std::env::var_os("GVDEPLOY_BIN_DIR") {
+        Some(d) => PathBuf::from(d),
+        None => std::env::current_exe()
+            .context("cannot find this executable")?
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default(),
+    };
+    let path = dir.join(name);
+    if !path.is_file() {
+        bail!(
+            "--transport zenoh needs {name} beside gvdeploy (looked for {}); build it with `cargo build -p gvdeploy-zenoh` (or install it with `cargo install --path crates/gvdeploy-zenoh`), or set GVDEPLOY_BIN_DIR",
+            path.display()
+        );
+    }
+    Ok(path)
+}
+
+/// A process of the run, killed if the launcher returns early.
+struct Process {
+    child: Child,
+    done: Option<std::process::ExitStatus>,
+}
+
+impl Drop for Process {
+    fn drop(&mut self) {
+        if self.done.is_none() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
+
+/// Starts the router; returns it and its endpoint once it listens.
+fn start_router(args: &TransportArgs) -> Result<(Process, String)> {
+    let endpoint = match &args.router {
+        Some(e) => e.clone(),
+        None => {
+            let l = std::net::TcpListener::bind("127.0.0.1:0")
+                .context("cannot find a free loopback port")?;
+            format!("tcp/127.0.0.1:{}", l.local_addr()?.port())
+        }
+    };
+    let mut child = Command::new(binary("gvdeploy-router")?)
+        .args(["--listen", &endpoint, "--until-stdin-closes"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .context("cannot start gvdeploy-router")?;
+    let out = child.stdout.take();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        if let Some(out) = out {
+            let _ = BufReader::new(out).read_line(&mut line);
+        }
+        let _ = tx.send(line);
+    });
+    let mut router = Process { child, done: None };
+    match rx.recv_timeout(Duration::from_secs(20)) {
+        Ok(line) if line.trim() == "ready" => Ok((router, endpoint)),
+        _ => {
+            let mut err = String::new();
+            if let Some(mut e) = router.child.stderr.take() {
+                let _ = router.child.kill();
+                let _ = e.read_to_string(&mut err);
+            }
+            bail!(
+                "the router did not start on {endpoint}: {}",
+                err.lines().last().unwrap_or("no message")
+            )
+        }
+    }
+}
+
+/// Lines logged so far in an agent's record, read incrementally.
+#[derive(Default)]
+struct Tail {
+    offset: u64,
+    lines: usize,
+}
+
+impl Tail {
+    fn update(&mut self, path: &Path) {
+        let Ok(mut f) = std::fs::File::open(path) else {
+            return;
+        };
+        if f.seek(SeekFrom::Start(self.offset)).is_err() {
+            return;
+        }
+        let mut buf = Vec::new();
+        if let Ok(n) = f.read_to_end(&mut buf) {
+            self.offset += n as u64;
+            self.lines += buf.iter().filter(|&&b| b == b'\n').count();
+        }
+    }
+}
+
+/// Sends a signal to a process (`STOP`, `CONT`) with the system's `kill`.
+fn signal(child: &Child, name: &str) -> Result<()> {
+    let status = Command::new("kill")
+        .args([&format!("-{name}"), &child.id().to_string()])
+        .status()
+        .context("cannot run kill (procps) to pause an agent")?;
+    if !status.success() {
+        bail!("kill -{name} {} failed", child.id());
+    }
+    Ok(())
+}
+
+/// Runs the fleet over Zenoh and merges the agents' records.
+pub fn launch(
+    args: &TransportArgs,
+    source: Source<'_>,
+    file: &ScenarioFile,
+    plan: FleetPlan,
+    mut staging: Staging,
+    quiet: bool,
+) -> Result<(Merged, Staging)> {
+    let sc = &file.scenario;
+    let n = sc.agents.len();
+    for &(a, _, _) in args.kill.iter().chain(&args.pause) {
+        if a > n {
+            bail!("--kill/--pause agent {a}: allowed 1 to {n}");
+        }
+    }
+    let agent_bin = binary("gvdeploy-agent")?;
+    let dir = staging.path("agents");
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let scenario_path = match source.path {
+        Some(p) => p.to_path_buf(),
+        None => {
+            let p = dir.join("scenario.toml");
+            std::fs::write(&p, crate::scenario_cmd::PAPER_TOML)
+                .with_context(|| format!("cannot write {}", p.display()))?;
+            p
+        }
+    };
+    let (mut router, endpoint) = start_router(args)?;
+    let now = SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .unwrap_or_default();
+    let fleet = (now.as_nanos() as u64) ^ (u64::from(std::process::id()) << 40);
+    let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
+    let (clock, ..) = args.summary_fields();
+    let mut agents = Vec::with_capacity(n);
+    for id in 1..=n {
+        let log = std::fs::File::create(dir.join(format!("agent-{id}.log")))
+            .context("cannot write an agent's log")?;
+        let mut cmd = Command::new(&agent_bin);
+        cmd.arg(&scenario_path)
+            .args(["--id", &id.to_string(), "--fleet", &format!("{fleet:x}")])
+            .args(["--mode", "client", "--connect", &endpoint, "--clock", clock])
+            .arg("--out")
+            .arg(&dir)
+            .args(["--deadline-ms", &args.deadline_ms().to_string()])
+            .args(["--loss", &format!("{:?}", args.loss)])
+            .args(["--delay-ms", &args.delay_ms.to_string()])
+            .args(["--jitter-ms", &args.jitter_ms.to_string()])
+            .args(["--fault-seed", &args.fault_seed.to_string()])
+            .args(["--hold-steps", &args.hold_steps.to_string()])
+            .args(["--start-ns", &start_ns.to_string()])
+            .args(source.overrides.to_args())
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(log);
+        let child = cmd.spawn().context("cannot start gvdeploy-agent")?;
+        agents.push(Process { child, done: None });
+    }
+    let killed = supervise(args, &mut agents, &dir, sc, quiet)?;
+    drop(router.child.stdin.take());
+    router.done = router.child.wait().ok();
+    let merged = Merged::read(file, plan, &dir, killed, args)?;
+    Ok((merged, staging))
+}
+
+/// Waits for every agent process, injecting the kills and pauses; returns which agents this
+/// launcher killed.
+fn supervise(
+    args: &TransportArgs,
+    agents: &mut [Process],
+    dir: &Path,
+    sc: &gvdeploy::sim::Scenario,
+    quiet: bool,
+) -> Result<Vec<bool>> {
+    let n = agents.len();
+    let ts = sc.controller.ts();
+    let total = sc.steps() + 1;
+    let bar = crate::fleet_run::progress(quiet, total);
+    let mut tails: Vec<Tail> = (0..n).map(|_| Tail::default()).collect();
+    let mut killed = vec![false; n];
+    let mut paused: Vec<Option<(usize, Instant, f64)>> = vec![None; n];
+    let mut pauses_done = vec![false; args.pause.len()];
+    let (mut last_progress, mut progress) = (Instant::now(), 0);
+    loop {
+        for (i, p) in agents.iter_mut().enumerate() {
+            if p.done.is_none() {
+                p.done = p.child.try_wait().context("cannot watch an agent")?;
+                tails[i].update(&gvdeploy_scenario::record::agent_record_path(dir, i + 1));
+            }
+        }
+        let logged_t = |i: usize, tails: &[Tail]| tails[i].lines.saturating_sub(1) as f64 * ts;
+        for &(a, t, _) in &args.kill {
+            let i = a - 1;
+            if agents[i].done.is_none() && logged_t(i, &tails) >= t - 1e-9 {
+                let _ = agents[i].child.kill();
+                agents[i].done = agents[i].child.wait().ok();
+                killed[i] = true;
+            }
+        }
+        for (slot, &(a, t, d)) in args.pause.iter().enumerate() {
+            let i = a - 1;
+            if !pauses_done[slot] && agents[i].done.is_none() && logged_t(i, &tails) >= t - 1e-9 {
+                signal(&agents[i].child, "STOP")?;
+                paused[i] = Some((slot, Instant::now(), d));
+                pauses_done[slot] = true;
+            }
+        }
+        for (i, p) in paused.iter_mut().enumerate() {
+            if let Some((_, since, d)) = *p {
+                if since.elapsed().as_secs_f64() >= d {
+                    signal(&agents[i].child, "CONT")?;
+                    *p = None;
+                }
+            }
+        }
+        for (i, p) in agents.iter().enumerate() {
+            if let Some(status) = p.done.filter(|s| !s.success() && !killed[i]) {
+                let log = std::fs::read_to_string(dir.join(format!("agent-{}.log", i + 1)));
+                let why = log.unwrap_or_default();
+                bail!(
+                    "agent {}'s process failed ({status}): {}",
+                    i + 1,
+                    why.lines().last().unwrap_or("no message")
+                );
+            }
+        }
+        let low = (tails.iter().enumerate())
+            .filter(|(i, _)| !killed[*i])
+            .map(|(_, t)| t.lines)
+            .min()
+            .unwrap_or(total);
+        if low != progress || paused.iter().any(Option::is_some) {
+            (progress, last_progress) = (low, Instant::now());
+            bar.set_position(low as u64);
+        }
+        if agents.iter().all(|p| p.done.is_some()) {
+            bar.finish_and_clear();
+            return Ok(killed);
+        }
+        if last_progress.elapsed() > Duration::from_secs(120) {
+            bail!("the agents made no progress for 120 s (at step {progress} of {total})");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
