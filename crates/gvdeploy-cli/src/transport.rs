@@ -179,7 +179,7 @@ impl Drop for Process {
 }
 
 /// Starts the router; returns it and its endpoint once it listens.
-fn start_router(args: &TransportArgs) -> Result<(Process, String)> {
+fn start_router(args: &TransportArgs, dir: &Path) -> Result<(Process, String)> {
     let endpoint = match &args.router {
         Some(e) => e.clone(),
         None => {
@@ -188,11 +188,13 @@ fn start_router(args: &TransportArgs) -> Result<(Process, String)> {
             format!("tcp/127.0.0.1:{}", l.local_addr()?.port())
         }
     };
+    let log_path = dir.join("router.log");
+    let log = std::fs::File::create(&log_path).context("cannot write the router's log")?;
     let mut child = Command::new(binary("gvdeploy-router")?)
         .args(["--listen", &endpoint, "--until-stdin-closes"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
+        .stderr(log)
         .spawn()
         .context("cannot start gvdeploy-router")?;
     let out = child.stdout.take();
@@ -208,11 +210,8 @@ fn start_router(args: &TransportArgs) -> Result<(Process, String)> {
     match rx.recv_timeout(Duration::from_secs(20)) {
         Ok(line) if line.trim() == "ready" => Ok((router, endpoint)),
         _ => {
-            let mut err = String::new();
-            if let Some(mut e) = router.child.stderr.take() {
-                let _ = router.child.kill();
-                let _ = e.read_to_string(&mut err);
-            }
+            let _ = router.child.kill();
+            let err = std::fs::read_to_string(&log_path).unwrap_or_default();
             bail!(
                 "the router did not start on {endpoint}: {}",
                 err.lines().last().unwrap_or("no message")
@@ -242,6 +241,15 @@ impl Tail {
             self.lines += buf.iter().filter(|&&b| b == b'\n').count();
         }
     }
+}
+
+/// The time agent `id` (from 1) is killed at, if it is: it halts there and waits for the
+/// launcher's SIGKILL, so that it dies exactly after logging that step.
+fn halt_at(args: &TransportArgs, id: usize) -> Option<f64> {
+    (args.kill.iter())
+        .filter(|&&(a, _, _)| a == id)
+        .map(|&(_, t, _)| t)
+        .reduce(f64::min)
 }
 
 /// Sends a signal to a process (`STOP`, `CONT`) with the system's `kill`.
@@ -284,7 +292,7 @@ pub fn launch(
             p
         }
     };
-    let (mut router, endpoint) = start_router(args)?;
+    let (mut router, endpoint) = start_router(args, &dir)?;
     let now = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
         .unwrap_or_default();
@@ -309,6 +317,11 @@ pub fn launch(
             .args(["--hold-steps", &args.hold_steps.to_string()])
             .args(["--start-ns", &start_ns.to_string()])
             .args(source.overrides.to_args())
+            .args(
+                halt_at(args, id)
+                    .iter()
+                    .flat_map(|t| ["--halt-at".to_string(), format!("{t:?}")]),
+            )
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(log);

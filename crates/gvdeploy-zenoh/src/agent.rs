@@ -9,9 +9,9 @@
 //! What it does on each kind of silence (`docs/protocol.md`):
 //! - a neighbour's broadcast of step `k` missing (lost, late, or the neighbour paused): its
 //!   last broadcast heard, grown by [`Heard::at_step`] (never heard: its start, from the plan);
-//! - a neighbour's liveliness token gone (its process died): its last broadcast held by
-//!   [`Heard::held`] after `hold_steps` periods, for the rest of the run, and no more waiting
-//!   for it.
+//! - a neighbour's liveliness token gone (its process died, or finished the run): its broadcast
+//!   of step `k` if it was heard, else its last broadcast held by [`Heard::held`] after
+//!   `hold_steps` periods, for the rest of the run, and no more waiting for it.
 
 use crate::{session_config, BroadcastBus, LinkFaults, Mode, StepView};
 use gvdeploy::geometry::Vec2;
@@ -57,7 +57,7 @@ pub struct AgentOptions {
     pub clock: Clock,
     /// Lockstep: how long a step waits for missing broadcasts.
     pub deadline: Duration,
-    /// Lockstep: how long step 0 waits for every agent to join.
+    /// How long the agent waits for every agent to join before step 0.
     pub join: Duration,
     /// Real time: the wall-clock time of step 0 (`None`: one second after start-up).
     pub start: Option<SystemTime>,
@@ -65,6 +65,9 @@ pub struct AgentOptions {
     pub faults: LinkFaults,
     /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
     pub hold_steps: u64,
+    /// Fault injection: once the step at this time (s) is logged, the process stops working and
+    /// waits to be killed (the launcher's `--kill`, exactly at that step).
+    pub halt_at: Option<f64>,
 }
 
 /// Why an agent process stopped early.
@@ -178,13 +181,15 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         .unwrap_or_else(|| SystemTime::now() + Duration::from_secs(1));
     let mut previous: Option<WireBroadcast> = None;
     let mut logged_samples = 0;
+    // membership first: step 0 starts once every agent has joined (or the join time is up; a
+    // missing agent is then taken at its start from the plan, grown)
+    bus.wait_for_members(opts.join);
     for k in 0..=steps as u64 {
         let waited = Instant::now();
         let view = match opts.clock {
             Clock::Lockstep => {
                 let msg = wire(&agent.heard(k), k);
-                let wait = if k == 0 { opts.join } else { opts.deadline };
-                let view = lockstep_wait(&bus, k, &msg, previous.as_ref(), wait)?;
+                let view = lockstep_wait(&bus, k, &msg, previous.as_ref(), opts.deadline)?;
                 previous = Some(msg);
                 view
             }
@@ -241,7 +246,17 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         log.write_all(text.as_bytes())
             .and_then(|()| log.flush())
             .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
+        if opts.halt_at.is_some_and(|h| t >= h - 1e-9) {
+            loop {
+                std::thread::park();
+            }
+        }
     }
+    // finished: say so with a broadcast past the last step, and stay a member until every other
+    // agent has finished or gone (bounded), so that none takes this one for dead at its last step
+    let done = wire(&agent.heard(steps as u64 + 1), steps as u64 + 1);
+    let linger = opts.deadline * 3 + Duration::from_secs(1);
+    lockstep_wait(&bus, steps as u64 + 1, &done, None, linger)?;
     Ok(())
 }
 
@@ -299,7 +314,8 @@ fn neighbours(
                 *last = m.heard();
             }
         }
-        let dead = view.dead.get(j).copied().unwrap_or(false);
+        // a dead agent's broadcast of step k itself is still exact for step k
+        let dead = view.dead.get(j).copied().unwrap_or(false) && last.step != k;
         let r = if dead {
             held += 1;
             last.held(tubes[j], opts.hold_steps, ts)

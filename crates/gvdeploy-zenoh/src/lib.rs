@@ -107,6 +107,8 @@ struct Heard {
     history: Vec<VecDeque<Arrived>>,
     /// Senders whose liveliness token is gone.
     dead: Vec<bool>,
+    /// Senders whose liveliness token has been seen.
+    joined: Vec<bool>,
     /// Messages dropped as foreign or broken.
     ignored: u64,
     /// Broadcasts lost by the injected faults.
@@ -155,6 +157,7 @@ impl BroadcastBus {
             Mutex::new(Heard {
                 history: vec![VecDeque::new(); agents as usize],
                 dead: vec![false; agents as usize],
+                joined: vec![false; agents as usize],
                 ..Heard::default()
             }),
             Condvar::new(),
@@ -201,8 +204,10 @@ impl BroadcastBus {
                 };
                 let (lock, ready) = &*sink;
                 let Ok(mut h) = lock.lock() else { return };
-                if let Some(d) = h.dead.get_mut(j) {
-                    *d = sample.kind() == zenoh::sample::SampleKind::Delete;
+                let gone = sample.kind() == zenoh::sample::SampleKind::Delete;
+                if j < h.dead.len() {
+                    h.dead[j] = gone;
+                    h.joined[j] = true;
                 }
                 ready.notify_all();
             })
@@ -267,6 +272,29 @@ impl BroadcastBus {
             match ready.wait_timeout(h, next - now) {
                 Ok((guard, _)) => h = guard,
                 Err(_) => return StepView::default(),
+            }
+        }
+    }
+
+    /// Waits until every agent's liveliness token has been seen (each agent has joined), or for
+    /// `wait` at most; returns whether all have.
+    pub fn wait_for_members(&self, wait: Duration) -> bool {
+        let (lock, ready) = &*self.heard;
+        let until = Instant::now() + wait;
+        let Ok(mut h) = lock.lock() else {
+            return false;
+        };
+        loop {
+            if h.joined.iter().all(|&j| j) {
+                return true;
+            }
+            let now = Instant::now();
+            if now >= until {
+                return false;
+            }
+            match ready.wait_timeout(h, until - now) {
+                Ok((guard, _)) => h = guard,
+                Err(_) => return false,
             }
         }
     }

@@ -42,7 +42,7 @@ struct Args {
     /// Lockstep: how long a step waits for missing broadcasts (ms).
     #[arg(long, default_value_t = 500)]
     deadline_ms: u64,
-    /// Lockstep: how long step 0 waits for every agent to join (ms).
+    /// How long the agent waits for every agent to join before step 0 (ms).
     #[arg(long, default_value_t = 30_000)]
     join_ms: u64,
     /// Real time: step 0's wall-clock time (ns since the Unix epoch); default: in one second.
@@ -63,6 +63,9 @@ struct Args {
     /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
     #[arg(long, default_value_t = 2)]
     hold_steps: u64,
+    /// Fault injection: once the step at this time (s) is logged, stop and wait to be killed.
+    #[arg(long)]
+    halt_at: Option<f64>,
     /// Seed override (as gvdeploy run --seed).
     #[arg(long)]
     seed: Option<u64>,
@@ -124,10 +127,13 @@ fn options(a: Args) -> Result<AgentOptions, String> {
             seed: a.fault_seed,
         },
         hold_steps: a.hold_steps,
+        halt_at: a.halt_at,
     })
 }
 
 fn main() -> ExitCode {
+    // zenoh's own warnings and errors (more with RUST_LOG) go to the agent's log
+    zenoh::init_log_from_env_or("warn");
     let args = match Args::try_parse() {
         Ok(a) => a,
         Err(e) if !e.use_stderr() => {

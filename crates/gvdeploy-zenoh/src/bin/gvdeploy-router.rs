@@ -12,6 +12,7 @@ use std::process::ExitCode;
 use zenoh::Wait;
 
 fn main() -> ExitCode {
+    zenoh::init_log_from_env_or("warn");
     let (mut listen, mut stdin) = (Vec::new(), false);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
