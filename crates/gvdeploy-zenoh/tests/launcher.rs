@@ -1,0 +1,298 @@
+//! `gvdeploy run --transport zenoh` end to end: a router process and one agent process per
+//! agent on loopback (inside a private network namespace in CI, `.ci/run`), the records merged
+//! into the run's outputs, checked against the in-process run and against properties computed
+//! here from the merged record (not by the library's cell code): cells pairwise disjoint at
+//! every step, no violation, convergence.
+//!
+//! The `gvdeploy` binary comes from the command-line crate: the test command builds it first
+//! (`scripts/test.sh`); it is looked for beside `gvdeploy-agent`.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin_dir() -> PathBuf {
+    let agent = PathBuf::from(env!("CARGO_BIN_EXE_gvdeploy-agent"));
+    agent.parent().unwrap().to_path_buf()
+}
+
+fn gvdeploy() -> Command {
+    let exe = bin_dir().join("gvdeploy");
+    assert!(
+        exe.is_file(),
+        "{} is missing: build the command line first (cargo build -p gvdeploy-cli, or the test command)",
+        exe.display()
+    );
+    let mut c = Command::new(exe);
+    c.env("GVDEPLOY_BIN_DIR", bin_dir());
+    c
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gvdeploy-launch-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+/// Runs `gvdeploy run` with `args`; returns its summary.
+fn run(args: &[&str], out: &Path) -> Value {
+    let o = gvdeploy()
+        .arg("run")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "gvdeploy run {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn the_papers_run_over_zenoh_in_lockstep_equals_the_in_process_run() {
+    let (local, zenoh) = (out_dir("local"), out_dir("zenoh"));
+    let mut a = run(&[], &local);
+    let mut b = run(&["--transport", "zenoh"], &zenoh);
+    let t = b.as_object_mut().unwrap().remove("transport").unwrap();
+    assert_eq!(t["processes"], 4);
+    assert_eq!(t["stale_broadcasts"], 0);
+    for s in [&mut a, &mut b] {
+        s.as_object_mut().unwrap().remove("wall_time_s");
+    }
+    // every number, every final position, to the last bit (serde_json reads floats exactly)
+    assert_eq!(a, b);
+    assert_eq!(a["min_cell_margin"].as_f64().unwrap(), 0.6468805518063396);
+    for f in [
+        "steps.jsonl",
+        "positions.csv",
+        "trajectory.csv",
+        "fig3.svg",
+        "fig4.svg",
+    ] {
+        let (x, y) = (std::fs::read(local.join(f)), std::fs::read(zenoh.join(f)));
+        assert!(x.unwrap() == y.unwrap(), "{f} differs");
+    }
+    for i in 1..=4 {
+        assert!(zenoh.join(format!("agents/agent-{i}.jsonl")).is_file());
+    }
+    let _ = std::fs::remove_dir_all(&local);
+    let _ = std::fs::remove_dir_all(&zenoh);
+}
+
+/// The area of the intersection of two convex polygons (Sutherland–Hodgman, written here).
+fn overlap(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    if a.len() < 3 || b.len() < 3 {
+        return 0.0;
+    }
+    let mut poly: Vec<[f64; 2]> = a.to_vec();
+    // orientation of b
+    let area = |p: &[[f64; 2]]| {
+        (0..p.len())
+            .map(|i| {
+                let (u, v) = (p[i], p[(i + 1) % p.len()]);
+                u[0] * v[1] - v[0] * u[1]
+            })
+            .sum::<f64>()
+            / 2.0
+    };
+    let sign = area(b).signum();
+    for i in 0..b.len() {
+        let (p, q) = (b[i], b[(i + 1) % b.len()]);
+        let side =
+            |x: [f64; 2]| sign * ((q[0] - p[0]) * (x[1] - p[1]) - (q[1] - p[1]) * (x[0] - p[0]));
+        let mut next = Vec::new();
+        for j in 0..poly.len() {
+            let (u, v) = (poly[j], poly[(j + 1) % poly.len()]);
+            let (su, sv) = (side(u), side(v));
+            if su >= 0.0 {
+                next.push(u);
+            }
+            if (su >= 0.0) != (sv >= 0.0) {
+                let s = su / (su - sv);
+                next.push([u[0] + s * (v[0] - u[0]), u[1] + s * (v[1] - u[1])]);
+            }
+        }
+        poly = next;
+        if poly.len() < 3 {
+            return 0.0;
+        }
+    }
+    area(&poly).abs()
+}
+
+fn pairs(v: &Value) -> Vec<[f64; 2]> {
+    (v.as_array().unwrap().iter())
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+        .collect()
+}
+
+/// Checks a merged run under faults: no violation of the monitor (every real position in its
+/// own cell); at every step of `steps.jsonl` the live agents' cells pairwise disjoint (computed
+/// here); at the end every nominal near its Chebyshev centre and every real position near the
+/// lossless run's.
+fn check_faulted(summary: &Value, out: &Path, lossless: &Value, label: &str) {
+    assert_eq!(
+        summary["safe"], true,
+        "{label}: {}",
+        summary["first_violation"]
+    );
+    assert!(
+        summary["min_cell_margin"].as_f64().unwrap() > 0.0,
+        "{label}"
+    );
+    let text = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
+    let mut checked = 0;
+    for line in text.lines() {
+        let step: Value = serde_json::from_str(line).unwrap();
+        let agents = step["agents"].as_array().unwrap();
+        let cells: Vec<Vec<[f64; 2]>> = agents.iter().map(|a| pairs(&a["cell"])).collect();
+        for i in 0..cells.len() {
+            for j in i + 1..cells.len() {
+                let o = overlap(&cells[i], &cells[j]);
+                assert!(
+                    o < 1e-9,
+                    "{label}, t = {}: cells {i}, {j} overlap by {o}",
+                    step["t"]
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 100, "{label}");
+    let stale = summary["transport"]["stale_broadcasts"].as_u64().unwrap();
+    assert!(
+        stale > 50,
+        "{label}: only {stale} stale broadcasts: were faults injected?"
+    );
+    for (f, g) in
+        (summary["final"].as_array().unwrap().iter()).zip(lossless["final"].as_array().unwrap())
+    {
+        let d = f["dist_nominal_chebyshev"].as_f64().unwrap();
+        let (x, y) = (
+            pairs(&Value::Array(vec![f["real"].clone()]))[0],
+            g["real"].clone(),
+        );
+        let y = [y[0].as_f64().unwrap(), y[1].as_f64().unwrap()];
+        let moved = ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2)).sqrt();
+        assert!(
+            d < 0.2 && moved < 0.3,
+            "{label}: agent {}: {d} from its centre, {moved} from the lossless end",
+            f["id"]
+        );
+    }
+    println!("{label}: safe, margin {}, {checked} cell pairs disjoint, {stale} stale broadcasts, transport {}", summary["min_cell_margin"], summary["transport"]);
+}
+
+#[test]
+fn ten_percent_loss_and_fifty_ms_jitter_keep_the_paper_and_sixteen_agents_safe() {
+    let faults = [
+        "--transport",
+        "zenoh",
+        "--loss",
+        "0.1",
+        "--jitter-ms",
+        "50",
+        "--deadline-ms",
+        "150",
+        "--fault-seed",
+        "7",
+    ];
+    let paper = out_dir("paper-faults");
+    let lossless = run(&[], &out_dir("paper-local"));
+    let s = run(&faults, &paper);
+    check_faulted(&s, &paper, &lossless, "paper");
+    let fleet = example("fleet16.toml");
+    let fleet = fleet.to_str().unwrap();
+    let out16 = out_dir("fleet16-faults");
+    let lossless = run(&[fleet], &out_dir("fleet16-local"));
+    let mut args = vec![fleet];
+    args.extend(faults);
+    let s = run(&args, &out16);
+    check_faulted(&s, &out16, &lossless, "fleet16");
+    for d in [
+        "paper-faults",
+        "paper-local",
+        "fleet16-faults",
+        "fleet16-local",
+    ] {
+        let _ = std::fs::remove_dir_all(out_dir(d));
+    }
+}
+
+#[test]
+fn agent_three_killed_at_ten_seconds_leaves_a_complete_record_and_a_safe_fleet() {
+    let out = out_dir("kill");
+    let s = run(&["--transport", "zenoh", "--kill", "3@10"], &out);
+    assert_eq!(s["safe"], true, "{}", s["first_violation"]);
+    let lost = &s["transport"]["lost_agents"];
+    assert_eq!(lost.as_array().unwrap().len(), 1);
+    assert_eq!(lost[0]["agent"], 3);
+    assert_eq!(lost[0]["last_t"].as_f64().unwrap(), 10.0);
+    // agent 3's record: every step up to its death, complete and in order
+    let text = std::fs::read_to_string(out.join("agents/agent-3.jsonl")).unwrap();
+    assert!(text.ends_with('\n'));
+    let ks: Vec<u64> = (text.lines())
+        .map(|l| {
+            serde_json::from_str::<Value>(l).unwrap()["k"]
+                .as_u64()
+                .unwrap()
+        })
+        .collect();
+    assert_eq!(ks, (0..=50).collect::<Vec<u64>>());
+    // the others finished, held agent 3 from then on, and reached their centres
+    assert!(s["transport"]["held_broadcasts"].as_u64().unwrap() >= 3 * 100);
+    for f in s["final"].as_array().unwrap() {
+        if f["id"] != 3 {
+            assert!(f["dist_nominal_chebyshev"].as_f64().unwrap() < 0.05, "{f}");
+        }
+    }
+    let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
+    let last: Value = serde_json::from_str(steps.lines().last().unwrap()).unwrap();
+    let ids: Vec<u64> = (last["agents"].as_array().unwrap().iter())
+        .map(|a| a["id"].as_u64().unwrap())
+        .collect();
+    assert_eq!(ids, [1, 2, 4], "steps.jsonl lists the live agents");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn transport_options_without_zenoh_and_bad_values_are_refused_in_one_line() {
+    for (args, needle) in [
+        (vec!["--loss", "0.1"], "need --transport zenoh"),
+        (
+            vec!["--transport", "zenoh", "--loss", "1.5"],
+            "--loss must be",
+        ),
+        (
+            vec!["--transport", "zenoh", "--kill", "9@1"],
+            "allowed 1 to 4",
+        ),
+        (vec!["--transport", "zenoh", "--kill", "x"], "AGENT@TIME"),
+    ] {
+        let out = out_dir("refused");
+        let o = gvdeploy()
+            .arg("run")
+            .args(&args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(needle) && err.lines().count() == 1,
+            "{args:?}: {err}"
+        );
+        assert!(!out.join("summary.json").exists());
+    }
+}
