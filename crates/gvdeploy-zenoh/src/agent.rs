@@ -57,6 +57,9 @@ pub struct AgentOptions {
     pub clock: Clock,
     /// Lockstep: how long a step waits for missing broadcasts.
     pub deadline: Duration,
+    /// Lockstep: past the deadline, how many steps stale a live agent may be before the step
+    /// waits for it (up to the join time) instead of growing its rectangle further.
+    pub max_stale: u64,
     /// How long the agent waits for every agent to join before step 0.
     pub join: Duration,
     /// Real time: the wall-clock time of step 0 (`None`: one second after start-up).
@@ -189,7 +192,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         let view = match opts.clock {
             Clock::Lockstep => {
                 let msg = wire(&agent.heard(k), k);
-                let view = lockstep_wait(&bus, k, &msg, previous.as_ref(), opts.deadline)?;
+                let waits = (opts.deadline, opts.max_stale, opts.join);
+                let view = lockstep_wait(&bus, k, &msg, previous.as_ref(), waits)?;
                 previous = Some(msg);
                 view
             }
@@ -256,31 +260,45 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     // agent has finished or gone (bounded), so that none takes this one for dead at its last step
     let done = wire(&agent.heard(steps as u64 + 1), steps as u64 + 1);
     let linger = opts.deadline * 3 + Duration::from_secs(1);
-    lockstep_wait(&bus, steps as u64 + 1, &done, None, linger)?;
+    let waits = (linger, u64::MAX / 2, Duration::ZERO);
+    lockstep_wait(&bus, steps as u64 + 1, &done, None, waits)?;
     Ok(())
 }
 
 /// Lockstep: publishes step `k`'s broadcast, and again while waiting, with the previous step's
 /// (a neighbour one step behind may have missed it, and it needs exactly that broadcast to run
-/// its step as the in-process run does), until every live agent's step `k` is heard or `wait`
-/// has passed.
+/// its step as the in-process run does), until every live agent's step `k` is heard, or the
+/// deadline has passed and no live agent is more than `max_stale` steps stale. A live agent
+/// staler than that is late, not lost (with independent losses a broadcast newer than its last
+/// one comes soon): the simulation waits for it, up to `stall`, rather than grow its rectangle
+/// step after step until the cells of its neighbours shrink past their agents.
 fn lockstep_wait(
     bus: &BroadcastBus,
     k: u64,
     msg: &WireBroadcast,
     previous: Option<&WireBroadcast>,
-    wait: Duration,
+    (deadline, max_stale, stall): (Duration, u64, Duration),
 ) -> Result<StepView, AgentError> {
-    let until = Instant::now() + wait;
+    let start = Instant::now();
     loop {
         if let Some(p) = previous {
             bus.publish(p).map_err(transport)?;
         }
         bus.publish(msg).map_err(transport)?;
-        let left = until.saturating_duration_since(Instant::now());
-        let view = bus.wait_for_step(k, left.min(Duration::from_millis(20)));
-        if view.complete || left.is_zero() {
+        let left = deadline.saturating_sub(start.elapsed());
+        let view = bus.wait_for_step(
+            k,
+            left.clamp(Duration::from_millis(1), Duration::from_millis(20)),
+        );
+        if view.complete || start.elapsed() >= deadline + stall {
             return Ok(view);
+        }
+        if left.is_zero() {
+            let fresh = (view.latest.iter().zip(&view.dead))
+                .all(|(m, &dead)| dead || m.map_or(0, |m| m.step) + max_stale >= k);
+            if fresh {
+                return Ok(view);
+            }
         }
     }
 }

@@ -266,6 +266,61 @@ fn agent_three_killed_at_ten_seconds_leaves_a_complete_record_and_a_safe_fleet()
 }
 
 #[test]
+fn a_paused_agent_slows_the_lockstep_fleet_but_leaves_it_safe() {
+    // SIGSTOP agent 2 at 4 s for 1.5 s of wall time: the others wait for it (a late agent,
+    // not a lost message) instead of growing its rectangle past their cells
+    let out = out_dir("pause");
+    let s = run(
+        &[
+            "--transport",
+            "zenoh",
+            "--pause",
+            "2@4+1.5",
+            "--deadline-ms",
+            "200",
+        ],
+        &out,
+    );
+    assert_eq!(s["safe"], true, "{}", s["first_violation"]);
+    assert_eq!(s["transport"]["lost_agents"].as_array().unwrap().len(), 0);
+    for f in s["final"].as_array().unwrap() {
+        assert!(f["dist_nominal_chebyshev"].as_f64().unwrap() < 0.05, "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn the_real_time_clock_steps_every_period() {
+    let out = out_dir("realtime");
+    let s = run(
+        &[
+            "--transport",
+            "zenoh",
+            "--clock",
+            "realtime",
+            "--duration",
+            "3",
+        ],
+        &out,
+    );
+    assert_eq!(s["safe"], true, "{}", s["first_violation"]);
+    let t = &s["transport"];
+    let median = t["step_ms_median"].as_f64().unwrap();
+    assert!(
+        (180.0..220.0).contains(&median),
+        "a step every {median} ms, Ts = 200 ms"
+    );
+    assert_eq!(t["clock"], "realtime");
+    if t["stale_broadcasts"] == 0 {
+        // every broadcast in time: the same run as in process
+        let local = run(&["--duration", "3"], &out_dir("realtime-local"));
+        assert_eq!(s["final"], local["final"]);
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(out_dir("realtime-local"));
+}
+
+#[test]
 fn transport_options_without_zenoh_and_bad_values_are_refused_in_one_line() {
     for (args, needle) in [
         (vec!["--loss", "0.1"], "need --transport zenoh"),

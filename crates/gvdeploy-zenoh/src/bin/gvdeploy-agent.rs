@@ -42,6 +42,10 @@ struct Args {
     /// Lockstep: how long a step waits for missing broadcasts (ms).
     #[arg(long, default_value_t = 500)]
     deadline_ms: u64,
+    /// Lockstep: past the deadline, how many steps stale a live agent may be before the step
+    /// waits for it (a late agent, not a lost message).
+    #[arg(long, default_value_t = 2)]
+    max_stale: u64,
     /// How long the agent waits for every agent to join before step 0 (ms).
     #[arg(long, default_value_t = 30_000)]
     join_ms: u64,
@@ -116,6 +120,7 @@ fn options(a: Args) -> Result<AgentOptions, String> {
             Clock::Lockstep
         },
         deadline: Duration::from_millis(a.deadline_ms),
+        max_stale: a.max_stale,
         join: Duration::from_millis(a.join_ms),
         start: a
             .start_ns
