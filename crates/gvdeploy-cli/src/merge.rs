@@ -55,7 +55,7 @@ impl Merged {
         let (n, total) = (sc.agents.len(), sc.steps() + 1);
         let mut lines = Vec::with_capacity(n);
         let mut lost_agents = Vec::new();
-        for i in 0..n {
+        for (i, &was_killed) in killed.iter().enumerate().take(n) {
             let l = read_agent_record(&agent_record_path(dir, i + 1))?;
             for (k, line) in l.iter().enumerate() {
                 if line.k != k as u64 || line.agent != i + 1 {
@@ -72,7 +72,7 @@ impl Merged {
                 bail!("agent {}'s process logged no step", i + 1);
             }
             if l.len() < total {
-                if !killed[i] {
+                if !was_killed {
                     bail!(
                         "agent {}'s record stops at step {} of {total}",
                         i + 1,

@@ -280,24 +280,37 @@ fn lockstep_wait(
     (deadline, max_stale, stall): (Duration, u64, Duration),
 ) -> Result<StepView, AgentError> {
     let start = Instant::now();
+    // republish with a back-off: at once, then after 25, 50, 100, 200, 200… ms of waiting (a
+    // fleet of 64 that republished every 20 ms spent its time routing copies)
+    let mut gap = Duration::from_millis(25);
     loop {
         if let Some(p) = previous {
             bus.publish(p).map_err(transport)?;
         }
         bus.publish(msg).map_err(transport)?;
-        let left = deadline.saturating_sub(start.elapsed());
-        let view = bus.wait_for_step(
-            k,
-            left.clamp(Duration::from_millis(1), Duration::from_millis(20)),
-        );
-        if view.complete || start.elapsed() >= deadline + stall {
-            return Ok(view);
-        }
-        if left.is_zero() {
-            let fresh = (view.latest.iter().zip(&view.dead))
-                .all(|(m, &dead)| dead || m.map_or(0, |m| m.step) + max_stale >= k);
-            if fresh {
+        let slice = gap;
+        gap = (gap * 2).min(Duration::from_millis(200));
+        let republish = start.elapsed() + slice;
+        loop {
+            let now = start.elapsed();
+            let left = deadline.saturating_sub(now);
+            let wake = if left.is_zero() { slice } else { left };
+            let wait = wake
+                .min(republish.saturating_sub(now))
+                .max(Duration::from_millis(1));
+            let view = bus.wait_for_step(k, wait);
+            if view.complete || start.elapsed() >= deadline + stall {
                 return Ok(view);
+            }
+            if start.elapsed() >= deadline {
+                let fresh = (view.latest.iter().zip(&view.dead))
+                    .all(|(m, &dead)| dead || m.map_or(0, |m| m.step) + max_stale >= k);
+                if fresh {
+                    return Ok(view);
+                }
+            }
+            if start.elapsed() >= republish {
+                break;
             }
         }
     }

@@ -254,7 +254,7 @@ impl BroadcastBus {
             if done || now >= until {
                 let at_k = |kept: &VecDeque<Arrived>| {
                     let mut seen = kept.iter().filter(visible);
-                    let latest = kept.iter().filter(visible).last();
+                    let latest = kept.iter().rev().find(visible);
                     seen.find(|a| a.msg.step == k).or(latest).map(|a| a.msg)
                 };
                 return StepView {

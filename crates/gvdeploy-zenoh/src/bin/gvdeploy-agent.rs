@@ -146,9 +146,17 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
+            // one line: the message and what it lists, before clap's usage
             let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            eprintln!("gvdeploy-agent: {first}");
+            let lines: Vec<&str> = (text.lines())
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage"))
+                .filter(|l| !l.is_empty())
+                .collect();
+            eprintln!(
+                "gvdeploy-agent: {}; see gvdeploy-agent --help",
+                lines.join(" ")
+            );
             return ExitCode::from(2);
         }
     };
