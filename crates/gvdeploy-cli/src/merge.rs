@@ -10,7 +10,6 @@
 
 use crate::fleet_run::FleetRun;
 use crate::summary::{LostAgent, TransportOut};
-use crate::transport::TransportArgs;
 use anyhow::{bail, Result};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorSample;
@@ -49,7 +48,7 @@ impl Merged {
         plan: FleetPlan,
         dir: &Path,
         killed: Vec<bool>,
-        args: &TransportArgs,
+        configured: TransportOut,
     ) -> Result<Self> {
         let sc = file.scenario.clone();
         let (n, total) = (sc.agents.len(), sc.steps() + 1);
@@ -98,7 +97,7 @@ impl Merged {
                 logs.push((i, samples));
             }
         }
-        let transport = transport_figures(args, &lines, lost_agents, total);
+        let transport = transport_figures(configured, &lines, lost_agents, total);
         Ok(Self {
             record: StepRecord::default(),
             monitor: SafetyMonitor::default(),
@@ -114,10 +113,10 @@ impl Merged {
     }
 }
 
-/// The transport's figures: stale and held neighbour-steps, and the fleet's wall time per step
-/// (from the latest end of each step over the agents alive through the run).
+/// The transport's figures (beyond the `configured` ones): stale and held neighbour-steps, and
+/// the fleet's wall time per step (from the latest end of each step over the agents).
 fn transport_figures(
-    args: &TransportArgs,
+    configured: TransportOut,
     lines: &[Vec<AgentLine>],
     lost_agents: Vec<LostAgent>,
     total: usize,
@@ -135,20 +134,14 @@ fn transport_figures(
         .collect();
     per_step.sort_by(f64::total_cmp);
     let all = lines.iter().flatten();
-    let (clock, loss, delay_ms, jitter_ms, fault_seed) = args.summary_fields();
     TransportOut {
-        kind: "zenoh",
-        clock,
         processes: lines.len(),
-        loss,
-        delay_ms,
-        jitter_ms,
-        fault_seed,
         lost_agents,
         stale_broadcasts: all.clone().map(|l| u64::from(l.stale)).sum(),
         held_broadcasts: all.map(|l| u64::from(l.held)).sum(),
         step_ms_median: quantile(&per_step, 0.5),
         step_ms_p99: quantile(&per_step, 0.99),
+        ..configured
     }
 }
 

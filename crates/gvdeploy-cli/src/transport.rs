@@ -10,6 +10,7 @@
 
 use crate::merge::Merged;
 use crate::outputs::Staging;
+use crate::summary::TransportOut;
 use anyhow::{bail, Context, Result};
 use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::{Overrides, ScenarioFile};
@@ -121,19 +122,30 @@ impl TransportArgs {
         (self.deadline_ms).unwrap_or(500 + 2 * (self.delay_ms + self.jitter_ms))
     }
 
-    /// The figures of the transport for `summary.json`.
-    pub fn summary_fields(&self) -> (&'static str, f64, u64, u64, u64) {
-        let clock = match self.clock {
+    /// The transport's name for the clock.
+    fn clock_name(&self) -> &'static str {
+        match self.clock {
             ClockArg::Lockstep => "lockstep",
             ClockArg::Realtime => "realtime",
-        };
-        (
-            clock,
-            self.loss,
-            self.delay_ms,
-            self.jitter_ms,
-            self.fault_seed,
-        )
+        }
+    }
+
+    /// `summary.json`'s transport section as configured (the merge adds what was measured).
+    fn configured(&self) -> TransportOut {
+        TransportOut {
+            kind: "zenoh",
+            clock: self.clock_name(),
+            processes: 0,
+            loss: self.loss,
+            delay_ms: self.delay_ms,
+            jitter_ms: self.jitter_ms,
+            fault_seed: self.fault_seed,
+            lost_agents: Vec::new(),
+            stale_broadcasts: 0,
+            held_broadcasts: 0,
+            step_ms_median: 0.0,
+            step_ms_p99: 0.0,
+        }
     }
 }
 
@@ -298,7 +310,7 @@ pub fn launch(
         .unwrap_or_default();
     let fleet = (now.as_nanos() as u64) ^ (u64::from(std::process::id()) << 40);
     let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
-    let (clock, ..) = args.summary_fields();
+    let clock = args.clock_name();
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
         let log = std::fs::File::create(dir.join(format!("agent-{id}.log")))
@@ -331,7 +343,7 @@ pub fn launch(
     let killed = supervise(args, &mut agents, &dir, sc, quiet)?;
     drop(router.child.stdin.take());
     router.done = router.child.wait().ok();
-    let merged = Merged::read(file, plan, &dir, killed, args)?;
+    let merged = Merged::read(file, plan, &dir, killed, args.configured())?;
     Ok((merged, staging))
 }
 

@@ -24,7 +24,7 @@ struct Args {
     /// The fleet's id, hexadecimal: every agent of a run uses the same.
     #[arg(long, value_parser = parse_hex)]
     fleet: u64,
-    /// Endpoints to listen on (tcp/<address>:<port>); none by default.
+    /// Endpoints to listen on (tcp/ADDRESS:PORT); none by default.
     #[arg(long)]
     listen: Vec<String>,
     /// Endpoints to connect to (another agent, or a router).
