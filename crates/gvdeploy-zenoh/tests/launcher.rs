@@ -61,8 +61,10 @@ fn run(args: &[&str], out: &Path) -> Value {
 #[test]
 fn the_papers_run_over_zenoh_in_lockstep_equals_the_in_process_run() {
     let (local, zenoh) = (out_dir("local"), out_dir("zenoh"));
-    let mut a = run(&[], &local);
-    let mut b = run(&["--transport", "zenoh"], &zenoh);
+    let paper = example("paper.toml");
+    let paper = paper.to_str().unwrap();
+    let mut a = run(&[paper], &local);
+    let mut b = run(&[paper, "--transport", "zenoh"], &zenoh);
     let t = b.as_object_mut().unwrap().remove("transport").unwrap();
     assert_eq!(t["processes"], 4);
     assert_eq!(t["stale_broadcasts"], 0);
