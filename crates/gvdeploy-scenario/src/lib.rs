@@ -15,6 +15,7 @@ mod schema;
 #[cfg(test)]
 mod tests;
 pub mod text;
+mod write;
 
 use crate::text::printable;
 use anyhow::{anyhow, Result};
@@ -24,6 +25,7 @@ use keys::KeyLines;
 pub use overrides::{Overrides, PlantChoice};
 use schema::FileToml;
 use std::path::{Path, PathBuf};
+pub use write::to_toml;
 
 /// A parsed scenario file.
 #[derive(Debug, Clone)]

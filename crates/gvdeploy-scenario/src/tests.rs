@@ -2,6 +2,7 @@
 //! placed on their lines, and the library's errors come back naming the file's keys.
 
 use super::*;
+use gvdeploy::geometry::Vec2;
 use gvdeploy::sim::{FaultKind, Param, PlantModel};
 
 const PAPER: &str = include_str!("../../../examples/paper.toml");
@@ -133,4 +134,96 @@ fn toml_errors_are_one_line_with_the_key() {
         .to_string();
     assert!(!err.chars().any(|c| c.is_control()), "{err:?}");
     assert_eq!(err.lines().count(), 1);
+}
+
+fn same_file(a: &ScenarioFile, b: &ScenarioFile) -> bool {
+    a.scenario == b.scenario
+        && a.quadrotor == b.quadrotor
+        && a.output == b.output
+        && a.sweep == b.sweep
+}
+
+#[test]
+fn every_example_survives_to_toml_and_back_to_the_last_bit() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "toml") {
+            let file = load(&p).unwrap();
+            let text = to_toml(&file).unwrap();
+            let back = parse(&text, "written.toml")
+                .unwrap_or_else(|e| panic!("{}: {e}\n{text}", p.display()));
+            assert!(same_file(&file, &back), "{}", p.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 6);
+}
+
+#[test]
+fn random_scenarios_survive_to_toml_and_back() {
+    // a seeded campaign over every field the writer knows: awkward floats, faults of each
+    // kind, optional keys on and off, both plants
+    let mut rng = gvdeploy::sim::SplitMix64::new(2024);
+    for case in 0..300 {
+        let mut file = ScenarioFile::paper();
+        let sc = &mut file.scenario;
+        let mut r = |lo: f64, hi: f64| rng.range(lo, hi);
+        sc.duration = r(0.2, 100.0);
+        sc.seed = (r(0.0, 1.0) * 1e15) as u64;
+        for a in &mut sc.agents {
+            a.half_extent = Vec2::new(r(0.0, 0.4), r(0.0, 0.4));
+            a.initial = (case % 2 == 0).then(|| Vec2::new(r(-4.0, 4.0), r(-4.0, 4.0)));
+        }
+        sc.faults = (0..case % 4)
+            .map(|k| gvdeploy::sim::Fault {
+                agent: k % 4,
+                start: r(0.0, 30.0),
+                kind: match k % 3 {
+                    0 => FaultKind::ConstantBias(Vec2::new(r(-0.2, 0.2), r(-0.2, 0.2))),
+                    1 => FaultKind::Drift {
+                        rate: Vec2::new(r(-0.1, 0.1), r(-0.1, 0.1)),
+                        limit: Vec2::new(r(0.0, 0.2), r(0.0, 0.2)),
+                    },
+                    _ => FaultKind::UniformNoise {
+                        half_extent: Vec2::new(r(0.0, 0.2), r(0.0, 0.2)),
+                    },
+                },
+                beyond_rectangle: k == 2,
+            })
+            .collect();
+        let c = &mut sc.controller;
+        c.tube.ts = r(0.05, 0.5);
+        c.tube.gain_rho = r(0.1, 0.99);
+        c.agent.mpc.horizon = 1 + case % 20;
+        c.agent.mpc.q[(0, 1)] = r(-1.0, 1.0);
+        c.agent.mpc.input_change = (case % 3 == 0).then(|| r(0.01, 2.0));
+        c.comm_range = (case % 5 == 0).then(|| r(1.0, 20.0));
+        c.h_max = (case % 7 == 0).then(|| r(0.3, 1.0));
+        if case % 2 == 1 {
+            c.agent.approximation = gvdeploy::voronoi::CellApproximation::Tolerance(r(1e-4, 0.1));
+        }
+        if case % 3 == 1 {
+            sc.plant = PlantModel::PointMass;
+            file.quadrotor.mass = r(0.1, 2.0);
+        }
+        file.output.decimation = 1 + case % 9;
+        file.output.detail_agents = (case % 4 == 0).then(|| vec![0, 2]);
+        file.output.directory = format!("out \"{case}\"\\x").into();
+        if case % 6 == 0 {
+            file.sweep.fault_start = Some((r(0.0, 5.0), r(5.0, 10.0)));
+            file.sweep.workspace_jitter = Some(r(0.0, 0.5));
+        }
+        let text = to_toml(&file).unwrap();
+        let back =
+            parse(&text, "written.toml").unwrap_or_else(|e| panic!("case {case}: {e}\n{text}"));
+        assert!(same_file(&file, &back), "case {case}:\n{text}");
+    }
+    let mut big = ScenarioFile::paper();
+    big.scenario.seed = u64::MAX;
+    assert!(to_toml(&big)
+        .unwrap_err()
+        .to_string()
+        .contains("does not fit"));
 }
