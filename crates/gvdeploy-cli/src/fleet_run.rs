@@ -194,10 +194,10 @@ fn finish(
     if shown.json {
         print_stdout(&json)?;
     } else {
-        print_stdout(&summary.table(&written))?;
+        print_stdout(&crate::summary::table(&summary, &written))?;
     }
     // the outputs are written either way: they are what shows how the run broke
-    match summary.unsafe_run(&output.directory) {
+    match crate::summary::unsafe_run(&summary, &output.directory) {
         Some(e) => Err(e.into()),
         None => Ok(()),
     }

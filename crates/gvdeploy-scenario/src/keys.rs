@@ -71,10 +71,12 @@ impl KeyLines {
     /// An error about `key`: `file:line: key: what`, at the key's line or its table's, or
     /// `file: key: what` when the file has neither (a default).
     pub fn err(&self, key: &str, what: impl std::fmt::Display) -> anyhow::Error {
-        match self.line_or_table(key) {
-            Some(l) => anyhow::anyhow!("{}:{l}: {key}: {what}", self.name),
-            None => anyhow::anyhow!("{}: {key}: {what}", self.name),
-        }
+        anyhow::Error::new(KeyError {
+            file: self.name.clone(),
+            line: self.line_or_table(key),
+            key: key.to_string(),
+            what: what.to_string(),
+        })
     }
 
     /// The file key of a library parameter (indices shown 1-based, as the file counts).
@@ -120,3 +122,28 @@ impl KeyLines {
         }
     }
 }
+
+/// An error about one key of a scenario file (inside the `anyhow::Error`s of this crate, for a
+/// front end that wants the key: `e.downcast_ref::<KeyError>()`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KeyError {
+    /// The file's name.
+    pub file: String,
+    /// The key's line (or its table's), if the file has it.
+    pub line: Option<usize>,
+    /// The dotted key, agents and faults counted from 1 (`agents[2].initial`).
+    pub key: String,
+    /// What is wrong and what is allowed.
+    pub what: String,
+}
+
+impl std::fmt::Display for KeyError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{l}: {}: {}", self.file, self.key, self.what),
+            None => write!(f, "{}: {}: {}", self.file, self.key, self.what),
+        }
+    }
+}
+
+impl std::error::Error for KeyError {}

@@ -12,6 +12,7 @@ mod keys;
 mod overrides;
 pub mod record;
 mod schema;
+pub mod summary;
 #[cfg(test)]
 mod tests;
 pub mod text;
@@ -21,6 +22,7 @@ use crate::text::printable;
 use anyhow::{anyhow, Result};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::sim::{FleetPlan, Scenario, ScenarioError};
+pub use keys::KeyError;
 use keys::KeyLines;
 pub use overrides::{Overrides, PlantChoice};
 use schema::FileToml;
@@ -122,6 +124,13 @@ impl ScenarioFile {
         }
     }
 
+    /// The same file under another name, for the messages of a scenario built without a file
+    /// (a front end's): its errors then name the key at fault, `name: key: what`.
+    pub fn named(mut self, name: &str) -> Self {
+        self.keys = KeyLines::new(name, "");
+        self
+    }
+
     /// Validates the scenario in the library; its error as one line naming the file and key.
     pub fn validate(&self) -> Result<FleetPlan> {
         self.scenario.validate().map_err(|e| self.explain(&e))
@@ -173,12 +182,16 @@ fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Er
     };
     let (name, msg) = (keys.name(), printable(&message));
     match (line, key) {
-        (Some(l), Some(k)) => anyhow!("{name}:{l}: {}: {msg}", printable(&k)),
+        (line, Some(k)) => anyhow::Error::new(KeyError {
+            file: name.to_string(),
+            line,
+            key: printable(&k),
+            what: msg,
+        }),
         (Some(l), None) => {
             let quoted = text.lines().nth(l - 1).unwrap_or("").trim();
             anyhow!("{name}:{l}: {msg} (in `{}`)", printable(quoted))
         }
-        (None, Some(k)) => anyhow!("{name}: {}: {msg}", printable(&k)),
         (None, None) => anyhow!("{name}: {msg}"),
     }
 }

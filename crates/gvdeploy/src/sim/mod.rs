@@ -261,6 +261,17 @@ impl<P: Plant> Simulation<P> {
 
     /// One control step; returns its record.
     pub fn step(&mut self) -> &StepRecord {
+        self.step_with(None)
+    }
+
+    /// One control step with the agents' measurements `y(k)` given (one per agent, in fleet
+    /// order) instead of drawn from their sensors: for closed-loop experiments with a user's
+    /// own estimator or sensor model. `None` where the slice's length is not the fleet's.
+    pub fn step_measured(&mut self, measured: &[Vec2]) -> Option<&StepRecord> {
+        (measured.len() == self.agents.len()).then(|| self.step_with(Some(measured)))
+    }
+
+    fn step_with(&mut self, given: Option<&[Vec2]>) -> &StepRecord {
         let ts = self.scenario.controller.ts();
         let t = self.k as f64 * ts;
         self.broadcasts.clear();
@@ -302,7 +313,7 @@ impl<P: Plant> Simulation<P> {
             .enumerate()
             .for_each(|(i, ((agent, plant), rec))| {
                 let real = plant.position();
-                let measured = sensors[i].measure(real, t);
+                let measured = given.map_or_else(|| sensors[i].measure(real, t), |y| y[i]);
                 let step = match views {
                     Some(views) => agent.step(measured, &views[i]),
                     None => agent.step_local(measured, i, &hood),

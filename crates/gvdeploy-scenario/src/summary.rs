@@ -1,0 +1,185 @@
+//! A run's `summary.json`: what the command line writes and the Python package returns, from
+//! the same values (one type, one serialisation).
+
+use gvdeploy::geometry::Vec2;
+use gvdeploy::sim::{SafetyMonitor, Scenario, StepRecord, Violation, ViolationKind};
+use serde::Serialize;
+
+fn xy(v: Vec2) -> [f64; 2] {
+    [v.x, v.y]
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct FinalAgent {
+    pub id: usize,
+    pub real: [f64; 2],
+    pub nominal: [f64; 2],
+    pub chebyshev: Option<[f64; 2]>,
+    pub dist_real_nominal: f64,
+    pub dist_nominal_chebyshev: Option<f64>,
+    /// Largest one-period distance of the real position from model (1)'s prediction.
+    pub max_model_deviation: f64,
+}
+
+/// The first breach, agents counted from 1.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViolationOut {
+    pub t: f64,
+    pub agent: usize,
+    pub kind: &'static str,
+    pub margin: Option<f64>,
+    pub altitude_error: Option<f64>,
+}
+
+impl ViolationOut {
+    /// The breach as written.
+    pub fn new(v: &Violation) -> Self {
+        let (kind, margin, altitude_error) = match v.kind {
+            ViolationKind::OutsideCell { margin } => ("outside_cell", Some(margin), None),
+            ViolationKind::NonFinite => ("non_finite", None, None),
+            ViolationKind::Altitude { error } => ("altitude", None, Some(error)),
+            _ => ("other", None, None),
+        };
+        Self {
+            t: v.t,
+            agent: v.agent + 1,
+            kind,
+            margin,
+            altitude_error,
+        }
+    }
+
+    /// The breach in words, agents from 1.
+    pub fn describe(&self) -> String {
+        match (self.kind, self.margin, self.altitude_error) {
+            ("outside_cell", Some(m), _) => format!(
+                "agent {}'s real position left its cell at t = {:.2} s (by {:.4} m)",
+                self.agent, self.t, -m
+            ),
+            ("non_finite", _, _) => format!(
+                "agent {}'s real position is not a finite number at t = {:.2} s (the plant diverged)",
+                self.agent, self.t
+            ),
+            (_, _, Some(e)) => format!(
+                "agent {} is {e:.3} m from its altitude at t = {:.2} s (allowed: {} m)",
+                self.agent,
+                self.t,
+                SafetyMonitor::ALTITUDE_BOUND
+            ),
+            _ => format!("agent {} broke its guarantee at t = {:.2} s", self.agent, self.t),
+        }
+    }
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    pub plant: &'static str,
+    pub agents: usize,
+    pub steps: usize,
+    pub duration_s: f64,
+    pub seed: u64,
+    pub workspace: Vec<[f64; 2]>,
+    pub half_extents: Vec<[f64; 2]>,
+    /// No real position left its cell or diverged, no altitude beyond the bound.
+    pub safe: bool,
+    /// The faults (1-based) declared beyond their rectangles: outside the guarantees on purpose.
+    pub beyond_guarantees: Vec<usize>,
+    pub first_violation: Option<ViolationOut>,
+    pub min_cell_margin: f64,
+    pub min_pair_distance: f64,
+    pub fallback_steps: usize,
+    pub clamped_steps: usize,
+    pub max_altitude_error: Option<f64>,
+    #[serde(rename = "final")]
+    pub final_agents: Vec<FinalAgent>,
+    pub wall_time_s: f64,
+    /// The transport of a run over a network (absent for an in-process run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transport: Option<TransportOut>,
+}
+
+/// An agent process that died during the run.
+#[derive(Debug, Clone, Serialize)]
+pub struct LostAgent {
+    /// The agent, from 1.
+    pub agent: usize,
+    /// Its last logged step and time (s).
+    pub last_step: usize,
+    pub last_t: f64,
+}
+
+/// `summary.json`'s figures of a run over the Zenoh transport.
+#[derive(Debug, Clone, Serialize)]
+pub struct TransportOut {
+    pub kind: &'static str,
+    pub clock: &'static str,
+    /// Agent processes started.
+    pub processes: usize,
+    /// The injected faults.
+    pub loss: f64,
+    pub delay_ms: u64,
+    pub jitter_ms: u64,
+    pub fault_seed: u64,
+    /// Agent processes that died (killed, or failed) before the end.
+    pub lost_agents: Vec<LostAgent>,
+    /// Neighbour-steps taken from a stale (grown) broadcast, and held after a death.
+    pub stale_broadcasts: u64,
+    pub held_broadcasts: u64,
+    /// The fleet's wall time per control step (ms): median and 99th percentile.
+    pub step_ms_median: f64,
+    pub step_ms_p99: f64,
+}
+
+impl Summary {
+    /// The summary of a finished run: its scenario, monitor and last step.
+    pub fn new(
+        sc: &Scenario,
+        m: &SafetyMonitor,
+        last: &StepRecord,
+        steps: usize,
+        clamped_steps: usize,
+        wall_time_s: f64,
+    ) -> Self {
+        let deviation = |i: usize| m.max_model_deviation.get(i).copied().unwrap_or(0.0);
+        Self {
+            plant: sc.plant.name(),
+            agents: sc.agents.len(),
+            steps,
+            duration_s: last.t,
+            seed: sc.seed,
+            workspace: sc.workspace.vertices().iter().copied().map(xy).collect(),
+            half_extents: sc.agents.iter().map(|a| xy(a.half_extent)).collect(),
+            safe: m.safe(),
+            beyond_guarantees: (sc.faults.iter().enumerate())
+                .filter_map(|(i, f)| f.beyond_rectangle.then_some(i + 1))
+                .collect(),
+            first_violation: m.first_violation.as_ref().map(ViolationOut::new),
+            min_cell_margin: m.min_cell_margin,
+            min_pair_distance: m.min_pair_distance,
+            fallback_steps: m.fallback_steps,
+            clamped_steps,
+            max_altitude_error: m.max_altitude_error,
+            final_agents: last
+                .agents
+                .iter()
+                .map(|a| FinalAgent {
+                    id: a.id + 1,
+                    real: xy(a.real),
+                    nominal: xy(a.nominal),
+                    chebyshev: a.chebyshev.map(xy),
+                    dist_real_nominal: (a.real - a.nominal).norm(),
+                    dist_nominal_chebyshev: a.chebyshev.map(|c| (a.nominal - c).norm()),
+                    max_model_deviation: deviation(a.id),
+                })
+                .collect(),
+            wall_time_s,
+            transport: None,
+        }
+    }
+
+    /// The first breach in words, if the run broke its guarantee.
+    pub fn verdict(&self) -> Option<String> {
+        self.first_violation.as_ref().map(ViolationOut::describe)
+    }
+}

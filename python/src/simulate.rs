@@ -1,0 +1,401 @@
+//! `gvdeploy.simulate` and `gvdeploy.Simulation`: a scenario run in the library, its record as
+//! numpy arrays (time-major: `(T, N, 2)` for positions), and `summary.json` as a dict.
+
+use crate::arrays::{points, to_array, Points};
+use crate::scenario::{scenario_err, Scenario};
+use gvdeploy::agent::{Fallback, StepOutcome};
+use gvdeploy::geometry::Vec2;
+use gvdeploy::plant::{PointMass, Quadrotor};
+use gvdeploy::sim::{PlantModel, SafetyMonitor, Simulation as Sim, StepRecord};
+use gvdeploy_scenario::summary::Summary;
+use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::{PyArray1, PyArray2, PyArray3};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::time::Instant;
+
+/// A simulation over either plant.
+enum Run {
+    Point(Sim<PointMass>),
+    Quad(Sim<Quadrotor>),
+}
+
+impl Run {
+    fn new(file: &gvdeploy_scenario::ScenarioFile) -> anyhow::Result<Self> {
+        let plan = file.validate()?;
+        let sc = file.scenario.clone();
+        Ok(match (&sc.plant, plan.inner_loops().cloned()) {
+            (PlantModel::Quadrotor(q), Some(gains)) => {
+                let q = q.clone();
+                let make = |x| Quadrotor::with_gains(q.clone(), gains.clone(), x);
+                Self::Quad(Sim::from_plan(sc, plan, make).map_err(|e| file.explain(&e))?)
+            }
+            _ => {
+                Self::Point(Sim::from_plan(sc, plan, PointMass::new).map_err(|e| file.explain(&e))?)
+            }
+        })
+    }
+    fn step(&mut self, given: Option<&[Vec2]>) -> Option<&StepRecord> {
+        match (self, given) {
+            (Self::Point(s), None) => Some(s.step()),
+            (Self::Quad(s), None) => Some(s.step()),
+            (Self::Point(s), Some(y)) => s.step_measured(y),
+            (Self::Quad(s), Some(y)) => s.step_measured(y),
+        }
+    }
+    fn finished(&self) -> bool {
+        match self {
+            Self::Point(s) => s.finished(),
+            Self::Quad(s) => s.finished(),
+        }
+    }
+    fn total(&self) -> usize {
+        match self {
+            Self::Point(s) => s.total_steps(),
+            Self::Quad(s) => s.total_steps(),
+        }
+    }
+    fn monitor(&self) -> &SafetyMonitor {
+        match self {
+            Self::Point(s) => s.monitor(),
+            Self::Quad(s) => s.monitor(),
+        }
+    }
+    fn clamped(&self) -> usize {
+        match self {
+            Self::Point(_) => 0,
+            Self::Quad(s) => s.plants().iter().map(Quadrotor::clamped_steps).sum(),
+        }
+    }
+    fn scenario(&self) -> &gvdeploy::sim::Scenario {
+        match self {
+            Self::Point(s) => s.scenario(),
+            Self::Quad(s) => s.scenario(),
+        }
+    }
+}
+
+/// The outcome codes of `SimResult.outcome`.
+fn outcome_code(o: StepOutcome) -> i8 {
+    match o {
+        StepOutcome::Optimal => 0,
+        StepOutcome::Fallback(Fallback::PlanTail) => 1,
+        StepOutcome::Fallback(Fallback::Hold) => 2,
+        StepOutcome::Fallback(Fallback::Recover) => 3,
+        StepOutcome::Fallback(_) => 4,
+    }
+}
+
+/// The record of a run, filled step by step without the interpreter.
+struct Record {
+    t: Vec<f64>,
+    /// real, measured, estimate, nominal, chebyshev: `T × N × 2` each, time-major.
+    xy: [Vec<f64>; 5],
+    margin: Vec<f64>,
+    outcome: Vec<i8>,
+    cells: Option<Vec<Vec<Vec<Vec2>>>>,
+    last: StepRecord,
+}
+
+impl Record {
+    fn new(total: usize, n: usize, cells: bool) -> Self {
+        let xy = std::array::from_fn(|_| Vec::with_capacity(total * n * 2));
+        Self {
+            t: Vec::with_capacity(total),
+            xy,
+            margin: Vec::with_capacity(total * n),
+            outcome: Vec::with_capacity(total * n),
+            cells: cells.then(|| Vec::with_capacity(total)),
+            last: StepRecord::default(),
+        }
+    }
+
+    fn push(&mut self, rec: &StepRecord) {
+        self.t.push(rec.t);
+        let nan = Vec2::new(f64::NAN, f64::NAN);
+        for a in &rec.agents {
+            let values = [
+                a.real,
+                a.measured,
+                a.estimate,
+                a.nominal,
+                a.chebyshev.unwrap_or(nan),
+            ];
+            for (buf, v) in self.xy.iter_mut().zip(values) {
+                buf.extend([v.x, v.y]);
+            }
+            self.margin.push(a.cell_margin);
+            self.outcome.push(outcome_code(a.outcome));
+        }
+        if let Some(c) = self.cells.as_mut() {
+            c.push(rec.agents.iter().map(|a| a.cell.clone()).collect());
+        }
+    }
+}
+
+/// Runs `run` to its end without the interpreter, checking for Ctrl-C every 50 steps.
+fn run_all(py: Python<'_>, run: &mut Run, rec: &mut Record) -> PyResult<()> {
+    py.detach(|| {
+        let (mut k, total) = (0usize, run.total());
+        while !run.finished() {
+            if let Some(r) = run.step(None) {
+                rec.push(r);
+                if k + 1 == total {
+                    rec.last = r.clone();
+                }
+            }
+            k += 1;
+            if k % 50 == 0 {
+                Python::attach(|py| py.check_signals())?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The result of [`simulate`].
+#[pyclass(frozen, module = "gvdeploy")]
+pub struct SimResult {
+    n: usize,
+    #[pyo3(get)]
+    t: Py<PyArray1<f64>>,
+    #[pyo3(get)]
+    real: Py<PyArray3<f64>>,
+    #[pyo3(get)]
+    measured: Py<PyArray3<f64>>,
+    #[pyo3(get)]
+    estimate: Py<PyArray3<f64>>,
+    #[pyo3(get)]
+    nominal: Py<PyArray3<f64>>,
+    #[pyo3(get)]
+    chebyshev: Py<PyArray3<f64>>,
+    #[pyo3(get)]
+    margin: Py<PyArray2<f64>>,
+    #[pyo3(get)]
+    outcome: Py<PyArray2<i8>>,
+    #[pyo3(get)]
+    summary: Py<PyDict>,
+    cells: Option<Vec<Vec<Vec<Vec2>>>>,
+}
+
+#[pymethods]
+impl SimResult {
+    /// Every agent's cell at step `k` (negative from the end), `(k_i, 2)` vertex arrays; needs
+    /// `record="full"`.
+    fn cells<'py>(&self, py: Python<'py>, k: isize) -> PyResult<Bound<'py, PyList>> {
+        let Some(cells) = &self.cells else {
+            return Err(PyValueError::new_err(
+                "cells were not recorded; simulate(scenario, record=\"full\") keeps them",
+            ));
+        };
+        let len = cells.len() as isize;
+        let at = if k < 0 { len + k } else { k };
+        let Some(step) = usize::try_from(at).ok().and_then(|i| cells.get(i)) else {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!(
+                "step {k} of a run of {len} steps"
+            )));
+        };
+        let out = PyList::empty(py);
+        for c in step {
+            out.append(to_array(py, c))?;
+        }
+        Ok(out)
+    }
+    /// Agents.
+    #[getter]
+    fn agents(&self) -> usize {
+        self.n
+    }
+    /// The record as a long pandas DataFrame, one row per (t, agent) (needs pandas).
+    fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let frames = slf.py().import("gvdeploy._frames")?;
+        frames.call_method1("to_pandas", (slf,))
+    }
+    /// The record as an xarray Dataset over (t, agent, axis) (needs xarray).
+    fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let frames = slf.py().import("gvdeploy._frames")?;
+        frames.call_method1("to_xarray", (slf,))
+    }
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let s = self.summary.bind(py);
+        let margin = s.get_item("min_cell_margin").ok().flatten();
+        format!(
+            "SimResult({} agents, {} steps, min_cell_margin={})",
+            self.n,
+            self.t.bind(py).len().unwrap_or(0),
+            margin.map_or("?".into(), |m| m.to_string())
+        )
+    }
+}
+
+fn summary_dict<'py>(
+    py: Python<'py>,
+    run: &Run,
+    last: &StepRecord,
+    wall: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = Summary::new(
+        run.scenario(),
+        run.monitor(),
+        last,
+        run.total(),
+        run.clamped(),
+        wall,
+    );
+    let json = serde_json::to_string(&s).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let d = py.import("json")?.call_method1("loads", (json,))?;
+    Ok(d.cast_into::<PyDict>()?)
+}
+
+fn array3<'py>(
+    py: Python<'py>,
+    v: Vec<f64>,
+    t: usize,
+    n: usize,
+) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    let a =
+        Array3::from_shape_vec((t, n, 2), v).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(PyArray3::from_owned_array(py, a))
+}
+
+/// `simulate(scenario, record="full")`: runs the scenario (validated first) to its end.
+/// `record="positions"` keeps the arrays but not the cells.
+#[pyfunction]
+#[pyo3(signature = (scenario, record="full"))]
+pub fn simulate(py: Python<'_>, scenario: &Scenario, record: &str) -> PyResult<SimResult> {
+    let keep_cells = match record {
+        "full" => true,
+        "positions" => false,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "record={other:?}; allowed: \"full\", \"positions\""
+            )))
+        }
+    };
+    let started = Instant::now();
+    let file = scenario.file.clone();
+    let mut run = py
+        .detach(|| Run::new(&file))
+        .map_err(|e| scenario_err(&e, true, scenario.own_text))?;
+    let n = run.scenario().agents.len();
+    let mut rec = Record::new(run.total(), n, keep_cells);
+    run_all(py, &mut run, &mut rec)?;
+    let wall = started.elapsed().as_secs_f64();
+    let t = rec.t.len();
+    let [real, measured, estimate, nominal, chebyshev] = rec.xy;
+    fn shape2<T>(v: Vec<T>, t: usize, n: usize) -> PyResult<Array2<T>> {
+        Array2::from_shape_vec((t, n), v).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+    Ok(SimResult {
+        n,
+        t: PyArray1::from_owned_array(py, Array1::from(rec.t)).unbind(),
+        real: array3(py, real, t, n)?.unbind(),
+        measured: array3(py, measured, t, n)?.unbind(),
+        estimate: array3(py, estimate, t, n)?.unbind(),
+        nominal: array3(py, nominal, t, n)?.unbind(),
+        chebyshev: array3(py, chebyshev, t, n)?.unbind(),
+        margin: PyArray2::from_owned_array(py, shape2(rec.margin, t, n)?).unbind(),
+        outcome: PyArray2::from_owned_array(py, shape2(rec.outcome, t, n)?).unbind(),
+        summary: summary_dict(py, &run, &rec.last, wall)?.unbind(),
+        cells: rec.cells,
+    })
+}
+
+/// A scenario stepped from Python, for closed-loop experiments.
+#[pyclass(unsendable, module = "gvdeploy")]
+pub struct Simulation {
+    run: Run,
+    started: Instant,
+    last: StepRecord,
+}
+
+#[pymethods]
+impl Simulation {
+    /// Validates `scenario` and builds its fleet.
+    #[new]
+    fn new(py: Python<'_>, scenario: &Scenario) -> PyResult<Self> {
+        let file = scenario.file.clone();
+        let run = py
+            .detach(|| Run::new(&file))
+            .map_err(|e| scenario_err(&e, true, scenario.own_text))?;
+        Ok(Self {
+            run,
+            started: Instant::now(),
+            last: StepRecord::default(),
+        })
+    }
+
+    /// Whether the run is over.
+    #[getter]
+    fn finished(&self) -> bool {
+        self.run.finished()
+    }
+
+    /// One control step. `measurement`, an `(N, 2)` array, replaces the simulated sensors'
+    /// `y(k)` (e.g. your own estimator's output); returns the step as a dict of arrays: `t`,
+    /// `real`, `measured`, `estimate`, `nominal`, `chebyshev`, `command` `(N, 2)`, `margin`
+    /// `(N,)`, `outcome` `(N,)` codes, `cells` (a list of `(k, 2)` arrays).
+    #[pyo3(signature = (measurement=None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        measurement: Option<Points<'py>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if self.run.finished() {
+            return Err(PyValueError::new_err(
+                "the run is over (every step was taken)",
+            ));
+        }
+        let given = measurement.map(|m| points(&m, "measurement")).transpose()?;
+        let n = self.run.scenario().agents.len();
+        if let Some(g) = &given {
+            if g.len() != n {
+                return Err(PyValueError::new_err(format!(
+                    "measurement has {} rows; allowed: one per agent ({n})",
+                    g.len()
+                )));
+            }
+        }
+        let rec = py
+            .detach(|| self.run.step(given.as_deref()).cloned())
+            .ok_or_else(|| PyValueError::new_err("measurement: one row per agent"))?;
+        let d = PyDict::new(py);
+        d.set_item("t", rec.t)?;
+        let col = |f: &dyn Fn(&gvdeploy::sim::AgentRecord) -> Vec2| -> Vec<Vec2> {
+            rec.agents.iter().map(f).collect()
+        };
+        let nan = Vec2::new(f64::NAN, f64::NAN);
+        d.set_item("real", to_array(py, &col(&|a| a.real)))?;
+        d.set_item("measured", to_array(py, &col(&|a| a.measured)))?;
+        d.set_item("estimate", to_array(py, &col(&|a| a.estimate)))?;
+        d.set_item("nominal", to_array(py, &col(&|a| a.nominal)))?;
+        d.set_item(
+            "chebyshev",
+            to_array(py, &col(&|a| a.chebyshev.unwrap_or(nan))),
+        )?;
+        d.set_item("command", to_array(py, &col(&|a| a.command)))?;
+        let margin: Vec<f64> = rec.agents.iter().map(|a| a.cell_margin).collect();
+        d.set_item("margin", PyArray1::from_vec(py, margin))?;
+        let codes: Vec<i8> = rec.agents.iter().map(|a| outcome_code(a.outcome)).collect();
+        d.set_item("outcome", PyArray1::from_vec(py, codes))?;
+        let cells = PyList::empty(py);
+        for a in &rec.agents {
+            cells.append(to_array(py, &a.cell))?;
+        }
+        d.set_item("cells", cells)?;
+        self.last = rec;
+        Ok(d)
+    }
+
+    /// `summary.json` of the steps taken so far, as a dict.
+    #[getter]
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        summary_dict(
+            py,
+            &self.run,
+            &self.last,
+            self.started.elapsed().as_secs_f64(),
+        )
+    }
+}
