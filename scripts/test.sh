@@ -14,3 +14,9 @@ else
     echo "test.sh: no private network namespace here (unshare -n needs root): the transport tests run on the host's loopback" >&2
     cargo test -p gvdeploy-zenoh --locked --offline
 fi
+# the Python package: built from the working tree into a virtual environment, then its pytest
+# suite (it compares against the command line built above)
+python3 -m venv target/python-env
+target/python-env/bin/pip install -q --upgrade pip
+target/python-env/bin/pip install -q ./python pytest
+target/python-env/bin/python -m pytest -q python/tests

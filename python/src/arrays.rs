@@ -67,3 +67,10 @@ pub fn workspace(a: &Points<'_>) -> PyResult<ConvexPolygon> {
     let pts = points(a, "workspace")?;
     ConvexPolygon::from_points(&pts).map_err(|e| PyValueError::new_err(format!("workspace: {e}")))
 }
+
+/// `_input_rows(points)`: the rows of an `(n, 2)` array-like as the other functions read them
+/// (a test hook: whether numpy copies the input shows in `tracemalloc`).
+#[pyfunction]
+pub fn _input_rows(a: Points<'_>) -> PyResult<usize> {
+    Ok(points(&a, "points")?.len())
+}

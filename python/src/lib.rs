@@ -44,6 +44,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TomlError", py.get_type::<TomlError>())?;
     m.add("InvalidScenario", py.get_type::<InvalidScenario>())?;
     m.add("DesignError", py.get_type::<DesignError>())?;
+    m.add_function(wrap_pyfunction!(arrays::_input_rows, m)?)?;
     m.add_function(wrap_pyfunction!(cells::cells, m)?)?;
     m.add_function(wrap_pyfunction!(cells::exact_boundary, m)?)?;
     m.add_function(wrap_pyfunction!(design::design, m)?)?;
