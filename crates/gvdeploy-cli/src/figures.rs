@@ -2,7 +2,6 @@
 //! and tightened sets) and Fig. 4 (distances against time).
 
 use crate::plot::{self, Figure, TimeSeries};
-use anyhow::Result;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::sim::{AgentRecord, StepRecord};
 
@@ -119,16 +118,4 @@ pub fn fig4_agents(n: usize, detail: &[usize]) -> Vec<usize> {
     } else {
         (0..n.min(2)).collect()
     }
-}
-
-/// Writes a figure as SVG and PNG into the staging directory.
-pub fn write_both(
-    staging: &mut crate::outputs::Staging,
-    stem: &str,
-    svg: Result<String>,
-    png: impl FnOnce(&std::path::Path) -> Result<()>,
-) -> Result<()> {
-    staging.write(&format!("{stem}.svg"), svg?.as_bytes())?;
-    let path = staging.path(&format!("{stem}.png"));
-    png(&path)
 }

@@ -7,13 +7,14 @@ use crate::figures;
 use crate::files::print_stdout;
 use crate::outputs::{step_line, Staging};
 use crate::summary::{Summary, TransportOut};
-use anyhow::{Context, Result};
+use crate::writer::{Job, Paths, Writer};
+use anyhow::Result;
 use gvdeploy::geometry::ConvexPolygon;
 use gvdeploy::plant::QuadrotorSample;
 use gvdeploy::sim::{SafetyMonitor, Scenario, StepRecord};
 use gvdeploy_scenario::OutputSpec;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::{IsTerminal, Write};
 use std::time::Instant;
 
 /// A run, step by step, and what its outputs need at the end.
@@ -65,13 +66,6 @@ pub fn progress(quiet: bool, total: usize) -> ProgressBar {
     bar
 }
 
-fn create(staging: &mut Staging, name: &str) -> Result<BufWriter<std::fs::File>> {
-    let path = staging.path(name);
-    let f =
-        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(BufWriter::new(f))
-}
-
 /// How the outputs are shown.
 pub struct Shown {
     /// No progress bar.
@@ -89,18 +83,14 @@ pub fn execute(
     started: Instant,
 ) -> Result<()> {
     let bar = progress(shown.quiet, run.total_steps());
-    let mut steps_out = output
-        .steps
-        .then(|| create(&mut staging, "steps.jsonl"))
-        .transpose()?;
-    let mut positions_out = if output.positions {
-        let mut w = create(&mut staging, "positions.csv")?;
-        writeln!(w, "t,agent,real_x,real_y,nominal_x,nominal_y")
-            .context("cannot write positions.csv")?;
-        Some(w)
-    } else {
-        None
+    let paths = Paths {
+        steps: output.steps.then(|| staging.path("steps.jsonl")),
+        positions: output.positions.then(|| staging.path("positions.csv")),
+        trajectory: output
+            .trajectory
+            .then(|| staging.tmp_path("trajectory.csv")),
     };
+    let writer = Writer::start(paths)?;
     // the full record of the detail agents (and Fig. 4's) stays in memory, the fleet's last step
     let n = run.scenario().agents.len();
     let detail = output.detail(n);
@@ -112,16 +102,24 @@ pub fn execute(
     let mut tracks: Vec<StepRecord> = Vec::with_capacity(total);
     let mut last = StepRecord::default();
     let mut live_detail = Vec::with_capacity(detail.len());
+    let mut logged = 0;
     for k in 0..total {
         run.advance()?;
         let rec = run.record();
         live_detail.clear();
         live_detail.extend(detail.iter().copied().filter(|&i| run.live(i)));
-        if let Some(w) = steps_out.as_mut() {
-            writeln!(w, "{}", step_line(rec, &live_detail)?).context("cannot write steps.jsonl")?;
+        if output.steps {
+            let mut line = step_line(rec, &live_detail)?.into_bytes();
+            line.push(b'\n');
+            writer.send(Job::Steps(line));
         }
-        if let Some(w) = positions_out.as_mut() {
-            write_positions(w, rec, |i| run.live(i)).context("cannot write positions.csv")?;
+        if output.positions {
+            let mut rows = Vec::with_capacity(64 * rec.agents.len());
+            write_positions(&mut rows, rec, |i| run.live(i))?;
+            writer.send(Job::Positions(rows));
+        }
+        if output.trajectory {
+            logged = send_samples(&writer, &run.logs(), logged);
         }
         bar.set_message(format!("{:.1} s", rec.t));
         tracks.push(StepRecord {
@@ -134,13 +132,8 @@ pub fn execute(
         bar.inc(1);
     }
     bar.finish_and_clear();
-    for (w, name) in [
-        (steps_out.take(), "steps.jsonl"),
-        (positions_out.take(), "positions.csv"),
-    ] {
-        if let Some(mut w) = w {
-            w.flush().with_context(|| format!("cannot write {name}"))?;
-        }
+    if writer.finish()? {
+        staging.register("trajectory.csv");
     }
     let sim_time = started.elapsed().as_secs_f64();
     finish(
@@ -153,7 +146,21 @@ pub fn execute(
     )
 }
 
-/// The figures, the trajectory and the summary, once every step is done.
+/// Sends the samples logged since index `logged` (the same count for every logged agent) to the
+/// writer; returns the new count.
+fn send_samples(writer: &Writer, logs: &[(usize, &[QuadrotorSample])], logged: usize) -> usize {
+    let m = logs.iter().map(|(_, l)| l.len()).min().unwrap_or(0);
+    if m > logged {
+        let new = logs
+            .iter()
+            .map(|(i, l)| (*i, l[logged..m].to_vec()))
+            .collect();
+        writer.send(Job::Samples(new));
+    }
+    m.max(logged)
+}
+
+/// The figures and the summary, once every step is done.
 fn finish(
     run: &impl FleetRun,
     mut staging: Staging,
@@ -164,19 +171,7 @@ fn finish(
 ) -> Result<()> {
     let sc = run.scenario();
     if output.figures {
-        let s_sums = run.s_sums();
-        let fig3 = || figures::fig3(&sc.workspace, last, tracks, &s_sums, title(sc));
-        figures::write_both(&mut staging, "fig3", fig3().finish(), |p| {
-            fig3().finish_png(p)
-        })?;
-        let fig4 = || figures::fig4(tracks, fig4_agents);
-        figures::write_both(&mut staging, "fig4", fig4().finish(), |p| {
-            fig4().finish_png(p)
-        })?;
-    }
-    let logs = run.logs();
-    if output.trajectory && !logs.is_empty() {
-        write_trajectory(&mut staging, &logs)?;
+        write_figures(&mut staging, sc, run.s_sums(), (last, tracks, fig4_agents))?;
     }
     let total = run.total_steps();
     let mut summary = Summary::new(
@@ -216,22 +211,32 @@ fn write_positions(
     Ok(())
 }
 
-fn write_trajectory(staging: &mut Staging, logs: &[(usize, &[QuadrotorSample])]) -> Result<()> {
-    let mut w = create(staging, "trajectory.csv")?;
-    writeln!(
-        w,
-        "t,agent,x,y,z,phi,theta,psi,vx,vy,vz,wx,wy,wz,u1,u2,u3,u4"
-    )?;
-    let n = logs.iter().map(|(_, l)| l.len()).min().unwrap_or(0);
-    for k in 0..n {
-        for (i, log) in logs {
-            let s = &log[k];
-            write!(w, "{:.3},{}", s.t, i + 1)?;
-            for v in s.state.iter().chain(s.duty.iter()) {
-                write!(w, ",{v:.6}")?;
-            }
-            writeln!(w)?;
-        }
-    }
-    w.flush().context("cannot write trajectory.csv")
+/// Fig. 3 and Fig. 4, as SVG and PNG, rendered on four threads at once.
+fn write_figures(
+    staging: &mut Staging,
+    sc: &Scenario,
+    s_sums: Vec<ConvexPolygon>,
+    (last, tracks, fig4_agents): (&StepRecord, &[StepRecord], &[usize]),
+) -> Result<()> {
+    let fig3 = || figures::fig3(&sc.workspace, last, tracks, &s_sums, title(sc));
+    let fig4 = || figures::fig4(tracks, fig4_agents);
+    let (png3, png4) = (staging.path("fig3.png"), staging.path("fig4.png"));
+    let (svg3, svg4) = std::thread::scope(|s| -> Result<(String, String)> {
+        let p3 = s.spawn(|| fig3().finish_png(&png3));
+        let p4 = s.spawn(|| fig4().finish_png(&png4));
+        let s4 = s.spawn(|| fig4().finish());
+        let s3 = fig3().finish();
+        let joined = |h: std::thread::ScopedJoinHandle<'_, Result<()>>| {
+            h.join()
+                .unwrap_or_else(|_| Err(anyhow::anyhow!("a figure's renderer stopped")))
+        };
+        joined(p3)?;
+        joined(p4)?;
+        let s4 = s4
+            .join()
+            .unwrap_or_else(|_| Err(anyhow::anyhow!("a figure's renderer stopped")))?;
+        Ok((s3?, s4))
+    })?;
+    staging.write("fig3.svg", svg3.as_bytes())?;
+    staging.write("fig4.svg", svg4.as_bytes())
 }

@@ -4,6 +4,7 @@
 
 mod cells;
 mod design;
+mod fastfmt;
 mod figures;
 mod files;
 mod fleet_run;
@@ -17,6 +18,7 @@ mod scenario_cmd;
 mod summary;
 mod sweep;
 mod transport;
+mod writer;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -109,6 +109,19 @@ impl Staging {
         self.tmp.join(name)
     }
 
+    /// The temporary path of output file `name`, not yet counted as written ([`register`]
+    /// it once it is).
+    ///
+    /// [`register`]: Staging::register
+    pub fn tmp_path(&self, name: &str) -> PathBuf {
+        self.tmp.join(name)
+    }
+
+    /// Counts `name` as written (moved into place by [`Staging::commit`]).
+    pub fn register(&mut self, name: &str) {
+        let _ = self.path(name);
+    }
+
     /// Writes a whole file.
     pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
         let p = self.path(name);

@@ -1,0 +1,155 @@
+//! The run's streamed files on a thread of their own, beside the simulation: `steps.jsonl`,
+//! `positions.csv` (formatted by the simulation's thread, written here) and `trajectory.csv`
+//! (its 1 ms samples sent raw and formatted here with [`crate::fastfmt`]). A bounded channel
+//! gives back-pressure: the simulation waits when the writer is 16 jobs behind, so memory stays
+//! bounded however fast it runs.
+
+use crate::fastfmt::{push_fixed, push_u64};
+use anyhow::{Context, Result};
+use gvdeploy::plant::QuadrotorSample;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+use std::sync::mpsc::{sync_channel, SyncSender};
+use std::thread::JoinHandle;
+
+/// One piece of work for the writer.
+pub enum Job {
+    /// Lines of `steps.jsonl`.
+    Steps(Vec<u8>),
+    /// Rows of `positions.csv`.
+    Positions(Vec<u8>),
+    /// New 1 ms samples, per logged agent (0-based) in fleet order, the same count each.
+    Samples(Vec<(usize, Vec<QuadrotorSample>)>),
+}
+
+/// The paths of the files the writer may write (in the staging directory).
+pub struct Paths {
+    pub steps: Option<PathBuf>,
+    pub positions: Option<PathBuf>,
+    pub trajectory: Option<PathBuf>,
+}
+
+/// The writer thread's end of the run.
+pub struct Writer {
+    tx: Option<SyncSender<Job>>,
+    handle: Option<JoinHandle<Result<bool>>>,
+}
+
+const BUFFER: usize = 1 << 20;
+
+fn open(path: &PathBuf, header: &str) -> Result<BufWriter<File>> {
+    let f = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut w = BufWriter::with_capacity(BUFFER, f);
+    w.write_all(header.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(w)
+}
+
+/// Rows of `trajectory.csv`: `t` to 3 decimals, the agent from 1, the 12 states and 4 duty
+/// cycles to 6 decimals (as `{:.3}` and `{:.6}` print them).
+fn trajectory_rows(out: &mut Vec<u8>, logs: &[(usize, Vec<QuadrotorSample>)]) {
+    let n = logs.iter().map(|(_, l)| l.len()).min().unwrap_or(0);
+    for k in 0..n {
+        for (i, log) in logs {
+            let s = &log[k];
+            push_fixed(out, s.t, 3);
+            out.push(b',');
+            push_u64(out, *i as u64 + 1);
+            for &v in s.state.iter().chain(s.duty.iter()) {
+                out.push(b',');
+                push_fixed(out, v, 6);
+            }
+            out.push(b'\n');
+        }
+    }
+}
+
+impl Writer {
+    /// Opens the files and starts the thread; `positions` gets its header now, `trajectory`
+    /// only if samples come (returned by [`Writer::finish`]).
+    pub fn start(paths: Paths) -> Result<Self> {
+        let mut steps = paths.steps.as_ref().map(|p| open(p, "")).transpose()?;
+        let header = "t,agent,real_x,real_y,nominal_x,nominal_y\n";
+        let mut positions = paths
+            .positions
+            .as_ref()
+            .map(|p| open(p, header))
+            .transpose()?;
+        let (tx, rx) = sync_channel::<Job>(16);
+        let handle = std::thread::spawn(move || -> Result<bool> {
+            let mut trajectory: Option<BufWriter<File>> = None;
+            let mut rows = Vec::with_capacity(BUFFER);
+            for job in rx {
+                match job {
+                    Job::Steps(b) => {
+                        if let Some(w) = steps.as_mut() {
+                            w.write_all(&b).context("cannot write steps.jsonl")?;
+                        }
+                    }
+                    Job::Positions(b) => {
+                        if let Some(w) = positions.as_mut() {
+                            w.write_all(&b).context("cannot write positions.csv")?;
+                        }
+                    }
+                    Job::Samples(logs) => {
+                        let Some(path) = paths.trajectory.as_ref() else {
+                            continue;
+                        };
+                        if trajectory.is_none() {
+                            let header =
+                                "t,agent,x,y,z,phi,theta,psi,vx,vy,vz,wx,wy,wz,u1,u2,u3,u4\n";
+                            trajectory = Some(open(path, header)?);
+                        }
+                        rows.clear();
+                        trajectory_rows(&mut rows, &logs);
+                        if let Some(w) = trajectory.as_mut() {
+                            w.write_all(&rows).context("cannot write trajectory.csv")?;
+                        }
+                    }
+                }
+            }
+            for (w, name) in [
+                (steps.as_mut(), "steps.jsonl"),
+                (positions.as_mut(), "positions.csv"),
+                (trajectory.as_mut(), "trajectory.csv"),
+            ] {
+                if let Some(w) = w {
+                    w.flush().with_context(|| format!("cannot write {name}"))?;
+                }
+            }
+            Ok(trajectory.is_some())
+        });
+        Ok(Self {
+            tx: Some(tx),
+            handle: Some(handle),
+        })
+    }
+
+    /// Queues a job (waits while the writer is 16 jobs behind). A writer that stopped on an
+    /// error reports it at [`Writer::finish`].
+    pub fn send(&self, job: Job) {
+        if let Some(tx) = &self.tx {
+            let _ = tx.send(job);
+        }
+    }
+
+    /// Waits for the writer; returns whether it wrote `trajectory.csv`.
+    pub fn finish(mut self) -> Result<bool> {
+        drop(self.tx.take());
+        match self.handle.take().map(JoinHandle::join) {
+            Some(Ok(result)) => result,
+            Some(Err(_)) => anyhow::bail!("the output writer stopped unexpectedly"),
+            None => Ok(false),
+        }
+    }
+}
+
+impl Drop for Writer {
+    fn drop(&mut self) {
+        drop(self.tx.take());
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
