@@ -7,41 +7,67 @@
 
 use std::io::Write;
 
-const POW10: [f64; 10] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
-
-/// Appends `v` with `decimals` digits after the point (at most 9), exactly as `{v:.decimals$}`.
-pub fn push_fixed(out: &mut Vec<u8>, v: f64, decimals: usize) {
-    let d = decimals.min(9);
-    let a = v.abs();
-    let s = a * POW10[d];
-    // integers below 2^53 are exact; the product is within one ulp of a·10^d, so its rounding
-    // is exact unless it lies within a few ulps of a tie
-    if !(s.is_finite() && s < 9.0e15) {
-        return slow_fixed(out, v, d);
+/// Appends `v` with `D` digits after the point (at most 9), exactly as `{v:.D$}`.
+#[inline]
+pub fn push_fixed<const D: usize>(out: &mut Vec<u8>, v: f64) {
+    const { assert!(D <= 9) };
+    let scale = 10u64.pow(D as u32);
+    let s = v.abs() * scale as f64;
+    // integers below 2^53 are exact and the product is within one ulp of |v|·10^D, so its
+    // rounding is exact unless it lies within a few ulps of a tie (then, and for NaN, infinities
+    // and huge values, std decides)
+    if !(s < 9.0e15) {
+        return slow_fixed(out, v, D);
     }
-    let floor = s.floor();
-    let frac = s - floor;
-    let ulp = f64::EPSILON * s.max(1.0);
-    if (frac - 0.5).abs() <= 4.0 * ulp {
-        return slow_fixed(out, v, d);
+    let floor = s as u64;
+    let frac = s - floor as f64;
+    if (frac - 0.5).abs() <= 4.0 * f64::EPSILON * s.max(1.0) {
+        return slow_fixed(out, v, D);
     }
-    let r = if frac > 0.5 { floor + 1.0 } else { floor } as u64;
+    let r = floor + u64::from(frac > 0.5);
+    let (mut int, mut f) = (r / scale, r % scale);
+    let mut buf = [0u8; 32];
+    let mut at = buf.len();
+    for _ in 0..D / 2 {
+        let pair = (f % 100) as usize * 2;
+        f /= 100;
+        at -= 2;
+        buf[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    }
+    if D % 2 == 1 {
+        at -= 1;
+        buf[at] = b'0' + f as u8;
+    }
+    if D > 0 {
+        at -= 1;
+        buf[at] = b'.';
+    }
+    while int >= 100 {
+        let pair = (int % 100) as usize * 2;
+        int /= 100;
+        at -= 2;
+        buf[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    }
+    if int >= 10 {
+        at -= 2;
+        buf[at..at + 2].copy_from_slice(&PAIRS[int as usize * 2..int as usize * 2 + 2]);
+    } else {
+        at -= 1;
+        buf[at] = b'0' + int as u8;
+    }
     if v.is_sign_negative() {
-        out.push(b'-');
+        at -= 1;
+        buf[at] = b'-';
     }
-    let scale = POW10[d] as u64;
-    push_u64(out, r / scale);
-    if d > 0 {
-        out.push(b'.');
-        let mut frac_digits = [b'0'; 9];
-        let mut f = r % scale;
-        for slot in frac_digits[..d].iter_mut().rev() {
-            *slot = b'0' + (f % 10) as u8;
-            f /= 10;
-        }
-        out.extend_from_slice(&frac_digits[..d]);
-    }
+    out.extend_from_slice(&buf[at..]);
 }
+
+/// "00".."99": two digits at a time.
+const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+2021222324252627282930313233343536373839\
+4041424344454647484950515253545556575859\
+6061626364656667686970717273747576777879\
+8081828384858687888990919293949596979899";
 
 fn slow_fixed(out: &mut Vec<u8>, v: f64, d: usize) {
     let _ = write!(out, "{v:.d$}");
@@ -49,15 +75,24 @@ fn slow_fixed(out: &mut Vec<u8>, v: f64, d: usize) {
 
 /// Appends an unsigned integer in decimal.
 pub fn push_u64(out: &mut Vec<u8>, mut n: u64) {
+    if n < 10 {
+        out.push(b'0' + n as u8);
+        return;
+    }
     let mut digits = [0u8; 20];
     let mut at = digits.len();
-    loop {
+    while n >= 100 {
+        let pair = (n % 100) as usize * 2;
+        n /= 100;
+        at -= 2;
+        digits[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+    }
+    if n >= 10 {
+        at -= 2;
+        digits[at..at + 2].copy_from_slice(&PAIRS[n as usize * 2..n as usize * 2 + 2]);
+    } else {
         at -= 1;
-        digits[at] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
-        }
+        digits[at] = b'0' + n as u8;
     }
     out.extend_from_slice(&digits[at..]);
 }
@@ -68,7 +103,18 @@ mod tests {
 
     fn check(v: f64, d: usize) {
         let mut out = Vec::new();
-        push_fixed(&mut out, v, d);
+        match d {
+            0 => push_fixed::<0>(&mut out, v),
+            1 => push_fixed::<1>(&mut out, v),
+            2 => push_fixed::<2>(&mut out, v),
+            3 => push_fixed::<3>(&mut out, v),
+            4 => push_fixed::<4>(&mut out, v),
+            5 => push_fixed::<5>(&mut out, v),
+            6 => push_fixed::<6>(&mut out, v),
+            7 => push_fixed::<7>(&mut out, v),
+            8 => push_fixed::<8>(&mut out, v),
+            _ => push_fixed::<9>(&mut out, v),
+        }
         let want = format!("{v:.d$}");
         assert_eq!(
             String::from_utf8(out).unwrap(),

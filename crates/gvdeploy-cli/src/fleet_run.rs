@@ -132,18 +132,21 @@ pub fn execute(
         bar.inc(1);
     }
     bar.finish_and_clear();
+    // the figures render while the writer finishes the streamed files
+    if output.figures {
+        let sc = run.scenario();
+        write_figures(
+            &mut staging,
+            sc,
+            run.s_sums(),
+            (&last, &tracks, &shown_agents),
+        )?;
+    }
     if writer.finish()? {
         staging.register("trajectory.csv");
     }
     let sim_time = started.elapsed().as_secs_f64();
-    finish(
-        run,
-        staging,
-        output,
-        shown,
-        (&last, &tracks, &shown_agents),
-        sim_time,
-    )
+    finish(run, staging, output, shown, &last, sim_time)
 }
 
 /// Sends the samples logged since index `logged` (the same count for every logged agent) to the
@@ -160,19 +163,16 @@ fn send_samples(writer: &Writer, logs: &[(usize, &[QuadrotorSample])], logged: u
     m.max(logged)
 }
 
-/// The figures and the summary, once every step is done.
+/// The summary, once every step is done and every file written.
 fn finish(
     run: &impl FleetRun,
     mut staging: Staging,
     output: &OutputSpec,
     shown: &Shown,
-    (last, tracks, fig4_agents): (&StepRecord, &[StepRecord], &[usize]),
+    last: &StepRecord,
     sim_time: f64,
 ) -> Result<()> {
     let sc = run.scenario();
-    if output.figures {
-        write_figures(&mut staging, sc, run.s_sums(), (last, tracks, fig4_agents))?;
-    }
     let total = run.total_steps();
     let mut summary = Summary::new(
         sc,

@@ -78,7 +78,28 @@ fn agent(args: &AgentArgs) -> ExitCode {
     }
 }
 
+/// Restarts this process with `OPENBLAS_NUM_THREADS=1` unless it is set: OpenBLAS starts its
+/// threads when it is loaded, before `main`, and they spin for about 0.1 s of CPU beside the run
+/// (a third of the paper's run on two cores) although the library uses one thread
+/// (`gvdeploy`'s `blas` module, which also makes the numbers the same on every machine). `exec`
+/// keeps the process id; if it fails, the run goes on here.
+#[cfg(unix)]
+fn single_threaded_blas() {
+    use std::os::unix::process::CommandExt;
+    if std::env::var_os("OPENBLAS_NUM_THREADS").is_some() {
+        return;
+    }
+    if let Ok(exe) = std::env::current_exe() {
+        let _failed = std::process::Command::new(exe)
+            .args(std::env::args_os().skip(1))
+            .env("OPENBLAS_NUM_THREADS", "1")
+            .exec();
+    }
+}
+
 fn main() -> ExitCode {
+    #[cfg(unix)]
+    single_threaded_blas();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

@@ -89,6 +89,9 @@ fn run_here(args: &RunArgs) -> Result<()> {
         file.output.directory = o.clone();
     }
     let started = Instant::now();
+    if file.output.figures {
+        crate::plot::warm_fonts();
+    }
     check_memory(&file.scenario, &file.output)?;
     let plan = file.validate()?;
     let shown = Shown {

@@ -1,7 +1,7 @@
 //! The run's streamed files on a thread of their own, beside the simulation: `steps.jsonl`,
 //! `positions.csv` (formatted by the simulation's thread, written here) and `trajectory.csv`
 //! (its 1 ms samples sent raw and formatted here with [`crate::fastfmt`]). A bounded channel
-//! gives back-pressure: the simulation waits when the writer is 16 jobs behind, so memory stays
+//! gives back-pressure: the simulation waits when the writer is 64 jobs behind, so memory stays
 //! bounded however fast it runs.
 
 use crate::fastfmt::{push_fixed, push_u64};
@@ -50,15 +50,16 @@ fn open(path: &PathBuf, header: &str) -> Result<BufWriter<File>> {
 /// cycles to 6 decimals (as `{:.3}` and `{:.6}` print them).
 fn trajectory_rows(out: &mut Vec<u8>, logs: &[(usize, Vec<QuadrotorSample>)]) {
     let n = logs.iter().map(|(_, l)| l.len()).min().unwrap_or(0);
+    out.reserve(n * logs.len() * 160);
     for k in 0..n {
         for (i, log) in logs {
             let s = &log[k];
-            push_fixed(out, s.t, 3);
+            push_fixed::<3>(out, s.t);
             out.push(b',');
             push_u64(out, *i as u64 + 1);
             for &v in s.state.iter().chain(s.duty.iter()) {
                 out.push(b',');
-                push_fixed(out, v, 6);
+                push_fixed::<6>(out, v);
             }
             out.push(b'\n');
         }
@@ -76,7 +77,7 @@ impl Writer {
             .as_ref()
             .map(|p| open(p, header))
             .transpose()?;
-        let (tx, rx) = sync_channel::<Job>(16);
+        let (tx, rx) = sync_channel::<Job>(64);
         let handle = std::thread::spawn(move || -> Result<bool> {
             let mut trajectory: Option<BufWriter<File>> = None;
             let mut rows = Vec::with_capacity(BUFFER);
@@ -126,7 +127,7 @@ impl Writer {
         })
     }
 
-    /// Queues a job (waits while the writer is 16 jobs behind). A writer that stopped on an
+    /// Queues a job (waits while the writer is 64 jobs behind). A writer that stopped on an
     /// error reports it at [`Writer::finish`].
     pub fn send(&self, job: Job) {
         if let Some(tx) = &self.tx {

@@ -48,6 +48,8 @@
 
 #[cfg(feature = "clarabel")]
 pub mod agent;
+#[cfg(feature = "clarabel")]
+mod blas;
 pub mod chebyshev;
 pub mod design;
 pub mod error;

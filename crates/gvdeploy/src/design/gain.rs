@@ -202,6 +202,7 @@ pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, DesignError> {
         max_iter: 500,
         ..DefaultSettings::default()
     };
+    crate::blas::single_threaded();
     let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings)
         .map_err(DesignError::Solver)?;
     solver.solve();

@@ -55,6 +55,7 @@ pub fn solve_with_clarabel(qp: &DenseQp, x: &mut [f64]) -> Result<QpSolution, Qp
         iterations: 0,
     };
     // the data were checked by `DenseQp::new`: a refusal is Clarabel's numerical judgement
+    crate::blas::single_threaded();
     let Ok(mut solver) = DefaultSolver::new(&p, qp.f(), &a, qp.b(), &cones, settings) else {
         return Ok(failed);
     };

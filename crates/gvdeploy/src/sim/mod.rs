@@ -148,11 +148,14 @@ pub struct StepRecord {
     pub agents: Vec<AgentRecord>,
 }
 
+/// Fleets smaller than this step on the caller's thread (see [`Simulation`]).
+pub const PARALLEL_FROM: usize = 16;
+
 /// The most agents a [`LossyChannel`] run takes (its views are all pairs).
 pub const MAX_CHANNEL_AGENTS: usize = 1000;
 
 /// A running simulation over plants of type `P`. The agents step in parallel (on rayon's
-/// current thread pool), each from the broadcasts of its neighbourhood only
+/// current thread pool; fleets under [`PARALLEL_FROM`] agents on the caller's thread), each from the broadcasts of its neighbourhood only
 /// ([`Agent::step_local`]); every agent's step depends only on the broadcasts, so a run is
 /// bit-identical for any number of threads.
 pub struct Simulation<P: Plant> {
@@ -307,11 +310,8 @@ impl<P: Plant> Simulation<P> {
             range: self.scenario.controller.comm_range,
         };
         let sensors = &self.sensors;
-        (self.agents.par_iter_mut())
-            .zip(self.plants.par_iter())
-            .zip(self.record.agents.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, ((agent, plant), rec))| {
+        let step_agent =
+            |(i, ((agent, plant), rec)): (usize, ((&mut Agent, &P), &mut AgentRecord))| {
                 let real = plant.position();
                 let measured = given.map_or_else(|| sensors[i].measure(real, t), |y| y[i]);
                 let step = match views {
@@ -319,7 +319,22 @@ impl<P: Plant> Simulation<P> {
                     None => agent.step_local(measured, i, &hood),
                 };
                 rec.update(real, measured, &step);
-            });
+            };
+        // a small fleet steps on this thread: waking the pool costs more than it saves, and
+        // leaves the other cores to the outputs' writer (the same result either way)
+        if self.agents.len() < PARALLEL_FROM {
+            (self.agents.iter_mut())
+                .zip(self.plants.iter())
+                .zip(self.record.agents.iter_mut())
+                .enumerate()
+                .for_each(step_agent);
+        } else {
+            (self.agents.par_iter_mut())
+                .zip(self.plants.par_iter())
+                .zip(self.record.agents.par_iter_mut())
+                .enumerate()
+                .for_each(step_agent);
+        }
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
         self.monitor.observe(
@@ -332,9 +347,16 @@ impl<P: Plant> Simulation<P> {
         let altitudes = self.plants.iter().map(Plant::altitude_error);
         self.monitor.observe_altitudes(t, altitudes);
         if self.k < self.steps {
-            (self.plants.par_iter_mut())
-                .zip(self.record.agents.par_iter())
-                .for_each(|(plant, a)| plant.advance(a.command, ts));
+            let advance = |(plant, a): (&mut P, &AgentRecord)| plant.advance(a.command, ts);
+            if self.agents.len() < PARALLEL_FROM {
+                (self.plants.iter_mut())
+                    .zip(self.record.agents.iter())
+                    .for_each(advance);
+            } else {
+                (self.plants.par_iter_mut())
+                    .zip(self.record.agents.par_iter())
+                    .for_each(advance);
+            }
             for (i, (plant, a)) in self.plants.iter().zip(&self.record.agents).enumerate() {
                 // model (1): x(k+1) = x(k) + Ts v(k)
                 let predicted = a.real + a.command * ts;
