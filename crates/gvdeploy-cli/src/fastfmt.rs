@@ -16,7 +16,7 @@ pub fn push_fixed<const D: usize>(out: &mut Vec<u8>, v: f64) {
     // integers below 2^53 are exact and the product is within one ulp of |v|·10^D, so its
     // rounding is exact unless it lies within a few ulps of a tie (then, and for NaN, infinities
     // and huge values, std decides)
-    if !(s < 9.0e15) {
+    if s.is_nan() || s >= 9.0e15 {
         return slow_fixed(out, v, D);
     }
     let floor = s as u64;

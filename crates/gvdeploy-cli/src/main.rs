@@ -13,6 +13,7 @@ mod fuzz;
 mod merge;
 mod outputs;
 mod plot;
+mod raster;
 mod run;
 mod scenario_cmd;
 mod summary;

@@ -147,7 +147,7 @@ impl Figure {
 
     /// The figure as a PNG file.
     pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
-        write_png(path, (1000, 1000), |root| self.draw_on(root))
+        crate::raster::write_png(path, (1000, 1000), |root| self.draw_on(root))
     }
 
     /// The figure as an SVG document.
@@ -289,7 +289,7 @@ impl TimeSeries {
     }
 
     pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
-        write_png(path, (1200, 930), |root| self.draw_on(root))
+        crate::raster::write_png(path, (1200, 930), |root| self.draw_on(root))
     }
 
     fn draw_on<DB: DrawingBackend>(
@@ -405,7 +405,7 @@ impl Histogram {
 
     /// As a PNG file.
     pub fn finish_png(&self, path: &std::path::Path) -> Result<()> {
-        write_png(path, (1200, 750), |root| self.draw_on(root))
+        crate::raster::write_png(path, (1200, 750), |root| self.draw_on(root))
     }
 
     fn draw_on<DB: DrawingBackend>(
@@ -443,35 +443,4 @@ impl Histogram {
         root.present().map_err(err)?;
         Ok(())
     }
-}
-
-/// A figure drawn into an RGB buffer and saved as a PNG with fast compression: the same pixels
-/// as plotters' own PNG output, in a third of the time (its encoder compresses at the default
-/// level, the larger part of a figure's cost).
-fn write_png(
-    path: &std::path::Path,
-    (w, h): (u32, u32),
-    draw: impl FnOnce(DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<()>,
-) -> Result<()> {
-    let mut pixels = vec![0u8; w as usize * h as usize * 3];
-    draw(BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area())?;
-    let file =
-        std::fs::File::create(path).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w, h);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_compression(png::Compression::Fast);
-    let saved = encoder
-        .write_header()
-        .and_then(|mut writer| writer.write_image_data(&pixels));
-    saved.map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
-}
-
-/// Loads the figures' font (fontconfig's configuration, the font file) on a thread of its own,
-/// while the scenario is validated and run on the others: the first text a figure draws would
-/// otherwise wait for it (about 10 ms).
-pub fn warm_fonts() {
-    std::thread::spawn(|| {
-        let _ = ("sans-serif", 22).into_font().box_size("0.5 m");
-    });
 }

@@ -90,7 +90,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
     }
     let started = Instant::now();
     if file.output.figures {
-        crate::plot::warm_fonts();
+        crate::raster::warm_fonts();
     }
     check_memory(&file.scenario, &file.output)?;
     let plan = file.validate()?;

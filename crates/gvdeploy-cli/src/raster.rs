@@ -1,0 +1,35 @@
+//! Raster output of the figures: plotters' bitmap backend into a buffer, encoded here.
+
+use anyhow::{anyhow, Result};
+use plotters::prelude::*;
+
+/// A figure drawn into an RGB buffer and saved as a PNG with fast compression: the same pixels
+/// as plotters' own PNG output, in a third of the time (its encoder compresses at the default
+/// level, the larger part of a figure's cost).
+pub fn write_png(
+    path: &std::path::Path,
+    (w, h): (u32, u32),
+    draw: impl FnOnce(DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<()>,
+) -> Result<()> {
+    let mut pixels = vec![0u8; w as usize * h as usize * 3];
+    draw(BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area())?;
+    let file =
+        std::fs::File::create(path).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    let saved = encoder
+        .write_header()
+        .and_then(|mut writer| writer.write_image_data(&pixels));
+    saved.map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
+}
+
+/// Loads the figures' font (fontconfig's configuration, the font file) on a thread of its own,
+/// while the scenario is validated and run on the others: the first text a figure draws would
+/// otherwise wait for it (about 10 ms).
+pub fn warm_fonts() {
+    std::thread::spawn(|| {
+        let _ = ("sans-serif", 22).into_font().box_size("0.5 m");
+    });
+}
