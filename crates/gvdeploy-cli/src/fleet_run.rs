@@ -72,6 +72,10 @@ pub struct Shown {
     pub quiet: bool,
     /// The summary as JSON on standard output.
     pub json: bool,
+    /// The scenario run, written as `scenario.toml` beside the outputs.
+    pub scenario_toml: Option<String>,
+    /// Whether to write `replay.html`.
+    pub replay: bool,
 }
 
 /// Runs `run` to its end, writes the outputs into `staging`, prints the summary.
@@ -144,6 +148,16 @@ pub fn execute(
     }
     if writer.finish()? {
         staging.register("trajectory.csv");
+    }
+    if let Some(text) = &shown.scenario_toml {
+        staging.write("scenario.toml", text.as_bytes())?;
+    }
+    if shown.replay {
+        let page = crate::replay::build(
+            &staging.tmp_path("steps.jsonl"),
+            &staging.tmp_path("scenario.toml"),
+        )?;
+        staging.write("replay.html", page.as_bytes())?;
     }
     let sim_time = started.elapsed().as_secs_f64();
     finish(run, staging, output, shown, &last, sim_time)

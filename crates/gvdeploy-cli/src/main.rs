@@ -14,6 +14,7 @@ mod merge;
 mod outputs;
 mod plot;
 mod raster;
+mod replay;
 mod run;
 mod scenario_cmd;
 mod summary;
@@ -47,6 +48,8 @@ enum Command {
     Validate(scenario_cmd::ValidateArgs),
     /// Write the paper's scenario as a commented file to edit.
     Init(scenario_cmd::InitArgs),
+    /// Write one self-contained HTML page that replays a run's output directory.
+    Replay(replay::ReplayArgs),
     /// One agent of a scenario in a process of its own, over Zenoh (runs gvdeploy-agent; see
     /// `gvdeploy agent --help` and docs/protocol.md).
     #[command(disable_help_flag = true)]
@@ -120,6 +123,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(&args),
         Command::Validate(args) => scenario_cmd::validate(&args),
         Command::Init(args) => scenario_cmd::init(&args),
+        Command::Replay(args) => replay::run(&args),
         Command::Agent(args) => return agent(&args),
     };
     match result {

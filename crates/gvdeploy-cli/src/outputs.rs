@@ -65,8 +65,10 @@ pub fn step_line(rec: &StepRecord, detail: &[usize]) -> Result<String> {
 }
 
 /// Every file a run may write (`agents`: the directory of the agent processes' records).
-const OUTPUT_FILES: [&str; 9] = [
+const OUTPUT_FILES: [&str; 11] = [
     "agents",
+    "scenario.toml",
+    "replay.html",
     "steps.jsonl",
     "positions.csv",
     "summary.json",

@@ -49,6 +49,9 @@ pub struct RunArgs {
     /// Print the summary as JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Also write replay.html, the run replayed in a browser (needs steps.jsonl).
+    #[arg(long)]
+    replay: bool,
     #[command(flatten)]
     transport: TransportArgs,
 }
@@ -94,9 +97,15 @@ fn run_here(args: &RunArgs) -> Result<()> {
     }
     check_memory(&file.scenario, &file.output)?;
     let plan = file.validate()?;
+    if args.replay && !file.output.steps {
+        bail!("--replay needs steps.jsonl; the scenario's [output] steps is false");
+    }
     let shown = Shown {
         quiet: args.quiet,
         json: args.json,
+        // a seed beyond TOML's integers has no file form: the run goes on without one
+        scenario_toml: gvdeploy_scenario::to_toml(&file).ok(),
+        replay: args.replay,
     };
     let output = file.output.clone();
     if args.transport.distributed() {

@@ -1,0 +1,168 @@
+//! `gvdeploy replay DIR [-o FILE]`: one self-contained HTML file (script and styles inline,
+//! nothing fetched, opens from disk) that replays a run directory — the cells of every control
+//! step, the tightened cells `V^g ⊖ (S̃ ⊕ S)`, rectangles, real and nominal positions with
+//! trails, Chebyshev centres, faults from their start; play, step, a time slider, speed, zoom
+//! and pan, an agent's numbers on click and its distances over time (as Fig. 4).
+//!
+//! It reads the run's `steps.jsonl` and `scenario.toml` (the scenario the run ran, written
+//! beside its outputs), and re-derives each agent's tube from the scenario.
+
+use crate::files::{print_stdout, write_atomic};
+use anyhow::{bail, Context, Result};
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use serde::Deserialize;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+const PAGE: &str = include_str!("page.html");
+
+#[derive(Debug, clap::Args)]
+pub struct ReplayArgs {
+    /// A run's output directory (with steps.jsonl and scenario.toml).
+    dir: PathBuf,
+    /// The HTML file to write (default DIR/replay.html).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+}
+
+#[derive(Deserialize)]
+struct StepIn {
+    t: f64,
+    agents: Vec<AgentIn>,
+}
+
+#[derive(Deserialize)]
+struct AgentIn {
+    id: usize,
+    real: [Option<f64>; 2],
+    measured: [Option<f64>; 2],
+    nominal: [Option<f64>; 2],
+    chebyshev: Option<[f64; 2]>,
+    cell: Vec<[f64; 2]>,
+    qp: String,
+}
+
+pub fn run(args: &ReplayArgs) -> Result<()> {
+    let html = build(
+        &args.dir.join("steps.jsonl"),
+        &args.dir.join("scenario.toml"),
+    )?;
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| args.dir.join("replay.html"));
+    write_atomic(&out, html.as_bytes())?;
+    print_stdout(&format!(
+        "wrote {} ({} KB)",
+        out.display(),
+        html.len() / 1024
+    ))
+}
+
+/// Millimetres are enough to draw; fewer digits keep the page small.
+fn r4(x: f64) -> Value {
+    if x.is_finite() {
+        json!((x * 1e4).round() / 1e4)
+    } else {
+        Value::Null
+    }
+}
+
+fn flat(points: &[Vec2]) -> Value {
+    Value::Array(points.iter().flat_map(|p| [r4(p.x), r4(p.y)]).collect())
+}
+
+fn xy(p: [Option<f64>; 2]) -> Vec2 {
+    Vec2::new(p[0].unwrap_or(f64::NAN), p[1].unwrap_or(f64::NAN))
+}
+
+/// The page for the run whose `steps.jsonl` and `scenario.toml` are at these paths.
+pub fn build(steps: &Path, scenario: &Path) -> Result<String> {
+    if !scenario.is_file() {
+        bail!(
+            "{} is missing: replay needs the scenario.toml that gvdeploy run writes beside its outputs (rerun the scenario)",
+            scenario.display()
+        );
+    }
+    let file = gvdeploy_scenario::load(scenario)?;
+    let plan = file.validate()?;
+    let sc = &file.scenario;
+    let n = sc.agents.len();
+    let tubes: Vec<&ConvexPolygon> = plan.designs().iter().map(|d| &d.s_sum).collect();
+    let text = std::fs::read_to_string(steps).with_context(|| {
+        format!(
+            "cannot read {} (the run must write steps.jsonl)",
+            steps.display()
+        )
+    })?;
+    let (mut t, mut frames) = (Vec::new(), Vec::new());
+    for (k, line) in text.lines().enumerate() {
+        let step: StepIn = serde_json::from_str(line)
+            .with_context(|| format!("{} line {}", steps.display(), k + 1))?;
+        let mut row = vec![Value::Null; n];
+        for a in step.agents {
+            let Some(i) = a.id.checked_sub(1).filter(|&i| i < n) else {
+                bail!(
+                    "{} line {}: agent {} is not in the scenario's fleet of {n}",
+                    steps.display(),
+                    k + 1,
+                    a.id
+                );
+            };
+            let pts: Vec<Vec2> = a.cell.iter().map(|p| Vec2::new(p[0], p[1])).collect();
+            let cell = ConvexPolygon::from_points(&pts).unwrap_or_else(|_| ConvexPolygon::empty());
+            let tight = if cell.is_empty() {
+                ConvexPolygon::empty()
+            } else {
+                cell.pontryagin_difference(tubes[i])
+            };
+            let (real, measured, nominal) = (xy(a.real), xy(a.measured), xy(a.nominal));
+            let cheb = a.chebyshev.map(|c| Vec2::new(c[0], c[1]));
+            let outcome = match a.qp.as_str() {
+                "optimal" => 0,
+                _ => 4,
+            };
+            row[i] = json!([
+                r4(real.x),
+                r4(real.y),
+                r4(measured.x),
+                r4(measured.y),
+                r4(nominal.x),
+                r4(nominal.y),
+                cheb.map_or(Value::Null, |c| r4(c.x)),
+                cheb.map_or(Value::Null, |c| r4(c.y)),
+                r4(cell.margin(real)),
+                outcome,
+                flat(cell.vertices()),
+                flat(tight.vertices())
+            ]);
+        }
+        t.push(r4(step.t));
+        frames.push(Value::Array(row));
+    }
+    if frames.is_empty() {
+        bail!("{} has no step", steps.display());
+    }
+    let faults: Vec<Value> = (sc.faults.iter())
+        .map(|f| {
+            let kind = match f.kind {
+                gvdeploy::sim::FaultKind::ConstantBias(_) => "constant bias",
+                gvdeploy::sim::FaultKind::Drift { .. } => "drift",
+                gvdeploy::sim::FaultKind::UniformNoise { .. } => "noise",
+            };
+            json!({"agent": f.agent + 1, "start": f.start, "kind": kind})
+        })
+        .collect();
+    let data = json!({
+        "title": format!("{} agents, {} plant, {} s", n, sc.plant.name(), sc.duration),
+        "ts": sc.controller.ts(),
+        "workspace": sc.workspace.vertices().iter().map(|v| [v.x, v.y]).collect::<Vec<_>>(),
+        "agents": sc.agents.iter().map(|a| json!({"half_extent": [a.half_extent.x, a.half_extent.y]})).collect::<Vec<_>>(),
+        "faults": faults,
+        "t": t,
+        "steps": frames,
+    });
+    // `</` never appears in JSON numbers or the fixed strings, but a title could carry one
+    let data = serde_json::to_string(&data)?.replace("</", "<\\/");
+    Ok(PAGE.replacen("/*DATA*/null", &data, 1))
+}

@@ -1,0 +1,108 @@
+//! `gvdeploy replay` and `gvdeploy run --replay`: one self-contained page (no address of any
+//! network in it), under 5 MB, whose embedded record matches `steps.jsonl`, and whose script
+//! runs to the last frame without an exception in a minimal DOM under Node, where Node is
+//! installed (the browser test of issue 14 is still to come).
+
+mod common;
+
+use common::{examples, gvdeploy, scratch, stderr};
+use std::path::Path;
+
+/// The data embedded in a page.
+fn data(page: &str) -> serde_json::Value {
+    let start = page.find("const D = ").expect("the page's data") + "const D = ".len();
+    let end = start + page[start..].find(";\n").expect("the data's end");
+    serde_json::from_str(&page[start..end]).expect("the data is JSON")
+}
+
+fn node_runs(page: &Path) -> Option<String> {
+    let script = page.with_extension("js");
+    let text = std::fs::read_to_string(page).ok()?;
+    let (i, j) = (text.find("<script>")? + 8, text.find("</script>")?);
+    std::fs::write(&script, &text[i..j]).ok()?;
+    let dom = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/replay/fakedom.js");
+    let out = std::process::Command::new("node")
+        .arg(dom)
+        .arg(&script)
+        .output()
+        .ok()?;
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+#[test]
+fn the_papers_run_writes_a_self_contained_replay() {
+    let dir = scratch("replay-paper");
+    let out = gvdeploy(&["run", "--replay", "--quiet", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let page = std::fs::read_to_string(dir.join("replay.html")).unwrap();
+    assert!(page.len() < 5 << 20, "{} bytes", page.len());
+    assert!(!page.contains("http://") && !page.contains("https://") && !page.contains(" src="));
+    let d = data(&page);
+    let steps = std::fs::read_to_string(dir.join("steps.jsonl")).unwrap();
+    assert_eq!(d["t"].as_array().unwrap().len(), steps.lines().count());
+    assert_eq!(d["agents"].as_array().unwrap().len(), 4);
+    // the last frame's real positions are steps.jsonl's, to a tenth of a millimetre
+    let last: serde_json::Value = serde_json::from_str(steps.lines().last().unwrap()).unwrap();
+    for (i, a) in last["agents"].as_array().unwrap().iter().enumerate() {
+        let f = &d["steps"][d["t"].as_array().unwrap().len() - 1][i];
+        for c in 0..2 {
+            let (x, y) = (f[c].as_f64().unwrap(), a["real"][c].as_f64().unwrap());
+            assert!((x - y).abs() <= 5e-5, "agent {i}: {x} vs {y}");
+        }
+        // the tightened cell lies inside the cell: its vertices have a margin of at least 0
+        assert!(f[8].as_f64().unwrap() >= 0.0);
+        assert!(f[11].as_array().unwrap().len() >= 6);
+    }
+    assert_eq!(d["faults"][0]["agent"], 4);
+    if let Some(report) = node_runs(&dir.join("replay.html")) {
+        assert!(
+            report.contains("frames 151 agents 4") && report.contains("t = 30.0 s"),
+            "{report}"
+        );
+    }
+}
+
+#[test]
+fn replay_of_a_run_directory_and_its_errors() {
+    let dir = scratch("replay-fleet20");
+    let file = examples().join("fleet20.toml");
+    let out = gvdeploy(&[
+        "run",
+        file.to_str().unwrap(),
+        "--quiet",
+        "--duration",
+        "5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let page = dir.join("page.html");
+    let out = gvdeploy(&[
+        "replay",
+        dir.to_str().unwrap(),
+        "-o",
+        page.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let d = data(&std::fs::read_to_string(&page).unwrap());
+    assert_eq!(d["agents"].as_array().unwrap().len(), 20);
+    assert_eq!(d["t"].as_array().unwrap().len(), 26);
+    if let Some(report) = node_runs(&page) {
+        assert!(report.contains("agents 20"), "{report}");
+    }
+    // a directory without a run: one line, exit 2, nothing written
+    let empty = scratch("replay-empty");
+    let out = gvdeploy(&["replay", empty.to_str().unwrap()]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("scenario.toml") && err.lines().count() == 1,
+        "{err}"
+    );
+    assert!(!empty.join("replay.html").exists());
+}
