@@ -76,6 +76,8 @@ pub struct Shown {
     pub scenario_toml: Option<String>,
     /// Whether to write `replay.html`.
     pub replay: bool,
+    /// Where to write the animation, if anywhere.
+    pub animate: Option<std::path::PathBuf>,
 }
 
 /// Runs `run` to its end, writes the outputs into `staging`, prints the summary.
@@ -146,6 +148,9 @@ pub fn execute(
             (&last, &tracks, &shown_agents),
         )?;
     }
+    if let Some(path) = &shown.animate {
+        animate(path, run.scenario(), &run.s_sums(), &tracks)?;
+    }
     if writer.finish()? {
         staging.register("trajectory.csv");
     }
@@ -199,7 +204,8 @@ fn finish(
     summary.transport = run.transport();
     let json = serde_json::to_string_pretty(&summary)?;
     staging.write("summary.json", json.as_bytes())?;
-    let written = staging.commit()?;
+    let mut written = staging.commit()?;
+    written.extend(shown.animate.iter().cloned());
     if shown.json {
         print_stdout(&json)?;
     } else {
@@ -253,4 +259,22 @@ fn write_figures(
     })?;
     staging.write("fig3.svg", svg3.as_bytes())?;
     staging.write("fig4.svg", svg4.as_bytes())
+}
+
+/// Fig. 3 over time as an animated GIF: at most 120 frames, 4× real time.
+fn animate(
+    path: &std::path::Path,
+    sc: &Scenario,
+    s_sums: &[ConvexPolygon],
+    tracks: &[StepRecord],
+) -> Result<()> {
+    let stride = tracks.len().div_ceil(120).max(1);
+    let delay_ms = (sc.controller.ts() * stride as f64 * 1000.0 / 4.0)
+        .round()
+        .max(20.0) as u32;
+    let frames = (0..tracks.len()).step_by(stride).map(|k| {
+        let title = format!("{} — t = {:.1} s", title(sc), tracks[k].t);
+        figures::fig3(&sc.workspace, &tracks[k], &tracks[..=k], s_sums, &title)
+    });
+    crate::raster::write_gif(path, (600, 600), delay_ms, frames)
 }

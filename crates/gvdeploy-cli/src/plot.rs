@@ -150,6 +150,17 @@ impl Figure {
         crate::raster::write_png(path, (1000, 1000), |root| self.draw_on(root))
     }
 
+    /// The figure as the next frame of an animation drawn on `root`.
+    pub fn draw_frame<DB: DrawingBackend>(
+        self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        self.draw_on(root.clone())
+    }
+
     /// The figure as an SVG document.
     pub fn finish(self) -> Result<String> {
         let mut svg = String::new();

@@ -33,3 +33,37 @@ pub fn warm_fonts() {
         let _ = ("sans-serif", 22).into_font().box_size("0.5 m");
     });
 }
+
+/// The frames as an animated GIF of `size` pixels, `delay_ms` apart, written to a temporary
+/// sibling of `path` and renamed into place (no half-written animation is left behind).
+pub fn write_gif(
+    path: &std::path::Path,
+    size: (u32, u32),
+    delay_ms: u32,
+    frames: impl Iterator<Item = crate::plot::Figure>,
+) -> Result<()> {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp-{}",
+        name.unwrap_or_default(),
+        std::process::id()
+    ));
+    let drawn = (|| -> Result<()> {
+        let backend = BitMapBackend::gif(&tmp, size, delay_ms)
+            .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+        let root = backend.into_drawing_area();
+        for frame in frames {
+            frame.draw_frame(&root)?;
+        }
+        Ok(())
+    })();
+    match drawn.and_then(|()| {
+        std::fs::rename(&tmp, path).map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
+    }) {
+        Ok(()) => Ok(()),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}

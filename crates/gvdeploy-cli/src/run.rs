@@ -52,6 +52,9 @@ pub struct RunArgs {
     /// Also write replay.html, the run replayed in a browser (needs steps.jsonl).
     #[arg(long)]
     replay: bool,
+    /// Also write the deployment as an animated GIF (Fig. 3 over time, 4× real time).
+    #[arg(long, value_name = "FILE.gif")]
+    animate: Option<PathBuf>,
     #[command(flatten)]
     transport: TransportArgs,
 }
@@ -97,6 +100,14 @@ fn run_here(args: &RunArgs) -> Result<()> {
     }
     check_memory(&file.scenario, &file.output)?;
     let plan = file.validate()?;
+    if let Some(a) = &args.animate {
+        if !a.extension().is_some_and(|e| e.eq_ignore_ascii_case("gif")) {
+            bail!(
+                "--animate {}: allowed: a .gif file (no video encoder is built in)",
+                a.display()
+            );
+        }
+    }
     if args.replay && !file.output.steps {
         bail!("--replay needs steps.jsonl; the scenario's [output] steps is false");
     }
@@ -106,6 +117,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
         // a seed beyond TOML's integers has no file form: the run goes on without one
         scenario_toml: gvdeploy_scenario::to_toml(&file).ok(),
         replay: args.replay,
+        animate: args.animate.clone(),
     };
     let output = file.output.clone();
     if args.transport.distributed() {

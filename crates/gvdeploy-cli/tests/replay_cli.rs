@@ -106,3 +106,48 @@ fn replay_of_a_run_directory_and_its_errors() {
     );
     assert!(!empty.join("replay.html").exists());
 }
+
+#[test]
+fn the_run_animates_into_a_gif_and_refuses_other_formats() {
+    let dir = scratch("animate");
+    let gif = dir.join("paper.gif");
+    let out = gvdeploy(&[
+        "run",
+        "--quiet",
+        "--duration",
+        "4",
+        "--animate",
+        gif.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let bytes = std::fs::read(&gif).unwrap();
+    assert!(bytes.starts_with(b"GIF89a") && bytes.ends_with(&[0x3b]));
+    // one frame per control step of the 4 s run (21 steps, stride 1), a Graphic Control Extension each
+    let frames = bytes
+        .windows(3)
+        .filter(|w| w == &[0x21, 0xf9, 0x04])
+        .count();
+    assert_eq!(frames, 21, "{frames} frames");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert!(
+        left.iter().all(|n| !n.to_string_lossy().contains(".tmp-")),
+        "{left:?}"
+    );
+    let out = gvdeploy(&[
+        "run",
+        "--quiet",
+        "--animate",
+        dir.join("a.mp4").to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains(".gif") && err.lines().count() == 1, "{err}");
+}
