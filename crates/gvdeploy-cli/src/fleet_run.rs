@@ -272,9 +272,11 @@ fn animate(
     let delay_ms = (sc.controller.ts() * stride as f64 * 1000.0 / 4.0)
         .round()
         .max(20.0) as u32;
-    let frames = (0..tracks.len()).step_by(stride).map(|k| {
+    let frames = tracks.len().div_ceil(stride);
+    crate::raster::write_gif(path, ((600, 600), delay_ms, frames), |root, f| {
+        let k = f * stride;
         let title = format!("{} — t = {:.1} s", title(sc), tracks[k].t);
         figures::fig3(&sc.workspace, &tracks[k], &tracks[..=k], s_sums, &title)
-    });
-    crate::raster::write_gif(path, (600, 600), delay_ms, frames)
+            .draw_on(root.clone())
+    })
 }

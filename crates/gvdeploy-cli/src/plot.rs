@@ -5,7 +5,6 @@ use anyhow::{anyhow, Result};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
-
 pub use plotters::style::colors::BLACK;
 
 /// A colour per agent, cycling.
@@ -150,17 +149,6 @@ impl Figure {
         crate::raster::write_png(path, (1000, 1000), |root| self.draw_on(root))
     }
 
-    /// The figure as the next frame of an animation drawn on `root`.
-    pub fn draw_frame<DB: DrawingBackend>(
-        self,
-        root: &DrawingArea<DB, plotters::coord::Shift>,
-    ) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
-        self.draw_on(root.clone())
-    }
-
     /// The figure as an SVG document.
     pub fn finish(self) -> Result<String> {
         let mut svg = String::new();
@@ -171,7 +159,8 @@ impl Figure {
         Ok(svg)
     }
 
-    fn draw_on<DB: DrawingBackend>(
+    /// Draws the figure on `root` (a file's, or an animation's next frame).
+    pub(crate) fn draw_on<DB: DrawingBackend>(
         self,
         root: DrawingArea<DB, plotters::coord::Shift>,
     ) -> Result<()>

@@ -34,13 +34,13 @@ pub fn warm_fonts() {
     });
 }
 
-/// The frames as an animated GIF of `size` pixels, `delay_ms` apart, written to a temporary
-/// sibling of `path` and renamed into place (no half-written animation is left behind).
+/// `frames` frames drawn by `draw(area, k)` as an animated GIF of `size` pixels, `delay_ms`
+/// apart, written to a temporary sibling of `path` and renamed into place (no half-written
+/// animation is left behind).
 pub fn write_gif(
     path: &std::path::Path,
-    size: (u32, u32),
-    delay_ms: u32,
-    frames: impl Iterator<Item = crate::plot::Figure>,
+    (size, delay_ms, frames): ((u32, u32), u32, usize),
+    mut draw: impl FnMut(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>, usize) -> Result<()>,
 ) -> Result<()> {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
     let tmp = path.with_file_name(format!(
@@ -52,8 +52,8 @@ pub fn write_gif(
         let backend = BitMapBackend::gif(&tmp, size, delay_ms)
             .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
         let root = backend.into_drawing_area();
-        for frame in frames {
-            frame.draw_frame(&root)?;
+        for k in 0..frames {
+            draw(&root, k)?;
         }
         Ok(())
     })();
