@@ -25,7 +25,7 @@ pub fn push_fixed<const D: usize>(out: &mut Vec<u8>, v: f64) {
         return slow_fixed(out, v, D);
     }
     let r = floor + u64::from(frac > 0.5);
-    let (mut int, mut f) = (r / scale, r % scale);
+    let (int, mut f) = (r / scale, r % scale);
     let mut buf = [0u8; 32];
     let mut at = buf.len();
     for _ in 0..D / 2 {
@@ -42,19 +42,7 @@ pub fn push_fixed<const D: usize>(out: &mut Vec<u8>, v: f64) {
         at -= 1;
         buf[at] = b'.';
     }
-    while int >= 100 {
-        let pair = (int % 100) as usize * 2;
-        int /= 100;
-        at -= 2;
-        buf[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
-    }
-    if int >= 10 {
-        at -= 2;
-        buf[at..at + 2].copy_from_slice(&PAIRS[int as usize * 2..int as usize * 2 + 2]);
-    } else {
-        at -= 1;
-        buf[at] = b'0' + int as u8;
-    }
+    at = digits_before(&mut buf, at, int);
     if v.is_sign_negative() {
         at -= 1;
         buf[at] = b'-';
@@ -74,27 +62,30 @@ fn slow_fixed(out: &mut Vec<u8>, v: f64, d: usize) {
 }
 
 /// Appends an unsigned integer in decimal.
-pub fn push_u64(out: &mut Vec<u8>, mut n: u64) {
-    if n < 10 {
-        out.push(b'0' + n as u8);
-        return;
-    }
+pub fn push_u64(out: &mut Vec<u8>, n: u64) {
     let mut digits = [0u8; 20];
-    let mut at = digits.len();
+    let at = digits_before(&mut digits, 20, n);
+    out.extend_from_slice(&digits[at..]);
+}
+
+/// Writes the decimal digits of `n` into `buf` ending just before `end`, two at a time;
+/// returns where they start.
+fn digits_before(buf: &mut [u8], end: usize, mut n: u64) -> usize {
+    let mut at = end;
     while n >= 100 {
         let pair = (n % 100) as usize * 2;
         n /= 100;
         at -= 2;
-        digits[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+        buf[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
     }
     if n >= 10 {
         at -= 2;
-        digits[at..at + 2].copy_from_slice(&PAIRS[n as usize * 2..n as usize * 2 + 2]);
+        buf[at..at + 2].copy_from_slice(&PAIRS[n as usize * 2..n as usize * 2 + 2]);
     } else {
         at -= 1;
-        digits[at] = b'0' + n as u8;
+        buf[at] = b'0' + n as u8;
     }
-    out.extend_from_slice(&digits[at..]);
+    at
 }
 
 #[cfg(test)]

@@ -29,6 +29,8 @@ pub struct Merged {
     monitor: SafetyMonitor,
     grid: PointGrid,
     real: Vec<Vec2>,
+    /// The grid's cell size for the closest-pair search, as the simulation's.
+    spacing: f64,
     logs: Vec<(usize, Vec<QuadrotorSample>)>,
     transport: TransportOut,
 }
@@ -103,6 +105,7 @@ impl Merged {
             monitor: SafetyMonitor::default(),
             grid: PointGrid::new(),
             real: Vec::with_capacity(n),
+            spacing: mean_spacing(&sc.workspace, n),
             k: 0,
             scenario: sc,
             plan,
@@ -174,8 +177,7 @@ impl FleetRun for Merged {
         let live = |i: usize| k < self.lines[i].len();
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
-        let spacing = mean_spacing(&self.scenario.workspace, n);
-        let pair = closest_pair_distance(&self.real, &mut self.grid, spacing);
+        let pair = closest_pair_distance(&self.real, &mut self.grid, self.spacing);
         let agents = &self.record.agents;
         self.monitor.observe_margins(
             t,

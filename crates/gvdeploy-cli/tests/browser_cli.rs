@@ -41,7 +41,18 @@ fn chromium() -> Option<PathBuf> {
 
 fn browser(chromium: &Path, page: &Path, query: &str, out: &[&str]) -> (String, String) {
     let url = format!("file://{}?{query}", page.display());
-    let o = Command::new(chromium)
+    // in a network namespace of its own where one can be made (root): the page is a file, and
+    // the browser must reach nothing
+    let isolated =
+        (Command::new("unshare").args(["-n", "true"]).status()).is_ok_and(|s| s.success());
+    let mut cmd = if isolated {
+        let mut c = Command::new("unshare");
+        c.arg("-n").arg(chromium);
+        c
+    } else {
+        Command::new(chromium)
+    };
+    let o = cmd
         .args([
             "--headless",
             "--no-sandbox",

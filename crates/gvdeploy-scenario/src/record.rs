@@ -95,7 +95,8 @@ pub struct AgentLine {
     pub wait_ns: u64,
 }
 
-fn xy(v: Vec2) -> [f64; 2] {
+/// A point as written in the crate's JSON files.
+pub(crate) fn xy(v: Vec2) -> [f64; 2] {
     [v.x, v.y]
 }
 

@@ -1,13 +1,9 @@
 //! A run's `summary.json`: what the command line writes and the Python package returns, from
 //! the same values (one type, one serialisation).
 
-use gvdeploy::geometry::Vec2;
+use crate::record::xy;
 use gvdeploy::sim::{SafetyMonitor, Scenario, StepRecord, Violation, ViolationKind};
 use serde::Serialize;
-
-fn xy(v: Vec2) -> [f64; 2] {
-    [v.x, v.y]
-}
 
 #[derive(Debug, Clone, Serialize)]
 pub struct FinalAgent {
