@@ -158,10 +158,7 @@ pub fn execute(
         staging.write("scenario.toml", text.as_bytes())?;
     }
     if shown.replay {
-        let page = crate::replay::build(
-            &staging.tmp_path("steps.jsonl"),
-            &staging.tmp_path("scenario.toml"),
-        )?;
+        let page = crate::replay::build(staging.tmp_dir())?;
         staging.write("replay.html", page.as_bytes())?;
     }
     let sim_time = started.elapsed().as_secs_f64();

@@ -111,6 +111,11 @@ impl Staging {
         self.tmp.join(name)
     }
 
+    /// The directory the files are written in until [`Staging::commit`].
+    pub fn tmp_dir(&self) -> &Path {
+        &self.tmp
+    }
+
     /// The temporary path of output file `name`, not yet counted as written ([`register`]
     /// it once it is).
     ///

@@ -2,7 +2,8 @@
 //! it; `GVDEPLOY_CHROMIUM` names another; `GVDEPLOY_SKIP_BROWSER=1` skips these tests where no
 //! browser can be installed). The page of a real run loads without a script error, opens at the
 //! time `?t=` asks, draws every agent's colour at its final position at the last frame and not
-//! there at the first, changes with the time asked, and draws a frame in well under 1/30 s.
+//! there at the first, changes with the time asked, and draws a frame in well under 1/30 s —
+//! also for 2,000 agents drawn from their compact record (`examples/fleet2000.toml`).
 //! Screenshots of the paper's run at 13 s and 30 s are kept in `target/tmp/replay-*.png`.
 
 mod common;
@@ -259,4 +260,22 @@ fn the_replay_of_fleet20_in_a_headless_browser() {
     let out = gvdeploy(&["replay", dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", stderr(&out));
     drive(&chromium, &dir, 201, &[]);
+}
+
+#[test]
+fn the_compact_replay_of_2000_agents_in_a_headless_browser() {
+    let Some(chromium) = chromium() else { return };
+    let dir = scratch("browser-fleet2000");
+    let file = examples().join("fleet2000.toml");
+    let out = gvdeploy(&[
+        "run",
+        file.to_str().unwrap(),
+        "--replay",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    // every one of the 2,000 agents in its colour at its final position, from positions.csv
+    drive(&chromium, &dir, 51, &[]);
 }

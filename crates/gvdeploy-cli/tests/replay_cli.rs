@@ -1,7 +1,8 @@
 //! `gvdeploy replay` and `gvdeploy run --replay`: one self-contained page (no address of any
 //! network in it), under 5 MB, whose embedded record matches `steps.jsonl`, and whose script
 //! runs to the last frame without an exception in a minimal DOM under Node, where Node is
-//! installed (the browser test of issue 14 is still to come).
+//! installed (tests/browser_cli.rs drives it in a real browser); a fleet recorded in part carries
+//! every agent's position from `positions.csv`.
 
 mod common;
 
@@ -105,6 +106,69 @@ fn replay_of_a_run_directory_and_its_errors() {
         "{err}"
     );
     assert!(!empty.join("replay.html").exists());
+}
+
+#[test]
+fn a_fleet_recorded_in_part_replays_every_agents_position() {
+    let dir = scratch("replay-compact");
+    let file = dir.join("part.toml");
+    let text = "duration = 2.0\n[fleet]\ncount = 6\n[plant]\nkind = \"integrator\"\n[output]\ndetail_agents = [5, 2]\n";
+    std::fs::write(&file, text).unwrap();
+    let out_dir = dir.join("out");
+    let out = gvdeploy(&[
+        "run",
+        file.to_str().unwrap(),
+        "--replay",
+        "--quiet",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let d = data(&std::fs::read_to_string(out_dir.join("replay.html")).unwrap());
+    assert_eq!(d["compact"]["detail"], serde_json::json!([2, 5]));
+    use base64::Engine;
+    let bytes = (base64::engine::general_purpose::STANDARD)
+        .decode(d["compact"]["real"].as_str().unwrap())
+        .unwrap();
+    let real: Vec<f32> = (bytes.chunks(4))
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
+    let steps = d["t"].as_array().unwrap().len();
+    assert_eq!(real.len(), steps * 6 * 2);
+    // every row of positions.csv, read here on its own, is in the page as the nearest f32
+    let csv = std::fs::read_to_string(out_dir.join("positions.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = (csv.lines().skip(1))
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), steps * 6);
+    for (k, row) in rows.iter().enumerate() {
+        let (step, agent) = (k / 6, row[1] as usize - 1);
+        assert!((row[0] - d["t"][step].as_f64().unwrap()).abs() < 1e-4);
+        for c in 0..2 {
+            assert_eq!(
+                real[(step * 6 + agent) * 2 + c],
+                row[2 + c] as f32,
+                "row {k}"
+            );
+        }
+    }
+    if let Some(report) = node_runs(&out_dir.join("replay.html")) {
+        assert!(report.contains("agents 6"), "{report}");
+    }
+    // a paper-sized fleet recorded in full carries no compact record
+    let full = scratch("replay-full");
+    let out = gvdeploy(&[
+        "run",
+        "--replay",
+        "--quiet",
+        "--duration",
+        "1",
+        "--out",
+        full.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let d = data(&std::fs::read_to_string(full.join("replay.html")).unwrap());
+    assert!(d["compact"].is_null());
 }
 
 #[test]

@@ -5,7 +5,11 @@
 //! and pan, an agent's numbers on click and its distances over time (as Fig. 4).
 //!
 //! It reads the run's `steps.jsonl` and `scenario.toml` (the scenario the run ran, written
-//! beside its outputs), and re-derives each agent's tube from the scenario.
+//! beside its outputs), and re-derives each agent's tube from the scenario. A fleet recorded in
+//! part (more than 100 agents: `steps.jsonl` holds the detail agents only) is drawn from
+//! `positions.csv` too: every agent's real position at every step ([`compact`]).
+
+mod compact;
 
 use crate::files::{print_stdout, write_atomic};
 use anyhow::{bail, Context, Result};
@@ -43,10 +47,7 @@ struct AgentIn {
 }
 
 pub fn run(args: &ReplayArgs) -> Result<()> {
-    let html = build(
-        &args.dir.join("steps.jsonl"),
-        &args.dir.join("scenario.toml"),
-    )?;
+    let html = build(&args.dir)?;
     let out = args
         .output
         .clone()
@@ -76,8 +77,10 @@ fn xy(p: [Option<f64>; 2]) -> Vec2 {
     Vec2::new(p[0].unwrap_or(f64::NAN), p[1].unwrap_or(f64::NAN))
 }
 
-/// The page for the run whose `steps.jsonl` and `scenario.toml` are at these paths.
-pub fn build(steps: &Path, scenario: &Path) -> Result<String> {
+/// The page for the run whose `steps.jsonl`, `scenario.toml` (and `positions.csv`, for a fleet
+/// recorded in part) are in `dir`.
+pub fn build(dir: &Path) -> Result<String> {
+    let (steps, scenario) = (&dir.join("steps.jsonl"), &dir.join("scenario.toml"));
     if !scenario.is_file() {
         bail!(
             "{} is missing: replay needs the scenario.toml that gvdeploy run writes beside its outputs (rerun the scenario)",
@@ -96,6 +99,7 @@ pub fn build(steps: &Path, scenario: &Path) -> Result<String> {
         )
     })?;
     let (mut t, mut frames) = (Vec::new(), Vec::new());
+    let mut recorded = vec![false; n];
     for (k, line) in text.lines().enumerate() {
         let step: StepIn = serde_json::from_str(line)
             .with_context(|| format!("{} line {}", steps.display(), k + 1))?;
@@ -109,6 +113,7 @@ pub fn build(steps: &Path, scenario: &Path) -> Result<String> {
                     a.id
                 );
             };
+            recorded[i] = true;
             let pts: Vec<Vec2> = a.cell.iter().map(|p| Vec2::new(p[0], p[1])).collect();
             let cell = ConvexPolygon::from_points(&pts).unwrap_or_else(|_| ConvexPolygon::empty());
             let tight = if cell.is_empty() {
@@ -153,6 +158,16 @@ pub fn build(steps: &Path, scenario: &Path) -> Result<String> {
             json!({"agent": f.agent + 1, "start": f.start, "kind": kind})
         })
         .collect();
+    // the agents that steps.jsonl leaves out are drawn from their positions
+    let compact = if recorded.iter().all(|&r| r) {
+        Value::Null
+    } else {
+        let ids = (0..n).filter(|&i| recorded[i]).map(|i| i + 1);
+        json!({
+            "detail": ids.collect::<Vec<_>>(),
+            "real": compact::positions(&dir.join("positions.csv"), frames.len(), n)?,
+        })
+    };
     let data = json!({
         "title": format!("{} agents, {} plant, {} s", n, sc.plant.name(), sc.duration),
         "ts": sc.controller.ts(),
@@ -161,6 +176,7 @@ pub fn build(steps: &Path, scenario: &Path) -> Result<String> {
         "faults": faults,
         "t": t,
         "steps": frames,
+        "compact": compact,
     });
     // `</` never appears in JSON numbers or the fixed strings, but a title could carry one
     let data = serde_json::to_string(&data)?.replace("</", "<\\/");

@@ -7,6 +7,7 @@ global.document = { getElementById: id => (els[id] = els[id] || el()), addEventL
 global.window = { addEventListener() {} };
 global.devicePixelRatio = 1;
 global.requestAnimationFrame = () => {};
+global.Path2D = class { rect() { calls.push("rect"); } };
 require(process.argv[2]);
 const r = window.gvdeployReplay;
 r.go(r.frames - 1);
