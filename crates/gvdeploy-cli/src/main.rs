@@ -85,7 +85,7 @@ fn agent(args: &AgentArgs) -> ExitCode {
 /// Restarts this process with `OPENBLAS_NUM_THREADS=1` unless it is set: OpenBLAS starts its
 /// threads when it is loaded, before `main`, and they spin for about 0.1 s of CPU beside the run
 /// (a third of the paper's run on two cores) although the library uses one thread
-/// (`gvdeploy`'s `blas` module, which also makes the numbers the same on every machine). `exec`
+/// (`gvdeploy`'s `blas` module, which also makes the numbers the same for any core count). `exec`
 /// keeps the process id; if it fails, the run goes on here.
 #[cfg(unix)]
 fn single_threaded_blas() {

@@ -73,7 +73,9 @@ fn the_papers_run_over_zenoh_in_lockstep_equals_the_in_process_run() {
     }
     // every number, every final position, to the last bit (serde_json reads floats exactly)
     assert_eq!(a, b);
-    assert_eq!(a["min_cell_margin"].as_f64().unwrap(), 0.6468805518014449);
+    // the paper's figure; its last bits follow OpenBLAS's kernel for the CPU (gvdeploy's blas.rs)
+    let margin = a["min_cell_margin"].as_f64().unwrap();
+    assert!((margin - 0.6468805518).abs() < 1e-9, "{margin}");
     for f in [
         "steps.jsonl",
         "positions.csv",
