@@ -7,47 +7,128 @@
 
 use std::io::Write;
 
-/// Appends `v` with `D` digits after the point (at most 9), exactly as `{v:.D$}`.
-#[inline]
+/// Bytes of the chunk [`Digits`] formats into before it appends them to its vector.
+const CHUNK: usize = 8192;
+/// Room kept free in the chunk: the longest number `{v:.9}` prints (f64::MAX: 309 digits, the
+/// point, 9 decimals, the sign) fits.
+const ROOM: usize = 400;
+
+/// Text appended to a vector through a fixed chunk: each number is written in place, digit by
+/// digit, and the chunk is appended in one copy when full (appending each short number to the
+/// vector costs a `memcpy` call per number: half of the formatter's time, measured).
+pub struct Digits<'a> {
+    out: &'a mut Vec<u8>,
+    buf: [u8; CHUNK],
+    len: usize,
+}
+
+impl<'a> Digits<'a> {
+    pub fn new(out: &'a mut Vec<u8>) -> Self {
+        Self {
+            out,
+            buf: [0; CHUNK],
+            len: 0,
+        }
+    }
+
+    fn room(&mut self) {
+        if self.len > CHUNK - ROOM {
+            self.out.extend_from_slice(&self.buf[..self.len]);
+            self.len = 0;
+        }
+    }
+
+    /// Appends one byte.
+    #[inline]
+    pub fn byte(&mut self, b: u8) {
+        self.room();
+        self.buf[self.len] = b;
+        self.len += 1;
+    }
+
+    /// Appends `v` with `D` digits after the point (at most 9), exactly as `{v:.D$}`.
+    #[inline]
+    pub fn fixed<const D: usize>(&mut self, v: f64) {
+        const { assert!(D <= 9) };
+        self.room();
+        let scale = 10u64.pow(D as u32);
+        let s = v.abs() * scale as f64;
+        // integers below 2^53 are exact and the product is within one ulp of |v|·10^D, so its
+        // rounding is exact unless it lies within a few ulps of a tie (then, and for NaN,
+        // infinities and huge values, std decides)
+        if s.is_nan() || s >= 9.0e15 {
+            return self.slow_fixed(v, D);
+        }
+        let floor = s as u64;
+        let frac = s - floor as f64;
+        if (frac - 0.5).abs() <= 4.0 * f64::EPSILON * s.max(1.0) {
+            return self.slow_fixed(v, D);
+        }
+        let r = floor + u64::from(frac > 0.5);
+        let (int, mut f) = (r / scale, r % scale);
+        let sign = usize::from(v.is_sign_negative());
+        let end = self.len + sign + digit_count(int) + usize::from(D > 0) + D;
+        let mut at = end;
+        for _ in 0..D / 2 {
+            let pair = (f % 100) as usize * 2;
+            f /= 100;
+            at -= 2;
+            self.buf[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
+        }
+        if D % 2 == 1 {
+            at -= 1;
+            self.buf[at] = b'0' + f as u8;
+        }
+        if D > 0 {
+            at -= 1;
+            self.buf[at] = b'.';
+        }
+        digits_before(&mut self.buf, at, int);
+        if sign == 1 {
+            self.buf[self.len] = b'-';
+        }
+        self.len = end;
+    }
+
+    /// Appends an unsigned integer in decimal.
+    #[inline]
+    pub fn u64(&mut self, n: u64) {
+        self.room();
+        let end = self.len + digit_count(n);
+        digits_before(&mut self.buf, end, n);
+        self.len = end;
+    }
+
+    fn slow_fixed(&mut self, v: f64, d: usize) {
+        let mut text = Vec::with_capacity(32);
+        let _ = write!(text, "{v:.d$}");
+        self.buf[self.len..self.len + text.len()].copy_from_slice(&text);
+        self.len += text.len();
+    }
+}
+
+impl Drop for Digits<'_> {
+    fn drop(&mut self) {
+        self.out.extend_from_slice(&self.buf[..self.len]);
+    }
+}
+
+/// Appends `v` with `D` digits after the point, exactly as `{v:.D$}` (one number: for many, use
+/// one [`Digits`]).
+#[cfg(test)]
 pub fn push_fixed<const D: usize>(out: &mut Vec<u8>, v: f64) {
-    const { assert!(D <= 9) };
-    let scale = 10u64.pow(D as u32);
-    let s = v.abs() * scale as f64;
-    // integers below 2^53 are exact and the product is within one ulp of |v|·10^D, so its
-    // rounding is exact unless it lies within a few ulps of a tie (then, and for NaN, infinities
-    // and huge values, std decides)
-    if s.is_nan() || s >= 9.0e15 {
-        return slow_fixed(out, v, D);
+    Digits::new(out).fixed::<D>(v);
+}
+
+/// Decimal digits of `n`.
+#[inline]
+fn digit_count(n: u64) -> usize {
+    let (mut d, mut p) = (1, 10u64);
+    while d < 20 && n >= p {
+        d += 1;
+        p = p.wrapping_mul(10);
     }
-    let floor = s as u64;
-    let frac = s - floor as f64;
-    if (frac - 0.5).abs() <= 4.0 * f64::EPSILON * s.max(1.0) {
-        return slow_fixed(out, v, D);
-    }
-    let r = floor + u64::from(frac > 0.5);
-    let (int, mut f) = (r / scale, r % scale);
-    let mut buf = [0u8; 32];
-    let mut at = buf.len();
-    for _ in 0..D / 2 {
-        let pair = (f % 100) as usize * 2;
-        f /= 100;
-        at -= 2;
-        buf[at..at + 2].copy_from_slice(&PAIRS[pair..pair + 2]);
-    }
-    if D % 2 == 1 {
-        at -= 1;
-        buf[at] = b'0' + f as u8;
-    }
-    if D > 0 {
-        at -= 1;
-        buf[at] = b'.';
-    }
-    at = digits_before(&mut buf, at, int);
-    if v.is_sign_negative() {
-        at -= 1;
-        buf[at] = b'-';
-    }
-    out.extend_from_slice(&buf[at..]);
+    d
 }
 
 /// "00".."99": two digits at a time.
@@ -57,20 +138,8 @@ const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
 6061626364656667686970717273747576777879\
 8081828384858687888990919293949596979899";
 
-fn slow_fixed(out: &mut Vec<u8>, v: f64, d: usize) {
-    let _ = write!(out, "{v:.d$}");
-}
-
-/// Appends an unsigned integer in decimal.
-pub fn push_u64(out: &mut Vec<u8>, n: u64) {
-    let mut digits = [0u8; 20];
-    let at = digits_before(&mut digits, 20, n);
-    out.extend_from_slice(&digits[at..]);
-}
-
-/// Writes the decimal digits of `n` into `buf` ending just before `end`, two at a time;
-/// returns where they start.
-fn digits_before(buf: &mut [u8], end: usize, mut n: u64) -> usize {
+/// Writes the decimal digits of `n` into `buf` ending just before `end`, two at a time.
+fn digits_before(buf: &mut [u8], end: usize, mut n: u64) {
     let mut at = end;
     while n >= 100 {
         let pair = (n % 100) as usize * 2;
@@ -85,7 +154,6 @@ fn digits_before(buf: &mut [u8], end: usize, mut n: u64) -> usize {
         at -= 1;
         buf[at] = b'0' + n as u8;
     }
-    at
 }
 
 #[cfg(test)]
@@ -156,7 +224,7 @@ mod tests {
     fn integers_print_as_std() {
         for n in [0u64, 1, 9, 10, 99, 12345, u64::MAX] {
             let mut out = Vec::new();
-            push_u64(&mut out, n);
+            Digits::new(&mut out).u64(n);
             assert_eq!(String::from_utf8(out).unwrap(), n.to_string());
         }
     }

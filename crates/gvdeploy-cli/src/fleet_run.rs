@@ -35,8 +35,9 @@ pub trait FleetRun {
     fn monitor(&self) -> &SafetyMonitor;
     /// Each agent's `S̃ ⊕ S`, for Fig. 3.
     fn s_sums(&self) -> Vec<ConvexPolygon>;
-    /// The 1 ms logs of the agents that kept one.
-    fn logs(&self) -> Vec<(usize, &[QuadrotorSample])>;
+    /// The 1 ms samples logged since the last call, per agent that keeps a log (0-based, in
+    /// fleet order), the same count each; handed over, not copied.
+    fn take_samples(&mut self) -> Vec<(usize, Vec<QuadrotorSample>)>;
     /// Inner steps with clamped inputs, over the fleet.
     fn clamped_steps(&self) -> usize;
     /// The transport's figures, for a run over a network.
@@ -108,9 +109,14 @@ pub fn execute(
     let mut tracks: Vec<StepRecord> = Vec::with_capacity(total);
     let mut last = StepRecord::default();
     let mut live_detail = Vec::with_capacity(detail.len());
-    let mut logged = 0;
     for k in 0..total {
         run.advance()?;
+        if output.trajectory {
+            let new = run.take_samples();
+            if new.iter().any(|(_, s)| !s.is_empty()) {
+                writer.send(Job::Samples(new));
+            }
+        }
         let rec = run.record();
         live_detail.clear();
         live_detail.extend(detail.iter().copied().filter(|&i| run.live(i)));
@@ -124,9 +130,6 @@ pub fn execute(
             write_positions(&mut rows, rec, |i| run.live(i))?;
             writer.send(Job::Positions(rows));
         }
-        if output.trajectory {
-            logged = send_samples(&writer, &run.logs(), logged);
-        }
         bar.set_message(format!("{:.1} s", rec.t));
         tracks.push(StepRecord {
             t: rec.t,
@@ -138,6 +141,7 @@ pub fn execute(
         bar.inc(1);
     }
     bar.finish_and_clear();
+    crate::phase("loop done");
     // the figures render while the writer finishes the streamed files
     if output.figures {
         let sc = run.scenario();
@@ -148,12 +152,14 @@ pub fn execute(
             (&last, &tracks, &shown_agents),
         )?;
     }
+    crate::phase("figures done");
     if let Some(path) = &shown.animate {
         animate(path, run.scenario(), &run.s_sums(), &tracks)?;
     }
     if writer.finish()? {
         staging.register("trajectory.csv");
     }
+    crate::phase("writer done");
     if let Some(text) = &shown.scenario_toml {
         staging.write("scenario.toml", text.as_bytes())?;
     }
@@ -163,20 +169,6 @@ pub fn execute(
     }
     let sim_time = started.elapsed().as_secs_f64();
     finish(run, staging, output, shown, &last, sim_time)
-}
-
-/// Sends the samples logged since index `logged` (the same count for every logged agent) to the
-/// writer; returns the new count.
-fn send_samples(writer: &Writer, logs: &[(usize, &[QuadrotorSample])], logged: usize) -> usize {
-    let m = logs.iter().map(|(_, l)| l.len()).min().unwrap_or(0);
-    if m > logged {
-        let new = logs
-            .iter()
-            .map(|(i, l)| (*i, l[logged..m].to_vec()))
-            .collect();
-        writer.send(Job::Samples(new));
-    }
-    m.max(logged)
 }
 
 /// The summary, once every step is done and every file written.
@@ -201,7 +193,9 @@ fn finish(
     summary.transport = run.transport();
     let json = serde_json::to_string_pretty(&summary)?;
     staging.write("summary.json", json.as_bytes())?;
+    crate::phase("summary");
     let mut written = staging.commit()?;
+    crate::phase("committed");
     written.extend(shown.animate.iter().cloned());
     if shown.json {
         print_stdout(&json)?;

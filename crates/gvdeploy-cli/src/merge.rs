@@ -229,8 +229,9 @@ impl FleetRun for Merged {
             .collect()
     }
 
-    fn logs(&self) -> Vec<(usize, &[QuadrotorSample])> {
-        self.logs.iter().map(|(i, l)| (*i, l.as_slice())).collect()
+    fn take_samples(&mut self) -> Vec<(usize, Vec<QuadrotorSample>)> {
+        // the records are read whole: every sample goes at the first call
+        std::mem::take(&mut self.logs)
     }
 
     fn clamped_steps(&self) -> usize {

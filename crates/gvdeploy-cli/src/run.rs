@@ -99,7 +99,9 @@ fn run_here(args: &RunArgs) -> Result<()> {
         crate::raster::warm_fonts();
     }
     check_memory(&file.scenario, &file.output)?;
+    crate::phase("loaded");
     let plan = file.validate()?;
+    crate::phase("validated");
     if let Some(a) = &args.animate {
         if !a.extension().is_some_and(|e| e.eq_ignore_ascii_case("gif")) {
             bail!(
@@ -169,8 +171,8 @@ trait Logged: Plant {
     fn clamped_steps(&self) -> usize {
         0
     }
-    /// The full-state log, if the plant keeps one.
-    fn log(&self) -> Option<&[QuadrotorSample]> {
+    /// The samples logged since the last call, if the plant keeps a log.
+    fn take_log(&mut self) -> Option<Vec<QuadrotorSample>> {
         None
     }
 }
@@ -181,8 +183,8 @@ impl Logged for Quadrotor {
     fn clamped_steps(&self) -> usize {
         Quadrotor::clamped_steps(self)
     }
-    fn log(&self) -> Option<&[QuadrotorSample]> {
-        Some(self.samples())
+    fn take_log(&mut self) -> Option<Vec<QuadrotorSample>> {
+        Some(self.take_samples()).filter(|l| !l.is_empty())
     }
 }
 
@@ -211,10 +213,10 @@ impl<P: Logged> FleetRun for Local<P> {
             .map(|a| a.design().s_sum.clone())
             .collect()
     }
-    fn logs(&self) -> Vec<(usize, &[QuadrotorSample])> {
-        (self.0.plants().iter())
+    fn take_samples(&mut self) -> Vec<(usize, Vec<QuadrotorSample>)> {
+        (self.0.plants_mut().iter_mut())
             .enumerate()
-            .filter_map(|(i, p)| p.log().filter(|l| !l.is_empty()).map(|l| (i, l)))
+            .filter_map(|(i, p)| p.take_log().map(|l| (i, l)))
             .collect()
     }
     fn clamped_steps(&self) -> usize {

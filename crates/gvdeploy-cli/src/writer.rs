@@ -4,7 +4,7 @@
 //! gives back-pressure: the simulation waits when the writer is 64 jobs behind, so memory stays
 //! bounded however fast it runs.
 
-use crate::fastfmt::{push_fixed, push_u64};
+use crate::fastfmt::Digits;
 use anyhow::{Context, Result};
 use gvdeploy::plant::QuadrotorSample;
 use std::fs::File;
@@ -51,17 +51,18 @@ fn open(path: &PathBuf, header: &str) -> Result<BufWriter<File>> {
 fn trajectory_rows(out: &mut Vec<u8>, logs: &[(usize, Vec<QuadrotorSample>)]) {
     let n = logs.iter().map(|(_, l)| l.len()).min().unwrap_or(0);
     out.reserve(n * logs.len() * 160);
+    let mut w = Digits::new(out);
     for k in 0..n {
         for (i, log) in logs {
             let s = &log[k];
-            push_fixed::<3>(out, s.t);
-            out.push(b',');
-            push_u64(out, *i as u64 + 1);
+            w.fixed::<3>(s.t);
+            w.byte(b',');
+            w.u64(*i as u64 + 1);
             for &v in s.state.iter().chain(s.duty.iter()) {
-                out.push(b',');
-                push_fixed::<6>(out, v);
+                w.byte(b',');
+                w.fixed::<6>(v);
             }
-            out.push(b'\n');
+            w.byte(b'\n');
         }
     }
 }

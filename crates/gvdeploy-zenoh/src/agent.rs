@@ -183,7 +183,6 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         .start
         .unwrap_or_else(|| SystemTime::now() + Duration::from_secs(1));
     let mut previous: Option<WireBroadcast> = None;
-    let mut logged_samples = 0;
     // membership first: step 0 starts once every agent has joined (or the join time is up; a
     // missing agent is then taken at its start from the plan, grown)
     bus.wait_for_members(opts.join);
@@ -239,11 +238,9 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         line.held = held;
         line.wait_ns = wait_ns;
         line.wall_ns = unix_ns(SystemTime::now());
-        if let AgentPlant::Quad(q) = &plant {
+        if let AgentPlant::Quad(q) = &mut plant {
             line.clamped = q.clamped_steps();
-            let samples = q.samples();
-            line.samples = samples[logged_samples..].iter().map(sample_row).collect();
-            logged_samples = samples.len();
+            line.samples = q.take_samples().iter().map(sample_row).collect();
         }
         let mut text = serde_json::to_string(&line).map_err(transport)?;
         text.push('\n');

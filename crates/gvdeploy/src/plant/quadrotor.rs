@@ -277,9 +277,17 @@ impl Quadrotor {
         &self.state
     }
 
-    /// The logged samples.
+    /// The logged samples not yet taken by [`Quadrotor::take_samples`].
     pub fn samples(&self) -> &[QuadrotorSample] {
         &self.log
+    }
+
+    /// Hands over the samples logged since the last call (all of them at the first): a run that
+    /// writes its log as it goes keeps one control period's samples in memory, not the whole
+    /// flight's (136 bytes a millisecond an agent).
+    pub fn take_samples(&mut self) -> Vec<QuadrotorSample> {
+        let room = self.log.len();
+        std::mem::replace(&mut self.log, Vec::with_capacity(room))
     }
 
     /// Inner steps whose duty cycles were clamped to `[0, 1]` (actuator saturation) so far.

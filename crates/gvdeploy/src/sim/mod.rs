@@ -387,6 +387,12 @@ impl<P: Plant> Simulation<P> {
         &self.plants
     }
 
+    /// The plants, to take what they log (a vehicle's autopilot may also be driven here: the
+    /// next step measures wherever a plant is).
+    pub fn plants_mut(&mut self) -> &mut [P] {
+        &mut self.plants
+    }
+
     /// The scenario being run.
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
