@@ -4,6 +4,7 @@
 //! steps.
 
 use crate::figures;
+use crate::raster::Painters;
 use crate::files::print_stdout;
 use crate::outputs::{step_line, Staging};
 use crate::summary::{Summary, TransportOut};
@@ -79,6 +80,8 @@ pub struct Shown {
     pub replay: bool,
     /// Where to write the animation, if anywhere.
     pub animate: Option<std::path::PathBuf>,
+    /// The threads that render the figures (none: no figures).
+    pub painters: Option<Painters>,
 }
 
 /// Runs `run` to its end, writes the outputs into `staging`, prints the summary.
@@ -143,10 +146,11 @@ pub fn execute(
     bar.finish_and_clear();
     crate::phase("loop done");
     // the figures render while the writer finishes the streamed files
-    if output.figures {
+    if let Some(painters) = shown.painters.as_ref().filter(|_| output.figures) {
         let sc = run.scenario();
         write_figures(
             &mut staging,
+            painters,
             sc,
             run.s_sums(),
             (&last, &tracks, &shown_agents),
@@ -222,34 +226,27 @@ fn write_positions(
     Ok(())
 }
 
-/// Fig. 3 and Fig. 4, as SVG and PNG, rendered on four threads at once.
+/// Fig. 3 and Fig. 4, as SVG and PNG, rendered on the painters' threads (each PNG on its own,
+/// then the other figure's SVG).
 fn write_figures(
     staging: &mut Staging,
+    painters: &Painters,
     sc: &Scenario,
     s_sums: Vec<ConvexPolygon>,
     (last, tracks, fig4_agents): (&StepRecord, &[StepRecord], &[usize]),
 ) -> Result<()> {
-    let fig3 = || figures::fig3(&sc.workspace, last, tracks, &s_sums, title(sc));
-    let fig4 = || figures::fig4(tracks, fig4_agents);
+    let fig3 = figures::fig3(&sc.workspace, last, tracks, &s_sums, title(sc));
+    let fig4 = figures::fig4(tracks, fig4_agents);
     let (png3, png4) = (staging.path("fig3.png"), staging.path("fig4.png"));
-    let (svg3, svg4) = std::thread::scope(|s| -> Result<(String, String)> {
-        let p3 = s.spawn(|| fig3().finish_png(&png3));
-        let p4 = s.spawn(|| fig4().finish_png(&png4));
-        let s4 = s.spawn(|| fig4().finish());
-        let s3 = fig3().finish();
-        let joined = |h: std::thread::ScopedJoinHandle<'_, Result<()>>| {
-            h.join()
-                .unwrap_or_else(|_| Err(anyhow::anyhow!("a figure's renderer stopped")))
-        };
-        joined(p3)?;
-        joined(p4)?;
-        let s4 = s4
-            .join()
-            .unwrap_or_else(|_| Err(anyhow::anyhow!("a figure's renderer stopped")))?;
-        Ok((s3?, s4))
-    })?;
-    staging.write("fig3.svg", svg3.as_bytes())?;
-    staging.write("fig4.svg", svg4.as_bytes())
+    let (f3, f4) = (fig3.clone(), fig4.clone());
+    let p3 = painters.paint(0, move || f3.finish_png(&png3));
+    let p4 = painters.paint(1, move || f4.finish_png(&png4));
+    let s4 = painters.paint(0, move || fig4.finish());
+    let s3 = painters.paint(1, move || fig3.finish());
+    Painters::wait(p3)?;
+    Painters::wait(p4)?;
+    staging.write("fig3.svg", Painters::wait(s3)?.as_bytes())?;
+    staging.write("fig4.svg", Painters::wait(s4)?.as_bytes())
 }
 
 /// Fig. 3 over time as an animated GIF: at most 120 frames, 4× real time.

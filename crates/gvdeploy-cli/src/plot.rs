@@ -22,6 +22,7 @@ pub fn palette(i: usize) -> &'static RGBColor {
     &COLORS[i % COLORS.len()]
 }
 
+#[derive(Clone)]
 enum Item {
     Fill(Vec<(f64, f64)>, RGBColor, f64),
     Outline(Vec<(f64, f64)>, RGBColor, u32),
@@ -34,6 +35,7 @@ enum Item {
 }
 
 /// A figure of a region of the plane, drawn when finished.
+#[derive(Clone)]
 pub struct Figure {
     title: String,
     lo: Vec2,
@@ -245,6 +247,7 @@ impl Figure {
 }
 
 /// Stacked time-series panels sharing the time axis.
+#[derive(Clone)]
 pub struct TimeSeries {
     title: String,
     panels: Vec<Panel>,
@@ -253,6 +256,7 @@ pub struct TimeSeries {
 /// One labelled curve: (label, colour, points).
 type Series = (String, RGBColor, Vec<(f64, f64)>);
 
+#[derive(Clone)]
 struct Panel {
     y_label: String,
     series: Vec<Series>,

@@ -25,13 +25,59 @@ pub fn write_png(
     saved.map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
 }
 
-/// Loads the figures' font (fontconfig's configuration, the font file) on a thread of its own,
-/// while the scenario is validated and run on the others: the first text a figure draws would
-/// otherwise wait for it (about 10 ms).
-pub fn warm_fonts() {
-    std::thread::spawn(|| {
-        let _ = ("sans-serif", 22).into_font().box_size("0.5 m");
-    });
+/// A figure's rendering, run by a [`Painters`] thread.
+type Job = Box<dyn FnOnce() + Send>;
+
+/// Threads that render figures, each of which loads the figures' font (fontconfig's
+/// configuration, the font file) as soon as it starts, while the scenario is validated and
+/// run: plotters keeps its fonts per thread, so a fresh thread for each figure loaded the font
+/// again for each (measured: font loading was the larger part of the four figures' time).
+pub struct Painters {
+    queues: Vec<std::sync::mpsc::Sender<Job>>,
+}
+
+/// What a [`Painters`] thread hands back.
+pub type Painted<T> = std::sync::mpsc::Receiver<Result<T>>;
+
+impl Painters {
+    /// Starts `n` threads (at least one).
+    pub fn start(n: usize) -> Self {
+        let queues = (0..n.max(1))
+            .map(|_| {
+                let (tx, rx) = std::sync::mpsc::channel::<Job>();
+                std::thread::spawn(move || {
+                    let _ = ("sans-serif", 22).into_font().box_size("0.5 m");
+                    for job in rx {
+                        job();
+                    }
+                });
+                tx
+            })
+            .collect();
+        Self { queues }
+    }
+
+    /// Queues `job` on thread `i` (modulo their number), behind what it was given before.
+    pub fn paint<T: Send + 'static>(
+        &self,
+        i: usize,
+        job: impl FnOnce() -> Result<T> + Send + 'static,
+    ) -> Painted<T> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        let job: Job = Box::new(move || {
+            let _ = tx.send(job());
+        });
+        // a thread that stopped drops the job, and its receiver reports it
+        let _ = self.queues[i % self.queues.len()].send(job);
+        rx
+    }
+
+    /// What a job handed back, once it is done.
+    pub fn wait<T>(painted: Painted<T>) -> Result<T> {
+        painted
+            .recv()
+            .unwrap_or_else(|_| Err(anyhow!("a figure's renderer stopped")))
+    }
 }
 
 /// `frames` frames drawn by `draw(area, k)` as an animated GIF of `size` pixels, `delay_ms`

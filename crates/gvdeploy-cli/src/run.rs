@@ -95,9 +95,8 @@ fn run_here(args: &RunArgs) -> Result<()> {
         file.output.directory = o.clone();
     }
     let started = Instant::now();
-    if file.output.figures {
-        crate::raster::warm_fonts();
-    }
+    // two: the figures are four, and this machine's kind has two cores or more
+    let painters = file.output.figures.then(|| crate::raster::Painters::start(2));
     check_memory(&file.scenario, &file.output)?;
     crate::phase("loaded");
     let plan = file.validate()?;
@@ -120,6 +119,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
         scenario_toml: gvdeploy_scenario::to_toml(&file).ok(),
         replay: args.replay,
         animate: args.animate.clone(),
+        painters,
     };
     let output = file.output.clone();
     if args.transport.distributed() {
