@@ -4,9 +4,9 @@
 //! steps.
 
 use crate::figures;
-use crate::raster::Painters;
 use crate::files::print_stdout;
 use crate::outputs::{step_line, Staging};
+use crate::raster::Painters;
 use crate::summary::{Summary, TransportOut};
 use crate::writer::{Job, Paths, Writer};
 use anyhow::Result;

@@ -96,7 +96,10 @@ fn run_here(args: &RunArgs) -> Result<()> {
     }
     let started = Instant::now();
     // two: the figures are four, and this machine's kind has two cores or more
-    let painters = file.output.figures.then(|| crate::raster::Painters::start(2));
+    let painters = file
+        .output
+        .figures
+        .then(|| crate::raster::Painters::start(2));
     check_memory(&file.scenario, &file.output)?;
     crate::phase("loaded");
     let plan = file.validate()?;

@@ -36,9 +36,7 @@
 
 use super::quadrotor::{zero_order_hold, InnerLoopGains, QuadrotorParams};
 use nalgebra::{DMatrix, Matrix2, SMatrix, SVector};
-use responses::{
-    impulse_l1, lag_gains, nominal_step, settle_periods, step_response_peak, LagGains,
-};
+use responses::{lag_gains, settle_periods, trace, Chain, LagGains, Traced};
 
 mod responses;
 
@@ -124,25 +122,55 @@ pub fn analyse_cascade(
     let mut increment_gain = [[f64::INFINITY; 4]; 2];
     let mut increment_peak = [[f64::INFINITY; 4]; 2];
     let mut lag = LagGains::unbounded();
-    for axis in 0..2 {
-        let b: State = sys.b_r.column(axis).into_owned();
-        let Some(periods) = periods else { break };
-        step_peak[axis] = step_response_peak(&sys, &b, periods);
-        if spectral_radius < 1.0 {
-            noise_gain[axis] = impulse_l1(&sys, &b, periods);
-            let bv: State = sys.b_v.column(axis).into_owned();
-            let mut with_feedthrough = impulse_l1(&sys, &bv, periods);
-            for (m, w) in with_feedthrough.iter_mut().enumerate() {
-                let direct = sys
-                    .d_v
-                    .iter()
-                    .map(|d| d[(m, axis)].abs())
-                    .fold(0.0, f64::max);
-                *w += direct;
+    let b_r = |axis: usize| -> State { sys.b_r.column(axis).into_owned() };
+    let b_v = |axis: usize| -> State { sys.b_v.column(axis).into_owned() };
+    match periods {
+        Some(periods) if spectral_radius < 1.0 => {
+            // the analysis is most of a quadrotor scenario's validation: its eight responses
+            // on two threads where the pool has them (the same numbers either way)
+            let (first, second) = rayon::join(
+                || {
+                    let chains = [
+                        Chain::step(b_r(0)),
+                        Chain::step(b_r(1)),
+                        Chain::impulse(b_r(0)),
+                        Chain::impulse(b_r(1)),
+                    ];
+                    trace(&sys, &chains, periods)
+                },
+                || {
+                    let chains = [
+                        Chain::impulse(b_v(0)),
+                        Chain::impulse(b_v(1)),
+                        Chain::nominal(&sys, 0),
+                        Chain::nominal(&sys, 1),
+                    ];
+                    trace(&sys, &chains, periods)
+                },
+            );
+            let t: Vec<Traced> = first.into_iter().chain(second).collect();
+            for axis in 0..2 {
+                step_peak[axis] = t[axis].peak;
+                noise_gain[axis] = t[2 + axis].l1;
+                let mut with_feedthrough = t[4 + axis].l1;
+                for (m, w) in with_feedthrough.iter_mut().enumerate() {
+                    let direct = sys
+                        .d_v
+                        .iter()
+                        .map(|d| d[(m, axis)].abs())
+                        .fold(0.0, f64::max);
+                    *w += direct;
+                }
+                nominal_gain[axis] = with_feedthrough;
+                (increment_gain[axis], increment_peak[axis]) = (t[6 + axis].l1, t[6 + axis].peak);
             }
-            nominal_gain[axis] = with_feedthrough;
-            (increment_gain[axis], increment_peak[axis]) = nominal_step(&sys, axis, periods);
         }
+        // unstable: only the step responses, to show how far the motors go before it diverges
+        Some(periods) => {
+            let t = trace(&sys, &[Chain::step(b_r(0)), Chain::step(b_r(1))], periods);
+            step_peak = [t[0].peak, t[1].peak];
+        }
+        None => {}
     }
     if let (Some(periods), true) = (periods, spectral_radius < 1.0) {
         lag = lag_gains(&sys, periods);

@@ -3,47 +3,99 @@
 
 use super::{Lifted, State};
 
-/// Per motor, the largest |duty deviation| along the response to `z(0) = 0`, `r` a unit step in
-/// direction `b` (so `z⁺ = A z + b`), over enough periods to settle (or to diverge).
-pub(super) fn step_response_peak(sys: &Lifted, b: &State, periods: usize) -> [f64; 4] {
-    let mut z = State::zeros();
-    let mut peak = [0.0f64; 4];
-    for _ in 0..periods {
-        z = sys.a * z + b;
-        for cj in &sys.c {
-            let u = cj * z;
-            for (p, v) in peak.iter_mut().zip(u.iter()) {
-                *p = p.max(v.abs());
-            }
-        }
-        if peak.iter().any(|p| !p.is_finite()) {
-            return [f64::INFINITY; 4];
-        }
-    }
-    peak
+/// One response of the lifted system followed by [`trace`]: from `z(0) = start`, the duties
+/// `u_j = C_j z (+ D_j[:, axis] when feed is that axis)` at every inner step `j` of each
+/// period, then `z⁺ = A z (+ add)`.
+pub(super) struct Chain {
+    pub(super) start: State,
+    pub(super) add: Option<State>,
+    pub(super) feed: Option<usize>,
 }
 
-/// Per motor, `max_j Σ_k |C_j A^k b|`: the ℓ1 norm of the impulse response of the duty at inner
-/// step `j` of a period (the noise of every earlier period adds up there), worst over `j`.
-pub(super) fn impulse_l1(sys: &Lifted, b: &State, periods: usize) -> [f64; 4] {
-    let mut z = *b;
-    let mut sums = vec![[0.0f64; 4]; sys.c.len()];
+impl Chain {
+    /// The response to a unit step in direction `b` from `z = 0` (`z⁺ = A z + b`): its first
+    /// duties are at `z = b`, as `A·0 + b = b` exactly.
+    pub(super) fn step(b: State) -> Self {
+        Self {
+            start: b,
+            add: Some(b),
+            feed: None,
+        }
+    }
+
+    /// The impulse response `C_j A^k b`.
+    pub(super) fn impulse(b: State) -> Self {
+        Self {
+            start: b,
+            add: None,
+            feed: None,
+        }
+    }
+
+    /// The response to `v̄ = 1` on `axis` from period 0 on (`z(0) = 0`), with the inner loops'
+    /// direct reaction `D_j`.
+    pub(super) fn nominal(sys: &Lifted, axis: usize) -> Self {
+        Self {
+            start: State::zeros(),
+            add: Some(sys.b_v.column(axis).into_owned()),
+            feed: Some(axis),
+        }
+    }
+}
+
+/// What [`trace`] found along one chain, per motor.
+#[derive(Clone, Copy)]
+pub(super) struct Traced {
+    /// `max_j Σ_k |u_j(k)|`: the ℓ1 norm of the duty at inner step `j`, worst over `j`.
+    pub(super) l1: [f64; 4],
+    /// `max_{j,k} |u_j(k)|` (∞ for every motor once one is not finite: a diverging loop).
+    pub(super) peak: [f64; 4],
+}
+
+/// Follows `M` responses of the lifted system for `periods` periods at once, each `C_j` loaded
+/// once for all of them. Each chain's arithmetic is the same as alone.
+pub(super) fn trace<const M: usize>(
+    sys: &Lifted,
+    chains: &[Chain; M],
+    periods: usize,
+) -> [Traced; M] {
+    let mut z: [State; M] = std::array::from_fn(|m| chains[m].start);
+    let mut sums = vec![[[0.0f64; 4]; M]; sys.c.len()];
+    let mut peak = [[0.0f64; 4]; M];
     for _ in 0..periods {
-        for (cj, sum) in sys.c.iter().zip(sums.iter_mut()) {
-            let u = cj * z;
-            for (s, v) in sum.iter_mut().zip(u.iter()) {
-                *s += v.abs();
+        for ((cj, dj), sum) in sys.c.iter().zip(&sys.d_v).zip(sums.iter_mut()) {
+            for m in 0..M {
+                let mut u = cj * z[m];
+                if let Some(axis) = chains[m].feed {
+                    u += dj.column(axis);
+                }
+                for ((s, p), v) in sum[m].iter_mut().zip(peak[m].iter_mut()).zip(u.iter()) {
+                    *s += v.abs();
+                    *p = p.max(v.abs());
+                }
             }
         }
-        z = sys.a * z;
-    }
-    let mut worst = [0.0f64; 4];
-    for sum in &sums {
-        for (w, s) in worst.iter_mut().zip(sum) {
-            *w = w.max(*s);
+        for m in 0..M {
+            z[m] = match &chains[m].add {
+                Some(b) => sys.a * z[m] + b,
+                None => sys.a * z[m],
+            };
         }
     }
-    worst
+    std::array::from_fn(|m| {
+        let mut l1 = [0.0f64; 4];
+        for sum in &sums {
+            for (w, s) in l1.iter_mut().zip(&sum[m]) {
+                *w = w.max(*s);
+            }
+        }
+        let peak = if peak[m].iter().all(|p| p.is_finite()) {
+            peak[m]
+        } else {
+            [f64::INFINITY; 4]
+        };
+        Traced { l1, peak }
+    })
 }
 
 /// [`CascadeReport`]'s lag figures.
@@ -90,34 +142,6 @@ pub(super) fn lag_gains(sys: &Lifted, periods: usize) -> LagGains {
         }
     }
     out
-}
-
-/// Along the response to `v̄ = 1` on `axis` from period 0 on (`z(0) = 0`), per motor: the ℓ1
-/// norm `max_j Σ_k |u_j(k)|` (the response to one unit change of `v̄` is this step response, so
-/// the ℓ1 norm bounds the duty for changes of unit bound at every period) and the peak
-/// `max_{j,k} |u_j(k)|`.
-pub(super) fn nominal_step(sys: &Lifted, axis: usize, periods: usize) -> ([f64; 4], [f64; 4]) {
-    let bv: State = sys.b_v.column(axis).into_owned();
-    let mut z = State::zeros();
-    let mut sums = vec![[0.0f64; 4]; sys.c.len()];
-    let mut peak = [0.0f64; 4];
-    for _ in 0..periods {
-        for ((cj, dj), sum) in sys.c.iter().zip(&sys.d_v).zip(sums.iter_mut()) {
-            let u = cj * z + dj.column(axis);
-            for ((s, p), v) in sum.iter_mut().zip(peak.iter_mut()).zip(u.iter()) {
-                *s += v.abs();
-                *p = p.max(v.abs());
-            }
-        }
-        z = sys.a * z + bv;
-    }
-    let mut worst = [0.0f64; 4];
-    for sum in &sums {
-        for (w, s) in worst.iter_mut().zip(sum) {
-            *w = w.max(*s);
-        }
-    }
-    (worst, peak)
 }
 
 /// Inner steps evaluated per analysis at most (periods × inner steps per period): a bound on
