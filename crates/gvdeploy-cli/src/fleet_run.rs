@@ -144,7 +144,6 @@ pub fn execute(
         bar.inc(1);
     }
     bar.finish_and_clear();
-    crate::phase("loop done");
     // the figures render while the writer finishes the streamed files
     if let Some(painters) = shown.painters.as_ref().filter(|_| output.figures) {
         let sc = run.scenario();
@@ -156,14 +155,12 @@ pub fn execute(
             (&last, &tracks, &shown_agents),
         )?;
     }
-    crate::phase("figures done");
     if let Some(path) = &shown.animate {
         animate(path, run.scenario(), &run.s_sums(), &tracks)?;
     }
     if writer.finish()? {
         staging.register("trajectory.csv");
     }
-    crate::phase("writer done");
     if let Some(text) = &shown.scenario_toml {
         staging.write("scenario.toml", text.as_bytes())?;
     }
@@ -197,9 +194,7 @@ fn finish(
     summary.transport = run.transport();
     let json = serde_json::to_string_pretty(&summary)?;
     staging.write("summary.json", json.as_bytes())?;
-    crate::phase("summary");
     let mut written = staging.commit()?;
-    crate::phase("committed");
     written.extend(shown.animate.iter().cloned());
     if shown.json {
         print_stdout(&json)?;

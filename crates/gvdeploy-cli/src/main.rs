@@ -101,16 +101,7 @@ fn single_threaded_blas() {
     }
 }
 
-pub static T0: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
-pub fn phase(name: &str) {
-    if std::env::var_os("GVDEPLOY_PHASES").is_some() {
-        let t = T0.get_or_init(std::time::Instant::now).elapsed();
-        eprintln!("{:7.2} ms {name}", t.as_secs_f64() * 1e3);
-    }
-}
-
 fn main() -> ExitCode {
-    T0.get_or_init(std::time::Instant::now);
     #[cfg(unix)]
     single_threaded_blas();
     let cli = match Cli::try_parse() {
@@ -125,7 +116,6 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    phase("parsed");
     let result = match cli.command {
         Command::Cells(args) => cells::run(&args),
         Command::Design(args) => design::run(&args),
@@ -136,7 +126,6 @@ fn main() -> ExitCode {
         Command::Replay(args) => replay::run(&args),
         Command::Agent(args) => return agent(&args),
     };
-    phase("returned");
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -95,15 +95,14 @@ fn run_here(args: &RunArgs) -> Result<()> {
         file.output.directory = o.clone();
     }
     let started = Instant::now();
-    // two: the figures are four, and this machine's kind has two cores or more
+    // two threads for the four figures (measured on 2 cores: as fast as more, and each thread
+    // loads the font once, while the scenario is validated)
     let painters = file
         .output
         .figures
         .then(|| crate::raster::Painters::start(2));
     check_memory(&file.scenario, &file.output)?;
-    crate::phase("loaded");
     let plan = file.validate()?;
-    crate::phase("validated");
     if let Some(a) = &args.animate {
         if !a.extension().is_some_and(|e| e.eq_ignore_ascii_case("gif")) {
             bail!(
