@@ -95,8 +95,8 @@ fn run_here(args: &RunArgs) -> Result<()> {
         file.output.directory = o.clone();
     }
     let started = Instant::now();
-    // two threads for the four figures (measured on 2 cores: as fast as more, and each thread
-    // loads the font once, while the scenario is validated)
+    // two threads for the four figures, each loading the font once while the scenario is
+    // validated (four fresh threads loaded it four times)
     let painters = file
         .output
         .figures
