@@ -2,6 +2,7 @@
 (shapes, dtypes, errors, no copies, no leaks, the GIL released)."""
 
 import json
+import signal
 import subprocess
 import sys
 import threading
@@ -291,13 +292,19 @@ def test_ctrl_c_interrupts_a_long_simulation():
 
     sc = gvdeploy.Scenario.paper()
     sc.duration = 2000.0
+    # a shell that starts a job in the background without job control leaves SIGINT ignored,
+    # and then interrupt_main does nothing: Python's own handler, as in a terminal
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
     started = time.perf_counter()
-    with pytest.raises(KeyboardInterrupt):
-        gvdeploy.simulate(sc, record="positions")
-    assert time.perf_counter() - started < 20.0
-    timer.cancel()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            gvdeploy.simulate(sc, record="positions")
+        assert time.perf_counter() - started < 20.0
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_to_pandas_and_xarray_when_installed():
