@@ -40,21 +40,26 @@ pub struct Painters {
 pub type Painted<T> = std::sync::mpsc::Receiver<Result<T>>;
 
 impl Painters {
-    /// Starts `n` threads (at least one).
-    pub fn start(n: usize) -> Self {
+    /// Starts `n` threads (at least one). (Loading the font on one after the other spares the
+    /// second fontconfig's configuration, 6 ms of CPU, but made the run slower: the second is
+    /// then still loading when the figures start.)
+    pub fn start(n: usize) -> Result<Self> {
         let queues = (0..n.max(1))
-            .map(|_| {
+            .map(|k| {
                 let (tx, rx) = std::sync::mpsc::channel::<Job>();
-                std::thread::spawn(move || {
-                    let _ = ("sans-serif", 22).into_font().box_size("0.5 m");
-                    for job in rx {
-                        job();
-                    }
-                });
-                tx
+                let thread = std::thread::Builder::new().name(format!("gvdeploy-painter-{k}"));
+                thread
+                    .spawn(move || {
+                        let _ = ("sans-serif", 22).into_font().box_size("0.5 m");
+                        for job in rx {
+                            job();
+                        }
+                    })
+                    .map_err(|e| anyhow!("cannot start a figure's renderer: {e}"))?;
+                Ok(tx)
             })
-            .collect();
-        Self { queues }
+            .collect::<Result<_>>()?;
+        Ok(Self { queues })
     }
 
     /// Queues `job` on thread `i` (modulo their number), behind what it was given before.

@@ -97,10 +97,11 @@ fn run_here(args: &RunArgs) -> Result<()> {
     let started = Instant::now();
     // two threads for the four figures, each loading the font once while the scenario is
     // validated (four fresh threads loaded it four times)
-    let painters = file
-        .output
-        .figures
-        .then(|| crate::raster::Painters::start(2));
+    let painters = if file.output.figures {
+        Some(crate::raster::Painters::start(2)?)
+    } else {
+        None
+    };
     check_memory(&file.scenario, &file.output)?;
     let plan = file.validate()?;
     if let Some(a) = &args.animate {

@@ -79,7 +79,8 @@ impl Writer {
             .map(|p| open(p, header))
             .transpose()?;
         let (tx, rx) = sync_channel::<Job>(64);
-        let handle = std::thread::spawn(move || -> Result<bool> {
+        let thread = std::thread::Builder::new().name("gvdeploy-writer".into());
+        let handle = thread.spawn(move || -> Result<bool> {
             let mut trajectory: Option<BufWriter<File>> = None;
             let mut rows = Vec::with_capacity(BUFFER);
             for job in rx {
@@ -121,7 +122,7 @@ impl Writer {
                 }
             }
             Ok(trajectory.is_some())
-        });
+        })?;
         Ok(Self {
             tx: Some(tx),
             handle: Some(handle),
