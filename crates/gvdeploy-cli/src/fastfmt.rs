@@ -184,13 +184,8 @@ mod tests {
 
     #[test]
     fn fixed_formatting_equals_std_on_a_million_values() {
-        let mut seed = 0x5eed_u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            seed
-        };
+        let mut rng = gvdeploy::sim::SplitMix64::new(0x5eed);
+        let mut next = || rng.next_u64();
         for _ in 0..1_000_000 {
             let bits = next();
             // random magnitudes from 1e-12 to 1e12, both signs, and raw bit patterns

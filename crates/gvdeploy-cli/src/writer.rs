@@ -221,13 +221,8 @@ mod tests {
     #[test]
     fn awkward_values_are_written_as_std_writes_them() {
         // a seeded campaign: ties at 6 and 3 decimals, huge, tiny, negative zero, non-finite
-        let mut seed = 0x7ac3_u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            seed
-        };
+        let mut rng = gvdeploy::sim::SplitMix64::new(0x7ac3);
+        let mut next = || rng.next_u64();
         let mut log = Vec::new();
         for k in 0..20_000 {
             let mut s = QuadrotorSample {

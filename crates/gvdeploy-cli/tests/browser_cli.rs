@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{examples, gvdeploy, scratch, stderr, summary};
+use common::{examples, gvdeploy, run_with_replay, scratch, stderr, summary};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -232,8 +232,7 @@ fn drive(chromium: &Path, dir: &Path, steps: usize, extra: &[f64]) -> Vec<PathBu
 fn the_papers_replay_in_a_headless_browser() {
     let Some(chromium) = chromium() else { return };
     let dir = scratch("browser-paper");
-    let out = gvdeploy(&["run", "--replay", "--quiet", "--out", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    run_with_replay(None, &dir, &[]);
     let shots = drive(&chromium, &dir, 151, &[13.0]);
     // the screenshots at 13 s and 30 s are the test's artefacts
     let keep = Path::new(env!("CARGO_TARGET_TMPDIR"));
@@ -266,16 +265,7 @@ fn the_replay_of_fleet20_in_a_headless_browser() {
 fn the_compact_replay_of_2000_agents_in_a_headless_browser() {
     let Some(chromium) = chromium() else { return };
     let dir = scratch("browser-fleet2000");
-    let file = examples().join("fleet2000.toml");
-    let out = gvdeploy(&[
-        "run",
-        file.to_str().unwrap(),
-        "--replay",
-        "--quiet",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    run_with_replay(Some(&examples().join("fleet2000.toml")), &dir, &[]);
     // every one of the 2,000 agents in its colour at its final position, from positions.csv
     drive(&chromium, &dir, 51, &[]);
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{examples, gvdeploy, scratch, stderr};
+use common::{examples, gvdeploy, run_with_replay, scratch, stderr};
 use std::path::Path;
 
 /// The data embedded in a page.
@@ -38,8 +38,7 @@ fn node_runs(page: &Path) -> Option<String> {
 #[test]
 fn the_papers_run_writes_a_self_contained_replay() {
     let dir = scratch("replay-paper");
-    let out = gvdeploy(&["run", "--replay", "--quiet", "--out", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    run_with_replay(None, &dir, &[]);
     let page = std::fs::read_to_string(dir.join("replay.html")).unwrap();
     assert!(page.len() < 5 << 20, "{} bytes", page.len());
     assert!(!page.contains("http://") && !page.contains("https://") && !page.contains(" src="));
@@ -115,15 +114,7 @@ fn a_fleet_recorded_in_part_replays_every_agents_position() {
     let text = "duration = 2.0\n[fleet]\ncount = 6\n[plant]\nkind = \"integrator\"\n[output]\ndetail_agents = [5, 2]\n";
     std::fs::write(&file, text).unwrap();
     let out_dir = dir.join("out");
-    let out = gvdeploy(&[
-        "run",
-        file.to_str().unwrap(),
-        "--replay",
-        "--quiet",
-        "--out",
-        out_dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    run_with_replay(Some(&file), &out_dir, &[]);
     let d = data(&std::fs::read_to_string(out_dir.join("replay.html")).unwrap());
     assert_eq!(d["compact"]["detail"], serde_json::json!([2, 5]));
     use base64::Engine;
@@ -157,16 +148,7 @@ fn a_fleet_recorded_in_part_replays_every_agents_position() {
     }
     // a paper-sized fleet recorded in full carries no compact record
     let full = scratch("replay-full");
-    let out = gvdeploy(&[
-        "run",
-        "--replay",
-        "--quiet",
-        "--duration",
-        "1",
-        "--out",
-        full.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    run_with_replay(None, &full, &["--duration", "1"]);
     let d = data(&std::fs::read_to_string(full.join("replay.html")).unwrap());
     assert!(d["compact"].is_null());
 }

@@ -20,8 +20,10 @@ pub fn positions(path: &Path, steps: usize, n: usize) -> Result<String> {
     let (mut step, mut last_t) = (0usize, None);
     for (k, row) in text.lines().enumerate().skip(1) {
         let at = |what: &str| format!("{} line {}: {what}", path.display(), k + 1);
-        let fields: Vec<&str> = row.split(',').collect();
-        let [t, agent, x, y, ..] = fields[..] else {
+        let mut fields = row.split(',');
+        let (Some(t), Some(agent), Some(x), Some(y)) =
+            (fields.next(), fields.next(), fields.next(), fields.next())
+        else {
             bail!(at("expected t,agent,real_x,real_y,nominal_x,nominal_y"));
         };
         if last_t.is_some_and(|l| l != t) {

@@ -55,6 +55,18 @@ pub fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&text).expect("summary.json is JSON")
 }
 
+/// Runs `gvdeploy run [SCENARIO] --replay --quiet --out OUT EXTRA...` and fails the test unless
+/// it succeeds.
+pub fn run_with_replay(scenario: Option<&Path>, out: &Path, extra: &[&str]) {
+    let mut args = vec!["run"];
+    args.extend(scenario.and_then(Path::to_str));
+    args.extend(["--replay", "--quiet", "--out"]);
+    args.extend(out.to_str());
+    args.extend_from_slice(extra);
+    let o = gvdeploy(&args);
+    assert!(o.status.success(), "gvdeploy {args:?}: {}", stderr(&o));
+}
+
 /// Standard error as text.
 pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
