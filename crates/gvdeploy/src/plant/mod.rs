@@ -20,7 +20,10 @@ mod cascade;
 mod point_mass;
 mod quadrotor;
 
-pub use cascade::{analyse_cascade, CascadeReport, MAX_INNER_STEPS, MAX_TILT};
+pub use cascade::{
+    analyse_cascade, certify_quadrotor, residual_bounds, CascadeReport, CertificateFailure,
+    CertificateInput, Envelope, QuadrotorCertificate, Residuals, MAX_INNER_STEPS, MAX_TILT,
+};
 pub use point_mass::PointMass;
 pub use quadrotor::{
     zero_order_hold, InnerLoopGains, Inputs, Quadrotor, QuadrotorParams, QuadrotorSample, State,

@@ -38,7 +38,13 @@ use super::quadrotor::{zero_order_hold, InnerLoopGains, QuadrotorParams};
 use nalgebra::{DMatrix, Matrix2, SMatrix, SVector};
 use responses::{lag_gains, settle_periods, trace, Chain, LagGains, Traced};
 
+mod certify;
 mod responses;
+
+pub use certify::{
+    certify_quadrotor, residual_bounds, CertificateFailure, CertificateInput, Envelope,
+    QuadrotorCertificate, Residuals,
+};
 
 /// The most inner steps per position period the analysis takes: `Ts` up to 2 s at the paper's
 /// 1 ms inner loops.
