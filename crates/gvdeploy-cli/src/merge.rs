@@ -225,7 +225,7 @@ impl FleetRun for Merged {
         self.plan
             .designs()
             .iter()
-            .map(|d| d.s_sum.clone())
+            .map(|d| d.tube.clone())
             .collect()
     }
 

@@ -213,7 +213,7 @@ impl<P: Logged> FleetRun for Local<P> {
     }
     fn s_sums(&self) -> Vec<ConvexPolygon> {
         (self.0.agents().iter())
-            .map(|a| a.design().s_sum.clone())
+            .map(|a| a.design().tube.clone())
             .collect()
     }
     fn take_samples(&mut self) -> Vec<(usize, Vec<QuadrotorSample>)> {

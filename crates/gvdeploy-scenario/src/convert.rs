@@ -12,7 +12,9 @@ use gvdeploy::design::DesignParams;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::qp::QpSolverKind;
-use gvdeploy::sim::{AgentSpec, Fault, FaultKind, PlantModel, Scenario, MAX_WORKSPACE_VERTICES};
+use gvdeploy::sim::{
+    AgentSpec, Fault, FaultKind, Guarantee, PlantModel, Scenario, MAX_WORKSPACE_VERTICES,
+};
 use gvdeploy::voronoi::CellApproximation;
 use nalgebra::Matrix2;
 use std::path::PathBuf;
@@ -173,6 +175,19 @@ fn controller(ct: ControllerToml, sc: &mut Scenario, keys: &mut KeyLines) -> Res
         let t = keys.take("controller.chord_tolerance", t);
         agent.approximation = CellApproximation::Tolerance(t);
     }
+    // the one key whose default is not the paper's: a file is held to its rectangles unless it
+    // says otherwise
+    sc.controller.guarantee = match ct.guarantee {
+        Some(g) => {
+            let g = keys.take("controller.guarantee", g);
+            let options = [
+                ("rectangle", Guarantee::Rectangle),
+                ("declared", Guarantee::Declared),
+            ];
+            choice(keys, "controller.guarantee", &g, "guarantee", &options)?
+        }
+        None => Guarantee::Rectangle,
+    };
     Ok(())
 }
 

@@ -117,6 +117,8 @@ impl KeyLines {
             Param::FaultRate { fault } => fault_key(fault, "rate"),
             Param::FaultLimit { fault } => fault_key(fault, "limit"),
             Param::FaultNoise { fault } => fault_key(fault, "half_extent"),
+            Param::FaultKind { fault } => fault_key(fault, "kind"),
+            Param::Guarantee => "controller.guarantee".into(),
             Param::Quadrotor(q) => format!("plant.quadrotor.{}", q.name()),
             _ => param.to_string(),
         }

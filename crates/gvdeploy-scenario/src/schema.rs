@@ -93,6 +93,7 @@ pub struct ControllerToml {
     pub rpi_epsilon: Field<f64>,
     pub qp_solver: Field<String>,
     pub chord_tolerance: Field<f64>,
+    pub guarantee: Field<String>,
 }
 
 /// `[plant]`.

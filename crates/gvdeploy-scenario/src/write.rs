@@ -151,6 +151,7 @@ fn controller(file: &ScenarioFile, line: &mut impl FnMut(String)) {
         _ => "active-set",
     };
     line(format!("qp_solver = \"{solver}\""));
+    line(format!("guarantee = \"{}\"", c.guarantee.name()));
     if let CellApproximation::Tolerance(tol) = agent.approximation {
         line(format!("chord_tolerance = {}", num(tol)));
     }

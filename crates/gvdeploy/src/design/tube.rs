@@ -128,13 +128,18 @@ pub struct TubeDesign {
     pub rpi: RpiSet,
     /// `S̃ ⊕ S`: the real position lies in `{x̄} ⊕ S̃ ⊕ S`, (18).
     pub s_sum: ConvexPolygon,
+    /// The set that tightens the cells, the constraint sets and the terminal set: where the
+    /// real position stays around the nominal for the vehicle flown. `S̃ ⊕ S` for model (1),
+    /// which (18) proves; for a quadrotor certified for its rectangle, the box of its
+    /// certificate ([`TubeDesign::with_tube`]).
+    pub tube: ConvexPolygon,
     /// `K S`.
     pub ks: ConvexPolygon,
     /// The input set `U`.
     pub u: ConvexPolygon,
     /// `U ⊖ K S`, the nominal input constraint of (19).
     pub u_tightened: ConvexPolygon,
-    /// `W ⊖ (S̃ ⊕ S)`.
+    /// `W ⊖ tube` (`W ⊖ (S̃ ⊕ S)` for model (1)).
     pub w_tightened: ConvexPolygon,
 }
 
@@ -148,7 +153,7 @@ pub struct SetsScratch {
 /// The tightened state set and the terminal set of one step's MPC.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct TightenedSets {
-    /// `X = V^g ⊖ (S̃ ⊕ S)`.
+    /// `X = V^g ⊖ (S̃ ⊕ S)` (the design's `tube` in place of `S̃ ⊕ S`).
     pub x: ConvexPolygon,
     /// `X^λ = x_obj ⊕ λ (V^g ⊕ {−x_obj}) ⊖ (S̃ ⊕ S)`, (21).
     pub terminal: ConvexPolygon,
@@ -219,11 +224,28 @@ impl TubeDesign {
             w_e,
             s,
             rpi,
+            tube: s_sum.clone(),
             s_sum,
             ks,
             u,
             u_tightened,
             w_tightened,
+        })
+    }
+
+    /// The same design with another set tightening the cells (the certified set of the vehicle
+    /// flown); refused when it leaves the tightened workspace empty.
+    pub fn with_tube(&self, tube: ConvexPolygon) -> Result<Self, DesignError> {
+        let w_tightened = self.params.workspace.pontryagin_difference(&tube);
+        if !w_tightened.is_full_dimensional() {
+            return Err(DesignError::EmptyTightenedSet {
+                set: TightenedSet::Workspace,
+            });
+        }
+        Ok(Self {
+            tube,
+            w_tightened,
+            ..self.clone()
         })
     }
 
@@ -266,10 +288,10 @@ impl TubeDesign {
         out: &mut TightenedSets,
         scratch: &mut SetsScratch,
     ) {
-        cell.pontryagin_difference_into(&self.s_sum, &mut out.x, &mut scratch.points);
+        cell.pontryagin_difference_into(&self.tube, &mut out.x, &mut scratch.points);
         cell.scaled_about_into(x_obj, terminal_lambda, &mut scratch.scaled);
         scratch.scaled.pontryagin_difference_into(
-            &self.s_sum,
+            &self.tube,
             &mut out.terminal,
             &mut scratch.points,
         );

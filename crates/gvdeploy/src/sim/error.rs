@@ -132,6 +132,16 @@ pub enum Invalid {
         /// The position.
         point: [f64; 2],
     },
+    /// An agent's faults, each within its rectangle, add up to more than it.
+    #[error("agent index {agent}'s faults add up to ±[{}, {}], beyond its rectangle R0 = ±[{}, {}]; allowed: concurrent faults whose sum lies in R0 (or beyond_rectangle = true)", value[0], value[1], bound[0], bound[1])]
+    StackedFaultsExceedRectangle {
+        /// The sum of the faults' bounds per axis.
+        value: [f64; 2],
+        /// The agent.
+        agent: usize,
+        /// Its rectangle's half-extents.
+        bound: [f64; 2],
+    },
     /// A fault names an agent that does not exist.
     #[error("agent index {agent} does not exist; allowed: 0 to {}", count.saturating_sub(1))]
     NotAnAgent {
@@ -189,6 +199,15 @@ pub enum ScenarioError {
         agent: usize,
         /// What is wrong.
         problem: CascadeProblem,
+    },
+    /// An agent's quadrotor cannot be certified for every error in its rectangle, and the
+    /// scenario asks for that ([`Guarantee::Rectangle`](super::Guarantee::Rectangle)).
+    #[error("agent index {agent}: {problem}")]
+    NotCertified {
+        /// The first agent with that design.
+        agent: usize,
+        /// What failed, for which data, and what passes.
+        problem: Box<NotCertified>,
     },
     /// The quadrotor's inner loops cannot be designed (the reason is the source).
     #[error("the quadrotor's inner loops cannot be designed")]
@@ -261,6 +280,36 @@ pub const INITIAL_HINT: &str = "its given initial position is not inside its gua
 
 /// What to do when no random feasible start is found.
 pub const NO_RANDOM_START: &str = "no random feasible start found; give initial positions, shrink the rectangles or enlarge the workspace";
+
+/// A quadrotor loop that its certificate refuses: the failure, the data it was computed for,
+/// and a tuning that passes where the search finds one.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("the quadrotor is not certified for every error in its rectangle ±[{}, {}] m with L = diag({}, {}), K = diag({:.4}, {:.4}), input_change = {} m/s, Ts = {} s: {failure}; {}; or say [controller] guarantee = \"declared\"", half_extent[0], half_extent[1], l[0], l[1], k[0], k[1], input_change, ts, passing_hint(passing))]
+pub struct NotCertified {
+    /// Why.
+    pub failure: crate::plant::CertificateFailure,
+    /// The rectangle's half-extents.
+    pub half_extent: [f64; 2],
+    /// `L`'s diagonal.
+    pub l: [f64; 2],
+    /// `K`'s diagonal.
+    pub k: [f64; 2],
+    /// The bound on the change of `v̄` per period (m/s).
+    pub input_change: f64,
+    /// `Ts` (s).
+    pub ts: f64,
+    /// A passing `(l, gain_lambda, input_change, certified deviation)`, if the search found one.
+    pub passing: Option<[f64; 4]>,
+}
+
+fn passing_hint(p: &Option<[f64; 4]>) -> String {
+    match p {
+        Some([l, lambda, delta, dev]) => format!(
+            "controller.L = [[{l}, 0.0], [0.0, {l}]], gain_lambda = {lambda}, input_change = {delta} pass (certified within ±{dev:.3} m)"
+        ),
+        None => "no L = l I (l = 0.5, 0.3) with gain_lambda = 0.99 and input_change down to 0.02 passes".into(),
+    }
+}
 
 /// What is wrong with an agent's quadrotor cascade.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]

@@ -21,6 +21,7 @@
 //! ```
 
 mod cascade_check;
+mod certify_check;
 mod channel;
 mod error;
 mod monitor;
@@ -33,12 +34,14 @@ mod start;
 mod validate;
 
 pub use channel::LossyChannel;
-pub use error::{CascadeProblem, Invalid, ScenarioError, INITIAL_HINT, NO_RANDOM_START};
+pub use error::{
+    CascadeProblem, Invalid, NotCertified, ScenarioError, INITIAL_HINT, NO_RANDOM_START,
+};
 pub use monitor::{SafetyMonitor, Violation, ViolationKind};
 pub use param::{Allowed, Param, QuadrotorParam};
 pub use plan::FleetPlan;
 pub use rng::SplitMix64;
-pub use scenario::{AgentSpec, ControllerParams, PlantModel, Scenario};
+pub use scenario::{AgentSpec, ControllerParams, Guarantee, PlantModel, Scenario};
 pub use sensor::{Fault, FaultKind, Sensor};
 pub use validate::{MAX_STEPS, MAX_WORKSPACE_VERTICES};
 

@@ -81,6 +81,13 @@ pub enum Param {
         /// The fault.
         fault: usize,
     },
+    /// A fault as a whole (its kind, its data).
+    FaultKind {
+        /// The fault.
+        fault: usize,
+    },
+    /// What the guarantee is proved against.
+    Guarantee,
     /// A parameter of the quadrotor plant.
     Quadrotor(QuadrotorParam),
 }
@@ -157,6 +164,8 @@ impl fmt::Display for Param {
             Param::FaultRate { fault } => write!(f, "faults[{fault}].rate"),
             Param::FaultLimit { fault } => write!(f, "faults[{fault}].limit"),
             Param::FaultNoise { fault } => write!(f, "faults[{fault}].half_extent"),
+            Param::FaultKind { fault } => write!(f, "faults[{fault}].kind"),
+            Param::Guarantee => write!(f, "guarantee"),
             Param::Quadrotor(q) => write!(f, "quadrotor.{}", q.name()),
         }
     }

@@ -4,7 +4,8 @@
 use super::sensor::Sensor;
 use crate::design::TubeDesign;
 use crate::geometry::Vec2;
-use crate::plant::InnerLoopGains;
+use super::scenario::Guarantee;
+use crate::plant::{InnerLoopGains, QuadrotorCertificate};
 use std::sync::Arc;
 
 /// A validated scenario's plan: every agent's tube, its sensor and its initial position, and the
@@ -19,9 +20,23 @@ pub struct FleetPlan {
     pub(super) inner_loops: Option<InnerLoopGains>,
     pub(super) input_change: Option<f64>,
     pub(super) beyond_guarantees: Vec<usize>,
+    pub(super) guarantees: Vec<Guarantee>,
+    pub(super) certificates: Vec<Option<Arc<QuadrotorCertificate>>>,
 }
 
 impl FleetPlan {
+    /// What agent `i`'s guarantee is proved against: [`Guarantee::Rectangle`] when every error
+    /// sequence in its rectangle is covered for the plant flown (model (1) always, a quadrotor
+    /// with its certificate) and none of its faults is declared beyond it.
+    pub fn guarantee(&self, i: usize) -> Option<Guarantee> {
+        self.guarantees.get(i).copied()
+    }
+
+    /// Agent `i`'s quadrotor certificate, where it has one.
+    pub fn certificate(&self, i: usize) -> Option<&QuadrotorCertificate> {
+        self.certificates.get(i).and_then(|c| c.as_deref())
+    }
+
     /// Every agent's tube design; agents with equal rectangles share one.
     pub fn designs(&self) -> &[Arc<TubeDesign>] {
         &self.designs

@@ -32,16 +32,45 @@ pub struct ControllerParams {
     /// The fleet-wide bound `h_max` on the rectangles' half-diagonals that a limited range
     /// relies on; `None`: the validator derives it (the largest in the fleet).
     pub h_max: Option<f64>,
+    /// What the guarantee must be proved against ([`Guarantee::Rectangle`] for a scenario
+    /// file that does not say; the paper's own scenario is [`Guarantee::Declared`]).
+    pub guarantee: Guarantee,
+}
+
+/// What an agent's guarantee (its real position stays in its cell) is proved against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Guarantee {
+    /// Every measurement error sequence inside the agent's rectangle `R0`, for the plant
+    /// flown: model (1) by (18); a quadrotor by its certificate
+    /// ([`certify_quadrotor`](crate::plant::certify_quadrotor)). A scenario that asks for it
+    /// and cannot be certified is refused.
+    #[default]
+    Rectangle,
+    /// Only the faults the scenario declares were checked (for a quadrotor: its cascade's
+    /// stability, the duty cycles for those faults, the lag): what the paper's tuning allows.
+    Declared,
+}
+
+impl Guarantee {
+    /// Its name in scenario files and outputs: `"rectangle"` or `"declared"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Guarantee::Rectangle => "rectangle",
+            Guarantee::Declared => "declared",
+        }
+    }
 }
 
 impl ControllerParams {
-    /// The paper's (Section IV-B).
+    /// The paper's (Section IV-B); its guarantee is [`Guarantee::Declared`]: the paper's tuning
+    /// is not certified for every error in its rectangle on the quadrotor.
     pub fn paper() -> Self {
         Self {
             tube: TubeSettings::paper(),
             agent: AgentConfig::paper(),
             comm_range: None,
             h_max: None,
+            guarantee: Guarantee::Declared,
         }
     }
 

@@ -23,6 +23,17 @@ pub enum FaultKind {
     },
 }
 
+impl FaultKind {
+    /// The largest `|r_i|` per axis it can add.
+    pub fn bound(&self) -> Vec2 {
+        match *self {
+            FaultKind::ConstantBias(b) => b.abs(),
+            FaultKind::Drift { limit, .. } => limit,
+            FaultKind::UniformNoise { half_extent } => half_extent,
+        }
+    }
+}
+
 /// A fault of one agent's sensor from `start` on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fault {

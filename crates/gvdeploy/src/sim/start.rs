@@ -51,7 +51,7 @@ pub(super) fn initial_positions(
     // below have little to redraw; the exact check decides in any case
     let tube = designs
         .iter()
-        .filter_map(|d| d.s_sum.bounding_box())
+        .filter_map(|d| d.tube.bounding_box())
         .map(|(_, t)| t.norm());
     let spacing = (2.0 * tube.fold(0.0, f64::max) + 2.0 * h_max) * 1.01;
     let mut spaced = SpacedGrid::new(lo, hi, spacing, n);
@@ -283,6 +283,6 @@ impl<'a> Search<'a> {
 }
 
 fn feasible_start(cell: &ConvexPolygon, design: &TubeDesign, x: Vec2) -> bool {
-    let x_set = cell.pontryagin_difference(&design.s_sum);
+    let x_set = cell.pontryagin_difference(&design.tube);
     x_set.is_full_dimensional() && x_set.margin(x) >= 0.0
 }

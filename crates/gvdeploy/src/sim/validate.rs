@@ -2,10 +2,11 @@
 //! the planning step that designs the fleet, builds the sensors and draws the feasible start.
 
 use super::cascade_check::check_cascades;
+use super::certify_check::certify_fleet;
 use super::error::{Invalid, ScenarioError};
 use super::param::{Allowed, Param, QuadrotorParam};
 use super::plan::FleetPlan;
-use super::scenario::{PlantModel, Scenario};
+use super::scenario::{Guarantee, PlantModel, Scenario};
 use super::sensor::{FaultKind, Sensor};
 use super::start::initial_positions;
 use crate::design::TubeDesign;
@@ -45,17 +46,27 @@ impl Scenario {
             }
             PlantModel::PointMass => None,
         };
-        let designs = self.design_fleet()?;
+        let mut designs = self.design_fleet()?;
         let mut input_change = self.controller.agent.mpc.input_change;
-        if let (PlantModel::Quadrotor(q), Some(gains)) = (&self.plant, &inner_loops) {
-            let max = check_cascades(self, &designs, q, gains)?;
-            input_change = match input_change {
-                Some(value) if value > max => {
-                    let reason = Invalid::InputChangeTooLarge { value, max };
-                    return Err(ScenarioError::invalid(Param::InputChange, reason));
-                }
-                given => given.or(max.is_finite().then_some(max)),
-            };
+        let mut certificates = vec![None; self.agents.len()];
+        match (&self.plant, &inner_loops, self.controller.guarantee) {
+            (PlantModel::Quadrotor(q), Some(gains), Guarantee::Rectangle) => {
+                let fleet = certify_fleet(self, &designs, q, gains)?;
+                designs = fleet.designs;
+                input_change = Some(fleet.input_change);
+                certificates = fleet.certificates.into_iter().map(Some).collect();
+            }
+            (PlantModel::Quadrotor(q), Some(gains), Guarantee::Declared) => {
+                let max = check_cascades(self, &designs, q, gains)?;
+                input_change = match input_change {
+                    Some(value) if value > max => {
+                        let reason = Invalid::InputChangeTooLarge { value, max };
+                        return Err(ScenarioError::invalid(Param::InputChange, reason));
+                    }
+                    given => given.or(max.is_finite().then_some(max)),
+                };
+            }
+            _ => {}
         }
         self.check_room(&designs)?;
         let h_max = self.check_range()?;
@@ -71,7 +82,26 @@ impl Scenario {
             beyond_guarantees: (self.faults.iter().enumerate())
                 .filter_map(|(i, f)| f.beyond_rectangle.then_some(i))
                 .collect(),
+            guarantees: self.guarantees(),
+            certificates,
         })
+    }
+
+    /// Each agent's level: the rectangle for model (1) and for a certified quadrotor fleet,
+    /// unless one of its faults is declared beyond it.
+    fn guarantees(&self) -> Vec<Guarantee> {
+        let proved = matches!(self.plant, PlantModel::PointMass)
+            || self.controller.guarantee == Guarantee::Rectangle;
+        (0..self.agents.len())
+            .map(|i| {
+                let beyond = self.faults.iter().any(|f| f.agent == i && f.beyond_rectangle);
+                if proved && !beyond {
+                    Guarantee::Rectangle
+                } else {
+                    Guarantee::Declared
+                }
+            })
+            .collect()
     }
 
     fn check_parameters(&self) -> Result<(), ScenarioError> {
@@ -254,6 +284,34 @@ impl Scenario {
                 }
             }
         }
+        self.check_stacked_faults()
+    }
+
+    /// What must lie in `R0` is the sum of an agent's faults (they never end, so after the last
+    /// start all are concurrent), unless one of them is declared beyond it.
+    fn check_stacked_faults(&self) -> Result<(), ScenarioError> {
+        for (agent, a) in self.agents.iter().enumerate() {
+            let mut sum = Vec2::zeros();
+            let mut last = None;
+            for (fault, f) in self.faults.iter().enumerate().filter(|(_, f)| f.agent == agent) {
+                if f.beyond_rectangle {
+                    last = None;
+                    break;
+                }
+                sum += f.kind.bound();
+                last = Some(fault);
+            }
+            let r0 = a.half_extent;
+            let inside = sum.x <= r0.x * (1.0 + 1e-12) + 1e-12 && sum.y <= r0.y * (1.0 + 1e-12) + 1e-12;
+            if let (Some(fault), false) = (last, inside) {
+                let reason = Invalid::StackedFaultsExceedRectangle {
+                    value: [sum.x, sum.y],
+                    agent,
+                    bound: [r0.x, r0.y],
+                };
+                return Err(ScenarioError::invalid(Param::FaultKind { fault }, reason));
+            }
+        }
         Ok(())
     }
 
@@ -287,7 +345,7 @@ impl Scenario {
     /// A necessary condition for a feasible start, checked before the search for one: the cells
     /// are pairwise disjoint and each holds `{x̄} ⊕ S̃ ⊕ S`, so those areas must fit in `W`.
     fn check_room(&self, designs: &[Arc<TubeDesign>]) -> Result<(), ScenarioError> {
-        let needed: f64 = designs.iter().map(|d| d.s_sum.area()).sum();
+        let needed: f64 = designs.iter().map(|d| d.tube.area()).sum();
         let area = self.workspace.area();
         if needed > area {
             let agents = designs.len();

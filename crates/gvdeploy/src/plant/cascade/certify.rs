@@ -83,27 +83,37 @@ pub struct QuadrotorCertificate {
 }
 
 /// Why a loop cannot be certified.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CertificateFailure {
     /// The linearised loop is not Schur stable at `Ts` (or settles too slowly to bound).
+    #[error("the linearised cascade is unstable or too slow to bound (spectral radius {spectral_radius:.4})")]
     Unstable {
         /// Spectral radius of the period map.
         spectral_radius: f64,
     },
     /// The nonlinear envelope does not close: the residual's bound grows the envelope without
     /// limit, or past a tilt of 1 rad.
+    #[error("the bound on the nonlinear residual does not close (the tilt bound grows to {tilt:.3} rad)")]
     EnvelopeOpen {
         /// The tilt reached when the iteration stopped (rad).
         tilt: f64,
     },
     /// A duty cycle can leave `[0, 1]`.
+    #[error("a duty cycle can move by {duty:.3} from hover, the room is {headroom:.3}")]
     Saturates {
         /// The bound on the deviation from hover.
         duty: f64,
         /// The room.
         headroom: f64,
     },
+    /// The certified box leaves no tightened workspace.
+    #[error("the certified box ±[{:.3}, {:.3}] m leaves no room in the workspace", deviation[0], deviation[1])]
+    DoesNotFit {
+        /// The certified deviation per axis (m).
+        deviation: [f64; 2],
+    },
     /// The altitude can leave the monitor's bound.
+    #[error("the altitude can stray by {error:.3} m, the monitor allows {bound} m")]
     Altitude {
         /// The bound found (m).
         error: f64,
