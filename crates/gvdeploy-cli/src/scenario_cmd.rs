@@ -2,7 +2,7 @@
 
 use crate::files::{print_stdout, write_atomic};
 use anyhow::{bail, Result};
-use gvdeploy::sim::PlantModel;
+use gvdeploy::sim::{FleetPlan, Guarantee, PlantModel};
 use gvdeploy_scenario::load;
 use std::path::PathBuf;
 
@@ -13,6 +13,9 @@ pub const PAPER_TOML: &str = include_str!("../../../examples/paper.toml");
 pub struct ValidateArgs {
     /// The scenario file to check.
     scenario: PathBuf,
+    /// Print the verdict as JSON: every agent's guarantee level, certified deviation and tube.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -31,6 +34,9 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     let name = args.scenario.display().to_string();
     let file = load(&args.scenario)?;
     let plan = file.validate()?;
+    if args.json {
+        return print_stdout(&format!("{}\n", validate_json(&file.scenario, &plan)));
+    }
     let plant = match file.scenario.plant {
         PlantModel::PointMass => "Integrator",
         _ => "Quadrotor",
@@ -53,14 +59,78 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     if let Some(d) = plan.input_change() {
         out += &format!("; v̄ changes by at most {d:.4} m/s per period");
     }
+    out += &format!("\n  {}", guarantee_line(&plan));
     for d in plan.distinct_designs() {
         let (_, hi) = d.s_sum.bounding_box().unwrap_or_default();
         out += &format!(
             "\n  R0 = ±[{}, {}]: K = diag({:.4}, {:.4}), S~ ⊕ S within ±[{:.4}, {:.4}], {} RPI terms",
             d.params.half_extent.x, d.params.half_extent.y, d.k[(0, 0)], d.k[(1, 1)], hi.x, hi.y, d.rpi.s
         );
+        let index = plan
+            .designs()
+            .iter()
+            .position(|e| std::sync::Arc::ptr_eq(e, d));
+        if let Some(c) = index.and_then(|i| plan.certificate(i)) {
+            out += &format!(
+                "; certified |x − x̄| within ±[{:.4}, {:.4}] m at every 1 ms (errors {:.4}, input changes {:.4}, nonlinear residual {:.4}; duty {:.3} of {:.3}), the cells tightened by it",
+                c.deviation[0], c.deviation[1], c.from_errors[0], c.from_input_change[0], c.from_residual[0], c.duty, c.headroom
+            );
+        }
     }
     print_stdout(&out)
+}
+
+/// Which agents hold which guarantee, in one line.
+fn guarantee_line(plan: &FleetPlan) -> String {
+    let n = plan.initial_positions().len();
+    let declared: Vec<String> = (0..n)
+        .filter(|&i| plan.guarantee(i) == Some(Guarantee::Declared))
+        .map(|i| (i + 1).to_string())
+        .collect();
+    if declared.is_empty() {
+        "guarantee: rectangle for every agent (proved for every error sequence in its R0, for the plant flown)".into()
+    } else if declared.len() == n {
+        "guarantee: declared for every agent (only the declared faults were checked, not every error in R0)".into()
+    } else {
+        format!(
+            "guarantee: rectangle, but declared for agents {} (a fault declared beyond the rectangle)",
+            declared.join(", ")
+        )
+    }
+}
+
+/// `validate --json`: the verdict, and per agent its level, certified deviation and tube.
+fn validate_json(sc: &gvdeploy::sim::Scenario, plan: &FleetPlan) -> serde_json::Value {
+    let agents: Vec<serde_json::Value> = (0..plan.initial_positions().len())
+        .map(|i| {
+            let d = &plan.designs()[i];
+            let (_, tube) = d.tube.bounding_box().unwrap_or_default();
+            let c = plan.certificate(i);
+            serde_json::json!({
+                "id": i + 1,
+                "guarantee": plan.guarantee(i).map(|g| g.name()),
+                // model (1): (18) proves S~ ⊕ S, which is the tube
+                "certified_deviation": match (c, plan.guarantee(i), &sc.plant) {
+                    (Some(c), _, _) => Some(c.deviation),
+                    (None, Some(Guarantee::Rectangle), PlantModel::PointMass) => Some([tube.x, tube.y]),
+                    _ => None,
+                },
+                "tube": [tube.x, tube.y],
+                "half_extent": [d.params.half_extent.x, d.params.half_extent.y],
+                "k": [d.k[(0, 0)], d.k[(1, 1)]],
+                "l": [d.params.l[(0, 0)], d.params.l[(1, 1)]],
+                "duty": c.map(|c| c.duty),
+                "headroom": c.map(|c| c.headroom),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "ok": true,
+        "plant": sc.plant.name(),
+        "guarantee": sc.controller.guarantee.name(),
+        "input_change": plan.input_change(),
+        "agents": agents,
+    })
 }
 
 /// Writes the paper's scenario file, refusing to overwrite without `--force`.

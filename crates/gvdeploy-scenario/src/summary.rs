@@ -15,6 +15,8 @@ pub struct FinalAgent {
     pub dist_nominal_chebyshev: Option<f64>,
     /// Largest one-period distance of the real position from model (1)'s prediction.
     pub max_model_deviation: f64,
+    /// What its guarantee was proved against: `"rectangle"` or `"declared"`.
+    pub guarantee: &'static str,
 }
 
 /// The first breach, agents counted from 1.
@@ -71,6 +73,8 @@ impl ViolationOut {
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
     pub plant: &'static str,
+    /// What the scenario asked the guarantee to be proved against.
+    pub guarantee: &'static str,
     pub agents: usize,
     pub steps: usize,
     pub duration_s: f64,
@@ -138,8 +142,11 @@ impl Summary {
         wall_time_s: f64,
     ) -> Self {
         let deviation = |i: usize| m.max_model_deviation.get(i).copied().unwrap_or(0.0);
+        let levels = sc.guarantees();
+        let level = |i: usize| levels.get(i).map_or("declared", |g| g.name());
         Self {
             plant: sc.plant.name(),
+            guarantee: sc.controller.guarantee.name(),
             agents: sc.agents.len(),
             steps,
             duration_s: last.t,
@@ -167,6 +174,7 @@ impl Summary {
                     dist_real_nominal: (a.real - a.nominal).norm(),
                     dist_nominal_chebyshev: a.chebyshev.map(|c| (a.nominal - c).norm()),
                     max_model_deviation: deviation(a.id),
+                    guarantee: level(a.id),
                 })
                 .collect(),
             wall_time_s,

@@ -11,8 +11,8 @@ use super::scenario::Scenario;
 use crate::design::{DesignParams, TubeDesign};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::plant::{
-    certify_quadrotor, CertificateFailure, CertificateInput, InnerLoopGains,
-    QuadrotorCertificate, QuadrotorParams, MAX_TILT,
+    certify_quadrotor, CertificateFailure, CertificateInput, InnerLoopGains, QuadrotorCertificate,
+    QuadrotorParams, MAX_TILT,
 };
 use nalgebra::Matrix2;
 use std::sync::Arc;
@@ -63,7 +63,10 @@ pub(super) fn certify_fleet(
         Some(f) => f,
         None => {
             let spectral_radius = f64::NAN;
-            ((0, CertificateFailure::Unstable { spectral_radius }), tilt_limit)
+            (
+                (0, CertificateFailure::Unstable { spectral_radius }),
+                tilt_limit,
+            )
         }
     };
     let d = &designs[agent];
@@ -154,7 +157,16 @@ fn passing_tuning(
         for delta in [0.05, 0.02] {
             if let Ok(c) = certificate(&design, q, gains, delta) {
                 let dev = c.deviation[0].max(c.deviation[1]);
-                if design.with_tube(ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(c.deviation[0], c.deviation[1])).ok()?).is_ok() {
+                if design
+                    .with_tube(
+                        ConvexPolygon::centered_box(
+                            Vec2::zeros(),
+                            Vec2::new(c.deviation[0], c.deviation[1]),
+                        )
+                        .ok()?,
+                    )
+                    .is_ok()
+                {
                     return Some([l, 0.99, delta, dev]);
                 }
             }

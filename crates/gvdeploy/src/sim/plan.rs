@@ -1,10 +1,10 @@
 //! [`FleetPlan`]: what [`Scenario::validate`](super::Scenario::validate) returns and a
 //! [`Simulation`](super::Simulation) runs.
 
+use super::scenario::Guarantee;
 use super::sensor::Sensor;
 use crate::design::TubeDesign;
 use crate::geometry::Vec2;
-use super::scenario::Guarantee;
 use crate::plant::{InnerLoopGains, QuadrotorCertificate};
 use std::sync::Arc;
 

@@ -87,14 +87,18 @@ impl Scenario {
         })
     }
 
-    /// Each agent's level: the rectangle for model (1) and for a certified quadrotor fleet,
-    /// unless one of its faults is declared beyond it.
-    fn guarantees(&self) -> Vec<Guarantee> {
+    /// Each agent's guarantee level once [`validate`](Self::validate) accepts the scenario: the
+    /// rectangle for model (1) and for a certified quadrotor fleet, unless one of the agent's
+    /// faults is declared beyond it.
+    pub fn guarantees(&self) -> Vec<Guarantee> {
         let proved = matches!(self.plant, PlantModel::PointMass)
             || self.controller.guarantee == Guarantee::Rectangle;
         (0..self.agents.len())
             .map(|i| {
-                let beyond = self.faults.iter().any(|f| f.agent == i && f.beyond_rectangle);
+                let beyond = self
+                    .faults
+                    .iter()
+                    .any(|f| f.agent == i && f.beyond_rectangle);
                 if proved && !beyond {
                     Guarantee::Rectangle
                 } else {
@@ -293,7 +297,12 @@ impl Scenario {
         for (agent, a) in self.agents.iter().enumerate() {
             let mut sum = Vec2::zeros();
             let mut last = None;
-            for (fault, f) in self.faults.iter().enumerate().filter(|(_, f)| f.agent == agent) {
+            for (fault, f) in self
+                .faults
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| f.agent == agent)
+            {
                 if f.beyond_rectangle {
                     last = None;
                     break;
@@ -302,7 +311,8 @@ impl Scenario {
                 last = Some(fault);
             }
             let r0 = a.half_extent;
-            let inside = sum.x <= r0.x * (1.0 + 1e-12) + 1e-12 && sum.y <= r0.y * (1.0 + 1e-12) + 1e-12;
+            let inside =
+                sum.x <= r0.x * (1.0 + 1e-12) + 1e-12 && sum.y <= r0.y * (1.0 + 1e-12) + 1e-12;
             if let (Some(fault), false) = (last, inside) {
                 let reason = Invalid::StackedFaultsExceedRectangle {
                     value: [sum.x, sum.y],
