@@ -102,7 +102,7 @@ fn draw(file: &ScenarioFile, seed: u64) -> Scenario {
             continue;
         };
         let r0 = a.half_extent * rng.range(lo, hi);
-        f.kind = match f.kind {
+        f.kind = match f.kind.clone() {
             FaultKind::ConstantBias(_) => {
                 let sign = |rng: &mut SplitMix64| if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
                 FaultKind::ConstantBias(
@@ -111,6 +111,8 @@ fn draw(file: &ScenarioFile, seed: u64) -> Scenario {
             }
             FaultKind::Drift { rate, .. } => FaultKind::Drift { rate, limit: r0 },
             FaultKind::UniformNoise { .. } => FaultKind::UniformNoise { half_extent: r0 },
+            // a recorded trace is replayed as it is; a worst case always spans its rectangle
+            other => other,
         };
     }
     sc

@@ -16,6 +16,7 @@ pub mod summary;
 #[cfg(test)]
 mod tests;
 pub mod text;
+mod trace_csv;
 mod write;
 
 use crate::text::printable;
@@ -149,15 +150,22 @@ impl ScenarioFile {
 pub fn load(path: &Path) -> Result<ScenarioFile> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
-    parse(&text, &path.display().to_string())
+    let base = path.parent().unwrap_or(Path::new(""));
+    parse_in(&text, &path.display().to_string(), Some(base))
 }
 
 /// Parses scenario text; `name` is the file name for the messages. The scenario is not yet
 /// validated: [`ScenarioFile::validate`] does that.
 pub fn parse(text: &str, name: &str) -> Result<ScenarioFile> {
+    parse_in(text, name, None)
+}
+
+/// The same, with the directory that the files it names (a trace's `file`) are relative to;
+/// `None`: the current directory.
+pub fn parse_in(text: &str, name: &str, base: Option<&Path>) -> Result<ScenarioFile> {
     let mut keys = KeyLines::new(name, text);
     let raw: FileToml = toml::from_str(text).map_err(|e| toml_error(e, &keys, text))?;
-    let mut file = convert::build(raw, &mut keys)?;
+    let mut file = convert::build(raw, base, &mut keys)?;
     file.keys = keys;
     Ok(file)
 }

@@ -67,6 +67,8 @@ pub struct FaultToml {
     pub limit: Field<[f64; 2]>,
     pub half_extent: Field<[f64; 2]>,
     pub beyond_rectangle: Field<bool>,
+    pub file: Field<String>,
+    pub errors: Field<Vec<[f64; 3]>>,
 }
 
 /// `[controller]`.

@@ -82,20 +82,25 @@ pub fn to_toml(file: &ScenarioFile) -> anyhow::Result<String> {
         line("[[faults]]".into());
         line(format!("agent = {}", f.agent + 1));
         line(format!("start = {}", num(f.start)));
-        match f.kind {
-            FaultKind::ConstantBias(b) => {
-                line("kind = \"constant_bias\"".into());
-                line(format!("bias = {}", pair(b)));
-            }
+        line(format!("kind = \"{}\"", f.kind.name()));
+        match &f.kind {
+            FaultKind::ConstantBias(b) => line(format!("bias = {}", pair(*b))),
             FaultKind::Drift { rate, limit } => {
-                line("kind = \"drift\"".into());
-                line(format!("rate = {}", pair(rate)));
-                line(format!("limit = {}", pair(limit)));
+                line(format!("rate = {}", pair(*rate)));
+                line(format!("limit = {}", pair(*limit)));
             }
             FaultKind::UniformNoise { half_extent } => {
-                line("kind = \"noise\"".into());
-                line(format!("half_extent = {}", pair(half_extent)));
+                line(format!("half_extent = {}", pair(*half_extent)));
             }
+            // the rows inline: the scenario as run needs no other file
+            FaultKind::Trace(t) => {
+                let rows: Vec<String> = t
+                    .rows()
+                    .map(|(t, r)| format!("[{}, {}, {}]", num(t), num(r.x), num(r.y)))
+                    .collect();
+                line(format!("errors = [{}]", rows.join(", ")));
+            }
+            _ => {}
         }
         if f.beyond_rectangle {
             line("beyond_rectangle = true".into());

@@ -154,6 +154,8 @@ pub fn build(dir: &Path) -> Result<String> {
                 gvdeploy::sim::FaultKind::ConstantBias(_) => "constant bias",
                 gvdeploy::sim::FaultKind::Drift { .. } => "drift",
                 gvdeploy::sim::FaultKind::UniformNoise { .. } => "noise",
+                gvdeploy::sim::FaultKind::Trace(_) => "trace",
+                gvdeploy::sim::FaultKind::WorstCase => "worst case",
             };
             json!({"agent": f.agent + 1, "start": f.start, "kind": kind})
         })

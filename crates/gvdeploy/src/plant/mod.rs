@@ -24,6 +24,7 @@ pub use cascade::{
     analyse_cascade, certify_quadrotor, residual_bounds, CascadeReport, CertificateFailure,
     CertificateInput, Envelope, QuadrotorCertificate, Residuals, MAX_INNER_STEPS, MAX_TILT,
 };
+pub use cascade::{worst_case_errors, worst_case_errors_point_mass};
 pub use point_mass::PointMass;
 pub use quadrotor::{
     zero_order_hold, InnerLoopGains, Inputs, Quadrotor, QuadrotorParams, QuadrotorSample, State,

@@ -14,11 +14,15 @@ use std::sync::Arc;
 
 /// A fault's bias step (a constant bias, or a drift's limit: a drift is slower than a step to
 /// it, so the step bounds it) and noise bound, per axis.
-fn fault_sizes(kind: FaultKind) -> ([f64; 2], [f64; 2]) {
+/// A trace or a worst-case sequence is bounded as noise of its bound (arbitrary at every step).
+fn fault_sizes(kind: &FaultKind, r0: crate::geometry::Vec2) -> ([f64; 2], [f64; 2]) {
     match kind {
         FaultKind::ConstantBias(b) => ([b.x.abs(), b.y.abs()], [0.0; 2]),
         FaultKind::Drift { limit, .. } => ([limit.x, limit.y], [0.0; 2]),
-        FaultKind::UniformNoise { half_extent } => ([0.0; 2], [half_extent.x, half_extent.y]),
+        other => {
+            let b = other.bound(r0);
+            ([0.0; 2], [b.x, b.y])
+        }
     }
 }
 
@@ -33,7 +37,7 @@ fn fault_duty(
 ) -> f64 {
     let mut motors = [0.0f64; 4];
     for f in scenario.faults.iter().filter(|f| f.agent == agent) {
-        let (s, n) = fault_sizes(f.kind);
+        let (s, n) = fault_sizes(&f.kind, scenario.agents[agent].half_extent);
         for (m, duty) in motors.iter_mut().enumerate() {
             *duty += (0..2)
                 .map(|a| step[a][m] * s[a] + noise[a][m] * n[a])

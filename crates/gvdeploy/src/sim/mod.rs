@@ -42,7 +42,7 @@ pub use param::{Allowed, Param, QuadrotorParam};
 pub use plan::FleetPlan;
 pub use rng::SplitMix64;
 pub use scenario::{AgentSpec, ControllerParams, Guarantee, PlantModel, Scenario};
-pub use sensor::{Fault, FaultKind, Sensor};
+pub use sensor::{ErrorTrace, Fault, FaultKind, Sensor, TraceError, WorstCaseErrors};
 pub use validate::{MAX_STEPS, MAX_WORKSPACE_VERTICES};
 
 use crate::agent::{Agent, AgentStep, Broadcast, StepOutcome};

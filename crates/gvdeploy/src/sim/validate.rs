@@ -7,11 +7,14 @@ use super::error::{Invalid, ScenarioError};
 use super::param::{Allowed, Param, QuadrotorParam};
 use super::plan::FleetPlan;
 use super::scenario::{Guarantee, PlantModel, Scenario};
-use super::sensor::{FaultKind, Sensor};
+use super::sensor::{FaultKind, Sensor, WorstCaseErrors};
 use super::start::initial_positions;
 use crate::design::TubeDesign;
 use crate::geometry::{Vec2, MAX_COORDINATE};
-use crate::plant::{InnerLoopGains, QuadrotorParams, MAX_INNER_STEPS};
+use crate::plant::{
+    worst_case_errors, worst_case_errors_point_mass, InnerLoopGains, QuadrotorParams,
+    MAX_INNER_STEPS,
+};
 use crate::voronoi::CellApproximation;
 use nalgebra::Matrix2;
 use std::sync::Arc;
@@ -70,7 +73,7 @@ impl Scenario {
         }
         self.check_room(&designs)?;
         let h_max = self.check_range()?;
-        let sensors = self.sensors();
+        let sensors = self.sensors(&designs, inner_loops.as_ref());
         let initial = initial_positions(self, &designs, &sensors, h_max)?;
         Ok(FleetPlan {
             designs,
@@ -269,19 +272,21 @@ impl Scenario {
                 };
                 Err(ScenarioError::invalid(param, reason))
             };
-            match f.kind {
+            match &f.kind {
                 FaultKind::ConstantBias(b) => {
                     let param = Param::FaultBias { fault };
-                    vector(param, b, Allowed::FiniteEntries)?;
-                    within(param, b)?;
+                    vector(param, *b, Allowed::FiniteEntries)?;
+                    within(param, *b)?;
                 }
-                FaultKind::Drift { rate, limit } => {
+                FaultKind::Trace(trace) => within(Param::FaultKind { fault }, trace.bound())?,
+                FaultKind::WorstCase => {}
+                &FaultKind::Drift { rate, limit } => {
                     vector(Param::FaultRate { fault }, rate, Allowed::FiniteEntries)?;
                     let param = Param::FaultLimit { fault };
                     vector(param, limit, Allowed::NonNegativeEntries)?;
                     within(param, limit)?;
                 }
-                FaultKind::UniformNoise { half_extent } => {
+                &FaultKind::UniformNoise { half_extent } => {
                     let param = Param::FaultNoise { fault };
                     vector(param, half_extent, Allowed::NonNegativeEntries)?;
                     within(param, half_extent)?;
@@ -307,7 +312,7 @@ impl Scenario {
                     last = None;
                     break;
                 }
-                sum += f.kind.bound();
+                sum += f.kind.bound(a.half_extent);
                 last = Some(fault);
             }
             let r0 = a.half_extent;
@@ -368,17 +373,34 @@ impl Scenario {
         Ok(())
     }
 
-    /// The agents' sensors, with their faults and noise seeds.
-    fn sensors(&self) -> Vec<Sensor> {
+    /// The agents' sensors, with their faults and noise seeds, and each agent's worst-case
+    /// errors where one of its faults asks for them (computed for its own loop and rectangle).
+    fn sensors(
+        &self,
+        designs: &[Arc<TubeDesign>],
+        inner_loops: Option<&InnerLoopGains>,
+    ) -> Vec<Sensor> {
         (0..self.agents.len())
             .map(|i| {
-                let faults = self
+                let faults: Vec<_> = self
                     .faults
                     .iter()
                     .filter(|f| f.agent == i)
-                    .copied()
+                    .cloned()
                     .collect();
-                Sensor::new(faults, self.seed ^ (0xA5A5_0000 + i as u64))
+                let wants = faults.iter().any(|f| f.kind == FaultKind::WorstCase);
+                let sensor = Sensor::new(faults, self.seed ^ (0xA5A5_0000 + i as u64));
+                if !wants {
+                    return sensor;
+                }
+                let d = &designs[i];
+                let (ts, k, l) = (d.params.ts, &d.k, &d.params.l);
+                let a = [d.params.half_extent.x, d.params.half_extent.y];
+                let blocks = match (&self.plant, inner_loops) {
+                    (PlantModel::Quadrotor(q), Some(g)) => worst_case_errors(q, g, ts, k, l, a),
+                    _ => worst_case_errors_point_mass(ts, k, l, a),
+                };
+                sensor.with_worst_case(Arc::new(WorstCaseErrors { ts, blocks }))
             })
             .collect()
     }

@@ -35,7 +35,8 @@ use nalgebra::{DMatrix, Matrix2, SMatrix, SVector};
 mod planar;
 mod residual;
 
-use planar::{PlanarGains, PlanarLoop};
+use planar::PlanarGains;
+pub(super) use planar::PlanarLoop;
 pub use residual::{residual_bounds, Envelope, Residuals};
 
 /// What a certificate is asked for: the loop's data and the assumption set.

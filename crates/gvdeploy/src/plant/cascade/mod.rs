@@ -40,11 +40,13 @@ use responses::{lag_gains, settle_periods, trace, Chain, LagGains, Traced};
 
 mod certify;
 mod responses;
+mod worst_case;
 
 pub use certify::{
     certify_quadrotor, residual_bounds, CertificateFailure, CertificateInput, Envelope,
     QuadrotorCertificate, Residuals,
 };
+pub use worst_case::{worst_case_errors, worst_case_errors_point_mass};
 
 /// The most inner steps per position period the analysis takes: `Ts` up to 2 s at the paper's
 /// 1 ms inner loops.

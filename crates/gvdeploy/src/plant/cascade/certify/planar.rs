@@ -34,7 +34,7 @@ const EST: usize = 8;
 const NOMINAL: usize = 10;
 const REF: usize = 12;
 
-pub(super) struct PlanarLoop {
+pub(in crate::plant::cascade) struct PlanarLoop {
     step: Square,
     start: Square,
     b_r: SMatrix<f64, N, 2>,
@@ -107,7 +107,7 @@ fn axis(a3: &DMatrix<f64>, b3: &DMatrix<f64>, gain: &SMatrix<f64, 4, 3>, h: f64)
 }
 
 impl PlanarLoop {
-    pub(super) fn new(
+    pub(in crate::plant::cascade) fn new(
         p: &QuadrotorParams,
         gains: &InnerLoopGains,
         ts: f64,
@@ -177,19 +177,45 @@ impl PlanarLoop {
         }
     }
 
-    pub(super) fn steps(&self) -> usize {
+    pub(in crate::plant::cascade) fn steps(&self) -> usize {
         self.steps
     }
 
     /// The period map `J M^N`, less the nominal input's states (an integrator of `Δ`, which
     /// nothing else feeds back into): the radius of the loop.
-    pub(super) fn spectral_radius(&self) -> f64 {
+    pub(in crate::plant::cascade) fn spectral_radius(&self) -> f64 {
         let phi = self.start * self.step.pow(self.steps as u32);
         let keep: Vec<usize> = (0..N)
             .filter(|&i| i != NOMINAL && i != NOMINAL + 1)
             .collect();
         let m = DMatrix::from_fn(keep.len(), keep.len(), |i, j| phi[(keep[i], keep[j])]);
         crate::riccati::spectral_radius(&m)
+    }
+
+    /// The response of `e_axis` to a unit `r_axis` at period 0, per inner step of a period
+    /// (`[phase][period]`), over `periods` periods.
+    pub(in crate::plant::cascade) fn error_response(
+        &self,
+        axis: usize,
+        periods: usize,
+    ) -> Vec<Vec<f64>> {
+        let n = self.steps;
+        let mut rows = Vec::with_capacity(n);
+        let mut power = Square::identity();
+        for _ in 0..n {
+            rows.push(self.out.row(E + axis) * power);
+            power = self.step * power;
+        }
+        let period = self.start * power;
+        let mut x: Vector = self.b_r.column(axis).into_owned();
+        let mut h = vec![Vec::with_capacity(periods); n];
+        for _ in 0..periods {
+            for (j, row) in rows.iter().enumerate() {
+                h[j].push((row * x)[0]);
+            }
+            x = period * x;
+        }
+        h
     }
 
     /// Follows the impulse responses for `periods` periods and sums them up.
