@@ -198,6 +198,7 @@ vertices = [[-4.509, 3.5398], [0.8111, 5.6748], [5.3201, 2.135], [4.509, -3.5398
 count = 3
 half_extent = [0.0, 0.1594]
 [controller]
+guarantee = "declared"
 Ts = 0.25
 v_max = [2.136, 2.87]
 gain_rho = 0.597701
@@ -229,6 +230,7 @@ vertices = [[-20.0, -20.0], [20.0, -20.0], [20.0, 20.0], [-20.0, 20.0]]
 [fleet]
 count = 6
 [controller]
+guarantee = "declared"
 v_max = [10.0, 10.0]
 objective_rate = 10.0
 gain_rho = 0.6
@@ -277,7 +279,7 @@ fn a_fast_quadrotor_fleet_is_refused_for_its_lag_with_a_rate_that_passes() {
     let err = common::stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
-        err.contains(":9: controller.objective_rate: agent 1: the quadrotor can lag"),
+        err.contains(":10: controller.objective_rate: agent 1: the quadrotor can lag"),
         "{err}"
     );
     let rate: f64 = err

@@ -61,7 +61,7 @@ fn mutation(rng: &mut SplitMix64) -> (Edit, bool, Param) {
                 kind: FaultKind::ConstantBias(b),
             };
             (
-                Box::new(move |s| s.faults = vec![f]),
+                Box::new(move |s| s.faults = vec![f.clone()]),
                 (0.3 * x).abs() <= 0.2,
                 Param::FaultBias { fault: 0 },
             )

@@ -161,7 +161,7 @@ fn cases() -> Vec<(usize, Scenario, Check)> {
                 s.faults = vec![Fault {
                     beyond_rectangle: false,
                     agent: 8,
-                    ..fault(noise)
+                    ..fault(noise.clone())
                 }]
             }),
             |e| {
@@ -177,7 +177,7 @@ fn cases() -> Vec<(usize, Scenario, Check)> {
                 s.faults = vec![Fault {
                     beyond_rectangle: false,
                     start: -1.0,
-                    ..fault(noise)
+                    ..fault(noise.clone())
                 }]
             }),
             |e| out_of_range(e, Param::FaultStart { fault: 0 }),

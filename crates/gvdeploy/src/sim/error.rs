@@ -223,7 +223,7 @@ pub enum ScenarioError {
     },
     /// The fleet cannot fit: the agents' cells are disjoint, each must hold its tube
     /// `S̃ ⊕ S` around its nominal position, and their areas add up to more than the workspace's.
-    #[error("{agents} agents cannot fit: their tubes S̃ ⊕ S cover {needed:.1} m², the workspace has {area:.1} m²; use fewer agents, smaller rectangles or a larger workspace")]
+    #[error("{agents} agents cannot fit: their tubes cover {needed:.1} m², the workspace has {area:.1} m²; use fewer agents, smaller rectangles or a larger workspace")]
     FleetDoesNotFit {
         /// The agents.
         agents: usize,

@@ -50,6 +50,8 @@ impl Scenario {
             PlantModel::PointMass => None,
         };
         let mut designs = self.design_fleet()?;
+        let h_max = self.check_range()?;
+        self.check_room(&designs, true)?;
         let mut input_change = self.controller.agent.mpc.input_change;
         let mut certificates = vec![None; self.agents.len()];
         match (&self.plant, &inner_loops, self.controller.guarantee) {
@@ -71,8 +73,7 @@ impl Scenario {
             }
             _ => {}
         }
-        self.check_room(&designs)?;
-        let h_max = self.check_range()?;
+        self.check_room(&designs, false)?;
         let sensors = self.sensors(&designs, inner_loops.as_ref());
         let initial = initial_positions(self, &designs, &sensors, h_max)?;
         Ok(FleetPlan {
@@ -358,9 +359,18 @@ impl Scenario {
     }
 
     /// A necessary condition for a feasible start, checked before the search for one: the cells
-    /// are pairwise disjoint and each holds `{x̄} ⊕ S̃ ⊕ S`, so those areas must fit in `W`.
-    fn check_room(&self, designs: &[Arc<TubeDesign>]) -> Result<(), ScenarioError> {
-        let needed: f64 = designs.iter().map(|d| d.tube.area()).sum();
+    /// are pairwise disjoint and each holds `{x̄} ⊕ tube`, so those areas must fit in `W`. Before
+    /// a quadrotor's certificate, its tube is at least its rectangle (the first estimate's error
+    /// alone spans it), which is what is counted then.
+    fn check_room(&self, designs: &[Arc<TubeDesign>], before: bool) -> Result<(), ScenarioError> {
+        let uncertified = before
+            && matches!(self.plant, PlantModel::Quadrotor(_))
+            && self.controller.guarantee == Guarantee::Rectangle;
+        let area = |d: &Arc<TubeDesign>| match uncertified {
+            true => 4.0 * d.params.half_extent.x * d.params.half_extent.y,
+            false => d.tube.area(),
+        };
+        let needed: f64 = designs.iter().map(area).sum();
         let area = self.workspace.area();
         if needed > area {
             let agents = designs.len();
