@@ -44,6 +44,11 @@ pub struct MpcConfig {
     /// of the velocity reference keeps the motors in range (see
     /// [`CascadeReport::input_change_limit`](crate::plant::CascadeReport::input_change_limit)).
     pub input_change: Option<f64>,
+    /// With an input change limit: limit every change along the plan, not only the first, and
+    /// end the plan at rest (`|v̄(k+Np−1)| <= δ`), so that a plan found is one the nominal can
+    /// fly and the previous plan's tail (then zero) stays admissible: the nominal never outruns
+    /// its ability to brake inside its cell. Validation sets it for the rectangle guarantee.
+    pub braking: bool,
 }
 
 impl MpcConfig {
@@ -59,6 +64,7 @@ impl MpcConfig {
             solver: QpSolverKind::ActiveSet,
             qp_settings: QpSettings::default(),
             input_change: None,
+            braking: false,
         }
     }
 }
@@ -99,6 +105,7 @@ pub struct TubeMpc {
     solver: QpSolverKind,
     input_set: Vec<HalfPlane>,
     input_change: Option<f64>,
+    braking: bool,
     qp: QpBuffers,
     active_set: GoldfarbIdnani,
     z: Vec<f64>,
@@ -163,6 +170,7 @@ impl TubeMpc {
             solver: config.solver,
             input_set: design.u_tightened.halfplanes().collect(),
             input_change: config.input_change,
+            braking: config.braking,
             qp: QpBuffers {
                 h,
                 f: vec![0.0; n],
@@ -261,7 +269,11 @@ impl TubeMpc {
             }
         }
         if let Some(delta) = self.input_change {
-            push_change_rows(&mut rows.g, &mut rows.b, np, v_prev, delta);
+            let changes = if self.braking { np } else { 1 };
+            push_change_rows(&mut rows.g, &mut rows.b, np, changes, v_prev, delta);
+            if self.braking {
+                push_rest_rows(&mut rows.g, &mut rows.b, np, delta);
+            }
         }
         true
     }
@@ -343,16 +355,44 @@ fn push_state_row(
     b.push(rhs);
 }
 
-/// `±(v̄_0 − v_prev)_axis ≤ δ`: 4 rows. Only the input applied is limited: the later ones are
-/// re-planned each period from the input applied (and the plan-tail fallback checks its own).
-fn push_change_rows(g: &mut Vec<f64>, b: &mut Vec<f64>, np: usize, v_prev: Vec2, delta: f64) {
+/// `±(v̄_l − v̄_{l−1})_axis ≤ δ` for the first `changes` inputs, `v̄_{−1} = v_prev`: 4 rows
+/// each. With one, only the input applied is limited (the later ones are re-planned each period
+/// from the input applied, and the plan-tail fallback checks its own).
+fn push_change_rows(
+    g: &mut Vec<f64>,
+    b: &mut Vec<f64>,
+    np: usize,
+    changes: usize,
+    v_prev: Vec2,
+    delta: f64,
+) {
+    let n = 2 * np;
+    for l in 0..changes.min(np) {
+        for axis in 0..2 {
+            for sign in [1.0, -1.0] {
+                let start = g.len();
+                g.resize(start + n, 0.0);
+                g[start + 2 * l + axis] = sign;
+                if l == 0 {
+                    b.push(delta + sign * v_prev[axis]);
+                } else {
+                    g[start + 2 * (l - 1) + axis] = -sign;
+                    b.push(delta);
+                }
+            }
+        }
+    }
+}
+
+/// `±(v̄_{Np−1})_axis ≤ δ`: the plan ends where one more change stops the nominal.
+fn push_rest_rows(g: &mut Vec<f64>, b: &mut Vec<f64>, np: usize, delta: f64) {
     let n = 2 * np;
     for axis in 0..2 {
         for sign in [1.0, -1.0] {
             let start = g.len();
             g.resize(start + n, 0.0);
-            g[start + axis] = sign;
-            b.push(delta + sign * v_prev[axis]);
+            g[start + 2 * (np - 1) + axis] = sign;
+            b.push(delta);
         }
     }
 }

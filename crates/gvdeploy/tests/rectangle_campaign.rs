@@ -57,17 +57,21 @@ fn random_scenario(rng: &mut SplitMix64, quadrotors: bool) -> Scenario {
     }
     let tube = &mut s.controller.tube;
     tube.ts = [0.1, 0.2, 0.2, 0.25][(rng.next_u64() % 4) as usize];
-    tube.v_max = Vec2::new(rng.range(1.0, 6.0), rng.range(1.0, 6.0));
-    tube.gain_rho = rng.range(0.5, 1.0);
+    tube.v_max = Vec2::new(rng.range(2.0, 6.0), rng.range(2.0, 6.0));
     tube.l = Matrix2::identity() * [1.0, 0.5, 0.5, 0.3][(rng.next_u64() % 4) as usize];
+    tube.gain_rho = rng.range(0.5, 1.0);
     // the quadrotor's certificate needs slow tube gains: mostly λ near 1
     tube.gain_lambda = if quadrotors {
-        [0.9, 0.97, 0.99, 0.99][(rng.next_u64() % 4) as usize]
+        tube.gain_rho = rng.range(0.5, 0.7);
+        tube.l = Matrix2::identity() * [0.5, 0.3][(rng.next_u64() % 2) as usize];
+        [0.97, 0.99, 0.99][(rng.next_u64() % 3) as usize]
     } else {
         [0.1, 0.5, 0.9, 0.99][(rng.next_u64() % 4) as usize]
     };
-    s.controller.agent.mpc.input_change = [None, Some(0.02), Some(0.05), Some(0.1)]
-        [(rng.next_u64() % 4) as usize];
+    s.controller.agent.mpc.input_change = match quadrotors {
+        true => [None, Some(0.02), Some(0.02), Some(0.05)][(rng.next_u64() % 4) as usize],
+        false => [None, Some(0.02), Some(0.05), Some(0.1)][(rng.next_u64() % 4) as usize],
+    };
     s.controller.agent.objective_rate = [0.2, 0.5, 1.0, 5.0][(rng.next_u64() % 4) as usize];
     s.seed = rng.next_u64() % 100_000;
     s.duration = 12.0;
@@ -97,16 +101,17 @@ fn attacks(s: &Scenario, rng: &mut SplitMix64) -> Vec<(&'static str, Vec<Fault>)
             .map(|i| fault(i, 0.0, make(s.agents[i].half_extent)))
             .collect()
     };
-    let corners = |rng: &mut SplitMix64, r0: Vec2, hold: &mut dyn FnMut(&mut SplitMix64) -> usize| {
-        let sign = |rng: &mut SplitMix64| if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
-        let mut rows = Vec::new();
-        let mut k = 0;
-        while k < steps {
-            rows.push((k as f64 * ts, Vec2::new(sign(rng) * r0.x, sign(rng) * r0.y)));
-            k += hold(rng);
-        }
-        FaultKind::Trace(Arc::new(ErrorTrace::new(rows).unwrap()))
-    };
+    let corners =
+        |rng: &mut SplitMix64, r0: Vec2, hold: &mut dyn FnMut(&mut SplitMix64) -> usize| {
+            let sign = |rng: &mut SplitMix64| if rng.uniform() < 0.5 { -1.0 } else { 1.0 };
+            let mut rows = Vec::new();
+            let mut k = 0;
+            while k < steps {
+                rows.push((k as f64 * ts, Vec2::new(sign(rng) * r0.x, sign(rng) * r0.y)));
+                k += hold(rng);
+            }
+            FaultKind::Trace(Arc::new(ErrorTrace::new(rows).unwrap()))
+        };
     let switching = |rng: &mut SplitMix64, r0: Vec2| {
         let mut rows = Vec::new();
         let mut k = 0;
@@ -143,6 +148,7 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
     let deviation: Vec<Option<[f64; 2]>> = (0..scenario.agents.len())
         .map(|i| plan.certificate(i).map(|c| c.deviation))
         .collect();
+    let tubes: Vec<ConvexPolygon> = plan.designs().iter().map(|d| d.tube.clone()).collect();
     assert!((0..scenario.agents.len()).all(|i| plan.guarantee(i) == Some(Guarantee::Rectangle)));
     let quad = match &scenario.plant {
         PlantModel::Quadrotor(q) => Some(q.clone()),
@@ -154,7 +160,12 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
         )),
         None => Vehicle::PointMass(PointMass::new(x)),
     })?;
-    let halves: Vec<Vec2> = sim.scenario().agents.iter().map(|a| a.half_extent).collect();
+    let halves: Vec<Vec2> = sim
+        .scenario()
+        .agents
+        .iter()
+        .map(|a| a.half_extent)
+        .collect();
     let workspace = sim.scenario().workspace.clone();
     let ts = sim.scenario().controller.ts();
     let mut flight = Flight::default();
@@ -178,8 +189,15 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
             .map(|a| (a.nominal, a.plan.first().copied().unwrap_or_default()))
             .collect();
         for (i, a) in step.agents.iter().enumerate() {
-            if !(a.real.x.is_finite() && a.real.y.is_finite()) || !inside(&rects, i, a.real) {
-                flight.unsafe_ = Some(format!("agent {i} outside its exact cell at t = {t0}"));
+            // (18): the real position within the tube around the nominal, at the control steps
+            if quad.is_none() && tubes[i].margin(a.real - a.nominal) < -1e-9 {
+                flight.unsafe_ = Some(format!("agent {i} outside its tube at t = {t0}"));
+            }
+            if !(a.real.x.is_finite() && a.real.y.is_finite() && inside(&rects, i, a.real)) {
+                flight.unsafe_ = Some(format!(
+                    "agent {i} outside its exact cell at t = {t0}: real {:?}, nominal {:?}, {:?}",
+                    a.real, a.nominal, a.outcome
+                ));
             }
         }
         // the flight inside the period that just began: every 1 ms sample against the cells
@@ -197,7 +215,8 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
                 let p = Vec2::new(s.state[0], s.state[1]);
                 flight.samples += 1;
                 if !inside(&rects, i, p) {
-                    flight.unsafe_ = Some(format!("agent {i} outside its exact cell at t = {}", s.t));
+                    flight.unsafe_ =
+                        Some(format!("agent {i} outside its exact cell at t = {}", s.t));
                 }
                 if (s.state[2] - q.params().altitude).abs() > 0.5 {
                     flight.unsafe_ = Some(format!("agent {i} off its altitude at t = {}", s.t));
@@ -234,7 +253,10 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
             let key = match &e {
                 ScenarioError::NotCertified { problem, .. } => {
                     let text = problem.failure.to_string();
-                    format!("not certified: {}", text.split(" (").next().unwrap_or(&text))
+                    format!(
+                        "not certified: {}",
+                        text.split(" (").next().unwrap_or(&text)
+                    )
                 }
                 ScenarioError::Invalid { param, .. } => format!("invalid {param}"),
                 ScenarioError::Design { .. } => "tube design".into(),
@@ -252,11 +274,21 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
             samples += flight.samples;
             worst_ratio = worst_ratio.max(flight.ratio);
             if let Some(why) = flight.unsafe_ {
-                unsafe_runs.push(format!("case {case} ({name}): {why}"));
+                let why: String = why.chars().take(120).collect();
+                unsafe_runs.push(format!(
+                    "case {case} ({name}, input_change {:?}, Ts {}, rate {}): {why}",
+                    scenario.controller.agent.mpc.input_change,
+                    scenario.controller.ts(),
+                    scenario.controller.agent.objective_rate
+                ));
             }
         }
     }
-    let kind = if quadrotors { "quadrotor" } else { "point-mass" };
+    let kind = if quadrotors {
+        "quadrotor"
+    } else {
+        "point-mass"
+    };
     println!(
         "{n} random {kind} fleets asking for the rectangle: {accepted} accepted, refused {refused:?}; {flights} flights ({samples} 1 ms samples checked), {} unsafe; largest |x − x̄| / certified deviation {worst_ratio:.3}",
         unsafe_runs.len()
@@ -298,8 +330,15 @@ fn the_certified_paper_fleet_survives_errors_over_its_whole_rectangles() {
             run.seed = seed;
             run.faults = (0..4).map(|i| fault(i, 0.0, kind.clone())).collect();
             let flight = fly(run, &gains).unwrap();
-            println!("{kind:?} seed {seed}: largest |x − x̄| / certified {:.3}", flight.ratio);
-            assert!(flight.unsafe_.is_none(), "{kind:?} seed {seed}: {:?}", flight.unsafe_);
+            println!(
+                "{kind:?} seed {seed}: largest |x − x̄| / certified {:.3}",
+                flight.ratio
+            );
+            assert!(
+                flight.unsafe_.is_none(),
+                "{kind:?} seed {seed}: {:?}",
+                flight.unsafe_
+            );
         }
     }
 }

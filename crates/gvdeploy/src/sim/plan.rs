@@ -21,6 +21,8 @@ pub struct FleetPlan {
     pub(super) input_change: Option<f64>,
     pub(super) beyond_guarantees: Vec<usize>,
     pub(super) guarantees: Vec<Guarantee>,
+    /// Whether the MPC plans whole braking sequences ([`MpcConfig::braking`](crate::mpc::MpcConfig::braking)).
+    pub(super) braking: bool,
     pub(super) certificates: Vec<Option<Arc<QuadrotorCertificate>>>,
 }
 
@@ -71,6 +73,7 @@ impl FleetPlan {
         };
         let mut config = scenario.controller.agent.clone();
         config.mpc.input_change = self.input_change;
+        config.mpc.braking = self.braking;
         // the estimate and nominal start at the first measurement
         let y0 = sensor.measure(x0, 0.0);
         let workspace = scenario.workspace.clone();

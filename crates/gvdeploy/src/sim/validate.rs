@@ -87,6 +87,7 @@ impl Scenario {
                 .filter_map(|(i, f)| f.beyond_rectangle.then_some(i))
                 .collect(),
             guarantees: self.guarantees(),
+            braking: self.controller.guarantee == Guarantee::Rectangle && input_change.is_some(),
             certificates,
         })
     }
