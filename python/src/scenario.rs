@@ -234,7 +234,9 @@ impl Scenario {
         self.set("agents", a, false)
     }
     /// The sensor faults: `[{"agent": 1-based, "start": s, "kind": "constant_bias" | "drift" |
-    /// "noise", "bias" | "rate" + "limit" | "half_extent": [x, y]}, ...]`.
+    /// "noise", "bias" | "rate" + "limit" | "half_extent": [x, y]}, ...]`; `"kind": "trace"`
+    /// with `"file"` (a CSV of `t, r_x, r_y`, relative to the current directory) or `"errors"`
+    /// (`[[t, r_x, r_y], ...]`); `"kind": "worst_case"` (the agent's own worst-case sequence).
     #[getter]
     fn faults(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         self.get(py, "faults")

@@ -333,3 +333,37 @@ def test_help_is_readable():
     doc = gvdeploy.cells.__doc__
     assert "(N, 2)" in doc and "comm_range" in doc
     assert "(T, N, 2)" in gvdeploy.simulate.__doc__ and "Ctrl-C" in gvdeploy.simulate.__doc__
+
+
+def test_trace_and_worst_case_faults_from_python(tmp_path):
+    """A sensor's log replayed (`kind = "trace"`, a CSV file) and the agent's own worst case
+    (`kind = "worst_case"`): measured − real is the trace's value, held, and the worst case
+    stays inside the rectangle with its sign switching; the run is safe and reported as
+    `rectangle` for every agent (model (1))."""
+    csv = tmp_path / "errors.csv"
+    csv.write_text("t,r_x,r_y\n0.0,0.1,-0.1\n1.0,-0.2,0.15\n")
+    sc = gvdeploy.Scenario.paper()
+    sc.plant = {"kind": "integrator"}
+    sc.duration = 4.0
+    sc.faults = [
+        {"agent": 2, "start": 0.0, "kind": "trace", "file": str(csv)},
+        {"agent": 3, "start": 0.0, "kind": "worst_case"},
+    ]
+    r = gvdeploy.simulate(sc)
+    err = r.measured - r.real
+    t = np.asarray(r.t)
+    early, late = t < 1.0 - 1e-9, t >= 1.0 - 1e-9
+    assert np.allclose(err[early, 1], [0.1, -0.1], atol=1e-12)
+    assert np.allclose(err[late, 1], [-0.2, 0.15], atol=1e-12)
+    worst = err[:, 2]
+    assert np.all(np.abs(worst) <= 0.2 + 1e-12)
+    assert np.allclose(np.abs(worst), 0.2, atol=1e-12)
+    assert len(np.unique(np.sign(worst[:, 0]))) == 2
+    assert r.summary["safe"]
+    assert [a["guarantee"] for a in r.summary["final"]] == ["rectangle"] * 4
+    # beyond the rectangle, refused with the key
+    csv.write_text("t,r_x,r_y\n0.0,0.5,0.0\n")
+    sc.faults = [{"agent": 2, "start": 0.0, "kind": "trace", "file": str(csv)}]
+    with pytest.raises(gvdeploy.InvalidScenario) as e:
+        gvdeploy.simulate(sc)
+    assert e.value.key == "faults[1].kind"

@@ -34,6 +34,9 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
             };
             keys.err(key, format!("agent {}: {problem}", agent + 1))
         }
+        ScenarioError::NotCertified { agent, problem } => {
+            keys.err("controller.guarantee", format!("agent {}: {problem}", agent + 1))
+        }
         ScenarioError::Agent { agent, source } => {
             anyhow::anyhow!("{name}: agent {}: {source}", agent + 1)
         }
@@ -60,6 +63,18 @@ fn invalid(reason: &Invalid) -> String {
             value[0],
             value[1],
             agent + 1,
+            bound[0],
+            bound[1]
+        ),
+        Invalid::StackedFaultsExceedRectangle {
+            value,
+            agent,
+            bound,
+        } => format!(
+            "agent {}'s faults add up to ±[{}, {}], beyond its rectangle R0 = ±[{}, {}]; allowed: concurrent faults whose sum lies in R0 (or beyond_rectangle = true on one of them)",
+            agent + 1,
+            value[0],
+            value[1],
             bound[0],
             bound[1]
         ),

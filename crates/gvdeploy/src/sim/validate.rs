@@ -302,31 +302,28 @@ impl Scenario {
     /// start all are concurrent), unless one of them is declared beyond it.
     fn check_stacked_faults(&self) -> Result<(), ScenarioError> {
         for (agent, a) in self.agents.iter().enumerate() {
-            let mut sum = Vec2::zeros();
-            let mut last = None;
-            for (fault, f) in self
-                .faults
-                .iter()
-                .enumerate()
-                .filter(|(_, f)| f.agent == agent)
-            {
-                if f.beyond_rectangle {
-                    last = None;
-                    break;
-                }
-                sum += f.kind.bound(a.half_extent);
-                last = Some(fault);
+            let mine = || {
+                self.faults
+                    .iter()
+                    .enumerate()
+                    .filter(move |(_, f)| f.agent == agent)
+            };
+            if mine().any(|(_, f)| f.beyond_rectangle) {
+                continue;
             }
             let r0 = a.half_extent;
-            let inside =
-                sum.x <= r0.x * (1.0 + 1e-12) + 1e-12 && sum.y <= r0.y * (1.0 + 1e-12) + 1e-12;
-            if let (Some(fault), false) = (last, inside) {
-                let reason = Invalid::StackedFaultsExceedRectangle {
-                    value: [sum.x, sum.y],
-                    agent,
-                    bound: [r0.x, r0.y],
-                };
-                return Err(ScenarioError::invalid(Param::FaultKind { fault }, reason));
+            let mut sum = Vec2::zeros();
+            for (fault, f) in mine() {
+                sum += f.kind.bound(r0);
+                let within = |s: f64, r: f64| s <= r * (1.0 + 1e-12) + 1e-12;
+                if !(within(sum.x, r0.x) && within(sum.y, r0.y)) {
+                    let reason = Invalid::StackedFaultsExceedRectangle {
+                        value: [sum.x, sum.y],
+                        agent,
+                        bound: [r0.x, r0.y],
+                    };
+                    return Err(ScenarioError::invalid(Param::FaultKind { fault }, reason));
+                }
             }
         }
         Ok(())
