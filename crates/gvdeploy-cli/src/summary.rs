@@ -56,6 +56,15 @@ pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     if let Some(a) = s.max_altitude_error {
         t += &format!("largest altitude error {a:.4} m\n");
     }
+    let declared: Vec<String> = (s.final_agents.iter())
+        .filter(|f| f.guarantee != "rectangle")
+        .map(|f| f.id.to_string())
+        .collect();
+    t += &match declared.len() {
+        0 => "guarantee: rectangle for every agent (proved for every error sequence in its R0, for the plant flown)\n".to_string(),
+        n if n == s.final_agents.len() => "guarantee: declared (only the declared faults were checked, not every error in R0)\n".to_string(),
+        _ => format!("guarantee: rectangle, but declared for agents {}\n", declared.join(", ")),
+    };
     t += "\nagent   real x   real y   |x − x̄| [m]   |x̄ − cheb| [m]   off model (1) [m]\n";
     for f in &s.final_agents {
         let cheb = f

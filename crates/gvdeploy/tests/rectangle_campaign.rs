@@ -5,7 +5,7 @@
 //! and judged by checks that do not reuse the monitor: the exact inequality (6) with (9)–(10)
 //! on the logged nominals, for a quadrotor at every 1 ms sample of its flight, and the
 //! certificate's own bound `|x − x̄| <= deviation` against the nominal interpolated inside the
-//! period. `GVDEPLOY_CAMPAIGN=N` sets the number of fleets per plant (default 100, what CI runs).
+//! period. `GVDEPLOY_CAMPAIGN=N` sets the number of fleets per plant (default 200, what CI runs).
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor, QuadrotorParams};
@@ -299,12 +299,12 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
 
 #[test]
 fn no_accepted_rectangle_quadrotor_fleet_breaks_under_any_attack() {
-    campaign(cases(100), 1919, true);
+    campaign(cases(200), 1919, true);
 }
 
 #[test]
 fn no_accepted_rectangle_point_mass_fleet_breaks_under_any_attack() {
-    campaign(cases(100), 2020, false);
+    campaign(cases(200), 2020, false);
 }
 
 /// The paper's four quadrotors as certified (`examples/paper-certified.toml`'s tuning), flown
