@@ -13,8 +13,7 @@ use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::qp::QpSolverKind;
 use gvdeploy::sim::{
-    AgentSpec, ErrorTrace, Fault, FaultKind, Guarantee, PlantModel, Scenario,
-    MAX_WORKSPACE_VERTICES,
+    AgentSpec, Fault, FaultKind, Guarantee, PlantModel, Scenario, MAX_WORKSPACE_VERTICES,
 };
 use gvdeploy::voronoi::CellApproximation;
 use nalgebra::Matrix2;
@@ -240,47 +239,6 @@ fn fleet(
     Ok(())
 }
 
-/// A trace's rows: `file` (CSV `t, r_x, r_y` with a header line, relative to the scenario's
-/// directory) or `errors` (`[[t, r_x, r_y], …]`, as `scenario.toml` writes it).
-fn trace(
-    key: &str,
-    file: Option<Spanned<String>>,
-    errors: Option<Spanned<Vec<[f64; 3]>>>,
-    base: Option<&Path>,
-    keys: &mut KeyLines,
-) -> Result<ErrorTrace> {
-    let (rows, origin) = match (file, errors) {
-        (Some(f), None) => {
-            let fkey = format!("{key}.file");
-            let name = keys.take(&fkey, f);
-            let path = base.map_or_else(|| PathBuf::from(&name), |b| b.join(&name));
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| keys.err(&fkey, format!("cannot read {}: {e}", path.display())))?;
-            let rows = crate::trace_csv::parse(&text)
-                .map_err(|e| keys.err(&fkey, format!("{}:{e}", path.display())))?;
-            (rows, fkey)
-        }
-        (None, Some(e)) => {
-            let ekey = format!("{key}.errors");
-            let rows = keys.take(&ekey, e);
-            let rows = rows.iter().map(|r| (r[0], Vec2::new(r[1], r[2]))).collect();
-            (rows, ekey)
-        }
-        _ => {
-            let msg = "kind \"trace\" needs `file` (a CSV of t, r_x, r_y) or `errors` ([[t, r_x, r_y], …]), one of them";
-            return Err(keys.err(key, msg.to_string()));
-        }
-    };
-    ErrorTrace::new(rows).map_err(|e| {
-        let what = match origin.ends_with(".file") {
-            // the CSV's first data row is its line 2
-            true => format!("line {}: {}", e.row + 2, e.what),
-            false => format!("row {}: {}", e.row + 1, e.what),
-        };
-        keys.err(&origin, what)
-    })
-}
-
 fn fault(
     k: usize,
     f: Spanned<FaultToml>,
@@ -320,7 +278,10 @@ fn fault(
         "noise" => FaultKind::UniformNoise {
             half_extent: noise.unwrap_or(r0),
         },
-        "trace" => FaultKind::Trace(Arc::new(trace(&key, ft.file, ft.errors, base, keys)?)),
+        "trace" => {
+            let rows = crate::trace_csv::from_toml(&key, ft.file, ft.errors, base, keys)?;
+            FaultKind::Trace(Arc::new(rows))
+        }
         "worst_case" => FaultKind::WorstCase,
         other => {
             let other = crate::text::printable(other);

@@ -1,7 +1,53 @@
-//! A trace fault's CSV: a header line, then `t, r_x, r_y` per line (s, m, m). Three numbers a
-//! line need no CSV library; blank lines are skipped.
+//! A trace fault's rows, from its CSV (a header line, then `t, r_x, r_y` per line in s, m, m:
+//! three numbers a line need no CSV library; blank lines are skipped) or inline.
 
+use super::keys::KeyLines;
+use anyhow::Result;
 use gvdeploy::geometry::Vec2;
+use gvdeploy::sim::ErrorTrace;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// A trace's rows: `file` (CSV `t, r_x, r_y` with a header line, relative to the scenario's
+/// directory) or `errors` (`[[t, r_x, r_y], …]`, as `scenario.toml` writes it).
+pub fn from_toml(
+    key: &str,
+    file: Option<Spanned<String>>,
+    errors: Option<Spanned<Vec<[f64; 3]>>>,
+    base: Option<&Path>,
+    keys: &mut KeyLines,
+) -> Result<ErrorTrace> {
+    let (rows, origin) = match (file, errors) {
+        (Some(f), None) => {
+            let fkey = format!("{key}.file");
+            let name = keys.take(&fkey, f);
+            let path = base.map_or_else(|| PathBuf::from(&name), |b| b.join(&name));
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| keys.err(&fkey, format!("cannot read {}: {e}", path.display())))?;
+            let rows =
+                parse(&text).map_err(|e| keys.err(&fkey, format!("{}:{e}", path.display())))?;
+            (rows, fkey)
+        }
+        (None, Some(e)) => {
+            let ekey = format!("{key}.errors");
+            let rows = keys.take(&ekey, e);
+            let rows = rows.iter().map(|r| (r[0], Vec2::new(r[1], r[2]))).collect();
+            (rows, ekey)
+        }
+        _ => {
+            let msg = "kind \"trace\" needs `file` (a CSV of t, r_x, r_y) or `errors` ([[t, r_x, r_y], …]), one of them";
+            return Err(keys.err(key, msg.to_string()));
+        }
+    };
+    ErrorTrace::new(rows).map_err(|e| {
+        let what = match origin.ends_with(".file") {
+            // the CSV's first data row is its line 2
+            true => format!("line {}: {}", e.row + 2, e.what),
+            false => format!("row {}: {}", e.row + 1, e.what),
+        };
+        keys.err(&origin, what)
+    })
+}
 
 /// The rows of the text; an error names the line (from 1) and what is wrong.
 pub fn parse(text: &str) -> Result<Vec<(f64, Vec2)>, String> {

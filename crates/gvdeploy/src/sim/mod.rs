@@ -24,6 +24,7 @@ mod cascade_check;
 mod certify_check;
 mod channel;
 mod error;
+mod fault_check;
 mod monitor;
 mod param;
 mod plan;
