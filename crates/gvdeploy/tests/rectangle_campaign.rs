@@ -245,7 +245,7 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
     let gains = InnerLoopGains::design(&QuadrotorParams::default()).unwrap();
     let mut rng = SplitMix64::new(seed);
     let (mut accepted, mut refused) = (0, BTreeMap::<String, usize>::new());
-    let (mut flights, mut samples, mut worst_ratio) = (0, 0, 0.0f64);
+    let (mut flights, mut samples, mut worst_ratio, mut no_start) = (0, 0, 0.0f64, 0);
     let mut unsafe_runs = Vec::new();
     for case in 0..n {
         let scenario = random_scenario(&mut rng, quadrotors);
@@ -269,7 +269,16 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
         for (name, faults) in attacks(&scenario, &mut rng) {
             let mut s = scenario.clone();
             s.faults = faults;
-            let flight = fly(s, &gains).unwrap_or_else(|e| panic!("case {case} {name}: {e}"));
+            // the start is drawn from the first measurements, so an attack can leave no
+            // feasible start: counted, not flown
+            let flight = match fly(s, &gains) {
+                Ok(f) => f,
+                Err(ScenarioError::InfeasibleStart { .. }) => {
+                    no_start += 1;
+                    continue;
+                }
+                Err(e) => panic!("case {case} {name}: {e}"),
+            };
             flights += 1;
             samples += flight.samples;
             worst_ratio = worst_ratio.max(flight.ratio);
@@ -290,7 +299,7 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
         "point-mass"
     };
     println!(
-        "{n} random {kind} fleets asking for the rectangle: {accepted} accepted, refused {refused:?}; {flights} flights ({samples} 1 ms samples checked), {} unsafe; largest |x − x̄| / certified deviation {worst_ratio:.3}",
+        "{n} random {kind} fleets asking for the rectangle: {accepted} accepted, refused {refused:?}; {flights} flights ({samples} 1 ms samples checked, {no_start} attacks without a feasible start), {} unsafe; largest |x − x̄| / certified deviation {worst_ratio:.3}",
         unsafe_runs.len()
     );
     assert!(unsafe_runs.is_empty(), "unsafe: {unsafe_runs:#?}");
