@@ -4,9 +4,12 @@
 //! code (the exact inequality (6) on the logged nominals). The refusals are counted by reason.
 //! `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios per plant (default 300, what CI runs).
 
+mod campaign_common;
+use campaign_common::{cases, Vehicle};
+
 use gvdeploy::design::DesignError;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor, QuadrotorParams};
+use gvdeploy::plant::{InnerLoopGains, PointMass, Quadrotor, QuadrotorParams};
 use gvdeploy::sim::{
     AgentSpec, CascadeProblem, Fault, FaultKind, PlantModel, Scenario, ScenarioError, Simulation,
     SplitMix64,
@@ -219,38 +222,4 @@ fn every_accepted_quadrotor_fleet_flies_safely() {
 #[test]
 fn every_accepted_point_mass_fleet_stays_safe() {
     campaign(cases(300), 77, false);
-}
-
-fn cases(default: usize) -> usize {
-    std::env::var("GVDEPLOY_CAMPAIGN")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
-/// Either plant, so one campaign serves both.
-enum Vehicle {
-    Quadrotor(Box<Quadrotor>),
-    PointMass(PointMass),
-}
-
-impl Plant for Vehicle {
-    fn position(&self) -> Vec2 {
-        match self {
-            Vehicle::Quadrotor(q) => q.position(),
-            Vehicle::PointMass(p) => p.position(),
-        }
-    }
-    fn advance(&mut self, command: Vec2, dt: f64) {
-        match self {
-            Vehicle::Quadrotor(q) => q.advance(command, dt),
-            Vehicle::PointMass(p) => p.advance(command, dt),
-        }
-    }
-    fn altitude_error(&self) -> Option<f64> {
-        match self {
-            Vehicle::Quadrotor(q) => q.altitude_error(),
-            Vehicle::PointMass(p) => p.altitude_error(),
-        }
-    }
 }

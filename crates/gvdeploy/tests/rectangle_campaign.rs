@@ -7,8 +7,11 @@
 //! certificate's own bound `|x − x̄| <= deviation` against the nominal interpolated inside the
 //! period. `GVDEPLOY_CAMPAIGN=N` sets the number of fleets per plant (default 200, what CI runs).
 
+mod campaign_common;
+use campaign_common::{cases, Vehicle};
+
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::plant::{InnerLoopGains, Plant, PointMass, Quadrotor, QuadrotorParams};
+use gvdeploy::plant::{InnerLoopGains, PointMass, Quadrotor, QuadrotorParams};
 use gvdeploy::sim::{
     AgentSpec, ErrorTrace, Fault, FaultKind, Guarantee, PlantModel, Scenario, ScenarioError,
     Simulation, SplitMix64,
@@ -348,40 +351,6 @@ fn the_certified_paper_fleet_survives_errors_over_its_whole_rectangles() {
                 "{kind:?} seed {seed}: {:?}",
                 flight.unsafe_
             );
-        }
-    }
-}
-
-fn cases(default: usize) -> usize {
-    std::env::var("GVDEPLOY_CAMPAIGN")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
-/// Either plant, so one campaign serves both.
-enum Vehicle {
-    Quadrotor(Box<Quadrotor>),
-    PointMass(PointMass),
-}
-
-impl Plant for Vehicle {
-    fn position(&self) -> Vec2 {
-        match self {
-            Vehicle::Quadrotor(q) => q.position(),
-            Vehicle::PointMass(p) => p.position(),
-        }
-    }
-    fn advance(&mut self, command: Vec2, dt: f64) {
-        match self {
-            Vehicle::Quadrotor(q) => q.advance(command, dt),
-            Vehicle::PointMass(p) => p.advance(command, dt),
-        }
-    }
-    fn altitude_error(&self) -> Option<f64> {
-        match self {
-            Vehicle::Quadrotor(q) => q.altitude_error(),
-            Vehicle::PointMass(p) => p.altitude_error(),
         }
     }
 }

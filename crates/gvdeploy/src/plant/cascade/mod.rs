@@ -209,12 +209,7 @@ fn inner_period(
     h: f64,
     steps: usize,
 ) -> InnerPeriod {
-    // position integrates velocity
-    let mut a = DMatrix::zeros(4, 4);
-    a[(0, 1)] = 1.0;
-    a.view_mut((1, 1), (3, 3)).copy_from(a3);
-    let mut b = DMatrix::zeros(4, 4);
-    b.view_mut((1, 0), (3, 4)).copy_from(b3);
+    let (a, b) = rigid_axis(a3, b3);
     let (ad, bd) = zero_order_hold(&a, &b, h);
     // u = −K [v − v_ref, tilt, rate] = −K̃ s + K[:, 0] v_ref
     let mut k_tilde = DMatrix::zeros(4, 4);
@@ -230,6 +225,20 @@ fn inner_period(
         phi = &a_cl * &phi;
     }
     InnerPeriod { phi, gamma, duties }
+}
+
+/// One horizontal axis of the rigid body, `[position, velocity, tilt, rate]`, from its
+/// subsystem (24) or (25) `(A₃, B₃)`: the position integrates the velocity.
+pub(in crate::plant::cascade) fn rigid_axis(
+    a3: &DMatrix<f64>,
+    b3: &DMatrix<f64>,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let mut a = DMatrix::zeros(4, 4);
+    a[(0, 1)] = 1.0;
+    a.view_mut((1, 1), (3, 3)).copy_from(a3);
+    let mut b = DMatrix::zeros(4, 4);
+    b.view_mut((1, 0), (3, 4)).copy_from(b3);
+    (a, b)
 }
 
 /// One axis over one period: `s(k+1) = Φ s(k) + Γ v`, and per inner step `(E_j, F_j)`.

@@ -86,11 +86,7 @@ struct Axis {
 }
 
 fn axis(a3: &DMatrix<f64>, b3: &DMatrix<f64>, gain: &SMatrix<f64, 4, 3>, h: f64) -> Axis {
-    let mut a = DMatrix::zeros(4, 4);
-    a[(0, 1)] = 1.0;
-    a.view_mut((1, 1), (3, 3)).copy_from(a3);
-    let mut b = DMatrix::zeros(4, 4);
-    b.view_mut((1, 0), (3, 4)).copy_from(b3);
+    let (a, b) = crate::plant::cascade::rigid_axis(a3, b3);
     let (ad, bd) = zero_order_hold(&a, &b, h);
     let mut k_tilde = SMatrix::<f64, 4, 4>::zeros();
     k_tilde.fixed_view_mut::<4, 3>(0, 1).copy_from(gain);
