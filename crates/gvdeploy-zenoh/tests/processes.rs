@@ -36,7 +36,8 @@ fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64) {
     let file = dir.join("paper.toml");
     std::fs::write(
         &file,
-        format!("duration = {duration:?}\n[plant]\nkind = \"{plant}\"\n"),
+        // the paper's tuning: declared on quadrotors
+        format!("duration = {duration:?}\n[controller]\nguarantee = \"declared\"\n[plant]\nkind = \"{plant}\"\n"),
     )
     .unwrap();
     let hub = format!("tcp/127.0.0.1:{}", free_loopback_port().unwrap());
