@@ -65,8 +65,9 @@ pub fn step_line(rec: &StepRecord, detail: &[usize]) -> Result<String> {
 }
 
 /// Every file a run may write (`agents`: the directory of the agent processes' records).
-const OUTPUT_FILES: [&str; 11] = [
+const OUTPUT_FILES: [&str; 12] = [
     "agents",
+    "runs",
     "scenario.toml",
     "replay.html",
     "steps.jsonl",

@@ -1,8 +1,9 @@
 //! `gvdeploy sweep`: a Monte-Carlo campaign on the user's own scenario. Run `i` takes the seed
 //! `seed + i` (the random start and the noise draws) and, per the `[sweep]` section, fault start
 //! times and magnitudes within `R0`; runs go in parallel on all cores, one CSV row each as it
-//! finishes, then a summary with percentiles and a histogram of the margins. An unsafe run makes
-//! the sweep exit with code 3, naming its seed for `gvdeploy run FILE --seed S`.
+//! finishes (with what was drawn), then a summary with percentiles and a histogram of the
+//! margins. Each unsafe run (each run with `--keep all`) is written as `runs/seed-S.toml`, the
+//! scenario exactly as flown; an unsafe run makes the sweep exit with code 3, naming that file.
 
 use crate::files::print_stdout;
 use crate::outputs::Staging;
@@ -36,6 +37,19 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Which runs get their scenario, exactly as flown, in `runs/seed-S.toml` (so that
+    /// `gvdeploy run runs/seed-S.toml` replays that row to the bit).
+    #[arg(long, value_enum, default_value_t = Keep::Unsafe)]
+    keep: Keep,
+}
+
+/// `--keep`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Keep {
+    /// The unsafe runs.
+    Unsafe,
+    /// Every run.
+    All,
 }
 
 /// A run counts as converged once every nominal stays this close to its Chebyshev centre (m).
@@ -53,6 +67,10 @@ struct Row {
     time_to_converge: Option<f64>,
     max_altitude_error: Option<f64>,
     max_model_deviation: f64,
+    /// What was drawn beyond the seed, `key=value` separated by `;`.
+    draws: String,
+    /// The scenario as flown, for `runs/seed-S.toml` (kept per `--keep`).
+    scenario: Option<String>,
 }
 
 impl Row {
@@ -64,14 +82,15 @@ impl Row {
             Err(r) => ("refused", format!("\"{}\"", r.replace('"', "'"))),
         };
         format!(
-            "{},{status},{:.6},{},{},{},{},{:.6},{reason}",
+            "{},{status},{:.6},{},{},{},{},{:.6},\"{}\",{reason}",
             self.seed,
             self.min_cell_margin,
             self.fallback_steps,
             self.clamped_steps,
             opt(self.time_to_converge),
             opt(self.max_altitude_error),
-            self.max_model_deviation
+            self.max_model_deviation,
+            self.draws
         )
     }
 }
@@ -118,6 +137,35 @@ fn draw(file: &ScenarioFile, seed: u64) -> Scenario {
     sc
 }
 
+/// What `draw` changed, as `key=value;…` with the file's keys (faults from 1).
+fn describe_draws(file: &ScenarioFile, sc: &Scenario) -> String {
+    let mut out = Vec::new();
+    if file.sweep.fault_start.is_some() || file.sweep.fault_magnitude.is_some() {
+        for (k, f) in sc.faults.iter().enumerate() {
+            let key = format!("faults[{}]", k + 1);
+            if file.sweep.fault_start.is_some() {
+                out.push(format!("{key}.start={}", f.start));
+            }
+            let drawn = match &f.kind {
+                FaultKind::ConstantBias(b) => Some(("bias", *b)),
+                FaultKind::Drift { limit, .. } => Some(("limit", *limit)),
+                FaultKind::UniformNoise { half_extent } => Some(("half_extent", *half_extent)),
+                _ => None,
+            };
+            if let (Some((name, v)), true) = (drawn, file.sweep.fault_magnitude.is_some()) {
+                out.push(format!("{key}.{name}=[{}, {}]", v.x, v.y));
+            }
+        }
+    }
+    if file.sweep.workspace_jitter.is_some() {
+        let v: Vec<String> = (sc.workspace.vertices().iter())
+            .map(|p| format!("[{}, {}]", p.x, p.y))
+            .collect();
+        out.push(format!("workspace.vertices=[{}]", v.join(", ")));
+    }
+    out.join(";")
+}
+
 /// Runs a validated simulation to its end; the row of its figures.
 fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) -> usize) -> Row {
     let ts = sim.scenario().controller.ts();
@@ -149,11 +197,27 @@ fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) 
         time_to_converge,
         max_altitude_error: m.max_altitude_error,
         max_model_deviation: m.max_model_deviation.iter().copied().fold(0.0, f64::max),
+        draws: String::new(),
+        scenario: None,
     }
 }
 
-fn one_run(file: &ScenarioFile, seed: u64) -> Row {
+fn one_run(file: &ScenarioFile, seed: u64, keep: Keep) -> Row {
     let sc = draw(file, seed);
+    let draws = describe_draws(file, &sc);
+    // the scenario exactly as flown: the draws in place, no [sweep] left to redraw them
+    let mut flown = file.clone();
+    flown.scenario = sc.clone();
+    flown.sweep = Default::default();
+    let mut row = flight(sc, seed);
+    if keep == Keep::All || row.outcome == Ok(false) {
+        row.scenario = gvdeploy_scenario::to_toml(&flown).ok();
+    }
+    row.draws = draws;
+    row
+}
+
+fn flight(sc: Scenario, seed: u64) -> Row {
     let refused = |reason: String| Row {
         seed,
         outcome: Err(reason),
@@ -163,6 +227,8 @@ fn one_run(file: &ScenarioFile, seed: u64) -> Row {
         time_to_converge: None,
         max_altitude_error: None,
         max_model_deviation: f64::NAN,
+        draws: String::new(),
+        scenario: None,
     };
     let plan = match sc.validate() {
         Ok(plan) => plan,
@@ -250,7 +316,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let csv =
         std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut csv = BufWriter::new(csv);
-    writeln!(csv, "seed,status,min_cell_margin,fallback_steps,clamped_steps,time_to_converge_s,max_altitude_error,max_model_deviation,reason")?;
+    writeln!(csv, "seed,status,min_cell_margin,fallback_steps,clamped_steps,time_to_converge_s,max_altitude_error,max_model_deviation,draws,reason")?;
+    let runs_dir = staging.tmp_path("runs");
+    let mut kept = 0usize;
     let base = file.scenario.seed;
     let next = AtomicU64::new(0);
     let mut rows: Vec<Row> = Vec::with_capacity(args.runs as usize);
@@ -261,14 +329,23 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             let (file, next) = (&file, &next);
             s.spawn(move || loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= args.runs || tx.send(one_run(file, base.wrapping_add(i))).is_err() {
+                let row = || one_run(file, base.wrapping_add(i), args.keep);
+                if i >= args.runs || tx.send(row()).is_err() {
                     break;
                 }
             });
         }
         drop(tx);
-        for row in rx {
+        for mut row in rx {
             writeln!(csv, "{}", row.csv()).context("cannot write sweep.csv")?;
+            if let Some(text) = row.scenario.take() {
+                std::fs::create_dir_all(&runs_dir)
+                    .and_then(|_| {
+                        std::fs::write(runs_dir.join(format!("seed-{}.toml", row.seed)), text)
+                    })
+                    .with_context(|| format!("cannot write {}", runs_dir.display()))?;
+                kept += 1;
+            }
             bar.inc(1);
             let unsafe_so_far = rows.iter().filter(|r| r.outcome == Ok(false)).count();
             bar.set_message(format!("{unsafe_so_far} unsafe"));
@@ -278,6 +355,9 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     });
     written?;
     csv.flush().context("cannot write sweep.csv")?;
+    if kept > 0 {
+        staging.register("runs");
+    }
     bar.finish_and_clear();
     rows.sort_by_key(|r| r.seed);
     let flown: Vec<&Row> = rows.iter().filter(|r| r.outcome.is_ok()).collect();
@@ -318,10 +398,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         None => Ok(()),
         Some(seed) => Err(UnsafeRun::new(
             format!(
-                "{} of {} runs broke their guarantee; replay the first with `gvdeploy run {} --seed {seed}`",
+                "{} of {} runs broke their guarantee; replay the first, exactly as flown, with `gvdeploy run {}`",
                 unsafe_seeds.len(),
                 args.runs,
-                args.scenario.display()
+                dir.join("runs").join(format!("seed-{seed}.toml")).display()
             ),
             &dir,
         )

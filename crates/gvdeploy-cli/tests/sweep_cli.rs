@@ -97,7 +97,8 @@ fn an_unsafe_run_fails_the_sweep_and_names_its_seed() {
     let err = stderr(&run);
     assert_eq!(run.status.code(), Some(3), "{err}");
     assert!(
-        err.contains("replay the first with `gvdeploy run") && err.contains("--seed 5`"),
+        err.contains("replay the first, exactly as flown, with `gvdeploy run")
+            && err.contains("runs/seed-5.toml`"),
         "{err}"
     );
     assert_eq!(err.trim_end().lines().count(), 1);
@@ -117,4 +118,61 @@ fn bad_sweep_settings_are_refused() {
     );
     let run = gvdeploy(&["sweep", file.to_str().unwrap(), "--runs", "0"]);
     assert_eq!(run.status.code(), Some(2));
+}
+
+/// Issue 21: an unsafe run of a sweep whose `[sweep]` draws fault starts and workspace vertices
+/// is written as `runs/seed-S.toml`, the scenario exactly as flown, and `gvdeploy run` of that
+/// file reproduces its row; the draws are in `sweep.csv`.
+#[test]
+fn a_sweeps_unsafe_run_replays_exactly_from_its_file() {
+    let dir = scratch("sweep-replay");
+    let file = dir.join("drawn.toml");
+    std::fs::write(
+        &file,
+        "duration = 16.0\nseed = 1\n[[faults]]\nagent = 4\nstart = 13.0\nkind = \"constant_bias\"\nbias = [3.0, 0.0]\nbeyond_rectangle = true\n[plant]\nkind = \"integrator\"\n[sweep]\nfault_start = [2.0, 12.0]\nworkspace_jitter = 0.3\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let run = sweep(&file, "3", &out, &["--jobs", "2"]);
+    let err = stderr(&run);
+    assert_eq!(run.status.code(), Some(3), "{err}");
+    let kept = out.join("runs").join("seed-1.toml");
+    assert!(
+        err.contains(&format!("`gvdeploy run {}`", kept.display())),
+        "{err}"
+    );
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().contains(",draws,"), "{csv}");
+    for seed in 1..=3u64 {
+        let row = csv
+            .lines()
+            .find(|r| r.starts_with(&format!("{seed},unsafe,")))
+            .unwrap_or_else(|| panic!("{csv}"));
+        assert!(
+            row.contains("faults[1].start=") && row.contains("workspace.vertices=[["),
+            "{row}"
+        );
+        let margin: f64 = row.split(',').nth(2).unwrap().parse().unwrap();
+        let replay = dir.join(format!("replay-{seed}"));
+        let scenario = out.join("runs").join(format!("seed-{seed}.toml"));
+        let o = gvdeploy(&[
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            replay.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+        let s = common::summary(&replay);
+        let replayed = s["min_cell_margin"].as_f64().unwrap();
+        assert_eq!(
+            format!("{replayed:.6}"),
+            format!("{margin:.6}"),
+            "seed {seed}"
+        );
+    }
+    // --keep all writes every run
+    let all = dir.join("all");
+    let _ = sweep(&file, "2", &all, &["--keep", "all"]);
+    assert!(all.join("runs").join("seed-2.toml").exists());
 }
