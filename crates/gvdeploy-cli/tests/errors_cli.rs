@@ -111,3 +111,34 @@ fn inputs_that_used_to_hang_are_refused() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--tolerance 1e-300 is finer"), "{err}");
 }
+
+/// Issue 21: a fixed-length array with a value too many is refused, not cut.
+#[test]
+fn arrays_of_the_wrong_length_are_refused_not_cut() {
+    let dir = scratch("arrays");
+    let cases = [
+        (
+            "[fleet]\nhalf_extent = [0.2, 0.3, 0.9]\n",
+            ":2: fleet.half_extent: invalid length 3",
+        ),
+        (
+            "[[agents]]\ninitial = [1, 2, 99]\n",
+            ":2: agents.initial: invalid length 3",
+        ),
+        (
+            "[controller]\nQ = [[1.0, 0.0, 3.0], [0.0, 1.0]]\n",
+            ":2: controller.Q: invalid length 3",
+        ),
+        (
+            "[plant.quadrotor]\ninertia = [0.03, 0.03]\n",
+            "plant.quadrotor.inertia: invalid length 2",
+        ),
+    ];
+    for (k, (text, needle)) in cases.iter().enumerate() {
+        let file = dir.join(format!("a{k}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = common::gvdeploy(&["validate", file.to_str().unwrap()]);
+        let err = assert_one_clean_line(&out, needle);
+        assert!(err.contains(needle) && err.contains("exactly"), "{err}");
+    }
+}

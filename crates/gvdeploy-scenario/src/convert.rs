@@ -4,7 +4,7 @@
 
 use super::keys::KeyLines;
 use super::schema::{
-    ControllerToml, FaultToml, FileToml, FleetToml, OutputToml, PlantToml, QuadrotorToml,
+    ControllerToml, FaultToml, FileToml, FleetToml, OutputToml, PlantToml, QuadrotorToml, A2, M2,
 };
 use super::{OutputSpec, ScenarioFile};
 use anyhow::Result;
@@ -82,11 +82,11 @@ pub fn build(raw: FileToml, base: Option<&Path>, keys: &mut KeyLines) -> Result<
     Ok(file)
 }
 
-fn matrix(m: [[f64; 2]; 2]) -> Matrix2<f64> {
+fn matrix(m: M2) -> Matrix2<f64> {
     Matrix2::new(m[0][0], m[0][1], m[1][0], m[1][1])
 }
 
-fn vec2(v: [f64; 2]) -> Vec2 {
+fn vec2(v: A2) -> Vec2 {
     Vec2::new(v[0], v[1])
 }
 
@@ -150,7 +150,7 @@ fn controller(ct: ControllerToml, sc: &mut Scenario, keys: &mut KeyLines) -> Res
             )
         })?;
     }
-    let mut set_matrix = |key: &str, v: Option<Spanned<[[f64; 2]; 2]>>, slot: &mut Matrix2<f64>| {
+    let mut set_matrix = |key: &str, v: Option<Spanned<M2>>, slot: &mut Matrix2<f64>| {
         if let Some(v) = v {
             *slot = matrix(keys.take(&format!("controller.{key}"), v));
         }
@@ -261,7 +261,7 @@ fn fault(
         .map_or(Vec2::zeros(), |a| a.half_extent);
     let start = keys.take(&format!("{key}.start"), ft.start);
     let kind = keys.take(&format!("{key}.kind"), ft.kind);
-    let mut take = |name: &str, v: Option<Spanned<[f64; 2]>>| {
+    let mut take = |name: &str, v: Option<Spanned<A2>>| {
         v.map(|v| vec2(keys.take(&format!("{key}.{name}"), v)))
     };
     let (bias, rate) = (take("bias", ft.bias), take("rate", ft.rate));
@@ -339,16 +339,16 @@ fn quadrotor(q: QuadrotorToml, qp: &mut QuadrotorParams, keys: &mut KeyLines) {
     set("r_yaw", q.r_yaw, &mut qp.r_yaw);
     set("r_tilt", q.r_tilt, &mut qp.r_tilt);
     if let Some(v) = q.inertia {
-        qp.inertia = keys.take("plant.quadrotor.inertia", v);
+        qp.inertia = keys.take("plant.quadrotor.inertia", v).0;
     }
     if let Some(v) = q.q_z {
-        qp.q_z = keys.take("plant.quadrotor.q_z", v);
+        qp.q_z = keys.take("plant.quadrotor.q_z", v).0;
     }
     if let Some(v) = q.q_yaw {
-        qp.q_yaw = keys.take("plant.quadrotor.q_yaw", v);
+        qp.q_yaw = keys.take("plant.quadrotor.q_yaw", v).0;
     }
     if let Some(v) = q.q_tilt {
-        qp.q_tilt = keys.take("plant.quadrotor.q_tilt", v);
+        qp.q_tilt = keys.take("plant.quadrotor.q_tilt", v).0;
     }
 }
 
@@ -389,10 +389,10 @@ fn output(o: OutputToml, count: usize, keys: &mut KeyLines) -> Result<OutputSpec
 }
 
 fn sweep(s: super::schema::SweepToml, keys: &mut KeyLines) -> Result<super::SweepSpec> {
-    let mut range = |key: &str, v: Option<Spanned<[f64; 2]>>, max: f64| -> Result<_> {
+    let mut range = |key: &str, v: Option<Spanned<A2>>, max: f64| -> Result<_> {
         let Some(v) = v else { return Ok(None) };
         let key = format!("sweep.{key}");
-        let [lo, hi] = keys.take(&key, v);
+        let [lo, hi] = keys.take(&key, v).0;
         if lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi <= max {
             Ok(Some((lo, hi)))
         } else {

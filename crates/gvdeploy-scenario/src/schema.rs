@@ -7,6 +7,49 @@ use toml::Spanned;
 /// A spanned optional value.
 pub type Field<T> = Option<Spanned<T>>;
 
+/// An array of exactly `N` values: a longer one is refused, not cut (serde's fixed-size arrays
+/// drop what follows the `N`th value).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arr<T, const N: usize>(pub [T; N]);
+
+/// `[x, y]`.
+pub type A2 = Arr<f64, 2>;
+/// A 2 × 2 matrix, `[[a, b], [c, d]]`.
+pub type M2 = Arr<Arr<f64, 2>, 2>;
+
+impl<T, const N: usize> std::ops::Deref for Arr<T, N> {
+    type Target = [T; N];
+    fn deref(&self) -> &[T; N] {
+        &self.0
+    }
+}
+
+impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Arr<T, N> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Exact<T, const N: usize>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>, const N: usize> serde::de::Visitor<'de> for Exact<T, N> {
+            type Value = Arr<T, N>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                write!(f, "an array of exactly {N} values")
+            }
+            fn visit_seq<S: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: S,
+            ) -> Result<Self::Value, S::Error> {
+                let mut got = Vec::with_capacity(N);
+                while let Some(v) = seq.next_element::<T>()? {
+                    got.push(v);
+                }
+                let n = got.len();
+                <[T; N]>::try_from(got)
+                    .map(Arr)
+                    .map_err(|_| serde::de::Error::invalid_length(n, &self))
+            }
+        }
+        d.deserialize_seq(Exact::<T, N>(std::marker::PhantomData))
+    }
+}
+
 /// The whole file.
 #[derive(Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
@@ -27,8 +70,8 @@ pub struct FileToml {
 #[derive(Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct SweepToml {
-    pub fault_start: Field<[f64; 2]>,
-    pub fault_magnitude: Field<[f64; 2]>,
+    pub fault_start: Field<A2>,
+    pub fault_magnitude: Field<A2>,
     pub workspace_jitter: Field<f64>,
 }
 
@@ -36,7 +79,7 @@ pub struct SweepToml {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorkspaceToml {
-    pub vertices: Spanned<Vec<[f64; 2]>>,
+    pub vertices: Spanned<Vec<A2>>,
 }
 
 /// `[fleet]`.
@@ -44,15 +87,15 @@ pub struct WorkspaceToml {
 #[serde(deny_unknown_fields)]
 pub struct FleetToml {
     pub count: Field<i64>,
-    pub half_extent: Field<[f64; 2]>,
+    pub half_extent: Field<A2>,
 }
 
 /// One `[[agents]]` table.
 #[derive(Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct AgentToml {
-    pub initial: Field<[f64; 2]>,
-    pub half_extent: Field<[f64; 2]>,
+    pub initial: Field<A2>,
+    pub half_extent: Field<A2>,
 }
 
 /// One `[[faults]]` table.
@@ -62,13 +105,13 @@ pub struct FaultToml {
     pub agent: Spanned<i64>,
     pub start: Spanned<f64>,
     pub kind: Spanned<String>,
-    pub bias: Field<[f64; 2]>,
-    pub rate: Field<[f64; 2]>,
-    pub limit: Field<[f64; 2]>,
-    pub half_extent: Field<[f64; 2]>,
+    pub bias: Field<A2>,
+    pub rate: Field<A2>,
+    pub limit: Field<A2>,
+    pub half_extent: Field<A2>,
     pub beyond_rectangle: Field<bool>,
     pub file: Field<String>,
-    pub errors: Field<Vec<[f64; 3]>>,
+    pub errors: Field<Vec<Arr<f64, 3>>>,
 }
 
 /// `[controller]`.
@@ -79,17 +122,17 @@ pub struct ControllerToml {
     pub ts: Field<f64>,
     pub horizon: Field<i64>,
     #[serde(rename = "Q")]
-    pub q: Field<[[f64; 2]; 2]>,
+    pub q: Field<M2>,
     #[serde(rename = "R")]
-    pub r: Field<[[f64; 2]; 2]>,
+    pub r: Field<M2>,
     pub terminal_lambda: Field<f64>,
-    pub v_max: Field<[f64; 2]>,
+    pub v_max: Field<A2>,
     pub objective_rate: Field<f64>,
     pub input_change: Field<f64>,
     pub comm_range: Field<f64>,
     pub h_max: Field<f64>,
     #[serde(rename = "L")]
-    pub l: Field<[[f64; 2]; 2]>,
+    pub l: Field<M2>,
     pub gain_lambda: Field<f64>,
     pub gain_rho: Field<f64>,
     pub rpi_epsilon: Field<f64>,
@@ -114,14 +157,14 @@ pub struct QuadrotorToml {
     pub motor_gain: Field<f64>,
     pub moment_coeff: Field<f64>,
     pub arm: Field<f64>,
-    pub inertia: Field<[f64; 3]>,
+    pub inertia: Field<Arr<f64, 3>>,
     pub gravity: Field<f64>,
     pub altitude: Field<f64>,
-    pub q_z: Field<[f64; 2]>,
+    pub q_z: Field<A2>,
     pub r_z: Field<f64>,
-    pub q_yaw: Field<[f64; 2]>,
+    pub q_yaw: Field<A2>,
     pub r_yaw: Field<f64>,
-    pub q_tilt: Field<[f64; 3]>,
+    pub q_tilt: Field<Arr<f64, 3>>,
     pub r_tilt: Field<f64>,
 }
 

@@ -13,7 +13,7 @@ use toml::Spanned;
 pub fn from_toml(
     key: &str,
     file: Option<Spanned<String>>,
-    errors: Option<Spanned<Vec<[f64; 3]>>>,
+    errors: Option<Spanned<Vec<crate::schema::Arr<f64, 3>>>>,
     base: Option<&Path>,
     keys: &mut KeyLines,
 ) -> Result<ErrorTrace> {
