@@ -141,6 +141,8 @@ fn attacks(s: &Scenario, rng: &mut SplitMix64) -> Vec<(&'static str, Vec<Fault>)
 #[derive(Default)]
 struct Flight {
     unsafe_: Option<String>,
+    /// The first nominal outside its tightened cell.
+    nominal_out: Option<String>,
     /// The largest `|x − x̄| / deviation` per axis over the agents with a certificate.
     ratio: f64,
     samples: usize,
@@ -192,6 +194,18 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
             .map(|a| (a.nominal, a.plan.first().copied().unwrap_or_default()))
             .collect();
         for (i, a) in step.agents.iter().enumerate() {
+            // where a breach comes from: the nominal leaving its tightened cell (the MPC's
+            // feasibility, which the tube assumes) is noted first
+            if flight.nominal_out.is_none() {
+                let tight = ConvexPolygon::from_points(&a.cell)
+                    .map(|c| c.pontryagin_difference(&tubes[i]).margin(a.nominal));
+                if let Ok(m) = tight {
+                    if m < -1e-9 {
+                        flight.nominal_out =
+                            Some(format!("agent {i}'s nominal {m:.4} m outside its tightened cell at t = {t0} ({:?})", a.outcome));
+                    }
+                }
+            }
             // (18): the real position within the tube around the nominal, at the control steps
             if quad.is_none() && tubes[i].margin(a.real - a.nominal) < -1e-9 {
                 flight.unsafe_ = Some(format!("agent {i} outside its tube at t = {t0}"));
@@ -246,11 +260,16 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
 
 fn campaign(n: usize, seed: u64, quadrotors: bool) {
     let gains = InnerLoopGains::design(&QuadrotorParams::default()).unwrap();
-    let mut rng = SplitMix64::new(seed);
+    // one stream per case, so that `GVDEPLOY_CAMPAIGN_CASE=K` flies case K alone
+    let only: Option<usize> = std::env::var("GVDEPLOY_CAMPAIGN_CASE").ok().and_then(|v| v.parse().ok());
     let (mut accepted, mut refused) = (0, BTreeMap::<String, usize>::new());
     let (mut flights, mut samples, mut worst_ratio, mut no_start) = (0, 0, 0.0f64, 0);
     let mut unsafe_runs = Vec::new();
     for case in 0..n {
+        if only.is_some_and(|k| k != case) {
+            continue;
+        }
+        let mut rng = SplitMix64::new(seed ^ (case as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let scenario = random_scenario(&mut rng, quadrotors);
         if let Err(e) = scenario.validate() {
             let key = match &e {
@@ -285,8 +304,11 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
             flights += 1;
             samples += flight.samples;
             worst_ratio = worst_ratio.max(flight.ratio);
-            if let Some(why) = flight.unsafe_ {
-                let why: String = why.chars().take(120).collect();
+            if let Some(mut why) = flight.unsafe_ {
+                if let Some(n) = flight.nominal_out {
+                    why = format!("{n}; then {why}");
+                }
+                let why: String = why.chars().take(400).collect();
                 unsafe_runs.push(format!(
                     "case {case} ({name}, input_change {:?}, Ts {}, rate {}): {why}",
                     scenario.controller.agent.mpc.input_change,
@@ -306,7 +328,7 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
         unsafe_runs.len()
     );
     assert!(unsafe_runs.is_empty(), "unsafe: {unsafe_runs:#?}");
-    assert!(accepted > 0);
+    assert!(accepted > 0 || only.is_some());
 }
 
 #[test]
