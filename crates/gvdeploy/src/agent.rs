@@ -32,6 +32,12 @@ use crate::qp::{QpSolution, QpStatus};
 use crate::voronoi::{CellApproximation, CellBuilder, Heard, Neighbourhood, UncertainRect};
 use std::sync::Arc;
 
+mod fallback;
+mod next_cell;
+
+use fallback::SafeFallback;
+use next_cell::NextCell;
+
 /// What an agent tells the others every step: its nominal position and its rectangle.
 pub type Broadcast = UncertainRect;
 
@@ -145,6 +151,8 @@ pub struct Agent {
     cell_builder: CellBuilder,
     chebyshev_solver: ChebyshevSolver,
     cell: ConvexPolygon,
+    /// With braking plans, the cell the MPC plans in (see [`NextCell`]).
+    next: NextCell,
     sets: TightenedSets,
     sets_scratch: SetsScratch,
     ball: Option<ChebyshevBall>,
@@ -185,6 +193,7 @@ impl Agent {
             cell_builder: CellBuilder::new(),
             chebyshev_solver: ChebyshevSolver::default(),
             cell: ConvexPolygon::empty(),
+            next: NextCell::default(),
             sets: TightenedSets::default(),
             sets_scratch: SetsScratch::default(),
             ball: None,
@@ -232,7 +241,21 @@ impl Agent {
             self.config.approximation,
             &mut self.cell,
         );
+        if let Some(m) = self.next_motion() {
+            let (w, approx) = (&self.workspace, self.config.approximation);
+            self.next
+                .build(&mut self.cell_builder, w, &own, others, m, approx);
+        }
         self.step_in_cell(y)
+    }
+
+    /// With braking plans, the most a nominal moves per axis in one period: `Ts Np δ`.
+    fn next_motion(&self) -> Option<f64> {
+        let delta = self
+            .mpc
+            .input_change()
+            .filter(|_| self.config.mpc.braking)?;
+        Some(self.design.params.ts * self.mpc.horizon() as f64 * delta)
     }
 
     /// The same step with the cell built from the agent's neighbourhood only
@@ -247,6 +270,11 @@ impl Agent {
             self.config.approximation,
             &mut self.cell,
         );
+        if let Some(m) = self.next_motion() {
+            let (w, approx) = (&self.workspace, self.config.approximation);
+            self.next
+                .build_local(&mut self.cell_builder, w, me, hood, m, approx);
+        }
         self.step_in_cell(y)
     }
 
@@ -254,15 +282,18 @@ impl Agent {
     /// observer (12).
     fn step_in_cell(&mut self, y: Vec2) -> AgentStep<'_> {
         let (estimate, nominal) = (self.x_hat, self.x_bar);
-        self.ball = self.chebyshev_solver.solve(&self.cell);
+        let braking = self.next_motion().is_some();
+        let planned = if braking { &self.next.cell } else { &self.cell };
+        self.ball = self.chebyshev_solver.solve(planned);
         if let Some(ball) = self.ball {
             // the objective moves towards the centre by at most rate·Ts per axis
             let max = self.config.objective_rate * self.design.params.ts;
             let d = ball.center - self.x_obj;
             self.x_obj += Vec2::new(d.x.clamp(-max, max), d.y.clamp(-max, max));
         }
+        let planned = if braking { &self.next.cell } else { &self.cell };
         self.design.tightened_sets_into(
-            &self.cell,
+            planned,
             self.x_obj,
             self.config.mpc.terminal_lambda,
             &mut self.sets,
@@ -287,6 +318,7 @@ impl Agent {
                 change: self.mpc.input_change().map(|d| (self.v_bar_prev, d)),
                 horizon: self.mpc.horizon(),
                 centre: self.ball.map(|b| b.center),
+                speed: self.next_motion().map(|m| m / self.design.params.ts),
             };
             let (v, kind) = fallback.apply(&mut self.plan, &self.sets.x);
             (v, StepOutcome::Fallback(kind))
@@ -333,79 +365,5 @@ impl Agent {
     /// The tube design the agent runs.
     pub fn design(&self) -> &TubeDesign {
         &self.design
-    }
-}
-
-/// What the safe fallback needs of the agent at a step where the MPC failed.
-struct SafeFallback<'a> {
-    x_bar: Vec2,
-    ts: f64,
-    input_set: &'a [crate::geometry::HalfPlane],
-    /// The input applied last and the limit on its change, if the MPC has one.
-    change: Option<(Vec2, f64)>,
-    horizon: usize,
-    centre: Option<Vec2>,
-}
-
-impl SafeFallback<'_> {
-    /// The tail of the previous plan when its next input keeps the nominal state in `X` and is
-    /// admissible; otherwise holding the nominal position if it is in `X`; otherwise moving it
-    /// towards the Chebyshev centre. With a limit on the input's change, the hold and the
-    /// recovery move from the last input towards theirs by at most that limit (a quadrotor
-    /// brakes rather than stops). Leaves the plan it applies in `plan`.
-    fn apply(&self, plan: &mut Vec<Vec2>, x_set: &ConvexPolygon) -> (Vec2, Fallback) {
-        if plan.len() >= 2 {
-            let v = plan[1];
-            let next = self.x_bar + v * self.ts;
-            let admissible = self.input_set.iter().all(|h| h.value(v) <= 1e-12)
-                && self
-                    .change
-                    .is_none_or(|(prev, d)| (v - prev).amax() <= d * (1.0 + 1e-9));
-            if admissible && x_set.margin(next) >= 0.0 {
-                plan.remove(0);
-                plan.push(Vec2::zeros());
-                return (v, Fallback::PlanTail);
-            }
-        }
-        plan.clear();
-        plan.resize(self.horizon, Vec2::zeros());
-        match self.centre {
-            Some(c) if x_set.margin(self.x_bar) < 0.0 => {
-                // the largest step towards the centre that the tightened input set admits
-                let d = (c - self.x_bar) / self.ts;
-                let mut s: f64 = 1.0;
-                for h in self.input_set {
-                    let nd = h.normal().dot(&d);
-                    if nd > h.offset() && nd > 0.0 {
-                        s = s.min(h.offset() / nd);
-                    }
-                }
-                let v = self.limited(d * s.max(0.0));
-                plan[0] = v;
-                (v, Fallback::Recover)
-            }
-            _ => {
-                let v = self.limited(Vec2::zeros());
-                plan[0] = v;
-                (v, Fallback::Hold)
-            }
-        }
-    }
-
-    /// `target` when the change limit allows it, else the point of the segment from the last
-    /// input to `target` that changes by exactly the limit (a convex combination of two
-    /// admissible inputs: admissible).
-    fn limited(&self, target: Vec2) -> Vec2 {
-        match self.change {
-            Some((prev, d)) => {
-                let change = (target - prev).amax();
-                if change <= d {
-                    target
-                } else {
-                    prev + (target - prev) * (d / change)
-                }
-            }
-            None => target,
-        }
     }
 }

@@ -222,7 +222,10 @@ impl TubeMpc {
         terminal: &ConvexPolygon,
         rows: &mut Rows,
     ) -> bool {
-        if !x_set.is_full_dimensional() || terminal.is_empty() || x_set.margin(x0) < -1e-9 {
+        // with braking plans the agent plans in its next cell, which its current nominal need
+        // not lie in (it lies in the current one)
+        let outside = !(self.braking && self.input_change.is_some()) && x_set.margin(x0) < -1e-9;
+        if !x_set.is_full_dimensional() || terminal.is_empty() || outside {
             return false;
         }
         let (np, ts) = (self.np, self.ts);

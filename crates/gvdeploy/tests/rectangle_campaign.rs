@@ -261,7 +261,9 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
 fn campaign(n: usize, seed: u64, quadrotors: bool) {
     let gains = InnerLoopGains::design(&QuadrotorParams::default()).unwrap();
     // one stream per case, so that `GVDEPLOY_CAMPAIGN_CASE=K` flies case K alone
-    let only: Option<usize> = std::env::var("GVDEPLOY_CAMPAIGN_CASE").ok().and_then(|v| v.parse().ok());
+    let only: Option<usize> = std::env::var("GVDEPLOY_CAMPAIGN_CASE")
+        .ok()
+        .and_then(|v| v.parse().ok());
     let (mut accepted, mut refused) = (0, BTreeMap::<String, usize>::new());
     let (mut flights, mut samples, mut worst_ratio, mut no_start) = (0, 0, 0.0f64, 0);
     let mut unsafe_runs = Vec::new();

@@ -1,0 +1,84 @@
+//! The safe fallback of a step whose MPC failed.
+
+use super::Fallback;
+use crate::geometry::{ConvexPolygon, Vec2};
+
+/// What the safe fallback needs of the agent at a step where the MPC failed.
+pub(super) struct SafeFallback<'a> {
+    pub(super) x_bar: Vec2,
+    pub(super) ts: f64,
+    pub(super) input_set: &'a [crate::geometry::HalfPlane],
+    /// The input applied last and the limit on its change, if the MPC has one.
+    pub(super) change: Option<(Vec2, f64)>,
+    pub(super) horizon: usize,
+    pub(super) centre: Option<Vec2>,
+    /// With braking plans, the largest speed per axis a plan can have (`Np δ`): a recovery
+    /// never goes faster, so that the others' bound on this nominal's motion holds.
+    pub(super) speed: Option<f64>,
+}
+
+impl SafeFallback<'_> {
+    /// The tail of the previous plan when its next input keeps the nominal state in `X` and is
+    /// admissible; otherwise holding the nominal position if it is in `X`; otherwise moving it
+    /// towards the Chebyshev centre. With a limit on the input's change, the hold and the
+    /// recovery move from the last input towards theirs by at most that limit (a quadrotor
+    /// brakes rather than stops). Leaves the plan it applies in `plan`.
+    pub(super) fn apply(&self, plan: &mut Vec<Vec2>, x_set: &ConvexPolygon) -> (Vec2, Fallback) {
+        if plan.len() >= 2 {
+            let v = plan[1];
+            let next = self.x_bar + v * self.ts;
+            let admissible = self.input_set.iter().all(|h| h.value(v) <= 1e-12)
+                && self
+                    .change
+                    .is_none_or(|(prev, d)| (v - prev).amax() <= d * (1.0 + 1e-9));
+            if admissible && x_set.margin(next) >= 0.0 {
+                plan.remove(0);
+                plan.push(Vec2::zeros());
+                return (v, Fallback::PlanTail);
+            }
+        }
+        plan.clear();
+        plan.resize(self.horizon, Vec2::zeros());
+        match self.centre {
+            Some(c) if x_set.margin(self.x_bar) < 0.0 => {
+                // the largest step towards the centre that the tightened input set admits
+                let d = (c - self.x_bar) / self.ts;
+                let mut s: f64 = 1.0;
+                for h in self.input_set {
+                    let nd = h.normal().dot(&d);
+                    if nd > h.offset() && nd > 0.0 {
+                        s = s.min(h.offset() / nd);
+                    }
+                }
+                let mut v = self.limited(d * s.max(0.0));
+                if let Some(c) = self.speed {
+                    v = Vec2::new(v.x.clamp(-c, c), v.y.clamp(-c, c));
+                }
+                plan[0] = v;
+                (v, Fallback::Recover)
+            }
+            _ => {
+                let v = self.limited(Vec2::zeros());
+                plan[0] = v;
+                (v, Fallback::Hold)
+            }
+        }
+    }
+
+    /// `target` when the change limit allows it, else the point of the segment from the last
+    /// input to `target` that changes by exactly the limit (a convex combination of two
+    /// admissible inputs: admissible).
+    fn limited(&self, target: Vec2) -> Vec2 {
+        match self.change {
+            Some((prev, d)) => {
+                let change = (target - prev).amax();
+                if change <= d {
+                    target
+                } else {
+                    prev + (target - prev) * (d / change)
+                }
+            }
+            None => target,
+        }
+    }
+}
