@@ -20,6 +20,7 @@ mod scenario_cmd;
 mod summary;
 mod sweep;
 mod transport;
+mod warnings;
 mod writer;
 
 use clap::{Parser, Subcommand};

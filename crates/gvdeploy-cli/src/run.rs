@@ -104,6 +104,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
     };
     check_memory(&file.scenario, &file.output)?;
     let plan = file.validate()?;
+    crate::warnings::print(&crate::warnings::run_warnings(&file.scenario, &file.output));
     if let Some(a) = &args.animate {
         if !a.extension().is_some_and(|e| e.eq_ignore_ascii_case("gif")) {
             bail!(

@@ -34,6 +34,7 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     let name = args.scenario.display().to_string();
     let file = load(&args.scenario)?;
     let plan = file.validate()?;
+    crate::warnings::print(&crate::warnings::run_warnings(&file.scenario, &file.output));
     if args.json {
         return print_stdout(&format!("{}\n", validate_json(&file.scenario, &plan)));
     }

@@ -291,6 +291,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let file = gvdeploy_scenario::load(&args.scenario)?;
     // the scenario itself must be valid; each run's draw is validated again
     file.validate()?;
+    crate::warnings::print(&crate::warnings::sweep_warnings(
+        &file.scenario,
+        &file.sweep,
+    ));
     let started = Instant::now();
     let dir = args
         .out

@@ -210,3 +210,61 @@ fn malformed_and_infeasible_scenarios_get_exit_code_2_naming_the_key() {
         }
     }
 }
+
+/// Issue 21: warnings, not refusals, for a fault that never starts, a trajectory over a
+/// gigabyte and a sweep whose runs are all the same; none for the paper.
+#[test]
+fn what_a_scenario_probably_does_not_mean_is_said_on_standard_error() {
+    let dir = tmp("warnings");
+    let late = dir.join("late.toml");
+    std::fs::write(
+        &late,
+        "duration = 10.0\n[[faults]]\nagent = 1\nstart = 20.0\nkind = \"constant_bias\"\nbias = [0.1, 0.0]\n[plant]\nkind = \"integrator\"\n",
+    )
+    .unwrap();
+    let v = gvdeploy(&["validate", late.to_str().unwrap()]);
+    assert!(v.status.success());
+    let err = String::from_utf8_lossy(&v.stderr);
+    assert!(
+        err.contains("gvdeploy: warning: faults[1] starts at 20 s, not before the run's end (10 s): it never acts"),
+        "{err}"
+    );
+    let long = dir.join("long.toml");
+    std::fs::write(
+        &long,
+        "duration = 30000.0\n[controller]\nguarantee = \"declared\"\n",
+    )
+    .unwrap();
+    let v = gvdeploy(&["validate", long.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&v.stderr);
+    assert!(v.status.success(), "{err}");
+    assert!(
+        err.contains("trajectory.csv will be about 19.2 GB"),
+        "{err}"
+    );
+    let fixed = dir.join("fixed.toml");
+    std::fs::write(
+        &fixed,
+        "duration = 1.0\n[[agents]]\ninitial = [-2.0, -2.0]\n[[agents]]\ninitial = [2.0, 2.0]\n[fleet]\ncount = 2\n[plant]\nkind = \"integrator\"\n",
+    )
+    .unwrap();
+    let out = dir.join("sweep");
+    let s = gvdeploy(&[
+        "sweep",
+        fixed.to_str().unwrap(),
+        "--runs",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let err = String::from_utf8_lossy(&s.stderr);
+    assert!(s.status.success(), "{err}");
+    assert!(err.contains("every run of this sweep is the same"), "{err}");
+    let paper = gvdeploy(&["validate", examples().join("paper.toml").to_str().unwrap()]);
+    assert!(
+        paper.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&paper.stderr)
+    );
+}
