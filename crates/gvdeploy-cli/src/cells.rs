@@ -138,10 +138,46 @@ fn geometry(input: &Input) -> Result<(ConvexPolygon, Vec<UncertainRect>)> {
                 Vec2::new(a.center[0], a.center[1]),
                 Vec2::new(a.half_extent[0], a.half_extent[1]),
             )
-            .with_context(|| format!("agents[{i}]"))
+            .with_context(|| format!("agents[{}]", i + 1))
         })
         .collect::<Result<Vec<_>>>()?;
+    for (i, a) in agents.iter().enumerate() {
+        if workspace.margin(a.center()) < 0.0 {
+            let c = a.center();
+            bail!(
+                "agents[{}].center [{}, {}] is outside the workspace; allowed: a centre inside it",
+                i + 1,
+                c.x,
+                c.y
+            );
+        }
+    }
+    if let Some((i, j)) = first_overlap(&agents) {
+        bail!("agents[{}] and agents[{}]: their rectangles intersect, so neither has a guaranteed cell; allowed: disjoint rectangles", i + 1, j + 1);
+    }
     Ok((workspace, agents))
+}
+
+/// The first pair (by the first index) of intersecting rectangles: a sweep along x over the
+/// rectangles sorted by their left edges.
+fn first_overlap(agents: &[UncertainRect]) -> Option<(usize, usize)> {
+    let left = |r: &UncertainRect| r.center().x - r.half_extent().x;
+    let mut order: Vec<usize> = (0..agents.len()).collect();
+    order.sort_by(|&a, &b| left(&agents[a]).total_cmp(&left(&agents[b])));
+    let mut found: Option<(usize, usize)> = None;
+    for (k, &i) in order.iter().enumerate() {
+        let right = agents[i].center().x + agents[i].half_extent().x;
+        for &j in order[k + 1..]
+            .iter()
+            .take_while(|&&j| left(&agents[j]) <= right)
+        {
+            if agents[i].intersects(&agents[j]) {
+                let pair = (i.min(j), i.max(j));
+                found = Some(found.map_or(pair, |f| f.min(pair)));
+            }
+        }
+    }
+    found
 }
 
 /// The paper's Fig. 1 style: workspace, rectangles, exact boundaries dashed, cells, discs.

@@ -36,14 +36,37 @@ fn prints_cells_in_agent_order_and_draws_the_svg() {
 
 #[test]
 fn empty_cells_have_no_vertices_and_a_null_centre() {
-    let input = r#"{"workspace": [[0,0],[4,0],[4,4],[0,4]],
-      "agents": [{"center": [1, 1], "half_extent": [0.5, 0.5]}, {"center": [1.5, 1.2], "half_extent": [0.5, 0.5]}]}"#;
-    let (code, out, _) = gvdeploy(&["cells"], input);
-    assert_eq!(code, 0);
+    // two disjoint rectangles 0.1 m apart in a workspace too small for the first to have a cell
+    let input = r#"{"workspace": [[-1.5,-1.5],[4,-1.5],[4,1.5],[-1.5,1.5]],
+      "agents": [{"center": [0, 0], "half_extent": [1, 1]}, {"center": [2.1, 0], "half_extent": [1, 1]}]}"#;
+    let (code, out, err) = gvdeploy(&["cells"], input);
+    assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["cells"][0]["vertices"].as_array().unwrap().len(), 0);
     assert!(v["cells"][0]["chebyshev_center"].is_null());
     assert_eq!(v["cells"][0]["area"].as_f64(), Some(0.0));
+}
+
+/// Issue 21: overlapping rectangles and centres outside the workspace are refused (they used to
+/// give empty cells with exit 0), agents counted from 1.
+#[test]
+fn overlapping_rectangles_and_outside_centres_are_refused() {
+    let cases = [
+        (
+            r#"{"workspace": [[0,0],[4,0],[4,4],[0,4]], "agents": [{"center": [3, 3], "half_extent": [0.2, 0.2]}, {"center": [1, 1], "half_extent": [0.5, 0.5]}, {"center": [1.5, 1.2], "half_extent": [0.5, 0.5]}]}"#,
+            "agents[2] and agents[3]: their rectangles intersect",
+        ),
+        (
+            r#"{"workspace": [[0,0],[4,0],[4,4],[0,4]], "agents": [{"center": [1, 1], "half_extent": [0.2, 0.2]}, {"center": [5, 1], "half_extent": [0.2, 0.2]}]}"#,
+            "agents[2].center [5, 1] is outside the workspace",
+        ),
+    ];
+    for (input, needle) in cases {
+        let (code, out, err) = gvdeploy(&["cells"], input);
+        assert_eq!(code, 2, "{err}");
+        assert!(out.is_empty() && err.contains(needle), "{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
 }
 
 #[test]
@@ -64,7 +87,7 @@ fn bad_input_gets_one_line_and_exit_code_2() {
         (
             r#"{"workspace": [[0,0],[1,0],[1,1]], "agents": [{"center": [0.5,0.2], "half_extent": [-0.1, 0.1]}]}"#,
             &[],
-            "agents[0]",
+            "agents[1]",
         ),
         (
             r#"{"workspace": [[0,0],[1,0],[1,1]], "agents": [{"center": [0.5,0.2], "half_extent": [0.1]}]}"#,
