@@ -28,7 +28,12 @@ use std::process::ExitCode;
 
 /// Guaranteed Voronoi-based deployment of multi-agent systems under uncertain measurements.
 #[derive(Debug, Parser)]
-#[command(name = "gvdeploy", version, about, long_about = None)]
+#[command(
+    name = "gvdeploy",
+    version,
+    about = "Guaranteed Voronoi-based deployment of multi-agent systems under uncertain measurements (after Chevet, Stoica Maniu, Vlad, Zhang, ECC 2019)",
+    long_about = None
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -111,6 +116,18 @@ fn main() -> ExitCode {
             // --help and --version
             let _ = e.print();
             return ExitCode::SUCCESS;
+        }
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // `gvdeploy` alone: which commands there are, in one line
+            let commands: Vec<String> = (<Cli as clap::CommandFactory>::command())
+                .get_subcommands()
+                .map(|c| c.get_name().to_string())
+                .collect();
+            eprintln!(
+                "gvdeploy: error: a command is needed, one of: {}; see gvdeploy --help",
+                commands.join(", ")
+            );
+            return ExitCode::from(2);
         }
         Err(e) => {
             eprintln!("gvdeploy: error: {}", argument_error(&e));

@@ -21,6 +21,8 @@ pub enum PlantArg {
 }
 
 #[derive(Debug, clap::Args)]
+// `--duration -5` is a value the scenario's rules refuse, not an unknown flag
+#[command(allow_negative_numbers = true)]
 pub struct RunArgs {
     /// A scenario file (TOML; `gvdeploy init` writes one to start from). Without it: the paper's
     /// scenario.

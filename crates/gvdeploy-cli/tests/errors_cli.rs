@@ -142,3 +142,23 @@ fn arrays_of_the_wrong_length_are_refused_not_cut() {
         assert!(err.contains(needle) && err.contains("exactly"), "{err}");
     }
 }
+
+/// Issue 21: `gvdeploy` alone names the commands (one line, exit 2), and a negative duration is
+/// a value the rules refuse, not an unknown flag.
+#[test]
+fn no_command_names_the_commands_and_negative_values_are_values() {
+    let out = gvdeploy(&[]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(
+        err.contains("a command is needed, one of: cells, design, run, sweep, validate"),
+        "{err}"
+    );
+    let out = gvdeploy(&["run", "--duration", "-5", "--quiet"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(
+        err.contains("--duration must be a number of seconds") && err.contains("-5"),
+        "{err}"
+    );
+}
