@@ -108,14 +108,27 @@ pub fn fig4(tracks: &[StepRecord], agents: &[usize]) -> TimeSeries {
     ts
 }
 
-/// The agents Fig. 4 shows: the paper's 2 and 4 when present, else the first two; in a fleet
-/// recorded in part, the first two recorded (`detail`).
-pub fn fig4_agents(n: usize, detail: &[usize]) -> Vec<usize> {
-    if n > CROWDED {
-        detail.iter().take(2).copied().collect()
-    } else if n >= 4 {
-        vec![1, 3]
-    } else {
-        (0..n.min(2)).collect()
+/// The agents Fig. 4 shows (0-based): `[output] fig4_agents` when given; else the agents with
+/// faults (at most four, in fleet order); else the first two recorded in full (`detail`), else
+/// the first two.
+pub fn fig4_agents(
+    n: usize,
+    detail: &[usize],
+    given: Option<&[usize]>,
+    faulted: &[usize],
+) -> Vec<usize> {
+    if let Some(g) = given {
+        return g.iter().copied().filter(|&i| i < n).collect();
     }
+    let mut f: Vec<usize> = faulted.iter().copied().filter(|&i| i < n).collect();
+    f.sort_unstable();
+    f.dedup();
+    if !f.is_empty() {
+        f.truncate(4);
+        return f;
+    }
+    if !detail.is_empty() {
+        return detail.iter().take(2).copied().collect();
+    }
+    (0..n.min(2)).collect()
 }

@@ -104,7 +104,8 @@ pub fn execute(
     // the full record of the detail agents (and Fig. 4's) stays in memory, the fleet's last step
     let n = run.scenario().agents.len();
     let detail = output.detail(n);
-    let shown_agents = figures::fig4_agents(n, &detail);
+    let faulted: Vec<usize> = run.scenario().faults.iter().map(|f| f.agent).collect();
+    let shown_agents = figures::fig4_agents(n, &detail, output.fig4_agents.as_deref(), &faulted);
     let mut tracked: Vec<usize> = detail.iter().chain(&shown_agents).copied().collect();
     tracked.sort_unstable();
     tracked.dedup();

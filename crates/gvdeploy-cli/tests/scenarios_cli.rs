@@ -268,3 +268,44 @@ fn what_a_scenario_probably_does_not_mean_is_said_on_standard_error() {
         String::from_utf8_lossy(&paper.stderr)
     );
 }
+
+/// Issue 21: Fig. 4 shows the agents with faults (fleet20: 1, 7, 12, 20), the paper's its agents
+/// 2 and 4 (`[output] fig4_agents`), and the key is read back from the SVG's legend.
+#[test]
+fn fig4_shows_the_faulty_agents_unless_told_otherwise() {
+    let legend = |svg: &str, agent: usize| svg.contains(&format!("agent {agent}: real"));
+    let dir = tmp("fig4");
+    let out = dir.join("fleet20");
+    let run = gvdeploy(&[
+        "run",
+        examples().join("fleet20.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "2",
+        "--quiet",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let svg = std::fs::read_to_string(out.join("fig4.svg")).unwrap();
+    for a in [1, 7, 12, 20] {
+        assert!(legend(&svg, a), "agent {a}");
+    }
+    assert!(!legend(&svg, 2));
+    let out = dir.join("paper");
+    let run = gvdeploy(&[
+        "run",
+        examples().join("paper.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "1",
+        "--quiet",
+    ]);
+    assert!(run.status.success());
+    let svg = std::fs::read_to_string(out.join("fig4.svg")).unwrap();
+    assert!(legend(&svg, 2) && legend(&svg, 4) && !legend(&svg, 1) && !legend(&svg, 3));
+}

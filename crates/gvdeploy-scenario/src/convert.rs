@@ -27,6 +27,8 @@ pub const MAX_AGENTS: i64 = 100_000;
 /// The scenario of a parsed file; `keys` learns where each key stands.
 pub fn build(raw: FileToml, base: Option<&Path>, keys: &mut KeyLines) -> Result<ScenarioFile> {
     let mut file = ScenarioFile::paper();
+    // a file's Fig. 4 is its own (the paper's file says so)
+    file.output.fig4_agents = None;
     let sc = &mut file.scenario;
     if let Some(d) = raw.duration {
         sc.duration = keys.take("duration", d);
@@ -364,18 +366,22 @@ fn output(o: OutputToml, count: usize, keys: &mut KeyLines) -> Result<OutputSpec
     out.trajectory = flag("trajectory", o.trajectory);
     out.figures = flag("figures", o.figures);
     out.positions = flag("positions", o.positions);
-    if let Some(list) = o.detail_agents {
-        let list = keys.take("output.detail_agents", list);
+    let mut agents = |key: &str, list: Option<Spanned<Vec<i64>>>| -> Result<Option<Vec<usize>>> {
+        let Some(list) = list else { return Ok(None) };
+        let key = format!("output.{key}");
+        let list = keys.take(&key, list);
         let mut agents = Vec::with_capacity(list.len());
         for a in list {
             if !(1..=count as i64).contains(&a) {
                 let msg = format!("{a} is not an agent; allowed: 1 to {count}");
-                return Err(keys.err("output.detail_agents", msg));
+                return Err(keys.err(&key, msg));
             }
             agents.push(a as usize - 1);
         }
-        out.detail_agents = Some(agents);
-    }
+        Ok(Some(agents))
+    };
+    out.detail_agents = agents("detail_agents", o.detail_agents)?;
+    out.fig4_agents = agents("fig4_agents", o.fig4_agents)?;
     if let Some(d) = o.decimation {
         let d = keys.take("output.decimation", d);
         out.decimation = usize::try_from(d).ok().filter(|&d| d >= 1).ok_or_else(|| {

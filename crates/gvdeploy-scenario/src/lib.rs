@@ -78,6 +78,9 @@ pub struct OutputSpec {
     /// paths the figures draw; `None`: every agent of a fleet of up to
     /// [`DETAIL_ALL_UP_TO`] agents, none beyond.
     pub detail_agents: Option<Vec<usize>>,
+    /// The agents (0-based) of Fig. 4; `None`: those with faults (at most four), else the first
+    /// two detail agents, else the first two agents. The paper's are agents 2 and 4.
+    pub fig4_agents: Option<Vec<usize>>,
 }
 
 /// Fleets up to this size are recorded in full by default.
@@ -109,6 +112,7 @@ impl Default for OutputSpec {
             decimation: 1,
             positions: true,
             detail_agents: None,
+            fig4_agents: None,
         }
     }
 }
@@ -119,7 +123,11 @@ impl ScenarioFile {
         Self {
             scenario: Scenario::paper(),
             quadrotor: QuadrotorParams::default(),
-            output: OutputSpec::default(),
+            // the paper's Fig. 4 shows agents 2 and 4
+            output: OutputSpec {
+                fig4_agents: Some(vec![1, 3]),
+                ..OutputSpec::default()
+            },
             sweep: SweepSpec::default(),
             keys: KeyLines::default(),
         }

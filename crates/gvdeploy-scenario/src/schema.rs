@@ -179,4 +179,5 @@ pub struct OutputToml {
     pub decimation: Field<i64>,
     pub positions: Field<bool>,
     pub detail_agents: Field<Vec<i64>>,
+    pub fig4_agents: Field<Vec<i64>>,
 }

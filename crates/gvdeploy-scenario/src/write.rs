@@ -212,4 +212,8 @@ fn output(file: &ScenarioFile, line: &mut impl FnMut(String)) {
         let ids: Vec<String> = d.iter().map(|i| (i + 1).to_string()).collect();
         line(format!("detail_agents = [{}]", ids.join(", ")));
     }
+    if let Some(d) = &o.fig4_agents {
+        let ids: Vec<String> = d.iter().map(|i| (i + 1).to_string()).collect();
+        line(format!("fig4_agents = [{}]", ids.join(", ")));
+    }
 }
