@@ -134,6 +134,12 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    let json = match &cli.command {
+        Command::Run(a) => a.json(),
+        Command::Validate(a) => a.json(),
+        Command::Sweep(a) => a.json(),
+        _ => false,
+    };
     let result = match cli.command {
         Command::Cells(args) => cells::run(&args),
         Command::Design(args) => design::run(&args),
@@ -155,6 +161,10 @@ fn main() -> ExitCode {
                 gvdeploy_scenario::text::printable(&line)
             );
             let unsafe_run = e.downcast_ref::<summary::UnsafeRun>().is_some();
+            // an unsafe run's JSON is its summary, already printed
+            if json && !unsafe_run {
+                println!("{}", error_json(&e, &line));
+            }
             ExitCode::from(if unsafe_run {
                 summary::UNSAFE_EXIT_CODE
             } else {
@@ -162,6 +172,19 @@ fn main() -> ExitCode {
             })
         }
     }
+}
+
+/// `{"error": {"file", "line", "key", "message"}}`: the key and line where the error names one.
+fn error_json(e: &anyhow::Error, line: &str) -> serde_json::Value {
+    let key = e
+        .chain()
+        .find_map(|c| c.downcast_ref::<gvdeploy_scenario::KeyError>());
+    serde_json::json!({"error": {
+        "file": key.map(|k| k.file.clone()),
+        "line": key.and_then(|k| k.line),
+        "key": key.map(|k| k.key.clone()),
+        "message": key.map_or_else(|| line.to_string(), |k| k.what.clone()),
+    }})
 }
 
 /// The argument parser's error as one line: its first line without clap's `error: ` prefix,

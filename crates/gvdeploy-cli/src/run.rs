@@ -61,6 +61,13 @@ pub struct RunArgs {
     transport: TransportArgs,
 }
 
+impl RunArgs {
+    /// Whether the answer, error included, is JSON.
+    pub fn json(&self) -> bool {
+        self.json
+    }
+}
+
 pub fn run(args: &RunArgs) -> Result<()> {
     match args.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()

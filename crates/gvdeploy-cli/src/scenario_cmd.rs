@@ -18,6 +18,13 @@ pub struct ValidateArgs {
     json: bool,
 }
 
+impl ValidateArgs {
+    /// Whether the answer, error included, is JSON.
+    pub fn json(&self) -> bool {
+        self.json
+    }
+}
+
 #[derive(Debug, clap::Args)]
 pub struct InitArgs {
     /// Where to write the scenario (default: scenario.toml).

@@ -37,6 +37,9 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Print the sweep's summary as JSON (and an error as `{"error": {...}}`).
+    #[arg(long)]
+    json: bool,
     /// Which runs get their scenario, exactly as flown, in `runs/seed-S.toml` (so that
     /// `gvdeploy run runs/seed-S.toml` replays that row to the bit).
     #[arg(long, value_enum, default_value_t = Keep::Unsafe)]
@@ -287,6 +290,13 @@ struct SweepSummary {
     wall_time_s: f64,
 }
 
+impl SweepArgs {
+    /// Whether the answer, error included, is JSON.
+    pub fn json(&self) -> bool {
+        self.json
+    }
+}
+
 pub fn run(args: &SweepArgs) -> Result<()> {
     let file = gvdeploy_scenario::load(&args.scenario)?;
     // the scenario itself must be valid; each run's draw is validated again
@@ -397,7 +407,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let json = serde_json::to_string_pretty(&summary)?;
     staging.write("sweep_summary.json", json.as_bytes())?;
     let written = staging.commit()?;
-    print_stdout(&table(&summary, &written))?;
+    if args.json {
+        print_stdout(&format!("{json}\n"))?;
+    } else {
+        print_stdout(&table(&summary, &written))?;
+    }
     match unsafe_seeds.first() {
         None => Ok(()),
         Some(seed) => Err(UnsafeRun::new(

@@ -162,3 +162,57 @@ fn no_command_names_the_commands_and_negative_values_are_values() {
         "{err}"
     );
 }
+
+/// Issue 21: with `--json`, `run`, `validate` and `sweep` answer an error as
+/// `{"error": {"file", "line", "key", "message"}}` on standard output (and the line on standard
+/// error), exit 2; `sweep --json` prints its summary.
+#[test]
+fn json_errors_name_file_line_and_key() {
+    let dir = scratch("json-errors");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "seed = 1\n[fleet]\nhalf_extent = [0.2, 0.3, 0.9]\n").unwrap();
+    for cmd in ["run", "validate", "sweep"] {
+        let out = gvdeploy(&[cmd, bad.to_str().unwrap(), "--json"]);
+        assert_eq!(out.status.code(), Some(2), "{cmd}");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{cmd}: {e}: {}", String::from_utf8_lossy(&out.stdout)));
+        let e = &v["error"];
+        assert_eq!(e["key"], "fleet.half_extent", "{cmd}: {v}");
+        assert_eq!(e["line"], 3, "{cmd}: {v}");
+        assert!(
+            e["file"].as_str().unwrap().ends_with("bad.toml"),
+            "{cmd}: {v}"
+        );
+        assert!(
+            e["message"].as_str().unwrap().contains("invalid length 3"),
+            "{v}"
+        );
+        assert!(stderr(&out).contains("fleet.half_extent"), "{cmd}");
+    }
+    let missing = dir.join("missing.toml");
+    let out = gvdeploy(&["validate", missing.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        v["error"]["key"].is_null()
+            && v["error"]["message"]
+                .as_str()
+                .unwrap()
+                .contains("cannot read")
+    );
+    let ok = dir.join("ok.toml");
+    std::fs::write(&ok, "duration = 1.0\n[plant]\nkind = \"integrator\"\n").unwrap();
+    let out_dir = dir.join("sweep");
+    let out = gvdeploy(&[
+        "sweep",
+        ok.to_str().unwrap(),
+        "--runs",
+        "2",
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--quiet",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["runs"], 2);
+}
