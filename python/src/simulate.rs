@@ -7,7 +7,7 @@ use gvdeploy::agent::{Fallback, StepOutcome};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::{PointMass, Quadrotor};
 use gvdeploy::sim::{PlantModel, SafetyMonitor, Simulation as Sim, StepRecord};
-use gvdeploy_scenario::summary::Summary;
+use gvdeploy_scenario::summary::{Progress, Summary};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::exceptions::PyValueError;
@@ -96,6 +96,7 @@ struct Record {
     outcome: Vec<i8>,
     cells: Option<Vec<Vec<Vec<Vec2>>>>,
     last: StepRecord,
+    progress: Progress,
 }
 
 impl Record {
@@ -108,6 +109,7 @@ impl Record {
             outcome: Vec::with_capacity(total * n),
             cells: cells.then(|| Vec::with_capacity(total)),
             last: StepRecord::default(),
+            progress: Progress::default(),
         }
     }
 
@@ -140,6 +142,7 @@ fn run_all(py: Python<'_>, run: &mut Run, rec: &mut Record) -> PyResult<()> {
         let (mut k, total) = (0usize, run.total());
         while !run.finished() {
             if let Some(r) = run.step(None) {
+                rec.progress.observe(r);
                 rec.push(r);
                 if k + 1 == total {
                     rec.last = r.clone();
@@ -232,12 +235,13 @@ impl SimResult {
 fn summary_dict<'py>(
     py: Python<'py>,
     run: &Run,
-    last: &StepRecord,
+    (progress, last): (&Progress, &StepRecord),
     wall: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = Summary::new(
         run.scenario(),
         run.monitor(),
+        progress,
         last,
         run.total(),
         run.clamped(),
@@ -280,6 +284,7 @@ pub fn simulate(py: Python<'_>, scenario: &Scenario, record: &str) -> PyResult<S
         .map_err(|e| scenario_err(&e, true, scenario.own_text))?;
     let n = run.scenario().agents.len();
     let mut rec = Record::new(run.total(), n, keep_cells);
+    rec.progress = Progress::new(run.scenario().controller.ts());
     run_all(py, &mut run, &mut rec)?;
     let wall = started.elapsed().as_secs_f64();
     let t = rec.t.len();
@@ -297,7 +302,7 @@ pub fn simulate(py: Python<'_>, scenario: &Scenario, record: &str) -> PyResult<S
         chebyshev: array3(py, chebyshev, t, n)?.unbind(),
         margin: PyArray2::from_owned_array(py, shape2(rec.margin, t, n)?).unbind(),
         outcome: PyArray2::from_owned_array(py, shape2(rec.outcome, t, n)?).unbind(),
-        summary: summary_dict(py, &run, &rec.last, wall)?.unbind(),
+        summary: summary_dict(py, &run, (&rec.progress, &rec.last), wall)?.unbind(),
         cells: rec.cells,
     })
 }
@@ -308,6 +313,7 @@ pub struct Simulation {
     run: Run,
     started: Instant,
     last: StepRecord,
+    progress: Progress,
 }
 
 #[pymethods]
@@ -319,10 +325,12 @@ impl Simulation {
         let run = py
             .detach(|| Run::new(&file))
             .map_err(|e| scenario_err(&e, true, scenario.own_text))?;
+        let progress = Progress::new(run.scenario().controller.ts());
         Ok(Self {
             run,
             started: Instant::now(),
             last: StepRecord::default(),
+            progress,
         })
     }
 
@@ -384,6 +392,7 @@ impl Simulation {
             cells.append(to_array(py, &a.cell))?;
         }
         d.set_item("cells", cells)?;
+        self.progress.observe(&rec);
         self.last = rec;
         Ok(d)
     }
@@ -394,7 +403,7 @@ impl Simulation {
         summary_dict(
             py,
             &self.run,
-            &self.last,
+            (&self.progress, &self.last),
             self.started.elapsed().as_secs_f64(),
         )
     }

@@ -7,7 +7,7 @@ use crate::figures;
 use crate::files::print_stdout;
 use crate::outputs::{step_line, Staging};
 use crate::raster::Painters;
-use crate::summary::{Summary, TransportOut};
+use crate::summary::{Progress, Summary, TransportOut};
 use crate::writer::{Job, Paths, Writer};
 use anyhow::Result;
 use gvdeploy::geometry::ConvexPolygon;
@@ -113,6 +113,7 @@ pub fn execute(
     let mut tracks: Vec<StepRecord> = Vec::with_capacity(total);
     let mut last = StepRecord::default();
     let mut live_detail = Vec::with_capacity(detail.len());
+    let mut progress = Progress::new(run.scenario().controller.ts());
     for k in 0..total {
         run.advance()?;
         if output.trajectory {
@@ -122,6 +123,7 @@ pub fn execute(
             }
         }
         let rec = run.record();
+        progress.observe(rec);
         live_detail.clear();
         live_detail.extend(detail.iter().copied().filter(|&i| run.live(i)));
         if output.steps {
@@ -170,7 +172,7 @@ pub fn execute(
         staging.write("replay.html", page.as_bytes())?;
     }
     let sim_time = started.elapsed().as_secs_f64();
-    finish(run, staging, output, shown, &last, sim_time)
+    finish(run, staging, output, shown, (&progress, &last), sim_time)
 }
 
 /// The summary, once every step is done and every file written.
@@ -179,7 +181,7 @@ fn finish(
     mut staging: Staging,
     output: &OutputSpec,
     shown: &Shown,
-    last: &StepRecord,
+    (progress, last): (&Progress, &StepRecord),
     sim_time: f64,
 ) -> Result<()> {
     let sc = run.scenario();
@@ -187,6 +189,7 @@ fn finish(
     let mut summary = Summary::new(
         sc,
         run.monitor(),
+        progress,
         last,
         total,
         run.clamped_steps(),

@@ -1,7 +1,7 @@
 //! A run's `summary.json` and its table on the terminal, and the error that makes an unsafe run
 //! exit with code 3.
 
-pub use gvdeploy_scenario::summary::{LostAgent, Summary, TransportOut};
+pub use gvdeploy_scenario::summary::{LostAgent, Progress, Summary, TransportOut};
 use std::path::{Path, PathBuf};
 
 /// The exit code of a run that broke its guarantee.

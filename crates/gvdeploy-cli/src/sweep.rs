@@ -70,6 +70,8 @@ struct Row {
     time_to_converge: Option<f64>,
     max_altitude_error: Option<f64>,
     max_model_deviation: f64,
+    /// The covering radius at the end (m).
+    covering_radius: Option<f64>,
     /// What was drawn beyond the seed, `key=value` separated by `;`.
     draws: String,
     /// The scenario as flown, for `runs/seed-S.toml` (kept per `--keep`).
@@ -85,7 +87,7 @@ impl Row {
             Err(r) => ("refused", format!("\"{}\"", r.replace('"', "'"))),
         };
         format!(
-            "{},{status},{:.6},{},{},{},{},{:.6},\"{}\",{reason}",
+            "{},{status},{:.6},{},{},{},{},{:.6},{},\"{}\",{reason}",
             self.seed,
             self.min_cell_margin,
             self.fallback_steps,
@@ -93,6 +95,7 @@ impl Row {
             opt(self.time_to_converge),
             opt(self.max_altitude_error),
             self.max_model_deviation,
+            opt(self.covering_radius),
             self.draws
         )
     }
@@ -174,9 +177,12 @@ fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) 
     let ts = sim.scenario().controller.ts();
     let mut unconverged_at = None;
     let mut last_t = 0.0;
+    let mut real: Vec<Vec2> = Vec::new();
     while !sim.finished() {
         let step = sim.step();
         last_t = step.t;
+        real.clear();
+        real.extend(step.agents.iter().map(|a| a.real));
         let far = step.agents.iter().any(|a| {
             a.chebyshev
                 .is_none_or(|c| (a.nominal - c).norm() > CONVERGED)
@@ -185,6 +191,7 @@ fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) 
             unconverged_at = Some(step.t);
         }
     }
+    let covering = gvdeploy::voronoi::covering_radius(&sim.scenario().workspace, &real);
     let m = sim.monitor();
     let time_to_converge = match unconverged_at {
         None => Some(0.0),
@@ -200,6 +207,7 @@ fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) 
         time_to_converge,
         max_altitude_error: m.max_altitude_error,
         max_model_deviation: m.max_model_deviation.iter().copied().fold(0.0, f64::max),
+        covering_radius: covering,
         draws: String::new(),
         scenario: None,
     }
@@ -230,6 +238,7 @@ fn flight(sc: Scenario, seed: u64) -> Row {
         time_to_converge: None,
         max_altitude_error: None,
         max_model_deviation: f64::NAN,
+        covering_radius: None,
         draws: String::new(),
         scenario: None,
     };
@@ -330,7 +339,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let csv =
         std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut csv = BufWriter::new(csv);
-    writeln!(csv, "seed,status,min_cell_margin,fallback_steps,clamped_steps,time_to_converge_s,max_altitude_error,max_model_deviation,draws,reason")?;
+    writeln!(csv, "seed,status,min_cell_margin,fallback_steps,clamped_steps,time_to_converge_s,max_altitude_error,max_model_deviation,covering_radius,draws,reason")?;
     let runs_dir = staging.tmp_path("runs");
     let mut kept = 0usize;
     let base = file.scenario.seed;

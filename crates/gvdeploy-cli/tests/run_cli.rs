@@ -343,3 +343,48 @@ fn an_unsafe_run_exits_3_and_says_where_it_broke() {
         assert!(d > 0.0 && d < 0.3, "agent {}: {d}", a["id"]);
     }
 }
+
+/// Issue 21: the summary says how well the area is covered (the covering radius, against a
+/// brute force over the workspace from the final real positions) and whether and when the fleet
+/// converged.
+#[test]
+fn the_summary_reports_coverage_and_convergence() {
+    let dir = common::scratch("coverage");
+    let out = gvdeploy(&["run", "--out", dir.to_str().unwrap(), "--quiet"]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let s = summary(&dir);
+    assert_eq!(s["converged"], true);
+    let t = s["time_to_converge_s"].as_f64().unwrap();
+    assert!(t > 0.0 && t < 30.0, "{t}");
+    let real: Vec<(f64, f64)> = s["final"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| {
+            (
+                a["real"][0].as_f64().unwrap(),
+                a["real"][1].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let mut brute = 0.0f64;
+    for i in 0..=400 {
+        for j in 0..=400 {
+            let (x, y) = (-5.0 + i as f64 * 0.025, -5.0 + j as f64 * 0.025);
+            let d = real
+                .iter()
+                .map(|(a, b)| ((x - a).powi(2) + (y - b).powi(2)).sqrt())
+                .fold(f64::INFINITY, f64::min);
+            brute = brute.max(d);
+        }
+    }
+    let exact = s["covering_radius"].as_f64().unwrap();
+    assert!(
+        exact >= brute - 1e-9 && exact <= brute + 0.025,
+        "{exact} vs {brute}"
+    );
+    assert!(
+        s["chebyshev_radius_sum"].as_f64().unwrap()
+            >= s["min_chebyshev_radius_sum"].as_f64().unwrap()
+    );
+}

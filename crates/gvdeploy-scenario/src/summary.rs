@@ -3,6 +3,7 @@
 
 use crate::record::xy;
 use gvdeploy::sim::{SafetyMonitor, Scenario, StepRecord, Violation, ViolationKind};
+use gvdeploy::voronoi::covering_radius;
 use serde::Serialize;
 
 #[derive(Debug, Clone, Serialize)]
@@ -91,6 +92,16 @@ pub struct Summary {
     pub fallback_steps: usize,
     pub clamped_steps: usize,
     pub max_altitude_error: Option<f64>,
+    /// Whether every nominal came, and stayed, within [`Progress::CONVERGED`] of its Chebyshev
+    /// centre, and from when (s).
+    pub converged: bool,
+    pub time_to_converge_s: Option<f64>,
+    /// The largest distance from a point of the workspace to the nearest real position at the
+    /// end (m): how well the fleet covers its area.
+    pub covering_radius: Option<f64>,
+    /// The sum of the agents' Chebyshev radii at the end (m), and its smallest over the run.
+    pub chebyshev_radius_sum: f64,
+    pub min_chebyshev_radius_sum: f64,
     #[serde(rename = "final")]
     pub final_agents: Vec<FinalAgent>,
     pub wall_time_s: f64,
@@ -131,11 +142,61 @@ pub struct TransportOut {
     pub step_ms_p99: f64,
 }
 
+/// What the summary says of convergence and coverage over time, followed step by step.
+#[derive(Debug, Clone, Default)]
+pub struct Progress {
+    /// The last time some nominal was far from its centre (or had none).
+    far_at: Option<f64>,
+    last_t: f64,
+    steps: usize,
+    min_radius_sum: f64,
+    ts: f64,
+}
+
+impl Progress {
+    /// A nominal within this of its Chebyshev centre has converged (m).
+    pub const CONVERGED: f64 = 0.05;
+
+    /// For a run with control period `ts`.
+    pub fn new(ts: f64) -> Self {
+        Self {
+            min_radius_sum: f64::INFINITY,
+            ts,
+            ..Self::default()
+        }
+    }
+
+    /// Observes one step.
+    pub fn observe(&mut self, rec: &StepRecord) {
+        let far = rec.agents.iter().any(|a| {
+            a.chebyshev
+                .is_none_or(|c| (a.nominal - c).norm() > Self::CONVERGED)
+        });
+        if far {
+            self.far_at = Some(rec.t);
+        }
+        let sum: f64 = rec.agents.iter().map(|a| a.chebyshev_radius).sum();
+        self.min_radius_sum = self.min_radius_sum.min(sum);
+        self.last_t = rec.t;
+        self.steps += 1;
+    }
+
+    /// From when every nominal stayed converged, if it did before the end.
+    pub fn converged_at(&self) -> Option<f64> {
+        match self.far_at {
+            None if self.steps > 0 => Some(0.0),
+            Some(t) if t + self.ts <= self.last_t + 1e-9 => Some(t + self.ts),
+            _ => None,
+        }
+    }
+}
+
 impl Summary {
-    /// The summary of a finished run: its scenario, monitor and last step.
+    /// The summary of a finished run: its scenario, monitor, progress and last step.
     pub fn new(
         sc: &Scenario,
         m: &SafetyMonitor,
+        progress: &Progress,
         last: &StepRecord,
         steps: usize,
         clamped_steps: usize,
@@ -163,6 +224,18 @@ impl Summary {
             fallback_steps: m.fallback_steps,
             clamped_steps,
             max_altitude_error: m.max_altitude_error,
+            converged: progress.converged_at().is_some(),
+            time_to_converge_s: progress.converged_at(),
+            covering_radius: covering_radius(
+                &sc.workspace,
+                &last.agents.iter().map(|a| a.real).collect::<Vec<_>>(),
+            ),
+            chebyshev_radius_sum: last.agents.iter().map(|a| a.chebyshev_radius).sum(),
+            min_chebyshev_radius_sum: if progress.min_radius_sum.is_finite() {
+                progress.min_radius_sum
+            } else {
+                0.0
+            },
             final_agents: last
                 .agents
                 .iter()

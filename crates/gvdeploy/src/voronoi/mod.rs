@@ -26,6 +26,7 @@
 
 mod boundary;
 mod cell;
+mod coverage;
 mod frame;
 mod grid;
 mod heard;
@@ -37,6 +38,7 @@ pub use boundary::{exact_boundary, BoundaryPiece, Directrix};
 pub use cell::{
     guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder, MIN_RELATIVE_TOLERANCE,
 };
+pub use coverage::covering_radius;
 pub use grid::{closest_pair_distance, PointGrid};
 pub use heard::Heard;
 pub use local::Neighbourhood;

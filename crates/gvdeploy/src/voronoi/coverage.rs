@@ -1,0 +1,113 @@
+//! How well a fleet covers its workspace: the **covering radius**, the largest distance from a
+//! point of the workspace to the nearest agent, `max_{x ∈ W} min_i ‖x − p_i‖`. It is attained in
+//! some agent's (standard) Voronoi cell clipped to `W`, at a vertex of that convex polygon, so
+//! it is the largest distance from an agent to a vertex of its clipped Voronoi cell. Each cell
+//! is clipped by the bisectors of the agents around it, nearest rings of a grid first, until no
+//! unvisited agent can cut it (one farther than twice the cell's radius cannot): about O(N).
+
+use super::grid::PointGrid;
+use crate::geometry::{ConvexPolygon, HalfPlane, Vec2};
+
+/// The covering radius of `sites` in `workspace`; `None` without a finite site.
+pub fn covering_radius(workspace: &ConvexPolygon, sites: &[Vec2]) -> Option<f64> {
+    let finite: Vec<Vec2> = sites
+        .iter()
+        .copied()
+        .filter(|p| p.x.is_finite() && p.y.is_finite())
+        .collect();
+    if finite.is_empty() || workspace.is_empty() {
+        return None;
+    }
+    let size = (workspace.area() / finite.len() as f64).sqrt().max(1e-9);
+    let mut grid = PointGrid::new();
+    grid.rebuild(&finite, size);
+    let (mut ring, mut scratch) = (Vec::new(), Vec::new());
+    let mut worst = 0.0f64;
+    for (i, &p) in finite.iter().enumerate() {
+        let mut cell = workspace.clone();
+        let radius = |c: &ConvexPolygon| {
+            let far = c.vertices().iter().map(|v| (v - p).norm());
+            far.fold(0.0, f64::max)
+        };
+        let mut rho = radius(&cell);
+        for r in 0..=grid.max_ring(p) {
+            if cell.is_empty() || grid.unvisited_distance(r) > 2.0 * rho {
+                break;
+            }
+            ring.clear();
+            grid.ring_into(p, r, &mut ring);
+            for &j in &ring {
+                let q = finite[j as usize];
+                if j as usize == i || q == p {
+                    continue;
+                }
+                // the half-plane of points nearer p than q
+                let normal = q - p;
+                let Ok(h) = HalfPlane::new(normal, normal.dot(&((p + q) * 0.5))) else {
+                    continue;
+                };
+                cell.clip_in_place(&h, &mut scratch);
+            }
+            rho = radius(&cell);
+        }
+        worst = worst.max(rho);
+    }
+    Some(worst)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::SplitMix64;
+
+    /// Against a brute force on a fine grid of the workspace and its boundary: the exact radius
+    /// is at least the brute force's (its samples are points of W) and within the resolution.
+    #[test]
+    fn the_covering_radius_against_a_brute_force_on_random_fleets() {
+        let mut rng = SplitMix64::new(0xC0BE);
+        for case in 0..60 {
+            let pts: Vec<Vec2> = (0..7)
+                .map(|_| Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)))
+                .collect();
+            let w = ConvexPolygon::from_points(&pts).unwrap();
+            let n = 1 + (rng.next_u64() % 40) as usize;
+            let sites: Vec<Vec2> = (0..n)
+                .map(|_| Vec2::new(rng.range(-6.0, 6.0), rng.range(-6.0, 6.0)))
+                .collect();
+            let exact = covering_radius(&w, &sites).unwrap();
+            let (lo, hi) = w.bounding_box().unwrap();
+            let h = 0.02;
+            let nearest = |x: Vec2| {
+                sites
+                    .iter()
+                    .map(|s| (s - x).norm())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            // the boundary sampled too, so that every point of W is within h of a sample
+            let v = w.vertices();
+            let mut brute = 0.0f64;
+            for (k, &a) in v.iter().enumerate() {
+                let b = v[(k + 1) % v.len()];
+                let m = ((b - a).norm() / h).ceil() as usize + 1;
+                for t in 0..=m {
+                    brute = brute.max(nearest(a + (b - a) * (t as f64 / m as f64)));
+                }
+            }
+            let (nx, ny) = (
+                ((hi.x - lo.x) / h) as usize + 1,
+                ((hi.y - lo.y) / h) as usize + 1,
+            );
+            for a in 0..=nx {
+                for b in 0..=ny {
+                    let x = Vec2::new(lo.x + a as f64 * h, lo.y + b as f64 * h);
+                    if w.margin(x) < 0.0 {
+                        continue;
+                    }
+                    brute = brute.max(nearest(x));
+                }
+            }
+            assert!(exact >= brute - 1e-9, "case {case}: {exact} < {brute}");
+            assert!(exact <= brute + h, "case {case}: {exact} > {brute} + {h}");
+        }
+    }
+}
