@@ -34,6 +34,51 @@ pub fn unsafe_run(summary: &Summary, directory: &Path) -> Option<UnsafeRun> {
     })
 }
 
+/// `2.86e-2`, and `0` for zero (not `0.00e0`).
+fn sci(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
+/// Fleets up to this size get a row per agent; larger ones the median and the worst.
+const TABLE_UP_TO: usize = 40;
+
+/// The median and the worst agent of each column (summary.json has every agent).
+fn fleet_table(s: &Summary) -> String {
+    let column = |f: &dyn Fn(&gvdeploy_scenario::summary::FinalAgent) -> Option<f64>| {
+        let mut v: Vec<(f64, usize)> = (s.final_agents.iter())
+            .filter_map(|a| f(a).filter(|x| x.is_finite()).map(|x| (x, a.id)))
+            .collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        match (v.get(v.len() / 2), v.last()) {
+            (Some(m), Some(w)) => {
+                format!("median {}, worst {} (agent {})", sci(m.0), sci(w.0), w.1)
+            }
+            _ => "-".into(),
+        }
+    };
+    let mut t = format!(
+        "\n{} agents (each in summary.json):\n",
+        s.final_agents.len()
+    );
+    t += &format!(
+        "  |x − x̄| [m]          {}\n",
+        column(&|a| Some(a.dist_real_nominal))
+    );
+    t += &format!(
+        "  |x̄ − cheb| [m]       {}\n",
+        column(&|a| a.dist_nominal_chebyshev)
+    );
+    t += &format!(
+        "  off model (1) [m]    {}\n",
+        column(&|a| Some(a.max_model_deviation))
+    );
+    t
+}
+
 /// The table printed after a run.
 pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     let mut t = String::new();
@@ -65,15 +110,22 @@ pub fn table(s: &Summary, written: &[PathBuf]) -> String {
         n if n == s.final_agents.len() => "guarantee: declared (only the declared faults were checked, not every error in R0)\n".to_string(),
         _ => format!("guarantee: rectangle, but declared for agents {}\n", declared.join(", ")),
     };
-    t += "\nagent   real x   real y   |x − x̄| [m]   |x̄ − cheb| [m]   off model (1) [m]\n";
-    for f in &s.final_agents {
-        let cheb = f
-            .dist_nominal_chebyshev
-            .map_or("-".into(), |d| format!("{d:.2e}"));
-        t += &format!(
-            "{:>5} {:>8.3} {:>8.3} {:>13.4} {:>16} {:>19.2e}\n",
-            f.id, f.real[0], f.real[1], f.dist_real_nominal, cheb, f.max_model_deviation
-        );
+    if s.final_agents.len() > TABLE_UP_TO {
+        t += &fleet_table(s);
+    } else {
+        t += "\nagent   real x   real y   |x − x̄| [m]   |x̄ − cheb| [m]   off model (1) [m]\n";
+        for f in &s.final_agents {
+            let cheb = f.dist_nominal_chebyshev.map_or("-".into(), sci);
+            t += &format!(
+                "{:>5} {:>8.3} {:>8.3} {:>13.4} {:>16} {:>19}\n",
+                f.id,
+                f.real[0],
+                f.real[1],
+                f.dist_real_nominal,
+                cheb,
+                sci(f.max_model_deviation)
+            );
+        }
     }
     t += "\nwrote:";
     for w in written {

@@ -89,3 +89,33 @@ fn a_range_too_short_and_a_fleet_too_big_are_refused_in_one_line() {
     assert!(!dir.join("big-out").exists());
     assert!(started.elapsed().as_secs() < 5);
 }
+
+/// Issue 21: a fleet of more than 40 agents gets the median and the worst agent of each column,
+/// not a row per agent (summary.json still has every agent); a zero prints as `0`.
+#[test]
+fn a_large_fleets_table_is_summarised() {
+    let dir = common::scratch("table2000");
+    let out = common::gvdeploy(&[
+        "run",
+        common::examples().join("fleet2000.toml").to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--duration",
+        "0.2",
+        "--quiet",
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.lines().count() < 15, "{text}");
+    assert!(
+        text.contains("2000 agents (each in summary.json)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("off model (1) [m]    median 0, worst 0 (agent"),
+        "{text}"
+    );
+    assert!(!text.contains("0.00e0"), "{text}");
+    let s = common::summary(&dir);
+    assert_eq!(s["final"].as_array().unwrap().len(), 2000);
+}
