@@ -11,7 +11,14 @@ const PAPER: &str = include_str!("../../../examples/paper.toml");
 fn the_papers_file_is_the_papers_scenario() {
     let file = parse(PAPER, "paper.toml").unwrap();
     assert_eq!(file.scenario, Scenario::paper());
-    assert_eq!(file.output, OutputSpec::default());
+    // the file-less run's outputs: the defaults, with the paper's Fig. 4 agents 2 and 4
+    assert_eq!(file.output, crate::ScenarioFile::paper().output);
+    assert_eq!(file.output.fig4_agents, Some(vec![1, 3]));
+    let defaults = OutputSpec {
+        fig4_agents: None,
+        ..file.output.clone()
+    };
+    assert_eq!(defaults, OutputSpec::default());
 }
 
 #[test]
