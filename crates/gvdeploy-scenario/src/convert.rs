@@ -366,13 +366,20 @@ fn output(o: OutputToml, count: usize, keys: &mut KeyLines) -> Result<OutputSpec
     out.trajectory = flag("trajectory", o.trajectory);
     out.figures = flag("figures", o.figures);
     out.positions = flag("positions", o.positions);
+    // Fig. 4's agents beyond the fleet are left out of the figure (a fleet edited smaller keeps
+    // the paper's choice of agents 2 and 4 without an error about a key it never wrote)
     let mut agents = |key: &str, list: Option<Spanned<Vec<i64>>>| -> Result<Option<Vec<usize>>> {
         let Some(list) = list else { return Ok(None) };
+        let max = if key == "fig4_agents" {
+            i64::MAX
+        } else {
+            count as i64
+        };
         let key = format!("output.{key}");
         let list = keys.take(&key, list);
         let mut agents = Vec::with_capacity(list.len());
         for a in list {
-            if !(1..=count as i64).contains(&a) {
+            if !(1..=max).contains(&a) {
                 let msg = format!("{a} is not an agent; allowed: 1 to {count}");
                 return Err(keys.err(&key, msg));
             }
