@@ -5,10 +5,10 @@
 //! `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios per plant (default 300, what CI runs).
 
 mod campaign_common;
-use campaign_common::{cases, Vehicle};
+use campaign_common::{cases, random_workspace, Vehicle};
 
 use gvdeploy::design::DesignError;
-use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::{InnerLoopGains, PointMass, Quadrotor, QuadrotorParams};
 use gvdeploy::sim::{
     AgentSpec, CascadeProblem, Fault, FaultKind, PlantModel, Scenario, ScenarioError, Simulation,
@@ -28,15 +28,7 @@ fn extent(rng: &mut SplitMix64) -> f64 {
 
 fn random_scenario(rng: &mut SplitMix64) -> Scenario {
     let mut s = Scenario::paper();
-    let r = rng.range(4.0, 9.0);
-    let n = 5 + (rng.next_u64() % 4) as usize;
-    let pts: Vec<Vec2> = (0..n)
-        .map(|i| {
-            let t = std::f64::consts::TAU * (i as f64 + rng.range(-0.2, 0.2)) / n as f64;
-            Vec2::new(r * t.cos(), r * t.sin())
-        })
-        .collect();
-    s.workspace = ConvexPolygon::from_points(&pts).unwrap();
+    s.workspace = random_workspace(rng, 4.0, 9.0);
     let count = 2 + (rng.next_u64() % 7) as usize;
     let shared = Vec2::new(extent(rng), extent(rng));
     s.agents = (0..count)

@@ -8,7 +8,7 @@
 //! period. `GVDEPLOY_CAMPAIGN=N` sets the number of fleets per plant (default 200, what CI runs).
 
 mod campaign_common;
-use campaign_common::{cases, Vehicle};
+use campaign_common::{cases, random_workspace, Vehicle};
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{InnerLoopGains, PointMass, Quadrotor, QuadrotorParams};
@@ -24,15 +24,7 @@ use std::sync::Arc;
 fn random_scenario(rng: &mut SplitMix64, quadrotors: bool) -> Scenario {
     let mut s = Scenario::paper();
     s.controller.guarantee = Guarantee::Rectangle;
-    let r = rng.range(5.0, 10.0);
-    let n = 5 + (rng.next_u64() % 4) as usize;
-    let pts: Vec<Vec2> = (0..n)
-        .map(|i| {
-            let t = std::f64::consts::TAU * (i as f64 + rng.range(-0.2, 0.2)) / n as f64;
-            Vec2::new(r * t.cos(), r * t.sin())
-        })
-        .collect();
-    s.workspace = ConvexPolygon::from_points(&pts).unwrap();
+    s.workspace = random_workspace(rng, 5.0, 10.0);
     let count = 2 + (rng.next_u64() % 5) as usize;
     let extent = |rng: &mut SplitMix64| {
         if rng.uniform() < 0.15 {
