@@ -216,3 +216,28 @@ fn json_errors_name_file_line_and_key() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["runs"], 2);
 }
+
+/// Issue 21: errors at their root — a range too short for the tubes is said on the range (it
+/// blamed the random start), an empty tightened input set on `controller.gain_rho` with its line
+/// (it named no key).
+#[test]
+fn errors_name_the_key_at_their_root() {
+    let dir = scratch("root");
+    let cases = [
+        (
+            "[controller]\ncomm_range = 1.0\n[plant]\nkind = \"integrator\"\n",
+            ":2: controller.comm_range: 1 m keeps agent 1's cell in a disc too small for its tube",
+        ),
+        (
+            "[fleet]\nhalf_extent = [2, 2]\n[controller]\ngain_rho = 6\n[plant]\nkind = \"integrator\"\n",
+            ":4: controller.gain_rho: agent 1: the tightened input set U ⊖ K S is empty",
+        ),
+    ];
+    for (k, (text, needle)) in cases.iter().enumerate() {
+        let file = dir.join(format!("r{k}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = gvdeploy(&["validate", file.to_str().unwrap()]);
+        let err = assert_one_clean_line(&out, needle);
+        assert!(err.contains(needle), "{err}");
+    }
+}

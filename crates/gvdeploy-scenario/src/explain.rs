@@ -2,9 +2,9 @@
 //! and its line, what is wrong and what is allowed, with agents counted from 1.
 
 use super::keys::KeyLines;
-use gvdeploy::design::DesignError;
+use gvdeploy::design::{DesignError, TightenedSet};
 use gvdeploy::geometry::GeometryError;
-use gvdeploy::sim::{CascadeProblem, Invalid, ScenarioError, INITIAL_HINT};
+use gvdeploy::sim::{CascadeProblem, Invalid, Param, ScenarioError, INITIAL_HINT};
 
 /// A scenario error as one line.
 pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Error {
@@ -16,6 +16,13 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
             match source {
                 // rho is what to change, whether the file sets it or not
                 DesignError::LmiInfeasible { .. } => keys.err("controller.gain_rho", what),
+                // the input set: the gain (rho) against v_max; the workspace: the rectangle
+                DesignError::EmptyTightenedSet {
+                    set: TightenedSet::Input,
+                } => keys.err("controller.gain_rho", what),
+                DesignError::EmptyTightenedSet {
+                    set: TightenedSet::Workspace,
+                } => keys.err(&keys.key_of(Param::HalfExtent { agent: *agent }), what),
                 _ => anyhow::anyhow!("{name}: {what}"),
             }
         }
@@ -65,6 +72,15 @@ fn invalid(reason: &Invalid) -> String {
             agent + 1,
             bound[0],
             bound[1]
+        ),
+        Invalid::RangeTooShortForTube {
+            value,
+            min,
+            agent,
+            tube,
+        } => format!(
+            "{value} m keeps agent {}'s cell in a disc too small for its tube (radius {tube:.4} m); allowed: more than {min:.4} m (twice the tube's radius plus the agent's half-diagonal plus h_max)",
+            agent + 1
         ),
         Invalid::StackedFaultsExceedRectangle {
             value,

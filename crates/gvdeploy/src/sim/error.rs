@@ -96,6 +96,18 @@ pub enum Invalid {
         /// `max ‖h_i‖ + h_max`.
         min: f64,
     },
+    /// A communication range whose disc around a nominal cannot hold the agent's tube.
+    #[error("{value} m keeps agent index {agent}'s cell in a disc too small for its tube (radius {tube:.4} m); allowed: more than {min:.4} m (twice the tube's radius plus the agent's half-diagonal plus h_max)")]
+    RangeTooShortForTube {
+        /// The range given.
+        value: f64,
+        /// The shortest range that holds the tube.
+        min: f64,
+        /// The agent.
+        agent: usize,
+        /// The tube's radius about the nominal (m).
+        tube: f64,
+    },
     /// The duration is shorter than one control period.
     #[error("{duration} s is shorter than one control period Ts = {ts} s")]
     ShorterThanTs {

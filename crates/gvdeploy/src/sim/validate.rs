@@ -70,6 +70,7 @@ impl Scenario {
             _ => {}
         }
         self.check_room(&designs, false)?;
+        self.check_range_holds_tubes(&designs, h_max)?;
         let sensors = self.sensors(&designs, inner_loops.as_ref());
         let initial = initial_positions(self, &designs, &sensors, h_max)?;
         Ok(FleetPlan {
@@ -189,6 +190,40 @@ impl Scenario {
             if t < min {
                 let reason = Invalid::ToleranceTooFine { value: t, min };
                 return Err(ScenarioError::invalid(Param::ChordTolerance, reason));
+            }
+        }
+        Ok(())
+    }
+
+    /// With a communication range, each cell lies in a disc of radius `(range − ‖h_i‖ −
+    /// h_max)/2` about its nominal ([`Neighbourhood`](crate::voronoi::Neighbourhood)), which
+    /// must hold the tube around the nominal, or no start is ever feasible: said on the range,
+    /// with the range that would hold it, before any start is searched for.
+    fn check_range_holds_tubes(
+        &self,
+        designs: &[Arc<TubeDesign>],
+        h_max: f64,
+    ) -> Result<(), ScenarioError> {
+        let Some(value) = self.controller.comm_range else {
+            return Ok(());
+        };
+        for (agent, (a, d)) in self.agents.iter().zip(designs).enumerate() {
+            let tube = d
+                .tube
+                .vertices()
+                .iter()
+                .map(|v| v.norm())
+                .fold(0.0, f64::max);
+            let h = a.half_extent.norm();
+            if 0.5 * (value - h - h_max) < tube {
+                let min = 2.0 * tube + h + h_max;
+                let reason = Invalid::RangeTooShortForTube {
+                    value,
+                    min,
+                    agent,
+                    tube,
+                };
+                return Err(ScenarioError::invalid(Param::CommRange, reason));
             }
         }
         Ok(())
