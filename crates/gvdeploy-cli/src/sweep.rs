@@ -8,7 +8,7 @@
 use crate::files::print_stdout;
 use crate::outputs::Staging;
 use crate::plot;
-use crate::summary::UnsafeRun;
+use crate::summary::{Progress, UnsafeRun};
 use anyhow::{Context, Result};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::{Plant, PointMass, Quadrotor};
@@ -59,9 +59,6 @@ enum Keep {
     All,
 }
 
-/// A run counts as converged once every nominal stays this close to its Chebyshev centre (m).
-const CONVERGED: f64 = 0.05;
-
 /// One run's figures.
 #[derive(Debug, Clone)]
 struct Row {
@@ -107,30 +104,18 @@ impl Row {
 
 /// Runs a validated simulation to its end; the row of its figures.
 fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) -> usize) -> Row {
-    let ts = sim.scenario().controller.ts();
-    let mut unconverged_at = None;
-    let mut last_t = 0.0;
+    // convergence as summary.json has it (every nominal within 5 cm of its centre from then on)
+    let mut progress = Progress::new(sim.scenario().controller.ts());
     let mut real: Vec<Vec2> = Vec::new();
     while !sim.finished() {
         let step = sim.step();
-        last_t = step.t;
+        progress.observe(step);
         real.clear();
         real.extend(step.agents.iter().map(|a| a.real));
-        let far = step.agents.iter().any(|a| {
-            a.chebyshev
-                .is_none_or(|c| (a.nominal - c).norm() > CONVERGED)
-        });
-        if far {
-            unconverged_at = Some(step.t);
-        }
     }
     let covering = gvdeploy::voronoi::covering_radius(&sim.scenario().workspace, &real);
     let m = sim.monitor();
-    let time_to_converge = match unconverged_at {
-        None => Some(0.0),
-        Some(t) if t + ts <= last_t + 1e-9 => Some(t + ts),
-        Some(_) => None,
-    };
+    let time_to_converge = progress.converged_at();
     Row {
         seed,
         outcome: Ok(m.safe()),

@@ -366,15 +366,9 @@ fn output(o: OutputToml, count: usize, keys: &mut KeyLines) -> Result<OutputSpec
     out.trajectory = flag("trajectory", o.trajectory);
     out.figures = flag("figures", o.figures);
     out.positions = flag("positions", o.positions);
-    // Fig. 4's agents beyond the fleet are left out of the figure (a fleet edited smaller keeps
-    // the paper's choice of agents 2 and 4 without an error about a key it never wrote)
-    let mut agents = |key: &str, list: Option<Spanned<Vec<i64>>>| -> Result<Option<Vec<usize>>> {
+    // agents counted from 1, up to `max`
+    let mut agents = |key: &str, list: Option<Spanned<Vec<i64>>>, max: i64| -> Result<_> {
         let Some(list) = list else { return Ok(None) };
-        let max = if key == "fig4_agents" {
-            i64::MAX
-        } else {
-            count as i64
-        };
         let key = format!("output.{key}");
         let list = keys.take(&key, list);
         let mut agents = Vec::with_capacity(list.len());
@@ -387,8 +381,10 @@ fn output(o: OutputToml, count: usize, keys: &mut KeyLines) -> Result<OutputSpec
         }
         Ok(Some(agents))
     };
-    out.detail_agents = agents("detail_agents", o.detail_agents)?;
-    out.fig4_agents = agents("fig4_agents", o.fig4_agents)?;
+    out.detail_agents = agents("detail_agents", o.detail_agents, count as i64)?;
+    // Fig. 4's agents beyond the fleet are left out of the figure (a fleet edited smaller keeps
+    // the paper's choice of agents 2 and 4 without an error about a key it never wrote)
+    out.fig4_agents = agents("fig4_agents", o.fig4_agents, i64::MAX)?;
     if let Some(d) = o.decimation {
         let d = keys.take("output.decimation", d);
         out.decimation = usize::try_from(d).ok().filter(|&d| d >= 1).ok_or_else(|| {

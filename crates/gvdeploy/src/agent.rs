@@ -291,7 +291,6 @@ impl Agent {
             let d = ball.center - self.x_obj;
             self.x_obj += Vec2::new(d.x.clamp(-max, max), d.y.clamp(-max, max));
         }
-        let planned = if braking { &self.next.cell } else { &self.cell };
         self.design.tightened_sets_into(
             planned,
             self.x_obj,

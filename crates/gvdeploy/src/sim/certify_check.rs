@@ -100,16 +100,12 @@ fn certify_designs(
             Some(i) => i,
             None => {
                 let c = certificate(design, q, gains, delta).map_err(|e| (agent, e))?;
-                let half = Vec2::new(c.deviation[0], c.deviation[1]);
-                let tube = ConvexPolygon::centered_box(Vec2::zeros(), half)
-                    .ok()
-                    .and_then(|b| design.with_tube(b).ok())
-                    .ok_or((
-                        agent,
-                        CertificateFailure::DoesNotFit {
-                            deviation: c.deviation,
-                        },
-                    ))?;
+                let tube = tightened_by(design, &c).ok_or((
+                    agent,
+                    CertificateFailure::DoesNotFit {
+                        deviation: c.deviation,
+                    },
+                ))?;
                 done.push((design, Arc::new(tube), Arc::new(c)));
                 done.len() - 1
             }
@@ -118,6 +114,13 @@ fn certify_designs(
         certificates.push(done[index].2.clone());
     }
     Ok((out, certificates))
+}
+
+/// The design with its cells tightened by the certificate's box, if that leaves room.
+fn tightened_by(design: &TubeDesign, c: &QuadrotorCertificate) -> Option<TubeDesign> {
+    let half = Vec2::new(c.deviation[0], c.deviation[1]);
+    let tube = ConvexPolygon::centered_box(Vec2::zeros(), half).ok()?;
+    design.with_tube(tube).ok()
 }
 
 fn certificate(
@@ -156,18 +159,8 @@ fn passing_tuning(
         };
         for delta in [0.05, 0.02] {
             if let Ok(c) = certificate(&design, q, gains, delta) {
-                let dev = c.deviation[0].max(c.deviation[1]);
-                if design
-                    .with_tube(
-                        ConvexPolygon::centered_box(
-                            Vec2::zeros(),
-                            Vec2::new(c.deviation[0], c.deviation[1]),
-                        )
-                        .ok()?,
-                    )
-                    .is_ok()
-                {
-                    return Some([l, 0.99, delta, dev]);
+                if tightened_by(&design, &c).is_some() {
+                    return Some([l, 0.99, delta, c.deviation[0].max(c.deviation[1])]);
                 }
             }
         }
