@@ -218,8 +218,10 @@ fn json_errors_name_file_line_and_key() {
 }
 
 /// Issue 21: errors at their root — a range too short for the tubes is said on the range (it
-/// blamed the random start), an empty tightened input set on `controller.gain_rho` with its line
-/// (it named no key).
+/// blamed the random start); a rectangle no gain can hold on `controller.gain_rho` where the user
+/// wrote it, saying that no rho works and what to change instead (it sent the user from "raise
+/// rho" to "lower rho"), else on the rectangle's key; an unstable quadrotor loop on the gain the
+/// user wrote (it named `controller.L` at the table's line).
 #[test]
 fn errors_name_the_key_at_their_root() {
     let dir = scratch("root");
@@ -230,7 +232,19 @@ fn errors_name_the_key_at_their_root() {
         ),
         (
             "[fleet]\nhalf_extent = [2, 2]\n[controller]\ngain_rho = 6\n[plant]\nkind = \"integrator\"\n",
-            ":4: controller.gain_rho: agent 1: the tightened input set U ⊖ K S is empty",
+            ":4: controller.gain_rho: agent 1: no tube gain can exist: along x the estimate error adds up to 4.0000 m per period (L (S̃ ⊕ R0)), and the inputs can undo at most v_max · Ts = 1.0000 m in a period; no value of rho or lambda works: shrink the rectangle (the error scales with it: below 25.0% of its size)",
+        ),
+        (
+            "[fleet]\nhalf_extent = [2, 2]\n[plant]\nkind = \"integrator\"\n",
+            ":2: fleet.half_extent: agent 1: no tube gain can exist",
+        ),
+        (
+            "[controller]\nguarantee = \"declared\"\ngain_rho = 0.9\n",
+            ":3: controller.gain_rho: agent 1: the quadrotor cascade (tube law (11), observer (12), 1 ms inner loops, sampled at Ts) is unstable",
+        ),
+        (
+            "[controller]\ngain_rho = 0.9\n",
+            ":2: controller.gain_rho: agent 1: the quadrotor is not certified",
         ),
     ];
     for (k, (text, needle)) in cases.iter().enumerate() {

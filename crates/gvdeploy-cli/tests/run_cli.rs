@@ -254,7 +254,7 @@ fn a_diverging_quadrotor_fleet_is_refused_before_flight() {
         let err = common::stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
         assert!(
-            err.contains(": controller.L: agent 1: the quadrotor cascade"),
+            err.contains(": controller.gain_rho: agent 1: the quadrotor cascade"),
             "{err}"
         );
         // no observer gain alone passes: with L = 0.9 I the loop is stable, but the rectangle

@@ -162,12 +162,12 @@ const BAD: &[(&str, &str)] = &[
     ("duration = 0.1", "duration"),
     ("seed = -3", "seed"),
     (
-        "[controller]\nv_max = [0.5, 0.5]",
-        "rho must be at least about 5.65",
+        "[controller]\nv_max = [2.5, 2.5]",
+        "rho must be at least about 1.13",
     ),
     (
         "[controller]\nv_max = [0.5, 0.5]\ngain_rho = 6.0",
-        "U ⊖ K S",
+        "controller.gain_rho: agent 1: no tube gain can exist",
     ),
 ];
 

@@ -6,6 +6,16 @@ use gvdeploy::design::{DesignError, TightenedSet};
 use gvdeploy::geometry::GeometryError;
 use gvdeploy::sim::{CascadeProblem, Invalid, Param, ScenarioError, INITIAL_HINT};
 
+/// The keys whose values together make the cascade's loop gain: a refusal of the loop is said
+/// on the first the file writes (the one the user changed), the message naming what passes.
+const TUNING: &[&str] = &[
+    "controller.L",
+    "controller.gain_rho",
+    "controller.gain_lambda",
+    "controller.input_change",
+    "controller.Ts",
+];
+
 /// A scenario error as one line.
 pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Error {
     let name = keys.name();
@@ -19,10 +29,18 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
                 // the input set: the gain (rho) against v_max; the workspace: the rectangle
                 DesignError::EmptyTightenedSet {
                     set: TightenedSet::Input,
+                    ..
                 } => keys.err("controller.gain_rho", what),
                 DesignError::EmptyTightenedSet {
                     set: TightenedSet::Workspace,
+                    ..
                 } => keys.err(&keys.key_of(Param::HalfExtent { agent: *agent }), what),
+                // no rho works: on rho if the user wrote it (the message says what to change
+                // instead), else on the rectangle
+                DesignError::DisturbanceBeyondInput { .. } => {
+                    let rectangle = keys.key_of(Param::HalfExtent { agent: *agent });
+                    keys.err(&keys.written_or(&["controller.gain_rho"], &rectangle), what)
+                }
                 _ => anyhow::anyhow!("{name}: {what}"),
             }
         }
@@ -36,14 +54,15 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
         ScenarioError::FleetDoesNotFit { .. } => keys.err("fleet.count", e),
         ScenarioError::Cascade { agent, problem } => {
             let key = match problem {
-                CascadeProblem::Lags { .. } => "controller.objective_rate",
-                _ => "controller.L",
+                CascadeProblem::Lags { .. } => "controller.objective_rate".to_string(),
+                _ => keys.written_or(TUNING, "controller.L"),
             };
-            keys.err(key, format!("agent {}: {problem}", agent + 1))
+            keys.err(&key, format!("agent {}: {problem}", agent + 1))
         }
-        ScenarioError::NotCertified { agent, problem } => {
-            keys.err("controller.guarantee", format!("agent {}: {problem}", agent + 1))
-        }
+        ScenarioError::NotCertified { agent, problem } => keys.err(
+            &keys.written_or(TUNING, "controller.guarantee"),
+            format!("agent {}: {problem}", agent + 1),
+        ),
         ScenarioError::Agent { agent, source } => {
             anyhow::anyhow!("{name}: agent {}: {source}", agent + 1)
         }

@@ -56,6 +56,15 @@ impl KeyLines {
         self.lines.iter().find(|(k, _)| k == key).map(|&(_, l)| l)
     }
 
+    /// The first of `candidates` that the file sets, else `default`.
+    pub fn written_or(&self, candidates: &[&str], default: &str) -> String {
+        candidates
+            .iter()
+            .find(|k| self.line(k).is_some())
+            .map_or(default, |k| k)
+            .to_string()
+    }
+
     /// The line of `key`, or else of the nearest table above it that the file has (where the
     /// key would go).
     fn line_or_table(&self, key: &str) -> Option<usize> {

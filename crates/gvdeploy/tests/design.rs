@@ -116,3 +116,67 @@ fn a_general_observer_gain_gets_its_invariant_set_by_the_rpi_algorithm() {
     assert!(is_box(&d.w_e, 0.2, 0.2, 1e-5));
     assert!(d.s_tilde.is_subset_of(&d.s_sum, 1e-12));
 }
+
+/// The no-gain refusal against the exact per-axis inequality `2 l h_j < Ts v_max_j` (for
+/// `L = l I` the observer's set is `R0`, so `L (S̃ ⊕ R0) = 2 l R0`), on 300 seeded random
+/// designs; where it refuses, random feedbacks `K` (diagonal and full, `I + Ts K` Schur) are
+/// tried by brute force and each leaves `U ⊖ K S` without an interior, as the proof says.
+#[test]
+fn no_gain_refusal_matches_the_exact_inequality_and_brute_force() {
+    use gvdeploy::sets::mrpi;
+    use gvdeploy::sim::SplitMix64;
+    use nalgebra::Matrix2;
+    let mut rng = SplitMix64::new(21);
+    let (mut refused, mut designed) = (0, 0);
+    for case in 0..300 {
+        let l = rng.range(0.2, 1.0);
+        let params = DesignParams {
+            ts: rng.range(0.05, 0.5),
+            l: Matrix2::identity() * l,
+            half_extent: Vec2::new(rng.range(0.05, 1.0), rng.range(0.05, 1.0)),
+            v_max: Vec2::new(rng.range(0.3, 8.0), rng.range(0.3, 8.0)),
+            gain_rho: rng.range(0.3, 1.0),
+            ..DesignParams::paper()
+        };
+        let reach = params.v_max * params.ts;
+        let disturbance = params.half_extent * (2.0 * l);
+        let beyond = (0..2).any(|j| disturbance[j] >= reach[j]);
+        let result = TubeDesign::new(params.clone());
+        let said = matches!(result, Err(Error::DisturbanceBeyondInput { .. }));
+        assert_eq!(said, beyond, "case {case}: {params:?}: {result:?}");
+        if !beyond {
+            designed += usize::from(result.is_ok());
+            continue;
+        }
+        refused += 1;
+        let r0 = ConvexPolygon::centered_box(Vec2::zeros(), params.half_extent).unwrap();
+        let w = r0.minkowski_sum(&r0).linear_image(&params.l);
+        let u = ConvexPolygon::centered_box(Vec2::zeros(), params.v_max).unwrap();
+        for _ in 0..20 {
+            // closed-loop poles of each axis in (-0.9, 0.9), plus a random coupling
+            let mut k = Matrix2::from_fn(|i, j| {
+                if i == j {
+                    (rng.range(-0.9, 0.9) - 1.0) / params.ts
+                } else {
+                    0.0
+                }
+            });
+            if rng.uniform() < 0.5 {
+                k[(0, 1)] = rng.range(-0.3, 0.3) / params.ts;
+            }
+            let a_e = Matrix2::identity() + k * params.ts;
+            let Ok(s) = mrpi(&a_e, &w, 1e-4) else {
+                continue;
+            };
+            let tightened = u.pontryagin_difference(&s.set.linear_image(&k));
+            assert!(
+                !tightened.is_full_dimensional(),
+                "case {case}: K = {k} leaves U ⊖ K S an interior: {tightened:?}"
+            );
+        }
+    }
+    assert!(
+        refused > 30 && designed > 30,
+        "{refused} refused, {designed} designed"
+    );
+}

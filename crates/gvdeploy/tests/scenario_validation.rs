@@ -149,7 +149,8 @@ fn cases() -> Vec<(usize, Scenario, Check)> {
                     ScenarioError::Design {
                         agent: 0,
                         source: DesignError::EmptyTightenedSet {
-                            set: TightenedSet::Workspace
+                            set: TightenedSet::Workspace,
+                            ..
                         }
                     }
                 )
@@ -264,7 +265,7 @@ fn cases() -> Vec<(usize, Scenario, Check)> {
         }),
         (
             39,
-            with(|s| s.controller.tube.v_max = Vec2::new(0.5, 0.5)),
+            with(|s| s.controller.tube.v_max = Vec2::new(2.5, 2.5)),
             |e| match e {
                 ScenarioError::Design {
                     source:
@@ -272,7 +273,7 @@ fn cases() -> Vec<(usize, Scenario, Check)> {
                             rho_min: Some(min), ..
                         },
                     ..
-                } => (min - 5.657).abs() < 1e-2,
+                } => (min - 1.1314).abs() < 1e-3,
                 _ => false,
             },
         ),
@@ -282,16 +283,15 @@ fn cases() -> Vec<(usize, Scenario, Check)> {
                 s.controller.tube.v_max = Vec2::new(0.5, 0.5);
                 s.controller.tube.gain_rho = 6.0;
             }),
-            |e| {
-                matches!(
-                    e,
-                    ScenarioError::Design {
-                        source: DesignError::EmptyTightenedSet {
-                            set: TightenedSet::Input
+            |e| match e {
+                ScenarioError::Design {
+                    source:
+                        DesignError::DisturbanceBeyondInput {
+                            disturbance, reach, ..
                         },
-                        ..
-                    }
-                )
+                    ..
+                } => (disturbance - 0.4).abs() < 1e-9 && (reach - 0.1).abs() < 1e-9,
+                _ => false,
             },
         ),
     ]

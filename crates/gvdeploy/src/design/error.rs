@@ -131,10 +131,29 @@ pub enum DesignError {
         status: clarabel::solver::SolverStatus,
     },
     /// A tightened set is empty.
-    #[error("{}", tightened_message(*set))]
+    #[error("{}", tightened_message(*set, *rho_min))]
     EmptyTightenedSet {
         /// Which set.
         set: TightenedSet,
+        /// For the input set: the lower bound on `ρ` of [`DesignError::LmiInfeasible`], so that
+        /// the message can say how far `ρ` may be lowered.
+        rho_min: Option<f64>,
+    },
+    /// No linear feedback at all can hold the tube: along an axis, the error one period adds
+    /// (`W_e = L (S̃ ⊕ R0)`) is at least what the inputs can undo in a period (`v_max Ts`).
+    ///
+    /// Why no `K` (hence no `ρ`, no `λ`) works: any RPI set `S` of `e⁺ = (I + Ts K) e + w`
+    /// satisfies `h_S(d) ≥ h_S((I + Ts K)ᵀ d) + h_W(d)`; with `h_S(a + b) ≥ h_S(a) − h_S(−b)` and
+    /// `d = e_j` this gives `Ts h_{K S}(−e_j) ≥ h_W(e_j)`, and `S` is symmetric, so `U ⊖ K S` has
+    /// an interior only if `h_W(e_j) < Ts v_max_j`.
+    #[error("no tube gain can exist: along {axis} the estimate error adds up to {disturbance:.4} m per period (L (S̃ ⊕ R0)), and the inputs can undo at most v_max · Ts = {reach:.4} m in a period; no value of rho or lambda works: shrink the rectangle (the error scales with it: below {:.1}% of its size), lower L (L = l I scales the error by l) or raise v_max", 100.0 * reach / disturbance)]
+    DisturbanceBeyondInput {
+        /// `"x"` or `"y"`.
+        axis: &'static str,
+        /// `h_W(e_j)` (m).
+        disturbance: f64,
+        /// `v_max_j Ts` (m).
+        reach: f64,
     },
     /// A set could not be built from the parameters.
     #[error(transparent)]
@@ -207,9 +226,10 @@ fn lmi_hint(rho_min: Option<f64>) -> String {
     }
 }
 
-fn tightened_message(set: TightenedSet) -> &'static str {
-    match set {
-        TightenedSet::Input => "the tightened input set U ⊖ K S is empty: the tube's feedback needs the whole input set; lower rho or the rectangle",
-        TightenedSet::Workspace => "the tightened workspace W ⊖ (S̃ ⊕ S) is empty: the workspace is too small for the tube; enlarge it or shrink the rectangles",
+fn tightened_message(set: TightenedSet, rho_min: Option<f64>) -> String {
+    match (set, rho_min) {
+        (TightenedSet::Input, Some(bound)) => format!("the tightened input set U ⊖ K S is empty: the tube's feedback needs the whole input set; lower rho (the LMIs need it above about {bound:.4}); if no rho between works, shrink the rectangle, lower L or raise v_max"),
+        (TightenedSet::Input, None) => "the tightened input set U ⊖ K S is empty: the tube's feedback needs the whole input set; lower rho or the rectangle".into(),
+        (TightenedSet::Workspace, _) => "the tightened workspace W ⊖ (S̃ ⊕ S) is empty: the workspace is too small for the tube; enlarge it or shrink the rectangles".into(),
     }
 }

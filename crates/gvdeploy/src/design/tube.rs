@@ -177,7 +177,7 @@ impl TubeDesign {
             (rpi.set.clone(), Some(rpi))
         };
         let w_e = s_tilde.minkowski_sum(&r0).linear_image(&params.l);
-
+        check_reach(&params, &w_e)?;
         let gain = tube_gain(&gain_problem(&params, &w_e)?).map_err(|e| match e {
             DesignError::LmiInfeasible { rho, lambda, .. } => DesignError::LmiInfeasible {
                 rho,
@@ -197,12 +197,14 @@ impl TubeDesign {
         if !u_tightened.is_full_dimensional() {
             return Err(DesignError::EmptyTightenedSet {
                 set: TightenedSet::Input,
+                rho_min: Some(rho_lower_bound(&params, &w_e)),
             });
         }
         let w_tightened = params.workspace.pontryagin_difference(&s_sum);
         if !w_tightened.is_full_dimensional() {
             return Err(DesignError::EmptyTightenedSet {
                 set: TightenedSet::Workspace,
+                rho_min: None,
             });
         }
         let dm = |m: &Matrix2<f64>| DMatrix::from_fn(2, 2, |i, j| m[(i, j)]);
@@ -240,6 +242,7 @@ impl TubeDesign {
         if !w_tightened.is_full_dimensional() {
             return Err(DesignError::EmptyTightenedSet {
                 set: TightenedSet::Workspace,
+                rho_min: None,
             });
         }
         Ok(Self {
@@ -381,6 +384,23 @@ fn gain_problem(p: &DesignParams, w_e: &ConvexPolygon) -> Result<GainProblem, De
 }
 
 /// For `A = I, B = Ts I` the LMIs need `ρ >= max_j |w_j| / (Ts v_max)`.
+/// [`DesignError::DisturbanceBeyondInput`] when, along an axis, `h_W(e_j) ≥ Ts v_max_j`: no
+/// linear feedback can then leave `U ⊖ K S` an interior.
+fn check_reach(p: &DesignParams, w_e: &ConvexPolygon) -> Result<(), DesignError> {
+    for (j, axis) in ["x", "y"].into_iter().enumerate() {
+        let disturbance = w_e.support(Vec2::ith(j, 1.0));
+        let reach = p.v_max[j] * p.ts;
+        if disturbance >= reach {
+            return Err(DesignError::DisturbanceBeyondInput {
+                axis,
+                disturbance,
+                reach,
+            });
+        }
+    }
+    Ok(())
+}
+
 fn rho_lower_bound(p: &DesignParams, w_e: &ConvexPolygon) -> f64 {
     let w_max = w_e.vertices().iter().map(|v| v.norm()).fold(0.0, f64::max);
     w_max / (p.ts * p.v_max.x.min(p.v_max.y))
