@@ -207,10 +207,19 @@ fn draw(
                     .iter()
                     .flat_map(|p| p.sample(reach / 400.0, 2.0 * reach))
                     .collect();
-                fig.dashed_inside(&pts, workspace, plot::palette(i));
+                // only where the boundary bounds agent i's cell: beyond, other agents are nearer
+                let bounds_i = |p: Vec2| {
+                    let far = a.max_dist_sq(p);
+                    workspace.contains(p)
+                        && agents.iter().enumerate().all(|(k, c)| {
+                            k == i || k == j || far <= c.min_dist_sq(p) * (1.0 + 1e-9) + 1e-12
+                        })
+                };
+                fig.dashed_where(&pts, bounds_i, plot::palette(i));
             }
         }
         fig.polygon_filled(&a.polygon(), plot::palette(i), 0.8);
+        fig.label(a.center(), &(i + 1).to_string(), &plot::BLACK);
     }
     fig.finish()
 }

@@ -1,10 +1,10 @@
 //! `gvdeploy design`: the tube of the paper's data (Section III, Fig. 2).
 
 use crate::files::{print_stdout, write_atomic};
-use crate::plot::{self, Figure};
+use crate::plot::{self, Entry, Figure, Glyph};
 use anyhow::Result;
 use gvdeploy::design::TubeDesign;
-use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::geometry::ConvexPolygon;
 use nalgebra::Matrix2;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -17,7 +17,8 @@ pub struct DesignArgs {
     /// Which agent's tube to print (1-based; agents differ by their rectangles).
     #[arg(long, default_value_t = 1)]
     agent: usize,
-    /// Draw the paper's Fig. 2 (S̃, S, S̃ ⊕ S and K S scaled by 0.5) to this SVG file.
+    /// Draw the paper's Fig. 2 to this SVG file: S̃, S and S̃ ⊕ S in metres, and beside them U,
+    /// K S and U ⊖ K S in m/s (each on its own axes; the paper draws 0.5 K S on the first).
     #[arg(long)]
     svg: Option<PathBuf>,
 }
@@ -100,24 +101,29 @@ pub fn run(args: &DesignArgs) -> Result<()> {
     print_stdout(&serde_json::to_string(&DesignOutput::new(&design))?)
 }
 
-/// The paper's Fig. 2.
+/// The paper's Fig. 2, each kind of set on its own axes: the position sets `S̃`, `S`, `S̃ ⊕ S`
+/// in metres; the feedback's inputs `K S` within `U` and the nominal inputs' `U ⊖ K S`, in m/s.
 pub fn fig2(d: &TubeDesign) -> Result<String> {
-    let ks_half = d.ks.scaled_about(Vec2::zeros(), 0.5);
-    let mut fig = Figure::new(&ks_half.minkowski_sum(&d.s_sum), "Tube sets (Fig. 2)");
-    let (lo, hi) = ks_half
-        .minkowski_sum(&d.s_sum)
-        .bounding_box()
-        .unwrap_or((Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0)));
-    fig.frame(lo, hi);
+    let mut position = Figure::new(&d.s_sum, "Tube sets: errors (Fig. 2)");
     let sets = [
-        (&ks_half, "0.5 · K S", plot::palette(3)),
         (&d.s_sum, "S~ ⊕ S", plot::palette(2)),
         (&d.s, "S", plot::palette(1)),
         (&d.s_tilde, "S~ (observer error)", plot::palette(0)),
     ];
     for (set, label, colour) in sets {
-        fig.polygon_filled(set, colour, 0.35);
-        fig.legend(label, colour);
+        position.polygon_filled(set, colour, 0.35);
+        position.legend(Entry::new(label, *colour, Glyph::Swatch));
     }
-    fig.finish()
+    let mut input = Figure::new(&d.u, "Tube sets: inputs");
+    input.units("v_x [m/s]", "v_y [m/s]");
+    let sets = [
+        (&d.u, "U", plot::palette(8)),
+        (&d.ks, "K S (feedback inputs)", plot::palette(3)),
+        (&d.u_tightened, "U ⊖ K S (nominal inputs)", plot::palette(4)),
+    ];
+    for (set, label, colour) in sets {
+        input.polygon_filled(set, colour, 0.35);
+        input.legend(Entry::new(label, *colour, Glyph::Swatch));
+    }
+    plot::side_by_side(vec![position, input], (1440, 620))
 }

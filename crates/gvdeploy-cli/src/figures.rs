@@ -1,7 +1,7 @@
 //! The paper's run figures: Fig. 3 (trajectories, nominal paths, Chebyshev centres, final cells
 //! and tightened sets) and Fig. 4 (distances against time).
 
-use crate::plot::{self, Figure, TimeSeries};
+use crate::plot::{self, palette, Entry, Figure, Glyph, TimeSeries};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::sim::{AgentRecord, StepRecord};
 
@@ -15,15 +15,25 @@ fn agent(r: &StepRecord, id: usize) -> Option<&AgentRecord> {
 /// and the legend, so that thousands of cells stay readable.
 const CROWDED: usize = 100;
 
+/// A breach of the guarantee to mark on Fig. 3: when, and which agent (0-based).
+#[derive(Clone, Copy, Debug)]
+pub struct Breach {
+    pub t: f64,
+    pub agent: usize,
+}
+
 /// Fig. 3: every agent's final cell (from `last`, the whole fleet's last step) with its
-/// tightened set `S̃ ⊕ S` (`s_sums[i]`), and the paths (real, nominal, Chebyshev centres) of the
-/// agents that `tracks` holds (each step's record of those agents, sorted by id).
+/// tightened set `S̃ ⊕ S` (`s_sums[i]`), the paths (real, nominal, Chebyshev centres) of the
+/// agents that `tracks` holds (each step's record of those agents, sorted by id), the first
+/// breach if there was one (framed in view, marked at the agent's real position), and a key
+/// beside the plot: the agents' colours (numbers on the plot past the palette's twenty) and
+/// what each line style means.
 pub fn fig3(
     workspace: &ConvexPolygon,
     last: &StepRecord,
     tracks: &[StepRecord],
     s_sums: &[ConvexPolygon],
-    title: &str,
+    (title, breach): (&str, Option<Breach>),
 ) -> Figure {
     let mut fig = Figure::new(workspace, title);
     fig.polygon_outline(workspace, &plot::BLACK, 2);
@@ -64,11 +74,56 @@ pub fn fig3(
         if let Some(p) = centres.last() {
             fig.marker(*p, c);
         }
-        if ids.len() <= CROWDED {
-            fig.legend(&format!("agent {}", i + 1), c);
+        fig.include(&real);
+        if ids.len() <= CROWDED && !palette::needs_labels(last.agents.len()) {
+            fig.legend(Entry::new(format!("agent {}", i + 1), *c, Glyph::Swatch));
+        }
+        if let (true, Some(p)) = (palette::needs_labels(last.agents.len()), real.last()) {
+            fig.label(*p, &(i + 1).to_string(), c);
         }
     }
+    if let Some(b) = breach {
+        mark_breach(&mut fig, tracks, b);
+    }
+    if !crowded {
+        style_key(&mut fig, s_sums.is_empty());
+    }
     fig
+}
+
+/// The breach at the agent's real position at the breach's step (the last recorded before it).
+fn mark_breach(fig: &mut Figure, tracks: &[StepRecord], b: Breach) {
+    let at = tracks
+        .iter()
+        .take_while(|r| r.t <= b.t + 1e-9)
+        .filter_map(|r| agent(r, b.agent))
+        .last()
+        .map(|a| a.real);
+    if let Some(p) = at.filter(|p| p.iter().all(|v| v.is_finite())) {
+        fig.include(&[p]);
+        let text = format!("breach: agent {} at t = {:.2} s", b.agent + 1, b.t);
+        fig.breach(p, &plot::BREACH, &text);
+        fig.legend(Entry::new(
+            "breach of the cell",
+            plot::BREACH,
+            Glyph::Breach,
+        ));
+    }
+}
+
+/// What each line style of Fig. 3 means.
+fn style_key(fig: &mut Figure, no_tightened: bool) {
+    let k = plot::BLACK;
+    fig.legend(Entry::new("", k, Glyph::Blank));
+    fig.legend(Entry::new("final cell", k, Glyph::Swatch));
+    if !no_tightened {
+        fig.legend(Entry::new("tightened cell (S~ ⊕ S)", k, Glyph::DashedBox));
+    }
+    fig.legend(Entry::new("real path", k, Glyph::Solid));
+    fig.legend(Entry::new("nominal path", k, Glyph::Dashed));
+    fig.legend(Entry::new("Chebyshev centres", k, Glyph::Dots));
+    fig.legend(Entry::new("start", k, Glyph::Ring));
+    fig.legend(Entry::new("last Chebyshev centre", k, Glyph::Cross));
 }
 
 /// Fig. 4: `|x − x̄|` and `|x̄ − x_cheb|` against time for `agents` (0-based), from `tracks`.
@@ -90,18 +145,9 @@ pub fn fig4(tracks: &[StepRecord], agents: &[usize]) -> TimeSeries {
                 a.chebyshev.map(|ch| (r.t, (a.nominal - ch).norm()))
             })
             .collect();
-        ts.series(
-            0,
-            &format!("agent {}: real − nominal", i + 1),
-            c,
-            real_nominal,
-        );
-        ts.series(
-            1,
-            &format!("agent {}: nominal − Chebyshev centre", i + 1),
-            c,
-            nominal_centre,
-        );
+        ts.series(0, c, real_nominal);
+        ts.series(1, c, nominal_centre);
+        ts.legend(&format!("agent {}", i + 1), c);
     }
     ts.y_label(0, "real − nominal [m]");
     ts.y_label(1, "nominal − Chebyshev [m]");

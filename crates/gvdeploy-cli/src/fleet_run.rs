@@ -148,18 +148,26 @@ pub fn execute(
     }
     bar.finish_and_clear();
     // the figures render while the writer finishes the streamed files
+    let breach = run
+        .monitor()
+        .first_violation
+        .as_ref()
+        .map(|v| figures::Breach {
+            t: v.t,
+            agent: v.agent,
+        });
     if let Some(painters) = shown.painters.as_ref().filter(|_| output.figures) {
         let sc = run.scenario();
         write_figures(
             &mut staging,
             painters,
-            sc,
+            (sc, breach),
             run.s_sums(),
             (&last, &tracks, &shown_agents),
         )?;
     }
     if let Some(path) = &shown.animate {
-        animate(path, run.scenario(), &run.s_sums(), &tracks)?;
+        animate(path, (run.scenario(), breach), &run.s_sums(), &tracks)?;
     }
     if writer.finish()? {
         staging.register("trajectory.csv");
@@ -230,11 +238,11 @@ fn write_positions(
 fn write_figures(
     staging: &mut Staging,
     painters: &Painters,
-    sc: &Scenario,
+    (sc, breach): (&Scenario, Option<figures::Breach>),
     s_sums: Vec<ConvexPolygon>,
     (last, tracks, fig4_agents): (&StepRecord, &[StepRecord], &[usize]),
 ) -> Result<()> {
-    let fig3 = figures::fig3(&sc.workspace, last, tracks, &s_sums, title(sc));
+    let fig3 = figures::fig3(&sc.workspace, last, tracks, &s_sums, (title(sc), breach));
     let fig4 = figures::fig4(tracks, fig4_agents);
     let (png3, png4) = (staging.path("fig3.png"), staging.path("fig4.png"));
     let (f3, f4) = (fig3.clone(), fig4.clone());
@@ -251,7 +259,7 @@ fn write_figures(
 /// Fig. 3 over time as an animated GIF: at most 120 frames, 4× real time.
 fn animate(
     path: &std::path::Path,
-    sc: &Scenario,
+    (sc, breach): (&Scenario, Option<figures::Breach>),
     s_sums: &[ConvexPolygon],
     tracks: &[StepRecord],
 ) -> Result<()> {
@@ -263,7 +271,14 @@ fn animate(
     crate::raster::write_gif(path, ((600, 600), delay_ms, frames), |root, f| {
         let k = f * stride;
         let title = format!("{} — t = {:.1} s", title(sc), tracks[k].t);
-        figures::fig3(&sc.workspace, &tracks[k], &tracks[..=k], s_sums, &title)
-            .draw_on(root.clone())
+        let seen = breach.filter(|b| b.t <= tracks[k].t);
+        figures::fig3(
+            &sc.workspace,
+            &tracks[k],
+            &tracks[..=k],
+            s_sums,
+            (&title, seen),
+        )
+        .draw_on(root.clone())
     })
 }

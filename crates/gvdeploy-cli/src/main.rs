@@ -43,7 +43,7 @@ struct Cli {
 enum Command {
     /// Guaranteed Voronoi cells and Chebyshev centres of a fleet of uncertain rectangles.
     Cells(cells::CellsArgs),
-    /// The tube of the paper's data: gains, invariant sets and tightened constraints.
+    /// One agent's tube (the paper's data, or a scenario's with --scenario): gains, invariant sets, tightened constraints.
     Design(design::DesignArgs),
     /// Simulate a scenario (default: the paper's) and write steps, summary, trajectories, figures.
     Run(run::RunArgs),

@@ -324,6 +324,15 @@ fn an_unsafe_run_exits_3_and_says_where_it_broke() {
     let v = &s["first_violation"];
     assert!(v["t"].as_f64().unwrap() > 0.0 && v["agent"].as_u64().unwrap() >= 1);
     assert!(["outside_cell", "non_finite", "altitude"].contains(&v["kind"].as_str().unwrap()));
+    // Fig. 3 marks the breach, with its agent and time, and keys it
+    let fig3 = std::fs::read_to_string(out_dir.join("fig3.svg")).unwrap();
+    let mark = format!(
+        "breach: agent {} at t = {:.2} s",
+        v["agent"],
+        v["t"].as_f64().unwrap()
+    );
+    assert!(fig3.contains(&mark), "{mark}");
+    assert!(fig3.contains(">\nbreach of the cell\n</text>"));
     // the paper's run is safe, and says so
     let paper = out_dir.with_file_name("paper");
     let ok = gvdeploy(&[

@@ -273,7 +273,7 @@ fn what_a_scenario_probably_does_not_mean_is_said_on_standard_error() {
 /// 2 and 4 (`[output] fig4_agents`), and the key is read back from the SVG's legend.
 #[test]
 fn fig4_shows_the_faulty_agents_unless_told_otherwise() {
-    let legend = |svg: &str, agent: usize| svg.contains(&format!("agent {agent}: real"));
+    let legend = |svg: &str, agent: usize| svg.contains(&format!(">\nagent {agent}\n</text>"));
     let dir = tmp("fig4");
     let out = dir.join("fleet20");
     let run = gvdeploy(&[

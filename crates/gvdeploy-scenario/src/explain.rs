@@ -2,7 +2,7 @@
 //! and its line, what is wrong and what is allowed, with agents counted from 1.
 
 use super::keys::KeyLines;
-use gvdeploy::design::{DesignError, TightenedSet};
+use gvdeploy::design::{DesignError, DesignParam, TightenedSet};
 use gvdeploy::geometry::GeometryError;
 use gvdeploy::sim::{CascadeProblem, Invalid, Param, ScenarioError, INITIAL_HINT};
 
@@ -41,9 +41,17 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
                     let rectangle = keys.key_of(Param::HalfExtent { agent: *agent });
                     keys.err(&keys.written_or(&["controller.gain_rho"], &rectangle), what)
                 }
+                DesignError::OutOfRange { param, .. } => {
+                    keys.err(&keys.key_of(design_param(*param, *agent)), what)
+                }
+                // the messages say to move rho and lambda, or to loosen epsilon
+                DesignError::SolverStopped { .. } => keys.err("controller.gain_rho", what),
+                DesignError::IterationCap { .. } => keys.err("controller.rpi_epsilon", what),
+                DesignError::NotSchur { .. } => keys.err("controller.L", what),
                 _ => anyhow::anyhow!("{name}: {what}"),
             }
         }
+        ScenarioError::NoAgents => keys.err("fleet.count", "a scenario needs at least one agent; allowed: 1 or more"),
         ScenarioError::InfeasibleStart { agent: Some(i) } => keys.err(
             &format!("agents[{}].initial", i + 1),
             format!("infeasible start for agent {}: {INITIAL_HINT}", i + 1),
@@ -71,6 +79,19 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
             format!("the inner loops cannot be designed: {source}"),
         ),
         other => anyhow::anyhow!("{name}: {other}"),
+    }
+}
+
+/// The scenario parameter of a design parameter.
+fn design_param(p: DesignParam, agent: usize) -> Param {
+    match p {
+        DesignParam::Ts => Param::Ts,
+        DesignParam::VMax => Param::VMax,
+        DesignParam::HalfExtent => Param::HalfExtent { agent },
+        DesignParam::GainLambda => Param::GainLambda,
+        DesignParam::GainRho => Param::GainRho,
+        DesignParam::RpiEpsilon => Param::RpiEpsilon,
+        _ => Param::Workspace,
     }
 }
 

@@ -182,5 +182,10 @@ pub fn build(dir: &Path) -> Result<String> {
     });
     // `</` never appears in JSON numbers or the fixed strings, but a title could carry one
     let data = serde_json::to_string(&data)?.replace("</", "<\\/");
-    Ok(PAGE.replacen("/*DATA*/null", &data, 1))
+    let page = PAGE.replacen(
+        "/*COLORS*/[\"#1f77b4\"]",
+        &crate::plot::palette::js_array(),
+        1,
+    );
+    Ok(page.replacen("/*DATA*/null", &data, 1))
 }

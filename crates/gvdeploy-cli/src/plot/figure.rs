@@ -1,0 +1,338 @@
+//! An equal-aspect chart of the plane with the few primitives the paper's figures need, and its
+//! key beside it.
+
+use super::legend::{self, Entry};
+use anyhow::{anyhow, Result};
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+#[derive(Clone)]
+enum Item {
+    Fill(Vec<(f64, f64)>, RGBColor, f64),
+    Outline(Vec<(f64, f64)>, RGBColor, u32),
+    Dashed(Vec<(f64, f64)>, RGBColor),
+    Dots(Vec<(f64, f64)>, RGBColor),
+    Ring((f64, f64), RGBColor),
+    Circle((f64, f64), f64, RGBColor),
+    Marker((f64, f64), RGBColor),
+    Breach((f64, f64), RGBColor),
+    Label((f64, f64), String, RGBColor),
+}
+
+/// A figure of a region of the plane, drawn when finished.
+#[derive(Clone)]
+pub struct Figure {
+    title: String,
+    lo: Vec2,
+    hi: Vec2,
+    items: Vec<Item>,
+    legend: Vec<Entry>,
+    units: (String, String),
+}
+
+/// Figures drawn side by side on one SVG canvas of `w × h` pixels.
+pub fn side_by_side(figs: Vec<Figure>, (w, h): (u32, u32)) -> Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        root.fill(&WHITE)
+            .map_err(|e| anyhow!("cannot draw the figure: {e}"))?;
+        let areas = root.split_evenly((1, figs.len().max(1)));
+        for (fig, area) in figs.into_iter().zip(areas) {
+            fig.draw_into(&area)?;
+        }
+        root.present()
+            .map_err(|e| anyhow!("cannot draw the figure: {e}"))?;
+    }
+    Ok(svg)
+}
+
+fn xy(v: &Vec2) -> (f64, f64) {
+    (v.x, v.y)
+}
+
+fn closed(p: &ConvexPolygon) -> Vec<(f64, f64)> {
+    let mut pts: Vec<(f64, f64)> = p.vertices().iter().map(xy).collect();
+    if let Some(first) = p.vertices().first() {
+        pts.push(xy(first));
+    }
+    pts
+}
+
+impl Figure {
+    /// A figure framing `frame` with a margin.
+    pub fn new(frame: &ConvexPolygon, title: &str) -> Self {
+        let (lo, hi) = frame
+            .bounding_box()
+            .unwrap_or((Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0)));
+        let mut fig = Self {
+            title: title.into(),
+            lo,
+            hi,
+            items: Vec::new(),
+            legend: Vec::new(),
+            units: ("x [m]".into(), "y [m]".into()),
+        };
+        fig.frame(lo, hi);
+        fig
+    }
+
+    pub fn polygon_filled(&mut self, p: &ConvexPolygon, c: &RGBColor, alpha: f64) {
+        if !p.is_empty() {
+            self.items
+                .push(Item::Fill(p.vertices().iter().map(xy).collect(), *c, alpha));
+            self.polygon_outline(p, c, 1);
+        }
+    }
+
+    pub fn polygon_outline(&mut self, p: &ConvexPolygon, c: &RGBColor, width: u32) {
+        if !p.is_empty() {
+            self.items.push(Item::Outline(closed(p), *c, width));
+        }
+    }
+
+    pub fn polygon_dashed(&mut self, p: &ConvexPolygon, c: &RGBColor) {
+        if !p.is_empty() {
+            self.items.push(Item::Dashed(closed(p), *c));
+        }
+    }
+
+    /// A polyline, solid.
+    pub fn line(&mut self, pts: &[Vec2], c: &RGBColor, width: u32) {
+        self.items
+            .push(Item::Outline(pts.iter().map(xy).collect(), *c, width));
+    }
+
+    /// A polyline, dashed.
+    pub fn dashed_line(&mut self, pts: &[Vec2], c: &RGBColor) {
+        self.items
+            .push(Item::Dashed(pts.iter().map(xy).collect(), *c));
+    }
+
+    /// Small dots at the points.
+    pub fn dotted(&mut self, pts: &[Vec2], c: &RGBColor) {
+        self.items
+            .push(Item::Dots(pts.iter().map(xy).collect(), *c));
+    }
+
+    /// An open circle marker.
+    pub fn circle_marker(&mut self, at: Vec2, c: &RGBColor) {
+        self.items.push(Item::Ring(xy(&at), *c));
+    }
+
+    /// The runs of a polyline's points that `keep` accepts, dashed.
+    pub fn dashed_where(&mut self, pts: &[Vec2], keep: impl Fn(Vec2) -> bool, c: &RGBColor) {
+        let mut run: Vec<(f64, f64)> = Vec::new();
+        for p in pts {
+            if keep(*p) {
+                run.push(xy(p));
+            } else if run.len() > 1 {
+                self.items.push(Item::Dashed(std::mem::take(&mut run), *c));
+            } else {
+                run.clear();
+            }
+        }
+        if run.len() > 1 {
+            self.items.push(Item::Dashed(run, *c));
+        }
+    }
+
+    /// The axes' descriptions (default `x [m]`, `y [m]`).
+    pub fn units(&mut self, x: &str, y: &str) {
+        self.units = (x.into(), y.into());
+    }
+
+    /// A key entry, drawn beside the plot.
+    pub fn legend(&mut self, entry: Entry) {
+        self.legend.push(entry);
+    }
+
+    /// Frames the figure on `lo..hi` (with a margin) instead of the polygon given at creation.
+    pub fn frame(&mut self, lo: Vec2, hi: Vec2) {
+        let pad = 0.05 * (hi - lo).max();
+        self.lo = lo.add_scalar(-pad);
+        self.hi = hi.add_scalar(pad);
+    }
+
+    /// Widens the frame to hold `pts` (a path that left the workspace stays in view).
+    pub fn include(&mut self, pts: &[Vec2]) {
+        let pad = 0.05 * (self.hi - self.lo).max();
+        for p in pts.iter().filter(|p| p.iter().all(|v| v.is_finite())) {
+            self.lo = self.lo.inf(&p.add_scalar(-pad));
+            self.hi = self.hi.sup(&p.add_scalar(pad));
+        }
+    }
+
+    pub fn circle(&mut self, centre: Vec2, r: f64, c: &RGBColor) {
+        self.items.push(Item::Circle(xy(&centre), r, *c));
+    }
+
+    pub fn marker(&mut self, at: Vec2, c: &RGBColor) {
+        self.items.push(Item::Marker(xy(&at), *c));
+    }
+
+    /// A breach of the guarantee: a bold cross in a circle, and what happened beside it.
+    pub fn breach(&mut self, at: Vec2, c: &RGBColor, text: &str) {
+        self.items.push(Item::Breach(xy(&at), *c));
+        self.label(at, text, c);
+    }
+
+    /// Text beside a point.
+    pub fn label(&mut self, at: Vec2, text: &str, c: &RGBColor) {
+        self.items.push(Item::Label(xy(&at), text.into(), *c));
+    }
+
+    /// The figure as a PNG file.
+    pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
+        let w = 1000 + self.key_width(1000);
+        crate::raster::write_png(path, (w, 1000), |root| self.draw_on(root))
+    }
+
+    /// The figure as an SVG document.
+    pub fn finish(self) -> Result<String> {
+        let mut svg = String::new();
+        {
+            let w = 720 + self.key_width(720);
+            let root = SVGBackend::with_string(&mut svg, (w, 720)).into_drawing_area();
+            self.draw_on(root)?;
+        }
+        Ok(svg)
+    }
+
+    fn key_width(&self, plot_width: u32) -> u32 {
+        if self.legend.is_empty() {
+            0
+        } else {
+            legend::width(plot_width)
+        }
+    }
+
+    /// The frame widened on one axis so that a metre is as long on both (`w × h` pixels).
+    fn equal_aspect(&self, (w, h): (u32, u32)) -> (Vec2, Vec2) {
+        let (span, centre) = (self.hi - self.lo, (self.hi + self.lo) / 2.0);
+        let per_m = (f64::from(w) / span.x).min(f64::from(h) / span.y);
+        let half = Vec2::new(f64::from(w), f64::from(h)) / (2.0 * per_m);
+        (centre - half, centre + half)
+    }
+
+    /// Draws the figure on `root` (a file's, or an animation's next frame), the key on its
+    /// right, and presents it.
+    pub(crate) fn draw_on<DB: DrawingBackend>(
+        self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        self.draw_into(&root)?;
+        root.present()
+            .map_err(|e| anyhow!("cannot draw the figure: {e}"))
+    }
+
+    /// Draws the figure on `root` without presenting it (a part of a larger canvas).
+    fn draw_into<DB: DrawingBackend>(
+        self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("cannot draw the figure: {e}");
+        root.fill(&WHITE).map_err(err)?;
+        let (w, _) = root.dim_in_pixel();
+        let key = if self.legend.is_empty() {
+            0
+        } else {
+            legend::width(w * 4 / 5)
+        };
+        let (plot_area, key_area) = root.split_horizontally(w - key);
+        let (pw, ph) = plot_area.dim_in_pixel();
+        // the caption, margins and label areas around the plotting area
+        let (lo, hi) =
+            self.equal_aspect((pw.saturating_sub(72).max(1), ph.saturating_sub(94).max(1)));
+        let mut chart = ChartBuilder::on(&plot_area)
+            .caption(&self.title, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(48)
+            .build_cartesian_2d(lo.x..hi.x, lo.y..hi.y)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(self.units.0.as_str())
+            .y_desc(self.units.1.as_str())
+            .x_label_formatter(&|v| super::tick(*v))
+            .y_label_formatter(&|v| super::tick(*v))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(err)?;
+        // pixels per metre, for circles
+        let scale = {
+            let (a, b) = (
+                chart.backend_coord(&(lo.x, lo.y)),
+                chart.backend_coord(&(hi.x, lo.y)),
+            );
+            f64::from(b.0 - a.0) / (hi.x - lo.x)
+        };
+        let font = ("sans-serif", (f64::from(pw) / 55.0).clamp(10.0, 18.0)).into_font();
+        for item in self.items {
+            draw_item(&mut chart, item, scale, &font).map_err(err)?;
+        }
+        legend::draw(&key_area, &self.legend)
+    }
+}
+
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+fn draw_item<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    item: Item,
+    scale: f64,
+    font: &FontDesc<'_>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    match item {
+        Item::Fill(pts, c, a) => {
+            chart.draw_series(std::iter::once(Polygon::new(pts, c.mix(a).filled())))?;
+        }
+        Item::Outline(pts, c, w) => {
+            chart.draw_series(std::iter::once(PathElement::new(pts, c.stroke_width(w))))?;
+        }
+        Item::Dashed(pts, c) => {
+            chart.draw_series(std::iter::once(DashedPathElement::new(
+                pts,
+                6,
+                4,
+                c.stroke_width(1),
+            )))?;
+        }
+        Item::Dots(pts, c) => {
+            chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 1, c.filled())))?;
+        }
+        Item::Ring(p, c) => {
+            chart.draw_series(std::iter::once(Circle::new(p, 5, c.stroke_width(2))))?;
+        }
+        Item::Circle(p, r, c) => {
+            let radius = (r * scale).round() as i32;
+            chart.draw_series(std::iter::once(Circle::new(p, radius, c.stroke_width(1))))?;
+        }
+        Item::Marker(p, c) => {
+            chart.draw_series(std::iter::once(Cross::new(p, 5, c.stroke_width(2))))?;
+        }
+        Item::Breach(p, c) => {
+            chart.draw_series(std::iter::once(Circle::new(p, 9, c.stroke_width(3))))?;
+            chart.draw_series(std::iter::once(Cross::new(p, 6, c.stroke_width(3))))?;
+        }
+        Item::Label(p, text, c) => {
+            let style = font.color(&c);
+            chart.draw_series(std::iter::once(
+                EmptyElement::at(p) + Text::new(text, (7, -16), style),
+            ))?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,189 @@
+//! Issue 21: figures that explain — one palette read back from Fig. 3's key (SVG) and from the
+//! replay page, pairwise distinct for twenty agents; numbered agents past twenty; the key beside
+//! the plot with every line style; Fig. 2 with its position and input sets on their own axes.
+
+mod common;
+
+use common::{gvdeploy, scratch};
+use std::path::Path;
+
+/// `(colour, label)` of each swatch of an SVG key: a `<rect … fill="#RRGGBB"` followed by its
+/// `<text>` label.
+fn swatches(svg: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for chunk in svg.split("<rect ").skip(1) {
+        let Some(at) = chunk.find("fill=\"#") else {
+            continue;
+        };
+        let colour = chunk[at + 7..at + 13].to_lowercase();
+        // the label: the text element right after the rectangle
+        let rest = &chunk[at..];
+        let Some(text) = rest.find("/>\n<text").map(|k| &rest[k + 3..]) else {
+            continue;
+        };
+        if let (Some(open), Some(close)) = (text.find(">\n"), text.find("\n</text>")) {
+            if open < close {
+                out.push((colour, text[open + 2..close].to_string()));
+            }
+        }
+    }
+    out
+}
+
+/// The replay page's palette: its `COLORS` array.
+fn replay_colours(html: &str) -> Vec<String> {
+    let at = html.find("const COLORS = ").unwrap() + "const COLORS = ".len();
+    let end = at + html[at..].find(']').unwrap();
+    html[at + 1..end]
+        .split(',')
+        .map(|c| {
+            c.trim()
+                .trim_matches('"')
+                .trim_start_matches('#')
+                .to_lowercase()
+        })
+        .collect()
+}
+
+/// CIE L*a*b* of an sRGB colour `rrggbb` (D65).
+fn lab(hex: &str) -> [f64; 3] {
+    let ch = |k: usize| {
+        let u = f64::from(u8::from_str_radix(&hex[2 * k..2 * k + 2], 16).unwrap()) / 255.0;
+        if u > 0.04045 {
+            ((u + 0.055) / 1.055).powf(2.4)
+        } else {
+            u / 12.92
+        }
+    };
+    let (r, g, b) = (ch(0), ch(1), ch(2));
+    let x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047;
+    let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    let z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.08883;
+    let f = |t: f64| {
+        if t > 0.008856 {
+            t.cbrt()
+        } else {
+            7.787 * t + 16.0 / 116.0
+        }
+    };
+    [
+        116.0 * f(y) - 16.0,
+        500.0 * (f(x) - f(y)),
+        200.0 * (f(y) - f(z)),
+    ]
+}
+
+fn run(dir: &Path, file: &str, text: &str, extra: &[&str]) {
+    let path = dir.join(file);
+    std::fs::write(&path, text).unwrap();
+    let out_dir = dir.join(file.trim_end_matches(".toml"));
+    let mut args = vec![
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend(extra);
+    let out = gvdeploy(&args);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+}
+
+#[test]
+fn one_palette_for_the_figures_and_the_replay_distinct_for_twenty_agents() {
+    let dir = scratch("palette");
+    let twenty = "duration = 1.0\n[workspace]\nvertices = [[-15, -15], [15, -15], [15, 15], [-15, 15]]\n[fleet]\ncount = 20\n[plant]\nkind = \"integrator\"\n";
+    run(&dir, "twenty.toml", twenty, &["--replay"]);
+    let svg = std::fs::read_to_string(dir.join("twenty/fig3.svg")).unwrap();
+    let html = std::fs::read_to_string(dir.join("twenty/replay.html")).unwrap();
+    let key: Vec<(String, String)> = swatches(&svg)
+        .into_iter()
+        .filter(|(_, l)| l.starts_with("agent "))
+        .collect();
+    let page = replay_colours(&html);
+    assert_eq!(key.len(), 20, "{key:?}");
+    assert!(page.len() >= 20);
+    for (i, (colour, label)) in key.iter().enumerate() {
+        assert_eq!(label, &format!("agent {}", i + 1));
+        assert_eq!(
+            colour,
+            &page[i],
+            "agent {}: Fig. 3 and the replay differ",
+            i + 1
+        );
+    }
+    for i in 0..20 {
+        for j in 0..i {
+            let (a, b) = (lab(&page[i]), lab(&page[j]));
+            let de = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+            assert!(de >= 20.0, "agents {} and {}: ΔE {de:.1}", j + 1, i + 1);
+        }
+    }
+    // the key says what each line style is
+    for style in [
+        "final cell",
+        "tightened cell (S~ ⊕ S)",
+        "real path",
+        "nominal path",
+        "Chebyshev centres",
+        "start",
+        "last Chebyshev centre",
+    ] {
+        assert!(svg.contains(&format!(">\n{style}\n</text>")), "{style}");
+    }
+    // past twenty agents, the figure numbers them instead of a key of repeated colours
+    let more = twenty.replace("count = 20", "count = 24");
+    run(&dir, "more.toml", &more, &[]);
+    let svg = std::fs::read_to_string(dir.join("more/fig3.svg")).unwrap();
+    assert!(!svg.contains(">\nagent 1\n</text>"));
+    for k in [1, 21, 24] {
+        assert!(
+            svg.contains(&format!(">\n{k}\n</text>")),
+            "agent {k}'s number"
+        );
+    }
+}
+
+#[test]
+fn fig2_draws_errors_in_metres_and_inputs_in_metres_per_second() {
+    let dir = scratch("fig2");
+    let svg = dir.join("fig2.svg");
+    let out = gvdeploy(&["design", "--svg", svg.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let svg = std::fs::read_to_string(svg).unwrap();
+    for text in [
+        "x [m]",
+        "v_x [m/s]",
+        "S~ ⊕ S",
+        "K S (feedback inputs)",
+        "U ⊖ K S (nominal inputs)",
+    ] {
+        assert!(svg.contains(&format!(">\n{text}\n</text>")), "{text}");
+    }
+    // one SVG document, not two
+    assert_eq!(svg.matches("</svg>").count(), 1);
+}
+
+#[test]
+fn cells_svg_numbers_the_agents() {
+    let dir = scratch("cells-svg");
+    let input = dir.join("in.json");
+    std::fs::write(
+        &input,
+        r#"{"workspace": [[-5,-5],[5,-5],[5,5],[-5,5]], "agents": [{"center": [-2, -2], "half_extent": [0.3, 0.3]}, {"center": [2, 2], "half_extent": [0.3, 0.3]}, {"center": [2, -2], "half_extent": [0.5, 0.2]}]}"#,
+    )
+    .unwrap();
+    let svg = dir.join("cells.svg");
+    let out = gvdeploy(&[
+        "cells",
+        "--input",
+        input.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let svg = std::fs::read_to_string(svg).unwrap();
+    for k in 1..=3 {
+        assert!(svg.contains(&format!(">\n{k}\n</text>")), "agent {k}");
+    }
+}
