@@ -38,6 +38,11 @@ fn every_example_runs_and_satisfies_the_safety_monitor() {
         );
         assert!(margin >= 0.0, "{name}: margin {margin}");
         assert_eq!(s["fallback_steps"], 0, "{name}");
+        // the examples finish deploying (corridor did not: its farthest agent was 5.58 m from
+        // its centre at 60 s); fleet20's faults move its cells until its last seconds
+        if name != "fleet20" {
+            assert_eq!(s["converged"], true, "{name}: {}", s["time_to_converge_s"]);
+        }
     }
 }
 

@@ -185,7 +185,10 @@ impl Progress {
     pub fn converged_at(&self) -> Option<f64> {
         match self.far_at {
             None if self.steps > 0 => Some(0.0),
-            Some(t) if t + self.ts <= self.last_t + 1e-9 => Some(t + self.ts),
+            // to the microsecond: a step's time, not its float sum (48, not 48.00000000000001)
+            Some(t) if t + self.ts <= self.last_t + 1e-9 => {
+                Some(((t + self.ts) * 1e6).round() / 1e6)
+            }
             _ => None,
         }
     }
