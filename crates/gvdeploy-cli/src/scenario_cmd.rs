@@ -91,20 +91,11 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
 /// Which agents hold which guarantee, in one line.
 fn guarantee_line(plan: &FleetPlan) -> String {
     let n = plan.initial_positions().len();
-    let declared: Vec<String> = (0..n)
+    let declared: Vec<usize> = (0..n)
         .filter(|&i| plan.guarantee(i) == Some(Guarantee::Declared))
-        .map(|i| (i + 1).to_string())
+        .map(|i| i + 1)
         .collect();
-    if declared.is_empty() {
-        "guarantee: rectangle for every agent (proved for every error sequence in its R0, for the plant flown)".into()
-    } else if declared.len() == n {
-        "guarantee: declared for every agent (only the declared faults were checked, not every error in R0)".into()
-    } else {
-        format!(
-            "guarantee: rectangle, but declared for agents {} (a fault declared beyond the rectangle)",
-            declared.join(", ")
-        )
-    }
+    crate::summary::guarantee_line(&declared, n)
 }
 
 /// `validate --json`: the verdict, and per agent its level, certified deviation and tube.

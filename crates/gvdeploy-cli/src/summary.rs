@@ -101,15 +101,12 @@ pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     if let Some(a) = s.max_altitude_error {
         t += &format!("largest altitude error {a:.4} m\n");
     }
-    let declared: Vec<String> = (s.final_agents.iter())
+    let declared: Vec<usize> = (s.final_agents.iter())
         .filter(|f| f.guarantee != "rectangle")
-        .map(|f| f.id.to_string())
+        .map(|f| f.id)
         .collect();
-    t += &match declared.len() {
-        0 => "guarantee: rectangle for every agent (proved for every error sequence in its R0, for the plant flown)\n".to_string(),
-        n if n == s.final_agents.len() => "guarantee: declared (only the declared faults were checked, not every error in R0)\n".to_string(),
-        _ => format!("guarantee: rectangle, but declared for agents {}\n", declared.join(", ")),
-    };
+    t += &guarantee_line(&declared, s.final_agents.len());
+    t.push('\n');
     if s.final_agents.len() > TABLE_UP_TO {
         t += &fleet_table(s);
     } else {
@@ -132,4 +129,15 @@ pub fn table(s: &Summary, written: &[PathBuf]) -> String {
         t += &format!(" {}", w.display());
     }
     t
+}
+
+/// The fleet's guarantee in one line, from the agents (1-based) whose level is `declared`.
+pub fn guarantee_line(declared: &[usize], agents: usize) -> String {
+    let ids: Vec<String> = declared.iter().map(usize::to_string).collect();
+    match declared.len() {
+        0 => "guarantee: rectangle for every agent (proved for every error sequence in its R0, for the plant flown)".into(),
+        n if n == agents => "guarantee: declared for every agent (only the declared faults were checked, not every error in R0)".into(),
+        1 => format!("guarantee: rectangle, but declared for agent {} (a fault declared beyond its rectangle)", ids[0]),
+        _ => format!("guarantee: rectangle, but declared for agents {} (faults declared beyond their rectangles)", ids.join(", ")),
+    }
 }
