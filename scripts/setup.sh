@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Installs the system packages gvdeploy needs on a fresh Debian machine (idempotent):
-# OpenBLAS/LAPACK for Clarabel's semidefinite cones, fontconfig/freetype and a font for figures,
+# Installs the system packages gvdeploy needs on a fresh Debian or Ubuntu machine (idempotent):
+# OpenBLAS/LAPACK for Clarabel's semidefinite cones (gfortran for its libgfortran-N-dev, whichever
+# N the release has), fontconfig/freetype and a font for figures,
 # iproute2 and util-linux for the transport tests' private network namespace (ip, unshare), procps
 # for the launcher's SIGSTOP/SIGCONT (kill).
 set -euo pipefail
-pkgs=(libopenblas-dev libgfortran-12-dev libfontconfig1-dev libfreetype-dev fonts-dejavu-core pkg-config iproute2 util-linux procps)
+pkgs=(libopenblas-dev gfortran libfontconfig1-dev libfreetype-dev fonts-dejavu-core pkg-config iproute2 util-linux procps)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
