@@ -218,9 +218,9 @@ fn json_errors_name_file_line_and_key() {
 }
 
 /// Issue 21: errors at their root — a range too short for the tubes is said on the range (it
-/// blamed the random start); a rectangle no gain can hold on `controller.gain_rho` where the user
-/// wrote it, saying that no rho works and what to change instead (it sent the user from "raise
-/// rho" to "lower rho"), else on the rectangle's key; an unstable quadrotor loop on the gain the
+/// blamed the random start); a rectangle no gain can hold on the rectangle (or `v_max`, …) the
+/// user wrote, even when rho was written too, saying that no rho works and what to change instead
+/// (it sent the user from "raise rho" to "lower rho"); a trace's errors on `errors`; an unstable quadrotor loop on the gain the
 /// user wrote (it named `controller.L` at the table's line).
 #[test]
 fn errors_name_the_key_at_their_root() {
@@ -232,11 +232,15 @@ fn errors_name_the_key_at_their_root() {
         ),
         (
             "[fleet]\nhalf_extent = [2, 2]\n[controller]\ngain_rho = 6\n[plant]\nkind = \"integrator\"\n",
-            ":4: controller.gain_rho: agent 1: no tube gain can exist: along x the estimate error adds up to 4.0000 m per period (L (S̃ ⊕ R0)), and the inputs can undo at most v_max · Ts = 1.0000 m in a period; no value of rho or lambda works: shrink the rectangle (the error scales with it: below 25.0% of its size)",
+            ":2: fleet.half_extent: agent 1: no tube gain can exist: along x the estimate error adds up to 4.0000 m per period (L (S̃ ⊕ R0)), and the inputs can undo at most v_max · Ts = 1.0000 m in a period; no value of rho or lambda works: shrink the rectangle (the error scales with it: below 25.0% of its size)",
         ),
         (
-            "[fleet]\nhalf_extent = [2, 2]\n[plant]\nkind = \"integrator\"\n",
-            ":2: fleet.half_extent: agent 1: no tube gain can exist",
+            "[controller]\nv_max = [0.1, 0.1]\ngain_rho = 6\n[plant]\nkind = \"integrator\"\n",
+            ":2: controller.v_max: agent 1: no tube gain can exist",
+        ),
+        (
+            "[[faults]]\nagent = 1\nkind = \"trace\"\nstart = 1\nerrors = [[0, 0.5, 0]]\n[plant]\nkind = \"integrator\"\n",
+            ":5: faults[1].errors: [0.5, 0] exceeds agent 1's rectangle",
         ),
         (
             "[controller]\nguarantee = \"declared\"\ngain_rho = 0.9\n",

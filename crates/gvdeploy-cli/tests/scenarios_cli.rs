@@ -172,7 +172,7 @@ const BAD: &[(&str, &str)] = &[
     ),
     (
         "[controller]\nv_max = [0.5, 0.5]\ngain_rho = 6.0",
-        "controller.gain_rho: agent 1: no tube gain can exist",
+        "controller.v_max: agent 1: no tube gain can exist",
     ),
 ];
 

@@ -20,7 +20,17 @@ const TUNING: &[&str] = &[
 pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Error {
     let name = keys.name();
     match e {
-        ScenarioError::Invalid { param, reason } => keys.err(&keys.key_of(*param), invalid(reason)),
+        ScenarioError::Invalid { param, reason } => {
+            let key = match *param {
+                // a trace's errors are in `errors` or in its `file`, whichever the fault has
+                Param::FaultKind { fault } => {
+                    let leaf = |l: &str| format!("faults[{}].{l}", fault + 1);
+                    keys.written_or(&[&leaf("errors"), &leaf("file")], &leaf("kind"))
+                }
+                p => keys.key_of(p),
+            };
+            keys.err(&key, invalid(reason))
+        }
         ScenarioError::Design { agent, source } => {
             let what = format!("agent {}: {source}", agent + 1);
             match source {
@@ -35,11 +45,18 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
                     set: TightenedSet::Workspace,
                     ..
                 } => keys.err(&keys.key_of(Param::HalfExtent { agent: *agent }), what),
-                // no rho works: on rho if the user wrote it (the message says what to change
-                // instead), else on the rectangle
+                // no rho works: on the key of the data the user wrote (the rectangle first, the
+                // root), the message saying what to change; on rho only when it alone was written
                 DesignError::DisturbanceBeyondInput { .. } => {
                     let rectangle = keys.key_of(Param::HalfExtent { agent: *agent });
-                    keys.err(&keys.written_or(&["controller.gain_rho"], &rectangle), what)
+                    let written = [
+                        rectangle.as_str(),
+                        "controller.v_max",
+                        "controller.Ts",
+                        "controller.L",
+                        "controller.gain_rho",
+                    ];
+                    keys.err(&keys.written_or(&written, &rectangle), what)
                 }
                 DesignError::OutOfRange { param, .. } => {
                     keys.err(&keys.key_of(design_param(*param, *agent)), what)
