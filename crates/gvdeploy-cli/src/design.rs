@@ -91,8 +91,13 @@ pub fn run(args: &DesignArgs) -> Result<()> {
                 );
             }
             let half = sc.agents[args.agent - 1].half_extent;
-            TubeDesign::new(sc.controller.design_params(half, &sc.workspace))
-                .map_err(|e| anyhow::anyhow!("{}: agent {}: {e}", path.display(), args.agent))?
+            // said as `validate` says it: the file, the key and its line
+            TubeDesign::new(sc.controller.design_params(half, &sc.workspace)).map_err(|source| {
+                file.explain(&gvdeploy::sim::ScenarioError::Design {
+                    agent: args.agent - 1,
+                    source,
+                })
+            })?
         }
     };
     if let Some(path) = &args.svg {

@@ -30,3 +30,18 @@ fn prints_the_papers_tube() {
     assert!(v["rpi"]["s"].as_u64().unwrap() >= 1 && v["rpi"]["epsilon"].as_f64().unwrap() <= 1e-6);
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
 }
+
+/// Issue 21: `design --scenario` says a design's refusal as `validate` does, on the key and line.
+#[test]
+fn a_scenarios_design_error_names_the_key_and_line() {
+    let dir = common::scratch("design-key");
+    let file = dir.join("big.toml");
+    std::fs::write(&file, "[fleet]\nhalf_extent = [2.0, 2.0]\n").unwrap();
+    let out = gvdeploy(&["design", "--scenario", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = common::stderr(&out);
+    assert!(
+        err.contains("big.toml:2: fleet.half_extent: agent 1: no tube gain can exist"),
+        "{err}"
+    );
+}

@@ -11,6 +11,18 @@ use std::io::{Read, Write};
 use std::process::ExitCode;
 use zenoh::Wait;
 
+const USAGE: &str =
+    "usage: gvdeploy-router --listen tcp/<address>:<port>... [--until-stdin-closes]";
+
+const HELP: &str = "The Zenoh router of a gvdeploy fleet (multicast scouting off; it listens only where told)
+
+Options:
+  --listen EP             an endpoint to listen on, e.g. tcp/127.0.0.1:7447 (repeatable; at least one)
+  --until-stdin-closes    also stop when standard input closes
+  -h, --help              print this help
+
+It prints `ready` once it listens. Exit codes: 0 stopped, 2 bad input, 4 zenoh failed.";
+
 fn main() -> ExitCode {
     zenoh::init_log_from_env_or("warn");
     let (mut listen, mut stdin) = (Vec::new(), false);
@@ -20,10 +32,14 @@ fn main() -> ExitCode {
             stdin = true;
             continue;
         }
+        if a == "--help" || a == "-h" {
+            println!("{HELP}\n\n{USAGE}");
+            return ExitCode::SUCCESS;
+        }
         match (a.as_str(), args.next()) {
             ("--listen", Some(ep)) => listen.push(ep),
             _ => {
-                eprintln!("gvdeploy-router: usage: gvdeploy-router --listen tcp/<address>:<port>... [--until-stdin-closes]");
+                eprintln!("gvdeploy-router: {USAGE}");
                 return ExitCode::from(2);
             }
         }
