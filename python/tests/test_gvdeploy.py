@@ -366,4 +366,4 @@ def test_trace_and_worst_case_faults_from_python(tmp_path):
     sc.faults = [{"agent": 2, "start": 0.0, "kind": "trace", "file": str(csv)}]
     with pytest.raises(gvdeploy.InvalidScenario) as e:
         gvdeploy.simulate(sc)
-    assert e.value.key == "faults[1].kind"
+    assert e.value.key == "faults[1].file"  # the errors are in the file
