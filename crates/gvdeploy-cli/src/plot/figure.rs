@@ -32,20 +32,16 @@ pub struct Figure {
 }
 
 /// Figures drawn side by side on one SVG canvas of `w × h` pixels.
-pub fn side_by_side(figs: Vec<Figure>, (w, h): (u32, u32)) -> Result<String> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| anyhow!("cannot draw the figure: {e}"))?;
+pub fn side_by_side(figs: Vec<Figure>, size: (u32, u32)) -> Result<String> {
+    super::svg(size, |root| {
+        let err = |e| anyhow!("cannot draw the figure: {e}");
+        root.fill(&WHITE).map_err(err)?;
         let areas = root.split_evenly((1, figs.len().max(1)));
         for (fig, area) in figs.into_iter().zip(areas) {
             fig.draw_into(&area)?;
         }
-        root.present()
-            .map_err(|e| anyhow!("cannot draw the figure: {e}"))?;
-    }
-    Ok(svg)
+        root.present().map_err(err)
+    })
 }
 
 fn xy(v: &Vec2) -> (f64, f64) {
@@ -191,13 +187,8 @@ impl Figure {
 
     /// The figure as an SVG document.
     pub fn finish(self) -> Result<String> {
-        let mut svg = String::new();
-        {
-            let w = 720 + self.key_width(720);
-            let root = SVGBackend::with_string(&mut svg, (w, 720)).into_drawing_area();
-            self.draw_on(root)?;
-        }
-        Ok(svg)
+        let w = 720 + self.key_width(720);
+        super::svg((w, 720), |root| self.draw_on(root))
     }
 
     fn key_width(&self, plot_width: u32) -> u32 {

@@ -39,12 +39,7 @@ pub struct Histogram {
 impl Histogram {
     /// As SVG text.
     pub fn finish(&self) -> Result<String> {
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
-            self.draw_on(root)?;
-        }
-        Ok(svg)
+        super::svg((800, 500), |root| self.draw_on(root))
     }
 
     /// As a PNG file.

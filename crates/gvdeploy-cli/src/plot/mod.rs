@@ -26,3 +26,16 @@ pub fn tick(v: f64) -> String {
         r.to_string()
     }
 }
+
+/// An SVG document of `size` pixels, drawn by `draw` on its root area.
+pub fn svg(
+    size: (u32, u32),
+    draw: impl FnOnce(
+        plotters::drawing::DrawingArea<plotters::prelude::SVGBackend<'_>, plotters::coord::Shift>,
+    ) -> anyhow::Result<()>,
+) -> anyhow::Result<String> {
+    use plotters::prelude::IntoDrawingArea;
+    let mut text = String::new();
+    draw(plotters::prelude::SVGBackend::with_string(&mut text, size).into_drawing_area())?;
+    Ok(text)
+}

@@ -47,13 +47,7 @@ impl TimeSeries {
     }
 
     pub fn finish(self) -> Result<String> {
-        let mut svg = String::new();
-        {
-            let w = 900 + legend::width(900);
-            let root = SVGBackend::with_string(&mut svg, (w, 700)).into_drawing_area();
-            self.draw_on(root)?;
-        }
-        Ok(svg)
+        super::svg((900 + legend::width(900), 700), |root| self.draw_on(root))
     }
 
     pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
