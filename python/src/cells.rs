@@ -33,18 +33,8 @@ fn rects(centers: &Points<'_>, half: &Points<'_>) -> PyResult<Vec<UncertainRect>
 fn approximation(w: &ConvexPolygon, tolerance: Option<f64>) -> PyResult<CellApproximation> {
     match tolerance {
         None => Ok(CellApproximation::PaperChords),
-        Some(t) if t.is_finite() && t > 0.0 => {
-            let min = CellApproximation::finest(w);
-            if t < min {
-                return Err(PyValueError::new_err(format!(
-                    "tolerance {t:e} is finer than this workspace allows; allowed: at least {min:.3e}"
-                )));
-            }
-            Ok(CellApproximation::Tolerance(t))
-        }
-        Some(t) => Err(PyValueError::new_err(format!(
-            "tolerance must be a finite number > 0, got {t}"
-        ))),
+        Some(t) => CellApproximation::tolerance(t, w)
+            .map_err(|e| PyValueError::new_err(format!("tolerance {e}"))),
     }
 }
 

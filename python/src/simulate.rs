@@ -5,8 +5,8 @@ use crate::arrays::{points, to_array, Points};
 use crate::scenario::{scenario_err, Scenario};
 use gvdeploy::agent::{Fallback, StepOutcome};
 use gvdeploy::geometry::Vec2;
-use gvdeploy::plant::{PointMass, Quadrotor};
-use gvdeploy::sim::{PlantModel, SafetyMonitor, Simulation as Sim, StepRecord};
+use gvdeploy::plant::Vehicle;
+use gvdeploy::sim::{Simulation as Sim, StepRecord};
 use gvdeploy_scenario::summary::{Progress, Summary};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3};
@@ -15,65 +15,26 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::time::Instant;
 
-/// A simulation over either plant.
-enum Run {
-    Point(Sim<PointMass>),
-    Quad(Sim<Quadrotor>),
+/// A simulation of the vehicles the scenario flies.
+type Run = Sim<Vehicle>;
+
+/// The simulation of a scenario file, validated once.
+fn new_run(file: &gvdeploy_scenario::ScenarioFile) -> anyhow::Result<Run> {
+    let plan = file.validate()?;
+    Sim::flown(file.scenario.clone(), plan, |_| 0).map_err(|e| file.explain(&e))
 }
 
-impl Run {
-    fn new(file: &gvdeploy_scenario::ScenarioFile) -> anyhow::Result<Self> {
-        let plan = file.validate()?;
-        let sc = file.scenario.clone();
-        Ok(match (&sc.plant, plan.inner_loops().cloned()) {
-            (PlantModel::Quadrotor(q), Some(gains)) => {
-                let q = q.clone();
-                let make = |x| Quadrotor::with_gains(q.clone(), gains.clone(), x);
-                Self::Quad(Sim::from_plan(sc, plan, make).map_err(|e| file.explain(&e))?)
-            }
-            _ => {
-                Self::Point(Sim::from_plan(sc, plan, PointMass::new).map_err(|e| file.explain(&e))?)
-            }
-        })
+/// The next step, with the simulated sensors or with `given` measurements.
+fn step_given<'a>(run: &'a mut Run, given: Option<&[Vec2]>) -> Option<&'a StepRecord> {
+    match given {
+        None => Some(run.step()),
+        Some(y) => run.step_measured(y),
     }
-    fn step(&mut self, given: Option<&[Vec2]>) -> Option<&StepRecord> {
-        match (self, given) {
-            (Self::Point(s), None) => Some(s.step()),
-            (Self::Quad(s), None) => Some(s.step()),
-            (Self::Point(s), Some(y)) => s.step_measured(y),
-            (Self::Quad(s), Some(y)) => s.step_measured(y),
-        }
-    }
-    fn finished(&self) -> bool {
-        match self {
-            Self::Point(s) => s.finished(),
-            Self::Quad(s) => s.finished(),
-        }
-    }
-    fn total(&self) -> usize {
-        match self {
-            Self::Point(s) => s.total_steps(),
-            Self::Quad(s) => s.total_steps(),
-        }
-    }
-    fn monitor(&self) -> &SafetyMonitor {
-        match self {
-            Self::Point(s) => s.monitor(),
-            Self::Quad(s) => s.monitor(),
-        }
-    }
-    fn clamped(&self) -> usize {
-        match self {
-            Self::Point(_) => 0,
-            Self::Quad(s) => s.plants().iter().map(Quadrotor::clamped_steps).sum(),
-        }
-    }
-    fn scenario(&self) -> &gvdeploy::sim::Scenario {
-        match self {
-            Self::Point(s) => s.scenario(),
-            Self::Quad(s) => s.scenario(),
-        }
-    }
+}
+
+/// Inner steps with clamped duty cycles over the fleet.
+fn clamped(run: &Run) -> usize {
+    run.plants().iter().map(Vehicle::clamped_steps).sum()
 }
 
 /// The outcome codes of `SimResult.outcome`.
@@ -139,9 +100,9 @@ impl Record {
 /// Runs `run` to its end without the interpreter, checking for Ctrl-C every 50 steps.
 fn run_all(py: Python<'_>, run: &mut Run, rec: &mut Record) -> PyResult<()> {
     py.detach(|| {
-        let (mut k, total) = (0usize, run.total());
+        let (mut k, total) = (0usize, run.total_steps());
         while !run.finished() {
-            if let Some(r) = run.step(None) {
+            if let Some(r) = step_given(run, None) {
                 rec.progress.observe(r);
                 rec.push(r);
                 if k + 1 == total {
@@ -243,8 +204,8 @@ fn summary_dict<'py>(
         run.monitor(),
         progress,
         last,
-        run.total(),
-        run.clamped(),
+        run.total_steps(),
+        clamped(run),
         wall,
     );
     let json = serde_json::to_string(&s).map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -280,10 +241,10 @@ pub fn simulate(py: Python<'_>, scenario: &Scenario, record: &str) -> PyResult<S
     let started = Instant::now();
     let file = scenario.file.clone();
     let mut run = py
-        .detach(|| Run::new(&file))
+        .detach(|| new_run(&file))
         .map_err(|e| scenario_err(&e, true, scenario.own_text))?;
     let n = run.scenario().agents.len();
-    let mut rec = Record::new(run.total(), n, keep_cells);
+    let mut rec = Record::new(run.total_steps(), n, keep_cells);
     rec.progress = Progress::new(run.scenario().controller.ts());
     run_all(py, &mut run, &mut rec)?;
     let wall = started.elapsed().as_secs_f64();
@@ -323,7 +284,7 @@ impl Simulation {
     fn new(py: Python<'_>, scenario: &Scenario) -> PyResult<Self> {
         let file = scenario.file.clone();
         let run = py
-            .detach(|| Run::new(&file))
+            .detach(|| new_run(&file))
             .map_err(|e| scenario_err(&e, true, scenario.own_text))?;
         let progress = Progress::new(run.scenario().controller.ts());
         Ok(Self {
@@ -366,7 +327,7 @@ impl Simulation {
             }
         }
         let rec = py
-            .detach(|| self.run.step(given.as_deref()).cloned())
+            .detach(|| step_given(&mut self.run, given.as_deref()).cloned())
             .ok_or_else(|| PyValueError::new_err("measurement: one row per agent"))?;
         let d = PyDict::new(py);
         d.set_item("t", rec.t)?;

@@ -93,20 +93,17 @@ impl Computed {
 /// Parses the JSON `text` (from `source`, for the messages) and computes its cells with the
 /// chord `tolerance`, if any; every refusal is an error naming what is wrong.
 pub fn compute(text: &str, source: &str, tolerance: Option<f64>) -> Result<Computed> {
-    let approximation = match tolerance {
-        None => CellApproximation::PaperChords,
-        Some(t) if t.is_finite() && t > 0.0 => CellApproximation::Tolerance(t),
-        Some(t) => bail!("--tolerance must be a finite number > 0, got {t}"),
-    };
+    if let Some(t) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
+        bail!("--tolerance must be a finite number > 0, got {t}");
+    }
     let input: Input =
         serde_json::from_str(text).with_context(|| format!("{source}: malformed input"))?;
     let (workspace, agents) = geometry(&input).with_context(|| source.to_string())?;
-    if let CellApproximation::Tolerance(t) = approximation {
-        let min = CellApproximation::finest(&workspace);
-        if t < min {
-            bail!("--tolerance {t:e} is finer than this workspace allows; allowed: at least {min:.3e} (1e-6 times its size)");
-        }
-    }
+    let approximation = match tolerance {
+        None => CellApproximation::PaperChords,
+        Some(t) => CellApproximation::tolerance(t, &workspace)
+            .map_err(|e| anyhow::anyhow!("--tolerance {e}"))?,
+    };
     let cells = guaranteed_cells(&workspace, &agents, approximation);
     Ok(Computed {
         workspace,

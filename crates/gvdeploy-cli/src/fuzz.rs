@@ -1,5 +1,4 @@
-//! A fuzzing harness on stable Rust (the machines here have no nightly toolchain for
-//! cargo-fuzz): seeded, structure-aware mutation of the examples — values swapped for edge cases
+//! A fuzzing harness on stable Rust (cargo-fuzz needs a nightly toolchain): seeded, structure-aware mutation of the examples — values swapped for edge cases
 //! of every type, keys deleted, duplicated and invented, known keys set to random values, and
 //! byte-level damage to the text — fed to the scenario parser and `Scenario::validate`, and to the
 //! cells command's JSON path. Every input must be answered (accepted or refused with an error),

@@ -1,7 +1,7 @@
 //! The records of a fleet's agent processes (`agents/agent-N.jsonl`) merged into the steps of
-//! one run, with the safety monitor run over them exactly as the in-process simulation runs it
-//! (the same margins, the same closest-pair search, the same model check, in the same order),
-//! so that a lossless lockstep run gives the in-process `summary.json` to the bit.
+//! one run, observed by the safety monitor through the same call as the in-process simulation
+//! ([`SafetyMonitor::observe_step`](gvdeploy::sim::SafetyMonitor::observe_step)), so that a
+//! lossless lockstep run gives the in-process `summary.json` to the bit.
 //!
 //! An agent whose process died stays in the record at its last logged state (its vehicle holds
 //! position: the rule of `docs/protocol.md`); it is left out of `steps.jsonl`, `positions.csv`
@@ -173,24 +173,14 @@ impl FleetRun for Merged {
                 held.command = Vec2::zeros();
             }
         }
-        let t = self.record.t;
         let live = |i: usize| k < self.lines[i].len();
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
         let pair = closest_pair_distance(&self.real, &mut self.grid, self.spacing);
-        let agents = &self.record.agents;
-        self.monitor.observe_margins(
-            t,
-            (agents.iter().enumerate())
-                .filter(|(i, _)| live(*i))
-                .map(|(i, a)| (i, a.real, a.cell_margin)),
-            (agents.iter().enumerate())
-                .filter(|(i, _)| live(*i))
-                .map(|(_, a)| a.outcome),
-            pair,
-        );
         let altitudes = (self.lines.iter()).map(|l| l.get(k).and_then(|line| line.altitude_error));
-        self.monitor.observe_altitudes(t, altitudes);
+        self.monitor
+            .observe_step(&self.record, live, pair, altitudes);
+        let agents = &self.record.agents;
         if k + 1 < self.total_steps() {
             for (i, (a, l)) in agents.iter().zip(&self.lines).enumerate() {
                 // model (1): x(k+1) = x(k) + Ts v(k)

@@ -31,7 +31,7 @@ type Job = Box<dyn FnOnce() + Send>;
 /// Threads that render figures, each of which loads the figures' font (fontconfig's
 /// configuration, the font file) as soon as it starts, while the scenario is validated and
 /// run: plotters keeps its fonts per thread, so a fresh thread for each figure loaded the font
-/// again for each (measured: font loading was the larger part of the four figures' time).
+/// again for each (docs/benchmarks.md: font loading was the larger part of the figures' time).
 pub struct Painters {
     queues: Vec<std::sync::mpsc::Sender<Job>>,
 }
@@ -40,9 +40,9 @@ pub struct Painters {
 pub type Painted<T> = std::sync::mpsc::Receiver<Result<T>>;
 
 impl Painters {
-    /// Starts `n` threads (at least one). (Loading the font on one after the other spares the
-    /// second fontconfig's configuration, 6 ms of CPU, but made the run slower: the second is
-    /// then still loading when the figures start.)
+    /// Starts `n` threads (at least one), each loading the font at once: loading them one after
+    /// the other spares the second fontconfig's configuration but made the run slower (the
+    /// second is still loading when the figures start).
     pub fn start(n: usize) -> Result<Self> {
         let queues = (0..n.max(1))
             .map(|k| {

@@ -5,7 +5,7 @@ use crate::outputs::Staging;
 use crate::transport::{self, TransportArgs};
 use anyhow::{bail, Context, Result};
 use gvdeploy::geometry::ConvexPolygon;
-use gvdeploy::plant::{Plant, PointMass, Quadrotor, QuadrotorSample};
+use gvdeploy::plant::{QuadrotorSample, Vehicle};
 use gvdeploy::sim::{PlantModel, SafetyMonitor, Scenario, Simulation, StepRecord};
 use gvdeploy_scenario::{self as scenario_file, Overrides, PlantChoice, ScenarioFile};
 use std::path::PathBuf;
@@ -147,64 +147,29 @@ fn run_here(args: &RunArgs) -> Result<()> {
     }
     let scenario = file.scenario.clone();
     let detail = output.detail(scenario.agents.len());
-    match (&scenario.plant, plan.inner_loops().cloned()) {
-        (PlantModel::Quadrotor(q), Some(gains)) => {
-            let log = if output.trajectory {
-                output.decimation
-            } else {
-                0
-            };
-            let q = q.clone();
-            // the 1 ms log of the detail agents only (a thousand samples a second each)
-            let mut next = 0;
-            let sim = Simulation::from_plan(scenario, plan, |x| {
-                let logged = detail.binary_search(&next).is_ok();
-                next += 1;
-                let every = if logged { log } else { 0 };
-                Quadrotor::with_gains(q.clone(), gains.clone(), x).log_every(every)
-            })
-            .map_err(|e| file.explain(&e))?;
-            // created only once the scenario is known to be valid: a refused run leaves nothing
-            let staging = Staging::new(&output.directory)?;
-            execute(&mut Local(sim), staging, &output, &shown, started)
-        }
-        _ => {
-            let sim = Simulation::from_plan(scenario, plan, PointMass::new)
-                .map_err(|e| file.explain(&e))?;
-            let staging = Staging::new(&output.directory)?;
-            execute(&mut Local(sim), staging, &output, &shown, started)
-        }
-    }
-}
-
-/// What the run's outputs need of a plant beyond [`Plant`]: its saturation count and, for the
-/// quadrotor, its 1 ms log.
-trait Logged: Plant {
-    /// Inner steps with clamped inputs.
-    fn clamped_steps(&self) -> usize {
+    // the 1 ms log of the detail agents only (a thousand samples a second each)
+    let log = if output.trajectory {
+        output.decimation
+    } else {
         0
-    }
-    /// The samples logged since the last call, if the plant keeps a log.
-    fn take_log(&mut self) -> Option<Vec<QuadrotorSample>> {
-        None
-    }
-}
-
-impl Logged for PointMass {}
-
-impl Logged for Quadrotor {
-    fn clamped_steps(&self) -> usize {
-        Quadrotor::clamped_steps(self)
-    }
-    fn take_log(&mut self) -> Option<Vec<QuadrotorSample>> {
-        Some(self.take_samples()).filter(|l| !l.is_empty())
-    }
+    };
+    let log_every = |i: usize| {
+        if detail.binary_search(&i).is_ok() {
+            log
+        } else {
+            0
+        }
+    };
+    let sim = Simulation::flown(scenario, plan, log_every).map_err(|e| file.explain(&e))?;
+    // created only once the scenario is known to be valid: a refused run leaves nothing
+    let staging = Staging::new(&output.directory)?;
+    execute(&mut Local(sim), staging, &output, &shown, started)
 }
 
 /// The in-process run.
-struct Local<P: Logged>(Simulation<P>);
+struct Local(Simulation<Vehicle>);
 
-impl<P: Logged> FleetRun for Local<P> {
+impl FleetRun for Local {
     fn total_steps(&self) -> usize {
         self.0.total_steps()
     }
@@ -229,16 +194,17 @@ impl<P: Logged> FleetRun for Local<P> {
     fn take_samples(&mut self) -> Vec<(usize, Vec<QuadrotorSample>)> {
         (self.0.plants_mut().iter_mut())
             .enumerate()
-            .filter_map(|(i, p)| p.take_log().map(|l| (i, l)))
+            .map(|(i, p)| (i, p.take_samples()))
+            .filter(|(_, l)| !l.is_empty())
             .collect()
     }
     fn clamped_steps(&self) -> usize {
-        self.0.plants().iter().map(Logged::clamped_steps).sum()
+        self.0.plants().iter().map(Vehicle::clamped_steps).sum()
     }
 }
 
-/// Bytes a simulated agent takes, with margin: the scaling benchmark measured a peak of
-/// 991 MiB for 100,000 point-mass agents (10.4 KB each; docs/benchmarks.md).
+/// Bytes a simulated agent takes, with margin over the scaling benchmark's peak memory per
+/// point-mass agent at 100,000 agents (docs/benchmarks.md).
 const BYTES_PER_AGENT: f64 = 12.0 * 1024.0;
 /// Bytes of one agent's full record of one step kept for the figures (cell, plan and the rest).
 const BYTES_PER_RECORD: f64 = 512.0;

@@ -11,8 +11,8 @@ use crate::plot;
 use crate::summary::{Progress, UnsafeRun};
 use anyhow::{Context, Result};
 use gvdeploy::geometry::Vec2;
-use gvdeploy::plant::{Plant, PointMass, Quadrotor};
-use gvdeploy::sim::{PlantModel, Scenario, Simulation};
+use gvdeploy::plant::Vehicle;
+use gvdeploy::sim::{Scenario, Simulation};
 use gvdeploy_scenario::ScenarioFile;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -103,7 +103,7 @@ impl Row {
 }
 
 /// Runs a validated simulation to its end; the row of its figures.
-fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) -> usize) -> Row {
+fn simulate(mut sim: Simulation<Vehicle>, seed: u64) -> Row {
     // convergence as summary.json has it (every nominal within 5 cm of its centre from then on)
     let mut progress = Progress::new(sim.scenario().controller.ts());
     let mut real: Vec<Vec2> = Vec::new();
@@ -121,7 +121,7 @@ fn simulate<P: Plant>(mut sim: Simulation<P>, seed: u64, clamped: impl Fn(&[P]) 
         outcome: Ok(m.safe()),
         min_cell_margin: m.min_cell_margin,
         fallback_steps: m.fallback_steps,
-        clamped_steps: clamped(sim.plants()),
+        clamped_steps: sim.plants().iter().map(Vehicle::clamped_steps).sum(),
         time_to_converge,
         max_altitude_error: m.max_altitude_error,
         max_model_deviation: m.max_model_deviation.iter().copied().fold(0.0, f64::max),
@@ -164,16 +164,7 @@ fn flight(sc: Scenario, seed: u64) -> Row {
         Ok(plan) => plan,
         Err(e) => return refused(e.to_string()),
     };
-    let result = match (&sc.plant, plan.inner_loops().cloned()) {
-        (PlantModel::Quadrotor(q), Some(gains)) => {
-            let q = q.clone();
-            Simulation::from_plan(sc, plan, |x| {
-                Quadrotor::with_gains(q.clone(), gains.clone(), x)
-            })
-            .map(|sim| simulate(sim, seed, |p| p.iter().map(Quadrotor::clamped_steps).sum()))
-        }
-        _ => Simulation::from_plan(sc, plan, PointMass::new).map(|sim| simulate(sim, seed, |_| 0)),
-    };
+    let result = Simulation::flown(sc, plan, |_| 0).map(|sim| simulate(sim, seed));
     result.unwrap_or_else(|e| refused(e.to_string()))
 }
 

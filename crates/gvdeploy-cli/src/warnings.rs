@@ -4,7 +4,7 @@
 use gvdeploy::sim::{FaultKind, PlantModel, Scenario};
 use gvdeploy_scenario::{OutputSpec, SweepSpec};
 
-/// Bytes a row of `trajectory.csv` takes (measured: 19 MB for the paper's 120,000 rows).
+/// Bytes a row of `trajectory.csv` takes, rounded up (the paper's file: docs/benchmarks.md).
 const TRAJECTORY_ROW_BYTES: f64 = 160.0;
 
 /// Output larger than this is worth a word.

@@ -2,7 +2,7 @@
 //! and its line, what is wrong and what is allowed, with agents counted from 1.
 
 use super::keys::KeyLines;
-use gvdeploy::design::{DesignError, DesignParam, TightenedSet};
+use gvdeploy::design::{DesignError, DesignParam, RpiError, TightenedSet};
 use gvdeploy::geometry::GeometryError;
 use gvdeploy::sim::{CascadeProblem, Invalid, Param, ScenarioError, INITIAL_HINT};
 
@@ -63,8 +63,10 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
                 }
                 // the messages say to move rho and lambda, or to loosen epsilon
                 DesignError::SolverStopped { .. } => keys.err("controller.gain_rho", what),
-                DesignError::IterationCap { .. } => keys.err("controller.rpi_epsilon", what),
-                DesignError::NotSchur { .. } => keys.err("controller.L", what),
+                DesignError::Rpi(RpiError::IterationCap { .. } | RpiError::EpsilonOutOfRange { .. }) => {
+                    keys.err("controller.rpi_epsilon", what)
+                }
+                DesignError::Rpi(RpiError::NotSchur { .. }) => keys.err("controller.L", what),
                 _ => anyhow::anyhow!("{name}: {what}"),
             }
         }

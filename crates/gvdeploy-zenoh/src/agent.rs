@@ -15,8 +15,8 @@
 
 use crate::{session_config, BroadcastBus, LinkFaults, Mode, StepView};
 use gvdeploy::geometry::Vec2;
-use gvdeploy::plant::{Plant, PointMass, Quadrotor};
-use gvdeploy::sim::{mean_spacing, AgentRecord, PlantModel};
+use gvdeploy::plant::{Plant, Vehicle};
+use gvdeploy::sim::{mean_spacing, AgentRecord};
 use gvdeploy::voronoi::{Heard, Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
 use gvdeploy_scenario::record::{agent_record_path, sample_row, AgentLine};
 use gvdeploy_scenario::Overrides;
@@ -92,21 +92,6 @@ fn transport(e: impl std::fmt::Display) -> AgentError {
     AgentError::Transport(e.to_string())
 }
 
-/// The plant of the process, with what its record needs beyond [`Plant`].
-enum AgentPlant {
-    Point(PointMass),
-    Quad(Box<Quadrotor>),
-}
-
-impl AgentPlant {
-    fn plant(&mut self) -> &mut dyn Plant {
-        match self {
-            Self::Point(p) => p,
-            Self::Quad(q) => q.as_mut(),
-        }
-    }
-}
-
 fn unix_ns(t: SystemTime) -> u64 {
     t.duration_since(SystemTime::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos() as u64)
@@ -142,20 +127,15 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         tubes.push(tube.map_or(Vec2::zeros(), |(lo, hi)| (hi - lo) * 0.5));
     }
     let sensor = plan.sensors()[i].clone();
-    let x0 = plan.initial_positions()[i];
     let detail = file.output.detail(n).binary_search(&i).is_ok();
-    let mut plant = match (&sc.plant, plan.inner_loops()) {
-        (PlantModel::Quadrotor(q), Some(gains)) => {
-            let every = if detail && file.output.trajectory {
-                file.output.decimation
-            } else {
-                0
-            };
-            let q = Quadrotor::with_gains(q.clone(), gains.clone(), x0).log_every(every);
-            AgentPlant::Quad(Box::new(q))
-        }
-        _ => AgentPlant::Point(PointMass::new(x0)),
+    let every = if detail && file.output.trajectory {
+        file.output.decimation
+    } else {
+        0
     };
+    let mut plant = plan
+        .vehicle(i, every)
+        .ok_or_else(|| input(format!("agent {} has no start in the plan", i + 1)))?;
     let (ts, steps) = (sc.controller.ts(), sc.steps());
     let config = session_config(opts.mode, &opts.listen, &opts.connect).map_err(input)?;
     let bus = BroadcastBus::open(config, opts.fleet, i as u32, n as u32, opts.faults)
@@ -216,7 +196,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             h_max: plan.h_max(),
             range: sc.controller.comm_range,
         };
-        let p = plant.plant();
+        let p = &mut plant;
         let real = p.position();
         let t = k as f64 * ts;
         let y = sensor.measure(real, t);
@@ -238,7 +218,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         line.held = held;
         line.wait_ns = wait_ns;
         line.wall_ns = unix_ns(SystemTime::now());
-        if let AgentPlant::Quad(q) = &mut plant {
+        if let Vehicle::Quadrotor(q) = &mut plant {
             line.clamped = q.clamped_steps();
             line.samples = q.take_samples().iter().map(sample_row).collect();
         }

@@ -4,8 +4,8 @@
 //! in-process run of the same file: every real position at every step equal to the last bit.
 
 use gvdeploy::geometry::Vec2;
-use gvdeploy::plant::{Plant, PointMass, Quadrotor};
-use gvdeploy::sim::{PlantModel, Simulation};
+use gvdeploy::plant::Plant;
+use gvdeploy::sim::Simulation;
 use gvdeploy_zenoh::free_loopback_port;
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -73,14 +73,7 @@ fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64) {
     let loaded = gvdeploy_scenario::load(&file).unwrap();
     let plan = loaded.validate().unwrap();
     let sc = loaded.scenario.clone();
-    let real = match (&sc.plant, plan.inner_loops().cloned()) {
-        (PlantModel::Quadrotor(q), Some(g)) => {
-            let q = q.clone();
-            let make = |x| Quadrotor::with_gains(q.clone(), g.clone(), x);
-            record(Simulation::from_plan(sc.clone(), plan, make).unwrap())
-        }
-        _ => record(Simulation::from_plan(sc.clone(), plan, PointMass::new).unwrap()),
-    };
+    let real = record(Simulation::flown(sc.clone(), plan, |_| 0).unwrap());
     for id in 1..=4 {
         let path = gvdeploy_scenario::record::agent_record_path(&dir, id);
         let rows = gvdeploy_scenario::record::read_agent_record(&path).unwrap();

@@ -6,8 +6,7 @@
 
 use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::plant::{PointMass, Quadrotor};
-use gvdeploy::sim::{PlantModel, Scenario, Simulation, SplitMix64};
+use gvdeploy::sim::{Scenario, Simulation, SplitMix64};
 use gvdeploy::voronoi::{guaranteed_cells, CellApproximation, UncertainRect};
 use std::time::Instant;
 
@@ -20,24 +19,11 @@ fn paper_run() -> f64 {
     let started = Instant::now();
     let sc = Scenario::paper();
     let plan = sc.validate().expect("the paper's scenario is valid");
-    let margin = match (&sc.plant, plan.inner_loops().cloned()) {
-        (PlantModel::Quadrotor(q), Some(g)) => {
-            let q = q.clone();
-            let make = |x| Quadrotor::with_gains(q.clone(), g.clone(), x);
-            let mut sim = Simulation::from_plan(sc.clone(), plan, make).expect("a fleet");
-            while !sim.finished() {
-                sim.step();
-            }
-            sim.monitor().min_cell_margin
-        }
-        _ => {
-            let mut sim = Simulation::from_plan(sc.clone(), plan, PointMass::new).expect("a fleet");
-            while !sim.finished() {
-                sim.step();
-            }
-            sim.monitor().min_cell_margin
-        }
-    };
+    let mut sim = Simulation::flown(sc, plan, |_| 0).expect("a fleet");
+    while !sim.finished() {
+        sim.step();
+    }
+    let margin = sim.monitor().min_cell_margin;
     assert!(margin > 0.6);
     started.elapsed().as_secs_f64()
 }

@@ -119,12 +119,9 @@ pub enum AgentError {
         /// The rate given.
         value: f64,
     },
-    /// A chord tolerance is not a finite number > 0.
-    #[error("chord tolerance = {value} is out of range; allowed: a finite number > 0")]
-    ChordTolerance {
-        /// The tolerance given.
-        value: f64,
-    },
+    /// A chord tolerance is refused.
+    #[error("chord tolerance: {0}")]
+    ChordTolerance(#[source] crate::voronoi::ToleranceError),
     /// The MPC could not be built.
     #[error(transparent)]
     Mpc(#[from] MpcError),
@@ -175,9 +172,7 @@ impl Agent {
             return Err(AgentError::ObjectiveRate { value: rate });
         }
         if let CellApproximation::Tolerance(t) = config.approximation {
-            if !(t.is_finite() && t > 0.0) {
-                return Err(AgentError::ChordTolerance { value: t });
-            }
+            CellApproximation::tolerance(t, &workspace).map_err(AgentError::ChordTolerance)?;
         }
         let mpc = TubeMpc::new(&design, &config.mpc)?;
         Ok(Self {

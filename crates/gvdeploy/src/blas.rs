@@ -4,10 +4,9 @@
 //! reductions round differently on machines with different core counts, so the same scenario
 //! gave results differing in their last bits from one machine to another. One thread makes every
 //! design, hence every run, the same for any core count. The last bits still follow the kernel
-//! OpenBLAS picks for the CPU (measured: the paper's margin is 0.6468805518014449 with its
-//! Haswell and Zen kernels, ...045286 with SkylakeX/Cooperlake's, ...067908 with Prescott's;
-//! `OPENBLAS_CORETYPE` chooses one): a run and its rerun on one machine are bit-identical, two
-//! machines agree to ~1e-11.
+//! OpenBLAS picks for the CPU (`OPENBLAS_CORETYPE` chooses one; the paper's margin under each is
+//! in docs/benchmarks.md): a run and its rerun on one machine are bit-identical, two machines
+//! agree to about 1e-11.
 
 /// Sets OpenBLAS to one thread, once per process, before the first BLAS call of the library.
 pub(crate) fn single_threaded() {

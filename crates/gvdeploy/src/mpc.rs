@@ -89,7 +89,7 @@ struct Rows {
 thread_local! {
     /// The rows of the MPC being solved on this thread. They are rebuilt at every solve, so one
     /// buffer per thread serves every agent: kept per agent, the dense `G` was most of an
-    /// agent's memory (8.5 of 18.5 KB, measured with massif at 1000 agents).
+    /// agent's memory (docs/benchmarks.md).
     static ROWS: std::cell::RefCell<Rows> = std::cell::RefCell::new(Rows::default());
 }
 

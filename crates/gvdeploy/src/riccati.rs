@@ -17,8 +17,89 @@
 //! assert!((dare.p[(0, 0)] - 21.5831).abs() < 1e-4);
 //! ```
 
-use crate::design::{DesignError, RiccatiFailure};
 use nalgebra::DMatrix;
+use thiserror::Error;
+
+/// Why the DARE could not be solved.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum RiccatiError {
+    /// Matrix dimensions do not fit together.
+    #[error(transparent)]
+    Dimension(#[from] ShapeMismatch),
+    /// A matrix entry is NaN or infinite.
+    #[error("{what} has an entry that is not a finite number")]
+    NotFinite {
+        /// The matrix.
+        what: &'static str,
+    },
+    /// The equation has no stabilising solution.
+    #[error("the Riccati equation has no stabilising solution ({reason}); check that (A, B) is stabilisable, Q >= 0 and R > 0")]
+    NoStabilisingSolution {
+        /// Which check failed.
+        reason: RiccatiFailure,
+    },
+}
+
+/// Which check of the Riccati solver failed.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum RiccatiFailure {
+    /// `R` is singular.
+    #[error("R is singular")]
+    SingularR,
+    /// `R + BᵀPB` is singular.
+    #[error("R + BᵀPB is singular")]
+    SingularGain,
+    /// A doubling step met a singular matrix.
+    #[error("singular doubling step")]
+    SingularDoubling,
+    /// The doubling iteration did not converge.
+    #[error("the doubling iteration did not converge")]
+    NoConvergence,
+    /// The candidate failed the checks: residual above the bound, or `A − BK` not Schur.
+    #[error("residual {residual:.2e}, closed-loop spectral radius {closed_loop_radius:.4}")]
+    Unverified {
+        /// Relative residual of the equation.
+        residual: f64,
+        /// Spectral radius of `A − BK`.
+        closed_loop_radius: f64,
+    },
+}
+
+/// A matrix whose dimensions do not fit the others'.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("dimension mismatch: {what} is {rows}×{cols}, expected {expected_rows}×{expected_cols}")]
+pub struct ShapeMismatch {
+    /// The matrix.
+    pub what: &'static str,
+    /// Its rows.
+    pub rows: usize,
+    /// Its columns.
+    pub cols: usize,
+    /// The rows expected.
+    pub expected_rows: usize,
+    /// The columns expected.
+    pub expected_cols: usize,
+}
+
+/// An error unless every `(name, matrix, rows, columns)` has its expected shape.
+pub(crate) fn check_shapes(
+    shapes: &[(&'static str, &DMatrix<f64>, usize, usize)],
+) -> Result<(), ShapeMismatch> {
+    for &(what, mat, expected_rows, expected_cols) in shapes {
+        if mat.shape() != (expected_rows, expected_cols) {
+            return Err(ShapeMismatch {
+                what,
+                rows: mat.nrows(),
+                cols: mat.ncols(),
+                expected_rows,
+                expected_cols,
+            });
+        }
+    }
+    Ok(())
+}
 
 /// A stabilising solution of the DARE and its LQR gain (`u = −K x`).
 #[derive(Debug, Clone, PartialEq)]
@@ -43,7 +124,7 @@ pub fn solve_dare(
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
-) -> Result<Dare, DesignError> {
+) -> Result<Dare, RiccatiError> {
     let n = a.nrows();
     let m = b.ncols();
     let shapes = [
@@ -52,14 +133,14 @@ pub fn solve_dare(
         ("Q", q, n, n),
         ("R", r, m, m),
     ];
-    DesignError::check_shapes(&shapes)?;
+    check_shapes(&shapes)?;
     if a.iter()
         .chain(b.iter())
         .chain(q.iter())
         .chain(r.iter())
         .any(|v| !v.is_finite())
     {
-        return Err(DesignError::NotFinite {
+        return Err(RiccatiError::NotFinite {
             what: "the DARE data (A, B, Q, R)",
         });
     }
@@ -116,8 +197,8 @@ pub fn solve_dare(
     })
 }
 
-fn no_solution(reason: RiccatiFailure) -> DesignError {
-    DesignError::NoStabilisingSolution { reason }
+fn no_solution(reason: RiccatiFailure) -> RiccatiError {
+    RiccatiError::NoStabilisingSolution { reason }
 }
 
 /// Largest modulus of the eigenvalues of a square matrix.

@@ -5,11 +5,11 @@
 //! `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios per plant (default 300, what CI runs).
 
 mod campaign_common;
-use campaign_common::{cases, random_workspace, Vehicle};
+use campaign_common::{cases, random_workspace};
 
 use gvdeploy::design::DesignError;
 use gvdeploy::geometry::Vec2;
-use gvdeploy::plant::{InnerLoopGains, PointMass, Quadrotor, QuadrotorParams};
+use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::sim::{
     AgentSpec, CascadeProblem, Fault, FaultKind, PlantModel, Scenario, ScenarioError, Simulation,
     SplitMix64,
@@ -99,7 +99,6 @@ fn reason(e: &ScenarioError) -> String {
 /// Runs `n` random fleets on quadrotors (or point masses); panics on an accepted unsafe run.
 fn campaign(n: usize, seed: u64, quadrotors: bool) {
     let params = QuadrotorParams::default();
-    let gains = InnerLoopGains::design(&params).unwrap();
     let mut rng = SplitMix64::new(seed);
     let (mut accepted, mut refused) = (0, BTreeMap::<String, usize>::new());
     let mut unsafe_runs = Vec::new();
@@ -118,19 +117,7 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
             }
         };
         accepted += 1;
-        // the point-mass runs drive a quadrotor-free stand-in: the same generic simulation
-        let mut sim = Simulation::from_plan(scenario, plan, |x| {
-            if quadrotors {
-                Vehicle::Quadrotor(Box::new(Quadrotor::with_gains(
-                    params.clone(),
-                    gains.clone(),
-                    x,
-                )))
-            } else {
-                Vehicle::PointMass(PointMass::new(x))
-            }
-        })
-        .unwrap();
+        let mut sim = Simulation::flown(scenario, plan, |_| 0).unwrap();
         let halves: Vec<Vec2> = sim
             .scenario()
             .agents

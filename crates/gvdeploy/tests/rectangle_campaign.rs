@@ -8,10 +8,11 @@
 //! period. `GVDEPLOY_CAMPAIGN=N` sets the number of fleets per plant (default 200, what CI runs).
 
 mod campaign_common;
-use campaign_common::{cases, random_workspace, Vehicle};
+use campaign_common::{cases, random_workspace};
+use gvdeploy::plant::Vehicle;
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::plant::{InnerLoopGains, PointMass, Quadrotor, QuadrotorParams};
+use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::sim::{
     AgentSpec, ErrorTrace, Fault, FaultKind, Guarantee, PlantModel, Scenario, ScenarioError,
     Simulation, SplitMix64,
@@ -140,23 +141,15 @@ struct Flight {
     samples: usize,
 }
 
-fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioError> {
+fn fly(scenario: Scenario) -> Result<Flight, ScenarioError> {
     let plan = scenario.validate()?;
     let deviation: Vec<Option<[f64; 2]>> = (0..scenario.agents.len())
         .map(|i| plan.certificate(i).map(|c| c.deviation))
         .collect();
     let tubes: Vec<ConvexPolygon> = plan.designs().iter().map(|d| d.tube.clone()).collect();
     assert!((0..scenario.agents.len()).all(|i| plan.guarantee(i) == Some(Guarantee::Rectangle)));
-    let quad = match &scenario.plant {
-        PlantModel::Quadrotor(q) => Some(q.clone()),
-        _ => None,
-    };
-    let mut sim = Simulation::from_plan(scenario, plan, |x| match &quad {
-        Some(q) => Vehicle::Quadrotor(Box::new(
-            Quadrotor::with_gains(q.clone(), gains.clone(), x).log_every(1),
-        )),
-        None => Vehicle::PointMass(PointMass::new(x)),
-    })?;
+    let point_mass = matches!(scenario.plant, PlantModel::PointMass);
+    let mut sim = Simulation::flown(scenario, plan, |_| 1)?;
     let halves: Vec<Vec2> = sim
         .scenario()
         .agents
@@ -199,7 +192,7 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
                 }
             }
             // (18): the real position within the tube around the nominal, at the control steps
-            if quad.is_none() && tubes[i].margin(a.real - a.nominal) < -1e-9 {
+            if point_mass && tubes[i].margin(a.real - a.nominal) < -1e-9 {
                 flight.unsafe_ = Some(format!("agent {i} outside its tube at t = {t0}"));
             }
             if !(a.real.x.is_finite() && a.real.y.is_finite() && inside(&rects, i, a.real)) {
@@ -251,7 +244,6 @@ fn fly(scenario: Scenario, gains: &InnerLoopGains) -> Result<Flight, ScenarioErr
 }
 
 fn campaign(n: usize, seed: u64, quadrotors: bool) {
-    let gains = InnerLoopGains::design(&QuadrotorParams::default()).unwrap();
     // one stream per case, so that `GVDEPLOY_CAMPAIGN_CASE=K` flies case K alone
     let only: Option<usize> = std::env::var("GVDEPLOY_CAMPAIGN_CASE")
         .ok()
@@ -287,7 +279,7 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
             s.faults = faults;
             // the start is drawn from the first measurements, so an attack can leave no
             // feasible start: counted, not flown
-            let flight = match fly(s, &gains) {
+            let flight = match fly(s) {
                 Ok(f) => f,
                 Err(ScenarioError::InfeasibleStart { .. }) => {
                     no_start += 1;
@@ -340,7 +332,6 @@ fn no_accepted_rectangle_point_mass_fleet_breaks_under_any_attack() {
 /// worst-case sequence: safe, and inside the certified box.
 #[test]
 fn the_certified_paper_fleet_survives_errors_over_its_whole_rectangles() {
-    let gains = InnerLoopGains::design(&QuadrotorParams::default()).unwrap();
     let mut s = Scenario::paper();
     s.controller.guarantee = Guarantee::Rectangle;
     s.controller.tube.l = Matrix2::identity() * 0.5;
@@ -357,7 +348,7 @@ fn the_certified_paper_fleet_survives_errors_over_its_whole_rectangles() {
             let mut run = s.clone();
             run.seed = seed;
             run.faults = (0..4).map(|i| fault(i, 0.0, kind.clone())).collect();
-            let flight = fly(run, &gains).unwrap();
+            let flight = fly(run).unwrap();
             println!(
                 "{kind:?} seed {seed}: largest |x − x̄| / certified {:.3}",
                 flight.ratio

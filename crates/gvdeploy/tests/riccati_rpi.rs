@@ -1,9 +1,8 @@
 //! The Riccati solver against value iteration, and the RPI sets' invariance on random systems.
 
-use gvdeploy::design::DesignError as Error;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::riccati::{solve_dare, spectral_radius};
-use gvdeploy::sets::mrpi;
+use gvdeploy::riccati::{solve_dare, spectral_radius, RiccatiError};
+use gvdeploy::sets::{mrpi, RpiError};
 use nalgebra::{DMatrix, Matrix2};
 use proptest::prelude::*;
 
@@ -68,7 +67,7 @@ fn unstabilisable_systems_are_refused() {
     let b = DMatrix::zeros(2, 1);
     let e = solve_dare(&a, &b, &DMatrix::identity(2, 2), &DMatrix::identity(1, 1));
     assert!(
-        matches!(e, Err(Error::NoStabilisingSolution { .. })),
+        matches!(e, Err(RiccatiError::NoStabilisingSolution { .. })),
         "{e:?}"
     );
     let e = solve_dare(
@@ -77,7 +76,7 @@ fn unstabilisable_systems_are_refused() {
         &DMatrix::identity(2, 2),
         &DMatrix::identity(1, 1),
     );
-    assert!(matches!(e, Err(Error::Dimension { .. })));
+    assert!(matches!(e, Err(RiccatiError::Dimension(_))));
 }
 
 fn disturbance() -> impl Strategy<Value = ConvexPolygon> {
@@ -125,16 +124,16 @@ fn rpi_refuses_unstable_matrices_and_caps_iterations() {
     let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.1, 0.1)).unwrap();
     assert!(matches!(
         mrpi(&Matrix2::new(1.0, 0.1, 0.0, 0.5), &w, 1e-3),
-        Err(Error::NotSchur { .. })
+        Err(RpiError::NotSchur { .. })
     ));
     assert!(matches!(
         mrpi(&(Matrix2::identity() * 0.9999), &w, 1e-9),
-        Err(Error::IterationCap { .. })
+        Err(RpiError::IterationCap { .. })
     ));
     let off = ConvexPolygon::centered_box(Vec2::new(1.0, 1.0), Vec2::new(0.1, 0.1)).unwrap();
     assert!(matches!(
         mrpi(&(Matrix2::identity() * 0.5), &off, 1e-3),
-        Err(Error::DisturbanceWithoutOrigin)
+        Err(RpiError::DisturbanceWithoutOrigin)
     ));
     // a segment (a zero half-extent) is padded, not refused
     let seg = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::new(0.1, 0.0)).unwrap();

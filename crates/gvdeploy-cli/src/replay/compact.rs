@@ -1,8 +1,7 @@
 //! The compact record of a large fleet in the page: every agent's real position at every step,
 //! from `positions.csv` (which a run writes for the whole fleet, while `steps.jsonl` holds only
 //! the detail agents), as little-endian `f32` pairs in base64 — 8 bytes an agent a step, which
-//! a browser decodes in milliseconds (a JSON array of the same numbers is ~3× larger and ~10×
-//! slower to parse).
+//! a browser decodes much faster than a JSON array of the same numbers, and a third of its size.
 
 use anyhow::{bail, Context, Result};
 use base64::Engine;

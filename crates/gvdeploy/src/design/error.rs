@@ -2,6 +2,8 @@
 //! tightened sets.
 
 use crate::geometry::GeometryError;
+use crate::riccati::{RiccatiError, ShapeMismatch};
+use crate::sets::RpiError;
 use thiserror::Error;
 
 /// A design parameter, named as in [`DesignParams`](super::DesignParams).
@@ -63,48 +65,14 @@ pub enum DesignError {
         allowed: &'static str,
     },
     /// Matrix dimensions do not fit together.
-    #[error(
-        "dimension mismatch: {what} is {rows}×{cols}, expected {expected_rows}×{expected_cols}"
-    )]
-    Dimension {
-        /// The matrix.
-        what: &'static str,
-        /// Its rows.
-        rows: usize,
-        /// Its columns.
-        cols: usize,
-        /// The rows expected.
-        expected_rows: usize,
-        /// The columns expected.
-        expected_cols: usize,
-    },
-    /// A matrix entry is NaN or infinite.
-    #[error("{what} has an entry that is not a finite number")]
-    NotFinite {
-        /// The matrix.
-        what: &'static str,
-    },
-    /// The Riccati equation has no stabilising solution.
-    #[error("the Riccati equation has no stabilising solution ({reason}); check that (A, B) is stabilisable, Q >= 0 and R > 0")]
-    NoStabilisingSolution {
-        /// Which check failed.
-        reason: RiccatiFailure,
-    },
-    /// A matrix that must be Schur stable is not.
-    #[error("the matrix is not Schur stable (spectral radius {spectral_radius:.6} >= 1); an invariant set needs all eigenvalues inside the unit disc")]
-    NotSchur {
-        /// Its spectral radius.
-        spectral_radius: f64,
-    },
-    /// The disturbance set of an RPI computation does not contain the origin.
-    #[error("the disturbance set must contain the origin")]
-    DisturbanceWithoutOrigin,
-    /// An iterative algorithm hit its cap.
-    #[error("the invariant-set approximation did not reach the accuracy within {cap} terms")]
-    IterationCap {
-        /// The cap.
-        cap: usize,
-    },
+    #[error(transparent)]
+    Dimension(#[from] ShapeMismatch),
+    /// The Riccati equation of the terminal weight (or of the inner loops) failed.
+    #[error(transparent)]
+    Riccati(#[from] RiccatiError),
+    /// An invariant set could not be computed.
+    #[error(transparent)]
+    Rpi(#[from] RpiError),
     /// The tube-gain LMIs are infeasible.
     #[error("the tube-gain LMIs are infeasible for rho = {rho} and lambda = {lambda}: {}", lmi_hint(*rho_min))]
     LmiInfeasible {
@@ -158,52 +126,6 @@ pub enum DesignError {
     /// A set could not be built from the parameters.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
-}
-
-impl DesignError {
-    /// An error unless every `(name, matrix, rows, columns)` has its expected shape.
-    pub(crate) fn check_shapes(
-        shapes: &[(&'static str, &nalgebra::DMatrix<f64>, usize, usize)],
-    ) -> Result<(), DesignError> {
-        for &(what, mat, expected_rows, expected_cols) in shapes {
-            if mat.shape() != (expected_rows, expected_cols) {
-                return Err(DesignError::Dimension {
-                    what,
-                    rows: mat.nrows(),
-                    cols: mat.ncols(),
-                    expected_rows,
-                    expected_cols,
-                });
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Which check of the Riccati solver failed.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
-#[non_exhaustive]
-pub enum RiccatiFailure {
-    /// `R` is singular.
-    #[error("R is singular")]
-    SingularR,
-    /// `R + BᵀPB` is singular.
-    #[error("R + BᵀPB is singular")]
-    SingularGain,
-    /// A doubling step met a singular matrix.
-    #[error("singular doubling step")]
-    SingularDoubling,
-    /// The doubling iteration did not converge.
-    #[error("the doubling iteration did not converge")]
-    NoConvergence,
-    /// The candidate failed the checks: residual above the bound, or `A − BK` not Schur.
-    #[error("residual {residual:.2e}, closed-loop spectral radius {closed_loop_radius:.4}")]
-    Unverified {
-        /// Relative residual of the equation.
-        residual: f64,
-        /// Spectral radius of `A − BK`.
-        closed_loop_radius: f64,
-    },
 }
 
 #[cfg(feature = "clarabel")]

@@ -119,7 +119,7 @@ impl AffineSym {
 pub fn tube_gain(p: &GainProblem) -> Result<TubeGain, DesignError> {
     let n = p.a.nrows();
     let m = p.b.ncols();
-    DesignError::check_shapes(&[("A", &p.a, n, n), ("B", &p.b, n, m)])?;
+    crate::riccati::check_shapes(&[("A", &p.a, n, n), ("B", &p.b, n, m)])?;
     if !(p.lambda > 0.0 && p.lambda < 1.0) {
         return Err(DesignError::OutOfRange {
             param: DesignParam::GainLambda,

@@ -17,7 +17,9 @@ mod gain;
 #[cfg(feature = "clarabel")]
 mod tube;
 
-pub use error::{DesignError, DesignParam, RiccatiFailure, TightenedSet};
+pub use crate::riccati::{RiccatiError, RiccatiFailure, ShapeMismatch};
+pub use crate::sets::RpiError;
+pub use error::{DesignError, DesignParam, TightenedSet};
 #[cfg(feature = "clarabel")]
 pub use gain::{tube_gain, GainProblem, TubeGain};
 #[cfg(feature = "clarabel")]

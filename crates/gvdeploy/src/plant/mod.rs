@@ -19,6 +19,7 @@
 mod cascade;
 mod point_mass;
 mod quadrotor;
+mod vehicle;
 
 pub use cascade::{
     analyse_cascade, certify_quadrotor, residual_bounds, CascadeReport, CertificateFailure,
@@ -29,6 +30,7 @@ pub use point_mass::PointMass;
 pub use quadrotor::{
     zero_order_hold, InnerLoopGains, Inputs, Quadrotor, QuadrotorParams, QuadrotorSample, State,
 };
+pub use vehicle::Vehicle;
 
 use crate::geometry::Vec2;
 

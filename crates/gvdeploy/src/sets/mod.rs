@@ -14,4 +14,4 @@
 
 mod rpi;
 
-pub use rpi::{mrpi, RpiSet, RPI_MAX_ITERATIONS};
+pub use rpi::{mrpi, RpiError, RpiSet, RPI_MAX_ITERATIONS};

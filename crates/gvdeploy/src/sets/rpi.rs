@@ -7,9 +7,45 @@
 //! `α(s) <= ε / (ε + M(s))` gives `S = (1 − α)⁻¹ F_s`, robustly positively invariant and within `ε`
 //! (∞-norm) of the minimal RPI set.
 
-use crate::design::{DesignError, DesignParam};
-use crate::geometry::{ConvexPolygon, Vec2};
+use crate::geometry::{ConvexPolygon, GeometryError, Vec2};
 use nalgebra::Matrix2;
+use thiserror::Error;
+
+/// Why an invariant set could not be computed.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum RpiError {
+    /// The accuracy `ε` is not a finite number > 0.
+    #[error("rpi_epsilon = {value} is out of range; allowed: a finite number > 0")]
+    EpsilonOutOfRange {
+        /// The value given.
+        value: f64,
+    },
+    /// A matrix entry is NaN or infinite.
+    #[error("{what} has an entry that is not a finite number")]
+    NotFinite {
+        /// The matrix.
+        what: &'static str,
+    },
+    /// The matrix is not Schur stable.
+    #[error("the matrix is not Schur stable (spectral radius {spectral_radius:.6} >= 1); an invariant set needs all eigenvalues inside the unit disc")]
+    NotSchur {
+        /// Its spectral radius.
+        spectral_radius: f64,
+    },
+    /// The disturbance set does not contain the origin.
+    #[error("the disturbance set must contain the origin")]
+    DisturbanceWithoutOrigin,
+    /// The iteration hit its cap.
+    #[error("the invariant-set approximation did not reach the accuracy within {cap} terms")]
+    IterationCap {
+        /// The cap.
+        cap: usize,
+    },
+    /// A set could not be built.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+}
 
 /// Iteration cap of [`mrpi`].
 pub const RPI_MAX_ITERATIONS: usize = 500;
@@ -32,16 +68,12 @@ pub struct RpiSet {
 /// `W` must contain 0. A `W` with 0 on its boundary or with no interior (a segment, a point: a
 /// rectangle with a zero half-extent) is first enlarged by a box of half-side `1e-9·scale`, so the
 /// result is RPI for the enlarged set and hence for `W` (an outer, safe answer).
-pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet, DesignError> {
+pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet, RpiError> {
     if !(epsilon.is_finite() && epsilon > 0.0) {
-        return Err(DesignError::OutOfRange {
-            param: DesignParam::RpiEpsilon,
-            value: epsilon,
-            allowed: "a finite number > 0",
-        });
+        return Err(RpiError::EpsilonOutOfRange { value: epsilon });
     }
     if a.iter().any(|v| !v.is_finite()) {
-        return Err(DesignError::NotFinite {
+        return Err(RpiError::NotFinite {
             what: "the invariant set's matrix A",
         });
     }
@@ -51,12 +83,12 @@ pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet,
         .map(|z| z.norm())
         .fold(0.0, f64::max);
     if radius >= 1.0 {
-        return Err(DesignError::NotSchur {
+        return Err(RpiError::NotSchur {
             spectral_radius: radius,
         });
     }
     if w.is_empty() || w.margin(Vec2::zeros()) < -1e-12 * w.scale() {
-        return Err(DesignError::DisturbanceWithoutOrigin);
+        return Err(RpiError::DisturbanceWithoutOrigin);
     }
     let pad = 1e-9 * w.scale();
     let w = if w.margin(Vec2::zeros()) <= pad {
@@ -96,7 +128,7 @@ pub fn mrpi(a: &Matrix2<f64>, w: &ConvexPolygon, epsilon: f64) -> Result<RpiSet,
             });
         }
     }
-    Err(DesignError::IterationCap {
+    Err(RpiError::IterationCap {
         cap: RPI_MAX_ITERATIONS,
     })
 }

@@ -381,3 +381,16 @@ fn passing(l: Option<f64>) -> String {
         None => "; no L = l I with l from 0.9 to 0.1 passes: raise gain_lambda, or change Ts or the rectangle".into(),
     }
 }
+
+impl From<crate::voronoi::ToleranceError> for Invalid {
+    fn from(e: crate::voronoi::ToleranceError) -> Self {
+        use crate::voronoi::ToleranceError as E;
+        match e {
+            E::TooFine { value, min } => Invalid::ToleranceTooFine { value, min },
+            E::NotPositive { value } => Invalid::OutOfRange {
+                value,
+                allowed: super::param::Allowed::Positive,
+            },
+        }
+    }
+}

@@ -28,6 +28,7 @@ mod fault_check;
 mod monitor;
 mod param;
 mod plan;
+mod record;
 mod rng;
 mod scenario;
 mod sensor;
@@ -41,12 +42,13 @@ pub use error::{
 pub use monitor::{SafetyMonitor, Violation, ViolationKind};
 pub use param::{Allowed, Param, QuadrotorParam};
 pub use plan::FleetPlan;
+pub use record::{AgentRecord, StepRecord};
 pub use rng::SplitMix64;
 pub use scenario::{AgentSpec, ControllerParams, Guarantee, PlantModel, Scenario};
 pub use sensor::{ErrorTrace, Fault, FaultKind, Sensor, TraceError, WorstCaseErrors};
 pub use validate::{MAX_STEPS, MAX_WORKSPACE_VERTICES};
 
-use crate::agent::{Agent, AgentStep, Broadcast, StepOutcome};
+use crate::agent::{Agent, Broadcast};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::voronoi::{closest_pair_distance, Neighbourhood, PointGrid};
 use rayon::prelude::*;
@@ -57,100 +59,7 @@ use rayon::prelude::*;
 pub fn mean_spacing(workspace: &ConvexPolygon, n: usize) -> f64 {
     (workspace.area() / n.max(1) as f64).sqrt()
 }
-use crate::plant::Plant;
-use crate::qp::QpStatus;
-
-/// One agent at one control step (all at time `t = k Ts`, before the step's update).
-#[derive(Debug, Clone, PartialEq)]
-pub struct AgentRecord {
-    /// The agent (0-based).
-    pub id: usize,
-    /// The real position `x(k)` (only the monitor sees it).
-    pub real: Vec2,
-    /// The measurement `y(k)`.
-    pub measured: Vec2,
-    /// The estimate `x̂(k)`.
-    pub estimate: Vec2,
-    /// The nominal position `x̄(k)`.
-    pub nominal: Vec2,
-    /// The objective point.
-    pub objective: Vec2,
-    /// The Chebyshev centre of the cell; `None` for an empty cell.
-    pub chebyshev: Option<Vec2>,
-    /// The Chebyshev radius (0 for an empty cell).
-    pub chebyshev_radius: f64,
-    /// The cell's vertices.
-    pub cell: Vec<Vec2>,
-    /// The nominal inputs planned.
-    pub plan: Vec<Vec2>,
-    /// The command `v(k)`.
-    pub command: Vec2,
-    /// How the step ended.
-    pub outcome: StepOutcome,
-    /// The QP's status.
-    pub qp_status: QpStatus,
-    /// Signed margin of the real position in the cell.
-    pub cell_margin: f64,
-}
-
-impl AgentRecord {
-    /// A record to be filled by [`update`](Self::update).
-    fn empty(id: usize) -> Self {
-        let z = Vec2::zeros();
-        Self {
-            id,
-            real: z,
-            measured: z,
-            estimate: z,
-            nominal: z,
-            objective: z,
-            chebyshev: None,
-            chebyshev_radius: 0.0,
-            cell: Vec::new(),
-            plan: Vec::new(),
-            command: z,
-            outcome: StepOutcome::Optimal,
-            qp_status: QpStatus::Optimal,
-            cell_margin: 0.0,
-        }
-    }
-
-    /// The record of agent `id`'s step, from its real position `x(k)` and measurement `y(k)`
-    /// (for a front end that steps one agent alone, as a process of its own).
-    pub fn from_step(id: usize, real: Vec2, measured: Vec2, step: &AgentStep<'_>) -> Self {
-        let mut r = Self::empty(id);
-        r.update(real, measured, step);
-        r
-    }
-
-    /// Overwrites the record with a step, reusing its buffers.
-    fn update(&mut self, real: Vec2, measured: Vec2, step: &AgentStep<'_>) {
-        self.real = real;
-        self.measured = measured;
-        self.estimate = step.estimate;
-        self.nominal = step.nominal;
-        self.objective = step.objective;
-        self.chebyshev = step.chebyshev.map(|b| b.center);
-        self.chebyshev_radius = step.chebyshev.map_or(0.0, |b| b.radius);
-        self.cell.clear();
-        self.cell.extend_from_slice(step.cell.vertices());
-        self.plan.clear();
-        self.plan.extend_from_slice(step.plan);
-        self.command = step.command;
-        self.outcome = step.outcome;
-        self.qp_status = step.qp.status;
-        self.cell_margin = step.cell.margin(real);
-    }
-}
-
-/// The fleet at one control step.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct StepRecord {
-    /// Time `k Ts` (s).
-    pub t: f64,
-    /// Every agent, in fleet order.
-    pub agents: Vec<AgentRecord>,
-}
+use crate::plant::{Plant, Vehicle};
 
 /// Fleets smaller than this step on the caller's thread (see [`Simulation`]).
 pub const PARALLEL_FROM: usize = 16;
@@ -185,6 +94,25 @@ pub struct Simulation<P: Plant> {
     heard: Vec<crate::voronoi::Heard>,
 }
 
+impl Simulation<Vehicle> {
+    /// The simulation of the vehicles the plan flies ([`FleetPlan::vehicle`]), agent `i`'s
+    /// logging every `log_every(i)`-th 1 ms sample (0: none).
+    pub fn flown(
+        scenario: Scenario,
+        plan: FleetPlan,
+        log_every: impl Fn(usize) -> usize,
+    ) -> Result<Self, ScenarioError> {
+        let (agents, planned) = (scenario.agents.len(), plan.initial.len());
+        if agents != planned {
+            return Err(ScenarioError::PlanMismatch { agents, planned });
+        }
+        let vehicles = (0..planned)
+            .filter_map(|i| plan.vehicle(i, log_every(i)))
+            .collect();
+        Self::assemble(scenario, plan, vehicles)
+    }
+}
+
 impl<P: Plant> Simulation<P> {
     /// Validates the scenario ([`Scenario::validate`]), builds its agents, and builds the plants
     /// with `make_plant(initial position)`.
@@ -207,11 +135,20 @@ impl<P: Plant> Simulation<P> {
         if agents != planned {
             return Err(ScenarioError::PlanMismatch { agents, planned });
         }
-        let agents = (0..planned)
+        let plants = plan.initial.iter().copied().map(make_plant).collect();
+        Self::assemble(scenario, plan, plants)
+    }
+
+    /// The simulation of a plan with its plants, one per agent in order.
+    fn assemble(
+        scenario: Scenario,
+        plan: FleetPlan,
+        plants: Vec<P>,
+    ) -> Result<Self, ScenarioError> {
+        let agents = (0..plan.initial.len())
             .map(|i| plan.agent(&scenario, i))
             .collect::<Result<Vec<_>, _>>()?;
         // the first measurement is taken again in step 0 (same bias; noise redrawn)
-        let plants = plan.initial.iter().copied().map(make_plant).collect();
         let n = agents.len();
         let record = StepRecord {
             t: 0.0,
@@ -341,15 +278,10 @@ impl<P: Plant> Simulation<P> {
         }
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
-        self.monitor.observe(
-            t,
-            &self.real,
-            self.agents.iter().map(Agent::cell),
-            self.record.agents.iter().map(|a| a.outcome),
-            closest_pair_distance(&self.real, &mut self.real_grid, self.spacing),
-        );
+        let pair = closest_pair_distance(&self.real, &mut self.real_grid, self.spacing);
         let altitudes = self.plants.iter().map(Plant::altitude_error);
-        self.monitor.observe_altitudes(t, altitudes);
+        self.monitor
+            .observe_step(&self.record, |_| true, pair, altitudes);
         if self.k < self.steps {
             let advance = |(plant, a): (&mut P, &AgentRecord)| plant.advance(a.command, ts);
             if self.agents.len() < PARALLEL_FROM {

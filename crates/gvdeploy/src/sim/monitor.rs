@@ -3,8 +3,9 @@
 //! every real position stayed finite, and every flying plant stayed within
 //! [`SafetyMonitor::ALTITUDE_BOUND`] of its altitude; the first breach is kept.
 
+use super::record::StepRecord;
 use crate::agent::StepOutcome;
-use crate::geometry::{ConvexPolygon, Vec2};
+use crate::geometry::Vec2;
 
 /// What broke a run's guarantee.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,27 +94,32 @@ impl SafetyMonitor {
         }
     }
 
-    /// Observes one control step: real positions, each agent's cell and step outcome, and the
-    /// smallest distance between two real positions ([`closest_pair_distance`](crate::voronoi::closest_pair_distance)).
-    pub fn observe<'a>(
+    /// Observes one control step from its record — each live agent's real position, its signed
+    /// margin in its cell ([`AgentRecord::cell_margin`](super::AgentRecord::cell_margin)) and its
+    /// step's outcome — with the smallest distance between two real positions
+    /// ([`closest_pair_distance`](crate::voronoi::closest_pair_distance)) and the plants'
+    /// altitude errors. The one path of the in-process [`Simulation`](super::Simulation) and of
+    /// the merge of a distributed run (where an agent's process may be gone: `live`), so that the
+    /// two verdicts are equal by construction.
+    pub fn observe_step(
         &mut self,
-        t: f64,
-        real: &[Vec2],
-        cells: impl Iterator<Item = &'a ConvexPolygon>,
-        outcomes: impl Iterator<Item = StepOutcome>,
+        record: &StepRecord,
+        live: impl Fn(usize) -> bool,
         pair_distance: f64,
+        altitudes: impl Iterator<Item = Option<f64>>,
     ) {
-        let margins = (cells.zip(real).enumerate()).map(|(i, (cell, &x))| {
-            let finite = x.x.is_finite() && x.y.is_finite();
-            (i, x, if finite { cell.margin(x) } else { f64::NAN })
-        });
-        self.observe_margins(t, margins, outcomes, pair_distance);
+        let alive = || (record.agents.iter().enumerate()).filter(|(i, _)| live(*i));
+        self.observe_margins(
+            record.t,
+            alive().map(|(i, a)| (i, a.real, a.cell_margin)),
+            alive().map(|(_, a)| a.outcome),
+            pair_distance,
+        );
+        self.observe_altitudes(record.t, altitudes);
     }
 
-    /// The same from each observed agent's index, real position and signed margin in its cell
-    /// (as its record has them): for a record merged from agent processes, where some agents
-    /// may be gone.
-    pub fn observe_margins(
+    /// Each observed agent's index, real position and signed margin in its cell.
+    fn observe_margins(
         &mut self,
         t: f64,
         margins: impl Iterator<Item = (usize, Vec2, f64)>,
@@ -151,8 +157,8 @@ impl SafetyMonitor {
             .count();
     }
 
-    /// Observes the plants' altitude errors at the same step.
-    pub fn observe_altitudes(&mut self, t: f64, errors: impl Iterator<Item = Option<f64>>) {
+    /// The plants' altitude errors at the same step.
+    fn observe_altitudes(&mut self, t: f64, errors: impl Iterator<Item = Option<f64>>) {
         for (i, e) in errors.enumerate() {
             let Some(e) = e else { continue };
             let e = if e.is_nan() { f64::INFINITY } else { e };

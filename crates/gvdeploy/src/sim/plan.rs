@@ -5,7 +5,8 @@ use super::scenario::Guarantee;
 use super::sensor::Sensor;
 use crate::design::TubeDesign;
 use crate::geometry::Vec2;
-use crate::plant::{InnerLoopGains, QuadrotorCertificate};
+use crate::plant::Vehicle;
+use crate::plant::{InnerLoopGains, PointMass, Quadrotor, QuadrotorCertificate, QuadrotorParams};
 use std::sync::Arc;
 
 /// A validated scenario's plan: every agent's tube, its sensor and its initial position, and the
@@ -18,6 +19,8 @@ pub struct FleetPlan {
     /// The fleet-wide bound on half-diagonals (declared, or the largest).
     pub(super) h_max: f64,
     pub(super) inner_loops: Option<InnerLoopGains>,
+    /// The quadrotors' parameters, for a quadrotor scenario.
+    pub(super) quadrotor: Option<QuadrotorParams>,
     pub(super) input_change: Option<f64>,
     pub(super) beyond_guarantees: Vec<usize>,
     pub(super) guarantees: Vec<Guarantee>,
@@ -105,6 +108,19 @@ impl FleetPlan {
     /// The quadrotors' inner-loop gains, for a quadrotor scenario.
     pub fn inner_loops(&self) -> Option<&InnerLoopGains> {
         self.inner_loops.as_ref()
+    }
+
+    /// Agent `i`'s vehicle at its initial position, the plant the scenario flies: model (1), or
+    /// the quadrotor with the plan's inner-loop gains, logging every `log_every`-th 1 ms sample
+    /// (0: no log). `None` for an index beyond the fleet.
+    pub fn vehicle(&self, i: usize, log_every: usize) -> Option<Vehicle> {
+        let at = *self.initial.get(i)?;
+        Some(match (&self.quadrotor, &self.inner_loops) {
+            (Some(params), Some(gains)) => Vehicle::Quadrotor(Box::new(
+                Quadrotor::with_gains(params.clone(), gains.clone(), at).log_every(log_every),
+            )),
+            _ => Vehicle::PointMass(PointMass::new(at)),
+        })
     }
 
     /// The limit on the change of `v̄` per period that the agents' MPCs apply: the scenario's

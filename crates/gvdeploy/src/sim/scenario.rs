@@ -97,6 +97,14 @@ pub enum PlantModel {
 }
 
 impl PlantModel {
+    /// The quadrotor's parameters, if the plant is one.
+    pub fn quadrotor(&self) -> Option<&QuadrotorParams> {
+        match self {
+            Self::Quadrotor(q) => Some(q),
+            Self::PointMass => None,
+        }
+    }
+
     /// Its name: `"integrator"` or `"quadrotor"`.
     pub fn name(&self) -> &'static str {
         match self {

@@ -19,8 +19,7 @@ use std::sync::Arc;
 /// count is the cost of every clip of every agent at every step.
 pub const MAX_WORKSPACE_VERTICES: usize = 1024;
 
-/// The most control steps a run may take (`duration / Ts`): ten million, 23 days at the paper's
-/// `Ts`.
+/// The most control steps a run may take (`duration / Ts`): ten million, 23 days at `Ts = 0.2 s`.
 pub const MAX_STEPS: usize = 10_000_000;
 
 impl Scenario {
@@ -79,6 +78,7 @@ impl Scenario {
             initial,
             h_max,
             inner_loops,
+            quadrotor: self.plant.quadrotor().cloned(),
             input_change,
             beyond_guarantees: (self.faults.iter().enumerate())
                 .filter_map(|(i, f)| f.beyond_rectangle.then_some(i))
@@ -185,12 +185,8 @@ impl Scenario {
         number(Param::GainRho, tube.gain_rho, Allowed::Positive)?;
         number(Param::RpiEpsilon, tube.rpi_epsilon, Allowed::Positive)?;
         if let CellApproximation::Tolerance(t) = agent.approximation {
-            number(Param::ChordTolerance, t, Allowed::Positive)?;
-            let min = CellApproximation::finest(&self.workspace);
-            if t < min {
-                let reason = Invalid::ToleranceTooFine { value: t, min };
-                return Err(ScenarioError::invalid(Param::ChordTolerance, reason));
-            }
+            CellApproximation::tolerance(t, &self.workspace)
+                .map_err(|e| ScenarioError::invalid(Param::ChordTolerance, e.into()))?;
         }
         Ok(())
     }

@@ -22,9 +22,43 @@ pub enum CellApproximation {
 /// nothing a vehicle can use and cost without bound (`1e-12` made a step take minutes).
 pub const MIN_RELATIVE_TOLERANCE: f64 = 1e-6;
 
+/// Why a chord tolerance is refused.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ToleranceError {
+    /// Not a finite number > 0.
+    #[error("{value} is out of range; allowed: a finite number > 0")]
+    NotPositive {
+        /// The tolerance given.
+        value: f64,
+    },
+    /// Finer than [`MIN_RELATIVE_TOLERANCE`] times the workspace's size.
+    #[error("{value:e} is finer than this workspace allows; allowed: at least {min:.3e} (1e-6 times its size)")]
+    TooFine {
+        /// The tolerance given.
+        value: f64,
+        /// The finest allowed ([`CellApproximation::finest`]).
+        min: f64,
+    },
+}
+
 impl CellApproximation {
+    /// Chords within `t` of the arcs in `workspace`: the one rule that the command line, the
+    /// scenario's validation, the agent and Python apply — `t` finite, > 0 and at least
+    /// [`finest`](Self::finest).
+    pub fn tolerance(t: f64, workspace: &ConvexPolygon) -> Result<Self, ToleranceError> {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(ToleranceError::NotPositive { value: t });
+        }
+        let min = Self::finest(workspace);
+        if t < min {
+            return Err(ToleranceError::TooFine { value: t, min });
+        }
+        Ok(Self::Tolerance(t))
+    }
+
     /// The tolerance in effect in a workspace whose bounding box is `window`.
-    pub(super) fn tolerance(self, window: (Vec2, Vec2)) -> Option<f64> {
+    pub(super) fn effective(self, window: (Vec2, Vec2)) -> Option<f64> {
         match self {
             CellApproximation::PaperChords => None,
             CellApproximation::Tolerance(t) => Some(t.max(finest_in(window))),
@@ -78,7 +112,7 @@ impl CellBuilder {
         let Some(window) = workspace.bounding_box() else {
             return;
         };
-        let tol = approximation.tolerance(window);
+        let tol = approximation.effective(window);
         for beta in others {
             if out.is_empty() {
                 return;
@@ -129,4 +163,41 @@ pub fn guaranteed_cells(
             out
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::SplitMix64;
+
+    /// The one tolerance rule against its statement, on seeded random boxes and tolerances
+    /// (the diagonal computed here with `hypot`, not by the code under test).
+    #[test]
+    fn the_tolerance_rule_is_finite_positive_and_at_least_a_millionth_of_the_diagonal() {
+        let mut rng = SplitMix64::new(7);
+        for _ in 0..2000 {
+            let (w, h) = (rng.range(1e-3, 1e4), rng.range(1e-3, 1e4));
+            let ws = ConvexPolygon::rectangle(Vec2::zeros(), Vec2::new(w, h)).unwrap();
+            let t = match rng.next_u64() % 8 {
+                0 => f64::NAN,
+                1 => -rng.uniform(),
+                2 => 0.0,
+                3 => f64::INFINITY,
+                _ => 10f64.powf(rng.range(-12.0, 1.0)),
+            };
+            let allowed = t.is_finite() && t > 0.0 && t >= 1e-6 * w.hypot(h) * (1.0 + 1e-12);
+            let refused = t.is_finite() && t > 0.0 && t < 1e-6 * w.hypot(h) * (1.0 - 1e-12);
+            match CellApproximation::tolerance(t, &ws) {
+                Ok(a) => assert!(
+                    !refused && a == CellApproximation::Tolerance(t),
+                    "{t} {w} {h}"
+                ),
+                Err(ToleranceError::TooFine { min, .. }) => {
+                    assert!(!allowed, "{t} {w} {h}");
+                    assert!((min - 1e-6 * w.hypot(h)).abs() <= 1e-12 * min);
+                }
+                Err(ToleranceError::NotPositive { .. }) => assert!(!(t.is_finite() && t > 0.0)),
+            }
+        }
+    }
 }

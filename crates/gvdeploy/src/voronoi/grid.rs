@@ -1,9 +1,9 @@
 //! A uniform grid over points (the broadcast rectangles' centres, or the real positions), rebuilt
 //! in O(N) by a counting sort, and visited in rings of grid cells around a query point.
 //!
-//! Written here rather than taken from a crate: measured on this machine (`TOOLCHAIN.md`), a
-//! uniform grid with the cell size of the query radius builds 5× faster than kiddo's kd-tree
-//! and queries 1.4× faster, in about a hundred lines; and the ring order is what the pruning of
+//! Written here rather than taken from a crate: a uniform grid with the cell size of the query
+//! radius builds and queries faster than the kd-trees tried (kiddo, rstar; the figures are in
+//! docs/benchmarks.md), in about a hundred lines; and the ring order is what the pruning of
 //! [`CellBuilder::local_cell_into`](super::CellBuilder::local_cell_into) needs (every point
 //! beyond ring `r` is at least `r · size` away).
 

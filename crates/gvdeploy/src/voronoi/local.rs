@@ -100,7 +100,7 @@ impl CellBuilder {
             }
             self.clip_to_disc(c, r, out);
         }
-        let tol = approximation.tolerance(window);
+        let tol = approximation.effective(window);
         let mut rho = radius_about(out, c);
         let mut scratch = std::mem::take(&mut self.local);
         for ring in 0..=hood.grid.max_ring(c) {

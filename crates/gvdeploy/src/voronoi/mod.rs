@@ -36,7 +36,8 @@ mod wire;
 
 pub use boundary::{exact_boundary, BoundaryPiece, Directrix};
 pub use cell::{
-    guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder, MIN_RELATIVE_TOLERANCE,
+    guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder, ToleranceError,
+    MIN_RELATIVE_TOLERANCE,
 };
 pub use coverage::covering_radius;
 pub use grid::{closest_pair_distance, PointGrid};

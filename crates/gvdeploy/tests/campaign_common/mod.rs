@@ -1,8 +1,7 @@
-//! What the fleet campaigns share: a plant that is either vehicle, so that one campaign serves
-//! both, and the number of scenarios (`GVDEPLOY_CAMPAIGN`).
+//! What the fleet campaigns share: random workspaces and the number of scenarios
+//! (`GVDEPLOY_CAMPAIGN`).
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::plant::{Plant, PointMass, Quadrotor};
 use gvdeploy::sim::SplitMix64;
 
 /// A random convex 5–8-gon: vertices on a circle of radius in `[r_lo, r_hi]`, angles jittered.
@@ -24,31 +23,4 @@ pub fn cases(default: usize) -> usize {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(default)
-}
-
-/// Either plant.
-pub enum Vehicle {
-    Quadrotor(Box<Quadrotor>),
-    PointMass(PointMass),
-}
-
-impl Plant for Vehicle {
-    fn position(&self) -> Vec2 {
-        match self {
-            Vehicle::Quadrotor(q) => q.position(),
-            Vehicle::PointMass(p) => p.position(),
-        }
-    }
-    fn advance(&mut self, command: Vec2, dt: f64) {
-        match self {
-            Vehicle::Quadrotor(q) => q.advance(command, dt),
-            Vehicle::PointMass(p) => p.advance(command, dt),
-        }
-    }
-    fn altitude_error(&self) -> Option<f64> {
-        match self {
-            Vehicle::Quadrotor(q) => q.altitude_error(),
-            Vehicle::PointMass(p) => p.altitude_error(),
-        }
-    }
 }
