@@ -32,77 +32,77 @@ impl Design {
     /// Tube gain `K` of (11), `(2, 2)`.
     #[getter(K)]
     fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        matrix_out(py, &self.inner.k)
+        matrix_out(py, &self.inner.k())
     }
     /// Terminal weight `P` of (19), `(2, 2)`.
     #[getter(P)]
     fn p<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        matrix_out(py, &self.inner.p)
+        matrix_out(py, &self.inner.p())
     }
     /// Observer gain `L` of (12), `(2, 2)`.
     #[getter(L)]
     fn l<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        matrix_out(py, &self.inner.params.l)
+        matrix_out(py, &self.inner.params().settings.l)
     }
     /// Sampling period (s).
     #[getter(Ts)]
     fn ts(&self) -> f64 {
-        self.inner.params.ts
+        self.inner.params().settings.ts
     }
     /// The LMIs' optimal `γ`.
     #[getter]
     fn gamma(&self) -> f64 {
-        self.inner.gamma
+        self.inner.gamma()
     }
     /// `S̃`, the observer error's RPI set (13).
     #[getter(S_tilde)]
     fn s_tilde<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        polygon(py, &self.inner.s_tilde)
+        polygon(py, self.inner.s_tilde())
     }
     /// `S`, the tracking error's RPI set.
     #[getter(S)]
     fn s<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        polygon(py, &self.inner.s)
+        polygon(py, self.inner.s())
     }
     /// `S̃ ⊕ S`, the tube around the nominal.
     #[getter(S_sum)]
     fn s_sum<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        polygon(py, &self.inner.s_sum)
+        polygon(py, self.inner.s_sum())
     }
     /// `K S`.
     #[getter(KS)]
     fn ks<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        polygon(py, &self.inner.ks)
+        polygon(py, self.inner.ks())
     }
     /// `U ⊖ K S`, the nominal inputs allowed (m/s).
     #[getter(U_tightened)]
     fn u_tightened<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        polygon(py, &self.inner.u_tightened)
+        polygon(py, self.inner.u_tightened())
     }
     /// `W ⊖ (S̃ ⊕ S)`, the tightened workspace.
     #[getter(W_tightened)]
     fn w_tightened<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        polygon(py, &self.inner.w_tightened)
+        polygon(py, self.inner.w_tightened())
     }
     /// The RPI approximation's figures: `{"s": int, "alpha": float, "epsilon": float}`.
     #[getter]
     fn rpi<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        d.set_item("s", self.inner.rpi.s)?;
-        d.set_item("alpha", self.inner.rpi.alpha)?;
-        d.set_item("epsilon", self.inner.rpi.epsilon)?;
+        d.set_item("s", self.inner.rpi().s)?;
+        d.set_item("alpha", self.inner.rpi().alpha)?;
+        d.set_item("epsilon", self.inner.rpi().epsilon)?;
         Ok(d)
     }
     fn __repr__(&self) -> String {
         let d = &self.inner;
         format!(
             "Design(Ts={}, K=[[{:.4}, {:.4}], [{:.4}, {:.4}]], rpi s={})",
-            d.params.ts,
-            d.k[(0, 0)],
-            d.k[(0, 1)],
-            d.k[(1, 0)],
-            d.k[(1, 1)],
-            d.rpi.s
+            d.params().settings.ts,
+            d.k()[(0, 0)],
+            d.k()[(0, 1)],
+            d.k()[(1, 0)],
+            d.k()[(1, 1)],
+            d.rpi().s
         )
     }
 }
@@ -136,7 +136,7 @@ pub fn design(
     };
     let settings = TubeSettings {
         ts: Ts,
-        l: matrix_in(L, paper.l),
+        l: matrix_in(L, paper.settings.l),
         v_max: Vec2::new(v_max[0], v_max[1]),
         gain_lambda: lam,
         gain_rho: rho,

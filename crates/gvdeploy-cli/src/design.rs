@@ -57,20 +57,20 @@ pub fn vertices(p: &ConvexPolygon) -> Vec<[f64; 2]> {
 impl DesignOutput {
     pub fn new(d: &TubeDesign) -> Self {
         Self {
-            Ts: d.params.ts,
-            L: rows(&d.params.l),
-            K: rows(&d.k),
-            P: rows(&d.p),
-            S_tilde: vertices(&d.s_tilde),
-            S: vertices(&d.s),
-            S_sum: vertices(&d.s_sum),
-            KS: vertices(&d.ks),
-            U_tightened: vertices(&d.u_tightened),
-            W_tightened: vertices(&d.w_tightened),
+            Ts: d.params().settings.ts,
+            L: rows(&d.params().settings.l),
+            K: rows(&d.k()),
+            P: rows(&d.p()),
+            S_tilde: vertices(d.s_tilde()),
+            S: vertices(d.s()),
+            S_sum: vertices(d.s_sum()),
+            KS: vertices(d.ks()),
+            U_tightened: vertices(d.u_tightened()),
+            W_tightened: vertices(d.w_tightened()),
             rpi: RpiOutput {
-                s: d.rpi.s,
-                alpha: d.rpi.alpha,
-                epsilon: d.rpi.epsilon,
+                s: d.rpi().s,
+                alpha: d.rpi().alpha,
+                epsilon: d.rpi().epsilon,
             },
         }
     }
@@ -109,22 +109,26 @@ pub fn run(args: &DesignArgs) -> Result<()> {
 /// The paper's Fig. 2, each kind of set on its own axes: the position sets `S̃`, `S`, `S̃ ⊕ S`
 /// in metres; the feedback's inputs `K S` within `U` and the nominal inputs' `U ⊖ K S`, in m/s.
 pub fn fig2(d: &TubeDesign) -> Result<String> {
-    let mut position = Figure::new(&d.s_sum, "Tube sets: errors (Fig. 2)");
+    let mut position = Figure::new(d.s_sum(), "Tube sets: errors (Fig. 2)");
     let sets = [
-        (&d.s_sum, "S~ ⊕ S", plot::palette(2)),
-        (&d.s, "S", plot::palette(1)),
-        (&d.s_tilde, "S~ (observer error)", plot::palette(0)),
+        (&d.s_sum(), "S~ ⊕ S", plot::palette(2)),
+        (&d.s(), "S", plot::palette(1)),
+        (&d.s_tilde(), "S~ (observer error)", plot::palette(0)),
     ];
     for (set, label, colour) in sets {
         position.polygon_filled(set, colour, 0.35);
         position.legend(Entry::new(label, *colour, Glyph::Swatch));
     }
-    let mut input = Figure::new(&d.u, "Tube sets: inputs");
+    let mut input = Figure::new(d.u(), "Tube sets: inputs");
     input.units("v_x [m/s]", "v_y [m/s]");
     let sets = [
-        (&d.u, "U", plot::palette(8)),
-        (&d.ks, "K S (feedback inputs)", plot::palette(3)),
-        (&d.u_tightened, "U ⊖ K S (nominal inputs)", plot::palette(4)),
+        (&d.u(), "U", plot::palette(8)),
+        (&d.ks(), "K S (feedback inputs)", plot::palette(3)),
+        (
+            &d.u_tightened(),
+            "U ⊖ K S (nominal inputs)",
+            plot::palette(4),
+        ),
     ];
     for (set, label, colour) in sets {
         input.polygon_filled(set, colour, 0.35);

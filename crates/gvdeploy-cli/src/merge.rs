@@ -212,7 +212,11 @@ impl FleetRun for Merged {
     }
 
     fn s_sums(&self) -> Vec<ConvexPolygon> {
-        self.plan.designs().iter().map(|d| d.tube.clone()).collect()
+        self.plan
+            .designs()
+            .iter()
+            .map(|d| d.tube().clone())
+            .collect()
     }
 
     fn take_samples(&mut self) -> Vec<(usize, Vec<QuadrotorSample>)> {

@@ -188,7 +188,7 @@ impl FleetRun for Local {
     }
     fn s_sums(&self) -> Vec<ConvexPolygon> {
         (self.0.agents().iter())
-            .map(|a| a.design().tube.clone())
+            .map(|a| a.design().tube().clone())
             .collect()
     }
     fn take_samples(&mut self) -> Vec<(usize, Vec<QuadrotorSample>)> {

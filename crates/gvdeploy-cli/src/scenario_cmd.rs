@@ -69,10 +69,10 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     }
     out += &format!("\n  {}", guarantee_line(&plan));
     for d in plan.distinct_designs() {
-        let (_, hi) = d.s_sum.bounding_box().unwrap_or_default();
+        let (_, hi) = d.s_sum().bounding_box().unwrap_or_default();
         out += &format!(
             "\n  R0 = ±[{}, {}]: K = diag({:.4}, {:.4}), S~ ⊕ S within ±[{:.4}, {:.4}], {} RPI terms",
-            d.params.half_extent.x, d.params.half_extent.y, d.k[(0, 0)], d.k[(1, 1)], hi.x, hi.y, d.rpi.s
+            d.params().half_extent.x, d.params().half_extent.y, d.k()[(0, 0)], d.k()[(1, 1)], hi.x, hi.y, d.rpi().s
         );
         let index = plan
             .designs()
@@ -103,7 +103,7 @@ fn validate_json(sc: &gvdeploy::sim::Scenario, plan: &FleetPlan) -> serde_json::
     let agents: Vec<serde_json::Value> = (0..plan.initial_positions().len())
         .map(|i| {
             let d = &plan.designs()[i];
-            let (_, tube) = d.tube.bounding_box().unwrap_or_default();
+            let (_, tube) = d.tube().bounding_box().unwrap_or_default();
             let c = plan.certificate(i);
             serde_json::json!({
                 "id": i + 1,
@@ -115,9 +115,9 @@ fn validate_json(sc: &gvdeploy::sim::Scenario, plan: &FleetPlan) -> serde_json::
                     _ => None,
                 },
                 "tube": [tube.x, tube.y],
-                "half_extent": [d.params.half_extent.x, d.params.half_extent.y],
-                "k": [d.k[(0, 0)], d.k[(1, 1)]],
-                "l": [d.params.l[(0, 0)], d.params.l[(1, 1)]],
+                "half_extent": [d.params().half_extent.x, d.params().half_extent.y],
+                "k": [d.k()[(0, 0)], d.k()[(1, 1)]],
+                "l": [d.params().settings.l[(0, 0)], d.params().settings.l[(1, 1)]],
                 "duty": c.map(|c| c.duty),
                 "headroom": c.map(|c| c.headroom),
             })

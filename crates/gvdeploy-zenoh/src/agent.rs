@@ -123,7 +123,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         };
         let a = a.as_ref().unwrap_or(&agent);
         known.push(a.heard(0));
-        let tube = a.design().tube.bounding_box();
+        let tube = a.design().tube().bounding_box();
         tubes.push(tube.map_or(Vec2::zeros(), |(lo, hi)| (hi - lo) * 0.5));
     }
     let sensor = plan.sensors()[i].clone();

@@ -208,7 +208,7 @@ impl Agent {
 
     /// What it broadcasts now: `{x̄(k)} ⊕ R0`.
     pub fn broadcast(&self) -> Broadcast {
-        UncertainRect::new_unchecked(self.x_bar, self.design.params.half_extent)
+        UncertainRect::new_unchecked(self.x_bar, self.design.params().half_extent)
     }
 
     /// Its broadcast of step `step` as a neighbour hears it: the rectangle, and the bounds that
@@ -250,7 +250,7 @@ impl Agent {
             .mpc
             .input_change()
             .filter(|_| self.config.mpc.braking)?;
-        Some(self.design.params.ts * self.mpc.horizon() as f64 * delta)
+        Some(self.design.params().settings.ts * self.mpc.horizon() as f64 * delta)
     }
 
     /// The same step with the cell built from the agent's neighbourhood only
@@ -282,7 +282,7 @@ impl Agent {
         self.ball = self.chebyshev_solver.solve(planned);
         if let Some(ball) = self.ball {
             // the objective moves towards the centre by at most rate·Ts per axis
-            let max = self.config.objective_rate * self.design.params.ts;
+            let max = self.config.objective_rate * self.design.params().settings.ts;
             let d = ball.center - self.x_obj;
             self.x_obj += Vec2::new(d.x.clamp(-max, max), d.y.clamp(-max, max));
         }
@@ -307,24 +307,26 @@ impl Agent {
             self.fallbacks += 1;
             let fallback = SafeFallback {
                 x_bar: self.x_bar,
-                ts: self.design.params.ts,
+                ts: self.design.params().settings.ts,
                 input_set: self.mpc.input_set(),
                 change: self.mpc.input_change().map(|d| (self.v_bar_prev, d)),
                 horizon: self.mpc.horizon(),
                 centre: self.ball.map(|b| b.center),
-                speed: self.next_motion().map(|m| m / self.design.params.ts),
+                speed: self
+                    .next_motion()
+                    .map(|m| m / self.design.params().settings.ts),
             };
             let (v, kind) = fallback.apply(&mut self.plan, &self.sets.x);
             (v, StepOutcome::Fallback(kind))
         };
         // (11) v = v̄ + K (x̂ − x̄); never a non-finite command
-        let mut v = v_bar + self.design.k * (self.x_hat - self.x_bar);
+        let mut v = v_bar + self.design.k() * (self.x_hat - self.x_bar);
         if !(v.x.is_finite() && v.y.is_finite()) {
             v = Vec2::zeros();
         }
-        let ts = self.design.params.ts;
+        let ts = self.design.params().settings.ts;
         // (12) observer, and the nominal system driven by v̄
-        self.x_hat = self.x_hat + v * ts + self.design.params.l * (y - self.x_hat);
+        self.x_hat = self.x_hat + v * ts + self.design.params().settings.l * (y - self.x_hat);
         self.x_bar += v_bar * ts;
         self.v_bar_prev = v_bar;
         AgentStep {

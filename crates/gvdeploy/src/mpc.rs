@@ -144,14 +144,14 @@ impl TubeMpc {
                 return Err(MpcError::InputChange { value });
             }
         }
-        let ts = design.params.ts;
+        let ts = design.params().settings.ts;
         let n = 2 * np;
         // H_ij = 2 (δ_ij R + Ts² ((Np − 1 − max(i, j)) Q + P)), blocks of 2×2
         let mut h = vec![0.0; n * n];
         for bi in 0..np {
             for bj in 0..np {
                 let later = (np - 1 - bi.max(bj)) as f64;
-                let mut blk = (config.q * later + design.p) * (ts * ts);
+                let mut blk = (config.q * later + design.p()) * (ts * ts);
                 if bi == bj {
                     blk += config.r;
                 }
@@ -166,9 +166,9 @@ impl TubeMpc {
             np,
             ts,
             q: config.q,
-            p: design.p,
+            p: design.p(),
             solver: config.solver,
-            input_set: design.u_tightened.halfplanes().collect(),
+            input_set: design.u_tightened().halfplanes().collect(),
             input_change: config.input_change,
             braking: config.braking,
             qp: QpBuffers {

@@ -5,7 +5,7 @@
 //! signs of the impulse response) by the ℓ1 gain times its bound.
 
 use gvdeploy::agent::{Agent, AgentConfig};
-use gvdeploy::design::{DesignParams, TubeDesign};
+use gvdeploy::design::{DesignParams, TubeDesign, TubeSettings};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::{analyse_cascade, InnerLoopGains, Plant, Quadrotor, QuadrotorParams};
 use nalgebra::Matrix2;
@@ -16,11 +16,14 @@ use std::sync::Arc;
 fn fly(l: f64, r: impl Fn(usize) -> Vec2, periods: usize) -> (f64, f64, TubeDesign) {
     let params = QuadrotorParams::default();
     let design = TubeDesign::new(DesignParams {
-        l: Matrix2::identity() * l,
+        settings: TubeSettings {
+            l: Matrix2::identity() * l,
+            ..TubeSettings::paper()
+        },
         ..DesignParams::paper()
     })
     .unwrap();
-    let workspace = design.params.workspace.clone();
+    let workspace = design.params().workspace.clone();
     let mut agent = Agent::new(
         0,
         Arc::new(design.clone()),
@@ -35,7 +38,7 @@ fn fly(l: f64, r: impl Fn(usize) -> Vec2, periods: usize) -> (f64, f64, TubeDesi
     for k in 0..periods {
         let y = q.position() + r(k);
         let v = agent.step(y, &[]).command;
-        q.advance(v, design.params.ts);
+        q.advance(v, design.params().settings.ts);
     }
     let hover = params.hover_duty();
     let dev = |s: &gvdeploy::plant::QuadrotorSample| {
@@ -43,7 +46,7 @@ fn fly(l: f64, r: impl Fn(usize) -> Vec2, periods: usize) -> (f64, f64, TubeDesi
     };
     let samples = q.samples();
     let peak = samples.iter().map(dev).fold(0.0, f64::max);
-    let per = (design.params.ts / params.inner_dt).round() as usize;
+    let per = (design.params().settings.ts / params.inner_dt).round() as usize;
     // sample i holds the duty of inner step i (the first sample is the hover at t = 0)
     let last_first = dev(&samples[(periods - 1) * per + 1]);
     (peak, last_first, design)
@@ -56,7 +59,13 @@ fn a_small_bias_step_moves_the_motors_by_the_step_peak() {
         let (peak, _, design) = fly(l, |k| Vec2::new(if k >= 5 { b } else { 0.0 }, 0.0), 120);
         let p = QuadrotorParams::default();
         let g = InnerLoopGains::design(&p).unwrap();
-        let report = analyse_cascade(&p, &g, design.params.ts, &design.k, &design.params.l);
+        let report = analyse_cascade(
+            &p,
+            &g,
+            design.params().settings.ts,
+            &design.k(),
+            &design.params().settings.l,
+        );
         let predicted = report.step_peak[0].iter().fold(0.0f64, |m, &x| m.max(x)) * b;
         println!("L = {l}: simulated peak {peak:.5}, predicted {predicted:.5}");
         assert!(
@@ -78,11 +87,20 @@ fn worst_case_noise(l: f64) {
     let p = QuadrotorParams::default();
     let g = InnerLoopGains::design(&p).unwrap();
     let design = TubeDesign::new(DesignParams {
-        l: Matrix2::identity() * l,
+        settings: TubeSettings {
+            l: Matrix2::identity() * l,
+            ..TubeSettings::paper()
+        },
         ..DesignParams::paper()
     })
     .unwrap();
-    let report = analyse_cascade(&p, &g, design.params.ts, &design.k, &design.params.l);
+    let report = analyse_cascade(
+        &p,
+        &g,
+        design.params().settings.ts,
+        &design.k(),
+        &design.params().settings.l,
+    );
     // the signs that add up at the first inner step of period T, on the motor that peaks: found
     // from the simulated impulse response of a small noise pulse
     // long enough for the impulse response to die out (0.964^300 ~ 2e-5 with L = I)
@@ -95,7 +113,7 @@ fn worst_case_noise(l: f64) {
             0,
             Arc::new(design.clone()),
             AgentConfig::paper(),
-            design.params.workspace.clone(),
+            design.params().workspace.clone(),
             Vec2::zeros(),
         )
         .unwrap();
@@ -107,9 +125,9 @@ fn worst_case_noise(l: f64) {
                 Vec2::zeros()
             };
             let v = agent.step(q.position() + r, &[]).command;
-            q.advance(v, design.params.ts);
+            q.advance(v, design.params().settings.ts);
         }
-        let per = (design.params.ts / p.inner_dt).round() as usize;
+        let per = (design.params().settings.ts / p.inner_dt).round() as usize;
         (0..periods)
             .map(|k| {
                 let d = q.samples()[k * per + 1].duty;
@@ -193,11 +211,18 @@ fn a_nominal_speeding_up_lags_by_the_lag_per_speed() {
         let params = QuadrotorParams::default();
         let gains = InnerLoopGains::design(&params).unwrap();
         let design = TubeDesign::new(DesignParams {
-            l: Matrix2::identity() * l,
+            settings: TubeSettings {
+                l: Matrix2::identity() * l,
+                ..TubeSettings::paper()
+            },
             ..DesignParams::paper()
         })
         .unwrap();
-        let (ts, k, lg) = (design.params.ts, design.k, design.params.l);
+        let (ts, k, lg) = (
+            design.params().settings.ts,
+            design.k(),
+            design.params().settings.l,
+        );
         let report = analyse_cascade(&params, &gains, ts, &k, &lg);
         let speed = Vec2::new(0.1, 0.0);
         let mut q = Quadrotor::with_gains(params.clone(), gains.clone(), Vec2::zeros());

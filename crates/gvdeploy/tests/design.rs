@@ -1,7 +1,7 @@
 //! Tube design on the paper's data and on others: the spec's [derived] figures.
 
 use gvdeploy::design::DesignError as Error;
-use gvdeploy::design::{DesignParams, TubeDesign};
+use gvdeploy::design::{DesignParams, TubeDesign, TubeSettings};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 
 fn is_box(p: &ConvexPolygon, rx: f64, ry: f64, tol: f64) -> bool {
@@ -16,28 +16,31 @@ fn is_box(p: &ConvexPolygon, rx: f64, ry: f64, tol: f64) -> bool {
 #[test]
 fn papers_design_reproduces_the_derived_figures() {
     let d = TubeDesign::paper().unwrap();
-    assert!((d.p[(0, 0)] - 21.5831).abs() < 1e-4 && (d.p[(1, 1)] - 21.5831).abs() < 1e-4);
-    assert!(d.p[(0, 1)].abs() < 1e-9);
-    println!("K = {}", d.k);
+    assert!((d.p()[(0, 0)] - 21.5831).abs() < 1e-4 && (d.p()[(1, 1)] - 21.5831).abs() < 1e-4);
+    assert!(d.p()[(0, 1)].abs() < 1e-9);
+    println!("K = {}", d.k());
     assert!(
-        (d.k[(0, 0)] + 4.6818).abs() < 1e-3 && (d.k[(1, 1)] + 4.6818).abs() < 1e-3,
+        (d.k()[(0, 0)] + 4.6818).abs() < 1e-3 && (d.k()[(1, 1)] + 4.6818).abs() < 1e-3,
         "K = {}",
-        d.k
+        d.k()
     );
-    assert!(d.k[(0, 1)].abs() < 1e-3 && d.k[(1, 0)].abs() < 1e-3);
-    assert!(is_box(&d.s, 0.4272, 0.4272, 1e-4), "S = {:?}", d.s);
-    assert!(is_box(&d.s_sum, 0.6272, 0.6272, 1e-4));
-    assert!(is_box(&d.ks, 2.0, 2.0, 1e-3), "KS = {:?}", d.ks);
-    assert!(is_box(&d.u_tightened, 3.0, 3.0, 1e-3));
-    assert!(is_box(&d.w_tightened, 4.3728, 4.3728, 1e-4));
-    assert_eq!(d.s_tilde, d.r0);
-    assert!(d.rpi.epsilon <= 1e-6);
+    assert!(d.k()[(0, 1)].abs() < 1e-3 && d.k()[(1, 0)].abs() < 1e-3);
+    assert!(is_box(d.s(), 0.4272, 0.4272, 1e-4), "S = {:?}", d.s());
+    assert!(is_box(d.s_sum(), 0.6272, 0.6272, 1e-4));
+    assert!(is_box(d.ks(), 2.0, 2.0, 1e-3), "KS = {:?}", d.ks());
+    assert!(is_box(d.u_tightened(), 3.0, 3.0, 1e-3));
+    assert!(is_box(d.w_tightened(), 4.3728, 4.3728, 1e-4));
+    assert_eq!(d.s_tilde(), d.r0());
+    assert!(d.rpi().epsilon <= 1e-6);
 }
 
 #[test]
 fn rho_below_the_bound_is_reported_infeasible() {
     let params = DesignParams {
-        gain_rho: 0.56,
+        settings: TubeSettings {
+            gain_rho: 0.56,
+            ..TubeSettings::paper()
+        },
         ..DesignParams::paper()
     };
     match TubeDesign::new(params) {
@@ -63,19 +66,22 @@ fn non_square_rectangles() {
         Err(Error::LmiInfeasible { .. })
     ));
     let d = TubeDesign::new(DesignParams {
-        gain_rho: 0.64,
+        settings: TubeSettings {
+            gain_rho: 0.64,
+            ..base.settings.clone()
+        },
         ..base
     })
     .unwrap();
     assert!(
-        (d.k[(0, 0)] + 4.7289).abs() < 1e-3 && (d.k[(1, 1)] + 4.7289).abs() < 1e-3,
+        (d.k()[(0, 0)] + 4.7289).abs() < 1e-3 && (d.k()[(1, 1)] + 4.7289).abs() < 1e-3,
         "K = {}",
-        d.k
+        d.k()
     );
     assert!(
-        is_box(&d.s, 0.2115, 0.6344, 1e-4),
+        is_box(d.s(), 0.2115, 0.6344, 1e-4),
         "S = {:?}",
-        d.s.bounding_box()
+        d.s().bounding_box()
     );
 }
 
@@ -103,18 +109,21 @@ fn tightened_sets_for_a_cell() {
 fn a_general_observer_gain_gets_its_invariant_set_by_the_rpi_algorithm() {
     // L = 0.5 I: x̃⁺ = 0.5 x̃ − 0.5 r, so S̃ = Σ 0.5^(i+1) R0 = R0, and W_e = L (S̃ ⊕ R0) = R0
     let params = DesignParams {
-        l: nalgebra::Matrix2::identity() * 0.5,
+        settings: TubeSettings {
+            l: nalgebra::Matrix2::identity() * 0.5,
+            ..TubeSettings::paper()
+        },
         ..DesignParams::paper()
     };
     let d = TubeDesign::new(params).unwrap();
-    assert!(d.s_tilde_rpi.is_some());
+    assert!(d.s_tilde_rpi().is_some());
     assert!(
-        is_box(&d.s_tilde, 0.2, 0.2, 1e-5),
+        is_box(d.s_tilde(), 0.2, 0.2, 1e-5),
         "S~ = {:?}",
-        d.s_tilde.bounding_box()
+        d.s_tilde().bounding_box()
     );
-    assert!(is_box(&d.w_e, 0.2, 0.2, 1e-5));
-    assert!(d.s_tilde.is_subset_of(&d.s_sum, 1e-12));
+    assert!(is_box(d.w_e(), 0.2, 0.2, 1e-5));
+    assert!(d.s_tilde().is_subset_of(d.s_sum(), 1e-12));
 }
 
 /// The no-gain refusal against the exact per-axis inequality `2 l h_j < Ts v_max_j` (for
@@ -131,14 +140,17 @@ fn no_gain_refusal_matches_the_exact_inequality_and_brute_force() {
     for case in 0..300 {
         let l = rng.range(0.2, 1.0);
         let params = DesignParams {
-            ts: rng.range(0.05, 0.5),
-            l: Matrix2::identity() * l,
+            settings: TubeSettings {
+                ts: rng.range(0.05, 0.5),
+                l: Matrix2::identity() * l,
+                v_max: Vec2::new(rng.range(0.3, 8.0), rng.range(0.3, 8.0)),
+                gain_rho: rng.range(0.3, 1.0),
+                ..TubeSettings::paper()
+            },
             half_extent: Vec2::new(rng.range(0.05, 1.0), rng.range(0.05, 1.0)),
-            v_max: Vec2::new(rng.range(0.3, 8.0), rng.range(0.3, 8.0)),
-            gain_rho: rng.range(0.3, 1.0),
             ..DesignParams::paper()
         };
-        let reach = params.v_max * params.ts;
+        let reach = params.settings.v_max * params.settings.ts;
         let disturbance = params.half_extent * (2.0 * l);
         let beyond = (0..2).any(|j| disturbance[j] >= reach[j]);
         let result = TubeDesign::new(params.clone());
@@ -150,21 +162,21 @@ fn no_gain_refusal_matches_the_exact_inequality_and_brute_force() {
         }
         refused += 1;
         let r0 = ConvexPolygon::centered_box(Vec2::zeros(), params.half_extent).unwrap();
-        let w = r0.minkowski_sum(&r0).linear_image(&params.l);
-        let u = ConvexPolygon::centered_box(Vec2::zeros(), params.v_max).unwrap();
+        let w = r0.minkowski_sum(&r0).linear_image(&params.settings.l);
+        let u = ConvexPolygon::centered_box(Vec2::zeros(), params.settings.v_max).unwrap();
         for _ in 0..20 {
             // closed-loop poles of each axis in (-0.9, 0.9), plus a random coupling
             let mut k = Matrix2::from_fn(|i, j| {
                 if i == j {
-                    (rng.range(-0.9, 0.9) - 1.0) / params.ts
+                    (rng.range(-0.9, 0.9) - 1.0) / params.settings.ts
                 } else {
                     0.0
                 }
             });
             if rng.uniform() < 0.5 {
-                k[(0, 1)] = rng.range(-0.3, 0.3) / params.ts;
+                k[(0, 1)] = rng.range(-0.3, 0.3) / params.settings.ts;
             }
-            let a_e = Matrix2::identity() + k * params.ts;
+            let a_e = Matrix2::identity() + k * params.settings.ts;
             let Ok(s) = mrpi(&a_e, &w, 1e-4) else {
                 continue;
             };

@@ -124,7 +124,7 @@ fn randomised_hexagon_fleets_keep_the_guarantees() {
         // the tube holds: real position within S̃ ⊕ S of the nominal, every step
         for rec in &records {
             for (a, agent) in rec.agents.iter().zip(sim.agents()) {
-                let s_sum = &agent.design().s_sum;
+                let s_sum = &agent.design().s_sum();
                 assert!(
                     s_sum.margin(a.real - a.nominal) >= -1e-9,
                     "seed {seed} t {} agent {}",

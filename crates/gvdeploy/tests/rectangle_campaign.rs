@@ -146,7 +146,7 @@ fn fly(scenario: Scenario) -> Result<Flight, ScenarioError> {
     let deviation: Vec<Option<[f64; 2]>> = (0..scenario.agents.len())
         .map(|i| plan.certificate(i).map(|c| c.deviation))
         .collect();
-    let tubes: Vec<ConvexPolygon> = plan.designs().iter().map(|d| d.tube.clone()).collect();
+    let tubes: Vec<ConvexPolygon> = plan.designs().iter().map(|d| d.tube().clone()).collect();
     assert!((0..scenario.agents.len()).all(|i| plan.guarantee(i) == Some(Guarantee::Rectangle)));
     let point_mass = matches!(scenario.plant, PlantModel::PointMass);
     let mut sim = Simulation::flown(scenario, plan, |_| 1)?;

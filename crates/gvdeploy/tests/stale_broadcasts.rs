@@ -12,7 +12,7 @@ use gvdeploy::voronoi::{guaranteed_cell, CellApproximation, Heard, UncertainRect
 #[test]
 fn cells_from_stale_broadcasts_stay_inside_the_exact_cells_of_the_true_positions() {
     let design = TubeDesign::paper().unwrap();
-    let (ts, r0) = (design.params.ts, design.params.half_extent);
+    let (ts, r0) = (design.params().settings.ts, design.params().half_extent);
     let speed = design.nominal_speed_bound();
     assert!((speed - Vec2::new(3.0, 3.0)).amax() < 1e-3, "{speed:?}"); // U ⊖ K S = ±3 m/s
     let mut rng = SplitMix64::new(12);

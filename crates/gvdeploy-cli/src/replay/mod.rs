@@ -91,7 +91,7 @@ pub fn build(dir: &Path) -> Result<String> {
     let plan = file.validate()?;
     let sc = &file.scenario;
     let n = sc.agents.len();
-    let tubes: Vec<&ConvexPolygon> = plan.designs().iter().map(|d| &d.tube).collect();
+    let tubes: Vec<&ConvexPolygon> = plan.designs().iter().map(|d| d.tube()).collect();
     let text = std::fs::read_to_string(steps).with_context(|| {
         format!(
             "cannot read {} (the run must write steps.jsonl)",

@@ -1,146 +1,140 @@
 //! The tube of one agent: observer and tube gains, the invariant sets and the tightened
 //! constraints of the MPC (19), (21).
 
+use super::params::check_params;
+use super::params::DesignParams;
 use super::{tube_gain, GainProblem};
-use super::{DesignError, DesignParam, TightenedSet};
+use super::{DesignError, TightenedSet};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::riccati::solve_dare;
 use crate::sets::{mrpi, RpiSet};
 use nalgebra::{DMatrix, DVector, Matrix2};
 
-/// What the design needs: the agent's model (1), its sensor rectangle and its constraints.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DesignParams {
-    /// Sampling period `Ts` of the position layer (s).
-    pub ts: f64,
-    /// Observer gain `L` of (12).
-    pub l: Matrix2<f64>,
-    /// Half-extents of the measurement rectangle `R0`, (3).
-    pub half_extent: Vec2,
-    /// Velocity bound per axis: `U = { |v_i| <= v_max_i }`.
-    pub v_max: Vec2,
-    /// The workspace `W`.
-    pub workspace: ConvexPolygon,
-    /// MPC state weight `Q` (for the terminal weight `P`).
-    pub q: Matrix2<f64>,
-    /// MPC input weight `R`.
-    pub r: Matrix2<f64>,
-    /// Contraction rate `λ` of the gain LMIs.
-    pub gain_lambda: f64,
-    /// Input share `ρ` of the gain LMIs.
-    pub gain_rho: f64,
-    /// Accuracy `ε` of the RPI approximations.
-    pub rpi_epsilon: f64,
-}
-
-/// The design settings every agent of a fleet shares: everything of [`DesignParams`] but the
-/// agent's rectangle, the workspace and the MPC weights.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TubeSettings {
-    /// Sampling period `Ts` of the position layer (s).
-    pub ts: f64,
-    /// Observer gain `L` of (12).
-    pub l: Matrix2<f64>,
-    /// Velocity bound per axis: `U = { |v_i| <= v_max_i }`.
-    pub v_max: Vec2,
-    /// Contraction rate `λ` of the gain LMIs.
-    pub gain_lambda: f64,
-    /// Input share `ρ` of the gain LMIs.
-    pub gain_rho: f64,
-    /// Accuracy `ε` of the RPI approximations.
-    pub rpi_epsilon: f64,
-}
-
-impl TubeSettings {
-    /// The paper's (Section IV-B): `Ts = 0.2 s`, `L = I`, `v_max = 5`, `λ = 0.1`, `ρ = 0.57`,
-    /// `ε = 1e-6`.
-    pub fn paper() -> Self {
-        Self {
-            ts: 0.2,
-            l: Matrix2::identity(),
-            v_max: Vec2::new(5.0, 5.0),
-            gain_lambda: 0.1,
-            gain_rho: 0.57,
-            rpi_epsilon: 1e-6,
-        }
-    }
-}
-
-impl DesignParams {
-    /// The design data of one agent: the fleet's settings, its rectangle, the workspace and the
-    /// MPC weights (for the terminal weight `P`).
-    pub fn new(
-        settings: &TubeSettings,
-        half_extent: Vec2,
-        workspace: ConvexPolygon,
-        q: Matrix2<f64>,
-        r: Matrix2<f64>,
-    ) -> Self {
-        Self {
-            ts: settings.ts,
-            l: settings.l,
-            half_extent,
-            v_max: settings.v_max,
-            workspace,
-            q,
-            r,
-            gain_lambda: settings.gain_lambda,
-            gain_rho: settings.gain_rho,
-            rpi_epsilon: settings.rpi_epsilon,
-        }
-    }
-
-    /// The paper's data (Section IV-B): [`TubeSettings::paper`], `R0 = {|r| <= 0.2}`,
-    /// `W = {|x| <= 5}`, `Q = 10 I`, `R = I`.
-    pub fn paper() -> Self {
-        Self::new(
-            &TubeSettings::paper(),
-            Vec2::new(0.2, 0.2),
-            ConvexPolygon::box_unchecked(Vec2::new(-5.0, -5.0), Vec2::new(5.0, 5.0)),
-            Matrix2::identity() * 10.0,
-            Matrix2::identity(),
-        )
-    }
-}
-
-/// The designed tube (Section III): gains, invariant sets and tightened constraints.
+/// The designed tube (Section III): gains, invariant sets and tightened constraints. Its parts
+/// are read through accessors, so that none can be changed out of step with the others.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TubeDesign {
     /// The data it was designed from.
-    pub params: DesignParams,
+    params: DesignParams,
     /// Tube gain `K` of (11), `K = Y M⁻¹` from the LMIs.
-    pub k: Matrix2<f64>,
+    k: Matrix2<f64>,
     /// Terminal weight `P` of (19): the DARE solution of `(I, Ts I, Q, R)`.
-    pub p: Matrix2<f64>,
+    p: Matrix2<f64>,
     /// The LMIs' optimal `γ`.
-    pub gamma: f64,
+    gamma: f64,
     /// `R0`, the measurement rectangle.
-    pub r0: ConvexPolygon,
+    r0: ConvexPolygon,
     /// `S̃`: RPI for the observer error (13); exactly `R0` when `L = I`.
-    pub s_tilde: ConvexPolygon,
+    s_tilde: ConvexPolygon,
     /// The RPI construction of `S̃` (absent when `L = I`, where `S̃ = R0` exactly).
-    pub s_tilde_rpi: Option<RpiSet>,
+    s_tilde_rpi: Option<RpiSet>,
     /// The disturbance set of (14): `W_e = L (S̃ ⊕ R0)`.
-    pub w_e: ConvexPolygon,
+    w_e: ConvexPolygon,
     /// `S`: RPI for the tube error (14).
-    pub s: ConvexPolygon,
+    s: ConvexPolygon,
     /// The RPI construction of `S`.
-    pub rpi: RpiSet,
+    rpi: RpiSet,
     /// `S̃ ⊕ S`: the real position lies in `{x̄} ⊕ S̃ ⊕ S`, (18).
-    pub s_sum: ConvexPolygon,
+    s_sum: ConvexPolygon,
     /// The set that tightens the cells, the constraint sets and the terminal set: where the
     /// real position stays around the nominal for the vehicle flown. `S̃ ⊕ S` for model (1),
     /// which (18) proves; for a quadrotor certified for its rectangle, the box of its
     /// certificate ([`TubeDesign::with_tube`]).
-    pub tube: ConvexPolygon,
+    tube: ConvexPolygon,
     /// `K S`.
-    pub ks: ConvexPolygon,
+    ks: ConvexPolygon,
     /// The input set `U`.
-    pub u: ConvexPolygon,
+    u: ConvexPolygon,
     /// `U ⊖ K S`, the nominal input constraint of (19).
-    pub u_tightened: ConvexPolygon,
+    u_tightened: ConvexPolygon,
     /// `W ⊖ tube` (`W ⊖ (S̃ ⊕ S)` for model (1)).
-    pub w_tightened: ConvexPolygon,
+    w_tightened: ConvexPolygon,
+}
+
+/// Reading the design.
+impl TubeDesign {
+    /// The data it was designed from.
+    pub fn params(&self) -> &DesignParams {
+        &self.params
+    }
+
+    /// Tube gain `K` of (11), `K = Y M⁻¹` from the LMIs.
+    pub fn k(&self) -> Matrix2<f64> {
+        self.k
+    }
+
+    /// Terminal weight `P` of (19): the DARE solution of `(I, Ts I, Q, R)`.
+    pub fn p(&self) -> Matrix2<f64> {
+        self.p
+    }
+
+    /// The LMIs' optimal `γ`.
+    pub fn gamma(&self) -> f64 {
+        self.gamma
+    }
+
+    /// `R0`, the measurement rectangle.
+    pub fn r0(&self) -> &ConvexPolygon {
+        &self.r0
+    }
+
+    /// `S̃`: RPI for the observer error (13); exactly `R0` when `L = I`.
+    pub fn s_tilde(&self) -> &ConvexPolygon {
+        &self.s_tilde
+    }
+
+    /// The RPI construction of `S̃` (absent when `L = I`, where `S̃ = R0` exactly).
+    pub fn s_tilde_rpi(&self) -> Option<&RpiSet> {
+        self.s_tilde_rpi.as_ref()
+    }
+
+    /// The disturbance set of (14): `W_e = L (S̃ ⊕ R0)`.
+    pub fn w_e(&self) -> &ConvexPolygon {
+        &self.w_e
+    }
+
+    /// `S`: RPI for the tube error (14).
+    pub fn s(&self) -> &ConvexPolygon {
+        &self.s
+    }
+
+    /// The RPI construction of `S`.
+    pub fn rpi(&self) -> &RpiSet {
+        &self.rpi
+    }
+
+    /// `S̃ ⊕ S`: the real position lies in `{x̄} ⊕ S̃ ⊕ S`, (18).
+    pub fn s_sum(&self) -> &ConvexPolygon {
+        &self.s_sum
+    }
+
+    /// The set that tightens the cells, the constraint sets and the terminal set: where the
+    /// real position stays around the nominal for the vehicle flown. `S̃ ⊕ S` for model (1),
+    /// which (18) proves; for a quadrotor certified for its rectangle, the box of its
+    /// certificate ([`TubeDesign::with_tube`]).
+    pub fn tube(&self) -> &ConvexPolygon {
+        &self.tube
+    }
+
+    /// `K S`.
+    pub fn ks(&self) -> &ConvexPolygon {
+        &self.ks
+    }
+
+    /// The input set `U`.
+    pub fn u(&self) -> &ConvexPolygon {
+        &self.u
+    }
+
+    /// `U ⊖ K S`, the nominal input constraint of (19).
+    pub fn u_tightened(&self) -> &ConvexPolygon {
+        &self.u_tightened
+    }
+
+    /// `W ⊖ tube` (`W ⊖ (S̃ ⊕ S)` for model (1)).
+    pub fn w_tightened(&self) -> &ConvexPolygon {
+        &self.w_tightened
+    }
 }
 
 /// Work buffers of [`TubeDesign::tightened_sets_into`].
@@ -165,18 +159,18 @@ impl TubeDesign {
         check_params(&params)?;
         let eye = Matrix2::identity();
         let r0 = ConvexPolygon::centered_box(Vec2::zeros(), params.half_extent)?;
-        let (s_tilde, s_tilde_rpi) = if params.l == eye {
+        let (s_tilde, s_tilde_rpi) = if params.settings.l == eye {
             (r0.clone(), None)
         } else {
             // (13): x̃⁺ = (I − L) x̃ − L r
             let rpi = mrpi(
-                &(eye - params.l),
-                &r0.linear_image(&(-params.l)),
-                params.rpi_epsilon,
+                &(eye - params.settings.l),
+                &r0.linear_image(&(-params.settings.l)),
+                params.settings.rpi_epsilon,
             )?;
             (rpi.set.clone(), Some(rpi))
         };
-        let w_e = s_tilde.minkowski_sum(&r0).linear_image(&params.l);
+        let w_e = s_tilde.minkowski_sum(&r0).linear_image(&params.settings.l);
         check_reach(&params, &w_e)?;
         let gain = tube_gain(&gain_problem(&params, &w_e)?).map_err(|e| match e {
             DesignError::LmiInfeasible { rho, lambda, .. } => DesignError::LmiInfeasible {
@@ -187,12 +181,12 @@ impl TubeDesign {
             e => e,
         })?;
         let k = Matrix2::from_fn(|i, j| gain.k[(i, j)]);
-        let a_e = eye + k * params.ts;
-        let rpi = mrpi(&a_e, &w_e, params.rpi_epsilon)?;
+        let a_e = eye + k * params.settings.ts;
+        let rpi = mrpi(&a_e, &w_e, params.settings.rpi_epsilon)?;
         let s = rpi.set.clone();
         let s_sum = s_tilde.minkowski_sum(&s);
         let ks = s.linear_image(&k);
-        let u = ConvexPolygon::centered_box(Vec2::zeros(), params.v_max)?;
+        let u = ConvexPolygon::centered_box(Vec2::zeros(), params.settings.v_max)?;
         let u_tightened = u.pontryagin_difference(&ks);
         if !u_tightened.is_full_dimensional() {
             return Err(DesignError::EmptyTightenedSet {
@@ -210,7 +204,7 @@ impl TubeDesign {
         let dm = |m: &Matrix2<f64>| DMatrix::from_fn(2, 2, |i, j| m[(i, j)]);
         let dare = solve_dare(
             &dm(&eye),
-            &dm(&(eye * params.ts)),
+            &dm(&(eye * params.settings.ts)),
             &dm(&params.q),
             &dm(&params.r),
         )?;
@@ -301,53 +295,6 @@ impl TubeDesign {
     }
 }
 
-fn check_params(p: &DesignParams) -> Result<(), DesignError> {
-    let check = |param, v: f64, ok: bool, allowed| {
-        if v.is_finite() && ok {
-            Ok(())
-        } else {
-            Err(DesignError::OutOfRange {
-                param,
-                value: v,
-                allowed,
-            })
-        }
-    };
-    check(DesignParam::Ts, p.ts, p.ts > 0.0, "a finite number > 0")?;
-    for v in p.v_max.iter() {
-        check(DesignParam::VMax, *v, *v > 0.0, "finite numbers > 0")?;
-    }
-    for v in p.half_extent.iter() {
-        check(
-            DesignParam::HalfExtent,
-            *v,
-            *v >= 0.0,
-            "finite numbers >= 0",
-        )?;
-    }
-    let (lambda, rho, eps) = (p.gain_lambda, p.gain_rho, p.rpi_epsilon);
-    check(
-        DesignParam::GainLambda,
-        lambda,
-        lambda > 0.0 && lambda < 1.0,
-        "0 < value < 1",
-    )?;
-    check(DesignParam::GainRho, rho, rho > 0.0, "a finite number > 0")?;
-    check(
-        DesignParam::RpiEpsilon,
-        eps,
-        eps > 0.0,
-        "a finite number > 0",
-    )?;
-    if !p.workspace.is_full_dimensional() {
-        return Err(crate::geometry::GeometryError::DegeneratePolygon {
-            vertices: p.workspace.len(),
-        }
-        .into());
-    }
-    Ok(())
-}
-
 /// The LMI data: `A = I`, `B = Ts I` (the error dynamics (14)), the vertices of `W_e`, the
 /// workspace facets normalised about its Chebyshev centre, the velocity box.
 fn gain_problem(p: &DesignParams, w_e: &ConvexPolygon) -> Result<GainProblem, DesignError> {
@@ -365,14 +312,14 @@ fn gain_problem(p: &DesignParams, w_e: &ConvexPolygon) -> Result<GainProblem, De
         })
         .collect();
     let input_rows = vec![
-        DVector::from_vec(vec![1.0 / p.v_max.x, 0.0]),
-        DVector::from_vec(vec![0.0, 1.0 / p.v_max.y]),
+        DVector::from_vec(vec![1.0 / p.settings.v_max.x, 0.0]),
+        DVector::from_vec(vec![0.0, 1.0 / p.settings.v_max.y]),
     ];
     Ok(GainProblem {
         a: DMatrix::identity(2, 2),
-        b: DMatrix::identity(2, 2) * p.ts,
-        lambda: p.gain_lambda,
-        rho: p.gain_rho,
+        b: DMatrix::identity(2, 2) * p.settings.ts,
+        lambda: p.settings.gain_lambda,
+        rho: p.settings.gain_rho,
         disturbance_vertices: w_e
             .vertices()
             .iter()
@@ -389,7 +336,7 @@ fn gain_problem(p: &DesignParams, w_e: &ConvexPolygon) -> Result<GainProblem, De
 fn check_reach(p: &DesignParams, w_e: &ConvexPolygon) -> Result<(), DesignError> {
     for (j, axis) in ["x", "y"].into_iter().enumerate() {
         let disturbance = w_e.support(Vec2::ith(j, 1.0));
-        let reach = p.v_max[j] * p.ts;
+        let reach = p.settings.v_max[j] * p.settings.ts;
         if disturbance >= reach {
             return Err(DesignError::DisturbanceBeyondInput {
                 axis,
@@ -403,5 +350,5 @@ fn check_reach(p: &DesignParams, w_e: &ConvexPolygon) -> Result<(), DesignError>
 
 fn rho_lower_bound(p: &DesignParams, w_e: &ConvexPolygon) -> f64 {
     let w_max = w_e.vertices().iter().map(|v| v.norm()).fold(0.0, f64::max);
-    w_max / (p.ts * p.v_max.x.min(p.v_max.y))
+    w_max / (p.settings.ts * p.settings.v_max.x.min(p.settings.v_max.y))
 }

@@ -50,7 +50,7 @@ fn fault_duty(
 /// The largest box `±h` inside `S̃ ⊕ S`, found along the diagonal of its bounding box: the
 /// corners of `±t·hi` are inside for the largest `t` in [0, 1] found by bisection.
 fn tube_box(design: &TubeDesign) -> [f64; 2] {
-    let Some((_, hi)) = design.s_sum.bounding_box() else {
+    let Some((_, hi)) = design.s_sum().bounding_box() else {
         return [0.0; 2];
     };
     let inside = |t: f64| {
@@ -58,7 +58,7 @@ fn tube_box(design: &TubeDesign) -> [f64; 2] {
             .iter()
             .all(|&(a, b)| {
                 design
-                    .s_sum
+                    .s_sum()
                     .margin(crate::geometry::Vec2::new(a * t * hi.x, b * t * hi.y))
                     >= -1e-12
             })
@@ -109,7 +109,13 @@ fn lag_problem(
 
 /// The cascade of a tube `design`.
 fn report(design: &TubeDesign, q: &QuadrotorParams, gains: &InnerLoopGains) -> CascadeReport {
-    analyse_cascade(q, gains, design.params.ts, &design.k, &design.params.l)
+    analyse_cascade(
+        q,
+        gains,
+        design.params().settings.ts,
+        &design.k(),
+        &design.params().settings.l,
+    )
 }
 
 /// The problem of one agent's cascade `r`, if any.
@@ -163,10 +169,8 @@ pub(super) fn check_cascades(
             continue;
         };
         let passing_l = (1..=9).rev().map(|t| t as f64 / 10.0).find(|&l| {
-            let params = crate::design::DesignParams {
-                l: Matrix2::identity() * l,
-                ..design.params.clone()
-            };
+            let mut params = design.params().clone();
+            params.settings.l = Matrix2::identity() * l;
             // passing means every check, the lag's too
             TubeDesign::new(params).is_ok_and(|d| {
                 let r = report(&d, q, gains);

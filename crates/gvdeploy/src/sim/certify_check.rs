@@ -74,12 +74,12 @@ pub(super) fn certify_fleet(
         agent,
         problem: Box::new(NotCertified {
             failure,
-            half_extent: [d.params.half_extent.x, d.params.half_extent.y],
-            l: [d.params.l[(0, 0)], d.params.l[(1, 1)]],
-            k: [d.k[(0, 0)], d.k[(1, 1)]],
+            half_extent: [d.params().half_extent.x, d.params().half_extent.y],
+            l: [d.params().settings.l[(0, 0)], d.params().settings.l[(1, 1)]],
+            k: [d.k()[(0, 0)], d.k()[(1, 1)]],
             input_change: delta,
             ts,
-            passing: passing_tuning(&d.params, q, gains),
+            passing: passing_tuning(d.params(), q, gains),
         }),
     })
 }
@@ -130,10 +130,10 @@ fn certificate(
     delta: f64,
 ) -> Result<QuadrotorCertificate, CertificateFailure> {
     let input = CertificateInput {
-        ts: d.params.ts,
-        k: d.k,
-        l: d.params.l,
-        half_extent: [d.params.half_extent.x, d.params.half_extent.y],
+        ts: d.params().settings.ts,
+        k: d.k(),
+        l: d.params().settings.l,
+        half_extent: [d.params().half_extent.x, d.params().half_extent.y],
         input_change: [delta, delta],
         altitude_bound: SafetyMonitor::ALTITUDE_BOUND,
     };
@@ -149,11 +149,9 @@ fn passing_tuning(
     gains: &InnerLoopGains,
 ) -> Option<[f64; 4]> {
     for l in [0.5, 0.3] {
-        let tried = DesignParams {
-            l: Matrix2::identity() * l,
-            gain_lambda: 0.99,
-            ..params.clone()
-        };
+        let mut tried = params.clone();
+        tried.settings.l = Matrix2::identity() * l;
+        tried.settings.gain_lambda = 0.99;
         let Ok(design) = TubeDesign::new(tried) else {
             continue;
         };

@@ -113,8 +113,8 @@ impl Scenario {
                     return sensor;
                 }
                 let d = &designs[i];
-                let (ts, k, l) = (d.params.ts, &d.k, &d.params.l);
-                let a = [d.params.half_extent.x, d.params.half_extent.y];
+                let (ts, k, l) = (d.params().settings.ts, &d.k(), &d.params().settings.l);
+                let a = [d.params().half_extent.x, d.params().half_extent.y];
                 let blocks = match (&self.plant, inner_loops) {
                     (PlantModel::Quadrotor(q), Some(g)) => worst_case_errors(q, g, ts, k, l, a),
                     _ => worst_case_errors_point_mass(ts, k, l, a),

@@ -33,25 +33,25 @@ pub(super) fn initial_positions(
 ) -> Result<Vec<Vec2>, ScenarioError> {
     let n = scenario.agents.len();
     let mut rng = SplitMix64::new(scenario.seed);
-    let region = &designs[0].w_tightened;
+    let region = &designs[0].w_tightened();
     let Some((lo, hi)) = region.bounding_box() else {
         return Err(ScenarioError::InfeasibleStart { agent: None });
     };
     let draw = |rng: &mut SplitMix64, d: &TubeDesign| -> Vec2 {
         for _ in 0..10_000 {
             let p = Vec2::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y));
-            if d.w_tightened.margin(p) >= 0.0 {
+            if d.w_tightened().margin(p) >= 0.0 {
                 return p;
             }
         }
-        d.w_tightened.centroid().unwrap_or(lo)
+        d.w_tightened().centroid().unwrap_or(lo)
     };
     // draws at least `spacing` apart where they can be: two agents that far apart have cells
     // that hold their tubes (2 t + ‖h_i‖ + ‖h_j‖, t the tubes' half-diagonal), so the rounds
     // below have little to redraw; the exact check decides in any case
     let tube = designs
         .iter()
-        .filter_map(|d| d.tube.bounding_box())
+        .filter_map(|d| d.tube().bounding_box())
         .map(|(_, t)| t.norm());
     let spacing = (2.0 * tube.fold(0.0, f64::max) + 2.0 * h_max) * 1.01;
     let mut spaced = SpacedGrid::new(lo, hi, spacing, n);
@@ -283,6 +283,6 @@ impl<'a> Search<'a> {
 }
 
 fn feasible_start(cell: &ConvexPolygon, design: &TubeDesign, x: Vec2) -> bool {
-    let x_set = cell.pontryagin_difference(&design.tube);
+    let x_set = cell.pontryagin_difference(design.tube());
     x_set.is_full_dimensional() && x_set.margin(x) >= 0.0
 }

@@ -205,7 +205,7 @@ impl Scenario {
         };
         for (agent, (a, d)) in self.agents.iter().zip(designs).enumerate() {
             let tube = d
-                .tube
+                .tube()
                 .vertices()
                 .iter()
                 .map(|v| v.norm())
@@ -285,7 +285,7 @@ impl Scenario {
         for (agent, a) in self.agents.iter().enumerate() {
             let shared = designs
                 .iter()
-                .find(|d| d.params.half_extent == a.half_extent);
+                .find(|d| d.params().half_extent == a.half_extent);
             let d = match shared {
                 Some(d) => d.clone(),
                 None => {
@@ -313,8 +313,8 @@ impl Scenario {
             && matches!(self.plant, PlantModel::Quadrotor(_))
             && self.controller.guarantee == Guarantee::Rectangle;
         let area = |d: &Arc<TubeDesign>| match uncertified {
-            true => 4.0 * d.params.half_extent.x * d.params.half_extent.y,
-            false => d.tube.area(),
+            true => 4.0 * d.params().half_extent.x * d.params().half_extent.y,
+            false => d.tube().area(),
         };
         let needed: f64 = designs.iter().map(area).sum();
         let area = self.workspace.area();
