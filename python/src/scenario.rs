@@ -192,7 +192,7 @@ impl Scenario {
     /// `InvalidScenario` naming the key at fault.
     fn validate(&self, py: Python<'_>) -> PyResult<()> {
         let file = self.file.clone();
-        py.detach(|| file.validate().map(|_| ()))
+        py.detach(|| file.plan().map(|_| ()))
             .map_err(|e| scenario_err(&e, true, self.own_text))
     }
 

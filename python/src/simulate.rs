@@ -20,8 +20,8 @@ type Run = Sim<Vehicle>;
 
 /// The simulation of a scenario file, validated once.
 fn new_run(file: &gvdeploy_scenario::ScenarioFile) -> anyhow::Result<Run> {
-    let plan = file.validate()?;
-    Sim::flown(file.scenario.clone(), plan, |_| 0).map_err(|e| file.explain(&e))
+    let plan = file.plan()?;
+    Sim::flown(plan, |_| 0).map_err(|e| file.explain(&e))
 }
 
 /// The next step, with the simulated sensors or with `given` measurements.

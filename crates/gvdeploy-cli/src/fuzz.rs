@@ -1,6 +1,6 @@
 //! A fuzzing harness on stable Rust (cargo-fuzz needs a nightly toolchain): seeded, structure-aware mutation of the examples — values swapped for edge cases
 //! of every type, keys deleted, duplicated and invented, known keys set to random values, and
-//! byte-level damage to the text — fed to the scenario parser and `Scenario::validate`, and to the
+//! byte-level damage to the text — fed to the scenario parser and `Scenario::plan`, and to the
 //! cells command's JSON path. Every input must be answered (accepted or refused with an error),
 //! never by a panic, and within a time limit (5 s in the documented campaign).
 //!
@@ -366,7 +366,7 @@ fn fuzz_the_scenario_parser_and_validator() {
         },
         |text| {
             gvdeploy_scenario::parse(text, "fuzz.toml")
-                .and_then(|file| file.validate().map(|_| ()))
+                .and_then(|file| file.plan().map(|_| ()))
                 .is_ok()
         },
     );

@@ -112,7 +112,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
         None
     };
     check_memory(&file.scenario, &file.output)?;
-    let plan = file.validate()?;
+    let plan = file.plan()?;
     crate::warnings::print(&crate::warnings::run_warnings(&file.scenario, &file.output));
     if let Some(a) = &args.animate {
         if !a.extension().is_some_and(|e| e.eq_ignore_ascii_case("gif")) {
@@ -160,7 +160,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
             0
         }
     };
-    let sim = Simulation::flown(scenario, plan, log_every).map_err(|e| file.explain(&e))?;
+    let sim = Simulation::flown(plan, log_every).map_err(|e| file.explain(&e))?;
     // created only once the scenario is known to be valid: a refused run leaves nothing
     let staging = Staging::new(&output.directory)?;
     execute(&mut Local(sim), staging, &output, &shown, started)

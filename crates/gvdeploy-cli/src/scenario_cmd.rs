@@ -40,7 +40,7 @@ pub struct InitArgs {
 pub fn validate(args: &ValidateArgs) -> Result<()> {
     let name = args.scenario.display().to_string();
     let file = load(&args.scenario)?;
-    let plan = file.validate()?;
+    let plan = file.plan()?;
     crate::warnings::print(&crate::warnings::run_warnings(&file.scenario, &file.output));
     if args.json {
         return print_stdout(&format!("{}\n", validate_json(&file.scenario, &plan)));

@@ -160,11 +160,11 @@ fn flight(sc: Scenario, seed: u64) -> Row {
         draws: String::new(),
         scenario: None,
     };
-    let plan = match sc.validate() {
+    let plan = match sc.clone().plan() {
         Ok(plan) => plan,
         Err(e) => return refused(e.to_string()),
     };
-    let result = Simulation::flown(sc, plan, |_| 0).map(|sim| simulate(sim, seed));
+    let result = Simulation::flown(plan, |_| 0).map(|sim| simulate(sim, seed));
     result.unwrap_or_else(|e| refused(e.to_string()))
 }
 
@@ -218,7 +218,7 @@ impl SweepArgs {
 pub fn run(args: &SweepArgs) -> Result<()> {
     let file = gvdeploy_scenario::load(&args.scenario)?;
     // the scenario itself must be valid; each run's draw is validated again
-    file.validate()?;
+    file.plan()?;
     crate::warnings::print(&crate::warnings::sweep_warnings(
         &file.scenario,
         &file.sweep,

@@ -1,6 +1,6 @@
 //! TOML → [`Scenario`], section by section. Only what the file format itself decides is checked
 //! here (names of choices, integers that must fit, the fleet's count against its list, a fault's
-//! required keys); every rule of the scenario is the library's, in `Scenario::validate`.
+//! required keys); every rule of the scenario is the library's, in `Scenario::plan`.
 
 use super::keys::KeyLines;
 use super::schema::{

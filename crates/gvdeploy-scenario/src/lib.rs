@@ -140,9 +140,10 @@ impl ScenarioFile {
         self
     }
 
-    /// Validates the scenario in the library; its error as one line naming the file and key.
-    pub fn validate(&self) -> Result<FleetPlan> {
-        self.scenario.validate().map_err(|e| self.explain(&e))
+    /// Plans the scenario in the library ([`Scenario::plan`]); its error as one line naming the
+    /// file and key.
+    pub fn plan(&self) -> Result<FleetPlan> {
+        self.scenario.clone().plan().map_err(|e| self.explain(&e))
     }
 
     /// A library error about this scenario as a one-line message.
@@ -163,7 +164,7 @@ pub fn load(path: &Path) -> Result<ScenarioFile> {
 }
 
 /// Parses scenario text; `name` is the file name for the messages. The scenario is not yet
-/// validated: [`ScenarioFile::validate`] does that.
+/// validated: [`ScenarioFile::plan`] does that.
 pub fn parse(text: &str, name: &str) -> Result<ScenarioFile> {
     parse_in(text, name, None)
 }

@@ -120,7 +120,7 @@ const BAD: &[(&str, &str)] = &[
 fn library_errors_name_the_files_keys() {
     for (text, want) in BAD {
         let file = parse(text, "s.toml").unwrap();
-        let err = file.validate().unwrap_err().to_string();
+        let err = file.plan().unwrap_err().to_string();
         assert!(err.contains(want), "`{text}`: {err}");
         assert_eq!(err.lines().count(), 1);
     }

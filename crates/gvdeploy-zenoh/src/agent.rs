@@ -110,8 +110,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             i + 1
         )));
     }
-    let plan = file.validate().map_err(input)?;
-    let mut agent = plan.agent(&sc, i).map_err(input)?;
+    let plan = file.plan().map_err(input)?;
+    let mut agent = plan.agent(i).map_err(input)?;
     // every agent's start and tube, from the plan: what a never-heard neighbour is taken as
     let mut known: Vec<Heard> = Vec::with_capacity(n);
     let mut tubes: Vec<Vec2> = Vec::with_capacity(n);
@@ -119,7 +119,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         let a = if j == i {
             None
         } else {
-            Some(plan.agent(&sc, j).map_err(input)?)
+            Some(plan.agent(j).map_err(input)?)
         };
         let a = a.as_ref().unwrap_or(&agent);
         known.push(a.heard(0));

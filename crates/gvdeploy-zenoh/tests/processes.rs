@@ -71,9 +71,8 @@ fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64) {
     }
     // the in-process run of the same file
     let loaded = gvdeploy_scenario::load(&file).unwrap();
-    let plan = loaded.validate().unwrap();
-    let sc = loaded.scenario.clone();
-    let real = record(Simulation::flown(sc.clone(), plan, |_| 0).unwrap());
+    let plan = loaded.plan().unwrap();
+    let real = record(Simulation::flown(plan, |_| 0).unwrap());
     for id in 1..=4 {
         let path = gvdeploy_scenario::record::agent_record_path(&dir, id);
         let rows = gvdeploy_scenario::record::read_agent_record(&path).unwrap();

@@ -29,7 +29,7 @@ fn bench_certificate(c: &mut Criterion) {
     let mut g = c.benchmark_group("validate");
     g.sample_size(20);
     g.bench_function("paper_certified", |b| {
-        b.iter(|| black_box(s.validate().is_ok()))
+        b.iter(|| black_box(s.clone().plan().is_ok()))
     });
     g.finish();
 }

@@ -18,8 +18,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn paper_run() -> f64 {
     let started = Instant::now();
     let sc = Scenario::paper();
-    let plan = sc.validate().expect("the paper's scenario is valid");
-    let mut sim = Simulation::flown(sc, plan, |_| 0).expect("a fleet");
+    let plan = sc.clone().plan().expect("the paper's scenario is valid");
+    let mut sim = Simulation::flown(plan, |_| 0).expect("a fleet");
     while !sim.finished() {
         sim.step();
     }

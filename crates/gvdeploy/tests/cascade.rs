@@ -171,13 +171,13 @@ fn the_papers_seed_321_flies_safely_with_the_input_change_limit() {
     let PlantModel::Quadrotor(params) = scenario.plant.clone() else {
         panic!("the paper's plant is a quadrotor")
     };
-    let plan = scenario.validate().unwrap();
+    let plan = scenario.clone().plan().unwrap();
     let limit = plan.input_change().unwrap();
     // the 15° tilt's acceleration over one period: 0.2 · 9.81 · tan 15°
     assert!((limit - 0.5257).abs() < 1e-4, "{limit}");
     let gains = plan.inner_loops().unwrap().clone();
     let ts = scenario.controller.ts();
-    let mut sim = Simulation::from_plan(scenario, plan, |x| {
+    let mut sim = Simulation::from_plan(plan, |x| {
         Quadrotor::with_gains(params.clone(), gains.clone(), x)
     })
     .unwrap();

@@ -109,7 +109,7 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
         } else {
             PlantModel::PointMass
         };
-        let plan = match scenario.validate() {
+        let plan = match scenario.clone().plan() {
             Ok(plan) => plan,
             Err(e) => {
                 *refused.entry(reason(&e)).or_default() += 1;
@@ -117,7 +117,7 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
             }
         };
         accepted += 1;
-        let mut sim = Simulation::flown(scenario, plan, |_| 0).unwrap();
+        let mut sim = Simulation::flown(plan, |_| 0).unwrap();
         let halves: Vec<Vec2> = sim
             .scenario()
             .agents

@@ -142,14 +142,14 @@ struct Flight {
 }
 
 fn fly(scenario: Scenario) -> Result<Flight, ScenarioError> {
-    let plan = scenario.validate()?;
+    let plan = scenario.clone().plan()?;
     let deviation: Vec<Option<[f64; 2]>> = (0..scenario.agents.len())
         .map(|i| plan.certificate(i).map(|c| c.deviation))
         .collect();
     let tubes: Vec<ConvexPolygon> = plan.designs().iter().map(|d| d.tube().clone()).collect();
     assert!((0..scenario.agents.len()).all(|i| plan.guarantee(i) == Some(Guarantee::Rectangle)));
     let point_mass = matches!(scenario.plant, PlantModel::PointMass);
-    let mut sim = Simulation::flown(scenario, plan, |_| 1)?;
+    let mut sim = Simulation::flown(plan, |_| 1)?;
     let halves: Vec<Vec2> = sim
         .scenario()
         .agents
@@ -257,7 +257,7 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
         }
         let mut rng = SplitMix64::new(seed ^ (case as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let scenario = random_scenario(&mut rng, quadrotors);
-        if let Err(e) = scenario.validate() {
+        if let Err(e) = scenario.clone().plan() {
             let key = match &e {
                 ScenarioError::NotCertified { problem, .. } => {
                     let text = problem.failure.to_string();

@@ -1,4 +1,4 @@
-//! A seeded campaign of single-parameter mutations: every range rule of `Scenario::validate`
+//! A seeded campaign of single-parameter mutations: every range rule of `Scenario::plan`
 //! refuses exactly the values that an independent statement of the rule refuses, and blames that
 //! parameter.
 
@@ -88,7 +88,7 @@ fn every_range_rule_matches_its_statement_on_random_mutations() {
         s.plant = PlantModel::PointMass;
         s.duration = 1.0;
         edit(&mut s);
-        let blamed = match s.validate() {
+        let blamed = match s.clone().plan() {
             Err(ScenarioError::Invalid { param: p, .. }) => Some(p),
             _ => None,
         };

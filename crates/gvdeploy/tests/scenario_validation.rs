@@ -1,5 +1,5 @@
-//! `Scenario::validate` in the library: each invalid scenario of the command line's list of
-//! malformed files, built as a `Scenario` struct, gets its typed error from `validate()` and the
+//! `Scenario::plan` in the library: each invalid scenario of the command line's list of
+//! malformed files, built as a `Scenario` struct, gets its typed error from `plan()` and the
 //! same from `Simulation::new`.
 
 use gvdeploy::design::{DesignError, TightenedSet};
@@ -302,7 +302,8 @@ fn each_invalid_scenario_gets_its_typed_error_without_the_cli() {
     let cases = cases();
     for (index, scenario, check) in &cases {
         let e = scenario
-            .validate()
+            .clone()
+            .plan()
             .expect_err(&format!("case {index} accepted"));
         assert!(check(&e), "case {index}: validate gave {e:?}");
         let e = Simulation::new(scenario.clone(), PointMass::new)
@@ -366,7 +367,7 @@ fn the_fleet_wide_failure_blames_no_agent() {
         s.faults.clear();
         s.plant = PlantModel::PointMass;
     });
-    let e = s.validate().unwrap_err();
+    let e = s.clone().plan().unwrap_err();
     assert!(
         matches!(e, ScenarioError::InfeasibleStart { agent: None }),
         "{e:?}"
@@ -378,7 +379,7 @@ fn the_fleet_wide_failure_blames_no_agent() {
 fn expensive_inputs_are_refused_before_the_expensive_work() {
     // a finer chord tolerance than the workspace's size allows
     let s = with(|s| s.controller.agent.approximation = CellApproximation::Tolerance(1e-12));
-    let e = s.validate().unwrap_err();
+    let e = s.clone().plan().unwrap_err();
     assert!(
         matches!(invalid(&e, Param::ChordTolerance), Some(Invalid::ToleranceTooFine { min, .. }) if (min - 1e-6 * 200f64.sqrt()).abs() < 1e-12),
         "{e:?}"
@@ -391,7 +392,7 @@ fn expensive_inputs_are_refused_before_the_expensive_work() {
         })
         .collect();
     let s = with(|s| s.workspace = ConvexPolygon::from_points(&ring).unwrap());
-    let e = s.validate().unwrap_err();
+    let e = s.clone().plan().unwrap_err();
     assert!(
         matches!(
             invalid(&e, Param::Workspace),
@@ -408,7 +409,7 @@ fn expensive_inputs_are_refused_before_the_expensive_work() {
         s.agents = vec![s.agents[0].clone(); 1000];
         s.faults.clear();
     });
-    match s.validate().unwrap_err() {
+    match s.clone().plan().unwrap_err() {
         ScenarioError::FleetDoesNotFit {
             agents,
             needed,

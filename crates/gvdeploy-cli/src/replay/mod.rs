@@ -88,7 +88,7 @@ pub fn build(dir: &Path) -> Result<String> {
         );
     }
     let file = gvdeploy_scenario::load(scenario)?;
-    let plan = file.validate()?;
+    let plan = file.plan()?;
     let sc = &file.scenario;
     let n = sc.agents.len();
     let tubes: Vec<&ConvexPolygon> = plan.designs().iter().map(|d| d.tube()).collect();

@@ -1,4 +1,4 @@
-//! Errors of the simulation layer: what [`Scenario::validate`](super::Scenario::validate) finds,
+//! Errors of the simulation layer: what [`Scenario::plan`](super::Scenario::plan) finds,
 //! as data. Agent indices are 0-based; each parameter is named by a [`Param`], so a front end can
 //! point at the place in its own file format. An error that wraps another layer's keeps it as
 //! its `source()` and says only its own part, so a chain of causes prints each once.
@@ -244,9 +244,9 @@ pub enum ScenarioError {
         /// The workspace's area (m²).
         area: f64,
     },
-    /// A plan given to [`Simulation::from_plan`](super::Simulation::from_plan) is not the
-    /// scenario's: it plans for another number of agents.
-    #[error("the plan is for {planned} agents, the scenario has {agents}")]
+    /// An agent asked of a plan ([`FleetPlan::agent`](super::FleetPlan::agent)) that it does
+    /// not have.
+    #[error("the plan is for {planned} agents, agent index {agents} was asked")]
     PlanMismatch {
         /// Agents of the scenario.
         agents: usize,

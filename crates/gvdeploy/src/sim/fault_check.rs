@@ -1,4 +1,4 @@
-//! The faults' rules ([`Scenario::validate`]): each within its agent's rectangle unless declared
+//! The faults' rules ([`Scenario::plan`]): each within its agent's rectangle unless declared
 //! beyond it, their sum too, and the sensors that carry them — with each agent's worst-case
 //! errors computed for its own loop where a fault asks for them.
 

@@ -98,56 +98,47 @@ impl Simulation<Vehicle> {
     /// The simulation of the vehicles the plan flies ([`FleetPlan::vehicle`]), agent `i`'s
     /// logging every `log_every(i)`-th 1 ms sample (0: none).
     pub fn flown(
-        scenario: Scenario,
         plan: FleetPlan,
         log_every: impl Fn(usize) -> usize,
     ) -> Result<Self, ScenarioError> {
-        let (agents, planned) = (scenario.agents.len(), plan.initial.len());
-        if agents != planned {
-            return Err(ScenarioError::PlanMismatch { agents, planned });
-        }
-        let vehicles = (0..planned)
+        let vehicles = (0..plan.initial.len())
             .filter_map(|i| plan.vehicle(i, log_every(i)))
             .collect();
-        Self::assemble(scenario, plan, vehicles)
+        Self::assemble(plan, vehicles)
     }
 }
 
 impl<P: Plant> Simulation<P> {
-    /// Validates the scenario ([`Scenario::validate`]), builds its agents, and builds the plants
-    /// with `make_plant(initial position)`.
+    /// Plans the scenario ([`Scenario::plan`]), builds its agents, and builds the plants with
+    /// `make_plant(initial position)`.
     pub fn new(
         scenario: Scenario,
         make_plant: impl FnMut(Vec2) -> P,
     ) -> Result<Self, ScenarioError> {
-        let plan = scenario.validate()?;
-        Self::from_plan(scenario, plan, make_plant)
+        Self::from_plan(scenario.plan()?, make_plant)
     }
 
-    /// The same from a plan that [`Scenario::validate`] returned for this scenario (a front end
-    /// that needs the plan, e.g. for the quadrotors' gains, validates once).
+    /// The same from a plan (a front end that needs the plan, e.g. to say the guarantees
+    /// before the run, plans once).
     pub fn from_plan(
-        scenario: Scenario,
         plan: FleetPlan,
         make_plant: impl FnMut(Vec2) -> P,
     ) -> Result<Self, ScenarioError> {
-        let (agents, planned) = (scenario.agents.len(), plan.initial.len());
-        if agents != planned {
-            return Err(ScenarioError::PlanMismatch { agents, planned });
-        }
         let plants = plan.initial.iter().copied().map(make_plant).collect();
-        Self::assemble(scenario, plan, plants)
+        Self::assemble(plan, plants)
     }
 
     /// The simulation of a plan with its plants, one per agent in order.
-    fn assemble(
-        scenario: Scenario,
-        plan: FleetPlan,
-        plants: Vec<P>,
-    ) -> Result<Self, ScenarioError> {
+    fn assemble(plan: FleetPlan, plants: Vec<P>) -> Result<Self, ScenarioError> {
         let agents = (0..plan.initial.len())
-            .map(|i| plan.agent(&scenario, i))
+            .map(|i| plan.agent(i))
             .collect::<Result<Vec<_>, _>>()?;
+        let FleetPlan {
+            scenario,
+            sensors,
+            h_max,
+            ..
+        } = plan;
         // the first measurement is taken again in step 0 (same bias; noise redrawn)
         let n = agents.len();
         let record = StepRecord {
@@ -156,13 +147,13 @@ impl<P: Plant> Simulation<P> {
         };
         Ok(Self {
             spacing: mean_spacing(&scenario.workspace, n),
-            h_max: plan.h_max,
+            h_max,
             centres: Vec::with_capacity(n),
             grid: PointGrid::new(),
             real_grid: PointGrid::new(),
             agents,
             plants,
-            sensors: plan.sensors,
+            sensors,
             monitor: SafetyMonitor::default(),
             k: 0,
             steps: scenario.steps(),

@@ -1,5 +1,5 @@
 //! The identifiers of a scenario's parameters, and the ranges they must lie in: what the errors
-//! of [`Scenario::validate`](super::Scenario::validate) name.
+//! of [`Scenario::plan`](super::Scenario::plan) name.
 
 use std::fmt;
 

@@ -1,4 +1,4 @@
-//! [`FleetPlan`]: what [`Scenario::validate`](super::Scenario::validate) returns and a
+//! [`FleetPlan`]: what [`Scenario::plan`](super::Scenario::plan) returns and a
 //! [`Simulation`](super::Simulation) runs.
 
 use super::scenario::Guarantee;
@@ -13,6 +13,8 @@ use std::sync::Arc;
 /// quadrotors' inner-loop gains where the plant is a quadrotor.
 #[derive(Debug, Clone)]
 pub struct FleetPlan {
+    /// The scenario planned.
+    pub(super) scenario: super::Scenario,
     pub(super) designs: Vec<Arc<TubeDesign>>,
     pub(super) sensors: Vec<Sensor>,
     pub(super) initial: Vec<Vec2>,
@@ -30,6 +32,11 @@ pub struct FleetPlan {
 }
 
 impl FleetPlan {
+    /// The scenario this is the plan of.
+    pub fn scenario(&self) -> &super::Scenario {
+        &self.scenario
+    }
+
     /// What agent `i`'s guarantee is proved against: [`Guarantee::Rectangle`] when every error
     /// sequence in its rectangle is covered for the plant flown (model (1) always, a quadrotor
     /// with its certificate) and none of its faults is declared beyond it.
@@ -61,17 +68,14 @@ impl FleetPlan {
     /// Agent `i` of `scenario` (the scenario this plan was validated for), as the simulation
     /// builds it: its design, the validated input-change limit, the estimate and nominal at its
     /// first measurement. A front end that runs one agent per process builds it the same way.
-    pub fn agent(
-        &self,
-        scenario: &super::Scenario,
-        i: usize,
-    ) -> Result<crate::agent::Agent, super::ScenarioError> {
+    pub fn agent(&self, i: usize) -> Result<crate::agent::Agent, super::ScenarioError> {
+        let scenario = &self.scenario;
         let (Some(&x0), Some(design), Some(sensor)) = (
             self.initial.get(i),
             self.designs.get(i),
             self.sensors.get(i),
         ) else {
-            let (agents, planned) = (i + 1, self.initial.len());
+            let (agents, planned) = (i, self.initial.len());
             return Err(super::ScenarioError::PlanMismatch { agents, planned });
         };
         let mut config = scenario.controller.agent.clone();

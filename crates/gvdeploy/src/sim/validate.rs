@@ -1,4 +1,4 @@
-//! [`Scenario::validate`]: every rule the guarantees rest on, checked once in the library, and
+//! [`Scenario::plan`]: every rule the guarantees rest on, checked once in the library, and
 //! the planning step that designs the fleet, builds the sensors and draws the feasible start.
 
 use super::cascade_check::check_cascades;
@@ -23,11 +23,12 @@ pub const MAX_WORKSPACE_VERTICES: usize = 1024;
 pub const MAX_STEPS: usize = 10_000_000;
 
 impl Scenario {
-    /// Checks the whole scenario — every parameter's range, the faults within their agents'
-    /// rectangles, `I − L` Schur, `Q ⪰ 0`, `R ≻ 0`, the plant, every agent's tube design with
-    /// non-empty tightened sets, and the feasibility of the start — and returns the plan a
-    /// [`Simulation`](super::Simulation) runs. The first rule broken is the error.
-    pub fn validate(&self) -> Result<FleetPlan, ScenarioError> {
+    /// Plans the fleet: checks every parameter's range, the faults within their agents'
+    /// rectangles, `I − L` Schur, `Q ⪰ 0`, `R ≻ 0` and the plant, designs every agent's tube with
+    /// non-empty tightened sets (and certifies the quadrotors), and draws a feasible start; the
+    /// plan owns the scenario and is what a [`Simulation`](super::Simulation) runs. The first
+    /// rule broken is the error.
+    pub fn plan(self) -> Result<FleetPlan, ScenarioError> {
         self.check_parameters()?;
         let inner_loops = match &self.plant {
             PlantModel::Quadrotor(q) => {
@@ -51,13 +52,13 @@ impl Scenario {
         let mut certificates = vec![None; self.agents.len()];
         match (&self.plant, &inner_loops, self.controller.guarantee) {
             (PlantModel::Quadrotor(q), Some(gains), Guarantee::Rectangle) => {
-                let fleet = certify_fleet(self, &designs, q, gains)?;
+                let fleet = certify_fleet(&self, &designs, q, gains)?;
                 designs = fleet.designs;
                 input_change = Some(fleet.input_change);
                 certificates = fleet.certificates.into_iter().map(Some).collect();
             }
             (PlantModel::Quadrotor(q), Some(gains), Guarantee::Declared) => {
-                let max = check_cascades(self, &designs, q, gains)?;
+                let max = check_cascades(&self, &designs, q, gains)?;
                 input_change = match input_change {
                     Some(value) if value > max => {
                         let reason = Invalid::InputChangeTooLarge { value, max };
@@ -71,7 +72,7 @@ impl Scenario {
         self.check_room(&designs, false)?;
         self.check_range_holds_tubes(&designs, h_max)?;
         let sensors = self.sensors(&designs, inner_loops.as_ref());
-        let initial = initial_positions(self, &designs, &sensors, h_max)?;
+        let initial = initial_positions(&self, &designs, &sensors, h_max)?;
         Ok(FleetPlan {
             designs,
             sensors,
@@ -86,6 +87,7 @@ impl Scenario {
             guarantees: self.guarantees(),
             braking: self.controller.guarantee == Guarantee::Rectangle && input_change.is_some(),
             certificates,
+            scenario: self,
         })
     }
 
