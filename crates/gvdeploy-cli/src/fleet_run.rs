@@ -56,13 +56,21 @@ fn title(sc: &Scenario) -> &'static str {
 }
 
 pub fn progress(quiet: bool, total: usize) -> ProgressBar {
+    bar(
+        quiet,
+        total as u64,
+        "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}), t = {msg}",
+    )
+}
+
+/// A progress bar of `total` in `template` (indicatif's), hidden when `quiet` or when standard
+/// output is not a terminal: the run's and the sweep's.
+pub fn bar(quiet: bool, total: u64, template: &str) -> ProgressBar {
     if quiet || !std::io::stdout().is_terminal() {
         return ProgressBar::hidden();
     }
-    let bar = ProgressBar::new(total as u64);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}), t = {msg}",
-    ) {
+    let bar = ProgressBar::new(total);
+    if let Ok(style) = ProgressStyle::with_template(template) {
         bar.set_style(style.progress_chars("=> "));
     }
     bar

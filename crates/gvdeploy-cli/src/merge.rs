@@ -35,14 +35,6 @@ pub struct Merged {
     transport: TransportOut,
 }
 
-/// The `p`-quantile of sorted values.
-fn quantile(sorted: &[f64], p: f64) -> f64 {
-    if sorted.is_empty() {
-        return 0.0;
-    }
-    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
-}
-
 impl Merged {
     /// Reads every agent's record from `dir`; `killed[i]` says the launcher killed agent `i`.
     pub fn read(
@@ -142,8 +134,8 @@ fn transport_figures(
         lost_agents,
         stale_broadcasts: all.clone().map(|l| u64::from(l.stale)).sum(),
         held_broadcasts: all.map(|l| u64::from(l.held)).sum(),
-        step_ms_median: quantile(&per_step, 0.5),
-        step_ms_p99: quantile(&per_step, 0.99),
+        step_ms_median: crate::summary::nearest_rank(&per_step, 0.5),
+        step_ms_p99: crate::summary::nearest_rank(&per_step, 0.99),
         ..configured
     }
 }

@@ -2,66 +2,13 @@
 //! staging directory that makes a run's files appear all at once or not at all.
 
 use anyhow::{Context, Result};
-use gvdeploy::agent::StepOutcome;
-use gvdeploy::geometry::Vec2;
-use gvdeploy::sim::{AgentRecord, StepRecord};
-use serde::Serialize;
+use gvdeploy::sim::StepRecord;
+use gvdeploy_scenario::steps::StepsLine;
 use std::path::{Path, PathBuf};
-
-pub fn xy(v: Vec2) -> [f64; 2] {
-    [v.x, v.y]
-}
-
-#[derive(Serialize)]
-struct AgentLine<'a> {
-    id: usize,
-    real: [f64; 2],
-    measured: [f64; 2],
-    estimate: [f64; 2],
-    nominal: [f64; 2],
-    objective: [f64; 2],
-    chebyshev: Option<[f64; 2]>,
-    chebyshev_radius: f64,
-    cell: Vec<[f64; 2]>,
-    plan: Vec<[f64; 2]>,
-    command: [f64; 2],
-    qp: &'a str,
-}
-
-#[derive(Serialize)]
-struct StepLine<'a> {
-    t: f64,
-    agents: Vec<AgentLine<'a>>,
-}
-
-fn outcome_name(o: StepOutcome) -> &'static str {
-    match o {
-        StepOutcome::Optimal => "optimal",
-        StepOutcome::Fallback(_) => "fallback",
-    }
-}
 
 /// One line of `steps.jsonl` (agent ids from 1, as in the paper).
 pub fn step_line(rec: &StepRecord, detail: &[usize]) -> Result<String> {
-    let agents = detail
-        .iter()
-        .filter_map(|&i| rec.agents.get(i))
-        .map(|a: &AgentRecord| AgentLine {
-            id: a.id + 1,
-            real: xy(a.real),
-            measured: xy(a.measured),
-            estimate: xy(a.estimate),
-            nominal: xy(a.nominal),
-            objective: xy(a.objective),
-            chebyshev: a.chebyshev.map(xy),
-            chebyshev_radius: a.chebyshev_radius,
-            cell: a.cell.iter().copied().map(xy).collect(),
-            plan: a.plan.iter().copied().map(xy).collect(),
-            command: xy(a.command),
-            qp: outcome_name(a.outcome),
-        })
-        .collect();
-    Ok(serde_json::to_string(&StepLine { t: rec.t, agents })?)
+    Ok(StepsLine::of(rec, detail).to_json()?)
 }
 
 /// Every file a run may write (`agents`: the directory of the agent processes' records).

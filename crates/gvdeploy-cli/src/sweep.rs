@@ -14,9 +14,8 @@ use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::Vehicle;
 use gvdeploy::sim::{Scenario, Simulation};
 use gvdeploy_scenario::ScenarioFile;
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -181,7 +180,7 @@ struct Percentiles {
 fn percentiles(values: impl Iterator<Item = f64>) -> Option<Percentiles> {
     let mut v: Vec<f64> = values.filter(|v| v.is_finite()).collect();
     v.sort_by(f64::total_cmp);
-    let at = |q: f64| v[((q * (v.len() - 1) as f64).round() as usize).min(v.len() - 1)];
+    let at = |q: f64| crate::summary::nearest_rank(&v, q);
     (!v.is_empty()).then(|| Percentiles {
         p0: at(0.0),
         p5: at(0.05),
@@ -233,17 +232,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |j| j as usize,
     );
-    let bar = if args.quiet || !std::io::stdout().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        let bar = ProgressBar::new(args.runs);
-        if let Ok(style) =
-            ProgressStyle::with_template("{spinner} sweeping [{bar:40}] {pos}/{len} runs, {msg}")
-        {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        bar
-    };
+    let template = "{spinner} sweeping [{bar:40}] {pos}/{len} runs, {msg}";
+    let bar = crate::fleet_run::bar(args.quiet, args.runs, template);
     let path = staging.path("sweep.csv");
     let csv =
         std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;

@@ -12,6 +12,7 @@ mod keys;
 mod overrides;
 pub mod record;
 mod schema;
+pub mod steps;
 pub mod summary;
 #[cfg(test)]
 mod tests;

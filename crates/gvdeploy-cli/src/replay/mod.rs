@@ -14,7 +14,7 @@ mod compact;
 use crate::files::{print_stdout, write_atomic};
 use anyhow::{bail, Context, Result};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use serde::Deserialize;
+use gvdeploy_scenario::steps::StepsLine;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -27,23 +27,6 @@ pub struct ReplayArgs {
     /// The HTML file to write (default DIR/replay.html).
     #[arg(short, long)]
     output: Option<PathBuf>,
-}
-
-#[derive(Deserialize)]
-struct StepIn {
-    t: f64,
-    agents: Vec<AgentIn>,
-}
-
-#[derive(Deserialize)]
-struct AgentIn {
-    id: usize,
-    real: [Option<f64>; 2],
-    measured: [Option<f64>; 2],
-    nominal: [Option<f64>; 2],
-    chebyshev: Option<[f64; 2]>,
-    cell: Vec<[f64; 2]>,
-    qp: String,
 }
 
 pub fn run(args: &ReplayArgs) -> Result<()> {
@@ -73,10 +56,6 @@ fn flat(points: &[Vec2]) -> Value {
     Value::Array(points.iter().flat_map(|p| [r4(p.x), r4(p.y)]).collect())
 }
 
-fn xy(p: [Option<f64>; 2]) -> Vec2 {
-    Vec2::new(p[0].unwrap_or(f64::NAN), p[1].unwrap_or(f64::NAN))
-}
-
 /// The page for the run whose `steps.jsonl`, `scenario.toml` (and `positions.csv`, for a fleet
 /// recorded in part) are in `dir`.
 pub fn build(dir: &Path) -> Result<String> {
@@ -101,7 +80,7 @@ pub fn build(dir: &Path) -> Result<String> {
     let (mut t, mut frames) = (Vec::new(), Vec::new());
     let mut recorded = vec![false; n];
     for (k, line) in text.lines().enumerate() {
-        let step: StepIn = serde_json::from_str(line)
+        let step = StepsLine::parse(line)
             .with_context(|| format!("{} line {}", steps.display(), k + 1))?;
         let mut row = vec![Value::Null; n];
         for a in step.agents {
@@ -114,19 +93,16 @@ pub fn build(dir: &Path) -> Result<String> {
                 );
             };
             recorded[i] = true;
-            let pts: Vec<Vec2> = a.cell.iter().map(|p| Vec2::new(p[0], p[1])).collect();
+            let pts: Vec<Vec2> = a.cell.iter().map(|p| p.0).collect();
             let cell = ConvexPolygon::from_points(&pts).unwrap_or_else(|_| ConvexPolygon::empty());
             let tight = if cell.is_empty() {
                 ConvexPolygon::empty()
             } else {
                 cell.pontryagin_difference(tubes[i])
             };
-            let (real, measured, nominal) = (xy(a.real), xy(a.measured), xy(a.nominal));
-            let cheb = a.chebyshev.map(|c| Vec2::new(c[0], c[1]));
-            let outcome = match a.qp.as_str() {
-                "optimal" => 0,
-                _ => 4,
-            };
+            let (real, measured, nominal) = (a.real.0, a.measured.0, a.nominal.0);
+            let cheb = a.chebyshev.map(|c| c.0);
+            let outcome = if a.optimal() { 0 } else { 4 };
             row[i] = json!([
                 r4(real.x),
                 r4(real.y),
