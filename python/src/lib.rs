@@ -2,6 +2,8 @@
 //! and out). The package's `__init__.py` re-exports it with pure-Python helpers; the `.pyi`
 //! stub documents shapes and units.
 
+#![warn(missing_docs)]
+
 mod arrays;
 mod cells;
 mod design;

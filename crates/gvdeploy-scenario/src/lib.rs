@@ -6,6 +6,8 @@
 //! [`Scenario`]; the library validates it, and its typed errors are shown with the file, the key
 //! and its line.
 
+#![warn(missing_docs)]
+
 mod convert;
 mod explain;
 mod keys;

@@ -7,12 +7,19 @@ use gvdeploy::voronoi::covering_radius;
 use serde::Serialize;
 
 #[derive(Debug, Clone, Serialize)]
+/// One agent at the run's end, counted from 1.
 pub struct FinalAgent {
+    /// The agent, counted from 1.
     pub id: usize,
+    /// Its real position (m).
     pub real: [f64; 2],
+    /// Its nominal position (m).
     pub nominal: [f64; 2],
+    /// Its cell's Chebyshev centre (`None` for an empty cell).
     pub chebyshev: Option<[f64; 2]>,
+    /// `|x − x̄|` (m).
     pub dist_real_nominal: f64,
+    /// `|x̄ − x_cheb|` (m), if the cell has a centre.
     pub dist_nominal_chebyshev: Option<f64>,
     /// Largest one-period distance of the real position from model (1)'s prediction.
     pub max_model_deviation: f64,
@@ -23,10 +30,15 @@ pub struct FinalAgent {
 /// The first breach, agents counted from 1.
 #[derive(Debug, Clone, Serialize)]
 pub struct ViolationOut {
+    /// When (s).
     pub t: f64,
+    /// Which agent, counted from 1.
     pub agent: usize,
+    /// What: `"outside_cell"`, `"non_finite"`, `"altitude"`.
     pub kind: &'static str,
+    /// For `outside_cell`: the signed margin (m, negative).
     pub margin: Option<f64>,
+    /// For `altitude`: the altitude error (m).
     pub altitude_error: Option<f64>,
 }
 
@@ -73,37 +85,54 @@ impl ViolationOut {
 /// `summary.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
+    /// `"integrator"` or `"quadrotor"`.
     pub plant: &'static str,
     /// What the scenario asked the guarantee to be proved against.
     pub guarantee: &'static str,
+    /// Agents in the fleet.
     pub agents: usize,
+    /// Control steps run.
     pub steps: usize,
+    /// Simulated time (s).
     pub duration_s: f64,
+    /// The scenario's seed.
     pub seed: u64,
+    /// The workspace's vertices.
     pub workspace: Vec<[f64; 2]>,
+    /// Every agent's rectangle half-extents.
     pub half_extents: Vec<[f64; 2]>,
     /// No real position left its cell or diverged, no altitude beyond the bound.
     pub safe: bool,
     /// The faults (1-based) declared beyond their rectangles: outside the guarantees on purpose.
     pub beyond_guarantees: Vec<usize>,
+    /// The first breach of the guarantee, if any.
     pub first_violation: Option<ViolationOut>,
+    /// The smallest margin of a real position in its cell (m).
     pub min_cell_margin: f64,
+    /// The smallest distance between two real positions (m).
     pub min_pair_distance: f64,
+    /// Agent-steps that used a safe fallback.
     pub fallback_steps: usize,
+    /// Inner steps with clamped duty cycles.
     pub clamped_steps: usize,
+    /// The largest altitude error of a flying plant (m).
     pub max_altitude_error: Option<f64>,
     /// Whether every nominal came, and stayed, within [`Progress::CONVERGED`] of its Chebyshev
     /// centre, and from when (s).
     pub converged: bool,
+    /// From when every nominal stayed within 5 cm of its centre (s), if it did.
     pub time_to_converge_s: Option<f64>,
     /// The largest distance from a point of the workspace to the nearest real position at the
     /// end (m): how well the fleet covers its area.
     pub covering_radius: Option<f64>,
     /// The sum of the agents' Chebyshev radii at the end (m), and its smallest over the run.
     pub chebyshev_radius_sum: f64,
+    /// The smallest sum of Chebyshev radii over the run (m).
     pub min_chebyshev_radius_sum: f64,
     #[serde(rename = "final")]
+    /// Every agent at the end (`final` in the file).
     pub final_agents: Vec<FinalAgent>,
+    /// Wall time of the run (s).
     pub wall_time_s: f64,
     /// The transport of a run over a network (absent for an in-process run).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -117,28 +146,36 @@ pub struct LostAgent {
     pub agent: usize,
     /// Its last logged step and time (s).
     pub last_step: usize,
+    /// The last step's time (s).
     pub last_t: f64,
 }
 
 /// `summary.json`'s figures of a run over the Zenoh transport.
 #[derive(Debug, Clone, Serialize)]
 pub struct TransportOut {
+    /// The transport: `"zenoh"`.
     pub kind: &'static str,
+    /// `"lockstep"` or `"realtime"`.
     pub clock: &'static str,
     /// Agent processes started.
     pub processes: usize,
     /// The injected faults.
     pub loss: f64,
+    /// Added delay of every message (ms).
     pub delay_ms: u64,
+    /// Added random delay of every message, up to (ms).
     pub jitter_ms: u64,
+    /// The seed of the injected faults.
     pub fault_seed: u64,
     /// Agent processes that died (killed, or failed) before the end.
     pub lost_agents: Vec<LostAgent>,
     /// Neighbour-steps taken from a stale (grown) broadcast, and held after a death.
     pub stale_broadcasts: u64,
+    /// Broadcasts replaced by a held one (a dead agent's).
     pub held_broadcasts: u64,
     /// The fleet's wall time per control step (ms): median and 99th percentile.
     pub step_ms_median: f64,
+    /// The fleet's wall time per step, 99th percentile (ms).
     pub step_ms_p99: f64,
 }
 

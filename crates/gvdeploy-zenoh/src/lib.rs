@@ -12,6 +12,8 @@
 //! explicitly ([`session_config`]); the launcher listens on loopback only, on a port the
 //! operating system chose.
 
+#![warn(missing_docs)]
+
 pub mod agent;
 mod faults;
 

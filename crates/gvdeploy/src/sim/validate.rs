@@ -91,7 +91,7 @@ impl Scenario {
         })
     }
 
-    /// Each agent's guarantee level once [`validate`](Self::validate) accepts the scenario: the
+    /// Each agent's guarantee level once [`plan`](Self::plan) accepts the scenario: the
     /// rectangle for model (1) and for a certified quadrotor fleet, unless one of the agent's
     /// faults is declared beyond it.
     pub fn guarantees(&self) -> Vec<Guarantee> {
