@@ -8,8 +8,6 @@ mod fastfmt;
 mod figures;
 mod files;
 mod fleet_run;
-#[cfg(test)]
-mod fuzz;
 mod merge;
 mod outputs;
 mod plot;

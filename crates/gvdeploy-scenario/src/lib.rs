@@ -8,6 +8,7 @@
 
 #![warn(missing_docs)]
 
+pub mod cells_file;
 mod convert;
 mod explain;
 mod keys;

@@ -392,7 +392,7 @@ fn fuzz_the_cells_json() {
         |text| {
             let tolerance = [None, Some(1e-2), Some(1e-4), Some(0.0), Some(1e-9)];
             let t = tolerance[text.len() % tolerance.len()];
-            crate::cells::compute(text, "fuzz.json", t).is_ok()
+            gvdeploy_scenario::cells_file::compute(text, "fuzz.json", t).is_ok()
         },
     );
 }
