@@ -2,26 +2,15 @@
 //! reads files into the library's types, lets the library validate and compute, shows its typed
 //! errors as one line naming the file and key, and writes the results.
 
-mod cells;
-mod design;
-mod fastfmt;
+mod commands;
 mod figures;
-mod files;
-mod fleet_run;
 mod merge;
 mod outputs;
-mod plot;
-mod raster;
-mod replay;
-mod run;
-mod scenario_cmd;
-mod summary;
-mod sweep;
 mod transport;
-mod warnings;
-mod writer;
 
 use clap::{Parser, Subcommand};
+use commands::{cells, design, replay, run, scenario_cmd, sweep};
+use outputs::summary;
 use std::process::ExitCode;
 
 /// Guaranteed Voronoi-based deployment of multi-agent systems under uncertain measurements.

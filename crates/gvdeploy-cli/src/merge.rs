@@ -8,8 +8,8 @@
 //! and the monitor's cell checks from then on, kept in the distance between agents (its vehicle
 //! is still there), and listed in `summary.json`'s `transport.lost_agents`.
 
-use crate::fleet_run::FleetRun;
-use crate::summary::{LostAgent, TransportOut};
+use crate::outputs::fleet_run::FleetRun;
+use crate::outputs::summary::{LostAgent, TransportOut};
 use anyhow::{bail, Result};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorSample;
@@ -134,8 +134,8 @@ fn transport_figures(
         lost_agents,
         stale_broadcasts: all.clone().map(|l| u64::from(l.stale)).sum(),
         held_broadcasts: all.map(|l| u64::from(l.held)).sum(),
-        step_ms_median: crate::summary::nearest_rank(&per_step, 0.5),
-        step_ms_p99: crate::summary::nearest_rank(&per_step, 0.99),
+        step_ms_median: crate::outputs::summary::nearest_rank(&per_step, 0.5),
+        step_ms_p99: crate::outputs::summary::nearest_rank(&per_step, 0.99),
         ..configured
     }
 }

@@ -9,8 +9,8 @@
 //! as light as before.
 
 use crate::merge::Merged;
+use crate::outputs::summary::TransportOut;
 use crate::outputs::Staging;
-use crate::summary::TransportOut;
 use anyhow::{bail, Context, Result};
 use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::{Overrides, ScenarioFile};
@@ -299,7 +299,7 @@ pub fn launch(
         Some(p) => p.to_path_buf(),
         None => {
             let p = dir.join("scenario.toml");
-            std::fs::write(&p, crate::scenario_cmd::PAPER_TOML)
+            std::fs::write(&p, crate::commands::scenario_cmd::PAPER_TOML)
                 .with_context(|| format!("cannot write {}", p.display()))?;
             p
         }
@@ -359,7 +359,7 @@ fn supervise(
     let n = agents.len();
     let ts = sc.controller.ts();
     let total = sc.steps() + 1;
-    let bar = crate::fleet_run::progress(quiet, total);
+    let bar = crate::outputs::fleet_run::progress(quiet, total);
     let mut tails: Vec<Tail> = (0..n).map(|_| Tail::default()).collect();
     let mut killed = vec![false; n];
     let mut paused: Vec<Option<(usize, Instant, f64)>> = vec![None; n];

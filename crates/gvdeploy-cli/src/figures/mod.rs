@@ -1,9 +1,12 @@
 //! The paper's run figures: Fig. 3 (trajectories, nominal paths, Chebyshev centres, final cells
 //! and tightened sets) and Fig. 4 (distances against time).
 
-use crate::plot::{self, palette, Entry, Figure, Glyph, TimeSeries};
+pub mod plot;
+pub mod raster;
+
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::sim::{AgentRecord, StepRecord};
+use plot::{palette, Entry, Figure, Glyph, TimeSeries};
 
 /// Agent `id`'s record in a step that holds a subset of the agents, sorted by id.
 fn agent(r: &StepRecord, id: usize) -> Option<&AgentRecord> {

@@ -4,11 +4,11 @@
 //! steps.
 
 use crate::figures;
-use crate::files::print_stdout;
+use crate::figures::raster::Painters;
+use crate::outputs::files::print_stdout;
+use crate::outputs::summary::{Progress, Summary, TransportOut};
+use crate::outputs::writer::{Job, Paths, Writer};
 use crate::outputs::{step_line, Staging};
-use crate::raster::Painters;
-use crate::summary::{Progress, Summary, TransportOut};
-use crate::writer::{Job, Paths, Writer};
 use anyhow::Result;
 use gvdeploy::geometry::ConvexPolygon;
 use gvdeploy::plant::QuadrotorSample;
@@ -184,7 +184,7 @@ pub fn execute(
         staging.write("scenario.toml", text.as_bytes())?;
     }
     if shown.replay {
-        let page = crate::replay::build(staging.tmp_dir())?;
+        let page = crate::commands::replay::build(staging.tmp_dir())?;
         staging.write("replay.html", page.as_bytes())?;
     }
     let sim_time = started.elapsed().as_secs_f64();
@@ -219,10 +219,10 @@ fn finish(
     if shown.json {
         print_stdout(&json)?;
     } else {
-        print_stdout(&crate::summary::table(&summary, &written))?;
+        print_stdout(&crate::outputs::summary::table(&summary, &written))?;
     }
     // the outputs are written either way: they are what shows how the run broke
-    match crate::summary::unsafe_run(&summary, &output.directory) {
+    match crate::outputs::summary::unsafe_run(&summary, &output.directory) {
         Some(e) => Err(e.into()),
         None => Ok(()),
     }
@@ -276,7 +276,7 @@ fn animate(
         .round()
         .max(20.0) as u32;
     let frames = tracks.len().div_ceil(stride);
-    crate::raster::write_gif(path, ((600, 600), delay_ms, frames), |root, f| {
+    crate::figures::raster::write_gif(path, ((600, 600), delay_ms, frames), |root, f| {
         let k = f * stride;
         let title = format!("{} — t = {:.1} s", title(sc), tracks[k].t);
         let seen = breach.filter(|b| b.t <= tracks[k].t);

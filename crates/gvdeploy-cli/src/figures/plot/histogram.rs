@@ -44,7 +44,7 @@ impl Histogram {
 
     /// As a PNG file.
     pub fn finish_png(&self, path: &std::path::Path) -> Result<()> {
-        crate::raster::write_png(path, (1200, 750), |root| self.draw_on(root))
+        crate::figures::raster::write_png(path, (1200, 750), |root| self.draw_on(root))
     }
 
     /// The count axis' top: a whole number above the tallest bar.

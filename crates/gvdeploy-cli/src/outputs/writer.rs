@@ -1,10 +1,10 @@
 //! The run's streamed files on a thread of their own, beside the simulation: `steps.jsonl`,
 //! `positions.csv` (formatted by the simulation's thread, written here) and `trajectory.csv`
-//! (its 1 ms samples sent raw and formatted here with [`crate::fastfmt`]). A bounded channel
+//! (its 1 ms samples sent raw and formatted here with [`crate::outputs::fastfmt`]). A bounded channel
 //! gives back-pressure: the simulation waits when the writer is 64 jobs behind, so memory stays
 //! bounded however fast it runs.
 
-use crate::fastfmt::Digits;
+use crate::outputs::fastfmt::Digits;
 use anyhow::{Context, Result};
 use gvdeploy::plant::QuadrotorSample;
 use std::fs::File;

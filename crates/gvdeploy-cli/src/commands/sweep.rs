@@ -5,10 +5,10 @@
 //! margins. Each unsafe run (each run with `--keep all`) is written as `runs/seed-S.toml`, the
 //! scenario exactly as flown; an unsafe run makes the sweep exit with code 3, naming that file.
 
-use crate::files::print_stdout;
+use crate::figures::plot;
+use crate::outputs::files::print_stdout;
+use crate::outputs::summary::{Progress, UnsafeRun};
 use crate::outputs::Staging;
-use crate::plot;
-use crate::summary::{Progress, UnsafeRun};
 use anyhow::{Context, Result};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::Vehicle;
@@ -180,7 +180,7 @@ struct Percentiles {
 fn percentiles(values: impl Iterator<Item = f64>) -> Option<Percentiles> {
     let mut v: Vec<f64> = values.filter(|v| v.is_finite()).collect();
     v.sort_by(f64::total_cmp);
-    let at = |q: f64| crate::summary::nearest_rank(&v, q);
+    let at = |q: f64| crate::outputs::summary::nearest_rank(&v, q);
     (!v.is_empty()).then(|| Percentiles {
         p0: at(0.0),
         p5: at(0.05),
@@ -218,7 +218,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let file = gvdeploy_scenario::load(&args.scenario)?;
     // the scenario itself must be valid; each run's draw is validated again
     file.plan()?;
-    crate::warnings::print(&crate::warnings::sweep_warnings(
+    crate::outputs::warnings::print(&crate::outputs::warnings::sweep_warnings(
         &file.scenario,
         &file.sweep,
     ));
@@ -233,7 +233,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         |j| j as usize,
     );
     let template = "{spinner} sweeping [{bar:40}] {pos}/{len} runs, {msg}";
-    let bar = crate::fleet_run::bar(args.quiet, args.runs, template);
+    let bar = crate::outputs::fleet_run::bar(args.quiet, args.runs, template);
     let path = staging.path("sweep.csv");
     let csv =
         std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;

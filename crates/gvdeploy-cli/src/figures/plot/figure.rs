@@ -182,7 +182,7 @@ impl Figure {
     /// The figure as a PNG file.
     pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
         let w = 1000 + self.key_width(1000);
-        crate::raster::write_png(path, (w, 1000), |root| self.draw_on(root))
+        crate::figures::raster::write_png(path, (w, 1000), |root| self.draw_on(root))
     }
 
     /// The figure as an SVG document.

@@ -52,7 +52,7 @@ impl TimeSeries {
 
     pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
         let w = 1200 + legend::width(1200);
-        crate::raster::write_png(path, (w, 930), |root| self.draw_on(root))
+        crate::figures::raster::write_png(path, (w, 930), |root| self.draw_on(root))
     }
 
     fn draw_on<DB: DrawingBackend>(

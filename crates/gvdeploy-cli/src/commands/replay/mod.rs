@@ -11,7 +11,7 @@
 
 mod compact;
 
-use crate::files::{print_stdout, write_atomic};
+use crate::outputs::files::{print_stdout, write_atomic};
 use anyhow::{bail, Context, Result};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy_scenario::steps::StepsLine;
@@ -160,7 +160,7 @@ pub fn build(dir: &Path) -> Result<String> {
     let data = serde_json::to_string(&data)?.replace("</", "<\\/");
     let page = PAGE.replacen(
         "/*COLORS*/[\"#1f77b4\"]",
-        &crate::plot::palette::js_array(),
+        &crate::figures::plot::palette::js_array(),
         1,
     );
     Ok(page.replacen("/*DATA*/null", &data, 1))

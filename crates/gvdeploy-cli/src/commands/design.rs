@@ -1,7 +1,7 @@
 //! `gvdeploy design`: the tube of the paper's data (Section III, Fig. 2).
 
-use crate::files::{print_stdout, write_atomic};
-use crate::plot::{self, Entry, Figure, Glyph};
+use crate::figures::plot::{self, Entry, Figure, Glyph};
+use crate::outputs::files::{print_stdout, write_atomic};
 use anyhow::Result;
 use gvdeploy::design::TubeDesign;
 use gvdeploy::geometry::ConvexPolygon;

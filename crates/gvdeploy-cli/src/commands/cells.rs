@@ -1,7 +1,7 @@
 //! `gvdeploy cells`: GV cells of a fleet read as JSON.
 
-use crate::files::{read_input, write_atomic};
-use crate::plot::{self, Figure};
+use crate::figures::plot::{self, Figure};
+use crate::outputs::files::{read_input, write_atomic};
 use anyhow::{Context, Result};
 use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
@@ -35,7 +35,7 @@ pub fn run(args: &CellsArgs) -> Result<()> {
         let svg = draw(computed.workspace(), computed.agents(), computed.cells())?;
         write_atomic(path, svg.as_bytes())?;
     }
-    crate::files::print_stdout(&serde_json::to_string(&computed.output())?)
+    crate::outputs::files::print_stdout(&serde_json::to_string(&computed.output())?)
 }
 
 /// The paper's Fig. 1 style: workspace, rectangles, exact boundaries dashed, cells, discs.

@@ -1,13 +1,13 @@
 //! `gvdeploy validate` and `gvdeploy init`.
 
-use crate::files::{print_stdout, write_atomic};
+use crate::outputs::files::{print_stdout, write_atomic};
 use anyhow::{bail, Result};
 use gvdeploy::sim::{FleetPlan, Guarantee, PlantModel};
 use gvdeploy_scenario::load;
 use std::path::PathBuf;
 
 /// The paper's scenario as a commented file (the same as `examples/paper.toml`).
-pub const PAPER_TOML: &str = include_str!("../../../examples/paper.toml");
+pub const PAPER_TOML: &str = include_str!("../../../../examples/paper.toml");
 
 #[derive(Debug, clap::Args)]
 pub struct ValidateArgs {
@@ -41,7 +41,10 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     let name = args.scenario.display().to_string();
     let file = load(&args.scenario)?;
     let plan = file.plan()?;
-    crate::warnings::print(&crate::warnings::run_warnings(&file.scenario, &file.output));
+    crate::outputs::warnings::print(&crate::outputs::warnings::run_warnings(
+        &file.scenario,
+        &file.output,
+    ));
     if args.json {
         return print_stdout(&format!("{}\n", validate_json(&file.scenario, &plan)));
     }
@@ -95,7 +98,7 @@ fn guarantee_line(plan: &FleetPlan) -> String {
         .filter(|&i| plan.guarantee(i) == Some(Guarantee::Declared))
         .map(|i| i + 1)
         .collect();
-    crate::summary::guarantee_line(&declared, n)
+    crate::outputs::summary::guarantee_line(&declared, n)
 }
 
 /// `validate --json`: the verdict, and per agent its level, certified deviation and tube.

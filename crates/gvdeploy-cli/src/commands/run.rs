@@ -1,6 +1,6 @@
 //! `gvdeploy run`: the paper's scenario, or a scenario file, simulated end to end.
 
-use crate::fleet_run::{execute, FleetRun, Shown};
+use crate::outputs::fleet_run::{execute, FleetRun, Shown};
 use crate::outputs::Staging;
 use crate::transport::{self, TransportArgs};
 use anyhow::{bail, Context, Result};
@@ -107,13 +107,16 @@ fn run_here(args: &RunArgs) -> Result<()> {
     // two threads for the four figures, each loading the font once while the scenario is
     // validated (four fresh threads loaded it four times)
     let painters = if file.output.figures {
-        Some(crate::raster::Painters::start(2)?)
+        Some(crate::figures::raster::Painters::start(2)?)
     } else {
         None
     };
     check_memory(&file.scenario, &file.output)?;
     let plan = file.plan()?;
-    crate::warnings::print(&crate::warnings::run_warnings(&file.scenario, &file.output));
+    crate::outputs::warnings::print(&crate::outputs::warnings::run_warnings(
+        &file.scenario,
+        &file.output,
+    ));
     if let Some(a) = &args.animate {
         if !a.extension().is_some_and(|e| e.eq_ignore_ascii_case("gif")) {
             bail!(
