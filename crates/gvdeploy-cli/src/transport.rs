@@ -13,7 +13,7 @@ use crate::outputs::summary::TransportOut;
 use crate::outputs::Staging;
 use anyhow::{bail, Context, Result};
 use gvdeploy::sim::FleetPlan;
-use gvdeploy_scenario::{Overrides, ScenarioFile};
+use gvdeploy_scenario::ScenarioFile;
 use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -59,14 +59,14 @@ pub struct TransportArgs {
     #[arg(long, default_value_t = 0)]
     jitter_ms: u64,
     /// Zenoh: seed of the injected loss and jitter.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = gvdeploy_scenario::transport_defaults::FAULT_SEED)]
     fault_seed: u64,
     /// Zenoh, lockstep: how long a step waits for missing broadcasts (ms; default 500 + twice
     /// the delay and jitter).
     #[arg(long)]
     deadline_ms: Option<u64>,
     /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = gvdeploy_scenario::transport_defaults::HOLD_STEPS)]
     hold_steps: u64,
     /// Zenoh: SIGKILL agent N's process once it has logged time T (s); repeatable.
     #[arg(long, value_name = "N@T", value_parser = parse_at)]
@@ -147,12 +147,6 @@ impl TransportArgs {
             step_ms_p99: 0.0,
         }
     }
-}
-
-/// Where the scenario comes from: its file (`None`: the paper's) and the run's overrides.
-pub struct Source<'a> {
-    pub path: Option<&'a Path>,
-    pub overrides: &'a Overrides,
 }
 
 /// A binary of the `gvdeploy-zenoh` crate.
@@ -279,7 +273,6 @@ fn signal(child: &Child, name: &str) -> Result<()> {
 /// Runs the fleet over Zenoh and merges the agents' records.
 pub fn launch(
     args: &TransportArgs,
-    source: Source<'_>,
     file: &ScenarioFile,
     plan: FleetPlan,
     mut staging: Staging,
@@ -295,15 +288,14 @@ pub fn launch(
     let agent_bin = binary("gvdeploy-agent")?;
     let dir = staging.path("agents");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let scenario_path = match source.path {
-        Some(p) => p.to_path_buf(),
-        None => {
-            let p = dir.join("scenario.toml");
-            std::fs::write(&p, crate::commands::scenario_cmd::PAPER_TOML)
-                .with_context(|| format!("cannot write {}", p.display()))?;
-            p
-        }
-    };
+    // every agent reads the scenario as resolved here (file, overrides, defaults): one parse
+    // of the user's file and flags, not one per process
+    let scenario_path = dir.join("scenario.toml");
+    let text = gvdeploy_scenario::to_toml(file).context(
+        "the scenario has no TOML form for the agent processes (a seed beyond 2^63?); run it in process",
+    )?;
+    std::fs::write(&scenario_path, text)
+        .with_context(|| format!("cannot write {}", scenario_path.display()))?;
     let (mut router, endpoint) = start_router(args, &dir)?;
     let now = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
@@ -328,7 +320,6 @@ pub fn launch(
             .args(["--fault-seed", &args.fault_seed.to_string()])
             .args(["--hold-steps", &args.hold_steps.to_string()])
             .args(["--start-ns", &start_ns.to_string()])
-            .args(source.overrides.to_args())
             .args(
                 halt_at(args, id)
                     .iter()

@@ -56,27 +56,4 @@ impl Overrides {
         }
         Ok(())
     }
-
-    /// The overrides as command-line options (`--seed`, `--duration`, `--plant`,
-    /// `--decimation`), numbers written so that they read back to the same value.
-    pub fn to_args(&self) -> Vec<String> {
-        let mut out = Vec::new();
-        if let Some(s) = self.seed {
-            out.extend(["--seed".into(), s.to_string()]);
-        }
-        if let Some(d) = self.duration {
-            out.extend(["--duration".into(), format!("{d:?}")]);
-        }
-        if let Some(p) = self.plant {
-            let name = match p {
-                PlantChoice::Integrator => "integrator",
-                PlantChoice::Quadrotor => "quadrotor",
-            };
-            out.extend(["--plant".into(), name.into()]);
-        }
-        if let Some(d) = self.decimation {
-            out.extend(["--decimation".into(), d.to_string()]);
-        }
-        out
-    }
 }

@@ -19,7 +19,6 @@ use gvdeploy::plant::{Plant, Vehicle};
 use gvdeploy::sim::{mean_spacing, AgentRecord};
 use gvdeploy::voronoi::{Heard, Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
 use gvdeploy_scenario::record::{agent_record_path, sample_row, AgentLine};
-use gvdeploy_scenario::Overrides;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
@@ -39,8 +38,6 @@ pub enum Clock {
 pub struct AgentOptions {
     /// The scenario file.
     pub file: PathBuf,
-    /// The run's overrides of the file (as `gvdeploy run` applies them).
-    pub overrides: Overrides,
     /// The agent (0-based).
     pub id: usize,
     /// The fleet's id (every agent of a run shares it).
@@ -99,8 +96,7 @@ fn unix_ns(t: SystemTime) -> u64 {
 
 /// Runs agent `opts.id` to the end of the scenario.
 pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
-    let mut file = gvdeploy_scenario::load(&opts.file).map_err(input)?;
-    opts.overrides.apply(&mut file).map_err(input)?;
+    let file = gvdeploy_scenario::load(&opts.file).map_err(input)?;
     let sc = file.scenario.clone();
     let n = sc.agents.len();
     let i = opts.id;

@@ -140,12 +140,8 @@ fn run_here(args: &RunArgs) -> Result<()> {
     let output = file.output.clone();
     if args.transport.distributed() {
         let staging = Staging::new(&output.directory)?;
-        let source = transport::Source {
-            path: args.scenario.as_deref(),
-            overrides: &overrides,
-        };
         let (mut merged, staging) =
-            transport::launch(&args.transport, source, &file, plan, staging, args.quiet)?;
+            transport::launch(&args.transport, &file, plan, staging, args.quiet)?;
         return execute(&mut merged, staging, &output, &shown, started);
     }
     let scenario = file.scenario.clone();

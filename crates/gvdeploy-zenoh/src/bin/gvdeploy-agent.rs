@@ -5,7 +5,6 @@
 //! Exit codes: 0 done, 2 bad input, 4 the transport or the record failed.
 
 use clap::Parser;
-use gvdeploy_scenario::{Overrides, PlantChoice};
 use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock};
 use gvdeploy_zenoh::{LinkFaults, Mode};
 use std::path::PathBuf;
@@ -31,14 +30,14 @@ struct Args {
     #[arg(long)]
     connect: Vec<String>,
     /// Session mode: peer (listens and connects) or client (connects to a router only).
-    #[arg(long, default_value = "peer", value_parser = ["peer", "client"])]
-    mode: String,
+    #[arg(long, value_enum, default_value = "peer")]
+    mode: ModeArg,
     /// Where agent-N.jsonl goes.
     #[arg(long, default_value = ".")]
     out: PathBuf,
     /// lockstep (a simulation) or realtime (a wall-clock period Ts).
-    #[arg(long, default_value = "lockstep", value_parser = ["lockstep", "realtime"])]
-    clock: String,
+    #[arg(long, value_enum, default_value = "lockstep")]
+    clock: ClockArg,
     /// Lockstep: how long a step waits for missing broadcasts (ms).
     #[arg(long, default_value_t = 500)]
     deadline_ms: u64,
@@ -62,26 +61,32 @@ struct Args {
     #[arg(long, default_value_t = 0)]
     jitter_ms: u64,
     /// Seed of the injected faults.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = gvdeploy_scenario::transport_defaults::FAULT_SEED)]
     fault_seed: u64,
     /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = gvdeploy_scenario::transport_defaults::HOLD_STEPS)]
     hold_steps: u64,
     /// Fault injection: once the step at this time (s) is logged, stop and wait to be killed.
     #[arg(long)]
     halt_at: Option<f64>,
-    /// Seed override (as gvdeploy run --seed).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Duration override (s).
-    #[arg(long)]
-    duration: Option<f64>,
-    /// Plant override: integrator or quadrotor.
-    #[arg(long, value_parser = ["integrator", "quadrotor"])]
-    plant: Option<String>,
-    /// Decimation override of the 1 ms log.
-    #[arg(long)]
-    decimation: Option<usize>,
+}
+
+/// The session's mode.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum ModeArg {
+    /// Listens and connects.
+    Peer,
+    /// Connects to a router only.
+    Client,
+}
+
+/// The agent's clock.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum ClockArg {
+    /// Step k runs when every live agent's step-k broadcast arrived, or a deadline passed.
+    Lockstep,
+    /// Step k runs at wall-clock time start + k Ts.
+    Realtime,
 }
 
 fn parse_hex(s: &str) -> Result<u64, String> {
@@ -92,32 +97,20 @@ fn options(a: Args) -> Result<AgentOptions, String> {
     if !(0.0..1.0).contains(&a.loss) {
         return Err(format!("--loss must be in [0, 1), got {}", a.loss));
     }
-    let plant = a.plant.as_deref().map(|p| match p {
-        "quadrotor" => PlantChoice::Quadrotor,
-        _ => PlantChoice::Integrator,
-    });
     Ok(AgentOptions {
         file: a.file,
-        overrides: Overrides {
-            seed: a.seed,
-            duration: a.duration,
-            plant,
-            decimation: a.decimation,
-        },
         id: a.id as usize - 1,
         fleet: a.fleet,
-        mode: if a.mode == "client" {
-            Mode::Client
-        } else {
-            Mode::Peer
+        mode: match a.mode {
+            ModeArg::Peer => Mode::Peer,
+            ModeArg::Client => Mode::Client,
         },
         listen: a.listen,
         connect: a.connect,
         out: a.out,
-        clock: if a.clock == "realtime" {
-            Clock::RealTime
-        } else {
-            Clock::Lockstep
+        clock: match a.clock {
+            ClockArg::Lockstep => Clock::Lockstep,
+            ClockArg::Realtime => Clock::RealTime,
         },
         deadline: Duration::from_millis(a.deadline_ms),
         max_stale: a.max_stale,
