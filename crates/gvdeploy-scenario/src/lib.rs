@@ -13,6 +13,7 @@ mod convert;
 mod explain;
 mod keys;
 mod overrides;
+pub mod positions;
 pub mod record;
 mod schema;
 pub mod steps;

@@ -15,7 +15,7 @@ use gvdeploy::plant::QuadrotorSample;
 use gvdeploy::sim::{SafetyMonitor, Scenario, StepRecord};
 use gvdeploy_scenario::OutputSpec;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::time::Instant;
 
 /// A run, step by step, and what its outputs need at the end.
@@ -141,7 +141,7 @@ pub fn execute(
         }
         if output.positions {
             let mut rows = Vec::with_capacity(64 * rec.agents.len());
-            write_positions(&mut rows, rec, |i| run.live(i))?;
+            gvdeploy_scenario::positions::write_step(&mut rows, rec, |i| run.live(i))?;
             writer.send(Job::Positions(rows));
         }
         bar.set_message(format!("{:.1} s", rec.t));
@@ -226,19 +226,6 @@ fn finish(
         Some(e) => Err(e.into()),
         None => Ok(()),
     }
-}
-
-/// One row per live agent: `t, agent (1-based), real, nominal`.
-fn write_positions(
-    w: &mut impl Write,
-    rec: &StepRecord,
-    live: impl Fn(usize) -> bool,
-) -> std::io::Result<()> {
-    for a in rec.agents.iter().filter(|a| live(a.id)) {
-        let (r, m) = (a.real, a.nominal);
-        writeln!(w, "{},{},{},{},{},{}", rec.t, a.id + 1, r.x, r.y, m.x, m.y)?;
-    }
-    Ok(())
 }
 
 /// Fig. 3 and Fig. 4, as SVG and PNG, rendered on the painters' threads (each PNG on its own,

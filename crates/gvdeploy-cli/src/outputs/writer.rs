@@ -72,11 +72,11 @@ impl Writer {
     /// only if samples come (returned by [`Writer::finish`]).
     pub fn start(paths: Paths) -> Result<Self> {
         let mut steps = paths.steps.as_ref().map(|p| open(p, "")).transpose()?;
-        let header = "t,agent,real_x,real_y,nominal_x,nominal_y\n";
+        let header = format!("{}\n", gvdeploy_scenario::positions::HEADER);
         let mut positions = paths
             .positions
             .as_ref()
-            .map(|p| open(p, header))
+            .map(|p| open(p, &header))
             .transpose()?;
         let (tx, rx) = sync_channel::<Job>(64);
         let thread = std::thread::Builder::new().name("gvdeploy-writer".into());

@@ -5,6 +5,7 @@
 
 use anyhow::{bail, Context, Result};
 use base64::Engine;
+use gvdeploy_scenario::positions::PositionRow;
 use std::path::Path;
 
 /// The real positions `[step][agent][x, y]` (NaN where an agent has no row), base64.
@@ -17,33 +18,24 @@ pub fn positions(path: &Path, steps: usize, n: usize) -> Result<String> {
     })?;
     let mut xy = vec![f32::NAN; steps * n * 2];
     let (mut step, mut last_t) = (0usize, None);
-    for (k, row) in text.lines().enumerate().skip(1) {
+    for (k, line) in text.lines().enumerate().skip(1) {
         let at = |what: &str| format!("{} line {}: {what}", path.display(), k + 1);
-        let mut fields = row.split(',');
-        let (Some(t), Some(agent), Some(x), Some(y)) =
-            (fields.next(), fields.next(), fields.next(), fields.next())
-        else {
-            bail!(at("expected t,agent,real_x,real_y,nominal_x,nominal_y"));
-        };
-        if last_t.is_some_and(|l| l != t) {
+        let row = PositionRow::parse(line).map_err(|e| anyhow::anyhow!(at(&e)))?;
+        if last_t.is_some_and(|l| l != row.t) {
             step += 1;
         }
-        last_t = Some(t);
-        let i = agent
-            .parse::<usize>()
-            .ok()
-            .and_then(|a| a.checked_sub(1))
-            .filter(|&i| i < n)
-            .with_context(|| at(&format!("agent {agent} is not in the fleet of {n}")))?;
+        last_t = Some(row.t);
+        let Some(i) = row.agent.checked_sub(1).filter(|&i| i < n) else {
+            bail!(at(&format!(
+                "agent {} is not in the fleet of {n}",
+                row.agent
+            )));
+        };
         if step >= steps {
             bail!(at(&format!("more steps than steps.jsonl's {steps}")));
         }
-        let parse = |v: &str| {
-            v.parse::<f64>()
-                .map_err(|_| anyhow::anyhow!(at("not a number")))
-        };
-        xy[(step * n + i) * 2] = parse(x)? as f32;
-        xy[(step * n + i) * 2 + 1] = parse(y)? as f32;
+        xy[(step * n + i) * 2] = row.real.x as f32;
+        xy[(step * n + i) * 2 + 1] = row.real.y as f32;
     }
     let bytes: Vec<u8> = xy.iter().flat_map(|v| v.to_le_bytes()).collect();
     Ok(base64::engine::general_purpose::STANDARD.encode(bytes))
