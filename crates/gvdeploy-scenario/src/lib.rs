@@ -22,6 +22,7 @@ pub mod summary;
 mod tests;
 pub mod text;
 mod trace_csv;
+pub mod trajectory;
 mod write;
 
 use crate::text::printable;

@@ -1,7 +1,6 @@
 //! The run's machine-readable outputs: `steps.jsonl`, `summary.json`, `trajectory.csv`, and the
 //! staging directory that makes a run's files appear all at once or not at all.
 
-pub mod fastfmt;
 pub mod files;
 pub mod fleet_run;
 pub mod summary;
