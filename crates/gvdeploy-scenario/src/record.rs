@@ -6,7 +6,7 @@
 //! the bit. A non-finite number (a diverged plant) is written `null` and read back as NaN.
 
 use anyhow::{bail, Context, Result};
-use gvdeploy::agent::{Fallback, StepOutcome};
+use gvdeploy::agent::StepOutcome;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::QuadrotorSample;
 use gvdeploy::qp::QpStatus;
@@ -64,10 +64,10 @@ pub struct AgentLine {
     /// The command.
     #[serde(deserialize_with = "pair")]
     pub command: [f64; 2],
-    /// `optimal`, or the fallback: `plan_tail`, `hold`, `recover`.
-    pub outcome: String,
-    /// `optimal`, `infeasible`, `max_iterations`, `numerical_error`.
-    pub qp_status: String,
+    /// `optimal`, or the fallback: `plan_tail`, `hold`, `recover` ([`StepOutcome::name`]).
+    pub outcome: StepOutcome,
+    /// `optimal`, `infeasible`, `max_iterations`, `numerical_error` ([`QpStatus::name`]).
+    pub qp_status: QpStatus,
     /// The real position's signed margin in the cell.
     #[serde(deserialize_with = "num")]
     pub cell_margin: f64,
@@ -104,27 +104,6 @@ fn vec2(p: [f64; 2]) -> Vec2 {
     Vec2::new(p[0], p[1])
 }
 
-/// The names of the step outcomes and QP statuses in the record.
-fn outcome_name(o: StepOutcome) -> &'static str {
-    match o {
-        StepOutcome::Optimal => "optimal",
-        StepOutcome::Fallback(Fallback::PlanTail) => "plan_tail",
-        StepOutcome::Fallback(Fallback::Hold) => "hold",
-        StepOutcome::Fallback(Fallback::Recover) => "recover",
-        StepOutcome::Fallback(_) => "fallback",
-    }
-}
-
-fn status_name(s: QpStatus) -> &'static str {
-    match s {
-        QpStatus::Optimal => "optimal",
-        QpStatus::Infeasible => "infeasible",
-        QpStatus::MaxIterations => "max_iterations",
-        QpStatus::NumericalError => "numerical_error",
-        _ => "other",
-    }
-}
-
 impl AgentLine {
     /// The line of `rec` at step `k`; the plant's and the transport's fields are left at zero.
     pub fn new(k: u64, t: f64, rec: &AgentRecord) -> Self {
@@ -142,8 +121,8 @@ impl AgentLine {
             cell: rec.cell.iter().copied().map(xy).collect(),
             plan: rec.plan.iter().copied().map(xy).collect(),
             command: xy(rec.command),
-            outcome: outcome_name(rec.outcome).into(),
-            qp_status: status_name(rec.qp_status).into(),
+            outcome: rec.outcome,
+            qp_status: rec.qp_status,
             cell_margin: rec.cell_margin,
             altitude_error: None,
             clamped: 0,
@@ -157,22 +136,7 @@ impl AgentLine {
 
     /// The library's record of the line.
     pub fn record(&self) -> Result<AgentRecord> {
-        let outcome = match self.outcome.as_str() {
-            "optimal" => StepOutcome::Optimal,
-            "plan_tail" => StepOutcome::Fallback(Fallback::PlanTail),
-            "hold" => StepOutcome::Fallback(Fallback::Hold),
-            "recover" => StepOutcome::Fallback(Fallback::Recover),
-            other => bail!("outcome {other:?}; allowed: optimal, plan_tail, hold, recover"),
-        };
-        let qp_status = match self.qp_status.as_str() {
-            "optimal" => QpStatus::Optimal,
-            "infeasible" => QpStatus::Infeasible,
-            "max_iterations" => QpStatus::MaxIterations,
-            "numerical_error" => QpStatus::NumericalError,
-            other => bail!(
-                "qp_status {other:?}; allowed: optimal, infeasible, max_iterations, numerical_error"
-            ),
-        };
+        let (outcome, qp_status) = (self.outcome, self.qp_status);
         if self.agent == 0 {
             bail!("agent 0; agents count from 1");
         }

@@ -45,12 +45,12 @@ pub struct ViolationOut {
 impl ViolationOut {
     /// The breach as written.
     pub fn new(v: &Violation) -> Self {
-        let (kind, margin, altitude_error) = match v.kind {
-            ViolationKind::OutsideCell { margin } => ("outside_cell", Some(margin), None),
-            ViolationKind::NonFinite => ("non_finite", None, None),
-            ViolationKind::Altitude { error } => ("altitude", None, Some(error)),
-            _ => ("other", None, None),
+        let (margin, altitude_error) = match v.kind {
+            ViolationKind::OutsideCell { margin } => (Some(margin), None),
+            ViolationKind::Altitude { error } => (None, Some(error)),
+            _ => (None, None),
         };
+        let kind = v.kind.name();
         Self {
             t: v.t,
             agent: v.agent + 1,

@@ -234,3 +234,46 @@ fn random_scenarios_survive_to_toml_and_back() {
         .to_string()
         .contains("does not fit"));
 }
+
+/// The core's outcome, status and violation enums serialise by their names (feature `serde`)
+/// and read back; an unknown name is refused naming the allowed ones.
+#[test]
+fn outcomes_statuses_and_violations_round_trip_by_name() {
+    use gvdeploy::agent::{Fallback, StepOutcome};
+    use gvdeploy::qp::QpStatus;
+    use gvdeploy::sim::{Violation, ViolationKind};
+    let outcomes = [
+        StepOutcome::Optimal,
+        StepOutcome::Fallback(Fallback::PlanTail),
+        StepOutcome::Fallback(Fallback::Hold),
+        StepOutcome::Fallback(Fallback::Recover),
+    ];
+    for o in outcomes {
+        let text = serde_json::to_string(&o).unwrap();
+        assert_eq!(text, format!("\"{}\"", o.name()));
+        assert_eq!(serde_json::from_str::<StepOutcome>(&text).unwrap(), o);
+    }
+    for s in [
+        QpStatus::Optimal,
+        QpStatus::Infeasible,
+        QpStatus::MaxIterations,
+        QpStatus::NumericalError,
+    ] {
+        let text = serde_json::to_string(&s).unwrap();
+        assert_eq!(serde_json::from_str::<QpStatus>(&text).unwrap(), s);
+    }
+    let e = serde_json::from_str::<StepOutcome>("\"fly\"").unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("allowed: optimal, plan_tail, hold, recover"),
+        "{e}"
+    );
+    let v = Violation {
+        t: 13.4,
+        agent: 3,
+        kind: ViolationKind::OutsideCell { margin: -0.3 },
+    };
+    let text = serde_json::to_string(&v).unwrap();
+    assert!(text.contains("\"kind\":\"outside_cell\""), "{text}");
+    assert_eq!(serde_json::from_str::<Violation>(&text).unwrap(), v);
+}

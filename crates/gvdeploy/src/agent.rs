@@ -50,6 +50,32 @@ pub enum StepOutcome {
     Fallback(Fallback),
 }
 
+impl StepOutcome {
+    /// Its name in the records: `"optimal"`, `"plan_tail"`, `"hold"`, `"recover"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Optimal => "optimal",
+            Self::Fallback(Fallback::PlanTail) => "plan_tail",
+            Self::Fallback(Fallback::Hold) => "hold",
+            Self::Fallback(Fallback::Recover) => "recover",
+        }
+    }
+
+    /// The outcome of a name ([`name`](Self::name)'s inverse).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "optimal" => Self::Optimal,
+            "plan_tail" => Self::Fallback(Fallback::PlanTail),
+            "hold" => Self::Fallback(Fallback::Hold),
+            "recover" => Self::Fallback(Fallback::Recover),
+            _ => return None,
+        })
+    }
+}
+
+#[cfg(feature = "serde")]
+crate::serde_by_name!(StepOutcome, "optimal, plan_tail, hold, recover");
+
 /// The safe fallbacks, in the order they are tried.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]

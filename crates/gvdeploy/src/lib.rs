@@ -70,6 +70,29 @@ extern crate openblas_src;
 
 pub use error::Error;
 
+/// Serialize and Deserialize an enum with `name()` and `from_name()` as its name (feature
+/// `serde`); `allowed` lists the names for the error of an unknown one.
+#[cfg(feature = "serde")]
+#[macro_export]
+#[doc(hidden)]
+macro_rules! serde_by_name {
+    ($t:ty, $allowed:literal) => {
+        impl serde::Serialize for $t {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.name())
+            }
+        }
+        impl<'de> serde::Deserialize<'de> for $t {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let name = <std::borrow::Cow<'de, str> as serde::Deserialize>::deserialize(d)?;
+                <$t>::from_name(&name).ok_or_else(|| {
+                    serde::de::Error::custom(format!("{name:?}; allowed: {}", $allowed))
+                })
+            }
+        }
+    };
+}
+
 /// The README's Rust examples, compiled and run as doctests so they stay true.
 #[cfg(all(doctest, feature = "clarabel"))]
 #[doc = include_str!("../../../README.md")]

@@ -57,6 +57,36 @@ pub enum QpStatus {
     NumericalError,
 }
 
+impl QpStatus {
+    /// Its name in the records: `"optimal"`, `"infeasible"`, `"max_iterations"`,
+    /// `"numerical_error"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Optimal => "optimal",
+            Self::Infeasible => "infeasible",
+            Self::MaxIterations => "max_iterations",
+            Self::NumericalError => "numerical_error",
+        }
+    }
+
+    /// The status of a name ([`name`](Self::name)'s inverse).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "optimal" => Self::Optimal,
+            "infeasible" => Self::Infeasible,
+            "max_iterations" => Self::MaxIterations,
+            "numerical_error" => Self::NumericalError,
+            _ => return None,
+        })
+    }
+}
+
+#[cfg(feature = "serde")]
+crate::serde_by_name!(
+    QpStatus,
+    "optimal, infeasible, max_iterations, numerical_error"
+);
+
 /// The outcome of a solve: its status and its cost. The solution itself is written into the
 /// caller's buffer, so the hot path allocates nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

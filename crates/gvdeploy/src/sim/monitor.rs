@@ -9,6 +9,8 @@ use crate::geometry::Vec2;
 
 /// What broke a run's guarantee.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
 #[non_exhaustive]
 pub enum ViolationKind {
     /// The real position left its agent's cell, by `-margin` metres.
@@ -27,6 +29,7 @@ pub enum ViolationKind {
 
 /// The first breach of a run's guarantee.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Violation {
     /// When (s).
     pub t: f64,
@@ -60,6 +63,17 @@ pub struct SafetyMonitor {
     /// the prediction of model (1), `x(k) + Ts v(k)`: how far the plant strayed from what the
     /// tube assumes (0 up to rounding on the point mass).
     pub max_model_deviation: Vec<f64>,
+}
+
+impl ViolationKind {
+    /// Its name: `"outside_cell"`, `"non_finite"`, `"altitude"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::OutsideCell { .. } => "outside_cell",
+            Self::NonFinite => "non_finite",
+            Self::Altitude { .. } => "altitude",
+        }
+    }
 }
 
 impl Default for SafetyMonitor {
