@@ -3,17 +3,16 @@
 //! every edit goes through the file's parser, so a wrong key or value raises the same one-line
 //! error, naming the key, as `gvdeploy run` would print.
 
-use gvdeploy_scenario::{parse, to_toml, KeyError, ScenarioFile};
+use gvdeploy_scenario::{parse, to_toml, ScenarioFile, ScenarioFileError};
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 
 /// The Python exception of a scenario error: a `TomlError` for the file's syntax and keys, an
 /// `InvalidScenario` for the library's validation; `key` set when the error names one. A
 /// scenario whose text was generated (edited from Python) names no line.
-pub fn scenario_err(e: &anyhow::Error, validation: bool, lines: bool) -> PyErr {
-    let key = e.downcast_ref::<KeyError>();
-    let message = match key {
-        Some(k) if !lines => format!("{}: {}: {}", k.file, k.key, k.what),
+pub fn scenario_err(e: &ScenarioFileError, validation: bool, lines: bool) -> PyErr {
+    let message = match (&e.file, &e.key) {
+        (Some(file), Some(key)) if !lines => format!("{file}: {key}: {}", e.what),
         _ => e.to_string(),
     };
     let err = if validation {
@@ -23,8 +22,7 @@ pub fn scenario_err(e: &anyhow::Error, validation: bool, lines: bool) -> PyErr {
     };
     Python::attach(|py| {
         let value = err.value(py);
-        let k = key.map(|k| k.key.clone());
-        if value.setattr("key", k).is_err() {
+        if value.setattr("key", e.key.clone()).is_err() {
             return crate::ScenarioError::new_err(e.to_string());
         }
         err.clone_ref(py)

@@ -19,7 +19,9 @@ use std::time::Instant;
 type Run = Sim<Vehicle>;
 
 /// The simulation of a scenario file, validated once.
-fn new_run(file: &gvdeploy_scenario::ScenarioFile) -> anyhow::Result<Run> {
+fn new_run(
+    file: &gvdeploy_scenario::ScenarioFile,
+) -> Result<Run, gvdeploy_scenario::ScenarioFileError> {
     let plan = file.plan()?;
     Sim::flown(plan, |_| 0).map_err(|e| file.explain(&e))
 }

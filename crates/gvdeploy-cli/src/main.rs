@@ -163,14 +163,14 @@ fn main() -> ExitCode {
 
 /// `{"error": {"file", "line", "key", "message"}}`: the key and line where the error names one.
 fn error_json(e: &anyhow::Error, line: &str) -> serde_json::Value {
-    let key = e
-        .chain()
-        .find_map(|c| c.downcast_ref::<gvdeploy_scenario::KeyError>());
+    let typed = (e.chain())
+        .find_map(|c| c.downcast_ref::<gvdeploy_scenario::ScenarioFileError>())
+        .filter(|t| t.key.is_some());
     serde_json::json!({"error": {
-        "file": key.map(|k| k.file.clone()),
-        "line": key.and_then(|k| k.line),
-        "key": key.map(|k| k.key.clone()),
-        "message": key.map_or_else(|| line.to_string(), |k| k.what.clone()),
+        "file": typed.and_then(|t| t.file.clone()),
+        "line": typed.and_then(|t| t.line),
+        "key": typed.and_then(|t| t.key.clone()),
+        "message": typed.map_or_else(|| line.to_string(), |t| t.what.clone()),
     }})
 }
 

@@ -85,7 +85,7 @@ impl Merged {
         for &i in &detail {
             let samples: Vec<QuadrotorSample> = (lines[i].iter())
                 .map(AgentLine::quadrotor_samples)
-                .collect::<Result<Vec<_>>>()?
+                .collect::<gvdeploy_scenario::Result<Vec<_>>>()?
                 .concat();
             if !samples.is_empty() {
                 logs.push((i, samples));
@@ -154,7 +154,7 @@ impl FleetRun for Merged {
             // every record has step 0 (checked when read)
             self.record.agents = (self.lines.iter())
                 .map(|l| l[0].record())
-                .collect::<Result<_>>()?;
+                .collect::<gvdeploy_scenario::Result<_>>()?;
         }
         for (i, l) in self.lines.iter().enumerate() {
             if let Some(line) = l.get(k) {

@@ -91,7 +91,12 @@ impl Computed {
 
 /// Parses the JSON `text` (from `source`, for the messages) and computes its cells with the
 /// chord `tolerance`, if any; every refusal is an error naming what is wrong.
-pub fn compute(text: &str, source: &str, tolerance: Option<f64>) -> Result<Computed> {
+pub fn compute(text: &str, source: &str, tolerance: Option<f64>) -> crate::Result<Computed> {
+    compute_inner(text, source, tolerance)
+        .map_err(crate::ScenarioFileError::of(crate::FileErrorKind::Format))
+}
+
+fn compute_inner(text: &str, source: &str, tolerance: Option<f64>) -> Result<Computed> {
     if let Some(t) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
         bail!("--tolerance must be a finite number > 0, got {t}");
     }

@@ -134,8 +134,8 @@ impl KeyLines {
     }
 }
 
-/// An error about one key of a scenario file (inside the `anyhow::Error`s of this crate, for a
-/// front end that wants the key: `e.downcast_ref::<KeyError>()`).
+/// An error about one key of a scenario file, inside the crate's `anyhow::Error`s until a public
+/// function returns it as a [`ScenarioFileError`](crate::ScenarioFileError).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct KeyError {
     /// The file's name.

@@ -10,6 +10,7 @@
 
 pub mod cells_file;
 mod convert;
+mod error;
 mod explain;
 mod keys;
 mod overrides;
@@ -26,11 +27,12 @@ pub mod trajectory;
 mod write;
 
 use crate::text::printable;
-use anyhow::{anyhow, Result};
+use anyhow::anyhow;
+use error::FileErrorKind as Kind;
+pub use error::{FileErrorKind, Result, ScenarioFileError};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::sim::{FleetPlan, Scenario, ScenarioError};
-pub use keys::KeyError;
-use keys::KeyLines;
+use keys::{KeyError, KeyLines};
 pub use overrides::{Overrides, PlantChoice};
 use schema::FileToml;
 use std::path::{Path, PathBuf};
@@ -152,19 +154,22 @@ impl ScenarioFile {
         self.scenario.clone().plan().map_err(|e| self.explain(&e))
     }
 
-    /// A library error about this scenario as a one-line message.
-    pub fn explain(&self, e: &ScenarioError) -> anyhow::Error {
-        if self.keys.name().is_empty() {
-            return anyhow!("{e}");
-        }
-        explain::scenario(e, &self.keys, self.scenario.agents.len())
+    /// A library error about this scenario as a one-line message, on its key and line.
+    pub fn explain(&self, e: &ScenarioError) -> ScenarioFileError {
+        let e = if self.keys.name().is_empty() {
+            anyhow!("{e}")
+        } else {
+            explain::scenario(e, &self.keys, self.scenario.agents.len())
+        };
+        ScenarioFileError::new(e, Kind::Invalid)
     }
 }
 
 /// Reads a scenario file.
 pub fn load(path: &Path) -> Result<ScenarioFile> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        ScenarioFileError::new(anyhow!("cannot read {}: {e}", path.display()), Kind::Read)
+    })?;
     let base = path.parent().unwrap_or(Path::new(""));
     parse_in(&text, &path.display().to_string(), Some(base))
 }
@@ -179,8 +184,10 @@ pub fn parse(text: &str, name: &str) -> Result<ScenarioFile> {
 /// `None`: the current directory.
 pub fn parse_in(text: &str, name: &str, base: Option<&Path>) -> Result<ScenarioFile> {
     let mut keys = KeyLines::new(name, text);
-    let raw: FileToml = toml::from_str(text).map_err(|e| toml_error(e, &keys, text))?;
-    let mut file = convert::build(raw, base, &mut keys)?;
+    let raw: FileToml = toml::from_str(text)
+        .map_err(|e| ScenarioFileError::new(toml_error(e, &keys, text), Kind::Toml))?;
+    let mut file =
+        convert::build(raw, base, &mut keys).map_err(ScenarioFileError::of(Kind::Invalid))?;
     file.keys = keys;
     Ok(file)
 }

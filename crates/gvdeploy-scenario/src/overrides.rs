@@ -2,8 +2,9 @@
 //! applies them, and hands them to its agent processes as the same options, so that every
 //! process runs exactly the scenario of the in-process run.
 
+use crate::error::{FileErrorKind, Result, ScenarioFileError};
 use crate::ScenarioFile;
-use anyhow::{bail, Result};
+use anyhow::bail;
 use gvdeploy::sim::PlantModel;
 
 /// The plant an override picks.
@@ -31,6 +32,11 @@ pub struct Overrides {
 impl Overrides {
     /// Applies the overrides; a duration shorter than one period or not finite is refused.
     pub fn apply(&self, file: &mut ScenarioFile) -> Result<()> {
+        self.apply_inner(file)
+            .map_err(ScenarioFileError::of(FileErrorKind::Invalid))
+    }
+
+    fn apply_inner(&self, file: &mut ScenarioFile) -> anyhow::Result<()> {
         let scenario = &mut file.scenario;
         if let Some(seed) = self.seed {
             scenario.seed = seed;

@@ -135,7 +135,12 @@ impl AgentLine {
     }
 
     /// The library's record of the line.
-    pub fn record(&self) -> Result<AgentRecord> {
+    pub fn record(&self) -> crate::Result<AgentRecord> {
+        self.record_inner()
+            .map_err(crate::ScenarioFileError::of(crate::FileErrorKind::Format))
+    }
+
+    fn record_inner(&self) -> Result<AgentRecord> {
         let (outcome, qp_status) = (self.outcome, self.qp_status);
         if self.agent == 0 {
             bail!("agent 0; agents count from 1");
@@ -159,7 +164,12 @@ impl AgentLine {
     }
 
     /// The plant's samples of the line.
-    pub fn quadrotor_samples(&self) -> Result<Vec<QuadrotorSample>> {
+    pub fn quadrotor_samples(&self) -> crate::Result<Vec<QuadrotorSample>> {
+        self.samples_inner()
+            .map_err(crate::ScenarioFileError::of(crate::FileErrorKind::Format))
+    }
+
+    fn samples_inner(&self) -> Result<Vec<QuadrotorSample>> {
         (self.samples.iter())
             .map(|row| match row.as_slice() {
                 [t, rest @ ..] if rest.len() == 16 => Ok(QuadrotorSample {
@@ -183,7 +193,11 @@ pub fn sample_row(s: &QuadrotorSample) -> Vec<f64> {
 
 /// Reads an agent's record. A last line cut short (its process killed while writing it) is
 /// dropped; any other broken line is an error naming the file and the line.
-pub fn read_agent_record(path: &Path) -> Result<Vec<AgentLine>> {
+pub fn read_agent_record(path: &Path) -> crate::Result<Vec<AgentLine>> {
+    read_inner(path).map_err(crate::ScenarioFileError::of(crate::FileErrorKind::Format))
+}
+
+fn read_inner(path: &Path) -> Result<Vec<AgentLine>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let complete = text.ends_with('\n');

@@ -277,3 +277,28 @@ fn outcomes_statuses_and_violations_round_trip_by_name() {
     assert!(text.contains("\"kind\":\"outside_cell\""), "{text}");
     assert_eq!(serde_json::from_str::<Violation>(&text).unwrap(), v);
 }
+
+/// The public functions refuse with a typed error: its kind, file, line and key, and the one
+/// line the command line prints.
+#[test]
+fn refusals_are_typed_with_kind_file_line_and_key() {
+    use crate::FileErrorKind;
+    let e = crate::parse("[controller]\nhorizon = \"ten\"\n", "s.toml").unwrap_err();
+    assert_eq!(e.kind, FileErrorKind::Toml);
+    assert_eq!(e.key.as_deref(), Some("controller.horizon"));
+    assert_eq!((e.file.as_deref(), e.line), (Some("s.toml"), Some(2)));
+    let file = crate::parse("[controller]\ngain_rho = 0.56\n", "s.toml").unwrap();
+    let e = file.plan().unwrap_err();
+    assert_eq!(e.kind, FileErrorKind::Invalid);
+    assert_eq!(
+        (e.key.as_deref(), e.line),
+        (Some("controller.gain_rho"), Some(2))
+    );
+    assert!(e
+        .to_string()
+        .starts_with("s.toml:2: controller.gain_rho: agent 1: the tube-gain LMIs"));
+    assert!(e.what.starts_with("agent 1: the tube-gain LMIs"));
+    let e = crate::load(std::path::Path::new("/nonexistent/s.toml")).unwrap_err();
+    assert_eq!((e.kind, e.key.as_deref()), (FileErrorKind::Read, None));
+    assert!(e.to_string().starts_with("cannot read /nonexistent/s.toml"));
+}

@@ -48,7 +48,11 @@ fn toml_string(s: &str) -> String {
 }
 
 /// The file as TOML; refused only for a seed beyond TOML's integers (2^63 − 1).
-pub fn to_toml(file: &ScenarioFile) -> anyhow::Result<String> {
+pub fn to_toml(file: &ScenarioFile) -> crate::Result<String> {
+    to_toml_inner(file).map_err(crate::ScenarioFileError::of(crate::FileErrorKind::Format))
+}
+
+fn to_toml_inner(file: &ScenarioFile) -> anyhow::Result<String> {
     let sc = &file.scenario;
     let Ok(seed) = i64::try_from(sc.seed) else {
         anyhow::bail!(
