@@ -59,13 +59,7 @@ fn a_small_bias_step_moves_the_motors_by_the_step_peak() {
         let (peak, _, design) = fly(l, |k| Vec2::new(if k >= 5 { b } else { 0.0 }, 0.0), 120);
         let p = QuadrotorParams::default();
         let g = InnerLoopGains::design(&p).unwrap();
-        let report = analyse_cascade(
-            &p,
-            &g,
-            design.params().settings.ts,
-            &design.k(),
-            &design.params().settings.l,
-        );
+        let report = cascade_of(&design, &p, &g);
         let predicted = report.step_peak[0].iter().fold(0.0f64, |m, &x| m.max(x)) * b;
         println!("L = {l}: simulated peak {peak:.5}, predicted {predicted:.5}");
         assert!(
@@ -94,13 +88,7 @@ fn worst_case_noise(l: f64) {
         ..DesignParams::paper()
     })
     .unwrap();
-    let report = analyse_cascade(
-        &p,
-        &g,
-        design.params().settings.ts,
-        &design.k(),
-        &design.params().settings.l,
-    );
+    let report = cascade_of(&design, &p, &g);
     // the signs that add up at the first inner step of period T, on the motor that peaks: found
     // from the simulated impulse response of a small noise pulse
     // long enough for the impulse response to die out (0.964^300 ~ 2e-5 with L = I)
@@ -246,4 +234,14 @@ fn a_nominal_speeding_up_lags_by_the_lag_per_speed() {
         );
         assert!(lag_y < 1e-3 * lag_x && report.lag_per_speed[1][0] < 1e-9);
     }
+}
+
+/// The cascade's report for a design's `Ts`, `K` and `L`.
+fn cascade_of(
+    design: &TubeDesign,
+    p: &QuadrotorParams,
+    g: &InnerLoopGains,
+) -> gvdeploy::plant::CascadeReport {
+    let (ts, l) = (design.params().settings.ts, design.params().settings.l);
+    analyse_cascade(p, g, ts, &design.k(), &l)
 }
