@@ -4,9 +4,7 @@
 
 mod commands;
 mod figures;
-mod merge;
 mod outputs;
-mod transport;
 
 use clap::{Parser, Subcommand};
 use commands::{cells, design, replay, run, scenario_cmd, sweep};
@@ -59,7 +57,7 @@ struct AgentArgs {
 /// `gvdeploy agent …`: runs `gvdeploy-agent …` (the Zenoh crate's binary, so that this one
 /// does not link Zenoh) and exits with its code.
 fn agent(args: &AgentArgs) -> ExitCode {
-    let bin = match transport::binary("gvdeploy-agent") {
+    let bin = match gvdeploy_zenoh::launcher::binary("gvdeploy-agent") {
         Ok(b) => b,
         Err(e) => {
             eprintln!("gvdeploy: error: {e}");

@@ -16,6 +16,7 @@ mod keys;
 mod overrides;
 pub mod positions;
 pub mod record;
+pub mod run;
 mod schema;
 pub mod steps;
 pub mod summary;

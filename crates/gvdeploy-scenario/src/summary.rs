@@ -300,3 +300,12 @@ impl Summary {
         self.first_violation.as_ref().map(ViolationOut::describe)
     }
 }
+
+/// The `q`-quantile of sorted values by nearest rank (`round(q (n − 1))`); 0 for none.
+pub fn nearest_rank(sorted: &[f64], q: f64) -> f64 {
+    let last = sorted.len().saturating_sub(1);
+    sorted
+        .get(((last as f64 * q).round() as usize).min(last))
+        .copied()
+        .unwrap_or(0.0)
+}

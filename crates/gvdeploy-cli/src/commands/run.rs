@@ -2,12 +2,12 @@
 
 use crate::outputs::fleet_run::{execute, FleetRun, Shown};
 use crate::outputs::Staging;
-use crate::transport::{self, TransportArgs};
 use anyhow::{bail, Context, Result};
 use gvdeploy::geometry::ConvexPolygon;
 use gvdeploy::plant::{QuadrotorSample, Vehicle};
 use gvdeploy::sim::{PlantModel, SafetyMonitor, Scenario, Simulation, StepRecord};
 use gvdeploy_scenario::{self as scenario_file, Overrides, PlantChoice, ScenarioFile};
+use gvdeploy_zenoh::launcher::{self, TransportArgs};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -139,9 +139,10 @@ fn run_here(args: &RunArgs) -> Result<()> {
     };
     let output = file.output.clone();
     if args.transport.distributed() {
-        let staging = Staging::new(&output.directory)?;
-        let (mut merged, staging) =
-            transport::launch(&args.transport, &file, plan, staging, args.quiet)?;
+        let mut staging = Staging::new(&output.directory)?;
+        let bar = crate::outputs::fleet_run::progress(args.quiet, file.scenario.steps() + 1);
+        let dir = staging.path("agents");
+        let mut merged = launcher::launch(&args.transport, &file, plan, &dir, &bar)?;
         return execute(&mut merged, staging, &output, &shown, started);
     }
     let scenario = file.scenario.clone();
@@ -172,7 +173,7 @@ impl FleetRun for Local {
     fn total_steps(&self) -> usize {
         self.0.total_steps()
     }
-    fn advance(&mut self) -> Result<()> {
+    fn advance(&mut self) -> gvdeploy_scenario::Result<()> {
         self.0.step();
         Ok(())
     }

@@ -1,51 +1,22 @@
 //! A run's outputs from any source of steps: the in-process simulation, or the records of agent
-//! processes merged ([`crate::merge`]). Both go through [`execute`], so `steps.jsonl`,
+//! processes merged ([`gvdeploy_zenoh::merge`]). Both go through [`execute`], so `steps.jsonl`,
 //! `positions.csv`, `summary.json`, `trajectory.csv` and the figures are the same for the same
 //! steps.
 
 use crate::figures;
 use crate::figures::raster::Painters;
 use crate::outputs::files::print_stdout;
-use crate::outputs::summary::{Progress, Summary, TransportOut};
+use crate::outputs::summary::{Progress, Summary};
 use crate::outputs::writer::{Job, Paths, Writer};
 use crate::outputs::{step_line, Staging};
 use anyhow::Result;
 use gvdeploy::geometry::ConvexPolygon;
-use gvdeploy::plant::QuadrotorSample;
-use gvdeploy::sim::{SafetyMonitor, Scenario, StepRecord};
+use gvdeploy::sim::{Scenario, StepRecord};
+pub use gvdeploy_scenario::run::FleetRun;
 use gvdeploy_scenario::OutputSpec;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::Instant;
-
-/// A run, step by step, and what its outputs need at the end.
-pub trait FleetRun {
-    /// Control steps of the run.
-    fn total_steps(&self) -> usize;
-    /// Runs (or reads) the next step.
-    fn advance(&mut self) -> Result<()>;
-    /// The record of the last step run.
-    fn record(&self) -> &StepRecord;
-    /// Whether agent `i` was alive at the last step returned (an agent process can die).
-    fn live(&self, _i: usize) -> bool {
-        true
-    }
-    /// The scenario run.
-    fn scenario(&self) -> &Scenario;
-    /// The safety figures.
-    fn monitor(&self) -> &SafetyMonitor;
-    /// Each agent's `S̃ ⊕ S`, for Fig. 3.
-    fn s_sums(&self) -> Vec<ConvexPolygon>;
-    /// The 1 ms samples logged since the last call, per agent that keeps a log (0-based, in
-    /// fleet order), the same count each; handed over, not copied.
-    fn take_samples(&mut self) -> Vec<(usize, Vec<QuadrotorSample>)>;
-    /// Inner steps with clamped inputs, over the fleet.
-    fn clamped_steps(&self) -> usize;
-    /// The transport's figures, for a run over a network.
-    fn transport(&self) -> Option<TransportOut> {
-        None
-    }
-}
 
 /// The title of Fig. 3 for a scenario's plant.
 fn title(sc: &Scenario) -> &'static str {

@@ -1,7 +1,7 @@
 //! A run's `summary.json` and its table on the terminal, and the error that makes an unsafe run
 //! exit with code 3.
 
-pub use gvdeploy_scenario::summary::{LostAgent, Progress, Summary, TransportOut};
+pub use gvdeploy_scenario::summary::{nearest_rank, Progress, Summary};
 use std::path::{Path, PathBuf};
 
 /// The exit code of a run that broke its guarantee.
@@ -140,13 +140,4 @@ pub fn guarantee_line(declared: &[usize], agents: usize) -> String {
         1 => format!("guarantee: rectangle, but declared for agent {} (a fault declared beyond its rectangle)", ids[0]),
         _ => format!("guarantee: rectangle, but declared for agents {} (faults declared beyond their rectangles)", ids.join(", ")),
     }
-}
-
-/// The `q`-quantile of sorted values by nearest rank (`round(q (n − 1))`); 0 for none.
-pub fn nearest_rank(sorted: &[f64], q: f64) -> f64 {
-    let last = sorted.len().saturating_sub(1);
-    sorted
-        .get(((last as f64 * q).round() as usize).min(last))
-        .copied()
-        .unwrap_or(0.0)
 }

@@ -9,11 +9,11 @@
 //! as light as before.
 
 use crate::merge::Merged;
-use crate::outputs::summary::TransportOut;
-use crate::outputs::Staging;
 use anyhow::{bail, Context, Result};
 use gvdeploy::sim::FleetPlan;
+use gvdeploy_scenario::summary::TransportOut;
 use gvdeploy_scenario::ScenarioFile;
+use indicatif::ProgressBar;
 use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -275,9 +275,9 @@ pub fn launch(
     args: &TransportArgs,
     file: &ScenarioFile,
     plan: FleetPlan,
-    mut staging: Staging,
-    quiet: bool,
-) -> Result<(Merged, Staging)> {
+    dir: &Path,
+    bar: &ProgressBar,
+) -> Result<Merged> {
     let sc = &file.scenario;
     let n = sc.agents.len();
     for &(a, _, _) in args.kill.iter().chain(&args.pause) {
@@ -286,8 +286,7 @@ pub fn launch(
         }
     }
     let agent_bin = binary("gvdeploy-agent")?;
-    let dir = staging.path("agents");
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     // every agent reads the scenario as resolved here (file, overrides, defaults): one parse
     // of the user's file and flags, not one per process
     let scenario_path = dir.join("scenario.toml");
@@ -296,7 +295,7 @@ pub fn launch(
     )?;
     std::fs::write(&scenario_path, text)
         .with_context(|| format!("cannot write {}", scenario_path.display()))?;
-    let (mut router, endpoint) = start_router(args, &dir)?;
+    let (mut router, endpoint) = start_router(args, dir)?;
     let now = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
         .unwrap_or_default();
@@ -312,7 +311,7 @@ pub fn launch(
             .args(["--id", &id.to_string(), "--fleet", &format!("{fleet:x}")])
             .args(["--mode", "client", "--connect", &endpoint, "--clock", clock])
             .arg("--out")
-            .arg(&dir)
+            .arg(dir)
             .args(["--deadline-ms", &args.deadline_ms().to_string()])
             .args(["--loss", &format!("{:?}", args.loss)])
             .args(["--delay-ms", &args.delay_ms.to_string()])
@@ -331,11 +330,11 @@ pub fn launch(
         let child = cmd.spawn().context("cannot start gvdeploy-agent")?;
         agents.push(Process { child, done: None });
     }
-    let killed = supervise(args, &mut agents, &dir, sc, quiet)?;
+    let killed = supervise(args, &mut agents, dir, sc, bar)?;
     drop(router.child.stdin.take());
     router.done = router.child.wait().ok();
-    let merged = Merged::read(file, plan, &dir, killed, args.configured())?;
-    Ok((merged, staging))
+    let merged = Merged::read(file, plan, dir, killed, args.configured())?;
+    Ok(merged)
 }
 
 /// Waits for every agent process, injecting the kills and pauses; returns which agents this
@@ -345,12 +344,11 @@ fn supervise(
     agents: &mut [Process],
     dir: &Path,
     sc: &gvdeploy::sim::Scenario,
-    quiet: bool,
+    bar: &ProgressBar,
 ) -> Result<Vec<bool>> {
     let n = agents.len();
     let ts = sc.controller.ts();
     let total = sc.steps() + 1;
-    let bar = crate::outputs::fleet_run::progress(quiet, total);
     let mut tails: Vec<Tail> = (0..n).map(|_| Tail::default()).collect();
     let mut killed = vec![false; n];
     let mut paused: Vec<Option<(usize, Instant, f64)>> = vec![None; n];

@@ -8,14 +8,14 @@
 //! and the monitor's cell checks from then on, kept in the distance between agents (its vehicle
 //! is still there), and listed in `summary.json`'s `transport.lost_agents`.
 
-use crate::outputs::fleet_run::FleetRun;
-use crate::outputs::summary::{LostAgent, TransportOut};
 use anyhow::{bail, Result};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorSample;
 use gvdeploy::sim::{mean_spacing, FleetPlan, SafetyMonitor, Scenario, StepRecord};
 use gvdeploy::voronoi::{closest_pair_distance, PointGrid};
 use gvdeploy_scenario::record::{agent_record_path, read_agent_record, AgentLine};
+use gvdeploy_scenario::run::FleetRun;
+use gvdeploy_scenario::summary::{nearest_rank, LostAgent, TransportOut};
 use gvdeploy_scenario::ScenarioFile;
 use std::path::Path;
 
@@ -134,8 +134,8 @@ fn transport_figures(
         lost_agents,
         stale_broadcasts: all.clone().map(|l| u64::from(l.stale)).sum(),
         held_broadcasts: all.map(|l| u64::from(l.held)).sum(),
-        step_ms_median: crate::outputs::summary::nearest_rank(&per_step, 0.5),
-        step_ms_p99: crate::outputs::summary::nearest_rank(&per_step, 0.99),
+        step_ms_median: nearest_rank(&per_step, 0.5),
+        step_ms_p99: nearest_rank(&per_step, 0.99),
         ..configured
     }
 }
@@ -145,7 +145,7 @@ impl FleetRun for Merged {
         self.scenario.steps() + 1
     }
 
-    fn advance(&mut self) -> Result<()> {
+    fn advance(&mut self) -> gvdeploy_scenario::Result<()> {
         let k = self.k;
         let ts = self.scenario.controller.ts();
         let n = self.lines.len();

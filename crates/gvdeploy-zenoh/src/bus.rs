@@ -1,0 +1,302 @@
+//! The broadcast bus over Zenoh (feature `bus`): sessions with multicast scouting off and
+//! explicit endpoints, each agent's broadcast published and the others' heard.
+
+pub use crate::faults::LinkFaults;
+
+use gvdeploy::voronoi::WireBroadcast;
+use std::collections::VecDeque;
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+
+/// Why the bus could not be set up.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BusError {
+    /// Zenoh refused the configuration or the session.
+    #[error("zenoh: {0}")]
+    Zenoh(String),
+    /// An endpoint that is not `tcp/<address>:<port>`.
+    #[error("{0} is not a TCP endpoint; allowed: tcp/<address>:<port>, e.g. tcp/127.0.0.1:7447")]
+    Endpoint(String),
+}
+
+fn zenoh_err(e: impl std::fmt::Display) -> BusError {
+    BusError::Zenoh(e.to_string())
+}
+
+/// A free TCP port on the loopback interface (bound, read and released: the session binds it
+/// right after, so another process taking it in between is the only, unlikely, failure).
+pub fn free_loopback_port() -> Result<u16, BusError> {
+    let l = std::net::TcpListener::bind("127.0.0.1:0").map_err(zenoh_err)?;
+    Ok(l.local_addr().map_err(zenoh_err)?.port())
+}
+
+/// A session's role.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Listens and connects to other peers (agents on several machines without a router).
+    Peer,
+    /// Connects to a router only, listens on nothing (the launcher's agents).
+    Client,
+    /// Routes between clients and peers (`gvdeploy-router`).
+    Router,
+}
+
+/// The configuration of every session: its mode, multicast scouting off, listening exactly on
+/// `listen` (nothing for a client) and connecting to `connect` (each `tcp/<address>:<port>`).
+pub fn session_config(
+    mode: Mode,
+    listen: &[String],
+    connect: &[String],
+) -> Result<zenoh::Config, BusError> {
+    for e in listen.iter().chain(connect) {
+        if !e.starts_with("tcp/") || !e.contains(':') {
+            return Err(BusError::Endpoint(e.clone()));
+        }
+    }
+    let list = |v: &[String]| {
+        let quoted: Vec<String> = v.iter().map(|e| format!("\"{e}\"")).collect();
+        format!("[{}]", quoted.join(","))
+    };
+    let (mode, listen) = match mode {
+        Mode::Peer => ("\"peer\"", list(listen)),
+        Mode::Client => ("\"client\"", "[]".to_string()),
+        Mode::Router => ("\"router\"", list(listen)),
+    };
+    let mut c = zenoh::Config::default();
+    for (key, value) in [
+        ("mode", mode.to_string()),
+        ("scouting/multicast/enabled", "false".to_string()),
+        ("listen/endpoints", listen),
+        ("connect/endpoints", list(connect)),
+    ] {
+        c.insert_json5(key, &value).map_err(zenoh_err)?;
+    }
+    Ok(c)
+}
+
+/// Broadcasts kept per sender: a neighbour runs at most one step ahead in lockstep.
+const HISTORY: usize = 8;
+
+/// A broadcast as it arrived, visible from `visible` (the injected delay).
+#[derive(Debug, Clone, Copy)]
+struct Arrived {
+    msg: WireBroadcast,
+    visible: Instant,
+}
+
+/// What the subscriptions have heard.
+#[derive(Debug, Default)]
+struct Heard {
+    /// The last [`HISTORY`] broadcasts of each sender, by step.
+    history: Vec<VecDeque<Arrived>>,
+    /// Senders whose liveliness token is gone.
+    dead: Vec<bool>,
+    /// Senders whose liveliness token has been seen.
+    joined: Vec<bool>,
+    /// Messages dropped as foreign or broken.
+    ignored: u64,
+    /// Broadcasts lost by the injected faults.
+    lost: u64,
+}
+
+/// What an agent knows of the others at one step.
+#[derive(Debug, Clone, Default)]
+pub struct StepView {
+    /// Per agent, its broadcast of the step if it was heard, else its latest (`None`: never).
+    pub latest: Vec<Option<WireBroadcast>>,
+    /// Per agent, whether its liveliness token is gone.
+    pub dead: Vec<bool>,
+    /// Whether every live agent's broadcast of the step (or a later one) was heard.
+    pub complete: bool,
+}
+
+/// One agent's end of the bus.
+pub struct BroadcastBus {
+    fleet: u64,
+    session: zenoh::Session,
+    publisher: zenoh::pubsub::Publisher<'static>,
+    _subscriber: zenoh::pubsub::Subscriber<()>,
+    _liveliness: zenoh::pubsub::Subscriber<()>,
+    _token: zenoh::liveliness::LivelinessToken,
+    heard: Arc<(Mutex<Heard>, Condvar)>,
+}
+
+impl BroadcastBus {
+    /// Opens agent `id`'s session of fleet `fleet` (of `agents` agents) with `config`
+    /// ([`session_config`]), declares its liveliness token, and subscribes to the others'
+    /// broadcasts and tokens; `faults` are applied to what it hears.
+    pub fn open(
+        config: zenoh::Config,
+        fleet: u64,
+        id: u32,
+        agents: u32,
+        faults: LinkFaults,
+    ) -> Result<Self, BusError> {
+        let session = zenoh::open(config).wait().map_err(zenoh_err)?;
+        let root = format!("gvdeploy/{fleet:016x}");
+        let publisher = (session.declare_publisher(format!("{root}/broadcast/{id}")))
+            .wait()
+            .map_err(zenoh_err)?;
+        let heard = Arc::new((
+            Mutex::new(Heard {
+                history: vec![VecDeque::new(); agents as usize],
+                dead: vec![false; agents as usize],
+                joined: vec![false; agents as usize],
+                ..Heard::default()
+            }),
+            Condvar::new(),
+        ));
+        let sink = heard.clone();
+        let subscriber = (session.declare_subscriber(format!("{root}/broadcast/*")))
+            .callback(move |sample| {
+                let bytes = sample.payload().to_bytes();
+                let decoded = WireBroadcast::decode(&bytes, fleet, agents);
+                let (lock, ready) = &*sink;
+                let Ok(mut h) = lock.lock() else { return };
+                let Ok(m) = decoded else {
+                    h.ignored += 1;
+                    return;
+                };
+                let Some(delay) = faults.draw(m.id, id, m.step) else {
+                    h.lost += 1;
+                    return;
+                };
+                let kept = &mut h.history[m.id as usize];
+                if !kept.iter().any(|old| old.msg.step == m.step) {
+                    let at = kept.iter().position(|old| old.msg.step > m.step);
+                    let arrived = Arrived {
+                        msg: m,
+                        visible: Instant::now() + delay,
+                    };
+                    kept.insert(at.unwrap_or(kept.len()), arrived);
+                    if kept.len() > HISTORY {
+                        kept.pop_front();
+                    }
+                }
+                ready.notify_all();
+            })
+            .wait()
+            .map_err(zenoh_err)?;
+        let sink = heard.clone();
+        let liveliness = (session.liveliness())
+            .declare_subscriber(format!("{root}/alive/*"))
+            .history(true)
+            .callback(move |sample| {
+                let who = sample.key_expr().as_str().rsplit('/').next();
+                let Some(j) = who.and_then(|s| s.parse::<usize>().ok()) else {
+                    return;
+                };
+                let (lock, ready) = &*sink;
+                let Ok(mut h) = lock.lock() else { return };
+                let gone = sample.kind() == zenoh::sample::SampleKind::Delete;
+                if j < h.dead.len() {
+                    h.dead[j] = gone;
+                    h.joined[j] = true;
+                }
+                ready.notify_all();
+            })
+            .wait()
+            .map_err(zenoh_err)?;
+        // membership: the token lives as long as this session (docs/protocol.md)
+        let token = (session.liveliness())
+            .declare_token(format!("{root}/alive/{id}"))
+            .wait()
+            .map_err(zenoh_err)?;
+        Ok(Self {
+            fleet,
+            session,
+            publisher,
+            _subscriber: subscriber,
+            _liveliness: liveliness,
+            _token: token,
+            heard,
+        })
+    }
+
+    /// Publishes this agent's broadcast.
+    pub fn publish(&self, m: &WireBroadcast) -> Result<(), BusError> {
+        debug_assert_eq!(m.fleet, self.fleet);
+        self.publisher
+            .put(m.encode().to_vec())
+            .wait()
+            .map_err(zenoh_err)
+    }
+
+    /// Lockstep: waits until every live sender has been heard at step `k` or later, or for
+    /// `wait` at most; returns what is known then.
+    pub fn wait_for_step(&self, k: u64, wait: Duration) -> StepView {
+        let (lock, ready) = &*self.heard;
+        let until = Instant::now() + wait;
+        let Ok(mut h) = lock.lock() else {
+            return StepView::default();
+        };
+        loop {
+            let now = Instant::now();
+            let visible = |a: &&Arrived| a.visible <= now;
+            let done = (h.history.iter().zip(&h.dead))
+                .all(|(kept, &dead)| dead || kept.iter().filter(visible).any(|a| a.msg.step >= k));
+            if done || now >= until {
+                let at_k = |kept: &VecDeque<Arrived>| {
+                    let mut seen = kept.iter().filter(visible);
+                    let latest = kept.iter().rev().find(visible);
+                    seen.find(|a| a.msg.step == k).or(latest).map(|a| a.msg)
+                };
+                return StepView {
+                    latest: h.history.iter().map(at_k).collect(),
+                    dead: h.dead.clone(),
+                    complete: done,
+                };
+            }
+            // wake for the next delayed message to become visible, or the deadline
+            let next = (h.history.iter().flatten())
+                .map(|a| a.visible)
+                .filter(|&v| v > now)
+                .min()
+                .map_or(until, |v| v.min(until));
+            match ready.wait_timeout(h, next - now) {
+                Ok((guard, _)) => h = guard,
+                Err(_) => return StepView::default(),
+            }
+        }
+    }
+
+    /// Waits until every agent's liveliness token has been seen (each agent has joined), or for
+    /// `wait` at most; returns whether all have.
+    pub fn wait_for_members(&self, wait: Duration) -> bool {
+        let (lock, ready) = &*self.heard;
+        let until = Instant::now() + wait;
+        let Ok(mut h) = lock.lock() else {
+            return false;
+        };
+        loop {
+            if h.joined.iter().all(|&j| j) {
+                return true;
+            }
+            let now = Instant::now();
+            if now >= until {
+                return false;
+            }
+            match ready.wait_timeout(h, until - now) {
+                Ok((guard, _)) => h = guard,
+                Err(_) => return false,
+            }
+        }
+    }
+
+    /// Real time: what is known now (no waiting).
+    pub fn view(&self, k: u64) -> StepView {
+        self.wait_for_step(k, Duration::ZERO)
+    }
+
+    /// Messages dropped as foreign or broken, and broadcasts lost by the injected faults.
+    pub fn counts(&self) -> (u64, u64) {
+        self.heard.0.lock().map_or((0, 0), |h| (h.ignored, h.lost))
+    }
+
+    /// The session.
+    pub fn session(&self) -> &zenoh::Session {
+        &self.session
+    }
+}
