@@ -226,12 +226,3 @@ fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Er
         (None, None) => anyhow!("{name}: {msg}"),
     }
 }
-
-/// The defaults that `gvdeploy run --transport zenoh` and `gvdeploy-agent` share (one set, so
-/// that an agent started by hand injects what the launcher's would).
-pub mod transport_defaults {
-    /// Seed of the injected loss and jitter.
-    pub const FAULT_SEED: u64 = 1;
-    /// Periods after a dead agent's last broadcast until its vehicle holds position.
-    pub const HOLD_STEPS: u64 = 2;
-}

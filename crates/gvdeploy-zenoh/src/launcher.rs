@@ -49,25 +49,13 @@ pub struct TransportArgs {
     /// Zenoh: the router's listen endpoint (default: loopback, a free port).
     #[arg(long, value_name = "ENDPOINT")]
     router: Option<String>,
-    /// Zenoh: probability that a broadcast is lost on a link, in [0, 1).
-    #[arg(long, default_value_t = 0.0)]
-    loss: f64,
-    /// Zenoh: delay added to every broadcast (ms).
-    #[arg(long, default_value_t = 0)]
-    delay_ms: u64,
-    /// Zenoh: largest extra delay, uniform per broadcast and link (ms).
-    #[arg(long, default_value_t = 0)]
-    jitter_ms: u64,
-    /// Zenoh: seed of the injected loss and jitter.
-    #[arg(long, default_value_t = gvdeploy_scenario::transport_defaults::FAULT_SEED)]
-    fault_seed: u64,
+    /// The injected link faults and the dead-agent rule.
+    #[command(flatten)]
+    link: LinkArgs,
     /// Zenoh, lockstep: how long a step waits for missing broadcasts (ms; default 500 + twice
     /// the delay and jitter).
     #[arg(long)]
     deadline_ms: Option<u64>,
-    /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
-    #[arg(long, default_value_t = gvdeploy_scenario::transport_defaults::HOLD_STEPS)]
-    hold_steps: u64,
     /// Zenoh: SIGKILL agent N's process once it has logged time T (s); repeatable.
     #[arg(long, value_name = "N@T", value_parser = parse_at)]
     kill: Vec<(usize, f64, f64)>,
@@ -75,6 +63,43 @@ pub struct TransportArgs {
     /// time later; repeatable.
     #[arg(long, value_name = "N@T+D", value_parser = parse_at)]
     pause: Vec<(usize, f64, f64)>,
+}
+
+/// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
+/// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct LinkArgs {
+    /// Zenoh: probability that a broadcast is lost on a link, in [0, 1).
+    #[arg(long, default_value_t = 0.0)]
+    pub loss: f64,
+    /// Zenoh: delay added to every broadcast (ms).
+    #[arg(long, default_value_t = 0)]
+    pub delay_ms: u64,
+    /// Zenoh: largest extra delay, uniform per broadcast and link (ms).
+    #[arg(long, default_value_t = 0)]
+    pub jitter_ms: u64,
+    /// Zenoh: seed of the injected loss and jitter.
+    #[arg(long, default_value_t = 1)]
+    pub fault_seed: u64,
+    /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
+    #[arg(long, default_value_t = 2)]
+    pub hold_steps: u64,
+}
+
+impl LinkArgs {
+    /// The options as an agent process is given them (numbers that read back to the same).
+    pub fn to_args(&self) -> Vec<String> {
+        [
+            ("--loss", format!("{:?}", self.loss)),
+            ("--delay-ms", self.delay_ms.to_string()),
+            ("--jitter-ms", self.jitter_ms.to_string()),
+            ("--fault-seed", self.fault_seed.to_string()),
+            ("--hold-steps", self.hold_steps.to_string()),
+        ]
+        .into_iter()
+        .flat_map(|(k, v)| [k.to_string(), v])
+        .collect()
+    }
 }
 
 /// `N@T` or `N@T+D`.
@@ -101,9 +126,9 @@ impl TransportArgs {
 
     /// Refuses transport options without `--transport zenoh`, and values out of range.
     pub fn check(&self) -> Result<()> {
-        let zenoh_only = self.loss != 0.0
-            || self.delay_ms != 0
-            || self.jitter_ms != 0
+        let zenoh_only = self.link.loss != 0.0
+            || self.link.delay_ms != 0
+            || self.link.jitter_ms != 0
             || self.deadline_ms.is_some()
             || self.router.is_some()
             || !self.kill.is_empty()
@@ -112,14 +137,17 @@ impl TransportArgs {
         if zenoh_only && !self.distributed() {
             bail!("--clock, --router, --loss, --delay-ms, --jitter-ms, --deadline-ms, --kill and --pause need --transport zenoh");
         }
-        if !(0.0..1.0).contains(&self.loss) {
-            bail!("--loss must be a probability in [0, 1), got {}", self.loss);
+        if !(0.0..1.0).contains(&self.link.loss) {
+            bail!(
+                "--loss must be a probability in [0, 1), got {}",
+                self.link.loss
+            );
         }
         Ok(())
     }
 
     fn deadline_ms(&self) -> u64 {
-        (self.deadline_ms).unwrap_or(500 + 2 * (self.delay_ms + self.jitter_ms))
+        (self.deadline_ms).unwrap_or(500 + 2 * (self.link.delay_ms + self.link.jitter_ms))
     }
 
     /// The transport's name for the clock.
@@ -136,10 +164,10 @@ impl TransportArgs {
             kind: "zenoh",
             clock: self.clock_name(),
             processes: 0,
-            loss: self.loss,
-            delay_ms: self.delay_ms,
-            jitter_ms: self.jitter_ms,
-            fault_seed: self.fault_seed,
+            loss: self.link.loss,
+            delay_ms: self.link.delay_ms,
+            jitter_ms: self.link.jitter_ms,
+            fault_seed: self.link.fault_seed,
             lost_agents: Vec::new(),
             stale_broadcasts: 0,
             held_broadcasts: 0,
@@ -313,11 +341,7 @@ pub fn launch(
             .arg("--out")
             .arg(dir)
             .args(["--deadline-ms", &args.deadline_ms().to_string()])
-            .args(["--loss", &format!("{:?}", args.loss)])
-            .args(["--delay-ms", &args.delay_ms.to_string()])
-            .args(["--jitter-ms", &args.jitter_ms.to_string()])
-            .args(["--fault-seed", &args.fault_seed.to_string()])
-            .args(["--hold-steps", &args.hold_steps.to_string()])
+            .args(args.link.to_args())
             .args(["--start-ns", &start_ns.to_string()])
             .args(
                 halt_at(args, id)

@@ -6,6 +6,7 @@
 
 use clap::Parser;
 use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock};
+use gvdeploy_zenoh::launcher::LinkArgs;
 use gvdeploy_zenoh::{LinkFaults, Mode};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -51,21 +52,9 @@ struct Args {
     /// Real time: step 0's wall-clock time (ns since the Unix epoch); default: in one second.
     #[arg(long)]
     start_ns: Option<u64>,
-    /// Injected loss: probability that a broadcast is lost on a link, in [0, 1).
-    #[arg(long, default_value_t = 0.0)]
-    loss: f64,
-    /// Injected delay of every broadcast (ms).
-    #[arg(long, default_value_t = 0)]
-    delay_ms: u64,
-    /// Injected jitter: largest extra delay, uniform (ms).
-    #[arg(long, default_value_t = 0)]
-    jitter_ms: u64,
-    /// Seed of the injected faults.
-    #[arg(long, default_value_t = gvdeploy_scenario::transport_defaults::FAULT_SEED)]
-    fault_seed: u64,
-    /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
-    #[arg(long, default_value_t = gvdeploy_scenario::transport_defaults::HOLD_STEPS)]
-    hold_steps: u64,
+    /// The injected link faults and the dead-agent rule (as `gvdeploy run --transport zenoh`).
+    #[command(flatten)]
+    link: LinkArgs,
     /// Fault injection: once the step at this time (s) is logged, stop and wait to be killed.
     #[arg(long)]
     halt_at: Option<f64>,
@@ -94,8 +83,8 @@ fn parse_hex(s: &str) -> Result<u64, String> {
 }
 
 fn options(a: Args) -> Result<AgentOptions, String> {
-    if !(0.0..1.0).contains(&a.loss) {
-        return Err(format!("--loss must be in [0, 1), got {}", a.loss));
+    if !(0.0..1.0).contains(&a.link.loss) {
+        return Err(format!("--loss must be in [0, 1), got {}", a.link.loss));
     }
     Ok(AgentOptions {
         file: a.file,
@@ -119,12 +108,12 @@ fn options(a: Args) -> Result<AgentOptions, String> {
             .start_ns
             .map(|ns| SystemTime::UNIX_EPOCH + Duration::from_nanos(ns)),
         faults: LinkFaults {
-            loss: a.loss,
-            delay: Duration::from_millis(a.delay_ms),
-            jitter: Duration::from_millis(a.jitter_ms),
-            seed: a.fault_seed,
+            loss: a.link.loss,
+            delay: Duration::from_millis(a.link.delay_ms),
+            jitter: Duration::from_millis(a.link.jitter_ms),
+            seed: a.link.fault_seed,
         },
-        hold_steps: a.hold_steps,
+        hold_steps: a.link.hold_steps,
         halt_at: a.halt_at,
     })
 }
