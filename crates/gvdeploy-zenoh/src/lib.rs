@@ -1,12 +1,15 @@
 //! # gvdeploy-zenoh
 //!
-//! gvdeploy's agents as separate processes over Zenoh (`docs/protocol.md`): each agent publishes
-//! its [`WireBroadcast`] under `gvdeploy/<fleet>/broadcast/<id>` every control step, hears the
-//! others' through one subscription, and declares its membership with a liveliness token under
+//! gvdeploy's agents as separate processes over Zenoh (`docs/protocol.md`): each agent
+//! publishes its [`WireBroadcast`](gvdeploy::voronoi::WireBroadcast) under
+//! `gvdeploy/<fleet>/broadcast/<id>` every control step, hears the others' through one
+//! subscription, and declares its membership with a liveliness token under
 //! `gvdeploy/<fleet>/alive/<id>`. Messages of another fleet or protocol version, of unknown
 //! senders or with broken numbers are counted and dropped, never used. [`agent`] runs one agent
 //! of a scenario on this bus (the `gvdeploy-agent` binary); `gvdeploy-router` hosts the router
-//! that `gvdeploy run --transport zenoh` starts.
+//! that `gvdeploy run --transport zenoh` starts ([`launcher`], whose records [`merge`] reads
+//! back). Without the default feature `bus` the crate is the launcher and the merge only, with
+//! no Zenoh: what the command line links.
 //!
 //! **Network hygiene**: every session has multicast scouting off and its listen endpoints set
 //! explicitly ([`session_config`]); the launcher listens on loopback only, on a port the
