@@ -22,7 +22,9 @@
 //! * [`agent`] — one decentralised agent: cell, centre, MPC, control law (11), observer (12);
 //! * [`plant`] — the point-mass model (1) and the nonlinear quadrotor with its inner loops;
 //! * [`sim`] — scenarios and their validation, fleets of agents, plants, sensors with faults, and
-//!   the safety monitor.
+//!   the safety monitor;
+//!
+//! and beneath them all [`rng`], the seeded generator of every random draw.
 //!
 //! The library does no I/O. Every fallible operation returns the typed error of its layer
 //! ([`geometry::GeometryError`], [`design::DesignError`], [`qp::QpError`], [`mpc::MpcError`],
@@ -59,6 +61,7 @@ pub mod mpc;
 pub mod plant;
 pub mod qp;
 pub mod riccati;
+pub mod rng;
 pub mod sets;
 #[cfg(feature = "clarabel")]
 pub mod sim;

@@ -5,8 +5,8 @@
 //! ([`Heard::at_step`]). A stand-in for the transport's faults, to test what loss does to a
 //! fleet: the cells only shrink, so the guarantees hold, and the record shows the cost.
 
-use super::rng::SplitMix64;
 use crate::agent::Broadcast;
+use crate::rng::SplitMix64;
 use crate::voronoi::Heard;
 
 /// The channel's state: every agent's last heard broadcast of every other.

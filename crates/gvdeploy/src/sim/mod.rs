@@ -29,12 +29,12 @@ mod monitor;
 mod param;
 mod plan;
 mod record;
-mod rng;
 mod scenario;
 mod sensor;
 mod start;
 mod validate;
 
+pub use crate::rng::SplitMix64;
 pub use channel::LossyChannel;
 pub use error::{
     CascadeProblem, Invalid, NotCertified, ScenarioError, INITIAL_HINT, NO_RANDOM_START,
@@ -43,7 +43,6 @@ pub use monitor::{SafetyMonitor, Violation, ViolationKind};
 pub use param::{Allowed, Param, QuadrotorParam};
 pub use plan::FleetPlan;
 pub use record::{AgentRecord, StepRecord};
-pub use rng::SplitMix64;
 pub use scenario::{AgentSpec, ControllerParams, Guarantee, PlantModel, Scenario};
 pub use sensor::{ErrorTrace, Fault, FaultKind, Sensor, TraceError, WorstCaseErrors};
 pub use validate::{MAX_STEPS, MAX_WORKSPACE_VERTICES};

@@ -173,7 +173,7 @@ impl Scenario {
         let side = cols as f64 * pitch;
         s.workspace = ConvexPolygon::box_unchecked(Vec2::zeros(), Vec2::repeat(side));
         let half_extent = s.agents[0].half_extent;
-        let mut rng = super::rng::SplitMix64::new(seed ^ 0x9e37_79b9_7f4a_7c15);
+        let mut rng = crate::rng::SplitMix64::new(seed ^ 0x9e37_79b9_7f4a_7c15);
         s.agents = (0..n)
             .map(|k| {
                 let initial = jitter.map(|j| {

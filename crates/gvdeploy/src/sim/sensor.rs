@@ -1,8 +1,8 @@
 //! The sensors: `y(k) = x(k) + r(k)`, with the faults of a scenario. Measurements leave the
 //! plant only through here.
 
-use super::rng::SplitMix64;
 use crate::geometry::Vec2;
+use crate::rng::SplitMix64;
 use std::sync::Arc;
 
 /// What a fault adds to the measurement once it has started.

@@ -3,11 +3,11 @@
 
 use super::error::ScenarioError;
 use super::mean_spacing;
-use super::rng::SplitMix64;
 use super::scenario::Scenario;
 use super::sensor::Sensor;
 use crate::design::TubeDesign;
 use crate::geometry::{ConvexPolygon, Vec2};
+use crate::rng::SplitMix64;
 use crate::voronoi::{CellBuilder, Neighbourhood, PointGrid, UncertainRect};
 use std::sync::Arc;
 

@@ -168,7 +168,7 @@ pub fn guaranteed_cells(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::SplitMix64;
+    use crate::rng::SplitMix64;
 
     /// The one tolerance rule against its statement, on seeded random boxes and tolerances
     /// (the diagonal computed here with `hypot`, not by the code under test).

@@ -58,7 +58,7 @@ pub fn covering_radius(workspace: &ConvexPolygon, sites: &[Vec2]) -> Option<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::SplitMix64;
+    use crate::rng::SplitMix64;
 
     /// Against a brute force on a fine grid of the workspace and its boundary: the exact radius
     /// is at least the brute force's (its samples are points of W) and within the resolution.

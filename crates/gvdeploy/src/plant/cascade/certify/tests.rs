@@ -1,6 +1,6 @@
 use super::*;
 use crate::plant::quadrotor::Inputs;
-use crate::sim::SplitMix64;
+use crate::rng::SplitMix64;
 
 fn input(l: f64, k: f64, delta: f64) -> CertificateInput {
     CertificateInput {
