@@ -8,8 +8,11 @@
 //! crate, found beside this executable (or in `GVDEPLOY_BIN_DIR`), so the default build stays
 //! as light as before.
 
+use crate::args::{AgentArgs, ModeArg};
+pub use crate::args::{ClockArg, LinkArgs};
 use crate::merge::Merged;
 use anyhow::{bail, Context, Result};
+use clap::Parser;
 use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::summary::TransportOut;
 use gvdeploy_scenario::ScenarioFile;
@@ -26,15 +29,6 @@ pub enum TransportKind {
     Local,
     /// One process per agent over Zenoh, with a router process.
     Zenoh,
-}
-
-/// The agents' clock over Zenoh.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ClockArg {
-    /// Step k runs when every live agent's step-k broadcast arrived, or a deadline passed.
-    Lockstep,
-    /// Step k runs at wall-clock time start + k Ts with whatever has arrived.
-    Realtime,
 }
 
 /// The transport options of `gvdeploy run`.
@@ -63,43 +57,6 @@ pub struct TransportArgs {
     /// time later; repeatable.
     #[arg(long, value_name = "N@T+D", value_parser = parse_at)]
     pause: Vec<(usize, f64, f64)>,
-}
-
-/// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
-/// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
-#[derive(Debug, Clone, PartialEq, clap::Args)]
-pub struct LinkArgs {
-    /// Zenoh: probability that a broadcast is lost on a link, in [0, 1).
-    #[arg(long, default_value_t = 0.0)]
-    pub loss: f64,
-    /// Zenoh: delay added to every broadcast (ms).
-    #[arg(long, default_value_t = 0)]
-    pub delay_ms: u64,
-    /// Zenoh: largest extra delay, uniform per broadcast and link (ms).
-    #[arg(long, default_value_t = 0)]
-    pub jitter_ms: u64,
-    /// Zenoh: seed of the injected loss and jitter.
-    #[arg(long, default_value_t = 1)]
-    pub fault_seed: u64,
-    /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
-    #[arg(long, default_value_t = 2)]
-    pub hold_steps: u64,
-}
-
-impl LinkArgs {
-    /// The options as an agent process is given them (numbers that read back to the same).
-    pub fn to_args(&self) -> Vec<String> {
-        [
-            ("--loss", format!("{:?}", self.loss)),
-            ("--delay-ms", self.delay_ms.to_string()),
-            ("--jitter-ms", self.jitter_ms.to_string()),
-            ("--fault-seed", self.fault_seed.to_string()),
-            ("--hold-steps", self.hold_steps.to_string()),
-        ]
-        .into_iter()
-        .flat_map(|(k, v)| [k.to_string(), v])
-        .collect()
-    }
 }
 
 /// `N@T` or `N@T+D`.
@@ -329,25 +286,30 @@ pub fn launch(
         .unwrap_or_default();
     let fleet = (now.as_nanos() as u64) ^ (u64::from(std::process::id()) << 40);
     let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
-    let clock = args.clock_name();
+    // the options every agent process takes by default (the join wait, the staleness bound)
+    let defaults = AgentArgs::try_parse_from(["gvdeploy-agent", "-", "--id", "1", "--fleet", "0"])
+        .context("the agent's default options")?;
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
         let log = std::fs::File::create(dir.join(format!("agent-{id}.log")))
             .context("cannot write an agent's log")?;
+        let agent = AgentArgs {
+            file: scenario_path.clone(),
+            id: id as u64,
+            fleet,
+            listen: Vec::new(),
+            connect: vec![endpoint.clone()],
+            mode: ModeArg::Client,
+            out: dir.to_path_buf(),
+            clock: args.clock,
+            deadline_ms: args.deadline_ms(),
+            start_ns: Some(start_ns),
+            link: args.link.clone(),
+            halt_at: halt_at(args, id),
+            ..defaults.clone()
+        };
         let mut cmd = Command::new(&agent_bin);
-        cmd.arg(&scenario_path)
-            .args(["--id", &id.to_string(), "--fleet", &format!("{fleet:x}")])
-            .args(["--mode", "client", "--connect", &endpoint, "--clock", clock])
-            .arg("--out")
-            .arg(dir)
-            .args(["--deadline-ms", &args.deadline_ms().to_string()])
-            .args(args.link.to_args())
-            .args(["--start-ns", &start_ns.to_string()])
-            .args(
-                halt_at(args, id)
-                    .iter()
-                    .flat_map(|t| ["--halt-at".to_string(), format!("{t:?}")]),
-            )
+        cmd.args(agent.to_args())
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(log);

@@ -19,6 +19,7 @@
 
 #[cfg(feature = "bus")]
 pub mod agent;
+pub mod args;
 #[cfg(feature = "bus")]
 mod bus;
 #[cfg(feature = "bus")]

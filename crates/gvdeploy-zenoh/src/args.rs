@@ -1,0 +1,183 @@
+//! The options of one agent process (`gvdeploy-agent`), typed, with their defaults, and the
+//! command line the launcher starts each agent with: defined once, for both.
+
+use std::path::PathBuf;
+
+/// One gvdeploy agent in a process of its own, over Zenoh (docs/protocol.md).
+#[derive(Debug, Clone, PartialEq, clap::Parser)]
+#[command(name = "gvdeploy-agent", version)]
+pub struct AgentArgs {
+    /// The scenario file (TOML).
+    pub file: PathBuf,
+    /// The agent, from 1.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub id: u64,
+    /// The fleet's id, hexadecimal: every agent of a run uses the same.
+    #[arg(long, value_parser = parse_hex)]
+    pub fleet: u64,
+    /// Endpoints to listen on (tcp/ADDRESS:PORT); none by default.
+    #[arg(long)]
+    pub listen: Vec<String>,
+    /// Endpoints to connect to (another agent, or a router).
+    #[arg(long)]
+    pub connect: Vec<String>,
+    /// Session mode: peer (listens and connects) or client (connects to a router only).
+    #[arg(long, value_enum, default_value = "peer")]
+    pub mode: ModeArg,
+    /// Where agent-N.jsonl goes.
+    #[arg(long, default_value = ".")]
+    pub out: PathBuf,
+    /// lockstep (a simulation) or realtime (a wall-clock period Ts).
+    #[arg(long, value_enum, default_value = "lockstep")]
+    pub clock: ClockArg,
+    /// Lockstep: how long a step waits for missing broadcasts (ms).
+    #[arg(long, default_value_t = 500)]
+    pub deadline_ms: u64,
+    /// Lockstep: past the deadline, how many steps stale a live agent may be before the step
+    /// waits for it (a late agent, not a lost message).
+    #[arg(long, default_value_t = 2)]
+    pub max_stale: u64,
+    /// How long the agent waits for every agent to join before step 0 (ms).
+    #[arg(long, default_value_t = 30_000)]
+    pub join_ms: u64,
+    /// Real time: step 0's wall-clock time (ns since the Unix epoch); default: in one second.
+    #[arg(long)]
+    pub start_ns: Option<u64>,
+    /// The injected link faults and the dead-agent rule (as `gvdeploy run --transport zenoh`).
+    #[command(flatten)]
+    pub link: LinkArgs,
+    /// Fault injection: once the step at this time (s) is logged, stop and wait to be killed.
+    #[arg(long)]
+    pub halt_at: Option<f64>,
+}
+
+/// The session's mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModeArg {
+    /// Listens and connects.
+    Peer,
+    /// Connects to a router only.
+    Client,
+}
+
+/// The agents' clock over Zenoh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ClockArg {
+    /// Step k runs when every live agent's step-k broadcast arrived, or a deadline passed.
+    Lockstep,
+    /// Step k runs at wall-clock time start + k Ts with whatever has arrived.
+    Realtime,
+}
+
+/// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
+/// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct LinkArgs {
+    /// Zenoh: probability that a broadcast is lost on a link, in [0, 1).
+    #[arg(long, default_value_t = 0.0)]
+    pub loss: f64,
+    /// Zenoh: delay added to every broadcast (ms).
+    #[arg(long, default_value_t = 0)]
+    pub delay_ms: u64,
+    /// Zenoh: largest extra delay, uniform per broadcast and link (ms).
+    #[arg(long, default_value_t = 0)]
+    pub jitter_ms: u64,
+    /// Zenoh: seed of the injected loss and jitter.
+    #[arg(long, default_value_t = 1)]
+    pub fault_seed: u64,
+    /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
+    #[arg(long, default_value_t = 2)]
+    pub hold_steps: u64,
+}
+
+impl LinkArgs {
+    /// The options as an agent process is given them (numbers that read back to the same).
+    pub fn to_args(&self) -> Vec<String> {
+        [
+            ("--loss", format!("{:?}", self.loss)),
+            ("--delay-ms", self.delay_ms.to_string()),
+            ("--jitter-ms", self.jitter_ms.to_string()),
+            ("--fault-seed", self.fault_seed.to_string()),
+            ("--hold-steps", self.hold_steps.to_string()),
+        ]
+        .into_iter()
+        .flat_map(|(k, v)| [k.to_string(), v])
+        .collect()
+    }
+}
+
+/// A fleet id, hexadecimal.
+fn parse_hex(s: &str) -> Result<u64, String> {
+    u64::from_str_radix(s, 16).map_err(|_| format!("{s:?} is not a hexadecimal fleet id"))
+}
+
+impl AgentArgs {
+    /// The command line that parses back to these options (the launcher starts each agent
+    /// process with it): every option written, numbers that read back to the same.
+    pub fn to_args(&self) -> Vec<std::ffi::OsString> {
+        let mut out: Vec<std::ffi::OsString> = vec![self.file.clone().into_os_string()];
+        let mut opt = |k: &str, v: String| {
+            out.push(k.into());
+            out.push(v.into());
+        };
+        opt("--id", self.id.to_string());
+        opt("--fleet", format!("{:x}", self.fleet));
+        for e in &self.listen {
+            opt("--listen", e.clone());
+        }
+        for e in &self.connect {
+            opt("--connect", e.clone());
+        }
+        let mode = match self.mode {
+            ModeArg::Peer => "peer",
+            ModeArg::Client => "client",
+        };
+        opt("--mode", mode.into());
+        opt("--out", self.out.display().to_string());
+        let clock = match self.clock {
+            ClockArg::Lockstep => "lockstep",
+            ClockArg::Realtime => "realtime",
+        };
+        opt("--clock", clock.into());
+        opt("--deadline-ms", self.deadline_ms.to_string());
+        opt("--max-stale", self.max_stale.to_string());
+        opt("--join-ms", self.join_ms.to_string());
+        if let Some(ns) = self.start_ns {
+            opt("--start-ns", ns.to_string());
+        }
+        if let Some(t) = self.halt_at {
+            opt("--halt-at", format!("{t:?}"));
+        }
+        out.extend(self.link.to_args().into_iter().map(Into::into));
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[test]
+    fn the_options_parse_back_from_their_command_line() {
+        let mut a =
+            AgentArgs::try_parse_from(["gvdeploy-agent", "s.toml", "--id", "3", "--fleet", "5eed"])
+                .unwrap();
+        assert_eq!(
+            (a.id, a.fleet, a.mode, a.clock),
+            (3, 0x5eed, ModeArg::Peer, ClockArg::Lockstep)
+        );
+        a.listen = vec!["tcp/127.0.0.1:7447".into()];
+        a.connect = vec!["tcp/127.0.0.1:7448".into(), "tcp/127.0.0.1:7449".into()];
+        a.mode = ModeArg::Client;
+        a.clock = ClockArg::Realtime;
+        a.start_ns = Some(1_700_000_000_000_000_000);
+        a.halt_at = Some(0.1 + 0.2);
+        a.link.loss = 0.1;
+        a.link.jitter_ms = 50;
+        let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-agent".into())
+            .chain(a.to_args())
+            .collect();
+        assert_eq!(AgentArgs::try_parse_from(argv).unwrap(), a);
+    }
+}
