@@ -2,6 +2,8 @@
 //! reads files into the library's types, lets the library validate and compute, shows its typed
 //! errors as one line naming the file and key, and writes the results.
 
+#![warn(missing_docs)]
+
 mod commands;
 mod figures;
 mod outputs;

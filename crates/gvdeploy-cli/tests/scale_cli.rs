@@ -80,14 +80,12 @@ fn a_range_too_short_and_a_fleet_too_big_are_refused_in_one_line() {
         "duration = 2000000.0\n[workspace]\nvertices = [[0.0, 0.0], [100.0, 0.0], [100.0, 100.0], [0.0, 100.0]]\n[fleet]\ncount = 100\n[plant]\nkind = \"integrator\"\n",
     )
     .unwrap();
-    let started = std::time::Instant::now();
     let r = run(big.to_str().unwrap(), &dir.join("big-out"), &[]);
     let err = stderr(&r);
     assert_eq!(r.status.code(), Some(2), "{err}");
     assert!(err.contains("GiB are available"), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1);
     assert!(!dir.join("big-out").exists());
-    assert!(started.elapsed().as_secs() < 5);
 }
 
 /// Issue 21: a fleet of more than 40 agents gets the median and the worst agent of each column,

@@ -19,7 +19,7 @@ pub fn agent_record_path(dir: &Path, id: usize) -> std::path::PathBuf {
     dir.join(format!("agent-{id}.jsonl"))
 }
 
-fn num<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+pub(crate) fn num<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 

@@ -4,9 +4,10 @@
 use crate::record::xy;
 use gvdeploy::sim::{SafetyMonitor, Scenario, StepRecord, Violation, ViolationKind};
 use gvdeploy::voronoi::covering_radius;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 /// One agent at the run's end, counted from 1.
 pub struct FinalAgent {
     /// The agent, counted from 1.
@@ -18,24 +19,27 @@ pub struct FinalAgent {
     /// Its cell's Chebyshev centre (`None` for an empty cell).
     pub chebyshev: Option<[f64; 2]>,
     /// `|x − x̄|` (m).
+    #[serde(deserialize_with = "crate::record::num")]
     pub dist_real_nominal: f64,
     /// `|x̄ − x_cheb|` (m), if the cell has a centre.
     pub dist_nominal_chebyshev: Option<f64>,
     /// Largest one-period distance of the real position from model (1)'s prediction.
+    #[serde(deserialize_with = "crate::record::num")]
     pub max_model_deviation: f64,
     /// What its guarantee was proved against: `"rectangle"` or `"declared"`.
-    pub guarantee: &'static str,
+    pub guarantee: Cow<'static, str>,
 }
 
 /// The first breach, agents counted from 1.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ViolationOut {
     /// When (s).
+    #[serde(deserialize_with = "crate::record::num")]
     pub t: f64,
     /// Which agent, counted from 1.
     pub agent: usize,
     /// What: `"outside_cell"`, `"non_finite"`, `"altitude"`.
-    pub kind: &'static str,
+    pub kind: Cow<'static, str>,
     /// For `outside_cell`: the signed margin (m, negative).
     pub margin: Option<f64>,
     /// For `altitude`: the altitude error (m).
@@ -50,7 +54,7 @@ impl ViolationOut {
             ViolationKind::Altitude { error } => (None, Some(error)),
             _ => (None, None),
         };
-        let kind = v.kind.name();
+        let kind = v.kind.name().into();
         Self {
             t: v.t,
             agent: v.agent + 1,
@@ -62,7 +66,7 @@ impl ViolationOut {
 
     /// The breach in words, agents from 1.
     pub fn describe(&self) -> String {
-        match (self.kind, self.margin, self.altitude_error) {
+        match (self.kind.as_ref(), self.margin, self.altitude_error) {
             ("outside_cell", Some(m), _) => format!(
                 "agent {}'s real position left its cell at t = {:.2} s (by {:.4} m)",
                 self.agent, self.t, -m
@@ -83,17 +87,18 @@ impl ViolationOut {
 }
 
 /// `summary.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// `"integrator"` or `"quadrotor"`.
-    pub plant: &'static str,
+    pub plant: Cow<'static, str>,
     /// What the scenario asked the guarantee to be proved against.
-    pub guarantee: &'static str,
+    pub guarantee: Cow<'static, str>,
     /// Agents in the fleet.
     pub agents: usize,
     /// Control steps run.
     pub steps: usize,
     /// Simulated time (s).
+    #[serde(deserialize_with = "crate::record::num")]
     pub duration_s: f64,
     /// The scenario's seed.
     pub seed: u64,
@@ -108,8 +113,10 @@ pub struct Summary {
     /// The first breach of the guarantee, if any.
     pub first_violation: Option<ViolationOut>,
     /// The smallest margin of a real position in its cell (m).
+    #[serde(deserialize_with = "crate::record::num")]
     pub min_cell_margin: f64,
     /// The smallest distance between two real positions (m).
+    #[serde(deserialize_with = "crate::record::num")]
     pub min_pair_distance: f64,
     /// Agent-steps that used a safe fallback.
     pub fallback_steps: usize,
@@ -126,40 +133,45 @@ pub struct Summary {
     /// end (m): how well the fleet covers its area.
     pub covering_radius: Option<f64>,
     /// The sum of the agents' Chebyshev radii at the end (m), and its smallest over the run.
+    #[serde(deserialize_with = "crate::record::num")]
     pub chebyshev_radius_sum: f64,
     /// The smallest sum of Chebyshev radii over the run (m).
+    #[serde(deserialize_with = "crate::record::num")]
     pub min_chebyshev_radius_sum: f64,
     #[serde(rename = "final")]
     /// Every agent at the end (`final` in the file).
     pub final_agents: Vec<FinalAgent>,
     /// Wall time of the run (s).
+    #[serde(deserialize_with = "crate::record::num")]
     pub wall_time_s: f64,
     /// The transport of a run over a network (absent for an in-process run).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transport: Option<TransportOut>,
 }
 
 /// An agent process that died during the run.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LostAgent {
     /// The agent, from 1.
     pub agent: usize,
     /// Its last logged step and time (s).
     pub last_step: usize,
     /// The last step's time (s).
+    #[serde(deserialize_with = "crate::record::num")]
     pub last_t: f64,
 }
 
 /// `summary.json`'s figures of a run over the Zenoh transport.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TransportOut {
     /// The transport: `"zenoh"`.
-    pub kind: &'static str,
+    pub kind: Cow<'static, str>,
     /// `"lockstep"` or `"realtime"`.
-    pub clock: &'static str,
+    pub clock: Cow<'static, str>,
     /// Agent processes started.
     pub processes: usize,
     /// The injected faults.
+    #[serde(deserialize_with = "crate::record::num")]
     pub loss: f64,
     /// Added delay of every message (ms).
     pub delay_ms: u64,
@@ -174,8 +186,10 @@ pub struct TransportOut {
     /// Broadcasts replaced by a held one (a dead agent's).
     pub held_broadcasts: u64,
     /// The fleet's wall time per control step (ms): median and 99th percentile.
+    #[serde(deserialize_with = "crate::record::num")]
     pub step_ms_median: f64,
     /// The fleet's wall time per step, 99th percentile (ms).
+    #[serde(deserialize_with = "crate::record::num")]
     pub step_ms_p99: f64,
 }
 
@@ -246,8 +260,8 @@ impl Summary {
         let levels = sc.guarantees();
         let level = |i: usize| levels.get(i).map_or("declared", |g| g.name());
         Self {
-            plant: sc.plant.name(),
-            guarantee: sc.controller.guarantee.name(),
+            plant: sc.plant.name().into(),
+            guarantee: sc.controller.guarantee.name().into(),
             agents: sc.agents.len(),
             steps,
             duration_s: last.t,
@@ -287,7 +301,7 @@ impl Summary {
                     dist_real_nominal: (a.real - a.nominal).norm(),
                     dist_nominal_chebyshev: a.chebyshev.map(|c| (a.nominal - c).norm()),
                     max_model_deviation: deviation(a.id),
-                    guarantee: level(a.id),
+                    guarantee: level(a.id).into(),
                 })
                 .collect(),
             wall_time_s,
@@ -308,4 +322,11 @@ pub fn nearest_rank(sorted: &[f64], q: f64) -> f64 {
         .get(((last as f64 * q).round() as usize).min(last))
         .copied()
         .unwrap_or(0.0)
+}
+
+impl Summary {
+    /// A `summary.json` read back (a non-finite number, written `null`, reads as NaN).
+    pub fn parse(text: &str) -> serde_json::Result<Self> {
+        serde_json::from_str(text)
+    }
 }

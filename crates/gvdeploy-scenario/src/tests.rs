@@ -302,3 +302,31 @@ fn refusals_are_typed_with_kind_file_line_and_key() {
     assert_eq!((e.kind, e.key.as_deref()), (FileErrorKind::Read, None));
     assert!(e.to_string().starts_with("cannot read /nonexistent/s.toml"));
 }
+
+/// `summary.json` reads back to the same summary, and writes again to the same text.
+#[test]
+fn a_summary_reads_back_as_written() {
+    use crate::summary::{Progress, Summary};
+    use gvdeploy::sim::{PlantModel, Scenario, Simulation};
+    let mut sc = Scenario::paper();
+    sc.duration = 2.0;
+    sc.plant = PlantModel::PointMass;
+    let mut sim = Simulation::flown(sc.clone().plan().unwrap(), |_| 0).unwrap();
+    let mut progress = Progress::new(sc.controller.ts());
+    while !sim.finished() {
+        progress.observe(sim.step());
+    }
+    let s = Summary::new(
+        &sc,
+        sim.monitor(),
+        &progress,
+        sim.last_record(),
+        sim.total_steps(),
+        0,
+        0.5,
+    );
+    let text = serde_json::to_string_pretty(&s).unwrap();
+    let back = Summary::parse(&text).unwrap();
+    assert_eq!(back, s);
+    assert_eq!(serde_json::to_string_pretty(&back).unwrap(), text);
+}

@@ -118,8 +118,8 @@ impl TransportArgs {
     /// `summary.json`'s transport section as configured (the merge adds what was measured).
     fn configured(&self) -> TransportOut {
         TransportOut {
-            kind: "zenoh",
-            clock: self.clock_name(),
+            kind: "zenoh".into(),
+            clock: self.clock_name().into(),
             processes: 0,
             loss: self.link.loss,
             delay_ms: self.link.delay_ms,

@@ -82,7 +82,7 @@ fn fleet_table(s: &Summary) -> String {
 /// The table printed after a run.
 pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     let mut t = String::new();
-    let plant = match s.plant {
+    let plant = match s.plant.as_ref() {
         "integrator" => "point-mass",
         other => other,
     };
