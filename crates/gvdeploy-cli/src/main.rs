@@ -46,20 +46,26 @@ enum Command {
     /// One agent of a scenario in a process of its own, over Zenoh (runs gvdeploy-agent; see
     /// `gvdeploy agent --help` and docs/protocol.md).
     #[command(disable_help_flag = true)]
-    Agent(AgentArgs),
+    Agent(PassArgs),
+    /// One agent's vehicle (plant and sensor) in a process of its own, over ROS 2 topics (runs
+    /// gvdeploy-vehicle; see `gvdeploy vehicle --help` and docs/protocol.md).
+    #[command(disable_help_flag = true)]
+    Vehicle(PassArgs),
 }
 
 #[derive(Debug, clap::Args)]
-struct AgentArgs {
-    /// gvdeploy-agent's arguments: FILE --id N --fleet HEX [--connect EP]... [--listen EP]...
+struct PassArgs {
+    /// The arguments of gvdeploy-agent (FILE --id N --fleet HEX [--io ros2] ...) or
+    /// gvdeploy-vehicle (FILE --id N ...).
     #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
     args: Vec<String>,
 }
 
-/// `gvdeploy agent …`: runs `gvdeploy-agent …` (the Zenoh crate's binary, so that this one
-/// does not link Zenoh) and exits with its code.
-fn agent(args: &AgentArgs) -> ExitCode {
-    let bin = match gvdeploy_zenoh::launcher::binary("gvdeploy-agent") {
+/// `gvdeploy agent …` and `gvdeploy vehicle …`: runs `gvdeploy-agent …` or
+/// `gvdeploy-vehicle …` (the Zenoh crate's binaries, so that this one does not link Zenoh) and
+/// exits with its code.
+fn pass_to(name: &str, args: &PassArgs) -> ExitCode {
+    let bin = match gvdeploy_zenoh::launcher::binary(name) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("gvdeploy: error: {e}");
@@ -69,7 +75,7 @@ fn agent(args: &AgentArgs) -> ExitCode {
     match std::process::Command::new(bin).args(&args.args).status() {
         Ok(s) => ExitCode::from(s.code().map_or(4, |c| c.clamp(0, 255) as u8)),
         Err(e) => {
-            eprintln!("gvdeploy: error: cannot run gvdeploy-agent: {e}");
+            eprintln!("gvdeploy: error: cannot run {name}: {e}");
             ExitCode::from(2)
         }
     }
@@ -135,7 +141,8 @@ fn main() -> ExitCode {
         Command::Validate(args) => scenario_cmd::validate(&args),
         Command::Init(args) => scenario_cmd::init(&args),
         Command::Replay(args) => replay::run(&args),
-        Command::Agent(args) => return agent(&args),
+        Command::Agent(args) => return pass_to("gvdeploy-agent", &args),
+        Command::Vehicle(args) => return pass_to("gvdeploy-vehicle", &args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -87,12 +87,58 @@ pub struct AgentLine {
     /// Neighbours held after their liveliness was lost.
     #[serde(default)]
     pub held: u32,
+    /// The vehicle's pose did not arrive (over ROS 2): the agent braked to hold, without a
+    /// measurement (`measured` is `null`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub pose_missing: bool,
     /// Wall clock at the end of the step (ns since the Unix epoch).
     #[serde(default)]
     pub wall_ns: u64,
     /// Time spent waiting for the neighbours' broadcasts (ns).
     #[serde(default)]
     pub wait_ns: u64,
+}
+
+/// The record file of agent `id`'s vehicle process (from 1) in `dir` (`gvdeploy vehicle`).
+pub fn vehicle_record_path(dir: &Path, id: usize) -> std::path::PathBuf {
+    dir.join(format!("vehicle-{id}.jsonl"))
+}
+
+/// One vehicle at one control step, as its own process (`gvdeploy vehicle`) logged it: what the
+/// agent's record cannot know over ROS 2, merged into it by step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VehicleLine {
+    /// The control step.
+    pub k: u64,
+    /// The agent, from 1.
+    pub agent: usize,
+    /// The real position at step `k`.
+    #[serde(deserialize_with = "pair")]
+    pub real: [f64; 2],
+    /// The measurement sent.
+    #[serde(deserialize_with = "pair")]
+    pub measured: [f64; 2],
+    /// The command flown from step `k` to `k + 1` (`null`: none came).
+    pub command: Option<[f64; 2]>,
+    /// A flying plant's altitude error (m).
+    #[serde(default)]
+    pub altitude_error: Option<f64>,
+    /// Inner steps with clamped inputs so far (a quadrotor's).
+    #[serde(default)]
+    pub clamped: usize,
+    /// The plant's samples since the previous line (as [`AgentLine::samples`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub samples: Vec<Vec<f64>>,
+}
+
+impl AgentLine {
+    /// Takes the plant's fields from the vehicle's line of the same step.
+    pub fn merge_vehicle(&mut self, v: &VehicleLine) {
+        self.real = v.real;
+        self.altitude_error = v.altitude_error;
+        self.clamped = v.clamped;
+        self.samples.clone_from(&v.samples);
+    }
 }
 
 /// A point as written in the crate's JSON files.
@@ -129,6 +175,7 @@ impl AgentLine {
             samples: Vec::new(),
             stale: 0,
             held: 0,
+            pose_missing: false,
             wall_ns: 0,
             wait_ns: 0,
         }
@@ -197,14 +244,19 @@ pub fn read_agent_record(path: &Path) -> crate::Result<Vec<AgentLine>> {
     read_inner(path).map_err(crate::ScenarioFileError::of(crate::FileErrorKind::Format))
 }
 
-fn read_inner(path: &Path) -> Result<Vec<AgentLine>> {
+/// Reads `vehicle-N.jsonl` (a last line cut short by a killed process is dropped).
+pub fn read_vehicle_record(path: &Path) -> crate::Result<Vec<VehicleLine>> {
+    read_inner(path).map_err(crate::ScenarioFileError::of(crate::FileErrorKind::Format))
+}
+
+fn read_inner<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let complete = text.ends_with('\n');
     let lines: Vec<&str> = text.lines().collect();
     let mut out = Vec::with_capacity(lines.len());
     for (n, line) in lines.iter().enumerate() {
-        match serde_json::from_str::<AgentLine>(line) {
+        match serde_json::from_str::<T>(line) {
             Ok(l) => out.push(l),
             Err(_) if n + 1 == lines.len() && !complete => break,
             Err(e) => bail!("{} line {}: {e}", path.display(), n + 1),

@@ -191,6 +191,9 @@ pub struct TransportOut {
     /// The fleet's wall time per step, 99th percentile (ms).
     #[serde(deserialize_with = "crate::record::num")]
     pub step_ms_p99: f64,
+    /// Over ROS 2: agent steps run without a pose from the vehicle (braking to hold).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poses_missing: Option<u64>,
 }
 
 /// What the summary says of convergence and coverage over time, followed step by step.

@@ -49,6 +49,151 @@ pub struct AgentArgs {
     /// Fault injection: once the step at this time (s) is logged, stop and wait to be killed.
     #[arg(long)]
     pub halt_at: Option<f64>,
+    /// Where the vehicle is: sim (simulated in this process) or ros2 (poses in and commands
+    /// out over ROS 2 topics, rmw_zenoh's conventions).
+    #[arg(long, value_enum, default_value = "sim")]
+    pub io: IoArg,
+    /// ROS 2: domain and namespace.
+    #[command(flatten)]
+    pub ros: RosArgs,
+    /// ROS 2: a pose older than this counts as missing and the agent brakes to hold (ms;
+    /// default one period Ts).
+    #[arg(long)]
+    pub pose_timeout_ms: Option<u64>,
+}
+
+/// Where an agent's vehicle is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum IoArg {
+    /// The scenario's plant, simulated in the agent's process.
+    Sim,
+    /// Over ROS 2: subscribes agent_N/pose, publishes agent_N/cmd_vel.
+    Ros2,
+}
+
+/// Where the agents and vehicles sit in the ROS 2 graph.
+#[derive(Debug, Clone, PartialEq, Eq, clap::Args)]
+pub struct RosArgs {
+    /// ROS 2 domain id (ROS_DOMAIN_ID), 0 to 232.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=232))]
+    pub ros_domain: u32,
+    /// ROS 2 namespace of the nodes and topics: absolute, letters, digits, _ and /.
+    #[arg(long, default_value = "/gvdeploy", value_parser = parse_namespace)]
+    pub ros_namespace: String,
+}
+
+impl RosArgs {
+    /// The options as a process is given them.
+    pub fn to_args(&self) -> Vec<String> {
+        vec![
+            "--ros-domain".into(),
+            self.ros_domain.to_string(),
+            "--ros-namespace".into(),
+            self.ros_namespace.clone(),
+        ]
+    }
+}
+
+/// A ROS namespace: `/`, or `/name[/name…]` with names of letters, digits and `_` that do not
+/// start with a digit.
+fn parse_namespace(s: &str) -> Result<String, String> {
+    let ok_name = |n: &str| {
+        !n.is_empty()
+            && !n.starts_with(|c: char| c.is_ascii_digit())
+            && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+    };
+    match s.strip_prefix('/') {
+        Some("") => Ok(s.to_string()),
+        Some(rest) if rest.split('/').all(ok_name) => Ok(s.to_string()),
+        _ => Err(format!(
+            "{s:?} is not a ROS namespace; allowed: / or /name[/name...] of letters, digits and _"
+        )),
+    }
+}
+
+/// One vehicle of a scenario in a process of its own, over ROS 2 (docs/protocol.md, "ROS 2"):
+/// the scenario's plant and sensor (faults included) for agent N, subscribing agent_N/cmd_vel
+/// and publishing agent_N/pose (measured) and agent_N/true_pose (real).
+#[derive(Debug, Clone, PartialEq, clap::Parser)]
+#[command(name = "gvdeploy-vehicle", version)]
+pub struct VehicleArgs {
+    /// The scenario file (TOML).
+    pub file: PathBuf,
+    /// The agent whose vehicle this is, from 1.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub id: u64,
+    /// Endpoints to listen on (tcp/ADDRESS:PORT); none by default.
+    #[arg(long)]
+    pub listen: Vec<String>,
+    /// Endpoints to connect to (a router, or the agent's process).
+    #[arg(long)]
+    pub connect: Vec<String>,
+    /// Session mode: peer or client.
+    #[arg(long, value_enum, default_value = "peer")]
+    pub mode: ModeArg,
+    /// Where vehicle-N.jsonl goes.
+    #[arg(long, default_value = ".")]
+    pub out: PathBuf,
+    /// lockstep (poses stamped k Ts, one per command) or realtime (a pose every period).
+    #[arg(long, value_enum, default_value = "lockstep")]
+    pub clock: ClockArg,
+    /// Real time: step 0's wall-clock time (ns since the Unix epoch); default: in one second.
+    #[arg(long)]
+    pub start_ns: Option<u64>,
+    /// Lockstep: how long the vehicle waits for a command before it stops (ms).
+    #[arg(long, default_value_t = 30_000)]
+    pub join_ms: u64,
+    /// ROS 2: domain and namespace.
+    #[command(flatten)]
+    pub ros: RosArgs,
+    /// Fault injection: from this time (s) on the vehicle publishes no pose (a silent sensor
+    /// link): it still flies the commands it gets, with which its agent brakes to hold.
+    #[arg(long)]
+    pub silent_at: Option<f64>,
+}
+
+impl VehicleArgs {
+    /// The command line that parses back to these options.
+    pub fn to_args(&self) -> Vec<std::ffi::OsString> {
+        let mut out: Vec<std::ffi::OsString> = vec![self.file.clone().into_os_string()];
+        let mut opt = |k: &str, v: String| {
+            out.push(k.into());
+            out.push(v.into());
+        };
+        opt("--id", self.id.to_string());
+        for e in &self.listen {
+            opt("--listen", e.clone());
+        }
+        for e in &self.connect {
+            opt("--connect", e.clone());
+        }
+        opt("--mode", mode_name(self.mode).into());
+        opt("--out", self.out.display().to_string());
+        opt("--clock", clock_name(self.clock).into());
+        if let Some(ns) = self.start_ns {
+            opt("--start-ns", ns.to_string());
+        }
+        opt("--join-ms", self.join_ms.to_string());
+        if let Some(t) = self.silent_at {
+            opt("--silent-at", format!("{t:?}"));
+        }
+        out.extend(self.ros.to_args().into_iter().map(Into::into));
+        out
+    }
+}
+
+fn mode_name(m: ModeArg) -> &'static str {
+    match m {
+        ModeArg::Peer => "peer",
+        ModeArg::Client => "client",
+    }
+}
+
+fn clock_name(c: ClockArg) -> &'static str {
+    match c {
+        ClockArg::Lockstep => "lockstep",
+        ClockArg::Realtime => "realtime",
+    }
 }
 
 /// The session's mode.
@@ -106,6 +251,17 @@ impl LinkArgs {
     }
 }
 
+/// A command-line error in one line: clap's message and what it lists, before its usage.
+pub fn one_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let lines: Vec<&str> = (text.lines())
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    lines.join(" ")
+}
+
 /// A fleet id, hexadecimal.
 fn parse_hex(s: &str) -> Result<u64, String> {
     u64::from_str_radix(s, 16).map_err(|_| format!("{s:?} is not a hexadecimal fleet id"))
@@ -128,17 +284,9 @@ impl AgentArgs {
         for e in &self.connect {
             opt("--connect", e.clone());
         }
-        let mode = match self.mode {
-            ModeArg::Peer => "peer",
-            ModeArg::Client => "client",
-        };
-        opt("--mode", mode.into());
+        opt("--mode", mode_name(self.mode).into());
         opt("--out", self.out.display().to_string());
-        let clock = match self.clock {
-            ClockArg::Lockstep => "lockstep",
-            ClockArg::Realtime => "realtime",
-        };
-        opt("--clock", clock.into());
+        opt("--clock", clock_name(self.clock).into());
         opt("--deadline-ms", self.deadline_ms.to_string());
         opt("--max-stale", self.max_stale.to_string());
         opt("--join-ms", self.join_ms.to_string());
@@ -148,7 +296,19 @@ impl AgentArgs {
         if let Some(t) = self.halt_at {
             opt("--halt-at", format!("{t:?}"));
         }
+        opt(
+            "--io",
+            match self.io {
+                IoArg::Sim => "sim",
+                IoArg::Ros2 => "ros2",
+            }
+            .into(),
+        );
+        if let Some(ms) = self.pose_timeout_ms {
+            opt("--pose-timeout-ms", ms.to_string());
+        }
         out.extend(self.link.to_args().into_iter().map(Into::into));
+        out.extend(self.ros.to_args().into_iter().map(Into::into));
         out
     }
 }
@@ -175,9 +335,34 @@ mod tests {
         a.halt_at = Some(0.1 + 0.2);
         a.link.loss = 0.1;
         a.link.jitter_ms = 50;
+        a.io = IoArg::Ros2;
+        a.pose_timeout_ms = Some(250);
+        a.ros.ros_domain = 7;
+        a.ros.ros_namespace = "/fleet/a".into();
         let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-agent".into())
             .chain(a.to_args())
             .collect();
         assert_eq!(AgentArgs::try_parse_from(argv).unwrap(), a);
+    }
+
+    #[test]
+    fn vehicle_options_parse_back_and_namespaces_are_checked() {
+        let mut v =
+            VehicleArgs::try_parse_from(["gvdeploy-vehicle", "s.toml", "--id", "2"]).unwrap();
+        assert_eq!(
+            (v.ros.ros_domain, v.ros.ros_namespace.as_str()),
+            (0, "/gvdeploy")
+        );
+        v.connect = vec!["tcp/127.0.0.1:7447".into()];
+        v.clock = ClockArg::Realtime;
+        v.silent_at = Some(2.5);
+        v.ros.ros_namespace = "/".into();
+        let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-vehicle".into())
+            .chain(v.to_args())
+            .collect();
+        assert_eq!(VehicleArgs::try_parse_from(argv).unwrap(), v);
+        for bad in ["gvdeploy", "/a//b", "/1a", "/a-b", "/a/"] {
+            assert!(parse_namespace(bad).is_err(), "{bad}");
+        }
     }
 }

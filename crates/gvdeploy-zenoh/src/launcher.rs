@@ -8,7 +8,7 @@
 //! crate, found beside this executable (or in `GVDEPLOY_BIN_DIR`), so the default build stays
 //! as light as before.
 
-use crate::args::{AgentArgs, ModeArg};
+use crate::args::{AgentArgs, IoArg, ModeArg, VehicleArgs};
 pub use crate::args::{ClockArg, LinkArgs};
 use crate::merge::Merged;
 use anyhow::{bail, Context, Result};
@@ -29,12 +29,16 @@ pub enum TransportKind {
     Local,
     /// One process per agent over Zenoh, with a router process.
     Zenoh,
+    /// As `zenoh`, and one process per vehicle (`gvdeploy-vehicle`): each agent gets its pose
+    /// and sends its command over ROS 2 topics (rmw_zenoh's conventions), as on hardware.
+    Ros2,
 }
 
 /// The transport options of `gvdeploy run`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct TransportArgs {
-    /// local: one process; zenoh: one process per agent over Zenoh (docs/protocol.md).
+    /// local: one process; zenoh: one process per agent over Zenoh; ros2: as zenoh, with one
+    /// process per vehicle over ROS 2 topics (docs/protocol.md).
     #[arg(long, value_enum, default_value = "local")]
     transport: TransportKind,
     /// Zenoh: lockstep (a simulation) or realtime (a wall-clock period Ts).
@@ -76,9 +80,9 @@ fn parse_at(s: &str) -> Result<(usize, f64, f64), String> {
 }
 
 impl TransportArgs {
-    /// Whether the run goes over Zenoh.
+    /// Whether the run goes over Zenoh (agents and, with `ros2`, vehicles in processes).
     pub fn distributed(&self) -> bool {
-        self.transport == TransportKind::Zenoh
+        self.transport != TransportKind::Local
     }
 
     /// Refuses transport options without `--transport zenoh`, and values out of range.
@@ -92,7 +96,7 @@ impl TransportArgs {
             || !self.pause.is_empty()
             || self.clock != ClockArg::Lockstep;
         if zenoh_only && !self.distributed() {
-            bail!("--clock, --router, --loss, --delay-ms, --jitter-ms, --deadline-ms, --kill and --pause need --transport zenoh");
+            bail!("--clock, --router, --loss, --delay-ms, --jitter-ms, --deadline-ms, --kill and --pause need --transport zenoh or ros2");
         }
         if !(0.0..1.0).contains(&self.link.loss) {
             bail!(
@@ -118,7 +122,11 @@ impl TransportArgs {
     /// `summary.json`'s transport section as configured (the merge adds what was measured).
     fn configured(&self) -> TransportOut {
         TransportOut {
-            kind: "zenoh".into(),
+            kind: match self.transport {
+                TransportKind::Ros2 => "ros2",
+                _ => "zenoh",
+            }
+            .into(),
             clock: self.clock_name().into(),
             processes: 0,
             loss: self.link.loss,
@@ -130,6 +138,7 @@ impl TransportArgs {
             held_broadcasts: 0,
             step_ms_median: 0.0,
             step_ms_p99: 0.0,
+            poses_missing: (self.transport == TransportKind::Ros2).then_some(0),
         }
     }
 }
@@ -147,7 +156,7 @@ pub fn binary(name: &str) -> Result<PathBuf> {
     let path = dir.join(name);
     if !path.is_file() {
         bail!(
-            "--transport zenoh needs {name} beside gvdeploy (looked for {}); build it with `cargo build -p gvdeploy-zenoh` (or install it with `cargo install --path crates/gvdeploy-zenoh`), or set GVDEPLOY_BIN_DIR",
+            "{name} (for --transport zenoh or ros2, gvdeploy agent and gvdeploy vehicle) is not beside gvdeploy (looked for {}); build it with `cargo build -p gvdeploy-zenoh` (or install it with `cargo install --path crates/gvdeploy-zenoh`), or set GVDEPLOY_BIN_DIR",
             path.display()
         );
     }
@@ -289,6 +298,34 @@ pub fn launch(
     // the options every agent process takes by default (the join wait, the staleness bound)
     let defaults = AgentArgs::try_parse_from(["gvdeploy-agent", "-", "--id", "1", "--fleet", "0"])
         .context("the agent's default options")?;
+    let ros2 = args.transport == TransportKind::Ros2;
+    let mut vehicles = Vec::new();
+    if ros2 {
+        let vehicle_bin = binary("gvdeploy-vehicle")?;
+        let vdefaults = VehicleArgs::try_parse_from(["gvdeploy-vehicle", "-", "--id", "1"])
+            .context("the vehicle's default options")?;
+        for id in 1..=n {
+            let log = std::fs::File::create(dir.join(format!("vehicle-{id}.log")))
+                .context("cannot write a vehicle's log")?;
+            let vehicle = VehicleArgs {
+                file: scenario_path.clone(),
+                id: id as u64,
+                connect: vec![endpoint.clone()],
+                mode: ModeArg::Client,
+                out: dir.to_path_buf(),
+                clock: args.clock,
+                start_ns: Some(start_ns),
+                ..vdefaults.clone()
+            };
+            let child = (Command::new(&vehicle_bin).args(vehicle.to_args()))
+                .stdin(Stdio::null())
+                .stdout(Stdio::null())
+                .stderr(log)
+                .spawn()
+                .context("cannot start gvdeploy-vehicle")?;
+            vehicles.push(Process { child, done: None });
+        }
+    }
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
         let log = std::fs::File::create(dir.join(format!("agent-{id}.log")))
@@ -306,6 +343,7 @@ pub fn launch(
             start_ns: Some(start_ns),
             link: args.link.clone(),
             halt_at: halt_at(args, id),
+            io: if ros2 { IoArg::Ros2 } else { IoArg::Sim },
             ..defaults.clone()
         };
         let mut cmd = Command::new(&agent_bin);
@@ -317,10 +355,43 @@ pub fn launch(
         agents.push(Process { child, done: None });
     }
     let killed = supervise(args, &mut agents, dir, sc, bar)?;
+    finish_vehicles(&mut vehicles, &killed, dir)?;
     drop(router.child.stdin.take());
     router.done = router.child.wait().ok();
     let merged = Merged::read(file, plan, dir, killed, args.configured())?;
     Ok(merged)
+}
+
+/// Once the agents are done: kills the vehicles of killed agents (they would wait for
+/// commands), then waits for the others, which end after their last command.
+fn finish_vehicles(vehicles: &mut [Process], killed: &[bool], dir: &Path) -> Result<()> {
+    let since = Instant::now();
+    for (i, v) in vehicles.iter_mut().enumerate() {
+        if killed.get(i).copied().unwrap_or(false) {
+            let _ = v.child.kill();
+            v.done = v.child.wait().ok();
+            continue;
+        }
+        while v.done.is_none() {
+            v.done = v.child.try_wait().context("cannot watch a vehicle")?;
+            if since.elapsed() > Duration::from_secs(30) {
+                bail!("vehicle {}'s process did not end after its agent's", i + 1);
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        if let Some(status) = v.done.filter(|s| !s.success()) {
+            let log = std::fs::read_to_string(dir.join(format!("vehicle-{}.log", i + 1)));
+            bail!(
+                "vehicle {}'s process failed ({status}): {}",
+                i + 1,
+                log.unwrap_or_default()
+                    .lines()
+                    .last()
+                    .unwrap_or("no message")
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Waits for every agent process, injecting the kills and pauses; returns which agents this

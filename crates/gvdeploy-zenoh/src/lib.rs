@@ -26,6 +26,10 @@ mod bus;
 mod faults;
 pub mod launcher;
 pub mod merge;
+#[cfg(feature = "bus")]
+pub mod ros2;
+#[cfg(feature = "bus")]
+pub mod vehicle;
 
 #[cfg(feature = "bus")]
 pub use bus::*;

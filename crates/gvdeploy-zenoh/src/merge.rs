@@ -13,7 +13,9 @@ use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorSample;
 use gvdeploy::sim::{mean_spacing, FleetPlan, SafetyMonitor, Scenario, StepRecord};
 use gvdeploy::voronoi::{closest_pair_distance, PointGrid};
-use gvdeploy_scenario::record::{agent_record_path, read_agent_record, AgentLine};
+use gvdeploy_scenario::record::{
+    agent_record_path, read_agent_record, read_vehicle_record, vehicle_record_path, AgentLine,
+};
 use gvdeploy_scenario::run::FleetRun;
 use gvdeploy_scenario::summary::{nearest_rank, LostAgent, TransportOut};
 use gvdeploy_scenario::ScenarioFile;
@@ -64,6 +66,8 @@ impl Merged {
             if l.is_empty() {
                 bail!("agent {}'s process logged no step", i + 1);
             }
+            let mut l = l;
+            overlay_vehicle(&mut l, dir, i)?;
             if l.len() < total {
                 if !was_killed {
                     bail!(
@@ -110,6 +114,27 @@ impl Merged {
 
 /// The transport's figures (beyond the `configured` ones): stale and held neighbour-steps, and
 /// the fleet's wall time per step (from the latest end of each step over the agents).
+/// Over ROS 2 (`--transport ros2`) the plant is in the vehicle's process: its real position,
+/// altitude and samples come from `vehicle-N.jsonl`, step by step.
+fn overlay_vehicle(lines: &mut [AgentLine], dir: &Path, i: usize) -> Result<()> {
+    let path = vehicle_record_path(dir, i + 1);
+    if !path.is_file() {
+        return Ok(());
+    }
+    let vehicle = read_vehicle_record(&path)?;
+    for line in lines.iter_mut() {
+        match vehicle.get(line.k as usize) {
+            Some(v) if v.k == line.k => line.merge_vehicle(v),
+            _ => bail!(
+                "vehicle {}'s record has no step {} of its agent's",
+                i + 1,
+                line.k
+            ),
+        }
+    }
+    Ok(())
+}
+
 fn transport_figures(
     configured: TransportOut,
     lines: &[Vec<AgentLine>],
@@ -129,7 +154,9 @@ fn transport_figures(
         .collect();
     per_step.sort_by(f64::total_cmp);
     let all = lines.iter().flatten();
+    let missing = all.clone().filter(|l| l.pose_missing).count() as u64;
     TransportOut {
+        poses_missing: configured.poses_missing.map(|_| missing),
         processes: lines.len(),
         lost_agents,
         stale_broadcasts: all.clone().map(|l| u64::from(l.stale)).sum(),

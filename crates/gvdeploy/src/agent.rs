@@ -181,6 +181,8 @@ pub struct Agent {
     ball: Option<ChebyshevBall>,
     qp: QpSolution,
     fallbacks: usize,
+    /// Where the objective holds while steps run without a measurement.
+    hold: Option<Vec2>,
 }
 
 impl Agent {
@@ -223,6 +225,7 @@ impl Agent {
                 iterations: 0,
             },
             fallbacks: 0,
+            hold: None,
             config,
         })
     }
@@ -267,7 +270,7 @@ impl Agent {
             self.next
                 .build(&mut self.cell_builder, w, &own, others, m, approx);
         }
-        self.step_in_cell(y)
+        self.step_in_cell(Some(y))
     }
 
     /// With braking plans, the most a nominal moves per axis in one period: `Ts Np δ`.
@@ -296,17 +299,51 @@ impl Agent {
             self.next
                 .build_local(&mut self.cell_builder, w, me, hood, m, approx);
         }
-        self.step_in_cell(y)
+        self.step_in_cell(Some(y))
+    }
+
+    /// [`step_local`](Self::step_local) without a measurement (the vehicle's pose did not
+    /// arrive): the vehicle brakes to hold. The cell is built from the broadcasts as usual and
+    /// the MPC solved under the same constraints, but the objective point stays where the
+    /// nominal was at the first step without a pose, and the observer (12) predicts without
+    /// correcting, `x̂(k+1) = x̂(k) + Ts v(k)` (as if `y(k) = x̂(k)`).
+    ///
+    /// The tube stays valid for model (1): with `x(k+1) = x(k) + Ts v(k)` the estimation error
+    /// `x − x̂` does not change, and the tracking error `x̂ − x̄` moves by `(I + Ts K)` with no
+    /// disturbance, i.e. with the disturbance `0 ∈ W`, so the error stays in the RPI set it was
+    /// in; the nominal input obeys the same input and rate constraints, so the neighbours'
+    /// growth of this agent's broadcast ([`Heard::at_step`]) still covers it.
+    pub fn step_local_blind(&mut self, me: usize, hood: &Neighbourhood<'_>) -> AgentStep<'_> {
+        self.cell_builder.local_cell_into(
+            &self.workspace,
+            me,
+            hood,
+            self.config.approximation,
+            &mut self.cell,
+        );
+        if let Some(m) = self.next_motion() {
+            let (w, approx) = (&self.workspace, self.config.approximation);
+            self.next
+                .build_local(&mut self.cell_builder, w, me, hood, m, approx);
+        }
+        self.step_in_cell(None)
     }
 
     /// The step after the cell: Chebyshev centre, objective, tightened sets, MPC, law (11),
-    /// observer (12).
-    fn step_in_cell(&mut self, y: Vec2) -> AgentStep<'_> {
+    /// observer (12); `y` `None`: braking to hold without a measurement.
+    fn step_in_cell(&mut self, y: Option<Vec2>) -> AgentStep<'_> {
         let (estimate, nominal) = (self.x_hat, self.x_bar);
         let braking = self.next_motion().is_some();
         let planned = if braking { &self.next.cell } else { &self.cell };
         self.ball = self.chebyshev_solver.solve(planned);
-        if let Some(ball) = self.ball {
+        if y.is_some() {
+            self.hold = None;
+        }
+        if y.is_none() {
+            // hold: the objective where the nominal was when the poses stopped
+            let hold = *self.hold.get_or_insert(self.x_bar);
+            self.x_obj = hold;
+        } else if let Some(ball) = self.ball {
             // the objective moves towards the centre by at most rate·Ts per axis
             let max = self.config.objective_rate * self.design.params().settings.ts;
             let d = ball.center - self.x_obj;
@@ -352,6 +389,7 @@ impl Agent {
         }
         let ts = self.design.params().settings.ts;
         // (12) observer, and the nominal system driven by v̄
+        let y = y.unwrap_or(self.x_hat);
         self.x_hat = self.x_hat + v * ts + self.design.params().settings.l * (y - self.x_hat);
         self.x_bar += v_bar * ts;
         self.v_bar_prev = v_bar;
@@ -379,6 +417,10 @@ impl Agent {
     /// The GV cell of the last step.
     pub fn cell(&self) -> &ConvexPolygon {
         &self.cell
+    }
+    /// The tightened cell `X` of the last step, where the nominal must stay.
+    pub fn tightened(&self) -> &ConvexPolygon {
+        &self.sets.x
     }
     /// Steps that used the fallback so far.
     pub fn fallbacks(&self) -> usize {

@@ -4,10 +4,12 @@
 //!
 //! Exit codes: 0 done, 2 bad input, 4 the transport or the record failed.
 
-use clap::Parser;
-use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock};
-use gvdeploy_zenoh::args::{AgentArgs, ClockArg, ModeArg};
+#![warn(missing_docs)]
 
+use clap::Parser;
+use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock, VehicleIo};
+use gvdeploy_zenoh::args::{AgentArgs, ClockArg, IoArg, ModeArg};
+use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::{LinkFaults, Mode};
 use std::process::ExitCode;
 use std::time::{Duration, SystemTime};
@@ -45,6 +47,16 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         },
         hold_steps: a.link.hold_steps,
         halt_at: a.halt_at,
+        io: match a.io {
+            IoArg::Sim => VehicleIo::Sim,
+            IoArg::Ros2 => VehicleIo::Ros2 {
+                place: RosPlace {
+                    domain: a.ros.ros_domain,
+                    namespace: a.ros.ros_namespace,
+                },
+                pose_timeout: a.pose_timeout_ms.map(Duration::from_millis),
+            },
+        },
     })
 }
 
@@ -58,16 +70,9 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            // one line: the message and what it lists, before clap's usage
-            let text = e.render().to_string();
-            let lines: Vec<&str> = (text.lines())
-                .map(str::trim)
-                .take_while(|l| !l.starts_with("Usage"))
-                .filter(|l| !l.is_empty())
-                .collect();
             eprintln!(
                 "gvdeploy-agent: {}; see gvdeploy-agent --help",
-                lines.join(" ")
+                gvdeploy_zenoh::args::one_line(&e)
             );
             return ExitCode::from(2);
         }

@@ -6,6 +6,8 @@
 //!
 //! Exit codes: 0 stopped, 2 bad input, 4 zenoh failed.
 
+#![warn(missing_docs)]
+
 use gvdeploy_zenoh::{session_config, Mode};
 use std::io::{Read, Write};
 use std::process::ExitCode;

@@ -1,0 +1,71 @@
+//! `gvdeploy-vehicle FILE --id N [--connect EP]... [--listen EP]... [--out DIR]`: agent N's
+//! vehicle in a process of its own, over ROS 2 ([`gvdeploy_zenoh::vehicle`]). `gvdeploy
+//! vehicle` runs this binary; `gvdeploy run --transport ros2` starts one per agent.
+//!
+//! Exit codes: 0 done, 2 bad input, 4 the transport or the record failed.
+
+#![warn(missing_docs)]
+
+use clap::Parser;
+use gvdeploy_zenoh::agent::{AgentError, Clock};
+use gvdeploy_zenoh::args::{ClockArg, ModeArg, VehicleArgs};
+use gvdeploy_zenoh::ros2::io::RosPlace;
+use gvdeploy_zenoh::vehicle::{run_vehicle, VehicleOptions};
+use gvdeploy_zenoh::Mode;
+use std::process::ExitCode;
+use std::time::{Duration, SystemTime};
+
+fn options(a: VehicleArgs) -> VehicleOptions {
+    VehicleOptions {
+        file: a.file,
+        id: a.id as usize - 1,
+        mode: match a.mode {
+            ModeArg::Peer => Mode::Peer,
+            ModeArg::Client => Mode::Client,
+        },
+        listen: a.listen,
+        connect: a.connect,
+        out: a.out,
+        clock: match a.clock {
+            ClockArg::Lockstep => Clock::Lockstep,
+            ClockArg::Realtime => Clock::RealTime,
+        },
+        start: a
+            .start_ns
+            .map(|ns| SystemTime::UNIX_EPOCH + Duration::from_nanos(ns)),
+        join: Duration::from_millis(a.join_ms),
+        place: RosPlace {
+            domain: a.ros.ros_domain,
+            namespace: a.ros.ros_namespace,
+        },
+        silent_at: a.silent_at,
+    }
+}
+
+fn main() -> ExitCode {
+    zenoh::init_log_from_env_or("warn");
+    let args = match VehicleArgs::try_parse() {
+        Ok(a) => a,
+        Err(e) if !e.use_stderr() => {
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!(
+                "gvdeploy-vehicle: {}; see gvdeploy-vehicle --help",
+                gvdeploy_zenoh::args::one_line(&e)
+            );
+            return ExitCode::from(2);
+        }
+    };
+    match run_vehicle(&options(args)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("gvdeploy-vehicle: error: {e}");
+            ExitCode::from(match e {
+                AgentError::Input(_) => 2,
+                AgentError::Transport(_) => 4,
+            })
+        }
+    }
+}

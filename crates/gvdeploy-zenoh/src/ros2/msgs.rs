@@ -1,0 +1,547 @@
+//! The ROS 2 messages an agent and a vehicle exchange (ROS 2 Jazzy's definitions), as serde
+//! structs that `cdr-encoding` writes in CDR, field for field in the order of their `.msg`
+//! files, and their type descriptions for [`type_hash`](super::type_hash).
+
+use super::type_hash::{Field, FieldType};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
+
+/// A ROS 2 message type: its name (`package/msg/Name`) and its fields, for the type hash.
+pub trait RosMessage: Serialize + DeserializeOwned {
+    /// `package/msg/Name`.
+    const NAME: &'static str;
+}
+
+/// `builtin_interfaces/msg/Time`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Time {
+    /// Seconds.
+    pub sec: i32,
+    /// Nanoseconds, below 10⁹.
+    pub nanosec: u32,
+}
+
+impl Time {
+    /// The time `ns` nanoseconds after the epoch (of the clock in use).
+    pub fn from_ns(ns: u64) -> Self {
+        Self {
+            sec: (ns / 1_000_000_000) as i32,
+            nanosec: (ns % 1_000_000_000) as u32,
+        }
+    }
+
+    /// Nanoseconds after the epoch (`None` before it).
+    pub fn ns(self) -> Option<u64> {
+        let sec = u64::try_from(self.sec).ok()?;
+        Some(sec * 1_000_000_000 + u64::from(self.nanosec))
+    }
+}
+
+/// `builtin_interfaces/msg/Duration`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RosDuration {
+    /// Seconds.
+    pub sec: i32,
+    /// Nanoseconds.
+    pub nanosec: u32,
+}
+
+/// `std_msgs/msg/Header`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// When.
+    pub stamp: Time,
+    /// The frame (`map`).
+    pub frame_id: String,
+}
+
+/// `geometry_msgs/msg/Point`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+    /// z (m).
+    pub z: f64,
+}
+
+/// `geometry_msgs/msg/Quaternion`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Quaternion {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+    /// w.
+    pub w: f64,
+}
+
+impl Default for Quaternion {
+    fn default() -> Self {
+        Self {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 1.0,
+        }
+    }
+}
+
+/// `geometry_msgs/msg/Pose`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// Position (m).
+    pub position: Point,
+    /// Orientation.
+    pub orientation: Quaternion,
+}
+
+/// `geometry_msgs/msg/PoseStamped`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct PoseStamped {
+    /// Stamp and frame.
+    pub header: Header,
+    /// The pose.
+    pub pose: Pose,
+}
+
+/// `geometry_msgs/msg/Vector3`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Vector3 {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+}
+
+/// `geometry_msgs/msg/Twist`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Twist {
+    /// Linear velocity (m/s).
+    pub linear: Vector3,
+    /// Angular velocity (rad/s).
+    pub angular: Vector3,
+}
+
+/// `geometry_msgs/msg/TwistStamped`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct TwistStamped {
+    /// Stamp and frame.
+    pub header: Header,
+    /// The twist.
+    pub twist: Twist,
+}
+
+/// `geometry_msgs/msg/Point32`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Point32 {
+    /// x (m).
+    pub x: f32,
+    /// y (m).
+    pub y: f32,
+    /// z (m).
+    pub z: f32,
+}
+
+/// `geometry_msgs/msg/Polygon`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Polygon {
+    /// Its vertices, in order.
+    pub points: Vec<Point32>,
+}
+
+/// `geometry_msgs/msg/PolygonStamped`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct PolygonStamped {
+    /// Stamp and frame.
+    pub header: Header,
+    /// The polygon.
+    pub polygon: Polygon,
+}
+
+/// `std_msgs/msg/ColorRGBA`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ColorRgba {
+    /// Red, 0 to 1.
+    pub r: f32,
+    /// Green.
+    pub g: f32,
+    /// Blue.
+    pub b: f32,
+    /// Opacity.
+    pub a: f32,
+}
+
+/// `sensor_msgs/msg/CompressedImage` (a marker's texture; empty here).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct CompressedImage {
+    /// Stamp and frame.
+    pub header: Header,
+    /// The format.
+    pub format: String,
+    /// The bytes.
+    pub data: Vec<u8>,
+}
+
+/// `visualization_msgs/msg/UVCoordinate`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct UvCoordinate {
+    /// u.
+    pub u: f32,
+    /// v.
+    pub v: f32,
+}
+
+/// `visualization_msgs/msg/MeshFile` (empty here).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MeshFile {
+    /// The file's name.
+    pub filename: String,
+    /// Its bytes.
+    pub data: Vec<u8>,
+}
+
+/// `visualization_msgs/msg/Marker` (Jazzy's: with texture, UV coordinates and mesh file).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Marker {
+    /// Stamp and frame.
+    pub header: Header,
+    /// The namespace of the marker's id.
+    pub ns: String,
+    /// Its id in `ns`.
+    pub id: i32,
+    /// Its shape ([`Marker::LINE_STRIP`], [`Marker::CYLINDER`], …).
+    #[serde(rename = "type")]
+    pub kind: i32,
+    /// 0 add or modify, 2 delete, 3 delete all.
+    pub action: i32,
+    /// Where.
+    pub pose: Pose,
+    /// Size (line width in `x` for lines).
+    pub scale: Vector3,
+    /// Colour.
+    pub color: ColorRgba,
+    /// How long it lives (zero: for ever).
+    pub lifetime: RosDuration,
+    /// Whether it moves with its frame.
+    pub frame_locked: bool,
+    /// The points of a line or list.
+    pub points: Vec<Point>,
+    /// Per-point colours.
+    pub colors: Vec<ColorRgba>,
+    /// Texture resource.
+    pub texture_resource: String,
+    /// Texture.
+    pub texture: CompressedImage,
+    /// Texture coordinates.
+    pub uv_coordinates: Vec<UvCoordinate>,
+    /// Text of a text marker.
+    pub text: String,
+    /// Mesh resource.
+    pub mesh_resource: String,
+    /// Mesh file.
+    pub mesh_file: MeshFile,
+    /// Whether a mesh uses its own materials.
+    pub mesh_use_embedded_materials: bool,
+}
+
+impl Marker {
+    /// A line strip.
+    pub const LINE_STRIP: i32 = 4;
+    /// A cylinder.
+    pub const CYLINDER: i32 = 3;
+    /// A sphere.
+    pub const SPHERE: i32 = 2;
+    /// A cube.
+    pub const CUBE: i32 = 1;
+}
+
+/// `visualization_msgs/msg/MarkerArray`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MarkerArray {
+    /// The markers.
+    pub markers: Vec<Marker>,
+}
+
+macro_rules! ros_message {
+    ($($t:ty => $name:literal),* $(,)?) => {
+        $(impl RosMessage for $t {
+            const NAME: &'static str = $name;
+        })*
+    };
+}
+
+ros_message! {
+    PoseStamped => "geometry_msgs/msg/PoseStamped",
+    TwistStamped => "geometry_msgs/msg/TwistStamped",
+    PolygonStamped => "geometry_msgs/msg/PolygonStamped",
+    MarkerArray => "visualization_msgs/msg/MarkerArray",
+}
+
+/// The fields of the message type `name` (`package/msg/Name`), as its `.msg` file declares
+/// them (ROS 2 Jazzy), for every type the messages above use; `None` for any other.
+pub fn fields(name: &str) -> Option<&'static [Field]> {
+    use FieldType::{Bool, Float32, Float64, Int32, Nested, Sequence, String, Uint8Seq};
+    static TIME: [Field; 2] = [
+        Field {
+            name: "sec",
+            ty: FieldType::Int32,
+        },
+        Field {
+            name: "nanosec",
+            ty: FieldType::Uint32,
+        },
+    ];
+    Some(match name {
+        "builtin_interfaces/msg/Time" | "builtin_interfaces/msg/Duration" => &TIME,
+        "std_msgs/msg/Header" => &[
+            Field {
+                name: "stamp",
+                ty: Nested("builtin_interfaces/msg/Time"),
+            },
+            Field {
+                name: "frame_id",
+                ty: String,
+            },
+        ],
+        "geometry_msgs/msg/Point" | "geometry_msgs/msg/Vector3" => &[
+            Field {
+                name: "x",
+                ty: Float64,
+            },
+            Field {
+                name: "y",
+                ty: Float64,
+            },
+            Field {
+                name: "z",
+                ty: Float64,
+            },
+        ],
+        "geometry_msgs/msg/Point32" => &[
+            Field {
+                name: "x",
+                ty: Float32,
+            },
+            Field {
+                name: "y",
+                ty: Float32,
+            },
+            Field {
+                name: "z",
+                ty: Float32,
+            },
+        ],
+        "geometry_msgs/msg/Quaternion" => &[
+            Field {
+                name: "x",
+                ty: Float64,
+            },
+            Field {
+                name: "y",
+                ty: Float64,
+            },
+            Field {
+                name: "z",
+                ty: Float64,
+            },
+            Field {
+                name: "w",
+                ty: Float64,
+            },
+        ],
+        "geometry_msgs/msg/Pose" => &[
+            Field {
+                name: "position",
+                ty: Nested("geometry_msgs/msg/Point"),
+            },
+            Field {
+                name: "orientation",
+                ty: Nested("geometry_msgs/msg/Quaternion"),
+            },
+        ],
+        "geometry_msgs/msg/PoseStamped" => &[
+            Field {
+                name: "header",
+                ty: Nested("std_msgs/msg/Header"),
+            },
+            Field {
+                name: "pose",
+                ty: Nested("geometry_msgs/msg/Pose"),
+            },
+        ],
+        "geometry_msgs/msg/Twist" => &[
+            Field {
+                name: "linear",
+                ty: Nested("geometry_msgs/msg/Vector3"),
+            },
+            Field {
+                name: "angular",
+                ty: Nested("geometry_msgs/msg/Vector3"),
+            },
+        ],
+        "geometry_msgs/msg/TwistStamped" => &[
+            Field {
+                name: "header",
+                ty: Nested("std_msgs/msg/Header"),
+            },
+            Field {
+                name: "twist",
+                ty: Nested("geometry_msgs/msg/Twist"),
+            },
+        ],
+        "geometry_msgs/msg/Polygon" => &[Field {
+            name: "points",
+            ty: Sequence("geometry_msgs/msg/Point32"),
+        }],
+        "geometry_msgs/msg/PolygonStamped" => &[
+            Field {
+                name: "header",
+                ty: Nested("std_msgs/msg/Header"),
+            },
+            Field {
+                name: "polygon",
+                ty: Nested("geometry_msgs/msg/Polygon"),
+            },
+        ],
+        "std_msgs/msg/ColorRGBA" => &[
+            Field {
+                name: "r",
+                ty: Float32,
+            },
+            Field {
+                name: "g",
+                ty: Float32,
+            },
+            Field {
+                name: "b",
+                ty: Float32,
+            },
+            Field {
+                name: "a",
+                ty: Float32,
+            },
+        ],
+        "sensor_msgs/msg/CompressedImage" => &[
+            Field {
+                name: "header",
+                ty: Nested("std_msgs/msg/Header"),
+            },
+            Field {
+                name: "format",
+                ty: String,
+            },
+            Field {
+                name: "data",
+                ty: Uint8Seq,
+            },
+        ],
+        "visualization_msgs/msg/UVCoordinate" => &[
+            Field {
+                name: "u",
+                ty: Float32,
+            },
+            Field {
+                name: "v",
+                ty: Float32,
+            },
+        ],
+        "visualization_msgs/msg/MeshFile" => &[
+            Field {
+                name: "filename",
+                ty: String,
+            },
+            Field {
+                name: "data",
+                ty: Uint8Seq,
+            },
+        ],
+        "visualization_msgs/msg/Marker" => &[
+            Field {
+                name: "header",
+                ty: Nested("std_msgs/msg/Header"),
+            },
+            Field {
+                name: "ns",
+                ty: String,
+            },
+            Field {
+                name: "id",
+                ty: Int32,
+            },
+            Field {
+                name: "type",
+                ty: Int32,
+            },
+            Field {
+                name: "action",
+                ty: Int32,
+            },
+            Field {
+                name: "pose",
+                ty: Nested("geometry_msgs/msg/Pose"),
+            },
+            Field {
+                name: "scale",
+                ty: Nested("geometry_msgs/msg/Vector3"),
+            },
+            Field {
+                name: "color",
+                ty: Nested("std_msgs/msg/ColorRGBA"),
+            },
+            Field {
+                name: "lifetime",
+                ty: Nested("builtin_interfaces/msg/Duration"),
+            },
+            Field {
+                name: "frame_locked",
+                ty: Bool,
+            },
+            Field {
+                name: "points",
+                ty: Sequence("geometry_msgs/msg/Point"),
+            },
+            Field {
+                name: "colors",
+                ty: Sequence("std_msgs/msg/ColorRGBA"),
+            },
+            Field {
+                name: "texture_resource",
+                ty: String,
+            },
+            Field {
+                name: "texture",
+                ty: Nested("sensor_msgs/msg/CompressedImage"),
+            },
+            Field {
+                name: "uv_coordinates",
+                ty: Sequence("visualization_msgs/msg/UVCoordinate"),
+            },
+            Field {
+                name: "text",
+                ty: String,
+            },
+            Field {
+                name: "mesh_resource",
+                ty: String,
+            },
+            Field {
+                name: "mesh_file",
+                ty: Nested("visualization_msgs/msg/MeshFile"),
+            },
+            Field {
+                name: "mesh_use_embedded_materials",
+                ty: Bool,
+            },
+        ],
+        "visualization_msgs/msg/MarkerArray" => &[Field {
+            name: "markers",
+            ty: Sequence("visualization_msgs/msg/Marker"),
+        }],
+        _ => return None,
+    })
+}
