@@ -228,7 +228,10 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             range: sc.controller.comm_range,
         };
         let t = k as f64 * ts;
-        let m = side.measure(k, ts, opts.clock, opts.deadline)?;
+        // lockstep: the first pose is waited for as long as the other agents are (the vehicle
+        // may start after its agent), each later one up to the deadline
+        let pose_wait = if k == 0 { opts.join } else { opts.deadline };
+        let m = side.measure(k, ts, opts.clock, pose_wait)?;
         let step = match m.measured {
             Some(y) => agent.step_local(y, i, &hood),
             None => agent.step_local_blind(i, &hood),

@@ -93,6 +93,49 @@ fn the_papers_run_over_zenoh_in_lockstep_equals_the_in_process_run() {
     let _ = std::fs::remove_dir_all(&zenoh);
 }
 
+/// `run --transport ros2` in lockstep: each vehicle in a process of its own, its pose in and
+/// its command out over ROS 2 topics; with nothing lost, the outputs are the in-process run's.
+#[test]
+fn the_paper_and_sixteen_agents_over_ros2_in_lockstep_equal_the_in_process_runs() {
+    for (name, outputs) in [
+        (
+            "paper.toml",
+            &["steps.jsonl", "positions.csv", "trajectory.csv", "fig3.svg"][..],
+        ),
+        (
+            "fleet16.toml",
+            &["steps.jsonl", "positions.csv", "fig3.svg"][..],
+        ),
+    ] {
+        let (local, ros) = (
+            out_dir(&format!("{name}-local")),
+            out_dir(&format!("{name}-ros2")),
+        );
+        let file = example(name);
+        let file = file.to_str().unwrap();
+        let mut a = run(&[file], &local);
+        let mut b = run(&[file, "--transport", "ros2"], &ros);
+        let t = b.as_object_mut().unwrap().remove("transport").unwrap();
+        assert_eq!(t["kind"], "ros2");
+        assert_eq!(t["poses_missing"], 0);
+        assert_eq!(t["stale_broadcasts"], 0);
+        for s in [&mut a, &mut b] {
+            s.as_object_mut().unwrap().remove("wall_time_s");
+        }
+        assert_eq!(a, b, "{name}");
+        for f in outputs {
+            let (x, y) = (std::fs::read(local.join(f)), std::fs::read(ros.join(f)));
+            assert!(x.unwrap() == y.unwrap(), "{name}: {f} differs");
+        }
+        let n = a["agents"].as_u64().unwrap();
+        for i in 1..=n {
+            assert!(ros.join(format!("agents/vehicle-{i}.jsonl")).is_file());
+        }
+        let _ = std::fs::remove_dir_all(&local);
+        let _ = std::fs::remove_dir_all(&ros);
+    }
+}
+
 /// The area of the intersection of two convex polygons (Sutherland–Hodgman, written here).
 fn overlap(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     if a.len() < 3 || b.len() < 3 {

@@ -145,6 +145,27 @@ mod tests {
     }
 
     #[test]
+    fn every_message_sent_has_the_hash_rosbags_computes() {
+        // rosbags 0.11.9, get_typestore(Stores.ROS2_JAZZY).hash_rihs01(...)
+        for (name, hash) in [
+            (
+                "geometry_msgs/msg/TwistStamped",
+                "RIHS01_5f0fcd4f81d5d06ad9b4c4c63e3ea51b82d6ae4d0558f1d475229b1121db6f64",
+            ),
+            (
+                "geometry_msgs/msg/PolygonStamped",
+                "RIHS01_b7cf07932f1523d4b4088075945c1a0141f7cd21da87cc940fc61652e9138b46",
+            ),
+            (
+                "visualization_msgs/msg/MarkerArray",
+                "RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf",
+            ),
+        ] {
+            assert_eq!(rihs01(name).unwrap(), hash, "{name}");
+        }
+    }
+
+    #[test]
     fn unknown_types_have_no_hash() {
         assert!(rihs01("std_msgs/msg/String").is_err());
     }
