@@ -257,6 +257,19 @@ impl Agent {
     /// One control step: measurement `y(k)` and the others' broadcasts in; the record of the
     /// step, with the command `v(k)`, out.
     pub fn step(&mut self, y: Vec2, others: &[Broadcast]) -> AgentStep<'_> {
+        self.cell_from(others);
+        self.step_in_cell(Some(y))
+    }
+
+    /// [`step`](Self::step) without a measurement: see
+    /// [`step_local_blind`](Self::step_local_blind).
+    pub fn step_blind(&mut self, others: &[Broadcast]) -> AgentStep<'_> {
+        self.cell_from(others);
+        self.step_in_cell(None)
+    }
+
+    /// The GV cell (and with braking plans the next one) from all the others' broadcasts.
+    fn cell_from(&mut self, others: &[Broadcast]) {
         let own = self.broadcast();
         self.cell_builder.cell_into(
             &self.workspace,
@@ -270,7 +283,22 @@ impl Agent {
             self.next
                 .build(&mut self.cell_builder, w, &own, others, m, approx);
         }
-        self.step_in_cell(Some(y))
+    }
+
+    /// The GV cell (and with braking plans the next one) from the agent's neighbourhood.
+    fn cell_from_hood(&mut self, me: usize, hood: &Neighbourhood<'_>) {
+        self.cell_builder.local_cell_into(
+            &self.workspace,
+            me,
+            hood,
+            self.config.approximation,
+            &mut self.cell,
+        );
+        if let Some(m) = self.next_motion() {
+            let (w, approx) = (&self.workspace, self.config.approximation);
+            self.next
+                .build_local(&mut self.cell_builder, w, me, hood, m, approx);
+        }
     }
 
     /// With braking plans, the most a nominal moves per axis in one period: `Ts Np δ`.
@@ -287,18 +315,7 @@ impl Agent {
     /// if the neighbourhood has one); `me` is the agent's index in `hood.rects`, which must hold
     /// its current [`broadcast`](Self::broadcast).
     pub fn step_local(&mut self, y: Vec2, me: usize, hood: &Neighbourhood<'_>) -> AgentStep<'_> {
-        self.cell_builder.local_cell_into(
-            &self.workspace,
-            me,
-            hood,
-            self.config.approximation,
-            &mut self.cell,
-        );
-        if let Some(m) = self.next_motion() {
-            let (w, approx) = (&self.workspace, self.config.approximation);
-            self.next
-                .build_local(&mut self.cell_builder, w, me, hood, m, approx);
-        }
+        self.cell_from_hood(me, hood);
         self.step_in_cell(Some(y))
     }
 
@@ -314,18 +331,7 @@ impl Agent {
     /// in; the nominal input obeys the same input and rate constraints, so the neighbours'
     /// growth of this agent's broadcast ([`Heard::at_step`]) still covers it.
     pub fn step_local_blind(&mut self, me: usize, hood: &Neighbourhood<'_>) -> AgentStep<'_> {
-        self.cell_builder.local_cell_into(
-            &self.workspace,
-            me,
-            hood,
-            self.config.approximation,
-            &mut self.cell,
-        );
-        if let Some(m) = self.next_motion() {
-            let (w, approx) = (&self.workspace, self.config.approximation);
-            self.next
-                .build_local(&mut self.cell_builder, w, me, hood, m, approx);
-        }
+        self.cell_from_hood(me, hood);
         self.step_in_cell(None)
     }
 

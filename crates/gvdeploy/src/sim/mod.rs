@@ -195,17 +195,26 @@ impl<P: Plant> Simulation<P> {
 
     /// One control step; returns its record.
     pub fn step(&mut self) -> &StepRecord {
-        self.step_with(None)
+        self.step_with(Given::Sensors)
     }
 
     /// One control step with the agents' measurements `y(k)` given (one per agent, in fleet
     /// order) instead of drawn from their sensors: for closed-loop experiments with a user's
     /// own estimator or sensor model. `None` where the slice's length is not the fleet's.
     pub fn step_measured(&mut self, measured: &[Vec2]) -> Option<&StepRecord> {
-        (measured.len() == self.agents.len()).then(|| self.step_with(Some(measured)))
+        (measured.len() == self.agents.len()).then(|| self.step_with(Given::All(measured)))
     }
 
-    fn step_with(&mut self, given: Option<&[Vec2]>) -> &StepRecord {
+    /// One control step in which some vehicles' poses did not arrive (`None`): those agents
+    /// step without a measurement and brake to hold ([`Agent::step_local_blind`]), the others
+    /// use the measurement given. What an agent over ROS 2 does when its vehicle falls silent;
+    /// a missing measurement is recorded as NaN. `None` where the slice's length is not the
+    /// fleet's.
+    pub fn step_poses(&mut self, poses: &[Option<Vec2>]) -> Option<&StepRecord> {
+        (poses.len() == self.agents.len()).then(|| self.step_with(Given::Some(poses)))
+    }
+
+    fn step_with(&mut self, given: Given<'_>) -> &StepRecord {
         let ts = self.scenario.controller.ts();
         let t = self.k as f64 * ts;
         self.broadcasts.clear();
@@ -244,12 +253,18 @@ impl<P: Plant> Simulation<P> {
         let step_agent =
             |(i, ((agent, plant), rec)): (usize, ((&mut Agent, &P), &mut AgentRecord))| {
                 let real = plant.position();
-                let measured = given.map_or_else(|| sensors[i].measure(real, t), |y| y[i]);
-                let step = match views {
-                    Some(views) => agent.step(measured, &views[i]),
-                    None => agent.step_local(measured, i, &hood),
+                let measured = match given {
+                    Given::Sensors => Some(sensors[i].measure(real, t)),
+                    Given::All(y) => Some(y[i]),
+                    Given::Some(y) => y[i],
                 };
-                rec.update(real, measured, &step);
+                let step = match (views, measured) {
+                    (Some(views), Some(y)) => agent.step(y, &views[i]),
+                    (Some(views), None) => agent.step_blind(&views[i]),
+                    (None, Some(y)) => agent.step_local(y, i, &hood),
+                    (None, None) => agent.step_local_blind(i, &hood),
+                };
+                rec.update(real, measured.unwrap_or(Vec2::repeat(f64::NAN)), &step);
             };
         // a small fleet steps on this thread: waking the pool costs more than it saves, and
         // leaves the other cores to the outputs' writer (the same result either way)
@@ -323,4 +338,15 @@ impl<P: Plant> Simulation<P> {
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
     }
+}
+
+/// Where a step's measurements come from.
+#[derive(Clone, Copy)]
+enum Given<'a> {
+    /// The agents' sensors.
+    Sensors,
+    /// One per agent, given.
+    All(&'a [Vec2]),
+    /// One per agent, given, or missing.
+    Some(&'a [Option<Vec2>]),
 }
