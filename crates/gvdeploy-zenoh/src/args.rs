@@ -257,7 +257,7 @@ pub fn one_line(e: &clap::Error) -> String {
     let lines: Vec<&str> = (text.lines())
         .map(str::trim)
         .take_while(|l| !l.starts_with("Usage"))
-        .filter(|l| !l.is_empty())
+        .filter(|l| !l.is_empty() && !l.starts_with("For more information"))
         .collect();
     lines.join(" ")
 }

@@ -18,6 +18,11 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
     if !(0.0..1.0).contains(&a.link.loss) {
         return Err(format!("--loss must be in [0, 1), got {}", a.link.loss));
     }
+    match (a.io, a.pose_timeout_ms) {
+        (IoArg::Sim, Some(_)) => return Err("--pose-timeout-ms needs --io ros2".into()),
+        (_, Some(0)) => return Err("--pose-timeout-ms must be at least 1".into()),
+        _ => {}
+    }
     Ok(AgentOptions {
         file: a.file,
         id: a.id as usize - 1,

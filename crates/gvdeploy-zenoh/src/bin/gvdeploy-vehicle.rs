@@ -58,6 +58,10 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if let Some(t) = args.silent_at.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        eprintln!("gvdeploy-vehicle: --silent-at must be a time >= 0 (s), got {t}");
+        return ExitCode::from(2);
+    }
     match run_vehicle(&options(args)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -304,6 +304,20 @@ def test_agents_are_ros2_nodes_and_fly_external_vehicles_safely():
         for line in (a, b):
             if not line.get("pose_missing"):
                 assert inside(line["real"], line["cell"]), (line["agent"], line["k"])
+    # what rosbags decoded is what the agents computed: every command, nominal and cell of
+    # the records, to the bit (float64; the cell's float32 vertices as float32)
+    f32 = lambda v: struct.unpack("<f", struct.pack("<f", v))[0]
+    for n in (1, 2):
+        sent = {(m.twist.linear.x, m.twist.linear.y)
+                for m in decoded[f"/gvdeploy/agent_{n}/cmd_vel"]}
+        nominals = {(m.pose.position.x, m.pose.position.y)
+                    for m in decoded[f"/gvdeploy/agent_{n}/nominal"]}
+        cells = {tuple((p.x, p.y) for p in m.polygon.points)
+                 for m in decoded[f"/gvdeploy/agent_{n}/cell"]}
+        for line in rec[n]:
+            assert tuple(line["command"]) in sent, (n, line["k"])
+            assert tuple(line["nominal"]) in nominals, (n, line["k"])
+            assert tuple((f32(x), f32(y)) for x, y in line["cell"]) in cells, (n, line["k"])
     missing = [l["k"] for l in rec[2] if l.get("pose_missing")]
     assert missing and min(missing) >= SILENT_AT / TS - 1 and len(missing) >= 35, missing
     assert not any(l.get("pose_missing") for l in rec[1][2:])
