@@ -4,7 +4,8 @@ XXH3 from the xxhash package, and rmw_zenoh's naming rules written here from its
 document. The client discovers the agents through their liveliness tokens as `ros2 topic list`
 does, checks every type name and hash, decodes every message, and plays the two vehicles (model
 (1), integrated in real time, with a constant measurement bias inside the rectangle) in a
-closed loop over the real-time clock; vehicle 2 goes silent at 2 s.
+closed loop over the real-time clock; vehicle 2 goes silent from 2 s to 6 s (its agent brakes
+it to a hold), then speaks again, and both deploy to their Chebyshev centres.
 
 Run by scripts/test.sh inside a private network namespace (loopback only), with
 GVDEPLOY_BIN_DIR naming the directory of gvdeploy-router and gvdeploy-agent.
@@ -27,10 +28,10 @@ from rosbags.typesys import Stores, get_typestore
 TYPES = get_typestore(Stores.ROS2_JAZZY)
 BIN = Path(os.environ.get("GVDEPLOY_BIN_DIR", "target/debug"))
 TS = 0.2
-SILENT_AT = 2.0
+SILENT = (2.0, 6.0)
 BIAS = {1: (0.1, -0.1), 2: (-0.1, 0.05)}
 SCENARIO = """
-duration = 10.0
+duration = 12.0
 seed = 1
 [workspace]
 vertices = [[-5.0, -5.0], [5.0, -5.0], [5.0, 5.0], [-5.0, 5.0]]
@@ -111,7 +112,7 @@ class Vehicle:
         self.n, self.x, self.v = n, list(start), [0.0, 0.0]
         self.log = []  # (wall ns, x, y)
         self.lock = threading.Lock()
-        self.silent_from = None
+        self.silent_from = self.silent_until = None
         pose_t = "geometry_msgs/msg/PoseStamped"
         node = f"@ros2_lv/0/{session.zid()}/{n}/{n}"
         self.tokens = [
@@ -149,9 +150,11 @@ class Vehicle:
             last = now
             ns = time.time_ns()
             self.log.append((ns, x[0], x[1]))
-            silent = (ns - t0) / 1e9 >= SILENT_AT and self.n == 2
+            silent = SILENT[0] <= (ns - t0) / 1e9 < SILENT[1] and self.n == 2
             if silent and self.silent_from is None:
                 self.silent_from = ns
+            if silent:
+                self.silent_until = ns
             if now >= next_pose and not silent:
                 next_pose = now + 0.02
                 bx, by = BIAS[self.n]
@@ -258,7 +261,7 @@ def test_agents_are_ros2_nodes_and_fly_external_vehicles_safely():
                     gids.setdefault(p[9].replace("%", "/"), set()).add(gid("/".join(p)))
         assert TYPES.hash_rihs01("geometry_msgs/msg/PoseStamped") == (
             "RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8")
-        threads = [threading.Thread(target=v.run, args=(t0 + 11 * 10**9, t0)) for v in vehicles]
+        threads = [threading.Thread(target=v.run, args=(t0 + 13 * 10**9, t0)) for v in vehicles]
         for t in threads:
             t.start()
         for a in agents:
@@ -298,7 +301,7 @@ def test_agents_are_ros2_nodes_and_fly_external_vehicles_safely():
     # step, checked here; cells disjoint; vehicle 2 braked to hold once silent
     rec = {n: [json.loads(l) for l in (work / f"agent-{n}.jsonl").read_text().splitlines()]
            for n in (1, 2)}
-    assert len(rec[1]) == len(rec[2]) == 51
+    assert len(rec[1]) == len(rec[2]) == 61
     for a, b in zip(rec[1], rec[2]):
         assert separated(a["cell"], b["cell"]), a["k"]
         for line in (a, b):
@@ -319,22 +322,27 @@ def test_agents_are_ros2_nodes_and_fly_external_vehicles_safely():
             assert tuple(line["nominal"]) in nominals, (n, line["k"])
             assert tuple((f32(x), f32(y)) for x, y in line["cell"]) in cells, (n, line["k"])
     missing = [l["k"] for l in rec[2] if l.get("pose_missing")]
-    assert missing and min(missing) >= SILENT_AT / TS - 1 and len(missing) >= 35, missing
+    window = (SILENT[0] / TS - 1, SILENT[1] / TS + 1)
+    assert missing and all(window[0] <= k <= window[1] for k in missing), missing
+    assert len(missing) >= 15, missing
     assert not any(l.get("pose_missing") for l in rec[1][2:])
-    # held: vehicle 2's whole path after it went silent stays in every cell it was given then
+    # held: vehicle 2's whole path while silent stays in every cell it was given then, and its
+    # agent brakes it to rest
     v2 = vehicles[1]
-    after = [(x, y) for ns, x, y in v2.log if ns >= v2.silent_from]
+    during = [(x, y) for ns, x, y in v2.log if v2.silent_from <= ns <= v2.silent_until]
     for line in rec[2]:
         if line.get("pose_missing"):
-            assert all(inside(p, line["cell"]) for p in after[::10]), line["k"]
+            assert all(inside(p, line["cell"]) for p in during[::10]), line["k"]
     speeds = [abs(l["command"][0]) + abs(l["command"][1]) for l in rec[2] if l.get("pose_missing")]
     assert speeds[-1] < 1e-3, speeds
-    # vehicle 1 deployed: its real position at its Chebyshev centre, up to its bias
-    last = rec[1][-1]
-    cx, cy = last["chebyshev"]
+    # both deployed: each real position at its Chebyshev centre, up to its bias
+    for n, v in ((1, vehicles[0]), (2, vehicles[1])):
+        cx, cy = rec[n][-1]["chebyshev"]
+        bx, by = BIAS[n]
+        assert abs(v.x[0] + bx - cx) < 0.05 and abs(v.x[1] + by - cy) < 0.05, (n, v.x, (cx, cy))
     x = vehicles[0].x
+    cx, cy = rec[1][-1]["chebyshev"]
     bx, by = BIAS[1]
-    assert abs(x[0] + bx - cx) < 0.05 and abs(x[1] + by - cy) < 0.05, (x, (cx, cy))
     print(
         f"ros2 client: {len(graph)} agent tokens, {sum(map(len, decoded.values()))} messages "
         f"decoded on {len(decoded)} topics; vehicle 2 silent from step {min(missing)} "
