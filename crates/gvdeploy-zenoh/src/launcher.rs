@@ -8,7 +8,7 @@
 //! crate, found beside this executable (or in `GVDEPLOY_BIN_DIR`), so the default build stays
 //! as light as before.
 
-use crate::args::{AgentArgs, IoArg, ModeArg, VehicleArgs};
+use crate::args::{AgentArgs, IoArg, ModeArg};
 pub use crate::args::{ClockArg, LinkArgs};
 use crate::merge::Merged;
 use anyhow::{bail, Context, Result};
@@ -21,6 +21,8 @@ use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
+
+mod vehicles;
 
 /// How a run's agents talk.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -301,30 +303,7 @@ pub fn launch(
     let ros2 = args.transport == TransportKind::Ros2;
     let mut vehicles = Vec::new();
     if ros2 {
-        let vehicle_bin = binary("gvdeploy-vehicle")?;
-        let vdefaults = VehicleArgs::try_parse_from(["gvdeploy-vehicle", "-", "--id", "1"])
-            .context("the vehicle's default options")?;
-        for id in 1..=n {
-            let log = std::fs::File::create(dir.join(format!("vehicle-{id}.log")))
-                .context("cannot write a vehicle's log")?;
-            let vehicle = VehicleArgs {
-                file: scenario_path.clone(),
-                id: id as u64,
-                connect: vec![endpoint.clone()],
-                mode: ModeArg::Client,
-                out: dir.to_path_buf(),
-                clock: args.clock,
-                start_ns: Some(start_ns),
-                ..vdefaults.clone()
-            };
-            let child = (Command::new(&vehicle_bin).args(vehicle.to_args()))
-                .stdin(Stdio::null())
-                .stdout(Stdio::null())
-                .stderr(log)
-                .spawn()
-                .context("cannot start gvdeploy-vehicle")?;
-            vehicles.push(Process { child, done: None });
-        }
+        vehicles = vehicles::start(n, &scenario_path, &endpoint, args.clock, start_ns, dir)?;
     }
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
@@ -355,43 +334,11 @@ pub fn launch(
         agents.push(Process { child, done: None });
     }
     let killed = supervise(args, &mut agents, dir, sc, bar)?;
-    finish_vehicles(&mut vehicles, &killed, dir)?;
+    vehicles::finish(&mut vehicles, &killed, dir)?;
     drop(router.child.stdin.take());
     router.done = router.child.wait().ok();
     let merged = Merged::read(file, plan, dir, killed, args.configured())?;
     Ok(merged)
-}
-
-/// Once the agents are done: kills the vehicles of killed agents (they would wait for
-/// commands), then waits for the others, which end after their last command.
-fn finish_vehicles(vehicles: &mut [Process], killed: &[bool], dir: &Path) -> Result<()> {
-    let since = Instant::now();
-    for (i, v) in vehicles.iter_mut().enumerate() {
-        if killed.get(i).copied().unwrap_or(false) {
-            let _ = v.child.kill();
-            v.done = v.child.wait().ok();
-            continue;
-        }
-        while v.done.is_none() {
-            v.done = v.child.try_wait().context("cannot watch a vehicle")?;
-            if since.elapsed() > Duration::from_secs(30) {
-                bail!("vehicle {}'s process did not end after its agent's", i + 1);
-            }
-            std::thread::sleep(Duration::from_millis(5));
-        }
-        if let Some(status) = v.done.filter(|s| !s.success()) {
-            let log = std::fs::read_to_string(dir.join(format!("vehicle-{}.log", i + 1)));
-            bail!(
-                "vehicle {}'s process failed ({status}): {}",
-                i + 1,
-                log.unwrap_or_default()
-                    .lines()
-                    .last()
-                    .unwrap_or("no message")
-            );
-        }
-    }
-    Ok(())
 }
 
 /// Waits for every agent process, injecting the kills and pauses; returns which agents this

@@ -5,6 +5,7 @@
 //! `cdr-encoding` and named by their REP-2011 type hashes ([`type_hash`]). [`io`] is what an
 //! agent and a vehicle say to each other on it (docs/protocol.md, "ROS 2").
 
+pub mod definitions;
 pub mod io;
 pub mod msgs;
 pub mod names;

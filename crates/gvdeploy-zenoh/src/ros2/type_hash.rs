@@ -8,42 +8,10 @@
 //! Python's `json.dumps` writes it by default (`", "` and `": "` between items), which is what
 //! `rosidl_generator_type_description` hashes. Constants and default values are not part of it.
 
-use super::msgs::fields;
+use super::definitions::{fields, Field, FieldType};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::fmt::Write;
-
-/// A field's type, as far as the messages here need.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FieldType {
-    /// `bool`.
-    Bool,
-    /// `int32`.
-    Int32,
-    /// `uint32`.
-    Uint32,
-    /// `float32`.
-    Float32,
-    /// `float64`.
-    Float64,
-    /// `string` (unbounded).
-    String,
-    /// `uint8[]` (unbounded).
-    Uint8Seq,
-    /// Another message.
-    Nested(&'static str),
-    /// An unbounded sequence of another message.
-    Sequence(&'static str),
-}
-
-/// One field of a message's definition.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Field {
-    /// Its name.
-    pub name: &'static str,
-    /// Its type.
-    pub ty: FieldType,
-}
 
 /// `type_description_interfaces/msg/FieldType`'s ids.
 const NESTED: u8 = 1;

@@ -1,0 +1,181 @@
+//! The agent's end of its vehicle: the plant and sensor simulated in the agent's process, or
+//! the vehicle's topics over ROS 2 ([`crate::ros2::io`]), behind one measure/command pair.
+
+use super::{transport, unix_ns, AgentError, Clock};
+use crate::ros2::io::{self as rosio, AgentEnd, MarkerView};
+use crate::ros2::msgs::{Time, TwistStamped};
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::plant::{Plant, Vehicle};
+use gvdeploy::sim::{AgentRecord, Sensor};
+use gvdeploy_scenario::record::{sample_row, AgentLine};
+use std::time::{Duration, Instant, SystemTime};
+
+/// What one step measured.
+pub(super) struct Measured {
+    /// `y(k)`; `None`: the pose did not arrive.
+    pub(super) measured: Option<Vec2>,
+    /// The real position (ROS 2: the vehicle's `true_pose`, else the measurement).
+    pub(super) real: Vec2,
+    /// A flying plant's altitude error.
+    pub(super) altitude_error: Option<f64>,
+}
+
+/// The agent's end of its vehicle.
+pub(super) enum Side {
+    /// Simulated here: the plant and its sensor.
+    Sim(Vehicle, Sensor),
+    /// Over ROS 2.
+    Ros2 {
+        end: Box<AgentEnd>,
+        timeout: Duration,
+        /// The last command sent, with its step (resent while the vehicle waits for it).
+        last_command: Option<(u64, TwistStamped)>,
+        tube: ConvexPolygon,
+    },
+}
+
+/// How often a lockstep agent resends its last command while it waits for the next pose.
+const RESEND: Duration = Duration::from_millis(25);
+
+impl Side {
+    /// Step `k`'s measurement: the simulated sensor's, or the vehicle's pose (lockstep: the one
+    /// stamped `k Ts`, waited for up to `deadline`; real time: the newest, if it is fresh).
+    pub(super) fn measure(
+        &mut self,
+        k: u64,
+        ts: f64,
+        clock: Clock,
+        deadline: Duration,
+    ) -> Result<Measured, AgentError> {
+        let (end, timeout, last_command) = match self {
+            Self::Sim(p, sensor) => {
+                let real = p.position();
+                return Ok(Measured {
+                    measured: Some(sensor.measure(real, k as f64 * ts)),
+                    real,
+                    altitude_error: p.altitude_error(),
+                });
+            }
+            Self::Ros2 {
+                end,
+                timeout,
+                last_command,
+                ..
+            } => (end, *timeout, last_command),
+        };
+        let pose = match clock {
+            Clock::Lockstep => {
+                let stamp = rosio::step_stamp(k, ts);
+                let waited = Instant::now();
+                loop {
+                    let left = deadline.saturating_sub(waited.elapsed());
+                    let got = end
+                        .pose
+                        .wait_for(|m| m.header.stamp == stamp, left.min(RESEND));
+                    if got.is_some() || left.is_zero() {
+                        break got;
+                    }
+                    // the vehicle may have missed the command it waits for
+                    if let Some((_, c)) = last_command.as_ref().filter(|(j, _)| j + 1 == k) {
+                        end.cmd_vel.publish(c).map_err(transport)?;
+                    }
+                }
+            }
+            Clock::RealTime => end.pose.latest().filter(|(_, at)| at.elapsed() <= timeout),
+        };
+        let Some((pose, _)) = pose else {
+            return Ok(Measured {
+                measured: None,
+                real: Vec2::repeat(f64::NAN),
+                altitude_error: None,
+            });
+        };
+        let y = rosio::planar(&pose);
+        // the simulated vehicle sends its true pose first; a real one has none
+        let wait = if end.true_pose.counts().0 > 0 || k == 0 {
+            Duration::from_millis(100)
+        } else {
+            Duration::ZERO
+        };
+        let stamp = pose.header.stamp;
+        let real = (end.true_pose.wait_for(|m| m.header.stamp == stamp, wait))
+            .map_or(y, |(m, _)| rosio::planar(&m));
+        Ok(Measured {
+            measured: Some(y),
+            real,
+            altitude_error: None,
+        })
+    }
+
+    /// Applies step `k`'s command: to the simulated plant (not after the last step), or on
+    /// `cmd_vel` with the nominal, the cell and the markers.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn command(
+        &mut self,
+        k: u64,
+        ts: f64,
+        clock: Clock,
+        command: Vec2,
+        last: bool,
+        agent: &gvdeploy::agent::Agent,
+        rec: &AgentRecord,
+    ) -> Result<(), AgentError> {
+        let (end, last_command, tube) = match self {
+            Self::Sim(p, _) => {
+                if !last {
+                    p.advance(command, ts);
+                }
+                return Ok(());
+            }
+            Self::Ros2 {
+                end,
+                last_command,
+                tube,
+                ..
+            } => (end, last_command, tube),
+        };
+        let stamp = match clock {
+            Clock::Lockstep => rosio::step_stamp(k, ts),
+            Clock::RealTime => Time::from_ns(unix_ns(SystemTime::now())),
+        };
+        let c = rosio::twist(stamp, command);
+        end.cmd_vel.publish(&c).map_err(transport)?;
+        *last_command = Some((k, c));
+        let n = rec.id + 1;
+        (end.nominal.publish(&rosio::pose(stamp, rec.nominal, 0.0))).map_err(transport)?;
+        (end.cell.publish(&rosio::polygon(stamp, &rec.cell))).map_err(transport)?;
+        let around: Vec<Vec2> = tube.vertices().iter().map(|v| v + rec.nominal).collect();
+        let view = MarkerView {
+            agent: n,
+            cell: &rec.cell,
+            tightened: agent.tightened().vertices(),
+            tube: &around,
+            chebyshev: rec.chebyshev.map(|c| (c, rec.chebyshev_radius)),
+            color: hue(rec.id),
+        };
+        (end.markers.publish(&rosio::markers(stamp, &view))).map_err(transport)
+    }
+
+    /// The plant's part of the record line (a simulated quadrotor's samples; over ROS 2 the
+    /// vehicle's own record has them).
+    pub(super) fn log(&mut self, line: &mut AgentLine) {
+        if let Self::Sim(Vehicle::Quadrotor(q), _) = self {
+            line.clamped = q.clamped_steps();
+            line.samples = q.take_samples().iter().map(sample_row).collect();
+        }
+    }
+}
+
+/// A distinct colour per agent for the markers (golden-angle hues).
+fn hue(i: usize) -> [f32; 3] {
+    let h = (i as f32 * 0.618_034).fract() * 6.0;
+    let x = 1.0 - (h % 2.0 - 1.0).abs();
+    match h as u32 {
+        0 => [1.0, x, 0.0],
+        1 => [x, 1.0, 0.0],
+        2 => [0.0, 1.0, x],
+        3 => [0.0, x, 1.0],
+        4 => [x, 0.0, 1.0],
+        _ => [1.0, 0.0, x],
+    }
+}
