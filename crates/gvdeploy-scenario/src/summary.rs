@@ -120,6 +120,9 @@ pub struct Summary {
     pub min_pair_distance: f64,
     /// Agent-steps that used a safe fallback.
     pub fallback_steps: usize,
+    /// Agent-steps with an empty cell (held in the last non-empty one; no breach by itself).
+    #[serde(default)]
+    pub empty_cell_steps: usize,
     /// Inner steps with clamped duty cycles.
     pub clamped_steps: usize,
     /// The largest altitude error of a flying plant (m).
@@ -279,6 +282,7 @@ impl Summary {
             min_cell_margin: m.min_cell_margin,
             min_pair_distance: m.min_pair_distance,
             fallback_steps: m.fallback_steps,
+            empty_cell_steps: m.empty_cell_steps,
             clamped_steps,
             max_altitude_error: m.max_altitude_error,
             converged: progress.converged_at().is_some(),

@@ -105,3 +105,39 @@ fn the_point_mass_follows_model_1_and_its_run_is_safe() {
     assert!(m.max_model_deviation.iter().all(|&d| d < 1e-12));
     assert_eq!(m.max_altitude_error, None);
 }
+
+/// An empty cell is not a breach by itself (issue 23): the agent holds its last plan, inside its
+/// last non-empty cell, which is where the monitor looks; a margin is always a number.
+#[test]
+fn an_empty_cell_is_counted_and_judged_by_the_last_cell_never_as_a_nan_breach() {
+    use gvdeploy::sim::SafetyMonitor;
+    let mut sim = Simulation::new(point_mass_scenario(), PointMass::new).unwrap();
+    let first = sim.step().clone();
+    let mut monitor = SafetyMonitor::default();
+    monitor.observe_step(&first, |_| true, 1.0, std::iter::empty());
+    // agent 0's cell empties: its margin is what an empty cell gives (-inf), or NaN when read
+    // back from a record; its real position is where the last cell holds it
+    for (step, margin, moved) in [(1, f64::NEG_INFINITY, 0.0), (2, f64::NAN, 0.01)] {
+        let mut next = first.clone();
+        next.t = step as f64 * 0.2;
+        let a = &mut next.agents[0];
+        a.cell.clear();
+        a.cell_margin = margin;
+        a.real += Vec2::new(moved, 0.0);
+        monitor.observe_step(&next, |_| true, 1.0, std::iter::empty());
+    }
+    assert!(monitor.safe(), "{:?}", monitor.first_violation);
+    assert_eq!(monitor.empty_cell_steps, 2);
+    assert!(monitor.min_cell_margin.is_finite() && monitor.min_cell_margin > 0.0);
+    // outside its last cell, it is a breach by a finite margin
+    let mut out = first.clone();
+    let a = &mut out.agents[0];
+    a.cell.clear();
+    a.cell_margin = f64::NAN;
+    a.real = Vec2::new(100.0, 100.0);
+    monitor.observe_step(&out, |_| true, 1.0, std::iter::empty());
+    match monitor.first_violation.map(|v| v.kind) {
+        Some(ViolationKind::OutsideCell { margin }) => assert!(margin.is_finite() && margin < 0.0),
+        other => panic!("{other:?}"),
+    }
+}

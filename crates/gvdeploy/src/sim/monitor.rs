@@ -63,6 +63,18 @@ pub struct SafetyMonitor {
     /// the prediction of model (1), `x(k) + Ts v(k)`: how far the plant strayed from what the
     /// tube assumes (0 up to rounding on the point mass).
     pub max_model_deviation: Vec<f64>,
+    /// Agent-steps whose cell was empty (the agent then holds its last plan, inside its last
+    /// non-empty cell, where the monitor checks its real position instead).
+    pub empty_cell_steps: usize,
+    /// Per agent, the vertices of its last non-empty cell.
+    last_cells: Vec<Vec<Vec2>>,
+    /// The step's margins (a buffer kept between steps).
+    margins: Vec<(usize, Vec2, f64)>,
+}
+
+/// The signed margin of `p` in the convex polygon of `vertices` (none: `-∞`, a breach).
+fn last_cell_margin(vertices: &[Vec2], p: Vec2) -> f64 {
+    crate::geometry::ConvexPolygon::from_points(vertices).map_or(f64::NEG_INFINITY, |c| c.margin(p))
 }
 
 impl ViolationKind {
@@ -88,6 +100,9 @@ impl Default for SafetyMonitor {
             max_altitude_error: None,
             first_violation: None,
             max_model_deviation: Vec::new(),
+            empty_cell_steps: 0,
+            last_cells: Vec::new(),
+            margins: Vec::new(),
         }
     }
 }
@@ -123,12 +138,29 @@ impl SafetyMonitor {
         altitudes: impl Iterator<Item = Option<f64>>,
     ) {
         let alive = || (record.agents.iter().enumerate()).filter(|(i, _)| live(*i));
+        self.last_cells.resize_with(record.agents.len(), Vec::new);
+        // an empty cell is no breach by itself: the agent holds its last plan, inside its last
+        // non-empty cell, so that is where its real position must be (and a margin is a number)
+        let mut margins = std::mem::take(&mut self.margins);
+        margins.clear();
+        for (i, a) in alive() {
+            let margin = if a.cell.is_empty() {
+                self.empty_cell_steps += 1;
+                last_cell_margin(&self.last_cells[i], a.real)
+            } else {
+                self.last_cells[i].clear();
+                self.last_cells[i].extend_from_slice(&a.cell);
+                a.cell_margin
+            };
+            margins.push((i, a.real, margin));
+        }
         self.observe_margins(
             record.t,
-            alive().map(|(i, a)| (i, a.real, a.cell_margin)),
+            margins.iter().copied(),
             alive().map(|(_, a)| a.outcome),
             pair_distance,
         );
+        self.margins = margins;
         self.observe_altitudes(record.t, altitudes);
     }
 
