@@ -51,6 +51,9 @@ enum Command {
     /// gvdeploy-vehicle; see `gvdeploy vehicle --help` and docs/protocol.md).
     #[command(disable_help_flag = true)]
     Vehicle(PassArgs),
+    /// A new fleet's signing keys: DIR --agents N (runs gvdeploy-fleet-keys; docs/protocol.md).
+    #[command(disable_help_flag = true)]
+    FleetKeys(PassArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -143,6 +146,7 @@ fn main() -> ExitCode {
         Command::Replay(args) => replay::run(&args),
         Command::Agent(args) => return pass_to("gvdeploy-agent", &args),
         Command::Vehicle(args) => return pass_to("gvdeploy-vehicle", &args),
+        Command::FleetKeys(args) => return pass_to("gvdeploy-fleet-keys", &args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

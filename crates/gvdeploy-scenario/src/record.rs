@@ -91,6 +91,9 @@ pub struct AgentLine {
     /// measurement (`measured` is `null`).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub pose_missing: bool,
+    /// Broadcasts refused so far (a signed fleet; written once something was).
+    #[serde(default, skip_serializing_if = "Rejections::is_empty")]
+    pub rejected: Rejections,
     /// Wall clock at the end of the step (ns since the Unix epoch).
     #[serde(default)]
     pub wall_ns: u64,
@@ -141,6 +144,47 @@ impl AgentLine {
     }
 }
 
+/// Broadcasts an agent refused, by reason (signed fleets, docs/protocol.md), counted from the
+/// start of its run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Rejections {
+    /// Not signed (or not the length of a signed broadcast).
+    pub unsigned: u64,
+    /// Signed, but not by the agent it claims to be.
+    pub bad_signature: u64,
+    /// Correctly signed, but older than the sender's last broadcast but one: a replay.
+    pub replayed: u64,
+    /// For a step further ahead than any agent can be (not even checked: a flood costs nothing).
+    pub out_of_rate: u64,
+    /// The first refused message: when (ns since the Unix epoch) and the sender it claimed
+    /// (from 1).
+    pub first: Option<(u64, usize)>,
+}
+
+impl Rejections {
+    /// Whether nothing was refused.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// Every refusal.
+    pub fn total(&self) -> u64 {
+        self.unsigned + self.bad_signature + self.replayed + self.out_of_rate
+    }
+
+    /// Adds another agent's counts (the earlier first refusal kept).
+    pub fn add(&mut self, o: &Self) {
+        self.unsigned += o.unsigned;
+        self.bad_signature += o.bad_signature;
+        self.replayed += o.replayed;
+        self.out_of_rate += o.out_of_rate;
+        self.first = match (self.first, o.first) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+    }
+}
+
 /// A point as written in the crate's JSON files.
 pub(crate) fn xy(v: Vec2) -> [f64; 2] {
     [v.x, v.y]
@@ -176,6 +220,7 @@ impl AgentLine {
             stale: 0,
             held: 0,
             pose_missing: false,
+            rejected: Rejections::default(),
             wall_ns: 0,
             wait_ns: 0,
         }

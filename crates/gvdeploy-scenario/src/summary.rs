@@ -197,6 +197,9 @@ pub struct TransportOut {
     /// Over ROS 2: agent steps run without a pose from the vehicle (braking to hold).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub poses_missing: Option<u64>,
+    /// Broadcasts refused by the agents of a signed fleet, by reason, summed over the agents.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rejected: Option<crate::record::Rejections>,
 }
 
 /// What the summary says of convergence and coverage over time, followed step by step.

@@ -13,6 +13,7 @@
 //!   of step `k` if it was heard, else its last broadcast held by [`Heard::held`] after
 //!   `hold_steps` periods, for the rest of the run, and no more waiting for it.
 
+use crate::keys::FleetKeys;
 use crate::ros2::io::{AgentEnd, RosPlace};
 use crate::{session_config, BroadcastBus, LinkFaults, Mode, StepView};
 use gvdeploy::geometry::Vec2;
@@ -73,6 +74,8 @@ pub struct AgentOptions {
     pub halt_at: Option<f64>,
     /// Where the vehicle is: simulated in this process, or on the other end of ROS 2 topics.
     pub io: VehicleIo,
+    /// The fleet's keys ([`crate::keys`]): broadcasts signed and checked (`None`: unsigned).
+    pub keys: Option<PathBuf>,
 }
 
 /// Where an agent's vehicle is.
@@ -154,7 +157,13 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         .vehicle(i, every)
         .ok_or_else(|| input(format!("agent {} has no start in the plan", i + 1)))?;
     let config = session_config(opts.mode, &opts.listen, &opts.connect).map_err(input)?;
-    let bus = BroadcastBus::open(config, opts.fleet, i as u32, n as u32, opts.faults)
+    let keys = match &opts.keys {
+        Some(dir) => Some(std::sync::Arc::new(
+            FleetKeys::load(dir, i + 1, n).map_err(input)?,
+        )),
+        None => None,
+    };
+    let bus = BroadcastBus::open(config, opts.fleet, i as u32, n as u32, opts.faults, keys)
         .map_err(transport)?;
     let mut side = match &opts.io {
         VehicleIo::Sim => Side::Sim(plant, sensor),
@@ -256,6 +265,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         line.stale = stale;
         line.held = held;
         line.pose_missing = m.measured.is_none();
+        line.rejected = bus.rejections();
         line.wait_ns = wait_ns;
         line.wall_ns = unix_ns(SystemTime::now());
         side.log(&mut line);

@@ -60,6 +60,10 @@ pub struct AgentArgs {
     /// default one period Ts).
     #[arg(long)]
     pub pose_timeout_ms: Option<u64>,
+    /// The fleet's keys (gvdeploy fleet-keys): sign every broadcast with agent-N.key and hear
+    /// only broadcasts signed by their sender (fleet.pub). Without it, broadcasts are unsigned.
+    #[arg(long, value_name = "DIR")]
+    pub keys: Option<PathBuf>,
 }
 
 /// Where an agent's vehicle is.
@@ -307,6 +311,9 @@ impl AgentArgs {
         if let Some(ms) = self.pose_timeout_ms {
             opt("--pose-timeout-ms", ms.to_string());
         }
+        if let Some(dir) = &self.keys {
+            opt("--keys", dir.display().to_string());
+        }
         out.extend(self.link.to_args().into_iter().map(Into::into));
         out.extend(self.ros.to_args().into_iter().map(Into::into));
         out
@@ -337,6 +344,7 @@ mod tests {
         a.link.jitter_ms = 50;
         a.io = IoArg::Ros2;
         a.pose_timeout_ms = Some(250);
+        a.keys = Some("run/keys".into());
         a.ros.ros_domain = 7;
         a.ros.ros_namespace = "/fleet/a".into();
         let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-agent".into())

@@ -2,6 +2,8 @@
 //! explicit endpoints, each agent's broadcast published and the others' heard.
 
 pub use crate::faults::LinkFaults;
+use crate::keys::{FleetKeys, Rejection, SIGNED_LEN};
+use gvdeploy_scenario::record::Rejections;
 
 use gvdeploy::voronoi::WireBroadcast;
 use std::collections::VecDeque;
@@ -99,6 +101,73 @@ struct Heard {
     ignored: u64,
     /// Broadcasts lost by the injected faults.
     lost: u64,
+    /// Signed fleets: what was refused, by reason.
+    rejected: Rejections,
+    /// The step this agent waits for (signed fleets refuse, unchecked, steps far beyond it).
+    current: u64,
+    /// Per sender, the newest step accepted.
+    newest: Vec<Option<u64>>,
+}
+
+/// How far beyond this agent's step a neighbour's broadcast may be (lockstep: one step, and the
+/// broadcast past the last step; real time: the next step's, sent early).
+const AHEAD: u64 = 2;
+
+impl Heard {
+    fn reject(&mut self, why: &'static str, sender: u32) {
+        let r = &mut self.rejected;
+        match why {
+            "unsigned" => r.unsigned += 1,
+            "bad_signature" => r.bad_signature += 1,
+            "replayed" => r.replayed += 1,
+            _ => r.out_of_rate += 1,
+        }
+        if r.first.is_none() {
+            let ns = std::time::SystemTime::now()
+                .duration_since(std::time::SystemTime::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos() as u64);
+            r.first = Some((ns, sender as usize + 1));
+        }
+    }
+
+    /// A signed payload's broadcast bytes, if it is one this agent may use: cheap refusals
+    /// first (length, a step out of reach, a replay, a copy of one already held), the signature
+    /// last.
+    fn admit<'a>(&mut self, bytes: &'a [u8], keys: &FleetKeys, agents: u32) -> Option<&'a [u8]> {
+        let claimed = bytes
+            .get(12..16)
+            .map_or(u32::MAX, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        if bytes.len() != SIGNED_LEN || claimed >= agents {
+            self.reject("unsigned", claimed.min(agents.saturating_sub(1)));
+            return None;
+        }
+        let mut step = [0u8; 8];
+        step.copy_from_slice(&bytes[16..24]);
+        let step = u64::from_le_bytes(step);
+        if step > self.current + AHEAD {
+            self.reject("out_of_rate", claimed);
+            return None;
+        }
+        let id = claimed as usize;
+        if self.history[id].iter().any(|a| a.msg.step == step) {
+            return None;
+        }
+        if self.newest[id].is_some_and(|n| step + 1 < n) {
+            self.reject("replayed", claimed);
+            return None;
+        }
+        match keys.verify(bytes, claimed) {
+            Ok(wire) => Some(wire),
+            Err(Rejection::Unsigned) => {
+                self.reject("unsigned", claimed);
+                None
+            }
+            Err(Rejection::BadSignature) => {
+                self.reject("bad_signature", claimed);
+                None
+            }
+        }
+    }
 }
 
 /// What an agent knows of the others at one step.
@@ -121,18 +190,21 @@ pub struct BroadcastBus {
     _liveliness: zenoh::pubsub::Subscriber<()>,
     _token: zenoh::liveliness::LivelinessToken,
     heard: Arc<(Mutex<Heard>, Condvar)>,
+    keys: Option<Arc<FleetKeys>>,
 }
 
 impl BroadcastBus {
     /// Opens agent `id`'s session of fleet `fleet` (of `agents` agents) with `config`
     /// ([`session_config`]), declares its liveliness token, and subscribes to the others'
-    /// broadcasts and tokens; `faults` are applied to what it hears.
+    /// broadcasts and tokens; `faults` are applied to what it hears. With `keys`, every
+    /// broadcast is signed and only broadcasts signed by their sender are heard.
     pub fn open(
         config: zenoh::Config,
         fleet: u64,
         id: u32,
         agents: u32,
         faults: LinkFaults,
+        keys: Option<Arc<FleetKeys>>,
     ) -> Result<Self, BusError> {
         let session = zenoh::open(config).wait().map_err(zenoh_err)?;
         let root = format!("gvdeploy/{fleet:016x}");
@@ -144,17 +216,24 @@ impl BroadcastBus {
                 history: vec![VecDeque::new(); agents as usize],
                 dead: vec![false; agents as usize],
                 joined: vec![false; agents as usize],
+                newest: vec![None; agents as usize],
                 ..Heard::default()
             }),
             Condvar::new(),
         ));
         let sink = heard.clone();
+        let verifier = keys.clone();
         let subscriber = (session.declare_subscriber(format!("{root}/broadcast/*")))
             .callback(move |sample| {
                 let bytes = sample.payload().to_bytes();
-                let decoded = WireBroadcast::decode(&bytes, fleet, agents);
                 let (lock, ready) = &*sink;
                 let Ok(mut h) = lock.lock() else { return };
+                let wire = match &verifier {
+                    None => Some(&bytes[..]),
+                    Some(k) => h.admit(&bytes, k, agents),
+                };
+                let Some(wire) = wire else { return };
+                let decoded = WireBroadcast::decode(wire, fleet, agents);
                 let Ok(m) = decoded else {
                     h.ignored += 1;
                     return;
@@ -163,6 +242,8 @@ impl BroadcastBus {
                     h.lost += 1;
                     return;
                 };
+                let newest = &mut h.newest[m.id as usize];
+                *newest = Some(newest.map_or(m.step, |n| n.max(m.step)));
                 let kept = &mut h.history[m.id as usize];
                 if !kept.iter().any(|old| old.msg.step == m.step) {
                     let at = kept.iter().position(|old| old.msg.step > m.step);
@@ -212,16 +293,19 @@ impl BroadcastBus {
             _liveliness: liveliness,
             _token: token,
             heard,
+            keys,
         })
     }
 
     /// Publishes this agent's broadcast.
     pub fn publish(&self, m: &WireBroadcast) -> Result<(), BusError> {
         debug_assert_eq!(m.fleet, self.fleet);
-        self.publisher
-            .put(m.encode().to_vec())
-            .wait()
-            .map_err(zenoh_err)
+        let wire = m.encode();
+        let payload = match &self.keys {
+            Some(k) => k.sign(&wire).to_vec(),
+            None => wire.to_vec(),
+        };
+        self.publisher.put(payload).wait().map_err(zenoh_err)
     }
 
     /// Lockstep: waits until every live sender has been heard at step `k` or later, or for
@@ -232,6 +316,7 @@ impl BroadcastBus {
         let Ok(mut h) = lock.lock() else {
             return StepView::default();
         };
+        h.current = h.current.max(k);
         loop {
             let now = Instant::now();
             let visible = |a: &&Arrived| a.visible <= now;
@@ -293,6 +378,14 @@ impl BroadcastBus {
     /// Messages dropped as foreign or broken, and broadcasts lost by the injected faults.
     pub fn counts(&self) -> (u64, u64) {
         self.heard.0.lock().map_or((0, 0), |h| (h.ignored, h.lost))
+    }
+
+    /// What a signed fleet's agent refused so far.
+    pub fn rejections(&self) -> Rejections {
+        self.heard
+            .0
+            .lock()
+            .map_or(Rejections::default(), |h| h.rejected)
     }
 
     /// The session.

@@ -141,6 +141,7 @@ impl TransportArgs {
             step_ms_median: 0.0,
             step_ms_p99: 0.0,
             poses_missing: (self.transport == TransportKind::Ros2).then_some(0),
+            rejected: Some(Default::default()),
         }
     }
 }
@@ -291,6 +292,20 @@ pub fn launch(
     )?;
     std::fs::write(&scenario_path, text)
         .with_context(|| format!("cannot write {}", scenario_path.display()))?;
+    // a fleet's signing keys for this run only: every broadcast signed, every one checked
+    let keys = dir.join("keys");
+    let made = Command::new(binary("gvdeploy-fleet-keys")?)
+        .arg(&keys)
+        .args(["--agents", &n.to_string()])
+        .stdout(Stdio::null())
+        .output()
+        .context("cannot run gvdeploy-fleet-keys")?;
+    if !made.status.success() {
+        bail!(
+            "cannot make the fleet's keys: {}",
+            String::from_utf8_lossy(&made.stderr).trim()
+        );
+    }
     let (mut router, endpoint) = start_router(args, dir)?;
     let now = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
@@ -323,6 +338,7 @@ pub fn launch(
             link: args.link.clone(),
             halt_at: halt_at(args, id),
             io: if ros2 { IoArg::Ros2 } else { IoArg::Sim },
+            keys: Some(keys.clone()),
             ..defaults.clone()
         };
         let mut cmd = Command::new(&agent_bin);

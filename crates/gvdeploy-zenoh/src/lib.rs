@@ -24,6 +24,8 @@ pub mod args;
 mod bus;
 #[cfg(feature = "bus")]
 mod faults;
+#[cfg(feature = "bus")]
+pub mod keys;
 pub mod launcher;
 pub mod merge;
 #[cfg(feature = "bus")]

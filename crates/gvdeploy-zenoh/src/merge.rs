@@ -155,7 +155,15 @@ fn transport_figures(
     per_step.sort_by(f64::total_cmp);
     let all = lines.iter().flatten();
     let missing = all.clone().filter(|l| l.pose_missing).count() as u64;
+    let rejected = configured.rejected.map(|_| {
+        let mut sum = gvdeploy_scenario::record::Rejections::default();
+        for last in lines.iter().filter_map(|l| l.last()) {
+            sum.add(&last.rejected);
+        }
+        sum
+    });
     TransportOut {
+        rejected,
         poses_missing: configured.poses_missing.map(|_| missing),
         processes: lines.len(),
         lost_agents,

@@ -50,7 +50,7 @@ fn four_agents_exchange_lockstep_broadcasts_to_the_last_bit() {
         c
     };
     let buses: Vec<BroadcastBus> = (0..4)
-        .map(|i| BroadcastBus::open(config(i), fleet, i, 4, LinkFaults::default()).unwrap())
+        .map(|i| BroadcastBus::open(config(i), fleet, i, 4, LinkFaults::default(), None).unwrap())
         .collect();
     // let the peers meet: publish step 0 until everyone has heard everyone
     let mut met = false;
@@ -130,6 +130,7 @@ fn injected_loss_and_jitter_drop_and_delay_what_a_bus_hears() {
         0,
         2,
         faults,
+        None,
     )
     .unwrap();
     let b = BroadcastBus::open(
@@ -138,6 +139,7 @@ fn injected_loss_and_jitter_drop_and_delay_what_a_bus_hears() {
         1,
         2,
         LinkFaults::default(),
+        None,
     )
     .unwrap();
     // meet first, on the first step the draws do not lose

@@ -52,6 +52,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         },
         hold_steps: a.link.hold_steps,
         halt_at: a.halt_at,
+        keys: a.keys,
         io: match a.io {
             IoArg::Sim => VehicleIo::Sim,
             IoArg::Ros2 => VehicleIo::Ros2 {
