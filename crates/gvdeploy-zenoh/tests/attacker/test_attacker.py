@@ -126,6 +126,9 @@ def attack(flood):
     assert attacked.wait(timeout=300) == 0, attacked.stderr.read().decode()
     attacker.stop = True
     t.join()
+    # an open session would keep the interpreter from exiting
+    attacker.sub.undeclare()
+    attacker.session.close()
     assert not attacker.errors, attacker.errors[:3]
     assert attacker.heard > 20, attacker.heard
     for f in ("steps.jsonl", "positions.csv"):

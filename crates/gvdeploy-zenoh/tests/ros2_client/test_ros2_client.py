@@ -273,6 +273,10 @@ def test_agents_are_ros2_nodes_and_fly_external_vehicles_safely():
     finally:
         for a in agents:
             a.kill()
+        spy.undeclare()
+        for v in vehicles:
+            v.sub.undeclare()
+        session.close()
         router.stdin.close()
         router.wait(timeout=10)
     # every message decodes with a third-party CDR implementation, under its key's type, and
