@@ -266,6 +266,20 @@ pub fn one_line(e: &clap::Error) -> String {
     lines.join(" ")
 }
 
+/// The command line of binary `bin` parsed, or the exit code to leave with: 0 after `--help`
+/// or `--version`, 2 after a one-line error naming what is wrong.
+pub fn parse_or_exit<T: clap::Parser>(bin: &str) -> Result<T, std::process::ExitCode> {
+    T::try_parse().map_err(|e| {
+        if e.use_stderr() {
+            eprintln!("{bin}: {}; see {bin} --help", one_line(&e));
+            std::process::ExitCode::from(2)
+        } else {
+            let _ = e.print();
+            std::process::ExitCode::SUCCESS
+        }
+    })
+}
+
 /// A fleet id, hexadecimal.
 fn parse_hex(s: &str) -> Result<u64, String> {
     u64::from_str_radix(s, 16).map_err(|_| format!("{s:?} is not a hexadecimal fleet id"))

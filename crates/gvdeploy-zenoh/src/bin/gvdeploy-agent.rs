@@ -6,7 +6,6 @@
 
 #![warn(missing_docs)]
 
-use clap::Parser;
 use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock, VehicleIo};
 use gvdeploy_zenoh::args::{AgentArgs, ClockArg, IoArg, ModeArg};
 use gvdeploy_zenoh::ros2::io::RosPlace;
@@ -69,19 +68,9 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
 fn main() -> ExitCode {
     // zenoh's own warnings and errors (more with RUST_LOG) go to the agent's log
     zenoh::init_log_from_env_or("warn");
-    let args = match AgentArgs::try_parse() {
+    let args = match gvdeploy_zenoh::args::parse_or_exit::<AgentArgs>("gvdeploy-agent") {
         Ok(a) => a,
-        Err(e) if !e.use_stderr() => {
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            eprintln!(
-                "gvdeploy-agent: {}; see gvdeploy-agent --help",
-                gvdeploy_zenoh::args::one_line(&e)
-            );
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     let result = options(args)
         .map_err(AgentError::Input)

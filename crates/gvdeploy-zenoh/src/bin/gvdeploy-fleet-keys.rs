@@ -6,7 +6,6 @@
 
 #![warn(missing_docs)]
 
-use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -22,19 +21,9 @@ struct Args {
 }
 
 fn main() -> ExitCode {
-    let args = match Args::try_parse() {
+    let args = match gvdeploy_zenoh::args::parse_or_exit::<Args>("gvdeploy-fleet-keys") {
         Ok(a) => a,
-        Err(e) if !e.use_stderr() => {
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            eprintln!(
-                "gvdeploy-fleet-keys: {}; see gvdeploy-fleet-keys --help",
-                gvdeploy_zenoh::args::one_line(&e)
-            );
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     match gvdeploy_zenoh::keys::generate(&args.dir, args.agents as usize) {
         Ok(()) => {

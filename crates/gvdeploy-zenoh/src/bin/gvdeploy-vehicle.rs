@@ -6,7 +6,6 @@
 
 #![warn(missing_docs)]
 
-use clap::Parser;
 use gvdeploy_zenoh::agent::{AgentError, Clock};
 use gvdeploy_zenoh::args::{ClockArg, ModeArg, VehicleArgs};
 use gvdeploy_zenoh::ros2::io::RosPlace;
@@ -44,19 +43,9 @@ fn options(a: VehicleArgs) -> VehicleOptions {
 
 fn main() -> ExitCode {
     zenoh::init_log_from_env_or("warn");
-    let args = match VehicleArgs::try_parse() {
+    let args = match gvdeploy_zenoh::args::parse_or_exit::<VehicleArgs>("gvdeploy-vehicle") {
         Ok(a) => a,
-        Err(e) if !e.use_stderr() => {
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            eprintln!(
-                "gvdeploy-vehicle: {}; see gvdeploy-vehicle --help",
-                gvdeploy_zenoh::args::one_line(&e)
-            );
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     if let Some(t) = args.silent_at.filter(|t| !(t.is_finite() && *t >= 0.0)) {
         eprintln!("gvdeploy-vehicle: --silent-at must be a time >= 0 (s), got {t}");
