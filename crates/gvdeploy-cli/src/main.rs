@@ -51,7 +51,8 @@ enum Command {
     /// gvdeploy-vehicle; see `gvdeploy vehicle --help` and docs/protocol.md).
     #[command(disable_help_flag = true)]
     Vehicle(PassArgs),
-    /// A new fleet's signing keys: DIR --agents N (runs gvdeploy-fleet-keys; docs/protocol.md).
+    /// A new fleet's credentials (authority, TLS certificates, signing keys): DIR --agents N
+    /// (runs gvdeploy-fleet-keys; docs/protocol.md).
     #[command(disable_help_flag = true)]
     FleetKeys(PassArgs),
 }

@@ -200,6 +200,9 @@ pub struct TransportOut {
     /// Broadcasts refused by the agents of a signed fleet, by reason, summed over the agents.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rejected: Option<crate::record::Rejections>,
+    /// What secured the run: `"mutual-tls+acl+signed"`, `"mutual-tls+signed"` or `"insecure"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub security: Option<Cow<'static, str>>,
 }
 
 /// What the summary says of convergence and coverage over time, followed step by step.

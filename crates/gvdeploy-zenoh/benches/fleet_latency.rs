@@ -2,7 +2,9 @@
 //! and one process per agent) for fleets of 4, 16 and 64 point-mass agents, reporting the
 //! fleet's wall time per control step (median and 99th percentile, from the agents' records:
 //! the latest end of each step over the fleet), and the wall time of the paper's 30 s quadrotor
-//! run in lockstep next to the in-process run. Not criterion: each sample is a fleet of
+//! run in lockstep next to the in-process run; each with security on (the default: mutual TLS
+//! over QUIC, the router's access control, signed broadcasts) and off (`--insecure`: plain TCP,
+//! unsigned). Not criterion: each sample is a fleet of
 //! processes. Needs the release binaries: `cargo build --release -p gvdeploy-cli -p
 //! gvdeploy-zenoh`, then `cargo bench -p gvdeploy-zenoh --bench fleet_latency`.
 
@@ -49,7 +51,10 @@ fn main() {
     std::fs::create_dir_all(&dir).expect("a temporary directory");
     let out = dir.join("out");
     println!("fleet over Zenoh (lockstep, loopback), point masses, 10 s = 51 control steps");
-    println!("agents  step median [ms]  step p99 [ms]  run wall [s]  in-process wall [s]");
+    println!(
+        "agents  security  step median [ms]  step p99 [ms]  run wall [s]  in-process wall [s]"
+    );
+    let modes: [(&str, &[&str]); 2] = [("on", &[]), ("off", &["--insecure"])];
     for n in [4usize, 16, 64] {
         let side = 4.0 * (n as f64).sqrt().ceil();
         let file = dir.join(format!("fleet{n}.toml"));
@@ -58,24 +63,32 @@ fn main() {
         );
         std::fs::write(&file, text).expect("a scenario file");
         let f = file.to_string_lossy().to_string();
-        let (s, wall) = run(&[&f, "--transport", "zenoh"], &out);
         let (_, local) = run(&[&f], &out);
+        for (label, extra) in modes {
+            let mut args = vec![f.as_str(), "--transport", "zenoh"];
+            args.extend_from_slice(extra);
+            let (s, wall) = run(&args, &out);
+            let t = &s["transport"];
+            println!(
+                "{n:>6}  {label:>8}  {:>16.3}  {:>13.3}  {wall:>12.2}  {local:>19.3}",
+                t["step_ms_median"].as_f64().unwrap_or(f64::NAN),
+                t["step_ms_p99"].as_f64().unwrap_or(f64::NAN),
+            );
+        }
+    }
+    let (l, local) = run(&[], &out);
+    for (label, extra) in modes {
+        let mut args = vec!["--transport", "zenoh"];
+        args.extend_from_slice(extra);
+        let (s, wall) = run(&args, &out);
         let t = &s["transport"];
         println!(
-            "{n:>6}  {:>16.3}  {:>13.3}  {wall:>12.2}  {local:>19.3}",
+            "the paper's 30 s quadrotor run, 4 processes in lockstep, security {label}: {wall:.2} s wall (step median {:.3} ms, p99 {:.3} ms); in process {local:.3} s; min cell margin {} vs {}",
             t["step_ms_median"].as_f64().unwrap_or(f64::NAN),
             t["step_ms_p99"].as_f64().unwrap_or(f64::NAN),
+            s["min_cell_margin"],
+            l["min_cell_margin"]
         );
     }
-    let (s, wall) = run(&["--transport", "zenoh"], &out);
-    let (l, local) = run(&[], &out);
-    let t = &s["transport"];
-    println!(
-        "the paper's 30 s quadrotor run, 4 processes in lockstep: {wall:.2} s wall (step median {:.3} ms, p99 {:.3} ms); in process {local:.3} s; min cell margin {} vs {}",
-        t["step_ms_median"].as_f64().unwrap_or(f64::NAN),
-        t["step_ms_p99"].as_f64().unwrap_or(f64::NAN),
-        s["min_cell_margin"],
-        l["min_cell_margin"]
-    );
     let _ = std::fs::remove_dir_all(&dir);
 }

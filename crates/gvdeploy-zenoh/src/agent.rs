@@ -13,9 +13,10 @@
 //!   of step `k` if it was heard, else its last broadcast held by [`Heard::held`] after
 //!   `hold_steps` periods, for the rest of the run, and no more waiting for it.
 
+use crate::acl::{access_control, RosKeys};
 use crate::keys::FleetKeys;
 use crate::ros2::io::{AgentEnd, RosPlace};
-use crate::{session_config, BroadcastBus, LinkFaults, Mode, StepView};
+use crate::{session_config, BroadcastBus, LinkFaults, LinkSecurity, Mode, StepView};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::sim::{mean_spacing, AgentRecord};
 use gvdeploy::voronoi::{Heard, Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
@@ -76,6 +77,8 @@ pub struct AgentOptions {
     pub io: VehicleIo,
     /// The fleet's keys ([`crate::keys`]): broadcasts signed and checked (`None`: unsigned).
     pub keys: Option<PathBuf>,
+    /// The links: mutual TLS with agent N's certificate, or plain TCP.
+    pub security: LinkSecurity,
 }
 
 /// Where an agent's vehicle is.
@@ -156,7 +159,28 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let plant = plan
         .vehicle(i, every)
         .ok_or_else(|| input(format!("agent {} has no start in the plan", i + 1)))?;
-    let config = session_config(opts.mode, &opts.listen, &opts.connect).map_err(input)?;
+    // a peer that listens guards what it hears as a router does; a client trusts its router
+    let acl = match (&opts.security, opts.mode) {
+        (LinkSecurity::Tls(_), Mode::Peer) => {
+            let ros = match &opts.io {
+                VehicleIo::Ros2 { place, .. } => RosKeys {
+                    domain: place.domain,
+                    namespace: place.namespace.clone(),
+                },
+                VehicleIo::Sim => RosKeys::default(),
+            };
+            Some(access_control(opts.fleet, n, &ros))
+        }
+        _ => None,
+    };
+    let config = session_config(
+        opts.mode,
+        &opts.listen,
+        &opts.connect,
+        &opts.security,
+        acl.as_ref(),
+    )
+    .map_err(input)?;
     let keys = match &opts.keys {
         Some(dir) => Some(std::sync::Arc::new(
             FleetKeys::load(dir, i + 1, n).map_err(input)?,

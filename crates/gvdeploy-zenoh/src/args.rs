@@ -15,15 +15,9 @@ pub struct AgentArgs {
     /// The fleet's id, hexadecimal: every agent of a run uses the same.
     #[arg(long, value_parser = parse_hex)]
     pub fleet: u64,
-    /// Endpoints to listen on (tcp/ADDRESS:PORT); none by default.
-    #[arg(long)]
-    pub listen: Vec<String>,
-    /// Endpoints to connect to (another agent, or a router).
-    #[arg(long)]
-    pub connect: Vec<String>,
-    /// Session mode: peer (listens and connects) or client (connects to a router only).
-    #[arg(long, value_enum, default_value = "peer")]
-    pub mode: ModeArg,
+    /// The session: endpoints, mode, credentials.
+    #[command(flatten)]
+    pub session: SessionArgs,
     /// Where agent-N.jsonl goes.
     #[arg(long, default_value = ".")]
     pub out: PathBuf,
@@ -60,10 +54,6 @@ pub struct AgentArgs {
     /// default one period Ts).
     #[arg(long)]
     pub pose_timeout_ms: Option<u64>,
-    /// The fleet's keys (gvdeploy fleet-keys): sign every broadcast with agent-N.key and hear
-    /// only broadcasts signed by their sender (fleet.pub). Without it, broadcasts are unsigned.
-    #[arg(long, value_name = "DIR")]
-    pub keys: Option<PathBuf>,
 }
 
 /// Where an agent's vehicle is.
@@ -126,15 +116,9 @@ pub struct VehicleArgs {
     /// The agent whose vehicle this is, from 1.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub id: u64,
-    /// Endpoints to listen on (tcp/ADDRESS:PORT); none by default.
-    #[arg(long)]
-    pub listen: Vec<String>,
-    /// Endpoints to connect to (a router, or the agent's process).
-    #[arg(long)]
-    pub connect: Vec<String>,
-    /// Session mode: peer or client.
-    #[arg(long, value_enum, default_value = "peer")]
-    pub mode: ModeArg,
+    /// The session: endpoints, mode, credentials.
+    #[command(flatten)]
+    pub session: SessionArgs,
     /// Where vehicle-N.jsonl goes.
     #[arg(long, default_value = ".")]
     pub out: PathBuf,
@@ -165,13 +149,6 @@ impl VehicleArgs {
             out.push(v.into());
         };
         opt("--id", self.id.to_string());
-        for e in &self.listen {
-            opt("--listen", e.clone());
-        }
-        for e in &self.connect {
-            opt("--connect", e.clone());
-        }
-        opt("--mode", mode_name(self.mode).into());
         opt("--out", self.out.display().to_string());
         opt("--clock", clock_name(self.clock).into());
         if let Some(ns) = self.start_ns {
@@ -182,6 +159,7 @@ impl VehicleArgs {
             opt("--silent-at", format!("{t:?}"));
         }
         out.extend(self.ros.to_args().into_iter().map(Into::into));
+        out.extend(self.session.to_args().into_iter().map(Into::into));
         out
     }
 }
@@ -197,6 +175,63 @@ fn clock_name(c: ClockArg) -> &'static str {
     match c {
         ClockArg::Lockstep => "lockstep",
         ClockArg::Realtime => "realtime",
+    }
+}
+
+/// A process's Zenoh session: where it listens and connects, and with which credentials.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct SessionArgs {
+    /// Endpoints to listen on (quic/ADDRESS:PORT; tcp/ with --insecure); none by default.
+    #[arg(long)]
+    pub listen: Vec<String>,
+    /// Endpoints to connect to (a router, another agent, the agent's process).
+    #[arg(long)]
+    pub connect: Vec<String>,
+    /// Session mode: peer (listens and connects) or client (connects to a router only).
+    #[arg(long, value_enum, default_value = "peer")]
+    pub mode: ModeArg,
+    /// The fleet's keys (gvdeploy fleet-keys): links are mutual TLS with this process's
+    /// certificate from DIR, and an agent signs every broadcast with agent-N.key and hears only
+    /// broadcasts signed by their sender (fleet.pub).
+    #[arg(long, value_name = "DIR")]
+    pub keys: Option<PathBuf>,
+    /// Plain TCP links that anyone who reaches them may join: only on a network you trust
+    /// (with --keys, broadcasts are still signed and checked).
+    #[arg(long)]
+    pub insecure: bool,
+}
+
+impl SessionArgs {
+    /// The options as a process is given them.
+    pub fn to_args(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for e in &self.listen {
+            out.extend(["--listen".to_string(), e.clone()]);
+        }
+        for e in &self.connect {
+            out.extend(["--connect".to_string(), e.clone()]);
+        }
+        out.extend(["--mode".to_string(), mode_name(self.mode).into()]);
+        if let Some(dir) = &self.keys {
+            out.extend(["--keys".to_string(), dir.display().to_string()]);
+        }
+        if self.insecure {
+            out.push("--insecure".into());
+        }
+        out
+    }
+
+    /// The links' security these options ask for: TLS with `who`'s certificate from `--keys`,
+    /// or plain TCP with `--insecure`; neither is an error that says what to give.
+    #[cfg(feature = "bus")]
+    pub fn security(&self, who: crate::tls::Identity) -> Result<crate::LinkSecurity, String> {
+        match (&self.keys, self.insecure) {
+            (_, true) => Ok(crate::LinkSecurity::Insecure),
+            (Some(dir), false) => crate::tls::TlsFiles::find(dir, who)
+                .map(crate::LinkSecurity::Tls)
+                .map_err(|e| e.to_string()),
+            (None, false) => Err("links are mutual TLS: give --keys DIR (made by gvdeploy fleet-keys), or --insecure for plain TCP on a network you trust".into()),
+        }
     }
 }
 
@@ -296,13 +331,6 @@ impl AgentArgs {
         };
         opt("--id", self.id.to_string());
         opt("--fleet", format!("{:x}", self.fleet));
-        for e in &self.listen {
-            opt("--listen", e.clone());
-        }
-        for e in &self.connect {
-            opt("--connect", e.clone());
-        }
-        opt("--mode", mode_name(self.mode).into());
         opt("--out", self.out.display().to_string());
         opt("--clock", clock_name(self.clock).into());
         opt("--deadline-ms", self.deadline_ms.to_string());
@@ -325,11 +353,9 @@ impl AgentArgs {
         if let Some(ms) = self.pose_timeout_ms {
             opt("--pose-timeout-ms", ms.to_string());
         }
-        if let Some(dir) = &self.keys {
-            opt("--keys", dir.display().to_string());
-        }
         out.extend(self.link.to_args().into_iter().map(Into::into));
         out.extend(self.ros.to_args().into_iter().map(Into::into));
+        out.extend(self.session.to_args().into_iter().map(Into::into));
         out
     }
 }
@@ -345,12 +371,12 @@ mod tests {
             AgentArgs::try_parse_from(["gvdeploy-agent", "s.toml", "--id", "3", "--fleet", "5eed"])
                 .unwrap();
         assert_eq!(
-            (a.id, a.fleet, a.mode, a.clock),
+            (a.id, a.fleet, a.session.mode, a.clock),
             (3, 0x5eed, ModeArg::Peer, ClockArg::Lockstep)
         );
-        a.listen = vec!["tcp/127.0.0.1:7447".into()];
-        a.connect = vec!["tcp/127.0.0.1:7448".into(), "tcp/127.0.0.1:7449".into()];
-        a.mode = ModeArg::Client;
+        a.session.listen = vec!["quic/127.0.0.1:7447".into()];
+        a.session.connect = vec!["quic/127.0.0.1:7448".into(), "quic/127.0.0.1:7449".into()];
+        a.session.mode = ModeArg::Client;
         a.clock = ClockArg::Realtime;
         a.start_ns = Some(1_700_000_000_000_000_000);
         a.halt_at = Some(0.1 + 0.2);
@@ -358,7 +384,7 @@ mod tests {
         a.link.jitter_ms = 50;
         a.io = IoArg::Ros2;
         a.pose_timeout_ms = Some(250);
-        a.keys = Some("run/keys".into());
+        a.session.keys = Some("run/keys".into());
         a.ros.ros_domain = 7;
         a.ros.ros_namespace = "/fleet/a".into();
         let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-agent".into())
@@ -375,7 +401,8 @@ mod tests {
             (v.ros.ros_domain, v.ros.ros_namespace.as_str()),
             (0, "/gvdeploy")
         );
-        v.connect = vec!["tcp/127.0.0.1:7447".into()];
+        v.session.connect = vec!["tcp/127.0.0.1:7447".into()];
+        v.session.insecure = true;
         v.clock = ClockArg::Realtime;
         v.silent_at = Some(2.5);
         v.ros.ros_namespace = "/".into();

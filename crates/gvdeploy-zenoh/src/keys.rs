@@ -45,9 +45,15 @@ pub enum KeyError {
     /// The operating system gave no random bytes.
     #[error("no random seed: {0}")]
     Random(String),
+    /// A certificate could not be made.
+    #[error("cannot make a certificate: {0}")]
+    Certificate(String),
+    /// A host name for the certificates that is neither an IP address nor a DNS name.
+    #[error("--host {0:?}: allowed an IP address (127.0.0.1, ::1) or a DNS name (localhost, drone1.lab)")]
+    Host(String),
 }
 
-fn file_err(path: &Path, e: impl std::fmt::Display) -> KeyError {
+pub(crate) fn file_err(path: &Path, e: impl std::fmt::Display) -> KeyError {
     KeyError::File {
         path: path.to_path_buf(),
         what: e.to_string(),
@@ -93,7 +99,7 @@ pub fn generate(dir: &Path, agents: usize) -> Result<(), KeyError> {
 }
 
 /// Writes a secret readable by its owner only.
-fn write_secret(path: &Path, text: &str) -> Result<(), KeyError> {
+pub(crate) fn write_secret(path: &Path, text: &str) -> Result<(), KeyError> {
     use std::io::Write;
     let mut opts = std::fs::OpenOptions::new();
     opts.write(true).create(true).truncate(true);

@@ -8,7 +8,7 @@
 //! crate, found beside this executable (or in `GVDEPLOY_BIN_DIR`), so the default build stays
 //! as light as before.
 
-use crate::args::{AgentArgs, IoArg, ModeArg};
+use crate::args::{AgentArgs, IoArg, ModeArg, SessionArgs};
 pub use crate::args::{ClockArg, LinkArgs};
 use crate::merge::Merged;
 use anyhow::{bail, Context, Result};
@@ -46,9 +46,19 @@ pub struct TransportArgs {
     /// Zenoh: lockstep (a simulation) or realtime (a wall-clock period Ts).
     #[arg(long, value_enum, default_value = "lockstep")]
     clock: ClockArg,
-    /// Zenoh: the router's listen endpoint (default: loopback, a free port).
+    /// Zenoh: the router's listen endpoint (default: loopback, a free port; quic/ADDRESS:PORT,
+    /// or tcp/ with --insecure).
     #[arg(long, value_name = "ENDPOINT")]
     router: Option<String>,
+    /// Zenoh: plain TCP links, unsigned broadcasts, no access control (default: mutual TLS,
+    /// per-member access control on the router and signed broadcasts, with keys made for this
+    /// run). Only on a network you trust.
+    #[arg(long)]
+    insecure: bool,
+    /// Zenoh: no access control on the router (mutual TLS and signed broadcasts only): to
+    /// check that the signatures alone refuse a member speaking for another.
+    #[arg(long)]
+    no_acl: bool,
     /// The injected link faults and the dead-agent rule.
     #[command(flatten)]
     link: LinkArgs,
@@ -94,11 +104,26 @@ impl TransportArgs {
             || self.link.jitter_ms != 0
             || self.deadline_ms.is_some()
             || self.router.is_some()
+            || self.insecure
+            || self.no_acl
             || !self.kill.is_empty()
             || !self.pause.is_empty()
             || self.clock != ClockArg::Lockstep;
         if zenoh_only && !self.distributed() {
-            bail!("--clock, --router, --loss, --delay-ms, --jitter-ms, --deadline-ms, --kill and --pause need --transport zenoh or ros2");
+            bail!("--clock, --router, --insecure, --no-acl, --loss, --delay-ms, --jitter-ms, --deadline-ms, --kill and --pause need --transport zenoh or ros2");
+        }
+        if let Some(r) = &self.router {
+            let scheme = if self.insecure { "tcp/" } else { "quic/" };
+            if !r.starts_with(scheme) || !r.contains(':') {
+                bail!(
+                    "--router {r}: allowed {scheme}<address>:<port>{}",
+                    if self.insecure {
+                        " (with --insecure)"
+                    } else {
+                        " (links are mutual TLS over QUIC; plain tcp/ only with --insecure)"
+                    }
+                );
+            }
         }
         if !(0.0..1.0).contains(&self.link.loss) {
             bail!(
@@ -118,6 +143,27 @@ impl TransportArgs {
         match self.clock {
             ClockArg::Lockstep => "lockstep",
             ClockArg::Realtime => "realtime",
+        }
+    }
+
+    /// What secures the run's links and broadcasts.
+    fn security_name(&self) -> &'static str {
+        match (self.insecure, self.no_acl) {
+            (true, _) => "insecure",
+            (false, true) => "mutual-tls+signed",
+            (false, false) => "mutual-tls+acl+signed",
+        }
+    }
+
+    /// The options every process's session gets: a client of the router at `endpoint`, with
+    /// the run's keys in `keys` (none with `--insecure`).
+    fn session(&self, endpoint: &str, keys: &Path) -> SessionArgs {
+        SessionArgs {
+            listen: Vec::new(),
+            connect: vec![endpoint.to_string()],
+            mode: ModeArg::Client,
+            keys: (!self.insecure).then(|| keys.to_path_buf()),
+            insecure: self.insecure,
         }
     }
 
@@ -141,7 +187,8 @@ impl TransportArgs {
             step_ms_median: 0.0,
             step_ms_p99: 0.0,
             poses_missing: (self.transport == TransportKind::Ros2).then_some(0),
-            rejected: Some(Default::default()),
+            rejected: (!self.insecure).then(Default::default),
+            security: Some(self.security_name().into()),
         }
     }
 }
@@ -181,20 +228,34 @@ impl Drop for Process {
     }
 }
 
-/// Starts the router; returns it and its endpoint once it listens.
-fn start_router(args: &TransportArgs, dir: &Path) -> Result<(Process, String)> {
+/// Starts the router, with the run's keys in `keys`; returns it and its endpoint once it
+/// listens.
+fn start_router(args: &TransportArgs, dir: &Path, keys: &Path) -> Result<(Process, String)> {
     let endpoint = match &args.router {
         Some(e) => e.clone(),
         None => {
-            let l = std::net::TcpListener::bind("127.0.0.1:0")
-                .context("cannot find a free loopback port")?;
-            format!("tcp/127.0.0.1:{}", l.local_addr()?.port())
+            // QUIC listens on UDP, plain Zenoh on TCP: a port free for the protocol used
+            let port = if args.insecure {
+                std::net::TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr())
+            } else {
+                std::net::UdpSocket::bind("127.0.0.1:0").and_then(|l| l.local_addr())
+            };
+            let port = port.context("cannot find a free loopback port")?.port();
+            let scheme = if args.insecure { "tcp" } else { "quic" };
+            format!("{scheme}/127.0.0.1:{port}")
         }
     };
     let log_path = dir.join("router.log");
     let log = std::fs::File::create(&log_path).context("cannot write the router's log")?;
+    let mut security: Vec<std::ffi::OsString> = vec!["--keys".into(), keys.into()];
+    if args.insecure {
+        security = vec!["--insecure".into()];
+    } else if !args.no_acl {
+        security.extend(["--acl".into(), keys.join("acl.json").into()]);
+    }
     let mut child = Command::new(binary("gvdeploy-router")?)
         .args(["--listen", &endpoint, "--until-stdin-closes"])
+        .args(security)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(log)
@@ -221,6 +282,24 @@ fn start_router(args: &TransportArgs, dir: &Path) -> Result<(Process, String)> {
             )
         }
     }
+}
+
+/// Makes a fleet's credentials for `n` agents of fleet `fleet` in `keys`
+/// (`gvdeploy-fleet-keys`: certificates, signing keys, the router's acl.json).
+fn make_keys(keys: &Path, n: usize, fleet: u64) -> Result<()> {
+    let made = Command::new(binary("gvdeploy-fleet-keys")?)
+        .arg(keys)
+        .args(["--agents", &n.to_string(), "--fleet", &format!("{fleet:x}")])
+        .stdout(Stdio::null())
+        .output()
+        .context("cannot run gvdeploy-fleet-keys")?;
+    if !made.status.success() {
+        bail!(
+            "cannot make the fleet's keys: {}",
+            String::from_utf8_lossy(&made.stderr).trim()
+        );
+    }
+    Ok(())
 }
 
 /// Lines logged so far in an agent's record, read incrementally.
@@ -292,25 +371,17 @@ pub fn launch(
     )?;
     std::fs::write(&scenario_path, text)
         .with_context(|| format!("cannot write {}", scenario_path.display()))?;
-    // a fleet's signing keys for this run only: every broadcast signed, every one checked
-    let keys = dir.join("keys");
-    let made = Command::new(binary("gvdeploy-fleet-keys")?)
-        .arg(&keys)
-        .args(["--agents", &n.to_string()])
-        .stdout(Stdio::null())
-        .output()
-        .context("cannot run gvdeploy-fleet-keys")?;
-    if !made.status.success() {
-        bail!(
-            "cannot make the fleet's keys: {}",
-            String::from_utf8_lossy(&made.stderr).trim()
-        );
-    }
-    let (mut router, endpoint) = start_router(args, dir)?;
     let now = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
         .unwrap_or_default();
     let fleet = (now.as_nanos() as u64) ^ (u64::from(std::process::id()) << 40);
+    // the fleet's credentials for this run only: certificates for mutual TLS, the router's
+    // access control, every broadcast signed and checked
+    let keys = dir.join("keys");
+    if !args.insecure {
+        make_keys(&keys, n, fleet)?;
+    }
+    let (mut router, endpoint) = start_router(args, dir, &keys)?;
     let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
     // the options every agent process takes by default (the join wait, the staleness bound)
     let defaults = AgentArgs::try_parse_from(["gvdeploy-agent", "-", "--id", "1", "--fleet", "0"])
@@ -318,7 +389,8 @@ pub fn launch(
     let ros2 = args.transport == TransportKind::Ros2;
     let mut vehicles = Vec::new();
     if ros2 {
-        vehicles = vehicles::start(n, &scenario_path, &endpoint, args.clock, start_ns, dir)?;
+        let session = args.session(&endpoint, &keys);
+        vehicles = vehicles::start(n, &scenario_path, session, args.clock, start_ns, dir)?;
     }
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
@@ -328,9 +400,7 @@ pub fn launch(
             file: scenario_path.clone(),
             id: id as u64,
             fleet,
-            listen: Vec::new(),
-            connect: vec![endpoint.clone()],
-            mode: ModeArg::Client,
+            session: args.session(&endpoint, &keys),
             out: dir.to_path_buf(),
             clock: args.clock,
             deadline_ms: args.deadline_ms(),
@@ -338,7 +408,6 @@ pub fn launch(
             link: args.link.clone(),
             halt_at: halt_at(args, id),
             io: if ros2 { IoArg::Ros2 } else { IoArg::Sim },
-            keys: Some(keys.clone()),
             ..defaults.clone()
         };
         let mut cmd = Command::new(&agent_bin);

@@ -17,6 +17,7 @@
 
 #![warn(missing_docs)]
 
+pub mod acl;
 #[cfg(feature = "bus")]
 pub mod agent;
 pub mod args;
@@ -30,6 +31,8 @@ pub mod launcher;
 pub mod merge;
 #[cfg(feature = "bus")]
 pub mod ros2;
+#[cfg(feature = "bus")]
+pub mod tls;
 #[cfg(feature = "bus")]
 pub mod vehicle;
 

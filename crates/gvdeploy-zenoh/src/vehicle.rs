@@ -15,7 +15,7 @@
 use crate::agent::{AgentError, Clock};
 use crate::ros2::io::{self as rosio, RosPlace, VehicleEnd};
 use crate::ros2::msgs::{Time, TwistStamped};
-use crate::{session_config, Mode};
+use crate::{session_config, LinkSecurity, Mode};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::{Plant, Vehicle};
 use gvdeploy_scenario::record::{sample_row, vehicle_record_path, VehicleLine};
@@ -36,6 +36,8 @@ pub struct VehicleOptions {
     pub listen: Vec<String>,
     /// Endpoints to connect to.
     pub connect: Vec<String>,
+    /// The links: mutual TLS with vehicle N's certificate, or plain TCP.
+    pub security: LinkSecurity,
     /// Where `vehicle-N.jsonl` goes.
     pub out: PathBuf,
     /// The clock.
@@ -83,7 +85,8 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
     let mut plant = plan
         .vehicle(i, every)
         .ok_or_else(|| input(format!("agent {} has no start in the plan", i + 1)))?;
-    let config = session_config(opts.mode, &opts.listen, &opts.connect).map_err(input)?;
+    let config = session_config(opts.mode, &opts.listen, &opts.connect, &opts.security, None)
+        .map_err(input)?;
     let session = zenoh_open(config)?;
     let end = VehicleEnd::open(&session, &opts.place, i + 1).map_err(transport)?;
     std::fs::create_dir_all(&opts.out).map_err(transport)?;

@@ -68,6 +68,7 @@ fn the_papers_run_over_zenoh_in_lockstep_equals_the_in_process_run() {
     let t = b.as_object_mut().unwrap().remove("transport").unwrap();
     assert_eq!(t["processes"], 4);
     assert_eq!(t["stale_broadcasts"], 0);
+    assert_eq!(t["security"], "mutual-tls+acl+signed");
     for s in [&mut a, &mut b] {
         s.as_object_mut().unwrap().remove("wall_time_s");
     }
@@ -380,6 +381,21 @@ fn transport_options_without_zenoh_and_bad_values_are_refused_in_one_line() {
             "allowed 1 to 4",
         ),
         (vec!["--transport", "zenoh", "--kill", "x"], "AGENT@TIME"),
+        (vec!["--insecure"], "need --transport zenoh"),
+        (
+            vec!["--transport", "zenoh", "--router", "tcp/127.0.0.1:7447"],
+            "plain tcp/ only with --insecure",
+        ),
+        (
+            vec![
+                "--transport",
+                "zenoh",
+                "--insecure",
+                "--router",
+                "quic/127.0.0.1:7447",
+            ],
+            "allowed tcp/",
+        ),
     ] {
         let out = out_dir("refused");
         let o = gvdeploy()

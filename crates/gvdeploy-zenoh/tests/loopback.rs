@@ -6,7 +6,9 @@
 
 use gvdeploy::geometry::Vec2;
 use gvdeploy::voronoi::WireBroadcast;
-use gvdeploy_zenoh::{free_loopback_port, session_config, BroadcastBus, LinkFaults, Mode};
+use gvdeploy_zenoh::{
+    free_loopback_port, session_config, BroadcastBus, LinkFaults, LinkSecurity, Mode,
+};
 use std::time::Duration;
 
 fn broadcast(fleet: u64, id: u32, step: u64) -> WireBroadcast {
@@ -39,7 +41,8 @@ fn four_agents_exchange_lockstep_broadcasts_to_the_last_bit() {
                 vec![hub.clone()],
             )
         };
-        let c = session_config(Mode::Peer, &listen, &connect).unwrap();
+        let c =
+            session_config(Mode::Peer, &listen, &connect, &LinkSecurity::Insecure, None).unwrap();
         // hygiene, read back from the configuration itself
         assert_eq!(c.get_json("scouting/multicast/enabled").unwrap(), "false");
         let endpoints = c.get_json("listen/endpoints").unwrap();
@@ -125,7 +128,14 @@ fn injected_loss_and_jitter_drop_and_delay_what_a_bus_hears() {
         seed: 9,
     };
     let a = BroadcastBus::open(
-        session_config(Mode::Peer, std::slice::from_ref(&hub), &[]).unwrap(),
+        session_config(
+            Mode::Peer,
+            std::slice::from_ref(&hub),
+            &[],
+            &LinkSecurity::Insecure,
+            None,
+        )
+        .unwrap(),
         fleet,
         0,
         2,
@@ -134,7 +144,14 @@ fn injected_loss_and_jitter_drop_and_delay_what_a_bus_hears() {
     )
     .unwrap();
     let b = BroadcastBus::open(
-        session_config(Mode::Peer, &[], std::slice::from_ref(&hub)).unwrap(),
+        session_config(
+            Mode::Peer,
+            &[],
+            std::slice::from_ref(&hub),
+            &LinkSecurity::Insecure,
+            None,
+        )
+        .unwrap(),
         fleet,
         1,
         2,

@@ -1,7 +1,9 @@
 //! One agent per process: the paper's fleet, on the integrator and on quadrotors, four
-//! `gvdeploy-agent` processes
-//! in lockstep over the bus on loopback (inside a private network namespace in CI), against the
-//! in-process run of the same file: every real position at every step equal to the last bit.
+//! `gvdeploy-agent` peer processes in lockstep over the bus on loopback (inside a private
+//! network namespace in CI), against the in-process run of the same file: every real position
+//! at every step equal to the last bit. The quadrotors run secured (mutual TLS over QUIC, each
+//! listening peer enforcing the fleet's access control, signed broadcasts), the point masses
+//! over plain TCP (`--insecure`).
 
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::Plant;
@@ -21,16 +23,29 @@ fn record<P: Plant>(mut sim: Simulation<P>) -> Vec<Vec<Vec2>> {
 
 #[test]
 fn four_point_mass_processes_in_lockstep_equal_the_in_process_run() {
-    lockstep_equals_in_process("integrator", "a5", 6.0);
+    lockstep_equals_in_process("integrator", "a5", 6.0, false);
 }
 
 #[test]
 fn four_quadrotor_processes_in_lockstep_equal_the_in_process_run() {
     // the paper's whole run: 30 s, agent 4's fault at 13 s
-    lockstep_equals_in_process("quadrotor", "a6", 30.0);
+    lockstep_equals_in_process("quadrotor", "a6", 30.0, true);
 }
 
-fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64) {
+/// A loopback endpoint on a free port: QUIC (UDP) when secure, else TCP.
+fn endpoint(secure: bool) -> String {
+    if secure {
+        let port = std::net::UdpSocket::bind("127.0.0.1:0")
+            .and_then(|s| s.local_addr())
+            .unwrap()
+            .port();
+        format!("quic/127.0.0.1:{port}")
+    } else {
+        format!("tcp/127.0.0.1:{}", free_loopback_port().unwrap())
+    }
+}
+
+fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64, secure: bool) {
     let dir = std::env::temp_dir().join(format!("gvdeploy-agents-{}-{plant}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("paper.toml");
@@ -40,17 +55,28 @@ fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64) {
         format!("duration = {duration:?}\n[controller]\nguarantee = \"declared\"\n[plant]\nkind = \"{plant}\"\n"),
     )
     .unwrap();
-    let hub = format!("tcp/127.0.0.1:{}", free_loopback_port().unwrap());
+    let keys = dir.join("keys");
+    if secure {
+        let hosts = ["127.0.0.1".to_string()];
+        gvdeploy_zenoh::tls::generate(&keys, 4, &hosts, 1).unwrap();
+        gvdeploy_zenoh::keys::generate(&keys, 4).unwrap();
+    }
+    let hub = endpoint(secure);
     let mut children = Vec::new();
     for id in 1..=4 {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_gvdeploy-agent"));
         cmd.arg(&file)
             .args(["--id", &id.to_string(), "--fleet", fleet]);
         cmd.arg("--out").arg(&dir);
+        if secure {
+            cmd.arg("--keys").arg(&keys);
+        } else {
+            cmd.arg("--insecure");
+        }
         if id == 1 {
             cmd.args(["--listen", &hub]);
         } else {
-            let own = format!("tcp/127.0.0.1:{}", free_loopback_port().unwrap());
+            let own = endpoint(secure);
             cmd.args(["--listen", &own, "--connect", &hub]);
         }
         children.push(cmd.spawn().unwrap());

@@ -9,6 +9,7 @@
 use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock, VehicleIo};
 use gvdeploy_zenoh::args::{AgentArgs, ClockArg, IoArg, ModeArg};
 use gvdeploy_zenoh::ros2::io::RosPlace;
+use gvdeploy_zenoh::tls::Identity;
 use gvdeploy_zenoh::{LinkFaults, Mode};
 use std::process::ExitCode;
 use std::time::{Duration, SystemTime};
@@ -22,16 +23,18 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         (_, Some(0)) => return Err("--pose-timeout-ms must be at least 1".into()),
         _ => {}
     }
+    let id = a.id as usize;
     Ok(AgentOptions {
         file: a.file,
-        id: a.id as usize - 1,
+        id: id - 1,
         fleet: a.fleet,
-        mode: match a.mode {
+        security: a.session.security(Identity::Agent(id))?,
+        mode: match a.session.mode {
             ModeArg::Peer => Mode::Peer,
             ModeArg::Client => Mode::Client,
         },
-        listen: a.listen,
-        connect: a.connect,
+        listen: a.session.listen,
+        connect: a.session.connect,
         out: a.out,
         clock: match a.clock {
             ClockArg::Lockstep => Clock::Lockstep,
@@ -51,7 +54,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         },
         hold_steps: a.link.hold_steps,
         halt_at: a.halt_at,
-        keys: a.keys,
+        keys: a.session.keys,
         io: match a.io {
             IoArg::Sim => VehicleIo::Sim,
             IoArg::Ros2 => VehicleIo::Ros2 {
@@ -67,7 +70,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
 
 fn main() -> ExitCode {
     // zenoh's own warnings and errors (more with RUST_LOG) go to the agent's log
-    zenoh::init_log_from_env_or("warn");
+    gvdeploy_zenoh::init_log();
     let args = match gvdeploy_zenoh::args::parse_or_exit::<AgentArgs>("gvdeploy-agent") {
         Ok(a) => a,
         Err(code) => return code,

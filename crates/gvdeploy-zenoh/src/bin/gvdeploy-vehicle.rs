@@ -9,21 +9,24 @@
 use gvdeploy_zenoh::agent::{AgentError, Clock};
 use gvdeploy_zenoh::args::{ClockArg, ModeArg, VehicleArgs};
 use gvdeploy_zenoh::ros2::io::RosPlace;
+use gvdeploy_zenoh::tls::Identity;
 use gvdeploy_zenoh::vehicle::{run_vehicle, VehicleOptions};
 use gvdeploy_zenoh::Mode;
 use std::process::ExitCode;
 use std::time::{Duration, SystemTime};
 
-fn options(a: VehicleArgs) -> VehicleOptions {
-    VehicleOptions {
+fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
+    let id = a.id as usize;
+    Ok(VehicleOptions {
         file: a.file,
-        id: a.id as usize - 1,
-        mode: match a.mode {
+        id: id - 1,
+        security: a.session.security(Identity::Vehicle(id))?,
+        mode: match a.session.mode {
             ModeArg::Peer => Mode::Peer,
             ModeArg::Client => Mode::Client,
         },
-        listen: a.listen,
-        connect: a.connect,
+        listen: a.session.listen,
+        connect: a.session.connect,
         out: a.out,
         clock: match a.clock {
             ClockArg::Lockstep => Clock::Lockstep,
@@ -38,11 +41,11 @@ fn options(a: VehicleArgs) -> VehicleOptions {
             namespace: a.ros.ros_namespace,
         },
         silent_at: a.silent_at,
-    }
+    })
 }
 
 fn main() -> ExitCode {
-    zenoh::init_log_from_env_or("warn");
+    gvdeploy_zenoh::init_log();
     let args = match gvdeploy_zenoh::args::parse_or_exit::<VehicleArgs>("gvdeploy-vehicle") {
         Ok(a) => a,
         Err(code) => return code,
@@ -51,7 +54,10 @@ fn main() -> ExitCode {
         eprintln!("gvdeploy-vehicle: --silent-at must be a time >= 0 (s), got {t}");
         return ExitCode::from(2);
     }
-    match run_vehicle(&options(args)) {
+    let result = options(args)
+        .map_err(AgentError::Input)
+        .and_then(|o| run_vehicle(&o));
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("gvdeploy-vehicle: error: {e}");

@@ -2,19 +2,19 @@
 //! stopped after them.
 
 use super::{binary, Process};
-use crate::args::{ClockArg, ModeArg, VehicleArgs};
+use crate::args::{ClockArg, SessionArgs, VehicleArgs};
 use anyhow::{bail, Context, Result};
 use clap::Parser;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Starts the vehicles of `n` agents, clients of the router at `endpoint`, on `clock` from
+/// Starts the vehicles of `n` agents, with `session` (clients of the router), on `clock` from
 /// `start_ns`, logging into `dir`.
 pub(super) fn start(
     n: usize,
     scenario_path: &Path,
-    endpoint: &str,
+    session: SessionArgs,
     clock: ClockArg,
     start_ns: u64,
     dir: &Path,
@@ -29,8 +29,7 @@ pub(super) fn start(
         let vehicle = VehicleArgs {
             file: scenario_path.to_path_buf(),
             id: id as u64,
-            connect: vec![endpoint.to_string()],
-            mode: ModeArg::Client,
+            session: session.clone(),
             out: dir.to_path_buf(),
             clock,
             start_ns: Some(start_ns),

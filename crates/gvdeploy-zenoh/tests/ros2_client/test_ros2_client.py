@@ -203,7 +203,8 @@ def test_agents_are_ros2_nodes_and_fly_external_vehicles_safely():
     (work / "two.toml").write_text(SCENARIO)
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     router = subprocess.Popen(
-        [BIN / "gvdeploy-router", "--listen", endpoint, "--until-stdin-closes"],
+        # plain TCP: this client checks the ROS 2 side; tests/attacker checks the credentials
+        [BIN / "gvdeploy-router", "--listen", endpoint, "--until-stdin-closes", "--insecure"],
         stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
     )
     assert router.stdout.readline().strip() == b"ready"
@@ -228,7 +229,7 @@ def test_agents_are_ros2_nodes_and_fly_external_vehicles_safely():
         subprocess.Popen(
             [BIN / "gvdeploy-agent", work / "two.toml", "--id", str(n), "--fleet", "2c",
              "--mode", "client", "--connect", endpoint, "--out", work, "--clock", "realtime",
-             "--start-ns", str(t0), "--io", "ros2"],
+             "--start-ns", str(t0), "--io", "ros2", "--insecure"],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         )
         for n in (1, 2)

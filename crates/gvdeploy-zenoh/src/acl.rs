@@ -1,0 +1,201 @@
+//! Who may say what (docs/protocol.md, "Threat model"): Zenoh's access control, generated from
+//! the fleet, for the router (and for every session that listens, in a fleet of peers).
+//! Everything is denied unless a rule below allows it; subjects are the common names of the
+//! fleet's certificates ([`crate::tls`]), so the rights follow the credential, not the address.
+//!
+//! | subject | may put | may subscribe to (and hear) |
+//! |---|---|---|
+//! | `agent-N` | `gvdeploy/<fleet>/broadcast/N`; ROS 2 `agent_N/{cmd_vel,nominal,cell}`, `markers` | every broadcast; `agent_N/{pose,true_pose}` |
+//! | `vehicle-N` | `agent_N/{pose,true_pose}` | `agent_N/cmd_vel` |
+//! | `observer` | nothing | everything of the fleet |
+//!
+//! Liveliness: agent N may declare `gvdeploy/<fleet>/alive/N` only, and ROS 2 tokens
+//! (`@ros2_lv/<domain>/…`) of its own node only (`gvdeploy_agent_N`, `gvdeploy_vehicle_N`); an
+//! observer any ROS 2 token (rviz2's own node). Everyone may discover the graph (liveliness
+//! subscribers and queries, rmw_zenoh's `@ros2_lv/<domain>/**` as its `zenoh_security_tools`
+//! generate) and learn of subscribers on the fleet's keys. The ROS 2 keys are
+//! `<domain>/<namespace>/<topic>/**`, rmw_zenoh's data keys with any type and hash.
+
+use serde_json::{json, Value};
+
+/// Where the fleet's ROS 2 topics live.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RosKeys {
+    /// The ROS domain id.
+    pub domain: u32,
+    /// The namespace (`/gvdeploy`, or `/`).
+    pub namespace: String,
+}
+
+impl Default for RosKeys {
+    /// Domain 0, namespace `/gvdeploy`: the agents' defaults.
+    fn default() -> Self {
+        Self {
+            domain: 0,
+            namespace: "/gvdeploy".into(),
+        }
+    }
+}
+
+impl RosKeys {
+    /// `<domain>/<namespace>`, where the namespace's data keys start.
+    fn prefix(&self) -> String {
+        let ns = self.namespace.trim_matches('/');
+        if ns.is_empty() {
+            self.domain.to_string()
+        } else {
+            format!("{}/{ns}", self.domain)
+        }
+    }
+
+    /// `<domain>/<namespace>/<topic>/**`: rmw_zenoh's data keys of `topic`, any type and hash.
+    fn topic(&self, topic: &str) -> String {
+        format!("{}/{topic}/**", self.prefix())
+    }
+
+    /// Every data key of the namespace.
+    fn all(&self) -> String {
+        format!("{}/**", self.prefix())
+    }
+
+    /// The liveliness tokens of node `node` of the namespace (any session, node or entity id;
+    /// rmw_zenoh's `@ros2_lv/<domain>/<zid>/<nid>/<id>/<kind>/<enclave>/<ns>/<node>/…`).
+    fn node_tokens(&self, node: &str) -> String {
+        let ns = self.namespace.trim_matches('/');
+        let ns = if ns.is_empty() {
+            "%".to_string()
+        } else {
+            format!("%{}", ns.replace('/', "%"))
+        };
+        format!("@ros2_lv/{}/*/*/*/*/%/{ns}/{node}/**", self.domain)
+    }
+
+    /// Every liveliness token of the domain.
+    fn graph(&self) -> String {
+        format!("@ros2_lv/{}/**", self.domain)
+    }
+}
+
+fn rule(id: &str, messages: &[&str], flow: &str, keys: Vec<String>) -> Value {
+    json!({
+        "id": id,
+        "messages": messages,
+        "flows": [flow],
+        "permission": "allow",
+        "key_exprs": keys,
+    })
+}
+
+/// What one subject may do: put on `says`, subscribe to and hear `hears`, declare the tokens
+/// `tokens`.
+struct Grant<'a> {
+    who: &'a str,
+    says: Vec<String>,
+    hears: Vec<String>,
+    tokens: Vec<String>,
+}
+
+impl Grant<'_> {
+    /// Its rules, named after `who`, and its policy (with the rules everyone has).
+    fn add(self, rules: &mut Vec<Value>, policies: &mut Vec<Value>) {
+        let id = |what: &str| format!("{}-{what}", self.who);
+        let mut ids = Vec::new();
+        let mut push = |r: Value, name: String| {
+            rules.push(r);
+            ids.push(name);
+        };
+        if !self.says.is_empty() {
+            push(
+                rule(&id("says"), &["put"], "ingress", self.says),
+                id("says"),
+            );
+        }
+        if !self.tokens.is_empty() {
+            let r = rule(&id("tokens"), &["liveliness_token"], "ingress", self.tokens);
+            push(r, id("tokens"));
+        }
+        let hears = self.hears;
+        push(
+            rule(
+                &id("subscribes"),
+                &["declare_subscriber"],
+                "ingress",
+                hears.clone(),
+            ),
+            id("subscribes"),
+        );
+        push(rule(&id("hears"), &["put"], "egress", hears), id("hears"));
+        let mut all = vec!["fleet-discovers".to_string(), "fleet-learns".to_string()];
+        all.append(&mut ids);
+        policies.push(json!({"id": self.who, "rules": all, "subjects": [self.who]}));
+    }
+}
+
+/// The `access_control` section for fleet `fleet` (its id as the agents' `--fleet`) of `agents`
+/// agents, with their ROS 2 topics under `ros`: default deny, one subject per certificate.
+pub fn access_control(fleet: u64, agents: usize, ros: &RosKeys) -> Value {
+    let root = format!("gvdeploy/{fleet:016x}");
+    let everything = vec![format!("{root}/**"), ros.all()];
+    let graph = vec![format!("{root}/alive/*"), ros.graph()];
+    let mut rules = vec![
+        // discovery: liveliness subscribers and queries in, tokens and replies out
+        rule(
+            "fleet-discovers",
+            &["declare_liveliness_subscriber", "liveliness_query"],
+            "ingress",
+            graph.clone(),
+        ),
+        rule(
+            "fleet-learns",
+            &["liveliness_token", "reply", "declare_subscriber"],
+            "egress",
+            everything.iter().chain(&graph).cloned().collect(),
+        ),
+    ];
+    let mut policies = Vec::new();
+    let mut subjects = Vec::new();
+    for n in 1..=agents {
+        let (agent, vehicle) = (format!("agent-{n}"), format!("vehicle-{n}"));
+        let t = |topic: &str| ros.topic(&format!("agent_{n}/{topic}"));
+        Grant {
+            who: &agent,
+            says: vec![
+                format!("{root}/broadcast/{n_wire}", n_wire = n - 1),
+                t("cmd_vel"),
+                t("nominal"),
+                t("cell"),
+                ros.topic("markers"),
+            ],
+            hears: vec![format!("{root}/broadcast/*"), t("pose"), t("true_pose")],
+            tokens: vec![
+                format!("{root}/alive/{}", n - 1),
+                ros.node_tokens(&format!("gvdeploy_agent_{n}")),
+            ],
+        }
+        .add(&mut rules, &mut policies);
+        Grant {
+            who: &vehicle,
+            says: vec![t("pose"), t("true_pose")],
+            hears: vec![t("cmd_vel")],
+            tokens: vec![ros.node_tokens(&format!("gvdeploy_vehicle_{n}"))],
+        }
+        .add(&mut rules, &mut policies);
+        subjects.push(json!({"id": agent, "cert_common_names": [agent]}));
+        subjects.push(json!({"id": vehicle, "cert_common_names": [vehicle]}));
+    }
+    Grant {
+        who: "observer",
+        says: Vec::new(),
+        hears: everything.clone(),
+        tokens: vec![ros.graph()],
+    }
+    .add(&mut rules, &mut policies);
+    subjects.push(json!({"id": "observer", "cert_common_names": ["observer"]}));
+    json!({
+        "enabled": true,
+        "default_permission": "deny",
+        "rules": rules,
+        "subjects": subjects,
+        "policies": policies,
+    })
+}
