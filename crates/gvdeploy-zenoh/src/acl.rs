@@ -199,3 +199,129 @@ pub fn access_control(fleet: u64, agents: usize, ros: &RosKeys) -> Value {
         "policies": policies,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Whether key-expression pattern `pat` includes the concrete key `key` (`*`: one chunk,
+    /// `**`: any number of chunks), written here from Zenoh's key-expression rules.
+    fn includes(pat: &str, key: &str) -> bool {
+        fn go(p: &[&str], k: &[&str]) -> bool {
+            match (p.first(), k.first()) {
+                (None, None) => true,
+                (Some(&"**"), _) => go(&p[1..], k) || (!k.is_empty() && go(p, &k[1..])),
+                (Some(&"*"), Some(c)) => !c.starts_with('@') && go(&p[1..], &k[1..]),
+                (Some(a), Some(b)) => a == b && go(&p[1..], &k[1..]),
+                _ => false,
+            }
+        }
+        let (p, k): (Vec<&str>, Vec<&str>) = (pat.split('/').collect(), key.split('/').collect());
+        go(&p, &k)
+    }
+
+    /// Whether the generated rules let `subject` send `message` on `flow` for `key`.
+    fn allowed(acl: &Value, subject: &str, message: &str, flow: &str, key: &str) -> bool {
+        let Some(policy) = acl["policies"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["subjects"][0] == subject)
+        else {
+            return false;
+        };
+        let names: Vec<&str> = (policy["rules"].as_array().unwrap().iter())
+            .map(|r| r.as_str().unwrap())
+            .collect();
+        acl["rules"].as_array().unwrap().iter().any(|r| {
+            names.contains(&r["id"].as_str().unwrap())
+                && r["permission"] == "allow"
+                && r["flows"].as_array().unwrap().iter().any(|f| f == flow)
+                && r["messages"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .any(|m| m == message)
+                && (r["key_exprs"].as_array().unwrap().iter())
+                    .any(|p| includes(p.as_str().unwrap(), key))
+        })
+    }
+
+    #[test]
+    fn each_member_may_put_its_own_keys_only_over_random_fleets() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |m: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % m
+        };
+        let (mut checked, mut granted) = (0, 0);
+        for _ in 0..60 {
+            let n = 1 + next(12) as usize;
+            let fleet = next(u64::MAX);
+            let ns = ["/gvdeploy", "/", "/fleet/a"][next(3) as usize];
+            let ros = RosKeys {
+                domain: next(233) as u32,
+                namespace: ns.into(),
+            };
+            let acl = access_control(fleet, n, &ros);
+            let pre = match ns.trim_matches('/') {
+                "" => ros.domain.to_string(),
+                s => format!("{}/{s}", ros.domain),
+            };
+            let ty = "geometry_msgs::msg::dds_::PoseStamped_/RIHS01_10f3";
+            for _ in 0..200 {
+                // a subject, and a key of some member (or of another fleet)
+                let who = 1 + next(n as u64) as usize;
+                let of = 1 + next(n as u64 + 1) as usize; // n + 1: no such agent
+                let other_fleet = next(8) == 0;
+                let f = if other_fleet { fleet ^ 1 } else { fleet };
+                let topic = ["cmd_vel", "nominal", "cell", "pose", "true_pose"][next(5) as usize];
+                let (subject, key, may) = match next(4) {
+                    0 => (
+                        format!("agent-{who}"),
+                        format!("gvdeploy/{f:016x}/broadcast/{}", of - 1),
+                        who == of && !other_fleet,
+                    ),
+                    1 => (
+                        format!("agent-{who}"),
+                        format!("{pre}/agent_{of}/{topic}/{ty}"),
+                        who == of && ["cmd_vel", "nominal", "cell"].contains(&topic),
+                    ),
+                    2 => (
+                        format!("vehicle-{who}"),
+                        format!("{pre}/agent_{of}/{topic}/{ty}"),
+                        who == of && ["pose", "true_pose"].contains(&topic),
+                    ),
+                    _ => (
+                        "observer".to_string(),
+                        format!("gvdeploy/{f:016x}/broadcast/{}", of - 1),
+                        false,
+                    ),
+                };
+                let got = allowed(&acl, &subject, "put", "ingress", &key);
+                assert_eq!(got, may, "{subject} put {key} (fleet of {n})");
+                checked += 1;
+                granted += usize::from(got);
+            }
+            // every agent hears every broadcast of its fleet, a vehicle none
+            let b = format!("gvdeploy/{fleet:016x}/broadcast/{}", next(n as u64));
+            assert!(allowed(&acl, "agent-1", "put", "egress", &b));
+            assert!(!allowed(&acl, "vehicle-1", "put", "egress", &b));
+            assert!(allowed(&acl, "observer", "put", "egress", &b));
+            // an unknown subject may do nothing
+            assert!(!allowed(
+                &acl,
+                &format!("agent-{}", n + 1),
+                "put",
+                "ingress",
+                &b
+            ));
+        }
+        assert!(
+            granted > 300 && checked - granted > 5000,
+            "{granted} of {checked}"
+        );
+    }
+}

@@ -297,8 +297,18 @@ fn agent_three_killed_at_ten_seconds_leaves_a_complete_record_and_a_safe_fleet()
         })
         .collect();
     assert_eq!(ks, (0..=50).collect::<Vec<u64>>());
-    // the others finished, held agent 3 from then on, and reached their centres
-    assert!(s["transport"]["held_broadcasts"].as_u64().unwrap() >= 3 * 100);
+    // the others finished, took agent 3 stale until its death was known (a killed process closes
+    // no QUIC connection: its lease, 2 s, ends it; max_stale steps meanwhile), held it from then
+    // on, and reached their centres
+    let t = &s["transport"];
+    let (held, stale) = (
+        t["held_broadcasts"].as_u64().unwrap(),
+        t["stale_broadcasts"].as_u64().unwrap(),
+    );
+    assert!(
+        held + stale >= 3 * 100 && held >= 3 * 95,
+        "held {held}, stale {stale}"
+    );
     for f in s["final"].as_array().unwrap() {
         if f["id"] != 3 {
             assert!(f["dist_nominal_chebyshev"].as_f64().unwrap() < 0.05, "{f}");
