@@ -17,11 +17,12 @@ use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::summary::TransportOut;
 use gvdeploy_scenario::ScenarioFile;
 use indicatif::ProgressBar;
-use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
+use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
+mod router;
 mod vehicles;
 
 /// How a run's agents talk.
@@ -228,80 +229,6 @@ impl Drop for Process {
     }
 }
 
-/// Starts the router, with the run's keys in `keys`; returns it and its endpoint once it
-/// listens.
-fn start_router(args: &TransportArgs, dir: &Path, keys: &Path) -> Result<(Process, String)> {
-    let endpoint = match &args.router {
-        Some(e) => e.clone(),
-        None => {
-            // QUIC listens on UDP, plain Zenoh on TCP: a port free for the protocol used
-            let port = if args.insecure {
-                std::net::TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr())
-            } else {
-                std::net::UdpSocket::bind("127.0.0.1:0").and_then(|l| l.local_addr())
-            };
-            let port = port.context("cannot find a free loopback port")?.port();
-            let scheme = if args.insecure { "tcp" } else { "quic" };
-            format!("{scheme}/127.0.0.1:{port}")
-        }
-    };
-    let log_path = dir.join("router.log");
-    let log = std::fs::File::create(&log_path).context("cannot write the router's log")?;
-    let mut security: Vec<std::ffi::OsString> = vec!["--keys".into(), keys.into()];
-    if args.insecure {
-        security = vec!["--insecure".into()];
-    } else if !args.no_acl {
-        security.extend(["--acl".into(), keys.join("acl.json").into()]);
-    }
-    let mut child = Command::new(binary("gvdeploy-router")?)
-        .args(["--listen", &endpoint, "--until-stdin-closes"])
-        .args(security)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(log)
-        .spawn()
-        .context("cannot start gvdeploy-router")?;
-    let out = child.stdout.take();
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let mut line = String::new();
-        if let Some(out) = out {
-            let _ = BufReader::new(out).read_line(&mut line);
-        }
-        let _ = tx.send(line);
-    });
-    let mut router = Process { child, done: None };
-    match rx.recv_timeout(Duration::from_secs(20)) {
-        Ok(line) if line.trim() == "ready" => Ok((router, endpoint)),
-        _ => {
-            let _ = router.child.kill();
-            let err = std::fs::read_to_string(&log_path).unwrap_or_default();
-            bail!(
-                "the router did not start on {endpoint}: {}",
-                err.lines().last().unwrap_or("no message")
-            )
-        }
-    }
-}
-
-/// Makes a fleet's credentials for `n` agents of fleet `fleet` in `keys`
-/// (`gvdeploy-fleet-keys`: certificates, signing keys, the router's acl.json).
-fn make_keys(keys: &Path, n: usize, fleet: u64) -> Result<()> {
-    let made = Command::new(binary("gvdeploy-fleet-keys")?)
-        .arg(keys)
-        .args(["--agents", &n.to_string(), "--fleet", &format!("{fleet:x}")])
-        .stdout(Stdio::null())
-        .output()
-        .context("cannot run gvdeploy-fleet-keys")?;
-    if !made.status.success() {
-        bail!(
-            "cannot make the fleet's keys: {}",
-            String::from_utf8_lossy(&made.stderr).trim()
-        );
-    }
-    Ok(())
-}
-
 /// Lines logged so far in an agent's record, read incrementally.
 #[derive(Default)]
 struct Tail {
@@ -379,9 +306,9 @@ pub fn launch(
     // access control, every broadcast signed and checked
     let keys = dir.join("keys");
     if !args.insecure {
-        make_keys(&keys, n, fleet)?;
+        router::make_keys(&keys, n, fleet)?;
     }
-    let (mut router, endpoint) = start_router(args, dir, &keys)?;
+    let (mut router, endpoint) = router::start_router(args, dir, &keys)?;
     let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
     // the options every agent process takes by default (the join wait, the staleness bound)
     let defaults = AgentArgs::try_parse_from(["gvdeploy-agent", "-", "--id", "1", "--fleet", "0"])

@@ -37,4 +37,9 @@ pub mod tls;
 pub mod vehicle;
 
 #[cfg(feature = "bus")]
+mod session;
+
+#[cfg(feature = "bus")]
 pub use bus::*;
+#[cfg(feature = "bus")]
+pub use session::*;

@@ -1,0 +1,164 @@
+//! A Zenoh session as every gvdeploy process opens it: its mode, multicast scouting off,
+//! endpoints set explicitly, and its links' security (mutual TLS over QUIC, or plain TCP with
+//! `--insecure`); the processes' log.
+
+use crate::tls::TlsFiles;
+
+/// Why the bus could not be set up.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BusError {
+    /// Zenoh refused the configuration or the session.
+    #[error("zenoh: {0}")]
+    Zenoh(String),
+    /// An endpoint of another protocol than the session's links.
+    #[error("{endpoint} is not a {allowed} endpoint; allowed: {example}")]
+    Endpoint {
+        /// The endpoint given.
+        endpoint: String,
+        /// The protocol allowed (TLS, or TCP with `--insecure`).
+        allowed: &'static str,
+        /// What an allowed one looks like.
+        example: &'static str,
+    },
+}
+
+pub(crate) fn zenoh_err(e: impl std::fmt::Display) -> BusError {
+    BusError::Zenoh(e.to_string())
+}
+
+/// Zenoh's log on standard error, at `RUST_LOG`'s level or `warn` (each process's standard
+/// error is its log file; standard output carries only what the process says it is).
+pub fn init_log() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(false)
+        .try_init();
+}
+
+/// A free TCP port on the loopback interface (bound, read and released: the session binds it
+/// right after, so another process taking it in between is the only, unlikely, failure).
+pub fn free_loopback_port() -> Result<u16, BusError> {
+    let l = std::net::TcpListener::bind("127.0.0.1:0").map_err(zenoh_err)?;
+    Ok(l.local_addr().map_err(zenoh_err)?.port())
+}
+
+/// A session's role.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Listens and connects to other peers (agents on several machines without a router).
+    Peer,
+    /// Connects to a router only, listens on nothing (the launcher's agents).
+    Client,
+    /// Routes between clients and peers (`gvdeploy-router`).
+    Router,
+}
+
+/// How a session's links are secured (docs/protocol.md, "Threat model").
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LinkSecurity {
+    /// Plain TCP (`--insecure`): whoever reaches an endpoint joins, unauthenticated.
+    Insecure,
+    /// Mutual TLS 1.3 with the fleet's certificates ([`crate::tls`]), over QUIC: `quic/`
+    /// endpoints only, and only peers whose certificate the fleet's authority signed. (Zenoh's
+    /// `tls/` link is not used: zenoh-link-tls 1.10.2 lets its reader and writer share one
+    /// rustls connection, and under load the writer fails with "handshake not complete" while
+    /// the reader holds the connection's state, which closes the link; QUIC's streams do not
+    /// share it.)
+    Tls(TlsFiles),
+}
+
+impl LinkSecurity {
+    fn check(&self, endpoint: &str) -> Result<(), BusError> {
+        let (prefix, allowed, example) = match self {
+            LinkSecurity::Insecure => (
+                "tcp/",
+                "TCP",
+                "tcp/<address>:<port> with --insecure, e.g. tcp/127.0.0.1:7447",
+            ),
+            LinkSecurity::Tls(_) => (
+                "quic/",
+                "QUIC (TLS 1.3)",
+                "quic/<address>:<port>, e.g. quic/127.0.0.1:7447 (plain tcp/ only with --insecure)",
+            ),
+        };
+        if endpoint.starts_with(prefix) && endpoint.contains(':') {
+            return Ok(());
+        }
+        Err(BusError::Endpoint {
+            endpoint: endpoint.to_string(),
+            allowed,
+            example,
+        })
+    }
+}
+
+/// How long a QUIC session may stay silent before its peers drop it (ms).
+pub const QUIC_LEASE_MS: u64 = 2_000;
+
+/// The configuration of every session: its mode, multicast scouting off, listening exactly on
+/// `listen` (nothing for a client) and connecting to `connect`, over `security`'s links; with
+/// `acl`, Zenoh's access control ([`crate::acl::access_control`]) on what it hears.
+pub fn session_config(
+    mode: Mode,
+    listen: &[String],
+    connect: &[String],
+    security: &LinkSecurity,
+    acl: Option<&serde_json::Value>,
+) -> Result<zenoh::Config, BusError> {
+    for e in listen.iter().chain(connect) {
+        security.check(e)?;
+    }
+    let list = |v: &[String]| serde_json::json!(v).to_string();
+    let (mode, listen) = match mode {
+        Mode::Peer => ("\"peer\"", list(listen)),
+        Mode::Client => ("\"client\"", "[]".to_string()),
+        Mode::Router => ("\"router\"", list(listen)),
+    };
+    let mut settings = vec![
+        ("mode", mode.to_string()),
+        ("scouting/multicast/enabled", "false".to_string()),
+        ("listen/endpoints", listen),
+        ("connect/endpoints", list(connect)),
+    ];
+    let path = |p: &std::path::Path| serde_json::json!(p.display().to_string()).to_string();
+    match security {
+        LinkSecurity::Insecure => settings.push(("transport/link/protocols", "[\"tcp\"]".into())),
+        LinkSecurity::Tls(f) => settings.extend([
+            ("transport/link/protocols", "[\"quic\"]".into()),
+            ("transport/link/tls/root_ca_certificate", path(&f.ca)),
+            (
+                "transport/link/tls/listen_certificate",
+                path(&f.certificate),
+            ),
+            (
+                "transport/link/tls/listen_private_key",
+                path(&f.private_key),
+            ),
+            (
+                "transport/link/tls/connect_certificate",
+                path(&f.certificate),
+            ),
+            (
+                "transport/link/tls/connect_private_key",
+                path(&f.private_key),
+            ),
+            ("transport/link/tls/enable_mtls", "true".into()),
+            ("transport/link/tls/verify_name_on_connect", "true".into()),
+            // a killed process closes no UDP connection: its peers learn of its death when its
+            // lease expires (2 s, keep-alives every 0.5 s), not Zenoh's default 10 s
+            ("transport/link/tx/lease", QUIC_LEASE_MS.to_string()),
+        ]),
+    }
+    if let Some(acl) = acl {
+        settings.push(("access_control", acl.to_string()));
+    }
+    let mut c = zenoh::Config::default();
+    for (key, value) in settings {
+        c.insert_json5(key, &value).map_err(zenoh_err)?;
+    }
+    Ok(c)
+}
