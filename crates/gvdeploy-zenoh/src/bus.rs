@@ -129,7 +129,7 @@ pub struct BroadcastBus {
 
 impl BroadcastBus {
     /// Opens agent `id`'s session of fleet `fleet` (of `agents` agents) with `config`
-    /// ([`session_config`]), declares its liveliness token, and subscribes to the others'
+    /// ([`crate::session_config`]), declares its liveliness token, and subscribes to the others'
     /// broadcasts and tokens; `faults` are applied to what it hears. With `keys`, every
     /// broadcast is signed and only broadcasts signed by their sender are heard.
     pub fn open(
