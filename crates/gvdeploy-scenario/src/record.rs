@@ -157,7 +157,7 @@ pub struct Rejections {
     /// For a step further ahead than any agent can be (not even checked: a flood costs nothing).
     pub out_of_rate: u64,
     /// The first refused message: when (ns since the Unix epoch) and the sender it claimed
-    /// (from 1).
+    /// (from 1, as on the wire even beyond the fleet; 0 when too short to claim one).
     pub first: Option<(u64, usize)>,
 }
 

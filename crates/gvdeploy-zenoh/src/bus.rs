@@ -47,20 +47,41 @@ struct Heard {
 /// broadcast past the last step; real time: the next step's, sent early).
 const AHEAD: u64 = 2;
 
+/// Why a signed fleet's agent refused a message (`summary.json`'s `transport.rejected`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Refusal {
+    Unsigned,
+    BadSignature,
+    Replayed,
+    OutOfRate,
+}
+
+impl From<Rejection> for Refusal {
+    fn from(r: Rejection) -> Self {
+        match r {
+            Rejection::Unsigned => Refusal::Unsigned,
+            Rejection::BadSignature => Refusal::BadSignature,
+        }
+    }
+}
+
 impl Heard {
-    fn reject(&mut self, why: &'static str, sender: u32) {
+    /// Counts a refusal of a message that claimed to come from `claimed` (its id on the wire,
+    /// from 0; `None` when too short to claim any): the first is kept with its time and the
+    /// sender it claimed (from 1; 0 for none, and ids beyond the fleet as they came).
+    fn reject(&mut self, why: Refusal, claimed: Option<u32>) {
         let r = &mut self.rejected;
         match why {
-            "unsigned" => r.unsigned += 1,
-            "bad_signature" => r.bad_signature += 1,
-            "replayed" => r.replayed += 1,
-            _ => r.out_of_rate += 1,
+            Refusal::Unsigned => r.unsigned += 1,
+            Refusal::BadSignature => r.bad_signature += 1,
+            Refusal::Replayed => r.replayed += 1,
+            Refusal::OutOfRate => r.out_of_rate += 1,
         }
         if r.first.is_none() {
             let ns = std::time::SystemTime::now()
                 .duration_since(std::time::SystemTime::UNIX_EPOCH)
                 .map_or(0, |d| d.as_nanos() as u64);
-            r.first = Some((ns, sender as usize + 1));
+            r.first = Some((ns, claimed.map_or(0, |c| c as usize + 1)));
         }
     }
 
@@ -68,18 +89,21 @@ impl Heard {
     /// first (length, a step out of reach, a replay, a copy of one already held), the signature
     /// last.
     fn admit<'a>(&mut self, bytes: &'a [u8], keys: &FleetKeys, agents: u32) -> Option<&'a [u8]> {
-        let claimed = bytes
-            .get(12..16)
-            .map_or(u32::MAX, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        let Some(claimed) =
+            (bytes.get(12..16)).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        else {
+            self.reject(Refusal::Unsigned, None);
+            return None;
+        };
         if bytes.len() != SIGNED_LEN || claimed >= agents {
-            self.reject("unsigned", claimed.min(agents.saturating_sub(1)));
+            self.reject(Refusal::Unsigned, Some(claimed));
             return None;
         }
         let mut step = [0u8; 8];
         step.copy_from_slice(&bytes[16..24]);
         let step = u64::from_le_bytes(step);
         if step > self.current + AHEAD {
-            self.reject("out_of_rate", claimed);
+            self.reject(Refusal::OutOfRate, Some(claimed));
             return None;
         }
         let id = claimed as usize;
@@ -87,17 +111,13 @@ impl Heard {
             return None;
         }
         if self.newest[id].is_some_and(|n| step + 1 < n) {
-            self.reject("replayed", claimed);
+            self.reject(Refusal::Replayed, Some(claimed));
             return None;
         }
         match keys.verify(bytes, claimed) {
             Ok(wire) => Some(wire),
-            Err(Rejection::Unsigned) => {
-                self.reject("unsigned", claimed);
-                None
-            }
-            Err(Rejection::BadSignature) => {
-                self.reject("bad_signature", claimed);
+            Err(why) => {
+                self.reject(why.into(), Some(claimed));
                 None
             }
         }
@@ -325,5 +345,49 @@ impl BroadcastBus {
     /// The session.
     pub fn session(&self) -> &zenoh::Session {
         &self.session
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gvdeploy::voronoi::WIRE_LEN;
+
+    #[test]
+    fn refusals_are_counted_by_reason_and_the_first_names_the_claimed_sender() {
+        let dir = std::env::temp_dir().join(format!("gvdeploy-admit-{}", std::process::id()));
+        crate::keys::generate(&dir, 3).unwrap();
+        let (k1, k2) = (
+            FleetKeys::load(&dir, 1, 3).unwrap(),
+            FleetKeys::load(&dir, 2, 3).unwrap(),
+        );
+        let mut h = Heard {
+            history: vec![VecDeque::new(); 3],
+            newest: vec![None; 3],
+            ..Heard::default()
+        };
+        // too short to claim anyone: unsigned, first sender 0 (none)
+        assert!(h.admit(&[1, 2, 3], &k2, 3).is_none());
+        assert_eq!(h.rejected.first.map(|f| f.1), Some(0));
+        let mut wire = [0u8; WIRE_LEN];
+        wire[12..16].copy_from_slice(&7u32.to_le_bytes()); // an id beyond the fleet
+        assert!(h.admit(&k1.sign(&wire), &k2, 3).is_none());
+        wire[12..16].copy_from_slice(&0u32.to_le_bytes()); // agent 1, step 0
+        let signed = k1.sign(&wire);
+        assert_eq!(h.admit(&signed, &k2, 3), Some(&signed[..WIRE_LEN]));
+        let mut forged = signed;
+        forged[40] ^= 1;
+        assert!(h.admit(&forged, &k2, 3).is_none());
+        wire[16..24].copy_from_slice(&9u64.to_le_bytes()); // a step out of reach
+        assert!(h.admit(&k1.sign(&wire), &k2, 3).is_none());
+        h.newest[0] = Some(5);
+        wire[16..24].copy_from_slice(&1u64.to_le_bytes()); // older than the newest but one
+        assert!(h.admit(&k1.sign(&wire), &k2, 3).is_none());
+        let r = h.rejected;
+        assert_eq!(
+            (r.unsigned, r.bad_signature, r.out_of_rate, r.replayed),
+            (2, 1, 1, 1)
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
