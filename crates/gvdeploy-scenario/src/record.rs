@@ -87,6 +87,10 @@ pub struct AgentLine {
     /// Neighbours held after their liveliness was lost.
     #[serde(default)]
     pub held: u32,
+    /// The agent kept its cell at this step: the cell from what it heard no longer held its
+    /// tube, and it used the hull of that cell and the next cell it planned into before.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub kept_cell: bool,
     /// The vehicle's pose did not arrive (over ROS 2): the agent braked to hold, without a
     /// measurement (`measured` is `null`).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
@@ -219,6 +223,7 @@ impl AgentLine {
             samples: Vec::new(),
             stale: 0,
             held: 0,
+            kept_cell: false,
             pose_missing: false,
             rejected: Rejections::default(),
             wall_ns: 0,

@@ -194,6 +194,13 @@ pub struct TransportOut {
     /// The fleet's wall time per step, 99th percentile (ms).
     #[serde(deserialize_with = "crate::record::num")]
     pub step_ms_p99: f64,
+    /// Agent steps that kept their cell (heavy loss: see `docs/protocol.md`, "Kept cells").
+    #[serde(default)]
+    pub kept_cells: u64,
+    /// Control steps per second of wall time, the fleet's (its last step's end over the
+    /// number of steps after step 0).
+    #[serde(default, deserialize_with = "crate::record::num")]
+    pub steps_per_second: f64,
     /// Over ROS 2: agent steps run without a pose from the vehicle (braking to hold).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub poses_missing: Option<u64>,

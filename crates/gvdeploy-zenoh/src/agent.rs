@@ -26,7 +26,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
 
+mod hearing;
 mod side;
+
+use hearing::{neighbours, Acks};
 
 /// How the agents keep time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -211,7 +214,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
     let spacing = mean_spacing(&sc.workspace, n);
     let (mut grid, mut centres, mut rects) = (PointGrid::new(), Vec::new(), Vec::new());
-    let wire = |h: &Heard, k: u64| WireBroadcast {
+    let mut reach = Vec::new();
+    let wire = |h: &Heard, k: u64, heard_floor: u64| WireBroadcast {
         fleet: opts.fleet,
         id: i as u32,
         step: k,
@@ -223,7 +227,10 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         h_bound: plan.h_max(),
         input: h.input,
         input_change: h.input_change,
+        heard_floor,
     };
+    let mut acks = Acks::new(n, i);
+    acks.tubes.clone_from(&tubes);
     let start = opts
         .start
         .unwrap_or_else(|| SystemTime::now() + Duration::from_secs(1));
@@ -235,8 +242,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         let waited = Instant::now();
         let view = match opts.clock {
             Clock::Lockstep => {
-                let msg = wire(&agent.heard(k), k);
-                let waits = (opts.deadline, opts.max_stale, opts.join);
+                let msg = wire(&agent.heard(k), k, acks.floor);
+                let waits = (opts.deadline, opts.max_stale);
                 let view = lockstep_wait(&bus, k, &msg, previous.as_ref(), waits)?;
                 previous = Some(msg);
                 view
@@ -251,7 +258,10 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         };
         let wait_ns = waited.elapsed().as_nanos() as u64;
         let own = agent.broadcast();
-        let (stale, held) = neighbours(&view, &mut known, &tubes, i, k, ts, opts, own, &mut rects);
+        acks.hear(&view);
+        let (stale, held) = neighbours(&view, &mut known, &acks, (i, k, ts), opts, own, &mut rects);
+        hearing::reach(&known, &view, &acks, (i, k, ts), opts.hold_steps, &rects, &mut reach);
+        let brake = acks.unacknowledged(&view, k);
         centres.clear();
         centres.extend(rects.iter().map(UncertainRect::center));
         grid.rebuild(&centres, spacing);
@@ -266,10 +276,15 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         // may start after its agent), each later one up to the deadline
         let pose_wait = if k == 0 { opts.join } else { opts.deadline };
         let m = side.measure(k, ts, opts.clock, pose_wait)?;
-        let step = match m.measured {
-            Some(y) => agent.step_local(y, i, &hood),
-            None => agent.step_local_blind(i, &hood),
+        // under loss the agent plans into the cell of every rectangle's next-step reach
+        let reach_hood = Neighbourhood {
+            rects: &reach,
+            h_max: Neighbourhood::largest_half_diagonal(&reach).max(plan.h_max()),
+            ..hood
         };
+        let under_loss = stale + held > 0;
+        let step = agent.step_heard(m.measured, i, &hood, under_loss.then_some(&reach_hood), brake);
+        let kept_cell = step.kept;
         let rec = AgentRecord::from_step(
             i,
             m.real,
@@ -281,13 +296,14 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         side.command(k, ts, opts.clock, command, last, &agent, &rec)?;
         if opts.clock == Clock::RealTime && !last {
             // the next step's broadcast is known now: send it for the neighbours' next tick
-            bus.publish(&wire(&agent.heard(k + 1), k + 1))
+            bus.publish(&wire(&agent.heard(k + 1), k + 1, acks.floor))
                 .map_err(transport)?;
         }
         let mut line = AgentLine::new(k, t, &rec);
         line.altitude_error = m.altitude_error;
         line.stale = stale;
         line.held = held;
+        line.kept_cell = kept_cell;
         line.pose_missing = m.measured.is_none();
         line.rejected = bus.rejections();
         line.wait_ns = wait_ns;
@@ -306,9 +322,9 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     }
     // finished: say so with a broadcast past the last step, and stay a member until every other
     // agent has finished or gone (bounded), so that none takes this one for dead at its last step
-    let done = wire(&agent.heard(steps as u64 + 1), steps as u64 + 1);
+    let done = wire(&agent.heard(steps as u64 + 1), steps as u64 + 1, acks.floor);
     let linger = opts.deadline * 3 + Duration::from_secs(1);
-    let waits = (linger, u64::MAX / 2, Duration::ZERO);
+    let waits = (linger, u64::MAX / 2);
     lockstep_wait(&bus, steps as u64 + 1, &done, None, waits)?;
     Ok(())
 }
@@ -317,15 +333,17 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
 /// (a neighbour one step behind may have missed it, and it needs exactly that broadcast to run
 /// its step as the in-process run does), until every live agent's step `k` is heard, or the
 /// deadline has passed and no live agent is more than `max_stale` steps stale. A live agent
-/// staler than that is late, not lost (with independent losses a broadcast newer than its last
-/// one comes soon): the simulation waits for it, up to `stall`, rather than grow its rectangle
-/// step after step until the cells of its neighbours shrink past their agents.
+/// staler than that is probably late, not lost (with independent losses a newer broadcast
+/// comes soon), so the step waits one more deadline for each such agent — never longer, so
+/// that a step waits at most its deadline per missing neighbour whatever the loss: past that
+/// the agent steps with grown rectangles, and its kept cell ([`gvdeploy::agent::Agent::step_heard`])
+/// holds its tube when they shrink its cell.
 fn lockstep_wait(
     bus: &BroadcastBus,
     k: u64,
     msg: &WireBroadcast,
     previous: Option<&WireBroadcast>,
-    (deadline, max_stale, stall): (Duration, u64, Duration),
+    (deadline, max_stale): (Duration, u64),
 ) -> Result<StepView, AgentError> {
     let start = Instant::now();
     // republish with a back-off: at once, then after 25, 50, 100, 200, 200… ms of waiting (a
@@ -347,13 +365,15 @@ fn lockstep_wait(
                 .min(republish.saturating_sub(now))
                 .max(Duration::from_millis(1));
             let view = bus.wait_for_step(k, wait);
-            if view.complete || start.elapsed() >= deadline + stall {
+            if view.complete {
                 return Ok(view);
             }
-            if start.elapsed() >= deadline {
-                let fresh = (view.latest.iter().zip(&view.dead))
-                    .all(|(m, &dead)| dead || m.map_or(0, |m| m.step) + max_stale >= k);
-                if fresh {
+            let elapsed = start.elapsed();
+            if elapsed >= deadline {
+                let late = (view.latest.iter().zip(&view.dead))
+                    .filter(|&(m, &dead)| !dead && m.map_or(0, |m| m.step) + max_stale < k)
+                    .count();
+                if late == 0 || elapsed >= deadline * late.min(u32::MAX as usize) as u32 {
                     return Ok(view);
                 }
             }
@@ -362,47 +382,4 @@ fn lockstep_wait(
             }
         }
     }
-}
-
-/// The rectangles of step `k` into `rects` (the agent's own at `i`): each neighbour's step-`k`
-/// broadcast if heard, else its last one grown, or held when it is dead. Returns how many were
-/// stale and how many held.
-#[allow(clippy::too_many_arguments)]
-fn neighbours(
-    view: &StepView,
-    known: &mut [Heard],
-    tubes: &[Vec2],
-    i: usize,
-    k: u64,
-    ts: f64,
-    opts: &AgentOptions,
-    own: UncertainRect,
-    rects: &mut Vec<UncertainRect>,
-) -> (u32, u32) {
-    rects.clear();
-    let (mut stale, mut held) = (0, 0);
-    for (j, last) in known.iter_mut().enumerate() {
-        if j == i {
-            rects.push(own);
-            continue;
-        }
-        if let Some(m) = view.latest.get(j).copied().flatten() {
-            // the broadcast heard closest to step k (the newer of two as close)
-            let (new, old) = (m.step.abs_diff(k), last.step.abs_diff(k));
-            if new < old || (new == old && m.step > last.step) {
-                *last = m.heard();
-            }
-        }
-        // a dead agent's broadcast of step k itself is still exact for step k
-        let dead = view.dead.get(j).copied().unwrap_or(false) && last.step != k;
-        let r = if dead {
-            held += 1;
-            last.held(tubes[j], opts.hold_steps, ts)
-        } else {
-            last.at_step(k, ts)
-        };
-        stale += u32::from(!dead && last.step != k);
-        rects.push(r);
-    }
-    (stale, held)
 }

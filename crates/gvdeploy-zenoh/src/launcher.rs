@@ -185,6 +185,8 @@ impl TransportArgs {
             lost_agents: Vec::new(),
             stale_broadcasts: 0,
             held_broadcasts: 0,
+            kept_cells: 0,
+            steps_per_second: 0.0,
             step_ms_median: 0.0,
             step_ms_p99: 0.0,
             poses_missing: (self.transport == TransportKind::Ros2).then_some(0),

@@ -153,6 +153,12 @@ fn transport_figures(
         .map(|w| w[1].saturating_sub(w[0]) as f64 * 1e-6)
         .collect();
     per_step.sort_by(f64::total_cmp);
+    let spent: f64 = per_step.iter().sum::<f64>() * 1e-3;
+    let steps_per_second = if spent > 0.0 {
+        per_step.len() as f64 / spent
+    } else {
+        0.0
+    };
     let all = lines.iter().flatten();
     let missing = all.clone().filter(|l| l.pose_missing).count() as u64;
     let rejected = configured.rejected.map(|_| {
@@ -168,7 +174,9 @@ fn transport_figures(
         processes: lines.len(),
         lost_agents,
         stale_broadcasts: all.clone().map(|l| u64::from(l.stale)).sum(),
-        held_broadcasts: all.map(|l| u64::from(l.held)).sum(),
+        held_broadcasts: all.clone().map(|l| u64::from(l.held)).sum(),
+        kept_cells: all.filter(|l| l.kept_cell).count() as u64,
+        steps_per_second,
         step_ms_median: nearest_rank(&per_step, 0.5),
         step_ms_p99: nearest_rank(&per_step, 0.99),
         ..configured

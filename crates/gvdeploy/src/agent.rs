@@ -29,13 +29,16 @@ use crate::design::{SetsScratch, TightenedSets, TubeDesign};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::mpc::{MpcConfig, MpcError, TubeMpc};
 use crate::qp::{QpSolution, QpStatus};
-use crate::voronoi::{CellApproximation, CellBuilder, Heard, Neighbourhood, UncertainRect};
+use crate::voronoi::{CellApproximation, CellBuilder, Heard, UncertainRect};
 use std::sync::Arc;
 
 mod fallback;
+mod kept_cell;
+mod local;
 mod next_cell;
 
 use fallback::SafeFallback;
+use kept_cell::KeptCell;
 use next_cell::NextCell;
 
 /// What an agent tells the others every step: its nominal position and its rectangle.
@@ -133,6 +136,8 @@ pub struct AgentStep<'a> {
     pub outcome: StepOutcome,
     /// The QP solve's status and iterations.
     pub qp: QpSolution,
+    /// Whether `cell` is a kept cell (heavy loss: [`Agent::step_heard`]).
+    pub kept: bool,
 }
 
 /// Why an agent could not be built.
@@ -176,6 +181,13 @@ pub struct Agent {
     cell: ConvexPolygon,
     /// With braking plans, the cell the MPC plans in (see [`NextCell`]).
     next: NextCell,
+    /// Under loss: the step plans into the next cell of what it heard.
+    under_loss: bool,
+    /// The next cell planned into at the previous step, for a kept cell.
+    kept: KeptCell,
+    kept_now: bool,
+    /// This step brakes whatever the MPC would do (the acknowledged-motion rule).
+    brake: bool,
     sets: TightenedSets,
     sets_scratch: SetsScratch,
     ball: Option<ChebyshevBall>,
@@ -217,6 +229,10 @@ impl Agent {
             chebyshev_solver: ChebyshevSolver::default(),
             cell: ConvexPolygon::empty(),
             next: NextCell::default(),
+            under_loss: false,
+            kept: KeptCell::default(),
+            kept_now: false,
+            brake: false,
             sets: TightenedSets::default(),
             sets_scratch: SetsScratch::default(),
             ball: None,
@@ -283,22 +299,9 @@ impl Agent {
             self.next
                 .build(&mut self.cell_builder, w, &own, others, m, approx);
         }
-    }
-
-    /// The GV cell (and with braking plans the next one) from the agent's neighbourhood.
-    fn cell_from_hood(&mut self, me: usize, hood: &Neighbourhood<'_>) {
-        self.cell_builder.local_cell_into(
-            &self.workspace,
-            me,
-            hood,
-            self.config.approximation,
-            &mut self.cell,
-        );
-        if let Some(m) = self.next_motion() {
-            let (w, approx) = (&self.workspace, self.config.approximation);
-            self.next
-                .build_local(&mut self.cell_builder, w, me, hood, m, approx);
-        }
+        self.under_loss = false;
+        self.brake = false;
+        self.kept_now = self.kept.keep(&mut self.cell, self.design.tube(), self.x_bar);
     }
 
     /// With braking plans, the most a nominal moves per axis in one period: `Ts Np δ`.
@@ -310,37 +313,14 @@ impl Agent {
         Some(self.design.params().settings.ts * self.mpc.horizon() as f64 * delta)
     }
 
-    /// The same step with the cell built from the agent's neighbourhood only
-    /// ([`CellBuilder::local_cell_into`]: far agents pruned exactly, and a communication range
-    /// if the neighbourhood has one); `me` is the agent's index in `hood.rects`, which must hold
-    /// its current [`broadcast`](Self::broadcast).
-    pub fn step_local(&mut self, y: Vec2, me: usize, hood: &Neighbourhood<'_>) -> AgentStep<'_> {
-        self.cell_from_hood(me, hood);
-        self.step_in_cell(Some(y))
-    }
-
-    /// [`step_local`](Self::step_local) without a measurement (the vehicle's pose did not
-    /// arrive): the vehicle brakes to hold. The cell is built from the broadcasts as usual and
-    /// the MPC solved under the same constraints, but the objective point stays where the
-    /// nominal was at the first step without a pose, and the observer (12) predicts without
-    /// correcting, `x̂(k+1) = x̂(k) + Ts v(k)` (as if `y(k) = x̂(k)`).
-    ///
-    /// The tube stays valid for model (1): with `x(k+1) = x(k) + Ts v(k)` the estimation error
-    /// `x − x̂` does not change, and the tracking error `x̂ − x̄` moves by `(I + Ts K)` with no
-    /// disturbance, i.e. with the disturbance `0 ∈ W`, so the error stays in the RPI set it was
-    /// in; the nominal input obeys the same input and rate constraints, so the neighbours'
-    /// growth of this agent's broadcast ([`Heard::at_step`]) still covers it.
-    pub fn step_local_blind(&mut self, me: usize, hood: &Neighbourhood<'_>) -> AgentStep<'_> {
-        self.cell_from_hood(me, hood);
-        self.step_in_cell(None)
-    }
-
     /// The step after the cell: Chebyshev centre, objective, tightened sets, MPC, law (11),
     /// observer (12); `y` `None`: braking to hold without a measurement.
     fn step_in_cell(&mut self, y: Option<Vec2>) -> AgentStep<'_> {
         let (estimate, nominal) = (self.x_hat, self.x_bar);
-        let braking = self.next_motion().is_some();
-        let planned = if braking { &self.next.cell } else { &self.cell };
+        let into_next = self.under_loss || self.next_motion().is_some();
+        let planned = if into_next { &self.next.cell } else { &self.cell };
+        self.mpc.set_start_outside(self.under_loss);
+        self.kept.remember(into_next.then_some(planned));
         self.ball = self.chebyshev_solver.solve(planned);
         if y.is_some() {
             self.hold = None;
@@ -370,21 +350,25 @@ impl Agent {
             &self.sets.terminal,
             &mut self.plan,
         );
-        let (v_bar, outcome) = if self.qp.status == QpStatus::Optimal {
+        let fallback = SafeFallback {
+            x_bar: self.x_bar,
+            ts: self.design.params().settings.ts,
+            input_set: self.mpc.input_set(),
+            change: self.mpc.input_change().map(|d| (self.v_bar_prev, d)),
+            horizon: self.mpc.horizon(),
+            centre: self.ball.map(|b| b.center),
+            speed: self
+                .next_motion()
+                .map(|m| m / self.design.params().settings.ts),
+        };
+        let (v_bar, outcome) = if self.brake {
+            self.fallbacks += 1;
+            let v = fallback.brake(&mut self.plan);
+            (v, StepOutcome::Fallback(Fallback::Hold))
+        } else if self.qp.status == QpStatus::Optimal {
             (self.plan[0], StepOutcome::Optimal)
         } else {
             self.fallbacks += 1;
-            let fallback = SafeFallback {
-                x_bar: self.x_bar,
-                ts: self.design.params().settings.ts,
-                input_set: self.mpc.input_set(),
-                change: self.mpc.input_change().map(|d| (self.v_bar_prev, d)),
-                horizon: self.mpc.horizon(),
-                centre: self.ball.map(|b| b.center),
-                speed: self
-                    .next_motion()
-                    .map(|m| m / self.design.params().settings.ts),
-            };
             let (v, kind) = fallback.apply(&mut self.plan, &self.sets.x);
             (v, StepOutcome::Fallback(kind))
         };
@@ -409,6 +393,7 @@ impl Agent {
             command: v,
             outcome,
             qp: self.qp,
+            kept: self.kept_now,
         }
     }
 

@@ -106,6 +106,8 @@ pub struct TubeMpc {
     input_set: Vec<HalfPlane>,
     input_change: Option<f64>,
     braking: bool,
+    /// The current nominal may lie outside `X` (it plans into a next cell).
+    start_outside: bool,
     qp: QpBuffers,
     active_set: GoldfarbIdnani,
     z: Vec<f64>,
@@ -171,6 +173,7 @@ impl TubeMpc {
             input_set: design.u_tightened().halfplanes().collect(),
             input_change: config.input_change,
             braking: config.braking,
+            start_outside: false,
             qp: QpBuffers {
                 h,
                 f: vec![0.0; n],
@@ -189,6 +192,13 @@ impl TubeMpc {
     /// Largest change of `v̄` per period and axis, if limited.
     pub fn input_change(&self) -> Option<f64> {
         self.input_change
+    }
+
+    /// Whether the next solves plan into a next cell, which the current nominal need not lie
+    /// in (it lies in the current cell): the `l = 0` constraint `x0 ∈ X` is then left out.
+    /// Braking plans always do.
+    pub fn set_start_outside(&mut self, allowed: bool) {
+        self.start_outside = allowed;
     }
 
     /// Builds the QP of (19) for the nominal start `x0`, the input applied last `v_prev` (it
@@ -224,7 +234,8 @@ impl TubeMpc {
     ) -> bool {
         // with braking plans the agent plans in its next cell, which its current nominal need
         // not lie in (it lies in the current one)
-        let outside = !(self.braking && self.input_change.is_some()) && x_set.margin(x0) < -1e-9;
+        let next = self.start_outside || (self.braking && self.input_change.is_some());
+        let outside = !next && x_set.margin(x0) < -1e-9;
         if !x_set.is_full_dimensional() || terminal.is_empty() || outside {
             return false;
         }

@@ -65,6 +65,16 @@ impl SafeFallback<'_> {
         }
     }
 
+    /// Braking, whatever the sets: the last input moved towards zero by the change limit (zero
+    /// at once without one), the acknowledged-motion rule's input (`docs/protocol.md`).
+    pub(super) fn brake(&self, plan: &mut Vec<Vec2>) -> Vec2 {
+        plan.clear();
+        plan.resize(self.horizon, Vec2::zeros());
+        let v = self.limited(Vec2::zeros());
+        plan[0] = v;
+        v
+    }
+
     /// `target` when the change limit allows it, else the point of the segment from the last
     /// input to `target` that changes by exactly the limit (a convex combination of two
     /// admissible inputs: admissible).

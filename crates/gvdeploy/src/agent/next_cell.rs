@@ -63,3 +63,31 @@ impl NextCell {
         builder.local_cell_into(workspace, me, &grown, approximation, &mut self.cell);
     }
 }
+
+impl NextCell {
+    /// Under loss, from `reach`: every rectangle of the neighbourhood replaced by one that holds
+    /// all its owner's rectangles of the next step (the caller's, from what it heard of each; the
+    /// agent's own, `own`, from its own bounds), on the same grid (same centres).
+    pub(super) fn build_reach(
+        &mut self,
+        builder: &mut CellBuilder,
+        workspace: &ConvexPolygon,
+        me: usize,
+        reach: &Neighbourhood<'_>,
+        own: UncertainRect,
+        approximation: CellApproximation,
+    ) {
+        self.grown.clear();
+        self.grown.extend_from_slice(reach.rects);
+        if let Some(slot) = self.grown.get_mut(me) {
+            *slot = own;
+        }
+        let hood = Neighbourhood {
+            rects: &self.grown,
+            grid: reach.grid,
+            h_max: reach.h_max.max(own.half_extent().norm()),
+            range: reach.range,
+        };
+        builder.local_cell_into(workspace, me, &hood, approximation, &mut self.cell);
+    }
+}

@@ -60,11 +60,28 @@ impl Heard {
     /// The rectangle to use at step `k`: moved by every displacement the sender's nominal can
     /// have made between `step` and `k` (see the module); exactly `rect` when `k == step`.
     pub fn at_step(&self, k: u64, ts: f64) -> UncertainRect {
+        self.at_step_braking(k, ts, u64::MAX)
+    }
+
+    /// [`at_step`](Self::at_step) for a sender under the acknowledged-motion rule
+    /// (`docs/protocol.md`): its nominal inputs of steps after `free_until` brake — each is
+    /// the last one moved towards zero by the change limit `δ` (`amax` norm; zero at once
+    /// without a limit), so per axis it lies between zero and the one before, and its largest
+    /// component is at most the one before less `δ`. Equal to `at_step` until `free_until`,
+    /// it stops growing once the sender has come to rest.
+    pub fn at_step_braking(&self, k: u64, ts: f64, free_until: u64) -> UncertainRect {
         if k == self.step {
             return self.rect;
         }
         let forward = k > self.step;
-        let (lo, hi) = self.displacement(k.abs_diff(self.step), forward, ts);
+        let m = k.abs_diff(self.step);
+        let (lo, hi) = if forward {
+            // inputs v̄(s + i) with s + i <= free_until are free
+            let free = free_until.saturating_sub(self.step).saturating_add(1);
+            self.displacement(m, true, ts, free)
+        } else {
+            self.displacement(m, false, ts, u64::MAX)
+        };
         // the nominal at k lies in x̄(s) + [lo, hi] per axis
         let centre = self.rect.center() + (lo + hi) * 0.5;
         let grown = self.rect.half_extent() + (hi - lo) * 0.5;
@@ -72,12 +89,14 @@ impl Heard {
     }
 
     /// Per axis, the interval `[lo, hi]` of `x̄(s ± m) − x̄(s)` over `m` periods, forwards or
-    /// backwards in time.
-    fn displacement(&self, m: u64, forward: bool, ts: f64) -> (Vec2, Vec2) {
+    /// backwards in time; forwards, the inputs after the first `free` brake.
+    fn displacement(&self, m: u64, forward: bool, ts: f64, free: u64) -> (Vec2, Vec2) {
         let sigma = self.speed * (1.0 + SLACK);
         let delta = self.input_change * (1.0 + SLACK) + 1e-12;
         let a = self.input;
         let (mut lo, mut hi) = (Vec2::zeros(), Vec2::zeros());
+        // the interval of the input of the period before (forwards: v̄(s − 1) = a, known)
+        let (mut vl, mut vh) = (a, a);
         for i in 0..m {
             // forwards: v̄(s + i), i + 1 changes after a; backwards: v̄(s − 1 − i), i changes
             // before a, counted as i + 1 so that an unknown input (zero, with δ = 2σ) is covered
@@ -93,14 +112,37 @@ impl Heard {
             };
             let (lx, hx) = bound(a.x, sigma.x);
             let (ly, hy) = bound(a.y, sigma.y);
-            if forward {
-                lo += Vec2::new(lx, ly) * ts;
-                hi += Vec2::new(hx, hy) * ts;
-            } else {
-                lo -= Vec2::new(hx, hy) * ts;
-                hi -= Vec2::new(lx, ly) * ts;
+            let (free_lo, free_hi) = (Vec2::new(lx, ly), Vec2::new(hx, hy));
+            if forward && i >= free {
+                // braking: between zero and the input before, its largest component down by δ
+                // (taken a little smaller: a faster brake would understate the motion), and
+                // within the free bounds, which a brake keeps too
+                let slow = self.input_change * (1.0 - SLACK);
+                let cap = (vl.amax().max(vh.amax()) - slow).max(0.0);
+                let bl = Vec2::new(vl.x.min(0.0).max(-cap), vl.y.min(0.0).max(-cap));
+                let bh = Vec2::new(vh.x.max(0.0).min(cap), vh.y.max(0.0).min(cap));
+                (vl, vh) = (bl.sup(&free_lo), bh.inf(&free_hi));
+                if vl.x > vh.x || vl.y > vh.y {
+                    (vl, vh) = (bl, bh);
+                }
+                lo += vl * ts;
+                hi += vh * ts;
+                if cap == 0.0 {
+                    // at rest for good
+                    return (lo, hi);
+                }
+                continue;
             }
-            if lx <= -sigma.x && ly <= -sigma.y && hx >= sigma.x && hy >= sigma.y {
+            (vl, vh) = (free_lo, free_hi);
+            if forward {
+                lo += vl * ts;
+                hi += vh * ts;
+            } else {
+                lo -= vh * ts;
+                hi -= vl * ts;
+            }
+            let whole = lx <= -sigma.x && ly <= -sigma.y && hx >= sigma.x && hy >= sigma.y;
+            if whole && !(forward && free < m) {
                 // every later period adds the whole box
                 let rest = (m - i - 1) as f64 * ts;
                 return (lo - sigma * rest, hi + sigma * rest);

@@ -36,6 +36,18 @@ impl UncertainRect {
         }
     }
 
+    /// The rectangle centred on `center` that holds every one of `rects` (a neighbour's reach
+    /// about its current centre, so that a grid over the centres stays valid).
+    pub fn around(center: Vec2, rects: &[UncertainRect]) -> Self {
+        let half = rects.iter().fold(Vec2::zeros(), |h, r| {
+            h.sup(&((r.center - center).abs() + r.half_extent))
+        });
+        Self {
+            center,
+            half_extent: half,
+        }
+    }
+
     /// The centre `c`: the broadcast nominal position.
     #[inline]
     pub fn center(&self) -> Vec2 {

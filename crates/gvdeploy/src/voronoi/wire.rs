@@ -1,4 +1,4 @@
-//! The broadcast payload of `docs/protocol.md`, version 2: 128 little-endian bytes, decoded
+//! The broadcast payload of `docs/protocol.md`, version 3: 136 little-endian bytes, decoded
 //! without allocation and never trusted — another version, another fleet, an unknown sender,
 //! a non-finite or negative field is a [`WireError`], not a broadcast.
 
@@ -6,10 +6,10 @@ use super::{Heard, UncertainRect};
 use crate::geometry::{Vec2, MAX_COORDINATE};
 
 /// The protocol's magic and version.
-pub const MAGIC: [u8; 4] = *b"GVD2";
+pub const MAGIC: [u8; 4] = *b"GVD3";
 
 /// Bytes of an encoded broadcast.
-pub const WIRE_LEN: usize = 128;
+pub const WIRE_LEN: usize = 136;
 
 /// A broadcast as sent on the wire (see `docs/protocol.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,20 +37,23 @@ pub struct WireBroadcast {
     /// The sender's limit on the change of its nominal input per period (`2 max σ` when it has
     /// none).
     pub input_change: f64,
+    /// The sender's acknowledgement: the oldest of the latest steps it has heard from each live
+    /// agent of the fleet (a start from the plan counts as step 0), when it sent this.
+    pub heard_floor: u64,
 }
 
 /// Why bytes are not a broadcast of this fleet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum WireError {
-    /// Not 128 bytes.
+    /// Not 136 bytes.
     #[error("a broadcast has {WIRE_LEN} bytes, this message {len}")]
     Length {
         /// The message's length.
         len: usize,
     },
     /// Another protocol or version.
-    #[error("not a gvdeploy broadcast of version 2")]
+    #[error("not a gvdeploy broadcast of version 3")]
     Version,
     /// Another fleet's.
     #[error("a broadcast of another fleet")]
@@ -63,13 +66,14 @@ pub enum WireError {
         /// The fleet's size.
         agents: u32,
     },
-    /// A non-finite, out-of-range or negative number.
-    #[error("a field is not finite, beyond 1e9 or negative where it may not be")]
+    /// A non-finite, out-of-range or negative number, or an acknowledgement of a step more
+    /// than one past the broadcast's own.
+    #[error("a field is not finite, beyond 1e9, negative where it may not be, or an acknowledgement ahead of its step")]
     BadNumber,
 }
 
 impl WireBroadcast {
-    /// The 128 bytes.
+    /// The 136 bytes.
     pub fn encode(&self) -> [u8; WIRE_LEN] {
         let mut out = [0u8; WIRE_LEN];
         let mut at = 0;
@@ -90,6 +94,7 @@ impl WireBroadcast {
         put(&self.input.x.to_le_bytes());
         put(&self.input.y.to_le_bytes());
         put(&self.input_change.to_le_bytes());
+        put(&self.heard_floor.to_le_bytes());
         out
     }
 
@@ -123,6 +128,7 @@ impl WireBroadcast {
             h_bound: f64_at(96),
             input: vec_at(104),
             input_change: f64_at(120),
+            heard_floor: u64_at(128),
         };
         if msg.fleet != fleet {
             return Err(WireError::OtherFleet);
@@ -143,7 +149,8 @@ impl WireBroadcast {
         let numbers_ok = vectors.iter().all(|&(v, s)| ok(v.x, s) && ok(v.y, s))
             && ok(msg.h_bound, false)
             && ok(msg.input_change, false);
-        if !numbers_ok {
+        // nobody has heard a step more than one ahead of its own
+        if !numbers_ok || msg.heard_floor > msg.step.saturating_add(1) {
             return Err(WireError::BadNumber);
         }
         Ok(msg)
@@ -178,6 +185,7 @@ mod tests {
             h_bound: 0.282_842_712_474_619,
             input: Vec2::new(0.25, -0.125),
             input_change: 0.525_7,
+            heard_floor: 64,
         }
     }
 
@@ -214,6 +222,12 @@ mod tests {
         neg.half_extent.x = -0.1;
         assert_eq!(
             WireBroadcast::decode(&neg.encode(), 0xfeed, 4),
+            Err(WireError::BadNumber)
+        );
+        let mut ahead = sample();
+        ahead.heard_floor = ahead.step + 2;
+        assert_eq!(
+            WireBroadcast::decode(&ahead.encode(), 0xfeed, 4),
             Err(WireError::BadNumber)
         );
         let mut nan = sample();

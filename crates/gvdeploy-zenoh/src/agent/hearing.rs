@@ -1,0 +1,148 @@
+//! What an agent makes of what it heard: every neighbour's rectangle of this step, and of the
+//! next (its reach), from its last broadcast heard, grown, or held when it is dead.
+
+use super::AgentOptions;
+use gvdeploy::voronoi::WireBroadcast;
+use crate::StepView;
+use gvdeploy::geometry::Vec2;
+use gvdeploy::voronoi::{Heard, UncertainRect};
+
+/// The rectangles of step `k` into `rects` (the agent's own at `i`): each neighbour's step-`k`
+/// broadcast if heard, else its last one grown, or held when it is dead. Returns how many were
+/// stale and how many held.
+pub(super) fn neighbours(
+    view: &StepView,
+    known: &mut [Heard],
+    acks: &Acks,
+    (i, k, ts): (usize, u64, f64),
+    opts: &AgentOptions,
+    own: UncertainRect,
+    rects: &mut Vec<UncertainRect>,
+) -> (u32, u32) {
+    rects.clear();
+    let (mut stale, mut held) = (0, 0);
+    for (j, last) in known.iter_mut().enumerate() {
+        if j == i {
+            rects.push(own);
+            continue;
+        }
+        if let Some(m) = view.latest.get(j).copied().flatten() {
+            // the broadcast heard closest to step k (the newer of two as close)
+            let (new, old) = (m.step.abs_diff(k), last.step.abs_diff(k));
+            if new < old || (new == old && m.step > last.step) {
+                *last = m.heard();
+            }
+        }
+        // a dead agent's broadcast of step k itself is still exact for step k
+        let dead = view.dead.get(j).copied().unwrap_or(false) && last.step != k;
+        let r = if dead {
+            held += 1;
+            last.held(acks.tubes[j], opts.hold_steps, ts)
+        } else {
+            last.at_step_braking(k, ts, acks.free_until(j))
+        };
+        stale += u32::from(!dead && last.step != k);
+        rects.push(r);
+    }
+    (stale, held)
+}
+
+/// For every neighbour, a rectangle centred on its rectangle of step `k` (in `rects`) that
+/// holds all its rectangles of step `k + 1`: its last broadcast moved to `k + 1`
+/// ([`Heard::at_step`]), or held, when it is dead (both when it died after its broadcast of
+/// `k`). The agent's own entry is a copy of `rects[i]` (the agent replaces it).
+pub(super) fn reach(
+    known: &[Heard],
+    view: &StepView,
+    acks: &Acks,
+    (i, k, ts): (usize, u64, f64),
+    hold_steps: u64,
+    rects: &[UncertainRect],
+    out: &mut Vec<UncertainRect>,
+) {
+    out.clear();
+    for (j, (last, now)) in known.iter().zip(rects).enumerate() {
+        if j == i {
+            out.push(*now);
+            continue;
+        }
+        let dead = view.dead.get(j).copied().unwrap_or(false);
+        let held = last.held(acks.tubes[j], hold_steps, ts);
+        let moved = last.at_step_braking(k + 1, ts, acks.free_until(j));
+        let next = if dead && last.step != k {
+            UncertainRect::around(now.center(), &[held])
+        } else if dead {
+            UncertainRect::around(now.center(), &[held, moved])
+        } else {
+            UncertainRect::around(now.center(), &[moved])
+        };
+        out.push(next);
+    }
+}
+
+/// Steps an agent may go on moving after the last broadcast of it that some live agent is known
+/// to have heard (the acknowledged-motion rule, `docs/protocol.md`): every agent of a fleet
+/// must use the same, so it is the protocol's, not an option.
+pub const ACK_STEPS: u64 = 2;
+
+/// The acknowledgements: what this agent has heard of each agent, and what each has said it
+/// heard.
+#[derive(Debug, Clone)]
+pub(super) struct Acks {
+    me: usize,
+    /// Per agent, the latest step of it heard (its start from the plan counts as step 0).
+    latest: Vec<u64>,
+    /// Per agent, the largest `heard_floor` it has sent that was heard.
+    floors: Vec<u64>,
+    /// This agent's own floor: the oldest of `latest` over the live others, as of the last step
+    /// (what its next broadcast says).
+    pub(super) floor: u64,
+    /// The tubes' half-extents, per agent (for the hold rule).
+    pub(super) tubes: Vec<Vec2>,
+}
+
+impl Acks {
+    pub(super) fn new(n: usize, me: usize) -> Self {
+        Self {
+            me,
+            latest: vec![0; n],
+            floors: vec![0; n],
+            floor: 0,
+            tubes: vec![Vec2::zeros(); n],
+        }
+    }
+
+    /// Takes in what the step's view holds, and sets the floor the next broadcast sends.
+    pub(super) fn hear(&mut self, view: &StepView) {
+        for (j, m) in view.latest.iter().enumerate() {
+            if let Some(m) = m.as_ref().filter(|_| j != self.me) {
+                self.note(j, m);
+            }
+        }
+        let live = (0..self.latest.len())
+            .filter(|&j| j != self.me && !view.dead.get(j).copied().unwrap_or(false));
+        self.floor = live.map(|j| self.latest[j]).min().unwrap_or(u64::MAX / 4);
+    }
+
+    fn note(&mut self, j: usize, m: &WireBroadcast) {
+        self.latest[j] = self.latest[j].max(m.step);
+        self.floors[j] = self.floors[j].max(m.heard_floor);
+    }
+
+    /// The last step at which agent `j` may have moved freely: `ACK_STEPS` after the latest
+    /// broadcast of it heard here (every acknowledgement this agent sent, or will send before it
+    /// hears a newer one, is at most that step).
+    pub(super) fn free_until(&self, j: usize) -> u64 {
+        self.latest[j].saturating_add(ACK_STEPS)
+    }
+
+    /// Whether this agent must brake at step `k`: some live agent's latest acknowledgement
+    /// heard here is older than `k − ACK_STEPS`.
+    pub(super) fn unacknowledged(&self, view: &StepView, k: u64) -> bool {
+        (0..self.floors.len()).any(|j| {
+            j != self.me
+                && !view.dead.get(j).copied().unwrap_or(false)
+                && self.floors[j].saturating_add(ACK_STEPS) < k
+        })
+    }
+}

@@ -1,0 +1,194 @@
+#!/usr/bin/env python3
+"""The loss campaign of docs/benchmarks.md ("Heavy message loss"): `gvdeploy run --transport
+zenoh` of the paper and of examples/fleet16.toml under loss and jitter, both clocks, seeded,
+each run judged twice:
+
+- by the monitor (the run's exit code and summary.json: every real position in the cell its
+  agent used), and
+- by an exact check written here, sharing no code with gvdeploy: at every step, every agent's
+  real position, and every vertex of the cell it used, against the exact guaranteed Voronoi cell
+  of the true nominal rectangles of that step (the inequality max|p - R_i| <= min|p - R_j| for
+  every other agent j, computed from the rectangles' corners and edges, plus the workspace).
+
+Every run must finish, lockstep within its bound (a step waits at most its deadline per missing
+neighbour); the table and the figure give the deployment's final distance to its centres
+against loss. Run it inside a private network namespace (loopback only), e.g.
+
+    unshare -rn sh -c "ip link set lo up && python3 scripts/loss_campaign.py --bin-dir target/release"
+
+--quick is the few dozen short runs that CI makes (scripts/test.sh).
+"""
+
+import argparse
+import csv
+import itertools
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def mindist(p, c, h):
+    """Distance from point p to the rectangle of centre c and half-extents h."""
+    dx = max(abs(p[0] - c[0]) - h[0], 0.0)
+    dy = max(abs(p[1] - c[1]) - h[1], 0.0)
+    return math.hypot(dx, dy)
+
+
+def maxdist(p, c, h):
+    """Largest distance from point p to the rectangle (its farthest corner)."""
+    return math.hypot(abs(p[0] - c[0]) + h[0], abs(p[1] - c[1]) + h[1])
+
+
+def exact_margin(p, i, nominals, halves, box):
+    """How far p is inside agent i's exact guaranteed cell (negative: outside), in metres of
+    the inequality's slack; the workspace is the box (lo, hi)."""
+    own = maxdist(p, nominals[i], halves[i])
+    m = min(
+        (mindist(p, nominals[j], halves[j]) - own for j in range(len(nominals)) if j != i),
+        default=math.inf,
+    )
+    (lx, ly), (hx, hy) = box
+    return min(m, p[0] - lx, hx - p[0], p[1] - ly, hy - p[1])
+
+
+def judge(out):
+    """The exact check of one run: (smallest margin of a real position, smallest margin of a
+    cell vertex, steps checked)."""
+    summary = json.loads((out / "summary.json").read_text())
+    halves = summary["half_extents"]
+    xs = [v[0] for v in summary["workspace"]]
+    ys = [v[1] for v in summary["workspace"]]
+    box = ((min(xs), min(ys)), (max(xs), max(ys)))
+    real_min, vertex_min, steps = math.inf, math.inf, 0
+    with open(out / "steps.jsonl") as f:
+        for line in f:
+            rec = json.loads(line)
+            agents = rec["agents"]
+            nominals = [a["nominal"] for a in agents]
+            for i, a in enumerate(agents):
+                real_min = min(real_min, exact_margin(a["real"], i, nominals, halves, box))
+                for v in a["cell"]:
+                    vertex_min = min(vertex_min, exact_margin(v, i, nominals, halves, box))
+            steps += 1
+    return real_min, vertex_min, steps
+
+
+def final_distance(summary):
+    d = [a["dist_nominal_chebyshev"] for a in summary["final"]]
+    d = [x if x is not None else math.inf for x in d]
+    return sum(d) / len(d), max(d)
+
+
+def matrix(quick):
+    scenarios = ["paper.toml", "fleet16.toml"]
+    clocks = ["lockstep", "realtime"]
+    if quick:
+        cases = []
+        for sc, clock in itertools.product(scenarios, clocks):
+            for loss, jitter in [(0.3, 80), (0.6, 80), (0.8, 200)]:
+                cases.append((sc, clock, loss, jitter, 11))
+        # the paper on the point mass, whose neighbours move 0.6 m per unheard period
+        cases += [("paper.toml", c, 0.6, 80, 11) for c in clocks]
+        return cases, 6.0
+    cases = []
+    for sc, clock in itertools.product(scenarios, clocks):
+        for loss in [0.0, 0.2, 0.4, 0.6, 0.8]:
+            for jitter in [0, 80, 200]:
+                for seed in [11, 12]:
+                    cases.append((sc, clock, loss, jitter, seed))
+    return cases, None
+
+
+def run_case(bin_dir, work, case, duration, deadline_ms, plant):
+    sc, clock, loss, jitter, seed = case
+    name = f"{Path(sc).stem}-{plant or 'default'}-{clock}-{loss}-{jitter}-{seed}"
+    out = work / name
+    cmd = [
+        str(bin_dir / "gvdeploy"), "run", str(ROOT / "examples" / sc),
+        "--transport", "zenoh", "--clock", clock,
+        "--loss", str(loss), "--jitter-ms", str(jitter), "--fault-seed", str(seed),
+        "--deadline-ms", str(deadline_ms), "--out", str(out), "--quiet",
+    ]
+    if duration is not None:
+        cmd += ["--duration", str(duration)]
+    if plant:
+        cmd += ["--plant", plant]
+    env = dict(os.environ, GVDEPLOY_BIN_DIR=str(bin_dir))
+    t0 = time.monotonic()
+    p = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3600)
+    wall = time.monotonic() - t0
+    return name, out, p, wall
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--bin-dir", default="target/release", help="where gvdeploy and its agents are")
+    ap.add_argument("--quick", action="store_true", help="CI's few dozen short runs")
+    ap.add_argument("--out", help="keep the runs here (default: a temporary directory)")
+    ap.add_argument("--csv", help="write the table here")
+    ap.add_argument("--deadline-ms", type=int, default=150)
+    a = ap.parse_args()
+    bin_dir = Path(a.bin_dir).resolve()
+    work = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="gvdeploy-loss-"))
+    work.mkdir(parents=True, exist_ok=True)
+    cases, duration = matrix(a.quick)
+    rows, failures = [], []
+    for i, case in enumerate(cases):
+        # the paper is flown on its quadrotors, and once more on the point mass (last cases)
+        plant = "integrator" if a.quick and i >= len(cases) - 2 else None
+        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, plant)
+        if p.returncode not in (0, 3) or not (out / "summary.json").is_file():
+            failures.append(f"{name}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
+            continue
+        summary = json.loads((out / "summary.json").read_text())
+        real_min, vertex_min, steps = judge(out)
+        n = len(summary["final"])
+        bound = 20.0 + steps * a.deadline_ms * 1e-3 * max(n - 1, 1)
+        mean_d, max_d = final_distance(summary)
+        t = summary["transport"]
+        row = {
+            "scenario": Path(case[0]).stem + ("-integrator" if plant else ""),
+            "clock": case[1], "loss": case[2], "jitter_ms": case[3], "seed": case[4],
+            "agents": n, "steps": steps, "wall_s": round(wall, 2),
+            "steps_per_s": round(t["steps_per_second"], 2),
+            "monitor_margin_m": summary["min_cell_margin"],
+            "exact_real_margin_m": round(real_min, 6),
+            "exact_vertex_margin_m": round(vertex_min, 9),
+            "kept_cells": t["kept_cells"], "stale": t["stale_broadcasts"],
+            "fallback_steps": summary["fallback_steps"],
+            "final_mean_dist_m": round(mean_d, 4), "final_max_dist_m": round(max_d, 4),
+        }
+        rows.append(row)
+        bad = []
+        if p.returncode != 0 or not summary["safe"]:
+            bad.append(f"monitor: exit {p.returncode}, margin {summary['min_cell_margin']}")
+        if real_min < -1e-9:
+            bad.append(f"exact check: a real position {real_min:.4f} m outside its exact cell")
+        if vertex_min < -1e-7:
+            bad.append(f"exact check: a cell vertex {vertex_min:.2e} m outside its exact cell")
+        if case[1] == "lockstep" and wall > bound:
+            bad.append(f"lockstep took {wall:.1f} s, bound {bound:.1f} s")
+        if bad:
+            failures.append(f"{name}: " + "; ".join(bad))
+        print(json.dumps(row), flush=True)
+    if a.csv and rows:
+        with open(a.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+            w.writeheader()
+            w.writerows(rows)
+    print(f"{len(rows)} runs judged, {len(failures)} failed", flush=True)
+    for f in failures:
+        print("FAILED", f, flush=True)
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
