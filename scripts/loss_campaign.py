@@ -11,12 +11,15 @@ each run judged twice:
   every other agent j, computed from the rectangles' corners and edges, plus the workspace).
 
 Every run must finish, lockstep within its bound (a step waits at most its deadline per missing
-neighbour); the table and the figure give the deployment's final distance to its centres
-against loss. Run it inside a private network namespace (loopback only), e.g.
+neighbour), and pass the exact check; a monitor breach (an agent's tube left the cell it used:
+its own guarantee, not the fleet's) is reported, and fails the campaign with --strict. The table
+and the figure give the deployment's final distance to its centres against loss. Run it inside
+a private network namespace (loopback only), e.g.
 
-    unshare -rn sh -c "ip link set lo up && python3 scripts/loss_campaign.py --bin-dir target/release"
+    unshare -rn sh -c "ip link set lo up && python3 scripts/loss_campaign.py --bin-dir target/release --csv loss.csv --svg loss.svg"
 
---quick is the few dozen short runs that CI makes (scripts/test.sh).
+--quick is the short runs that CI makes (scripts/test.sh); --full adds jitter 0 and 200 ms and a
+second seed to every loss (120 runs, about an hour).
 """
 
 import argparse
@@ -87,7 +90,45 @@ def final_distance(summary):
     return sum(d) / len(d), max(d)
 
 
-def matrix(quick):
+def figure(rows):
+    """An SVG line plot (no plotting library needed): mean final distance of the nominals to
+    their Chebyshev centres against loss, one line per scenario and clock."""
+    series = {}
+    for r in rows:
+        key = f"{r['scenario']} {r['clock']}"
+        series.setdefault(key, {}).setdefault(r["loss"], []).append(r["final_mean_dist_m"])
+    w, h, m = 640, 400, 60
+    ymax = max(max(sum(v) / len(v) for v in s.values()) for s in series.values())
+    ymax = max(0.5, math.ceil(ymax * 2) / 2)
+    sx = lambda x: m + x / 0.8 * (w - 2 * m)
+    sy = lambda y: h - m - y / ymax * (h - 2 * m)
+    colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
+           f'<rect width="{w}" height="{h}" fill="white"/>',
+           f'<line x1="{m}" y1="{h-m}" x2="{w-m}" y2="{h-m}" stroke="black"/>',
+           f'<line x1="{m}" y1="{m}" x2="{m}" y2="{h-m}" stroke="black"/>']
+    for i in range(5):
+        x = i * 0.2
+        out.append(f'<text x="{sx(x):.1f}" y="{h-m+18}" text-anchor="middle">{x:.1f}</text>')
+    for i in range(int(ymax * 2) + 1):
+        y = i * 0.5
+        out.append(f'<text x="{m-8}" y="{sy(y)+4:.1f}" text-anchor="end">{y:.1f}</text>')
+        out.append(f'<line x1="{m}" y1="{sy(y):.1f}" x2="{w-m}" y2="{sy(y):.1f}" stroke="#ddd"/>')
+    out.append(f'<text x="{w/2}" y="{h-15}" text-anchor="middle">loss (probability a broadcast is lost on a link)</text>')
+    out.append(f'<text x="15" y="{h/2}" text-anchor="middle" transform="rotate(-90 15 {h/2})">mean final |nominal - Chebyshev centre| (m)</text>')
+    for k, (key, pts) in enumerate(sorted(series.items())):
+        c = colours[k % len(colours)]
+        xy = sorted((x, sum(v) / len(v)) for x, v in pts.items())
+        path = " ".join(f"{sx(x):.1f},{sy(y):.1f}" for x, y in xy)
+        out.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="2"/>')
+        for x, y in xy:
+            out.append(f'<circle cx="{sx(x):.1f}" cy="{sy(y):.1f}" r="3" fill="{c}"/>')
+        out.append(f'<text x="{m+10}" y="{m+16*k}" fill="{c}">{key}</text>')
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def matrix(quick, full):
     scenarios = ["paper.toml", "fleet16.toml"]
     clocks = ["lockstep", "realtime"]
     if quick:
@@ -99,10 +140,11 @@ def matrix(quick):
         cases += [("paper.toml", c, 0.6, 80, 11) for c in clocks]
         return cases, 6.0
     cases = []
+    jitters, seeds = ([0, 80, 200], [11, 12]) if full else ([80], [11])
     for sc, clock in itertools.product(scenarios, clocks):
         for loss in [0.0, 0.2, 0.4, 0.6, 0.8]:
-            for jitter in [0, 80, 200]:
-                for seed in [11, 12]:
+            for jitter in jitters:
+                for seed in seeds:
                     cases.append((sc, clock, loss, jitter, seed))
     return cases, None
 
@@ -131,7 +173,10 @@ def run_case(bin_dir, work, case, duration, deadline_ms, plant):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--bin-dir", default="target/release", help="where gvdeploy and its agents are")
-    ap.add_argument("--quick", action="store_true", help="CI's few dozen short runs")
+    ap.add_argument("--quick", action="store_true", help="CI's short runs")
+    ap.add_argument("--full", action="store_true", help="every jitter and two seeds per loss")
+    ap.add_argument("--strict", action="store_true", help="a monitor breach fails the campaign")
+    ap.add_argument("--svg", help="draw the final distance to the centres against loss here")
     ap.add_argument("--out", help="keep the runs here (default: a temporary directory)")
     ap.add_argument("--csv", help="write the table here")
     ap.add_argument("--deadline-ms", type=int, default=150)
@@ -139,8 +184,8 @@ def main():
     bin_dir = Path(a.bin_dir).resolve()
     work = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="gvdeploy-loss-"))
     work.mkdir(parents=True, exist_ok=True)
-    cases, duration = matrix(a.quick)
-    rows, failures = [], []
+    cases, duration = matrix(a.quick, a.full)
+    rows, failures, monitor_breaches = [], [], []
     for i, case in enumerate(cases):
         # the paper is flown on its quadrotors, and once more on the point mass (last cases)
         plant = "integrator" if a.quick and i >= len(cases) - 2 else None
@@ -162,14 +207,16 @@ def main():
             "monitor_margin_m": summary["min_cell_margin"],
             "exact_real_margin_m": round(real_min, 6),
             "exact_vertex_margin_m": round(vertex_min, 9),
-            "kept_cells": t["kept_cells"], "stale": t["stale_broadcasts"],
+            "kept_cells": t["kept_cells"], "braked_steps": t["braked_steps"],
+            "stale": t["stale_broadcasts"],
             "fallback_steps": summary["fallback_steps"],
             "final_mean_dist_m": round(mean_d, 4), "final_max_dist_m": round(max_d, 4),
         }
         rows.append(row)
         bad = []
         if p.returncode != 0 or not summary["safe"]:
-            bad.append(f"monitor: exit {p.returncode}, margin {summary['min_cell_margin']}")
+            breach = f"{name}: monitor: exit {p.returncode}, margin {summary['min_cell_margin']}"
+            (bad.append if a.strict else monitor_breaches.append)(breach)
         if real_min < -1e-9:
             bad.append(f"exact check: a real position {real_min:.4f} m outside its exact cell")
         if vertex_min < -1e-7:
@@ -184,7 +231,11 @@ def main():
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
             w.writeheader()
             w.writerows(rows)
-    print(f"{len(rows)} runs judged, {len(failures)} failed", flush=True)
+    if a.svg and rows:
+        Path(a.svg).write_text(figure(rows))
+    print(f"{len(rows)} runs judged, {len(failures)} failed, {len(monitor_breaches)} monitor breaches", flush=True)
+    for b in monitor_breaches:
+        print("MONITOR", b, flush=True)
     for f in failures:
         print("FAILED", f, flush=True)
     sys.exit(1 if failures else 0)

@@ -91,6 +91,10 @@ pub struct AgentLine {
     /// tube, and it used the hull of that cell and the next cell it planned into before.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub kept_cell: bool,
+    /// The agent braked at this step under the acknowledged-motion rule (some live agent had
+    /// not acknowledged a recent broadcast of it).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub braked: bool,
     /// The vehicle's pose did not arrive (over ROS 2): the agent braked to hold, without a
     /// measurement (`measured` is `null`).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
@@ -224,6 +228,7 @@ impl AgentLine {
             stale: 0,
             held: 0,
             kept_cell: false,
+            braked: false,
             pose_missing: false,
             rejected: Rejections::default(),
             wall_ns: 0,

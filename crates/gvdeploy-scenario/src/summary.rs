@@ -197,6 +197,9 @@ pub struct TransportOut {
     /// Agent steps that kept their cell (heavy loss: see `docs/protocol.md`, "Kept cells").
     #[serde(default)]
     pub kept_cells: u64,
+    /// Agent steps that braked under the acknowledged-motion rule.
+    #[serde(default)]
+    pub braked_steps: u64,
     /// Control steps per second of wall time, the fleet's (its last step's end over the
     /// number of steps after step 0).
     #[serde(default, deserialize_with = "crate::record::num")]

@@ -215,7 +215,9 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let spacing = mean_spacing(&sc.workspace, n);
     let (mut grid, mut centres, mut rects) = (PointGrid::new(), Vec::new(), Vec::new());
     let mut reach = Vec::new();
-    let wire = |h: &Heard, k: u64, heard_floor: u64| WireBroadcast {
+    let mut acks = Acks::new(n, i);
+    acks.tubes.clone_from(&tubes);
+    let wire = |h: &Heard, k: u64, acks: &Acks| WireBroadcast {
         fleet: opts.fleet,
         id: i as u32,
         step: k,
@@ -227,10 +229,9 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         h_bound: plan.h_max(),
         input: h.input,
         input_change: h.input_change,
-        heard_floor,
+        heard_floor: acks.floor,
+        heard_mask: acks.mask_for(k),
     };
-    let mut acks = Acks::new(n, i);
-    acks.tubes.clone_from(&tubes);
     let start = opts
         .start
         .unwrap_or_else(|| SystemTime::now() + Duration::from_secs(1));
@@ -242,7 +243,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         let waited = Instant::now();
         let view = match opts.clock {
             Clock::Lockstep => {
-                let msg = wire(&agent.heard(k), k, acks.floor);
+                let msg = wire(&agent.heard(k), k, &acks);
                 let waits = (opts.deadline, opts.max_stale);
                 let view = lockstep_wait(&bus, k, &msg, previous.as_ref(), waits)?;
                 previous = Some(msg);
@@ -296,7 +297,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         side.command(k, ts, opts.clock, command, last, &agent, &rec)?;
         if opts.clock == Clock::RealTime && !last {
             // the next step's broadcast is known now: send it for the neighbours' next tick
-            bus.publish(&wire(&agent.heard(k + 1), k + 1, acks.floor))
+            bus.publish(&wire(&agent.heard(k + 1), k + 1, &acks))
                 .map_err(transport)?;
         }
         let mut line = AgentLine::new(k, t, &rec);
@@ -304,6 +305,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         line.stale = stale;
         line.held = held;
         line.kept_cell = kept_cell;
+        line.braked = brake;
         line.pose_missing = m.measured.is_none();
         line.rejected = bus.rejections();
         line.wait_ns = wait_ns;
@@ -322,7 +324,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     }
     // finished: say so with a broadcast past the last step, and stay a member until every other
     // agent has finished or gone (bounded), so that none takes this one for dead at its last step
-    let done = wire(&agent.heard(steps as u64 + 1), steps as u64 + 1, acks.floor);
+    let done = wire(&agent.heard(steps as u64 + 1), steps as u64 + 1, &acks);
     let linger = opts.deadline * 3 + Duration::from_secs(1);
     let waits = (linger, u64::MAX / 2);
     lockstep_wait(&bus, steps as u64 + 1, &done, None, waits)?;

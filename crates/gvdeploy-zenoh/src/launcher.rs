@@ -186,6 +186,7 @@ impl TransportArgs {
             stale_broadcasts: 0,
             held_broadcasts: 0,
             kept_cells: 0,
+            braked_steps: 0,
             steps_per_second: 0.0,
             step_ms_median: 0.0,
             step_ms_p99: 0.0,

@@ -25,6 +25,7 @@ fn broadcast(fleet: u64, id: u32, step: u64) -> WireBroadcast {
         input: Vec2::new(0.1, -0.1),
         input_change: 0.5,
         heard_floor: 0,
+        heard_mask: 0,
     }
 }
 

@@ -85,6 +85,7 @@ pub(super) fn reach(
 /// must use the same, so it is the protocol's, not an option.
 pub const ACK_STEPS: u64 = 2;
 
+
 /// The acknowledgements: what this agent has heard of each agent, and what each has said it
 /// heard.
 #[derive(Debug, Clone)]
@@ -92,8 +93,10 @@ pub(super) struct Acks {
     me: usize,
     /// Per agent, the latest step of it heard (its start from the plan counts as step 0).
     latest: Vec<u64>,
-    /// Per agent, the largest `heard_floor` it has sent that was heard.
-    floors: Vec<u64>,
+    /// Per agent, the latest step of this agent's that it is known to have heard: the largest
+    /// of its `heard_floor`s, and of `step − 1` over its broadcasts whose `heard_mask` has this
+    /// agent's bit.
+    acked: Vec<u64>,
     /// This agent's own floor: the oldest of `latest` over the live others, as of the last step
     /// (what its next broadcast says).
     pub(super) floor: u64,
@@ -106,7 +109,7 @@ impl Acks {
         Self {
             me,
             latest: vec![0; n],
-            floors: vec![0; n],
+            acked: vec![0; n],
             floor: 0,
             tubes: vec![Vec2::zeros(); n],
         }
@@ -126,7 +129,22 @@ impl Acks {
 
     fn note(&mut self, j: usize, m: &WireBroadcast) {
         self.latest[j] = self.latest[j].max(m.step);
-        self.floors[j] = self.floors[j].max(m.heard_floor);
+        let mut acked = m.heard_floor;
+        if self.latest.len() <= 64 && m.heard_mask >> self.me & 1 == 1 {
+            acked = acked.max(m.step.saturating_sub(1));
+        }
+        self.acked[j] = self.acked[j].max(acked);
+    }
+
+    /// The `heard_mask` of this agent's broadcast of step `step`: bit `j` when it has heard
+    /// agent `j`'s broadcast of `step − 1` (none past 64 agents: the floor alone then).
+    pub(super) fn mask_for(&self, step: u64) -> u64 {
+        if self.latest.len() > 64 {
+            return 0;
+        }
+        (self.latest.iter().enumerate())
+            .filter(|&(j, &l)| j != self.me && l.saturating_add(1) >= step)
+            .fold(0, |m, (j, _)| m | 1 << j)
     }
 
     /// The last step at which agent `j` may have moved freely: `ACK_STEPS` after the latest
@@ -136,13 +154,67 @@ impl Acks {
         self.latest[j].saturating_add(ACK_STEPS)
     }
 
-    /// Whether this agent must brake at step `k`: some live agent's latest acknowledgement
-    /// heard here is older than `k − ACK_STEPS`.
+    /// Whether this agent must brake at step `k`: some live agent is not known to have heard a
+    /// broadcast of it from `k − ACK_STEPS` or later.
     pub(super) fn unacknowledged(&self, view: &StepView, k: u64) -> bool {
-        (0..self.floors.len()).any(|j| {
+        (0..self.acked.len()).any(|j| {
             j != self.me
                 && !view.dead.get(j).copied().unwrap_or(false)
-                && self.floors[j].saturating_add(ACK_STEPS) < k
+                && self.acked[j].saturating_add(ACK_STEPS) < k
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn msg(id: u32, step: u64, floor: u64, mask: u64) -> WireBroadcast {
+        WireBroadcast {
+            fleet: 1,
+            id,
+            step,
+            sent_ns: 0,
+            nominal: Vec2::zeros(),
+            half_extent: Vec2::repeat(0.2),
+            speed: Vec2::repeat(3.0),
+            tube: Vec2::repeat(0.6),
+            h_bound: 0.3,
+            input: Vec2::zeros(),
+            input_change: 0.5,
+            heard_floor: floor,
+            heard_mask: mask,
+        }
+    }
+
+    fn view(latest: Vec<Option<WireBroadcast>>, dead: Vec<bool>) -> StepView {
+        StepView {
+            latest,
+            dead,
+            complete: false,
+        }
+    }
+
+    #[test]
+    fn acknowledgements_say_only_what_was_heard_and_brake_whoever_is_not_heard() {
+        // agent 0 of 3 hears agent 1 at step 7 and agent 2 at step 4
+        let mut a = Acks::new(3, 0);
+        let v = view(vec![None, Some(msg(1, 7, 3, 0b001)), Some(msg(2, 4, 2, 0))], vec![false; 3]);
+        a.hear(&v);
+        assert_eq!(a.floor, 4, "the oldest of the latest heard");
+        // its broadcast of step 8 acknowledges agent 1's step 7, not agent 2's
+        assert_eq!(a.mask_for(8), 0b010);
+        assert_eq!(a.mask_for(5), 0b110);
+        // agent 1 heard agent 0 up to step 6 (its mask), agent 2 up to 2 (its floor)
+        assert_eq!(a.acked, vec![0, 6, 2]);
+        assert!(!a.unacknowledged(&v, 4), "2 + ACK_STEPS >= 4");
+        assert!(a.unacknowledged(&v, 5), "agent 2 has not heard step 3");
+        // a dead agent neither holds the others back nor counts in the floor
+        let gone = view(v.latest.clone(), vec![false, false, true]);
+        a.hear(&gone);
+        assert_eq!(a.floor, 7);
+        assert!(!a.unacknowledged(&gone, 8));
+        // the neighbour's growth stops ACK_STEPS after the latest step heard of it
+        assert_eq!(a.free_until(1), 7 + ACK_STEPS);
     }
 }

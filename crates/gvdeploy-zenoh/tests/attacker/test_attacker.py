@@ -220,7 +220,7 @@ class Insider:
 
     def forge(self, key, payload):
         self.heard += 1
-        wire = payload[:136]  # the broadcast, without its signature
+        wire = payload[:144]  # the broadcast, without its signature
         step = struct.unpack_from("<Q", wire, 16)[0]
         x, y = struct.unpack_from("<dd", wire, 32)
         moved = bytearray(wire)

@@ -1,4 +1,4 @@
-//! The broadcast payload of `docs/protocol.md`, version 3: 136 little-endian bytes, decoded
+//! The broadcast payload of `docs/protocol.md`, version 3: 144 little-endian bytes, decoded
 //! without allocation and never trusted — another version, another fleet, an unknown sender,
 //! a non-finite or negative field is a [`WireError`], not a broadcast.
 
@@ -9,7 +9,7 @@ use crate::geometry::{Vec2, MAX_COORDINATE};
 pub const MAGIC: [u8; 4] = *b"GVD3";
 
 /// Bytes of an encoded broadcast.
-pub const WIRE_LEN: usize = 136;
+pub const WIRE_LEN: usize = 144;
 
 /// A broadcast as sent on the wire (see `docs/protocol.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,13 +40,16 @@ pub struct WireBroadcast {
     /// The sender's acknowledgement: the oldest of the latest steps it has heard from each live
     /// agent of the fleet (a start from the plan counts as step 0), when it sent this.
     pub heard_floor: u64,
+    /// The sender's acknowledgement per agent, for fleets of up to 64: bit `j` set when it had
+    /// heard agent `j`'s broadcast of the step before this one's (`step − 1`).
+    pub heard_mask: u64,
 }
 
 /// Why bytes are not a broadcast of this fleet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum WireError {
-    /// Not 136 bytes.
+    /// Not 144 bytes.
     #[error("a broadcast has {WIRE_LEN} bytes, this message {len}")]
     Length {
         /// The message's length.
@@ -73,7 +76,7 @@ pub enum WireError {
 }
 
 impl WireBroadcast {
-    /// The 136 bytes.
+    /// The 144 bytes.
     pub fn encode(&self) -> [u8; WIRE_LEN] {
         let mut out = [0u8; WIRE_LEN];
         let mut at = 0;
@@ -95,6 +98,7 @@ impl WireBroadcast {
         put(&self.input.y.to_le_bytes());
         put(&self.input_change.to_le_bytes());
         put(&self.heard_floor.to_le_bytes());
+        put(&self.heard_mask.to_le_bytes());
         out
     }
 
@@ -129,6 +133,7 @@ impl WireBroadcast {
             input: vec_at(104),
             input_change: f64_at(120),
             heard_floor: u64_at(128),
+            heard_mask: u64_at(136),
         };
         if msg.fleet != fleet {
             return Err(WireError::OtherFleet);
@@ -186,6 +191,7 @@ mod tests {
             input: Vec2::new(0.25, -0.125),
             input_change: 0.525_7,
             heard_floor: 64,
+            heard_mask: 0b1011,
         }
     }
 
