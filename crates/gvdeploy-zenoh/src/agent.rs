@@ -261,7 +261,15 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         let own = agent.broadcast();
         acks.hear(&view);
         let (stale, held) = neighbours(&view, &mut known, &acks, (i, k, ts), opts, own, &mut rects);
-        hearing::reach(&known, &view, &acks, (i, k, ts), opts.hold_steps, &rects, &mut reach);
+        hearing::reach(
+            &known,
+            &view,
+            &acks,
+            (i, k, ts),
+            opts.hold_steps,
+            &rects,
+            &mut reach,
+        );
         let brake = acks.unacknowledged(&view, k);
         centres.clear();
         centres.extend(rects.iter().map(UncertainRect::center));
@@ -284,7 +292,13 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             ..hood
         };
         let under_loss = stale + held > 0;
-        let step = agent.step_heard(m.measured, i, &hood, under_loss.then_some(&reach_hood), brake);
+        let step = agent.step_heard(
+            m.measured,
+            i,
+            &hood,
+            under_loss.then_some(&reach_hood),
+            brake,
+        );
         let kept_cell = step.kept;
         let rec = AgentRecord::from_step(
             i,

@@ -301,7 +301,9 @@ impl Agent {
         }
         self.under_loss = false;
         self.brake = false;
-        self.kept_now = self.kept.keep(&mut self.cell, self.design.tube(), self.x_bar);
+        self.kept_now = self
+            .kept
+            .keep(&mut self.cell, self.design.tube(), self.x_bar);
     }
 
     /// With braking plans, the most a nominal moves per axis in one period: `Ts Np δ`.
@@ -318,7 +320,11 @@ impl Agent {
     fn step_in_cell(&mut self, y: Option<Vec2>) -> AgentStep<'_> {
         let (estimate, nominal) = (self.x_hat, self.x_bar);
         let into_next = self.under_loss || self.next_motion().is_some();
-        let planned = if into_next { &self.next.cell } else { &self.cell };
+        let planned = if into_next {
+            &self.next.cell
+        } else {
+            &self.cell
+        };
         self.mpc.set_start_outside(self.under_loss);
         self.kept.remember(into_next.then_some(planned));
         self.ball = self.chebyshev_solver.solve(planned);

@@ -107,7 +107,11 @@ fn the_growth_equals_the_free_growth_until_the_braking_starts() {
         input_change: 0.5,
     };
     for k in 0..=13 {
-        assert_eq!(heard.at_step_braking(k, 0.2, 12), heard.at_step(k, 0.2), "{k}");
+        assert_eq!(
+            heard.at_step_braking(k, 0.2, 12),
+            heard.at_step(k, 0.2),
+            "{k}"
+        );
     }
     // braking from at most 2 m/s (0.5 + 3 × 0.5) by 0.5 per period: at rest after 4 periods
     assert_ne!(heard.at_step_braking(14, 0.2, 12), heard.at_step(14, 0.2));
@@ -115,5 +119,8 @@ fn the_growth_equals_the_free_growth_until_the_braking_starts() {
     assert_eq!(heard.at_step_braking(300, 0.2, 12), rest);
     // and a sender without a limit stops at once
     let free = Heard::without_change_limit(10, rect, Vec2::new(3.0, 3.0));
-    assert_eq!(free.at_step_braking(14, 0.2, 12), free.at_step_braking(13, 0.2, 12));
+    assert_eq!(
+        free.at_step_braking(14, 0.2, 12),
+        free.at_step_braking(13, 0.2, 12)
+    );
 }

@@ -2,9 +2,9 @@
 //! next (its reach), from its last broadcast heard, grown, or held when it is dead.
 
 use super::AgentOptions;
-use gvdeploy::voronoi::WireBroadcast;
 use crate::StepView;
 use gvdeploy::geometry::Vec2;
+use gvdeploy::voronoi::WireBroadcast;
 use gvdeploy::voronoi::{Heard, UncertainRect};
 
 /// The rectangles of step `k` into `rects` (the agent's own at `i`): each neighbour's step-`k`
@@ -84,7 +84,6 @@ pub(super) fn reach(
 /// to have heard (the acknowledged-motion rule, `docs/protocol.md`): every agent of a fleet
 /// must use the same, so it is the protocol's, not an option.
 pub const ACK_STEPS: u64 = 2;
-
 
 /// The acknowledgements: what this agent has heard of each agent, and what each has said it
 /// heard.
@@ -199,7 +198,10 @@ mod tests {
     fn acknowledgements_say_only_what_was_heard_and_brake_whoever_is_not_heard() {
         // agent 0 of 3 hears agent 1 at step 7 and agent 2 at step 4
         let mut a = Acks::new(3, 0);
-        let v = view(vec![None, Some(msg(1, 7, 3, 0b001)), Some(msg(2, 4, 2, 0))], vec![false; 3]);
+        let v = view(
+            vec![None, Some(msg(1, 7, 3, 0b001)), Some(msg(2, 4, 2, 0))],
+            vec![false; 3],
+        );
         a.hear(&v);
         assert_eq!(a.floor, 4, "the oldest of the latest heard");
         // its broadcast of step 8 acknowledges agent 1's step 7, not agent 2's

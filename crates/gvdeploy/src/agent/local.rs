@@ -47,9 +47,10 @@ impl Agent {
             self.next
                 .build_local(&mut self.cell_builder, w, me, hood, m, approx);
         }
-        self.kept_now = self.kept.keep(&mut self.cell, self.design.tube(), self.x_bar);
+        self.kept_now = self
+            .kept
+            .keep(&mut self.cell, self.design.tube(), self.x_bar);
     }
-
 
     /// A step over a network that loses messages. Without `reach` (every neighbour's broadcast
     /// of this step heard) it is [`step_local`](Self::step_local) (or

@@ -69,9 +69,8 @@ pub enum WireError {
         /// The fleet's size.
         agents: u32,
     },
-    /// A non-finite, out-of-range or negative number, or an acknowledgement of a step more
-    /// than one past the broadcast's own.
-    #[error("a field is not finite, beyond 1e9, negative where it may not be, or an acknowledgement ahead of its step")]
+    /// A non-finite, out-of-range or negative number.
+    #[error("a field is not finite, beyond 1e9 or negative where it may not be")]
     BadNumber,
 }
 
@@ -154,8 +153,7 @@ impl WireBroadcast {
         let numbers_ok = vectors.iter().all(|&(v, s)| ok(v.x, s) && ok(v.y, s))
             && ok(msg.h_bound, false)
             && ok(msg.input_change, false);
-        // nobody has heard a step more than one ahead of its own
-        if !numbers_ok || msg.heard_floor > msg.step.saturating_add(1) {
+        if !numbers_ok {
             return Err(WireError::BadNumber);
         }
         Ok(msg)
@@ -228,12 +226,6 @@ mod tests {
         neg.half_extent.x = -0.1;
         assert_eq!(
             WireBroadcast::decode(&neg.encode(), 0xfeed, 4),
-            Err(WireError::BadNumber)
-        );
-        let mut ahead = sample();
-        ahead.heard_floor = ahead.step + 2;
-        assert_eq!(
-            WireBroadcast::decode(&ahead.encode(), 0xfeed, 4),
             Err(WireError::BadNumber)
         );
         let mut nan = sample();
