@@ -7,7 +7,7 @@ use crate::voronoi::{Neighbourhood, UncertainRect};
 
 impl Agent {
     /// The same step with the cell built from the agent's neighbourhood only
-    /// ([`CellBuilder::local_cell_into`]: far agents pruned exactly, and a communication range
+    /// ([`CellBuilder::local_cell_into`](crate::voronoi::CellBuilder::local_cell_into): far agents pruned exactly, and a communication range
     /// if the neighbourhood has one); `me` is the agent's index in `hood.rects`, which must hold
     /// its current [`broadcast`](Self::broadcast).
     pub fn step_local(&mut self, y: Vec2, me: usize, hood: &Neighbourhood<'_>) -> AgentStep<'_> {
@@ -25,7 +25,7 @@ impl Agent {
     /// `x − x̂` does not change, and the tracking error `x̂ − x̄` moves by `(I + Ts K)` with no
     /// disturbance, i.e. with the disturbance `0 ∈ W`, so the error stays in the RPI set it was
     /// in; the nominal input obeys the same input and rate constraints, so the neighbours'
-    /// growth of this agent's broadcast ([`Heard::at_step`]) still covers it.
+    /// growth of this agent's broadcast ([`Heard::at_step`](crate::voronoi::Heard::at_step)) still covers it.
     pub fn step_local_blind(&mut self, me: usize, hood: &Neighbourhood<'_>) -> AgentStep<'_> {
         self.cell_from_hood(me, hood);
         self.step_in_cell(None)
@@ -59,13 +59,12 @@ impl Agent {
     /// holds all its owner's rectangles of the next step, from what was heard of it (its own
     /// entry is replaced by the agent's own) — the MPC plans its next nominal into the cell of
     /// those rectangles, intersected with this step's cell, so that its tube of the next step
-    /// lies in the exact cell of the next step whatever the others do ([`KeptCell`]); and when
-    /// this step's cell from the grown information no longer holds the agent's tube, the agent
-    /// keeps the hull of it and the next cell it planned into at the previous step. With
+    /// lies in the exact cell of the next step whatever the others do (`docs/protocol.md`, "Kept
+    /// cells"); and when this step's cell from the grown information no longer holds the agent's
+    /// tube, the agent keeps the hull of it and the next cell it planned into at the previous
+    /// step. With
     /// `brake` (the acknowledged-motion rule of `docs/protocol.md`: some live agent has not
     /// acknowledged a recent broadcast of this one) the step brakes whatever the MPC would do.
-    ///
-    /// [`KeptCell`]: super::kept_cell
     pub fn step_heard(
         &mut self,
         y: Option<Vec2>,
