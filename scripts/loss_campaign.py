@@ -219,7 +219,9 @@ def main():
             (bad.append if a.strict else monitor_breaches.append)(breach)
         if real_min < -1e-9:
             bad.append(f"exact check: a real position {real_min:.4f} m outside its exact cell")
-        if vertex_min < -1e-7:
+        # the cells' chord construction rounds a vertex up to 1.9e-7 m past the exact boundary
+        # (crates/gvdeploy/tests/kept_cells.rs): 1e-6 m is rounding, more is a breach
+        if vertex_min < -1e-6:
             bad.append(f"exact check: a cell vertex {vertex_min:.2e} m outside its exact cell")
         if case[1] == "lockstep" and wall > bound:
             bad.append(f"lockstep took {wall:.1f} s, bound {bound:.1f} s")
