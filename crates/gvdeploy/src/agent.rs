@@ -299,11 +299,15 @@ impl Agent {
             self.next
                 .build(&mut self.cell_builder, w, &own, others, m, approx);
         }
+        self.keep_cell();
+    }
+
+    /// After a fresh cell: no loss mode or brake yet (a lossy step sets them after), and the
+    /// kept cell when the fresh one no longer holds the tube.
+    fn keep_cell(&mut self) {
         self.under_loss = false;
         self.brake = false;
-        self.kept_now = self
-            .kept
-            .keep(&mut self.cell, self.design.tube(), self.x_bar);
+        self.kept_now = (self.kept).keep(&mut self.cell, self.design.tube(), self.x_bar);
     }
 
     /// With braking plans, the most a nominal moves per axis in one period: `Ts Np δ`.

@@ -67,14 +67,14 @@ pub(super) fn reach(
             continue;
         }
         let dead = view.dead.get(j).copied().unwrap_or(false);
-        let held = last.held(acks.tubes[j], hold_steps, ts);
-        let moved = last.at_step_braking(k + 1, ts, acks.free_until(j));
+        let moved = || last.at_step_braking(k + 1, ts, acks.free_until(j));
+        let held = || last.held(acks.tubes[j], hold_steps, ts);
         let next = if dead && last.step != k {
-            UncertainRect::around(now.center(), &[held])
+            UncertainRect::around(now.center(), &[held()])
         } else if dead {
-            UncertainRect::around(now.center(), &[held, moved])
+            UncertainRect::around(now.center(), &[held(), moved()])
         } else {
-            UncertainRect::around(now.center(), &[moved])
+            UncertainRect::around(now.center(), &[moved()])
         };
         out.push(next);
     }

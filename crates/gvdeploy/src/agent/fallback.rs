@@ -70,7 +70,9 @@ impl SafeFallback<'_> {
     pub(super) fn brake(&self, plan: &mut Vec<Vec2>) -> Vec2 {
         plan.clear();
         plan.resize(self.horizon, Vec2::zeros());
-        let v = self.limited(Vec2::zeros());
+        let v = self
+            .change
+            .map_or(Vec2::zeros(), |(prev, d)| braked(prev, Some(d)));
         plan[0] = v;
         v
     }
@@ -90,5 +92,23 @@ impl SafeFallback<'_> {
             }
             None => target,
         }
+    }
+}
+
+/// The braking input after `prev`: moved towards zero by the change limit `δ` (`amax` norm),
+/// zero at once without one — [`SafeFallback::limited`] towards zero, and what the agent's
+/// neighbours assume of it under the acknowledged-motion rule.
+pub(super) fn braked(prev: Vec2, delta: Option<f64>) -> Vec2 {
+    let target = Vec2::zeros();
+    match delta {
+        Some(d) => {
+            let change = (target - prev).amax();
+            if change <= d {
+                target
+            } else {
+                prev + (target - prev) * (d / change)
+            }
+        }
+        None => target,
     }
 }

@@ -33,8 +33,6 @@ impl Agent {
 
     /// The GV cell (and with braking plans the next one) from the agent's neighbourhood.
     fn cell_from_hood(&mut self, me: usize, hood: &Neighbourhood<'_>) {
-        self.under_loss = false;
-        self.brake = false;
         self.cell_builder.local_cell_into(
             &self.workspace,
             me,
@@ -47,9 +45,7 @@ impl Agent {
             self.next
                 .build_local(&mut self.cell_builder, w, me, hood, m, approx);
         }
-        self.kept_now = self
-            .kept
-            .keep(&mut self.cell, self.design.tube(), self.x_bar);
+        self.keep_cell();
     }
 
     /// A step over a network that loses messages. Without `reach` (every neighbour's broadcast
@@ -78,9 +74,9 @@ impl Agent {
         if let Some(reach) = reach {
             let own = self.own_reach();
             let (w, approx) = (&self.workspace, self.config.approximation);
+            let (builder, cells) = (&mut self.cell_builder, (w, &self.cell));
             self.next
-                .build_reach(&mut self.cell_builder, w, me, reach, own, approx);
-            self.next.cell = self.next.cell.intersection(&self.cell);
+                .build_reach(builder, cells, me, reach, own, approx);
             self.under_loss = true;
         }
         self.step_in_cell(y)
@@ -93,11 +89,7 @@ impl Agent {
         let heard = self.heard(0);
         if self.brake {
             // braking: the next nominal is known
-            let prev = self.v_bar_prev;
-            let v = match self.mpc.input_change() {
-                Some(d) if prev.amax() > d => prev * (1.0 - d / prev.amax()),
-                _ => Vec2::zeros(),
-            };
+            let v = super::fallback::braked(self.v_bar_prev, self.mpc.input_change());
             let c = heard.rect.center();
             let ts = self.design.params().settings.ts;
             let next = UncertainRect::new_unchecked(c + v * ts, heard.rect.half_extent());

@@ -19,6 +19,7 @@ use crate::voronoi::{CellApproximation, CellBuilder, Neighbourhood, UncertainRec
 pub(super) struct NextCell {
     grown: Vec<UncertainRect>,
     pub(super) cell: ConvexPolygon,
+    clip: Vec<Vec2>,
 }
 
 fn grow(r: &UncertainRect, m: f64) -> UncertainRect {
@@ -67,11 +68,12 @@ impl NextCell {
 impl NextCell {
     /// Under loss, from `reach`: every rectangle of the neighbourhood replaced by one that holds
     /// all its owner's rectangles of the next step (the caller's, from what it heard of each; the
-    /// agent's own, `own`, from its own bounds), on the same grid (same centres).
+    /// agent's own, `own`, from its own bounds), on the same grid (same centres), intersected
+    /// with the agent's cell of this step, `current` (beside the workspace).
     pub(super) fn build_reach(
         &mut self,
         builder: &mut CellBuilder,
-        workspace: &ConvexPolygon,
+        (workspace, current): (&ConvexPolygon, &ConvexPolygon),
         me: usize,
         reach: &Neighbourhood<'_>,
         own: UncertainRect,
@@ -89,5 +91,6 @@ impl NextCell {
             range: reach.range,
         };
         builder.local_cell_into(workspace, me, &hood, approximation, &mut self.cell);
+        self.cell.intersect_in_place(current, &mut self.clip);
     }
 }

@@ -32,6 +32,18 @@ impl ConvexPolygon {
         std::mem::swap(&mut self.vertices, scratch);
     }
 
+    /// `self ← self ∩ other`, without allocating once `scratch` has grown when `other` is full
+    /// dimensional (the hot-path form of [`intersection`](Self::intersection), same result).
+    pub fn intersect_in_place(&mut self, other: &ConvexPolygon, scratch: &mut Vec<Vec2>) {
+        if other.is_full_dimensional() {
+            for h in other.halfplanes() {
+                self.clip_in_place(&h, scratch);
+            }
+        } else {
+            *self = self.intersection(other);
+        }
+    }
+
     /// `self ∩ other`.
     pub fn intersection(&self, other: &ConvexPolygon) -> ConvexPolygon {
         if other.is_full_dimensional() {
