@@ -342,6 +342,9 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let linger = opts.deadline * 3 + Duration::from_secs(1);
     let waits = (linger, u64::MAX / 2);
     lockstep_wait(&bus, steps as u64 + 1, &done, None, waits)?;
+    if opts.clock == Clock::Lockstep {
+        side.hand_over(linger)?;
+    }
     Ok(())
 }
 

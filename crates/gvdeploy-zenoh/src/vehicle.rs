@@ -132,7 +132,9 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
                 let mut waited = Duration::ZERO;
                 while got.is_none() && waited < opts.join {
                     send(&end)?;
-                    got = end.cmd_vel.wait_for(|c| c.header.stamp == stamp, RESEND);
+                    // a newer command: the agent gave up on this pose and moved on (flying it
+                    // puts the two back in step)
+                    got = end.cmd_vel.wait_for(|c| c.header.stamp >= stamp, RESEND);
                     waited += RESEND;
                 }
                 got.map(|(c, _)| c)

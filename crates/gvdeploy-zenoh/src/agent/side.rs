@@ -156,6 +156,26 @@ impl Side {
         (end.markers.publish(&rosio::markers(stamp, &view))).map_err(transport)
     }
 
+    /// Lockstep, after the last step: resends the last command until the vehicle has left
+    /// (nothing subscribes to `cmd_vel` any more) or `bound` has passed, since a vehicle waits
+    /// for its last command and a put may be dropped on a congested link.
+    pub(super) fn hand_over(&self, bound: Duration) -> Result<(), AgentError> {
+        let Self::Ros2 {
+            end,
+            last_command: Some((_, c)),
+            ..
+        } = self
+        else {
+            return Ok(());
+        };
+        let since = Instant::now();
+        while end.cmd_vel.matched() && since.elapsed() < bound {
+            end.cmd_vel.publish(c).map_err(transport)?;
+            std::thread::sleep(RESEND);
+        }
+        Ok(())
+    }
+
     /// The plant's part of the record line (a simulated quadrotor's samples; over ROS 2 the
     /// vehicle's own record has them).
     pub(super) fn log(&mut self, line: &mut AgentLine) {

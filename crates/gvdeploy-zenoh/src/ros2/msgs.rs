@@ -10,8 +10,8 @@ pub trait RosMessage: Serialize + DeserializeOwned {
     const NAME: &'static str;
 }
 
-/// `builtin_interfaces/msg/Time`.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+/// `builtin_interfaces/msg/Time` (ordered by time).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct Time {
     /// Seconds.
     pub sec: i32,

@@ -207,6 +207,12 @@ impl<M: RosMessage> RosPublisher<M> {
             .map_err(zenoh_err)
     }
 
+    /// Whether some subscription matches the topic now (`false` also when the router cannot
+    /// say).
+    pub fn matched(&self) -> bool {
+        (self.publisher.matching_status().wait()).is_ok_and(|s| s.matching())
+    }
+
     /// The publisher's GID.
     pub fn gid(&self) -> [u8; 16] {
         self.gid
