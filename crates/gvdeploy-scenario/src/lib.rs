@@ -14,6 +14,7 @@ mod error;
 mod explain;
 mod keys;
 mod overrides;
+pub mod palette;
 pub mod positions;
 pub mod record;
 pub mod run;

@@ -151,7 +151,7 @@ impl Side {
             tightened: agent.tightened().vertices(),
             tube: &around,
             chebyshev: rec.chebyshev.map(|c| (c, rec.chebyshev_radius)),
-            color: hue(rec.id),
+            color: gvdeploy_scenario::palette::unit_rgb(rec.id),
         };
         (end.markers.publish(&rosio::markers(stamp, &view))).map_err(transport)
     }
@@ -183,19 +183,5 @@ impl Side {
             line.clamped = q.clamped_steps();
             line.samples = q.take_samples().iter().map(sample_row).collect();
         }
-    }
-}
-
-/// A distinct colour per agent for the markers (golden-angle hues).
-fn hue(i: usize) -> [f32; 3] {
-    let h = (i as f32 * 0.618_034).fract() * 6.0;
-    let x = 1.0 - (h % 2.0 - 1.0).abs();
-    match h as u32 {
-        0 => [1.0, x, 0.0],
-        1 => [x, 1.0, 0.0],
-        2 => [0.0, 1.0, x],
-        3 => [0.0, x, 1.0],
-        4 => [x, 0.0, 1.0],
-        _ => [1.0, 0.0, x],
     }
 }

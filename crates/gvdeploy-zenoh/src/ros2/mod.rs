@@ -5,11 +5,9 @@
 //! `cdr-encoding` and named by their REP-2011 type hashes ([`type_hash`]). [`io`] is what an
 //! agent and a vehicle say to each other on it (docs/protocol.md, "ROS 2").
 
-pub mod definitions;
 pub mod io;
-pub mod msgs;
 pub mod names;
 pub mod node;
-pub mod type_hash;
 
-pub use node::{decode, encode, RosError, RosNode, RosPublisher, RosSubscriber};
+pub use gvdeploy_ros2::{decode, definitions, encode, msgs, type_hash};
+pub use node::{RosError, RosNode, RosPublisher, RosSubscriber};

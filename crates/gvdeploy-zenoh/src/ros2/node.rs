@@ -7,15 +7,12 @@ use super::names::{
     NodeName, Qos, TopicEntity,
 };
 use super::type_hash::rihs01;
-use byteorder::LittleEndian;
+use gvdeploy_ros2::{decode, encode};
 use std::marker::PhantomData;
 use std::sync::atomic::{AtomicI64, AtomicU32, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant, SystemTime};
 use zenoh::Wait;
-
-/// CDR's encapsulation header for little-endian plain CDR.
-const CDR_LE: [u8; 4] = [0, 1, 0, 0];
 
 /// Why a ROS 2 entity could not be made, or a message not be sent.
 #[derive(Debug, thiserror::Error)]
@@ -25,33 +22,15 @@ pub enum RosError {
     #[error("zenoh: {0}")]
     Zenoh(String),
     /// A message could not be written as CDR.
-    #[error("CDR: {0}")]
-    Cdr(String),
+    #[error(transparent)]
+    Cdr(#[from] gvdeploy_ros2::CdrError),
     /// A message type without a definition here.
     #[error(transparent)]
-    Type(#[from] super::type_hash::UnknownType),
+    Type(#[from] gvdeploy_ros2::type_hash::UnknownType),
 }
 
 fn zenoh_err(e: impl std::fmt::Display) -> RosError {
     RosError::Zenoh(e.to_string())
-}
-
-/// `m` as a sample's payload: the encapsulation header, then little-endian CDR.
-pub fn encode<M: RosMessage>(m: &M) -> Result<Vec<u8>, RosError> {
-    let body =
-        cdr_encoding::to_vec::<M, LittleEndian>(m).map_err(|e| RosError::Cdr(e.to_string()))?;
-    let mut out = Vec::with_capacity(4 + body.len());
-    out.extend_from_slice(&CDR_LE);
-    out.extend_from_slice(&body);
-    Ok(out)
-}
-
-/// A payload read back (`None`: not little-endian CDR of `M`).
-pub fn decode<M: RosMessage>(bytes: &[u8]) -> Option<M> {
-    let body = bytes.strip_prefix(&CDR_LE[..2])?.get(2..)?;
-    cdr_encoding::from_bytes::<M, LittleEndian>(body)
-        .ok()
-        .map(|(m, _)| m)
 }
 
 fn unix_ns() -> i64 {

@@ -8,7 +8,7 @@
 //! Python's `json.dumps` writes it by default (`", "` and `": "` between items), which is what
 //! `rosidl_generator_type_description` hashes. Constants and default values are not part of it.
 
-use super::definitions::{fields, Field, FieldType};
+use crate::definitions::{fields, Field, FieldType};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -16,20 +16,22 @@ use std::fmt::Write;
 /// `type_description_interfaces/msg/FieldType`'s ids.
 const NESTED: u8 = 1;
 const UNBOUNDED_SEQUENCE: u8 = 144;
+const FIXED_ARRAY: u8 = 48;
 
 impl FieldType {
-    /// Its `type_id` and nested type name.
-    fn id(self) -> (u8, &'static str) {
+    /// Its `type_id`, capacity and nested type name.
+    fn id(self) -> (u8, usize, &'static str) {
         match self {
-            Self::Bool => (15, ""),
-            Self::Int32 => (6, ""),
-            Self::Uint32 => (7, ""),
-            Self::Float32 => (10, ""),
-            Self::Float64 => (11, ""),
-            Self::String => (17, ""),
-            Self::Uint8Seq => (UNBOUNDED_SEQUENCE + 3, ""),
-            Self::Nested(t) => (NESTED, t),
-            Self::Sequence(t) => (UNBOUNDED_SEQUENCE + NESTED, t),
+            Self::Bool => (15, 0, ""),
+            Self::Int32 => (6, 0, ""),
+            Self::Uint32 => (7, 0, ""),
+            Self::Float32 => (10, 0, ""),
+            Self::Float64 => (11, 0, ""),
+            Self::Float64Array(n) => (FIXED_ARRAY + 11, n, ""),
+            Self::String => (17, 0, ""),
+            Self::Uint8Seq => (UNBOUNDED_SEQUENCE + 3, 0, ""),
+            Self::Nested(t) => (NESTED, 0, t),
+            Self::Sequence(t) => (UNBOUNDED_SEQUENCE + NESTED, 0, t),
         }
     }
 }
@@ -88,10 +90,10 @@ fn write_type(out: &mut String, name: &str, fields: &[Field]) {
         if i > 0 {
             out.push_str(", ");
         }
-        let (id, nested) = f.ty.id();
+        let (id, capacity, nested) = f.ty.id();
         let _ = write!(
             out,
-            "{{\"name\": \"{}\", \"type\": {{\"type_id\": {id}, \"capacity\": 0, \
+            "{{\"name\": \"{}\", \"type\": {{\"type_id\": {id}, \"capacity\": {capacity}, \
              \"string_capacity\": 0, \"nested_type_name\": \"{nested}\"}}}}",
             f.name
         );
@@ -123,6 +125,10 @@ mod tests {
             (
                 "geometry_msgs/msg/PolygonStamped",
                 "RIHS01_b7cf07932f1523d4b4088075945c1a0141f7cd21da87cc940fc61652e9138b46",
+            ),
+            (
+                "nav_msgs/msg/Odometry",
+                "RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0",
             ),
             (
                 "visualization_msgs/msg/MarkerArray",

@@ -19,6 +19,8 @@ pub enum FieldType {
     String,
     /// `uint8[]` (unbounded).
     Uint8Seq,
+    /// `float64[N]` (a fixed-size array).
+    Float64Array(usize),
     /// Another message.
     Nested(&'static str),
     /// An unbounded sequence of another message.
@@ -37,7 +39,9 @@ pub struct Field {
 /// The fields of the message type `name` (`package/msg/Name`), as its `.msg` file declares
 /// them (ROS 2 Jazzy), for every type the messages above use; `None` for any other.
 pub fn fields(name: &str) -> Option<&'static [Field]> {
-    use FieldType::{Bool, Float32, Float64, Int32, Nested, Sequence, String, Uint8Seq};
+    use FieldType::{
+        Bool, Float32, Float64, Float64Array, Int32, Nested, Sequence, String, Uint8Seq,
+    };
     static TIME: [Field; 2] = [
         Field {
             name: "sec",
@@ -144,6 +148,44 @@ pub fn fields(name: &str) -> Option<&'static [Field]> {
             Field {
                 name: "twist",
                 ty: Nested("geometry_msgs/msg/Twist"),
+            },
+        ],
+        "geometry_msgs/msg/PoseWithCovariance" => &[
+            Field {
+                name: "pose",
+                ty: Nested("geometry_msgs/msg/Pose"),
+            },
+            Field {
+                name: "covariance",
+                ty: Float64Array(36),
+            },
+        ],
+        "geometry_msgs/msg/TwistWithCovariance" => &[
+            Field {
+                name: "twist",
+                ty: Nested("geometry_msgs/msg/Twist"),
+            },
+            Field {
+                name: "covariance",
+                ty: Float64Array(36),
+            },
+        ],
+        "nav_msgs/msg/Odometry" => &[
+            Field {
+                name: "header",
+                ty: Nested("std_msgs/msg/Header"),
+            },
+            Field {
+                name: "child_frame_id",
+                ty: String,
+            },
+            Field {
+                name: "pose",
+                ty: Nested("geometry_msgs/msg/PoseWithCovariance"),
+            },
+            Field {
+                name: "twist",
+                ty: Nested("geometry_msgs/msg/TwistWithCovariance"),
             },
         ],
         "geometry_msgs/msg/Polygon" => &[Field {

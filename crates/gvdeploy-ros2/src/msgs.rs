@@ -1,6 +1,6 @@
 //! The ROS 2 messages an agent and a vehicle exchange (ROS 2 Jazzy's definitions), as serde
 //! structs that `cdr-encoding` writes in CDR, field for field in the order of their `.msg`
-//! files ([`definitions`](super::definitions) lists those fields for the type hashes).
+//! files ([`definitions`](crate::definitions) lists those fields for the type hashes).
 
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
@@ -135,6 +135,81 @@ pub struct TwistStamped {
     pub twist: Twist,
 }
 
+/// A row-major 6 × 6 covariance (`float64[36]`; serde's arrays stop at 32, so written here as
+/// the fixed-size tuple CDR expects, with no length).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Covariance(pub [f64; 36]);
+
+impl Default for Covariance {
+    fn default() -> Self {
+        Self([0.0; 36])
+    }
+}
+
+impl Serialize for Covariance {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeTuple;
+        let mut t = s.serialize_tuple(36)?;
+        for v in &self.0 {
+            t.serialize_element(v)?;
+        }
+        t.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Covariance {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visit;
+        impl<'de> serde::de::Visitor<'de> for Visit {
+            type Value = Covariance;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("36 float64")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut a: A) -> Result<Covariance, A::Error> {
+                let mut out = [0.0; 36];
+                for (i, v) in out.iter_mut().enumerate() {
+                    *v = a
+                        .next_element()?
+                        .ok_or_else(|| serde::de::Error::invalid_length(i, &self))?;
+                }
+                Ok(Covariance(out))
+            }
+        }
+        d.deserialize_tuple(36, Visit)
+    }
+}
+
+/// `geometry_msgs/msg/PoseWithCovariance`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PoseWithCovariance {
+    /// The pose.
+    pub pose: Pose,
+    /// Its covariance (x, y, z, rotations about x, y, z).
+    pub covariance: Covariance,
+}
+
+/// `geometry_msgs/msg/TwistWithCovariance`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct TwistWithCovariance {
+    /// The twist.
+    pub twist: Twist,
+    /// Its covariance.
+    pub covariance: Covariance,
+}
+
+/// `nav_msgs/msg/Odometry`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Odometry {
+    /// Stamp and the pose's frame.
+    pub header: Header,
+    /// The twist's frame (the body's).
+    pub child_frame_id: String,
+    /// The pose.
+    pub pose: PoseWithCovariance,
+    /// The velocity, in `child_frame_id`.
+    pub twist: TwistWithCovariance,
+}
+
 /// `geometry_msgs/msg/Point32`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Point32 {
@@ -257,6 +332,8 @@ impl Marker {
     pub const SPHERE: i32 = 2;
     /// A cube.
     pub const CUBE: i32 = 1;
+    /// `TEXT_VIEW_FACING`.
+    pub const TEXT_VIEW_FACING: i32 = 9;
 }
 
 /// `visualization_msgs/msg/MarkerArray`.
@@ -279,4 +356,5 @@ ros_message! {
     TwistStamped => "geometry_msgs/msg/TwistStamped",
     PolygonStamped => "geometry_msgs/msg/PolygonStamped",
     MarkerArray => "visualization_msgs/msg/MarkerArray",
+    Odometry => "nav_msgs/msg/Odometry",
 }
