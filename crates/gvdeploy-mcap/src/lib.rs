@@ -57,12 +57,13 @@ pub struct Fleet {
 }
 
 impl Fleet {
-    /// A scenario's fleet with its plan's tubes, the figures' colours, in `/gvdeploy`.
-    pub fn of(sc: &gvdeploy::sim::Scenario, plan: &gvdeploy::sim::FleetPlan) -> Self {
+    /// A scenario's fleet with its agents' tubes (fleet order; a plan's `designs()`), the
+    /// figures' colours, in `/gvdeploy`, without odometry.
+    pub fn of(sc: &gvdeploy::sim::Scenario, tubes: Vec<ConvexPolygon>) -> Self {
         let n = sc.agents.len();
         Self {
             namespace: "/gvdeploy".into(),
-            tubes: plan.designs().iter().map(|d| d.tube().clone()).collect(),
+            tubes,
             colors: (0..n).map(gvdeploy_scenario::palette::unit_rgb).collect(),
             faults: sc.faults.iter().map(|f| (f.agent, f.start)).collect(),
             odometry: false,
@@ -172,7 +173,9 @@ impl<W: Write + Seek> Recording<W> {
             self.put(ch.cmd_vel, t, &topics::twist(stamp, a.command.0))?;
             let cell: Vec<Vec2> = a.cell.iter().map(|p| p.0).collect();
             self.put(ch.cell, t, &topics::polygon(stamp, &cell))?;
-            markers.markers.extend(self.agent_markers(stamp, i, a, &cell, line.t));
+            markers
+                .markers
+                .extend(self.agent_markers(stamp, i, a, &cell, line.t));
         }
         self.put(self.markers, t, &markers)
     }
@@ -222,9 +225,10 @@ impl<W: Write + Seek> Recording<W> {
         self.put(ch, ns, &topics::odometry(Time::from_ns(ns), state))
     }
 
-    /// Writes the summary and the footer; the writer is flushed.
-    pub fn finish(mut self) -> Result<(), RecordError> {
+    /// Writes the summary and the footer, and gives the writer back (a buffered one still to be
+    /// flushed by the caller, who then sees its error).
+    pub fn finish(mut self) -> Result<W, RecordError> {
         self.mcap.finish()?;
-        Ok(())
+        Ok(self.mcap.into_inner())
     }
 }

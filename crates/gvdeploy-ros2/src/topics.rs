@@ -22,7 +22,6 @@ use gvdeploy::geometry::Vec2;
 /// The frame of every message.
 pub const FRAME: &str = "map";
 
-
 /// The stamp of step `k` in lockstep: `k Ts` from time zero, in whole nanoseconds.
 pub fn step_stamp(k: u64, ts: f64) -> Time {
     Time::from_ns((k as f64 * ts * 1e9).round() as u64)
@@ -196,8 +195,16 @@ pub fn odometry(stamp: Time, state: &[f64; 12]) -> Odometry {
         },
         twist: TwistWithCovariance {
             twist: Twist {
-                linear: Vector3 { x: vx, y: vy, z: vz },
-                angular: Vector3 { x: wx, y: wy, z: wz },
+                linear: Vector3 {
+                    x: vx,
+                    y: vy,
+                    z: vz,
+                },
+                angular: Vector3 {
+                    x: wx,
+                    y: wy,
+                    z: wz,
+                },
             },
             ..TwistWithCovariance::default()
         },

@@ -57,6 +57,11 @@ pub struct RunArgs {
     /// Also write the deployment as an animated GIF (Fig. 3 over time, 4× real time).
     #[arg(long, value_name = "FILE.gif")]
     animate: Option<PathBuf>,
+    /// Also write the run as an MCAP recording of ROS 2 messages (Foxglove, rosbag2 readers):
+    /// the agents' poses, commands, cells and markers at every step, a quadrotor's odometry at
+    /// every sample of trajectory.csv.
+    #[arg(long, value_name = "FILE.mcap")]
+    mcap: Option<PathBuf>,
     #[command(flatten)]
     transport: TransportArgs,
 }
@@ -135,6 +140,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
         scenario_toml: gvdeploy_scenario::to_toml(&file).ok(),
         replay: args.replay,
         animate: args.animate.clone(),
+        mcap: args.mcap.clone(),
         painters,
     };
     let output = file.output.clone();

@@ -49,3 +49,50 @@ pub fn print_stdout(text: &str) -> Result<()> {
         r => r.context("cannot write to standard output"),
     }
 }
+
+/// A file written under a temporary sibling name, renamed onto its target by
+/// [`Partial::commit`]; dropped uncommitted, the temporary file is removed.
+pub struct Partial {
+    target: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+}
+
+impl Partial {
+    /// The temporary sibling of `target`.
+    pub fn new(target: &Path) -> Result<Self> {
+        let name = target
+            .file_name()
+            .with_context(|| format!("{} is not a file path", target.display()))?;
+        let dir = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let tmp = dir.join(format!(
+            ".{}.tmp-{}",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        Ok(Self {
+            target: target.to_path_buf(),
+            tmp,
+        })
+    }
+
+    /// Where to write.
+    pub fn path(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Moves the written file onto its target.
+    pub fn commit(self) -> Result<std::path::PathBuf> {
+        std::fs::rename(&self.tmp, &self.target)
+            .with_context(|| format!("cannot write {}", self.target.display()))?;
+        Ok(self.target.clone())
+    }
+}
+
+impl Drop for Partial {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.tmp);
+    }
+}

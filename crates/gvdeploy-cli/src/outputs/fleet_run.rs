@@ -5,7 +5,7 @@
 
 use crate::figures;
 use crate::figures::raster::Painters;
-use crate::outputs::files::print_stdout;
+use crate::outputs::files::{print_stdout, Partial};
 use crate::outputs::summary::{Progress, Summary};
 use crate::outputs::writer::{Job, Paths, Writer};
 use crate::outputs::{step_line, Staging};
@@ -13,6 +13,7 @@ use anyhow::Result;
 use gvdeploy::geometry::ConvexPolygon;
 use gvdeploy::sim::{Scenario, StepRecord};
 pub use gvdeploy_scenario::run::FleetRun;
+use gvdeploy_scenario::steps::StepsLine;
 use gvdeploy_scenario::OutputSpec;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -59,6 +60,8 @@ pub struct Shown {
     pub replay: bool,
     /// Where to write the animation, if anywhere.
     pub animate: Option<std::path::PathBuf>,
+    /// Where to write the MCAP recording, if anywhere.
+    pub mcap: Option<std::path::PathBuf>,
     /// The threads that render the figures (none: no figures).
     pub painters: Option<Painters>,
 }
@@ -78,6 +81,14 @@ pub fn execute(
         trajectory: output
             .trajectory
             .then(|| staging.tmp_path("trajectory.csv")),
+        mcap: None,
+    };
+    let mcap = shown.mcap.as_deref().map(Partial::new).transpose()?;
+    let paths = Paths {
+        mcap: mcap
+            .as_ref()
+            .map(|m| (m.path().to_path_buf(), mcap_fleet(run, output))),
+        ..paths
     };
     let writer = Writer::start(paths)?;
     // the full record of the detail agents (and Fig. 4's) stays in memory, the fleet's last step
@@ -109,6 +120,10 @@ pub fn execute(
             let mut line = step_line(rec, &live_detail)?.into_bytes();
             line.push(b'\n');
             writer.send(Job::Steps(line));
+        }
+        if mcap.is_some() {
+            let line = StepsLine::of(rec, &live_detail);
+            writer.send(Job::Mcap(Box::new(line)));
         }
         if output.positions {
             let mut rows = Vec::with_capacity(64 * rec.agents.len());
@@ -151,6 +166,10 @@ pub fn execute(
     if writer.finish()? {
         staging.register("trajectory.csv");
     }
+    let mut extra: Vec<std::path::PathBuf> = shown.animate.iter().cloned().collect();
+    if let Some(m) = mcap {
+        extra.push(m.commit()?);
+    }
     if let Some(text) = &shown.scenario_toml {
         staging.write("scenario.toml", text.as_bytes())?;
     }
@@ -159,7 +178,25 @@ pub fn execute(
         staging.write("replay.html", page.as_bytes())?;
     }
     let sim_time = started.elapsed().as_secs_f64();
-    finish(run, staging, output, shown, (&progress, &last), sim_time)
+    finish(
+        run,
+        staging,
+        output,
+        shown,
+        (&progress, &last, &extra),
+        sim_time,
+    )
+}
+
+/// The fleet of the MCAP recording: its tubes, colours and faults; odometry when the quadrotors'
+/// samples are kept.
+fn mcap_fleet(run: &impl FleetRun, output: &OutputSpec) -> gvdeploy_mcap::Fleet {
+    let sc = run.scenario();
+    let flying = matches!(sc.plant, gvdeploy::sim::PlantModel::Quadrotor(_));
+    gvdeploy_mcap::Fleet {
+        odometry: flying && output.trajectory,
+        ..gvdeploy_mcap::Fleet::of(sc, run.s_sums())
+    }
 }
 
 /// The summary, once every step is done and every file written.
@@ -168,7 +205,7 @@ fn finish(
     mut staging: Staging,
     output: &OutputSpec,
     shown: &Shown,
-    (progress, last): (&Progress, &StepRecord),
+    (progress, last, extra): (&Progress, &StepRecord, &[std::path::PathBuf]),
     sim_time: f64,
 ) -> Result<()> {
     let sc = run.scenario();
@@ -186,7 +223,7 @@ fn finish(
     let json = serde_json::to_string_pretty(&summary)?;
     staging.write("summary.json", json.as_bytes())?;
     let mut written = staging.commit()?;
-    written.extend(shown.animate.iter().cloned());
+    written.extend(extra.iter().cloned());
     if shown.json {
         print_stdout(&json)?;
     } else {

@@ -10,6 +10,7 @@
 //! `positions.csv` too: every agent's real position at every step ([`compact`]).
 
 mod compact;
+mod mcap;
 
 use crate::outputs::files::{print_stdout, write_atomic};
 use anyhow::{bail, Context, Result};
@@ -24,12 +25,23 @@ const PAGE: &str = include_str!("page.html");
 pub struct ReplayArgs {
     /// A run's output directory (with steps.jsonl and scenario.toml).
     dir: PathBuf,
-    /// The HTML file to write (default DIR/replay.html).
+    /// The HTML file to write (default DIR/replay.html; with --mcap, none unless given).
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Write the run as an MCAP recording of ROS 2 messages instead (as `gvdeploy run --mcap`;
+    /// odometry from trajectory.csv).
+    #[arg(long, value_name = "FILE.mcap")]
+    mcap: Option<PathBuf>,
 }
 
 pub fn run(args: &ReplayArgs) -> Result<()> {
+    if let Some(target) = &args.mcap {
+        let steps = mcap::write(&args.dir, target)?;
+        print_stdout(&format!("wrote {} ({steps} steps)", target.display()))?;
+        if args.output.is_none() {
+            return Ok(());
+        }
+    }
     let html = build(&args.dir)?;
     let out = args
         .output
@@ -56,17 +68,23 @@ fn flat(points: &[Vec2]) -> Value {
     Value::Array(points.iter().flat_map(|p| [r4(p.x), r4(p.y)]).collect())
 }
 
-/// The page for the run whose `steps.jsonl`, `scenario.toml` (and `positions.csv`, for a fleet
-/// recorded in part) are in `dir`.
-pub fn build(dir: &Path) -> Result<String> {
-    let (steps, scenario) = (&dir.join("steps.jsonl"), &dir.join("scenario.toml"));
+/// The `scenario.toml` of the run in `dir`, which replay needs.
+fn scenario_path(dir: &Path) -> Result<PathBuf> {
+    let scenario = dir.join("scenario.toml");
     if !scenario.is_file() {
         bail!(
             "{} is missing: replay needs the scenario.toml that gvdeploy run writes beside its outputs (rerun the scenario)",
             scenario.display()
         );
     }
-    let file = gvdeploy_scenario::load(scenario)?;
+    Ok(scenario)
+}
+
+/// The page for the run whose `steps.jsonl`, `scenario.toml` (and `positions.csv`, for a fleet
+/// recorded in part) are in `dir`.
+pub fn build(dir: &Path) -> Result<String> {
+    let steps = &dir.join("steps.jsonl");
+    let file = gvdeploy_scenario::load(&scenario_path(dir)?)?;
     let plan = file.plan()?;
     let sc = &file.scenario;
     let n = sc.agents.len();
