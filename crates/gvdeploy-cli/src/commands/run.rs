@@ -130,6 +130,9 @@ fn run_here(args: &RunArgs) -> Result<()> {
             );
         }
     }
+    if let Some(m) = &args.mcap {
+        crate::outputs::files::check_target("--mcap", m)?;
+    }
     if args.replay && !file.output.steps {
         bail!("--replay needs steps.jsonl; the scenario's [output] steps is false");
     }

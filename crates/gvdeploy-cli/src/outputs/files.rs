@@ -50,6 +50,22 @@ pub fn print_stdout(text: &str) -> Result<()> {
     }
 }
 
+/// Refuses an output file (`flag`: the option that names it) whose directory does not exist,
+/// before anything is run or written.
+pub fn check_target(flag: &str, path: &Path) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if path.file_name().is_none() || !dir.is_dir() {
+        anyhow::bail!(
+            "{flag} {}: allowed: a file in an existing directory",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
 /// A file written under a temporary sibling name, renamed onto its target by
 /// [`Partial::commit`]; dropped uncommitted, the temporary file is removed.
 pub struct Partial {

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 /// Writes the recording of the run in `dir` to `target`; returns the steps it holds.
 pub fn write(dir: &Path, target: &Path) -> Result<usize> {
+    crate::outputs::files::check_target("--mcap", target)?;
     let file = gvdeploy_scenario::load(&super::scenario_path(dir)?)?;
     let plan = file.plan()?;
     let sc = &file.scenario;
