@@ -7,6 +7,7 @@ use gvdeploy::agent::{Fallback, StepOutcome};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::Vehicle;
 use gvdeploy::sim::{Simulation as Sim, StepRecord};
+use gvdeploy_scenario::steps::StepsLine;
 use gvdeploy_scenario::summary::{Progress, Summary};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3};
@@ -58,6 +59,8 @@ struct Record {
     margin: Vec<f64>,
     outcome: Vec<i8>,
     cells: Option<Vec<Vec<Vec<Vec2>>>>,
+    /// `steps.jsonl`'s lines, for `to_mcap` (with the cells).
+    steps: Option<Vec<StepsLine>>,
     last: StepRecord,
     progress: Progress,
 }
@@ -71,6 +74,7 @@ impl Record {
             margin: Vec::with_capacity(total * n),
             outcome: Vec::with_capacity(total * n),
             cells: cells.then(|| Vec::with_capacity(total)),
+            steps: cells.then(|| Vec::with_capacity(total)),
             last: StepRecord::default(),
             progress: Progress::default(),
         }
@@ -95,6 +99,10 @@ impl Record {
         }
         if let Some(c) = self.cells.as_mut() {
             c.push(rec.agents.iter().map(|a| a.cell.clone()).collect());
+        }
+        if let Some(s) = self.steps.as_mut() {
+            let every: Vec<usize> = (0..rec.agents.len()).collect();
+            s.push(StepsLine::of(rec, &every));
         }
     }
 }
@@ -143,6 +151,8 @@ pub struct SimResult {
     #[pyo3(get)]
     summary: Py<PyDict>,
     cells: Option<Vec<Vec<Vec<Vec2>>>>,
+    steps: Option<Vec<StepsLine>>,
+    fleet: gvdeploy_mcap::Fleet,
 }
 
 #[pymethods]
@@ -167,6 +177,18 @@ impl SimResult {
             out.append(to_array(py, c))?;
         }
         Ok(out)
+    }
+    /// Writes the run as an MCAP recording of ROS 2 messages, as `gvdeploy run --mcap` does
+    /// (without odometry: `simulate` keeps no 1 ms samples); needs `record="full"`.
+    fn to_mcap(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        let Some(steps) = &self.steps else {
+            return Err(PyValueError::new_err(
+                "to_mcap needs the cells; simulate(scenario, record=\"full\") keeps them",
+            ));
+        };
+        let fleet = self.fleet.clone();
+        py.detach(|| write_mcap(&path, fleet, steps))
+            .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", path.display())))
     }
     /// Agents.
     #[getter]
@@ -193,6 +215,36 @@ impl SimResult {
             margin.map_or("?".into(), |m| m.to_string())
         )
     }
+}
+
+/// The recording of `steps` in `path`, written beside it and renamed into place.
+fn write_mcap(
+    path: &std::path::Path,
+    fleet: gvdeploy_mcap::Fleet,
+    steps: &[StepsLine],
+) -> Result<(), String> {
+    use std::io::Write;
+    let name = path.file_name().ok_or("not a file path")?;
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> Result<(), String> {
+        let f = std::fs::File::create(&tmp).map_err(|e| e.to_string())?;
+        let w = std::io::BufWriter::new(f);
+        let mut rec = gvdeploy_mcap::Recording::new(w, fleet).map_err(|e| e.to_string())?;
+        for s in steps {
+            rec.step(s).map_err(|e| e.to_string())?;
+        }
+        let mut w = rec.finish().map_err(|e| e.to_string())?;
+        w.flush().map_err(|e| e.to_string())?;
+        std::fs::rename(&tmp, path).map_err(|e| e.to_string())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
 }
 
 fn summary_dict<'py>(
@@ -267,6 +319,13 @@ pub fn simulate(py: Python<'_>, scenario: &Scenario, record: &str) -> PyResult<S
         outcome: PyArray2::from_owned_array(py, shape2(rec.outcome, t, n)?).unbind(),
         summary: summary_dict(py, &run, (&rec.progress, &rec.last), wall)?.unbind(),
         cells: rec.cells,
+        steps: rec.steps,
+        fleet: gvdeploy_mcap::Fleet::of(
+            run.scenario(),
+            (run.agents().iter())
+                .map(|a| a.design().tube().clone())
+                .collect(),
+        ),
     })
 }
 

@@ -367,3 +367,26 @@ def test_trace_and_worst_case_faults_from_python(tmp_path):
     with pytest.raises(gvdeploy.InvalidScenario) as e:
         gvdeploy.simulate(sc)
     assert e.value.key == "faults[1].file"  # the errors are in the file
+
+
+def test_to_mcap_writes_the_command_lines_recording(gvdeploy_cli, tmp_path, root):
+    reader = pytest.importorskip("mcap.reader")
+    path = root / "examples" / "fleet20.toml"
+    run_cli(gvdeploy_cli, "run", str(path), "--quiet", "--duration", "4",
+            "--out", str(tmp_path / "cli"), "--mcap", str(tmp_path / "cli.mcap"))
+    sc = gvdeploy.Scenario.from_toml(str(path))
+    sc.duration = 4.0
+    result = gvdeploy.simulate(sc)
+    result.to_mcap(str(tmp_path / "py.mcap"))
+
+    def messages(p):
+        with open(p, "rb") as f:
+            return [(c.topic, m.log_time, m.data) for _, c, m in reader.make_reader(f).iter_messages()]
+
+    py, cli = messages(tmp_path / "py.mcap"), messages(tmp_path / "cli.mcap")
+    assert len(py) == len(result.t) * (5 * result.agents + 1)
+    assert py == cli
+    with pytest.raises(ValueError, match="record"):
+        gvdeploy.simulate(sc, record="positions").to_mcap(str(tmp_path / "no.mcap"))
+    with pytest.raises(OSError):
+        result.to_mcap(str(tmp_path / "missing" / "x.mcap"))
