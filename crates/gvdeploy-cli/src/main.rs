@@ -33,7 +33,7 @@ enum Command {
     /// One agent's tube (the paper's data, or a scenario's with --scenario): gains, invariant sets, tightened constraints.
     Design(design::DesignArgs),
     /// Simulate a scenario (default: the paper's) and write steps, summary, trajectories, figures.
-    Run(run::RunArgs),
+    Run(Box<run::RunArgs>),
     /// A Monte-Carlo campaign on a scenario: seeds and `[sweep]` draws, in parallel; exit 3 if a
     /// run was unsafe.
     Sweep(sweep::SweepArgs),

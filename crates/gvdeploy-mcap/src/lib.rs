@@ -89,6 +89,8 @@ pub struct Recording<W: Write + Seek> {
     agents: Vec<Channels>,
     markers: u16,
     sequence: u32,
+    /// The buffer odometry is written in (one message a millisecond per quadrotor).
+    buffer: Vec<u8>,
 }
 
 /// Simulated time `t` (s) as nanoseconds, the log time of a message.
@@ -99,8 +101,11 @@ fn nanos(t: f64) -> u64 {
 impl<W: Write + Seek> Recording<W> {
     /// Starts a recording of `fleet` into `w`: the header, the schemas and every channel.
     pub fn new(w: W, fleet: Fleet) -> Result<Self, RecordError> {
+        // no CRCs: a recording is read where it was written, and they cost a tenth of its time
         let options = mcap::WriteOptions::new()
             .compression(None)
+            .calculate_chunk_crcs(false)
+            .calculate_data_section_crc(false)
             .profile("ros2")
             .library(concat!("gvdeploy ", env!("CARGO_PKG_VERSION")));
         let mut mcap = options.create(w)?;
@@ -142,11 +147,16 @@ impl<W: Write + Seek> Recording<W> {
             agents,
             markers,
             sequence: 0,
+            buffer: Vec::with_capacity(1024),
         })
     }
 
     fn put<M: RosMessage>(&mut self, channel: u16, t: u64, m: &M) -> Result<(), RecordError> {
         let data = encode(m)?;
+        self.put_bytes(channel, t, &data)
+    }
+
+    fn put_bytes(&mut self, channel: u16, t: u64, data: &[u8]) -> Result<(), RecordError> {
         self.sequence = self.sequence.wrapping_add(1);
         let header = mcap::records::MessageHeader {
             channel_id: channel,
@@ -154,7 +164,7 @@ impl<W: Write + Seek> Recording<W> {
             log_time: t,
             publish_time: t,
         };
-        Ok(self.mcap.write_to_known_channel(&header, &data)?)
+        Ok(self.mcap.write_to_known_channel(&header, data)?)
     }
 
     /// One control step: every recorded agent's topics, then the fleet's markers.
@@ -222,7 +232,11 @@ impl<W: Write + Seek> Recording<W> {
             };
         };
         let ns = nanos(t);
-        self.put(ch, ns, &topics::odometry(Time::from_ns(ns), state))
+        let mut buffer = std::mem::take(&mut self.buffer);
+        gvdeploy_ros2::encode_odometry(&topics::odometry(Time::from_ns(ns), state), &mut buffer);
+        let written = self.put_bytes(ch, ns, &buffer);
+        self.buffer = buffer;
+        written
     }
 
     /// Writes the summary and the footer, and gives the writer back (a buffered one still to be

@@ -13,10 +13,12 @@
 pub mod definitions;
 pub mod msgdef;
 pub mod msgs;
+mod odometry_cdr;
 pub mod topics;
 pub mod type_hash;
 
 pub use msgs::RosMessage;
+pub use odometry_cdr::encode_odometry;
 
 use byteorder::LittleEndian;
 
@@ -53,8 +55,10 @@ mod tests {
 
     #[test]
     fn an_odometry_round_trips_with_its_fixed_size_covariances() {
-        let mut m = Odometry::default();
-        m.child_frame_id = "base_link".into();
+        let mut m = Odometry {
+            child_frame_id: "base_link".into(),
+            ..Odometry::default()
+        };
         m.pose.covariance = Covariance(std::array::from_fn(|i| i as f64));
         m.twist.twist.linear.x = 0.5;
         let bytes = encode(&m).unwrap();

@@ -6,6 +6,7 @@
 use crate::figures;
 use crate::figures::raster::Painters;
 use crate::outputs::files::{print_stdout, Partial};
+use crate::outputs::recorder::Recorder;
 use crate::outputs::summary::{Progress, Summary};
 use crate::outputs::writer::{Job, Paths, Writer};
 use crate::outputs::{step_line, Staging};
@@ -81,16 +82,12 @@ pub fn execute(
         trajectory: output
             .trajectory
             .then(|| staging.tmp_path("trajectory.csv")),
-        mcap: None,
-    };
-    let mcap = shown.mcap.as_deref().map(Partial::new).transpose()?;
-    let paths = Paths {
-        mcap: mcap
-            .as_ref()
-            .map(|m| (m.path().to_path_buf(), mcap_fleet(run, output))),
-        ..paths
     };
     let writer = Writer::start(paths)?;
+    let mcap = shown.mcap.as_deref().map(Partial::new).transpose()?;
+    let recorder = (mcap.as_ref())
+        .map(|m| Recorder::start(m.path(), mcap_fleet(run, output)))
+        .transpose()?;
     // the full record of the detail agents (and Fig. 4's) stays in memory, the fleet's last step
     let n = run.scenario().agents.len();
     let detail = output.detail(n);
@@ -109,6 +106,10 @@ pub fn execute(
         if output.trajectory {
             let new = run.take_samples();
             if new.iter().any(|(_, s)| !s.is_empty()) {
+                let new = std::sync::Arc::new(new);
+                if let Some(r) = &recorder {
+                    r.samples(new.clone());
+                }
                 writer.send(Job::Samples(new));
             }
         }
@@ -121,9 +122,8 @@ pub fn execute(
             line.push(b'\n');
             writer.send(Job::Steps(line));
         }
-        if mcap.is_some() {
-            let line = StepsLine::of(rec, &live_detail);
-            writer.send(Job::Mcap(Box::new(line)));
+        if let Some(r) = &recorder {
+            r.step(StepsLine::of(rec, &live_detail));
         }
         if output.positions {
             let mut rows = Vec::with_capacity(64 * rec.agents.len());
@@ -167,7 +167,8 @@ pub fn execute(
         staging.register("trajectory.csv");
     }
     let mut extra: Vec<std::path::PathBuf> = shown.animate.iter().cloned().collect();
-    if let Some(m) = mcap {
+    if let (Some(m), Some(r)) = (mcap, recorder) {
+        r.finish()?;
         extra.push(m.commit()?);
     }
     if let Some(text) = &shown.scenario_toml {

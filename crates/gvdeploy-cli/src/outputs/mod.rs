@@ -3,6 +3,7 @@
 
 pub mod files;
 pub mod fleet_run;
+pub mod recorder;
 pub mod summary;
 pub mod warnings;
 pub mod writer;

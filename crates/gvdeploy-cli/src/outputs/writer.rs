@@ -1,19 +1,18 @@
 //! The run's streamed files on a thread of their own, beside the simulation: `steps.jsonl`,
 //! `positions.csv` (formatted by the simulation's thread, written here), `trajectory.csv`
-//! (its 1 ms samples sent raw and formatted here by [`gvdeploy_scenario::trajectory`]) and the
-//! MCAP recording (`--mcap`: the steps' lines and the samples as ROS 2 messages, [`gvdeploy_mcap`]). A bounded channel
+//! (its 1 ms samples sent raw and formatted here by [`gvdeploy_scenario::trajectory`]); the MCAP
+//! recording has a thread of its own ([`super::recorder`]). A bounded channel
 //! gives back-pressure: the simulation waits when the writer is 64 jobs behind, so memory stays
 //! bounded however fast it runs.
 
 use anyhow::{Context, Result};
 use gvdeploy::plant::QuadrotorSample;
-use gvdeploy_mcap::{Fleet, Recording};
-use gvdeploy_scenario::steps::StepsLine;
 use gvdeploy_scenario::trajectory;
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, SyncSender};
+use std::sync::Arc;
 use std::thread::JoinHandle;
 
 /// One piece of work for the writer.
@@ -23,39 +22,18 @@ pub enum Job {
     /// Rows of `positions.csv`.
     Positions(Vec<u8>),
     /// New 1 ms samples, per logged agent (0-based) in fleet order, the same count each.
-    Samples(Vec<(usize, Vec<QuadrotorSample>)>),
-    /// A step for the MCAP recording.
-    Mcap(Box<StepsLine>),
+    Samples(Samples),
 }
+
+/// New 1 ms samples, per logged agent (0-based) in fleet order, the same count each; shared
+/// with the MCAP recorder.
+pub type Samples = Arc<Vec<(usize, Vec<QuadrotorSample>)>>;
 
 /// The paths of the files the writer may write (in the staging directory).
 pub struct Paths {
     pub steps: Option<PathBuf>,
     pub positions: Option<PathBuf>,
     pub trajectory: Option<PathBuf>,
-    /// The MCAP recording's file (written as is: the caller makes it a temporary one) and fleet.
-    pub mcap: Option<(PathBuf, Fleet)>,
-}
-
-type McapFile = Recording<BufWriter<File>>;
-
-/// Opens the recording of `--mcap`.
-pub fn open_mcap(path: &Path, fleet: Fleet) -> Result<McapFile> {
-    let f = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    Recording::new(BufWriter::with_capacity(BUFFER, f), fleet)
-        .with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// A quadrotor's samples as odometry in the recording.
-pub fn record_samples(mcap: &mut McapFile, logs: &[(usize, Vec<QuadrotorSample>)]) -> Result<()> {
-    for (i, samples) in logs {
-        for s in samples {
-            let state: [f64; 12] = s.state.into();
-            mcap.odometry(*i, s.t, &state)
-                .context("cannot write the MCAP recording")?;
-        }
-    }
-    Ok(())
 }
 
 /// The writer thread's end of the run.
@@ -85,10 +63,6 @@ impl Writer {
             .as_ref()
             .map(|p| open(p, &header))
             .transpose()?;
-        let mut mcap = match paths.mcap {
-            Some((ref p, ref fleet)) => Some(open_mcap(p, fleet.clone())?),
-            None => None,
-        };
         let (tx, rx) = sync_channel::<Job>(64);
         let thread = std::thread::Builder::new().name("gvdeploy-writer".into());
         let handle = thread.spawn(move || -> Result<bool> {
@@ -106,15 +80,7 @@ impl Writer {
                             w.write_all(&b).context("cannot write positions.csv")?;
                         }
                     }
-                    Job::Mcap(line) => {
-                        if let Some(m) = mcap.as_mut() {
-                            m.step(&line).context("cannot write the MCAP recording")?;
-                        }
-                    }
                     Job::Samples(logs) => {
-                        if let Some(m) = mcap.as_mut() {
-                            record_samples(m, &logs)?;
-                        }
                         let Some(path) = paths.trajectory.as_ref() else {
                             continue;
                         };
@@ -138,10 +104,6 @@ impl Writer {
                 if let Some(w) = w {
                     w.flush().with_context(|| format!("cannot write {name}"))?;
                 }
-            }
-            if let Some(m) = mcap {
-                let mut w = m.finish().context("cannot write the MCAP recording")?;
-                w.flush().context("cannot write the MCAP recording")?;
             }
             Ok(trajectory.is_some())
         })?;

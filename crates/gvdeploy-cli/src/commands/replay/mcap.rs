@@ -2,11 +2,11 @@
 //! for a fleet of quadrotors) as the MCAP recording `gvdeploy run --mcap` writes.
 
 use crate::outputs::files::Partial;
-use crate::outputs::writer::open_mcap;
+use crate::outputs::recorder::{close_mcap, open_mcap};
 use anyhow::{bail, Context, Result};
 use gvdeploy_scenario::steps::StepsLine;
 use gvdeploy_scenario::trajectory::TrajectoryRow;
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
 /// Writes the recording of the run in `dir` to `target`; returns the steps it holds.
@@ -58,10 +58,7 @@ pub fn write(dir: &Path, target: &Path) -> Result<usize> {
     if count == 0 {
         bail!("{} has no step", steps.display());
     }
-    mcap.finish()
-        .with_context(context)?
-        .flush()
-        .with_context(context)?;
+    close_mcap(mcap).with_context(context)?;
     partial.commit()?;
     Ok(count)
 }
