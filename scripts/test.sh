@@ -14,7 +14,7 @@ cargo test --workspace --locked --exclude gvdeploy-zenoh
 # environment of their own
 python3 -m venv target/ros2-env
 target/ros2-env/bin/pip install -q --upgrade pip
-target/ros2-env/bin/pip install -q eclipse-zenoh==1.10.2 rosbags==0.11.9 xxhash==4.1.0 cryptography==51.0.1 mcap==1.6.0 mcap-ros2-support==0.6.0 pytest
+target/ros2-env/bin/pip install -q eclipse-zenoh==1.10.2 rosbags==0.11.9 xxhash==4.1.0 cryptography==51.0.1 mcap==1.6.0 mcap-ros2-support==0.6.0 websockets==15.0.1 pytest
 transport_tests='cargo test -p gvdeploy-zenoh --locked --offline && GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q -s crates/gvdeploy-zenoh/tests/ros2_client crates/gvdeploy-zenoh/tests/attacker && python3 scripts/loss_campaign.py --bin-dir target/debug --quick'
 if unshare -n true 2>/dev/null; then
     unshare -n sh -c "ip link set lo up && $transport_tests"
@@ -23,8 +23,9 @@ else
     sh -c "$transport_tests"
 fi
 # MCAP recordings (run --mcap, replay --mcap) read back by Foxglove's mcap + mcap-ros2-support and by
-# rosbags, which share no code with gvdeploy-mcap
-GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q crates/gvdeploy-mcap/tests/readers
+# rosbags, which share no code with gvdeploy-mcap; the live Foxglove server (run --foxglove) by a
+# client of the Foxglove WebSocket protocol written in the test, on loopback
+GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q crates/gvdeploy-mcap/tests/readers crates/gvdeploy-foxglove/tests/client
 # the Python package: built from the working tree into a virtual environment, then its pytest
 # suite (it compares against the command line built above)
 python3 -m venv target/python-env

@@ -20,7 +20,6 @@ use gvdeploy_ros2::msgs::{MarkerArray, Time};
 use gvdeploy_ros2::topics::{self, MarkerView};
 use gvdeploy_ros2::{encode, RosMessage};
 use gvdeploy_scenario::steps::{StepsAgent, StepsLine};
-use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
 /// Why a recording failed.
@@ -36,6 +35,9 @@ pub enum RecordError {
     /// A message type without a definition.
     #[error(transparent)]
     Type(#[from] gvdeploy_ros2::type_hash::UnknownType),
+    /// A live sink failed.
+    #[error("{0}")]
+    Sink(String),
     /// A line names an agent the recording was not set up for.
     #[error("agent {0} is not in the recording's fleet of {1}")]
     UnknownAgent(usize, usize),
@@ -71,6 +73,16 @@ impl Fleet {
     }
 }
 
+/// Where a fleet's messages go: an MCAP file ([`McapSink`]), a live server. Channels are
+/// declared first, each with its topic and schema (`ros2msg`, its text), then messages on them.
+pub trait Sink {
+    /// Declares the channel `topic` of messages of type `schema` (`package/msg/Name`), whose
+    /// `ros2msg` definition is `text`; returns its id.
+    fn channel(&mut self, topic: &str, schema: &str, text: &str) -> Result<u16, RecordError>;
+    /// One message on `channel` at log time `t` (ns): its CDR.
+    fn write(&mut self, channel: u16, t: u64, data: &[u8]) -> Result<(), RecordError>;
+}
+
 /// One agent's channel ids.
 #[derive(Debug, Clone, Copy)]
 struct Channels {
@@ -82,89 +94,83 @@ struct Channels {
     odom: Option<u16>,
 }
 
-/// An MCAP recording being written.
-pub struct Recording<W: Write + Seek> {
-    mcap: mcap::Writer<W>,
+/// A fleet's messages, step by step, into a [`Sink`].
+pub struct FleetMessages<S: Sink> {
+    sink: S,
     fleet: Fleet,
     agents: Vec<Channels>,
     markers: u16,
-    sequence: u32,
     /// The buffer odometry is written in (one message a millisecond per quadrotor).
     buffer: Vec<u8>,
 }
+
+/// An MCAP recording being written.
+pub type Recording<W> = FleetMessages<McapSink<W>>;
 
 /// Simulated time `t` (s) as nanoseconds, the log time of a message.
 fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
 
+mod mcap_sink;
+pub use mcap_sink::McapSink;
+
 impl<W: Write + Seek> Recording<W> {
     /// Starts a recording of `fleet` into `w`: the header, the schemas and every channel.
     pub fn new(w: W, fleet: Fleet) -> Result<Self, RecordError> {
-        // no CRCs: a recording is read where it was written, and they cost a tenth of its time
-        let options = mcap::WriteOptions::new()
-            .compression(None)
-            .calculate_chunk_crcs(false)
-            .calculate_data_section_crc(false)
-            .profile("ros2")
-            .library(concat!("gvdeploy ", env!("CARGO_PKG_VERSION")));
-        let mut mcap = options.create(w)?;
-        let mut schema = |name: &str| -> Result<u16, RecordError> {
-            let text = gvdeploy_ros2::msgdef::ros2msg(name)?;
-            Ok(mcap.add_schema(name, "ros2msg", text.as_bytes())?)
-        };
+        FleetMessages::with_sink(McapSink::new(w)?, fleet)
+    }
+
+    /// Writes the summary and the footer, and gives the writer back (a buffered one still to be
+    /// flushed by the caller, who then sees its error).
+    pub fn finish(self) -> Result<W, RecordError> {
+        self.sink.finish()
+    }
+}
+
+impl<S: Sink> FleetMessages<S> {
+    /// Declares every channel of `fleet` on `sink`.
+    pub fn with_sink(mut sink: S, fleet: Fleet) -> Result<Self, RecordError> {
         use gvdeploy_ros2::msgs::{Odometry, PolygonStamped, PoseStamped, TwistStamped};
-        let (pose, twist, polygon) = (
-            schema(PoseStamped::NAME)?,
-            schema(TwistStamped::NAME)?,
-            schema(PolygonStamped::NAME)?,
-        );
-        let (marker, odom) = (schema(MarkerArray::NAME)?, schema(Odometry::NAME)?);
         let ns = fleet.namespace.trim_end_matches('/').to_string();
-        let none = BTreeMap::new();
+        let mut ch = |topic: String, schema: &str| -> Result<u16, RecordError> {
+            let text = gvdeploy_ros2::msgdef::ros2msg(schema)?;
+            sink.channel(&topic, schema, &text)
+        };
         let mut agents = Vec::with_capacity(fleet.tubes.len());
         for n in 1..=fleet.tubes.len() {
-            let mut ch = |schema: u16, topic: &str| {
-                mcap.add_channel(schema, &format!("{ns}/agent_{n}/{topic}"), "cdr", &none)
-            };
+            let t = |topic: &str| format!("{ns}/agent_{n}/{topic}");
             agents.push(Channels {
-                pose: ch(pose, "pose")?,
-                true_pose: ch(pose, "true_pose")?,
-                nominal: ch(pose, "nominal")?,
-                cmd_vel: ch(twist, "cmd_vel")?,
-                cell: ch(polygon, "cell")?,
+                pose: ch(t("pose"), PoseStamped::NAME)?,
+                true_pose: ch(t("true_pose"), PoseStamped::NAME)?,
+                nominal: ch(t("nominal"), PoseStamped::NAME)?,
+                cmd_vel: ch(t("cmd_vel"), TwistStamped::NAME)?,
+                cell: ch(t("cell"), PolygonStamped::NAME)?,
                 odom: if fleet.odometry {
-                    Some(ch(odom, "odom")?)
+                    Some(ch(t("odom"), Odometry::NAME)?)
                 } else {
                     None
                 },
             });
         }
-        let markers = mcap.add_channel(marker, &format!("{ns}/markers"), "cdr", &none)?;
+        let markers = ch(format!("{ns}/markers"), MarkerArray::NAME)?;
         Ok(Self {
-            mcap,
+            sink,
             fleet,
             agents,
             markers,
-            sequence: 0,
             buffer: Vec::with_capacity(1024),
         })
     }
 
-    fn put<M: RosMessage>(&mut self, channel: u16, t: u64, m: &M) -> Result<(), RecordError> {
-        let data = encode(m)?;
-        self.put_bytes(channel, t, &data)
+    /// The sink, once every message is in.
+    pub fn into_sink(self) -> S {
+        self.sink
     }
 
-    fn put_bytes(&mut self, channel: u16, t: u64, data: &[u8]) -> Result<(), RecordError> {
-        self.sequence = self.sequence.wrapping_add(1);
-        let header = mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence: self.sequence,
-            log_time: t,
-            publish_time: t,
-        };
-        Ok(self.mcap.write_to_known_channel(&header, data)?)
+    fn put<M: RosMessage>(&mut self, channel: u16, t: u64, m: &M) -> Result<(), RecordError> {
+        let data = encode(m)?;
+        self.sink.write(channel, t, &data)
     }
 
     /// One control step: every recorded agent's topics, then the fleet's markers.
@@ -234,15 +240,8 @@ impl<W: Write + Seek> Recording<W> {
         let ns = nanos(t);
         let mut buffer = std::mem::take(&mut self.buffer);
         gvdeploy_ros2::encode_odometry(&topics::odometry(Time::from_ns(ns), state), &mut buffer);
-        let written = self.put_bytes(ch, ns, &buffer);
+        let written = self.sink.write(ch, ns, &buffer);
         self.buffer = buffer;
         written
-    }
-
-    /// Writes the summary and the footer, and gives the writer back (a buffered one still to be
-    /// flushed by the caller, who then sees its error).
-    pub fn finish(mut self) -> Result<W, RecordError> {
-        self.mcap.finish()?;
-        Ok(self.mcap.into_inner())
     }
 }

@@ -62,6 +62,13 @@ pub struct RunArgs {
     /// every sample of trajectory.csv.
     #[arg(long, value_name = "FILE.mcap")]
     mcap: Option<PathBuf>,
+    /// Serve the run live to Foxglove (a WebSocket server; default 127.0.0.1:8765, loopback
+    /// only unless an address is given) with the channels of --mcap.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
+    foxglove: Option<std::net::SocketAddr>,
+    /// Pace the run at simulated time (one second a second), for a live view to follow.
+    #[arg(long)]
+    realtime: bool,
     #[command(flatten)]
     transport: TransportArgs,
 }
@@ -133,6 +140,9 @@ fn run_here(args: &RunArgs) -> Result<()> {
     if let Some(m) = &args.mcap {
         crate::outputs::files::check_target("--mcap", m)?;
     }
+    if args.realtime && args.foxglove.is_none() {
+        bail!("--realtime paces a live view; allowed: with --foxglove");
+    }
     if args.replay && !file.output.steps {
         bail!("--replay needs steps.jsonl; the scenario's [output] steps is false");
     }
@@ -144,6 +154,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
         replay: args.replay,
         animate: args.animate.clone(),
         mcap: args.mcap.clone(),
+        foxglove: args.foxglove.map(|a| (a, args.realtime)),
         painters,
     };
     let output = file.output.clone();

@@ -6,6 +6,7 @@
 use crate::figures;
 use crate::figures::raster::Painters;
 use crate::outputs::files::{print_stdout, Partial};
+use crate::outputs::live::Live;
 use crate::outputs::recorder::Recorder;
 use crate::outputs::summary::{Progress, Summary};
 use crate::outputs::writer::{Job, Paths, Writer};
@@ -63,6 +64,9 @@ pub struct Shown {
     pub animate: Option<std::path::PathBuf>,
     /// Where to write the MCAP recording, if anywhere.
     pub mcap: Option<std::path::PathBuf>,
+    /// Where to serve the run live to Foxglove, if anywhere, and whether to pace it at
+    /// simulated time.
+    pub foxglove: Option<(std::net::SocketAddr, bool)>,
     /// The threads that render the figures (none: no figures).
     pub painters: Option<Painters>,
 }
@@ -88,6 +92,9 @@ pub fn execute(
     let recorder = (mcap.as_ref())
         .map(|m| Recorder::start(m.path(), mcap_fleet(run, output)))
         .transpose()?;
+    let mut live = (shown.foxglove)
+        .map(|(addr, pace)| Live::start(addr, mcap_fleet(run, output), pace))
+        .transpose()?;
     // the full record of the detail agents (and Fig. 4's) stays in memory, the fleet's last step
     let n = run.scenario().agents.len();
     let detail = output.detail(n);
@@ -110,6 +117,9 @@ pub fn execute(
                 if let Some(r) = &recorder {
                     r.samples(new.clone());
                 }
+                if let Some(l) = live.as_mut() {
+                    l.samples(&new)?;
+                }
                 writer.send(Job::Samples(new));
             }
         }
@@ -122,8 +132,14 @@ pub fn execute(
             line.push(b'\n');
             writer.send(Job::Steps(line));
         }
-        if let Some(r) = &recorder {
-            r.step(StepsLine::of(rec, &live_detail));
+        if recorder.is_some() || live.is_some() {
+            let line = StepsLine::of(rec, &live_detail);
+            if let Some(l) = live.as_mut() {
+                l.step(&line)?;
+            }
+            if let Some(r) = &recorder {
+                r.step(line);
+            }
         }
         if output.positions {
             let mut rows = Vec::with_capacity(64 * rec.agents.len());
@@ -141,6 +157,9 @@ pub fn execute(
         bar.inc(1);
     }
     bar.finish_and_clear();
+    if let Some(l) = live {
+        l.stop();
+    }
     // the figures render while the writer finishes the streamed files
     let breach = run
         .monitor()

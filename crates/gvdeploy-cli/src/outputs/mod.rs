@@ -3,6 +3,7 @@
 
 pub mod files;
 pub mod fleet_run;
+pub mod live;
 pub mod recorder;
 pub mod summary;
 pub mod warnings;

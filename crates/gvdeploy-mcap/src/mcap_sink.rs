@@ -1,0 +1,64 @@
+//! The MCAP file as a [`Sink`]: profile `ros2`, schemas `ros2msg`, messages `cdr`, chunks
+//! uncompressed and without CRCs.
+
+use crate::{RecordError, Sink};
+use std::collections::{BTreeMap, HashMap};
+use std::io::{Seek, Write};
+
+/// An MCAP file being written.
+pub struct McapSink<W: Write + Seek> {
+    mcap: mcap::Writer<W>,
+    schemas: HashMap<String, u16>,
+    sequence: u32,
+}
+
+impl<W: Write + Seek> McapSink<W> {
+    /// Writes the header into `w`.
+    pub fn new(w: W) -> Result<Self, RecordError> {
+        // no CRCs: a recording is read where it was written, and they cost a tenth of its time;
+        // no compression: lz4 made the paper's recording 5 times smaller and its run slower
+        let options = mcap::WriteOptions::new()
+            .compression(None)
+            .calculate_chunk_crcs(false)
+            .calculate_data_section_crc(false)
+            .profile("ros2")
+            .library(concat!("gvdeploy ", env!("CARGO_PKG_VERSION")));
+        Ok(Self {
+            mcap: options.create(w)?,
+            schemas: HashMap::new(),
+            sequence: 0,
+        })
+    }
+
+    /// Writes the summary and the footer, and gives the writer back (a buffered one still to be
+    /// flushed by the caller, who then sees its error).
+    pub fn finish(mut self) -> Result<W, RecordError> {
+        self.mcap.finish()?;
+        Ok(self.mcap.into_inner())
+    }
+}
+
+impl<W: Write + Seek> Sink for McapSink<W> {
+    fn channel(&mut self, topic: &str, schema: &str, text: &str) -> Result<u16, RecordError> {
+        let id = match self.schemas.get(schema) {
+            Some(&id) => id,
+            None => {
+                let id = self.mcap.add_schema(schema, "ros2msg", text.as_bytes())?;
+                self.schemas.insert(schema.to_string(), id);
+                id
+            }
+        };
+        Ok(self.mcap.add_channel(id, topic, "cdr", &BTreeMap::new())?)
+    }
+
+    fn write(&mut self, channel: u16, t: u64, data: &[u8]) -> Result<(), RecordError> {
+        self.sequence = self.sequence.wrapping_add(1);
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: self.sequence,
+            log_time: t,
+            publish_time: t,
+        };
+        Ok(self.mcap.write_to_known_channel(&header, data)?)
+    }
+}
