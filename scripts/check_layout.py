@@ -12,7 +12,7 @@ import re
 import sys
 
 MAX_LINES = 450
-CRATES = ["crates/gvdeploy/src", "crates/gvdeploy-scenario/src", "crates/gvdeploy-ros2/src", "crates/gvdeploy-mcap/src", "crates/gvdeploy-cli/src", "crates/gvdeploy-zenoh/src"]
+CRATES = ["crates/gvdeploy/src", "crates/gvdeploy-scenario/src", "crates/gvdeploy-ros2/src", "crates/gvdeploy-mcap/src", "crates/gvdeploy-foxglove/src", "crates/gvdeploy-cli/src", "crates/gvdeploy-zenoh/src"]
 TEST_DIRS = ["crates/gvdeploy/tests", "crates/gvdeploy-cli/tests", "crates/gvdeploy/benches"]
 PATH = re.compile(r"\b(crate|super)::((?:[a-z_][a-z0-9_]*::)*)([A-Za-z_][A-Za-z0-9_]*|\{)")
 
