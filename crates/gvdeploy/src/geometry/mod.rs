@@ -28,6 +28,7 @@ mod hull;
 mod minkowski;
 mod polygon;
 mod pontryagin;
+mod separation;
 
 pub use error::GeometryError;
 pub use halfplane::HalfPlane;
