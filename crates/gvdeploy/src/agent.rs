@@ -36,10 +36,12 @@ mod fallback;
 mod kept_cell;
 mod local;
 mod next_cell;
+mod obstacle_cut;
 
 use fallback::SafeFallback;
 use kept_cell::KeptCell;
 use next_cell::NextCell;
+use obstacle_cut::ObstacleCut;
 
 /// What an agent tells the others every step: its nominal position and its rectangle.
 pub type Broadcast = UncertainRect;
@@ -195,6 +197,8 @@ pub struct Agent {
     fallbacks: usize,
     /// Where the objective holds while steps run without a measurement.
     hold: Option<Vec2>,
+    /// The obstacles kept out of its cells.
+    obstacle_cut: ObstacleCut,
 }
 
 impl Agent {
@@ -242,6 +246,7 @@ impl Agent {
             },
             fallbacks: 0,
             hold: None,
+            obstacle_cut: ObstacleCut::default(),
             config,
         })
     }
@@ -307,7 +312,12 @@ impl Agent {
     fn keep_cell(&mut self) {
         self.under_loss = false;
         self.brake = false;
+        self.cut_obstacles();
         self.kept_now = (self.kept).keep(&mut self.cell, self.design.tube(), self.x_bar);
+        if self.kept_now {
+            // the hull of two cut cells may reach round an obstacle's corner
+            self.cut_obstacles();
+        }
     }
 
     /// With braking plans, the most a nominal moves per axis in one period: `Ts Np δ`.

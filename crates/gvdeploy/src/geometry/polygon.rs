@@ -222,6 +222,12 @@ impl ConvexPolygon {
         }
     }
 
+    /// [`translated`](Self::translated) into `out`, reusing its buffer.
+    pub fn translated_into(&self, d: Vec2, out: &mut ConvexPolygon) {
+        out.vertices.clear();
+        out.vertices.extend(self.vertices.iter().map(|v| v + d));
+    }
+
     /// The image under `x -> c + s (x - c)`, `s >= 0` (a point when `s = 0`).
     pub fn scaled_about(&self, c: Vec2, s: f64) -> Self {
         if s == 0.0 {

@@ -58,6 +58,21 @@ fn widest_axis(a: &ConvexPolygon, b: &ConvexPolygon) -> (f64, Vec2) {
 }
 
 impl ConvexPolygon {
+    /// Whether `self` and `other` are disjoint (a line leaves a positive gap between them);
+    /// `true` when either is empty.
+    pub fn is_disjoint_from(&self, other: &ConvexPolygon) -> bool {
+        if self.is_empty() || other.is_empty() {
+            return true;
+        }
+        if !self.is_full_dimensional() || !other.is_full_dimensional() {
+            // a point or a segment: by the other's margin at its vertices and its own
+            return self.vertices().iter().all(|&v| !other.contains(v))
+                && other.vertices().iter().all(|&v| !self.contains(v))
+                && self.intersection(other).is_empty();
+        }
+        widest_axis(self, other).0 > 0.0
+    }
+
     /// A half-plane that contains `self` and meets `other` at most on its boundary line, the
     /// largest such for `self` up to `clearance`: the supporting line of `other` at its point
     /// nearest `self`, moved towards `self` by `clearance` (at most half their distance), so
@@ -97,7 +112,8 @@ mod tests {
         let pts: Vec<Vec2> = (0..n)
             .map(|_| centre + Vec2::new(uniform(seed, -size, size), uniform(seed, -size, size)))
             .collect();
-        ConvexPolygon::from_points(&pts).unwrap_or_else(|_| ConvexPolygon::centered_box(centre, Vec2::repeat(size)).unwrap())
+        ConvexPolygon::from_points(&pts)
+            .unwrap_or_else(|_| ConvexPolygon::centered_box(centre, Vec2::repeat(size)).unwrap())
     }
 
     /// Against a dense sample of both polygons (points of their interiors by random convex
@@ -129,7 +145,11 @@ mod tests {
                 assert!(h.value(v) >= -1e-9, "a vertex of the obstacle inside");
             }
             // as large as it can be: the line touches b (up to the clearance)
-            let touch = b.vertices().iter().map(|&v| h.value(v)).fold(f64::INFINITY, f64::min);
+            let touch = b
+                .vertices()
+                .iter()
+                .map(|&v| h.value(v))
+                .fold(f64::INFINITY, f64::min);
             assert!(touch <= 1e-6 + 1e-9, "{touch}");
         }
         assert!(separated > 500 && refused > 100, "{separated} {refused}");

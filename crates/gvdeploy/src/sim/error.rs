@@ -108,6 +108,18 @@ pub enum Invalid {
         /// The tube's radius about the nominal (m).
         tube: f64,
     },
+    /// An obstacle not inside the workspace.
+    #[error("the obstacle is not inside the workspace; allowed: a convex polygon within it")]
+    ObstacleOutsideWorkspace,
+    /// An obstacle without area, or the obstacles' vertices too many.
+    #[error("{0}")]
+    Obstacles(crate::voronoi::ObstacleError),
+    /// A given initial position whose tube could meet an obstacle.
+    #[error("its tube about a first measurement in its rectangle could meet obstacle {obstacle}; allowed: a position farther from it")]
+    InitialNearObstacle {
+        /// The obstacle (1-based, as the file counts).
+        obstacle: usize,
+    },
     /// The duration is shorter than one control period.
     #[error("{duration} s is shorter than one control period Ts = {ts} s")]
     ShorterThanTs {

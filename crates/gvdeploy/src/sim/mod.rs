@@ -26,6 +26,7 @@ mod channel;
 mod error;
 mod fault_check;
 mod monitor;
+mod obstacle_check;
 mod param;
 mod plan;
 mod record;

@@ -86,6 +86,11 @@ pub enum Param {
         /// The fault.
         fault: usize,
     },
+    /// An obstacle's vertices.
+    Obstacle {
+        /// The obstacle.
+        obstacle: usize,
+    },
     /// What the guarantee is proved against.
     Guarantee,
     /// A parameter of the quadrotor plant.
@@ -158,6 +163,7 @@ impl fmt::Display for Param {
             Param::ChordTolerance => write!(f, "chord_tolerance"),
             Param::HalfExtent { agent } => write!(f, "agents[{agent}].half_extent"),
             Param::Initial { agent } => write!(f, "agents[{agent}].initial"),
+            Param::Obstacle { obstacle } => write!(f, "obstacles[{obstacle}].vertices"),
             Param::FaultAgent { fault } => write!(f, "faults[{fault}].agent"),
             Param::FaultStart { fault } => write!(f, "faults[{fault}].start"),
             Param::FaultBias { fault } => write!(f, "faults[{fault}].bias"),

@@ -29,6 +29,8 @@ pub struct FleetPlan {
     /// Whether the MPC plans whole braking sequences ([`MpcConfig::braking`](crate::mpc::MpcConfig::braking)).
     pub(super) braking: bool,
     pub(super) certificates: Vec<Option<Arc<QuadrotorCertificate>>>,
+    /// The obstacles every agent's cells keep out, if there are any.
+    pub(super) obstacles: Option<Arc<crate::voronoi::Obstacles>>,
 }
 
 impl FleetPlan {
@@ -84,8 +86,17 @@ impl FleetPlan {
         // the estimate and nominal start at the first measurement
         let y0 = sensor.measure(x0, 0.0);
         let workspace = scenario.workspace.clone();
-        crate::agent::Agent::new(i, design.clone(), config, workspace, y0)
-            .map_err(|source| super::ScenarioError::Agent { agent: i, source })
+        let agent = crate::agent::Agent::new(i, design.clone(), config, workspace, y0)
+            .map_err(|source| super::ScenarioError::Agent { agent: i, source })?;
+        Ok(match &self.obstacles {
+            Some(o) => agent.with_obstacles(o.clone()),
+            None => agent,
+        })
+    }
+
+    /// The obstacles the agents' cells keep out, if there are any.
+    pub fn obstacles(&self) -> Option<&crate::voronoi::Obstacles> {
+        self.obstacles.as_deref()
     }
 
     /// The fleet-wide bound on half-diagonals the cells use (declared, or the largest).

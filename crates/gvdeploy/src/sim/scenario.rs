@@ -125,6 +125,8 @@ pub struct Scenario {
     pub seed: u64,
     /// The sensor faults.
     pub faults: Vec<Fault>,
+    /// Convex obstacles inside the workspace that no agent may enter (`docs/obstacles.md`).
+    pub obstacles: Vec<ConvexPolygon>,
     /// The position layer.
     pub controller: ControllerParams,
     /// The vehicles.
@@ -154,6 +156,7 @@ impl Scenario {
                 start: 13.0,
                 kind: FaultKind::ConstantBias(Vec2::new(-0.2, 0.2)),
             }],
+            obstacles: Vec::new(),
             controller: ControllerParams::paper(),
             plant: PlantModel::Quadrotor(QuadrotorParams::default()),
             duration: 30.0,

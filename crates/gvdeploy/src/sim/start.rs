@@ -3,12 +3,13 @@
 
 use super::error::ScenarioError;
 use super::mean_spacing;
+use super::obstacle_check::start_reach;
 use super::scenario::Scenario;
 use super::sensor::Sensor;
 use crate::design::TubeDesign;
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::rng::SplitMix64;
-use crate::voronoi::{CellBuilder, Neighbourhood, PointGrid, UncertainRect};
+use crate::voronoi::{CellBuilder, Neighbourhood, Obstacles, PointGrid, UncertainRect};
 use std::sync::Arc;
 
 /// Cell computations the search may spend before giving up: 2000 rounds of 32 agents, plus 100
@@ -30,7 +31,14 @@ pub(super) fn initial_positions(
     designs: &[Arc<TubeDesign>],
     sensors: &[Sensor],
     h_max: f64,
+    obstacles: Option<&Obstacles>,
 ) -> Result<Vec<Vec2>, ScenarioError> {
+    // an agent starting at `p` whose tube could meet an obstacle before its first step
+    let blocked = |p: Vec2, d: &TubeDesign| {
+        obstacles.is_some_and(|o| {
+            start_reach(p, d).is_none_or(|r| o.polygons().iter().any(|b| !r.is_disjoint_from(b)))
+        })
+    };
     let n = scenario.agents.len();
     let mut rng = SplitMix64::new(scenario.seed);
     let region = &designs[0].w_tightened();
@@ -40,7 +48,7 @@ pub(super) fn initial_positions(
     let draw = |rng: &mut SplitMix64, d: &TubeDesign| -> Vec2 {
         for _ in 0..10_000 {
             let p = Vec2::new(rng.range(lo.x, hi.x), rng.range(lo.y, hi.y));
-            if d.w_tightened().margin(p) >= 0.0 {
+            if d.w_tightened().margin(p) >= 0.0 && !blocked(p, d) {
                 return p;
             }
         }
@@ -91,7 +99,12 @@ pub(super) fn initial_positions(
     let mut spent = 0;
     while spent < budget(n) {
         spent += dirty.len();
-        let bad = search.check(&nominal, designs, &dirty);
+        let mut bad = search.check(&nominal, designs, &dirty);
+        if obstacles.is_some() {
+            bad.extend(dirty.iter().filter(|&&i| blocked(pos[i], &designs[i])));
+            bad.sort_unstable();
+            bad.dedup();
+        }
         if bad.is_empty() {
             return Ok(pos);
         }

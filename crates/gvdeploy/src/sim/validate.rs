@@ -72,8 +72,10 @@ impl Scenario {
         self.check_room(&designs, false)?;
         self.check_range_holds_tubes(&designs, h_max)?;
         let sensors = self.sensors(&designs, inner_loops.as_ref());
-        let initial = initial_positions(&self, &designs, &sensors, h_max)?;
+        let obstacles = self.check_obstacles(&designs)?;
+        let initial = initial_positions(&self, &designs, &sensors, h_max, obstacles.as_deref())?;
         Ok(FleetPlan {
+            obstacles,
             designs,
             sensors,
             initial,

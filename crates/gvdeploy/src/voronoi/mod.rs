@@ -31,6 +31,7 @@ mod frame;
 mod grid;
 mod heard;
 mod local;
+mod obstacles;
 mod rect;
 mod wire;
 
@@ -43,5 +44,6 @@ pub use coverage::covering_radius;
 pub use grid::{closest_pair_distance, PointGrid};
 pub use heard::Heard;
 pub use local::Neighbourhood;
+pub use obstacles::{ObstacleError, Obstacles, CLEARANCE, MAX_OBSTACLE_VERTICES};
 pub use rect::UncertainRect;
 pub use wire::{WireBroadcast, WireError, MAGIC, WIRE_LEN};

@@ -1,0 +1,59 @@
+//! The obstacles' rules ([`Scenario::plan`]): each a polygon with area inside the workspace, at
+//! most [`MAX_OBSTACLE_VERTICES`] vertices in all, and no given initial position whose tube
+//! could meet one.
+
+use super::error::{Invalid, ScenarioError};
+use super::param::Param;
+use super::scenario::Scenario;
+use crate::design::TubeDesign;
+use crate::geometry::{ConvexPolygon, Vec2};
+use crate::voronoi::{ObstacleError, Obstacles, MAX_OBSTACLE_VERTICES};
+use std::sync::Arc;
+
+/// The box around `p` that holds every tube about a first measurement in `p ⊕ R0`: where an
+/// agent starting at `p` can be before its first step, and its tube at it.
+pub(super) fn start_reach(p: Vec2, design: &TubeDesign) -> Option<ConvexPolygon> {
+    let (lo, hi) = design.tube().bounding_box()?;
+    let r0 = design.params().half_extent;
+    ConvexPolygon::rectangle(p + lo - r0, p + hi + r0).ok()
+}
+
+impl Scenario {
+    /// The obstacles as the agents use them (`None`: there are none).
+    pub(super) fn check_obstacles(
+        &self,
+        designs: &[Arc<TubeDesign>],
+    ) -> Result<Option<Arc<Obstacles>>, ScenarioError> {
+        if self.obstacles.is_empty() {
+            return Ok(None);
+        }
+        let total: usize = self.obstacles.iter().map(ConvexPolygon::len).sum();
+        let bad = |obstacle: usize, reason: Invalid| {
+            ScenarioError::invalid(Param::Obstacle { obstacle }, reason)
+        };
+        if total > MAX_OBSTACLE_VERTICES {
+            let e = ObstacleError::TooManyVertices(total);
+            return Err(bad(self.obstacles.len() - 1, Invalid::Obstacles(e)));
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            if !o.is_full_dimensional() || o.area() <= 0.0 {
+                return Err(bad(i, Invalid::Obstacles(ObstacleError::Degenerate(i + 1))));
+            }
+            if !o.is_subset_of(&self.workspace, 1e-9) {
+                return Err(bad(i, Invalid::ObstacleOutsideWorkspace));
+            }
+        }
+        let obstacles =
+            Obstacles::new(self.obstacles.clone()).map_err(|e| bad(0, Invalid::Obstacles(e)))?;
+        for (agent, (a, d)) in self.agents.iter().zip(designs).enumerate() {
+            let Some(reach) = a.initial.and_then(|p| start_reach(p, d)) else {
+                continue;
+            };
+            if let Some(j) = (self.obstacles.iter()).position(|o| !reach.is_disjoint_from(o)) {
+                let reason = Invalid::InitialNearObstacle { obstacle: j + 1 };
+                return Err(ScenarioError::invalid(Param::Initial { agent }, reason));
+            }
+        }
+        Ok(Some(Arc::new(obstacles)))
+    }
+}
