@@ -120,6 +120,7 @@ impl KeyLines {
                 }
             }
             Param::Initial { agent } => agent_key(agent, "initial"),
+            Param::Obstacle { obstacle } => format!("obstacles[{}].vertices", obstacle + 1),
             Param::FaultAgent { fault } => fault_key(fault, "agent"),
             Param::FaultStart { fault } => fault_key(fault, "start"),
             Param::FaultBias { fault } => fault_key(fault, "bias"),

@@ -60,6 +60,7 @@ pub struct FileToml {
     pub fleet: Field<FleetToml>,
     pub agents: Option<Vec<Spanned<AgentToml>>>,
     pub faults: Option<Vec<Spanned<FaultToml>>>,
+    pub obstacles: Option<Vec<Spanned<ObstacleToml>>>,
     pub controller: Field<ControllerToml>,
     pub plant: Field<PlantToml>,
     pub output: Field<OutputToml>,
@@ -79,6 +80,13 @@ pub struct SweepToml {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorkspaceToml {
+    pub vertices: Spanned<Vec<A2>>,
+}
+
+/// One `[[obstacles]]` table: a convex polygon inside the workspace.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleToml {
     pub vertices: Spanned<Vec<A2>>,
 }
 

@@ -81,6 +81,12 @@ fn to_toml_inner(file: &ScenarioFile) -> anyhow::Result<String> {
         }
         line(format!("half_extent = {}", pair(a.half_extent)));
     }
+    for o in &sc.obstacles {
+        line(String::new());
+        line("[[obstacles]]".into());
+        let vertices: Vec<String> = o.vertices().iter().map(|&v| pair(v)).collect();
+        line(format!("vertices = [{}]", vertices.join(", ")));
+    }
     for f in &sc.faults {
         line(String::new());
         line("[[faults]]".into());

@@ -32,7 +32,7 @@ pub struct Breach {
 /// beside the plot: the agents' colours (numbers on the plot past the palette's twenty) and
 /// what each line style means.
 pub fn fig3(
-    workspace: &ConvexPolygon,
+    (workspace, obstacles): (&ConvexPolygon, &[ConvexPolygon]),
     last: &StepRecord,
     tracks: &[StepRecord],
     s_sums: &[ConvexPolygon],
@@ -53,6 +53,11 @@ pub fn fig3(
         if let Some(s) = s_sums.get(a.id) {
             fig.polygon_dashed(&cell.pontryagin_difference(s), c);
         }
+    }
+    // the obstacles over the cells (which never meet them), filled
+    for o in obstacles {
+        fig.polygon_filled(o, &plot::BLACK, 0.45);
+        fig.polygon_outline(o, &plot::BLACK, 1);
     }
     let ids: Vec<usize> = tracks
         .first()

@@ -265,7 +265,13 @@ fn write_figures(
     s_sums: Vec<ConvexPolygon>,
     (last, tracks, fig4_agents): (&StepRecord, &[StepRecord], &[usize]),
 ) -> Result<()> {
-    let fig3 = figures::fig3(&sc.workspace, last, tracks, &s_sums, (title(sc), breach));
+    let fig3 = figures::fig3(
+        (&sc.workspace, &sc.obstacles),
+        last,
+        tracks,
+        &s_sums,
+        (title(sc), breach),
+    );
     let fig4 = figures::fig4(tracks, fig4_agents);
     let (png3, png4) = (staging.path("fig3.png"), staging.path("fig4.png"));
     let (f3, f4) = (fig3.clone(), fig4.clone());
@@ -296,7 +302,7 @@ fn animate(
         let title = format!("{} — t = {:.1} s", title(sc), tracks[k].t);
         let seen = breach.filter(|b| b.t <= tracks[k].t);
         figures::fig3(
-            &sc.workspace,
+            (&sc.workspace, &sc.obstacles),
             &tracks[k],
             &tracks[..=k],
             s_sums,
