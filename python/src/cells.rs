@@ -6,7 +6,7 @@ use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::voronoi::{
     exact_boundary as boundary, guaranteed_cells, CellApproximation, CellBuilder, Neighbourhood,
-    PointGrid, UncertainRect,
+    Obstacles, PointGrid, UncertainRect,
 };
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
@@ -71,10 +71,47 @@ fn compute(
         .collect()
 }
 
-/// `cells(workspace, centers, half_extents, tolerance=None, comm_range=None)` →
-/// `(vertices, chebyshev_centers, chebyshev_radii)`.
+/// The obstacles of `cells(..., obstacles=...)`: `(k, 2)` vertex arrays of convex polygons
+/// inside the workspace and clear of every rectangle.
+fn obstacles(
+    given: Option<Vec<Points<'_>>>,
+    w: &ConvexPolygon,
+    agents: &[UncertainRect],
+) -> PyResult<Option<Obstacles>> {
+    let Some(given) = given.filter(|g| !g.is_empty()) else {
+        return Ok(None);
+    };
+    let mut polygons = Vec::with_capacity(given.len());
+    for (k, o) in given.iter().enumerate() {
+        let name = format!("obstacles[{k}]");
+        let pts = points(o, &name)?;
+        let poly = ConvexPolygon::from_boundary(&pts)
+            .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
+        if !poly.is_subset_of(w, 1e-9) {
+            return Err(PyValueError::new_err(format!(
+                "{name} is not inside the workspace; allowed: a convex polygon within it"
+            )));
+        }
+        if let Some(i) = agents
+            .iter()
+            .position(|a| !a.polygon().is_disjoint_from(&poly))
+        {
+            return Err(PyValueError::new_err(format!(
+                "{name} meets agent {i}'s rectangle; allowed: obstacles clear of every rectangle"
+            )));
+        }
+        polygons.push(poly);
+    }
+    Obstacles::new(polygons)
+        .map(Some)
+        .map_err(|e| PyValueError::new_err(format!("obstacles: {e}")))
+}
+
+/// `cells(workspace, centers, half_extents, tolerance=None, comm_range=None, obstacles=None)`
+/// → `(vertices, chebyshev_centers, chebyshev_radii)`; with `obstacles`, each cell is cut to
+/// keep them out while it holds its agent's rectangle (as `gvdeploy cells`).
 #[pyfunction]
-#[pyo3(signature = (workspace, centers, half_extents, tolerance=None, comm_range=None))]
+#[pyo3(signature = (workspace, centers, half_extents, tolerance=None, comm_range=None, obstacles=None))]
 #[allow(clippy::type_complexity)]
 pub fn cells<'py>(
     py: Python<'py>,
@@ -83,6 +120,7 @@ pub fn cells<'py>(
     half_extents: Points<'py>,
     tolerance: Option<f64>,
     comm_range: Option<f64>,
+    obstacles: Option<Vec<Points<'py>>>,
 ) -> PyResult<(
     Bound<'py, PyList>,
     Bound<'py, PyArray2<f64>>,
@@ -98,8 +136,15 @@ pub fn cells<'py>(
             )));
         }
     }
+    let cut = self::obstacles(obstacles, &w, &agents)?;
     let (cells, balls) = py.detach(|| {
-        let cells = compute(&w, &agents, approx, comm_range);
+        let mut cells = compute(&w, &agents, approx, comm_range);
+        if let Some(o) = &cut {
+            let mut scratch = Vec::new();
+            for (cell, a) in cells.iter_mut().zip(&agents) {
+                o.cut(cell, &a.polygon(), &mut scratch);
+            }
+        }
         let balls: Vec<_> = cells.iter().map(chebyshev_center).collect();
         (cells, balls)
     });

@@ -243,6 +243,16 @@ impl Scenario {
     fn set_faults(&mut self, f: &Bound<'_, PyAny>) -> PyResult<()> {
         self.set("faults", f, false)
     }
+    /// The obstacles: `[{"vertices": [[x, y], ...]}, ...]` (m), convex polygons inside the
+    /// workspace that every agent's cell keeps out.
+    #[getter]
+    fn obstacles(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.get(py, "obstacles")
+    }
+    #[setter]
+    fn set_obstacles(&mut self, o: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set("obstacles", o, false)
+    }
     /// The controller's keys (`Ts`, `horizon`, `Q`, `R`, `L`, `v_max`, `gain_rho`, ...);
     /// assigning a dict updates the keys it names (`None` resets one to its default).
     #[getter]

@@ -390,3 +390,39 @@ def test_to_mcap_writes_the_command_lines_recording(gvdeploy_cli, tmp_path, root
         gvdeploy.simulate(sc, record="positions").to_mcap(str(tmp_path / "no.mcap"))
     with pytest.raises(OSError):
         result.to_mcap(str(tmp_path / "missing" / "x.mcap"))
+
+
+def test_obstacles_cut_the_cells_as_the_command_line_cuts_them(gvdeploy_cli, tmp_path):
+    data = {
+        "workspace": [[-5, -5], [5, -5], [5, 5], [-5, 5]],
+        "agents": [{"center": [-2.5, 0.3], "half_extent": [0.2, 0.1]},
+                   {"center": [2.0, -0.5], "half_extent": [0.1, 0.3]},
+                   {"center": [0.5, 3.5], "half_extent": [0.2, 0.2]}],
+        "obstacles": [[[-1, -1], [0.2, -1.4], [0.6, 0.5], [-0.6, 1.2]], [[3, 2], [4, 2], [4, 4]]],
+    }
+    path = tmp_path / "cells.json"
+    path.write_text(json.dumps(data))
+    cli = json.loads(run_cli(gvdeploy_cli, "cells", "--input", str(path)))["cells"]
+    centers = [a["center"] for a in data["agents"]]
+    half = [a["half_extent"] for a in data["agents"]]
+    vertices, _, _ = gvdeploy.cells(data["workspace"], centers, half,
+                                    obstacles=[np.array(o, float) for o in data["obstacles"]])
+    for got, want in zip(vertices, cli):
+        assert np.array_equal(got, np.array(want["vertices"]))
+    plain, _, _ = gvdeploy.cells(data["workspace"], centers, half)
+    assert any(len(a) != len(b) or not np.array_equal(a, b) for a, b in zip(plain, vertices))
+    with pytest.raises(ValueError, match="rectangle"):
+        gvdeploy.cells(data["workspace"], centers, half, obstacles=[[[-3, 0], [-2, 0], [-2.5, 1]]])
+
+
+def test_a_scenario_with_obstacles_simulates_as_the_command_line_runs_it(gvdeploy_cli, tmp_path, root):
+    path = root / "examples" / "field.toml"
+    cli = json.loads(run_cli(gvdeploy_cli, "run", str(path), "--json", "--quiet",
+                             "--duration", "4", "--out", str(tmp_path)))
+    sc = gvdeploy.Scenario.from_toml(str(path))
+    assert len(sc.obstacles) == 6
+    sc.duration = 4.0
+    result = gvdeploy.simulate(sc, record="positions")
+    assert without_wall_time(result.summary) == without_wall_time(cli)
+    sc.obstacles = [{"vertices": [[0, 0], [1, 0], [1, 1]]}]
+    assert sc.obstacles == [{"vertices": [[0, 0], [1, 0], [1, 1]]}]

@@ -1,4 +1,4 @@
-//! The cells' JSON format of `gvdeploy cells`: the input (a workspace and rectangles) read and
+//! The cells' JSON format of `gvdeploy cells`: the input (a workspace, rectangles, obstacles) read and
 //! checked, the cells computed, the output written — one home for the format, which the command
 //! line and the fuzz campaign use.
 
@@ -6,7 +6,9 @@ use anyhow::{bail, Context, Result};
 use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::sim::MAX_WORKSPACE_VERTICES;
-use gvdeploy::voronoi::{guaranteed_cells, CellApproximation, UncertainRect};
+use gvdeploy::voronoi::{
+    guaranteed_cells, CellApproximation, Obstacles, UncertainRect, MAX_OBSTACLE_VERTICES,
+};
 use serde::{Deserialize, Serialize};
 
 /// The input: a workspace and the agents' rectangles.
@@ -17,6 +19,10 @@ pub struct Input {
     pub workspace: Vec<[f64; 2]>,
     /// The agents, counted from 1 in messages.
     pub agents: Vec<AgentInput>,
+    /// Convex obstacles inside the workspace, each its vertices `[x, y]`: every cell is cut to
+    /// keep them out while it holds its agent's rectangle (`docs/obstacles.md`).
+    #[serde(default)]
+    pub obstacles: Vec<Vec<[f64; 2]>>,
 }
 
 /// One agent's rectangle.
@@ -54,6 +60,7 @@ pub struct Computed {
     workspace: ConvexPolygon,
     agents: Vec<UncertainRect>,
     cells: Vec<ConvexPolygon>,
+    obstacles: Vec<ConvexPolygon>,
 }
 
 impl Computed {
@@ -70,6 +77,11 @@ impl Computed {
     /// The cells, in the agents' order.
     pub fn cells(&self) -> &[ConvexPolygon] {
         &self.cells
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> &[ConvexPolygon] {
+        &self.obstacles
     }
 
     /// The output document.
@@ -108,11 +120,21 @@ fn compute_inner(text: &str, source: &str, tolerance: Option<f64>) -> Result<Com
         Some(t) => CellApproximation::tolerance(t, &workspace)
             .map_err(|e| anyhow::anyhow!("--tolerance {e}"))?,
     };
-    let cells = guaranteed_cells(&workspace, &agents, approximation);
+    let mut cells = guaranteed_cells(&workspace, &agents, approximation);
+    let obstacles = obstacles(&input, &workspace, &agents).with_context(|| source.to_string())?;
+    if !obstacles.is_empty() {
+        let set =
+            Obstacles::new(obstacles.clone()).map_err(|e| anyhow::anyhow!("obstacles: {e}"))?;
+        let mut scratch = Vec::new();
+        for (cell, a) in cells.iter_mut().zip(&agents) {
+            set.cut(cell, &a.polygon(), &mut scratch);
+        }
+    }
     Ok(Computed {
         workspace,
         agents,
         cells,
+        obstacles,
     })
 }
 
@@ -157,6 +179,39 @@ fn geometry(input: &Input) -> Result<(ConvexPolygon, Vec<UncertainRect>)> {
         bail!("agents[{}] and agents[{}]: their rectangles intersect, so neither has a guaranteed cell; allowed: disjoint rectangles", i + 1, j + 1);
     }
     Ok((workspace, agents))
+}
+
+/// The obstacles of the input: convex, with area, inside the workspace, clear of every
+/// rectangle.
+fn obstacles(
+    input: &Input,
+    workspace: &ConvexPolygon,
+    agents: &[UncertainRect],
+) -> Result<Vec<ConvexPolygon>> {
+    let total: usize = input.obstacles.iter().map(Vec::len).sum();
+    if total > MAX_OBSTACLE_VERTICES {
+        bail!("obstacles: {total} vertices in all; allowed: at most {MAX_OBSTACLE_VERTICES}");
+    }
+    let mut out = Vec::with_capacity(input.obstacles.len());
+    for (k, o) in input.obstacles.iter().enumerate() {
+        let pts: Vec<Vec2> = o.iter().map(|p| Vec2::new(p[0], p[1])).collect();
+        let key = format!("obstacles[{}]", k + 1);
+        let poly = ConvexPolygon::from_boundary(&pts).with_context(|| key.clone())?;
+        if !poly.is_subset_of(workspace, 1e-9) {
+            bail!("{key}: not inside the workspace; allowed: a convex polygon within it");
+        }
+        if let Some(i) = agents
+            .iter()
+            .position(|a| !a.polygon().is_disjoint_from(&poly))
+        {
+            bail!(
+                "{key} meets agents[{}]'s rectangle; allowed: obstacles clear of every rectangle",
+                i + 1
+            );
+        }
+        out.push(poly);
+    }
+    Ok(out)
 }
 
 /// The first pair (by the first index) of intersecting rectangles: a sweep along x over the

@@ -245,11 +245,19 @@ fn fleet(
 }
 
 /// `[[obstacles]]` number `k + 1`: its vertices as a convex polygon (any orientation).
-fn obstacle(k: usize, o: Spanned<super::schema::ObstacleToml>, keys: &mut KeyLines) -> Result<ConvexPolygon> {
+fn obstacle(
+    k: usize,
+    o: Spanned<super::schema::ObstacleToml>,
+    keys: &mut KeyLines,
+) -> Result<ConvexPolygon> {
     let key = format!("obstacles[{}]", k + 1);
     let o = keys.take(&key, o);
     let vertices = format!("{key}.vertices");
-    let pts: Vec<Vec2> = keys.take(&vertices, o.vertices).iter().map(|&p| vec2(p)).collect();
+    let pts: Vec<Vec2> = keys
+        .take(&vertices, o.vertices)
+        .iter()
+        .map(|&p| vec2(p))
+        .collect();
     if pts.len() > gvdeploy::voronoi::MAX_OBSTACLE_VERTICES {
         let msg = format!(
             "{} vertices; allowed: at most {} in all",

@@ -12,7 +12,8 @@ use std::path::PathBuf;
 #[derive(Debug, clap::Args)]
 pub struct CellsArgs {
     /// JSON input file: {"workspace": [[x, y], ...], "agents": [{"center": [x, y],
-    /// "half_extent": [rx, ry]}, ...]}. Standard input when absent.
+    /// "half_extent": [rx, ry]}, ...], "obstacles": [[[x, y], ...], ...]} ("obstacles"
+    /// optional: each cell is cut to keep them out). Standard input when absent.
     #[arg(long)]
     input: Option<PathBuf>,
     /// Split every parabolic arc into chords closer than this to the arc (metres, > 0). Without
@@ -32,7 +33,11 @@ pub fn run(args: &CellsArgs) -> Result<()> {
     let text = read_input(args.input.as_deref())?;
     let computed = cells_file::compute(&text, &source, args.tolerance)?;
     if let Some(path) = &args.svg {
-        let svg = draw(computed.workspace(), computed.agents(), computed.cells())?;
+        let svg = draw(
+            (computed.workspace(), computed.obstacles()),
+            computed.agents(),
+            computed.cells(),
+        )?;
         write_atomic(path, svg.as_bytes())?;
     }
     crate::outputs::files::print_stdout(&serde_json::to_string(&computed.output())?)
@@ -40,12 +45,15 @@ pub fn run(args: &CellsArgs) -> Result<()> {
 
 /// The paper's Fig. 1 style: workspace, rectangles, exact boundaries dashed, cells, discs.
 fn draw(
-    workspace: &ConvexPolygon,
+    (workspace, obstacles): (&ConvexPolygon, &[ConvexPolygon]),
     agents: &[UncertainRect],
     cells: &[ConvexPolygon],
 ) -> Result<String> {
     let mut fig = Figure::new(workspace, "Guaranteed Voronoi cells");
     fig.polygon_outline(workspace, &plot::BLACK, 2);
+    for o in obstacles {
+        fig.polygon_filled(o, &plot::BLACK, 0.45);
+    }
     for (i, cell) in cells.iter().enumerate() {
         fig.polygon_filled(cell, plot::palette(i), 0.25);
         if let Some(ball) = chebyshev_center(cell) {
