@@ -3,7 +3,7 @@
 
 use crate::record::xy;
 use gvdeploy::sim::{SafetyMonitor, Scenario, StepRecord, Violation, ViolationKind};
-use gvdeploy::voronoi::covering_radius;
+use gvdeploy::voronoi::covering_radius_free;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
@@ -132,8 +132,8 @@ pub struct Summary {
     pub converged: bool,
     /// From when every nominal stayed within 5 cm of its centre (s), if it did.
     pub time_to_converge_s: Option<f64>,
-    /// The largest distance from a point of the workspace to the nearest real position at the
-    /// end (m): how well the fleet covers its area.
+    /// The largest distance from a point of the free area (the workspace minus the obstacles)
+    /// to the nearest real position at the end (m): how well the fleet covers its area.
     pub covering_radius: Option<f64>,
     /// The sum of the agents' Chebyshev radii at the end (m), and its smallest over the run.
     #[serde(deserialize_with = "crate::record::num")]
@@ -303,8 +303,9 @@ impl Summary {
             max_altitude_error: m.max_altitude_error,
             converged: progress.converged_at().is_some(),
             time_to_converge_s: progress.converged_at(),
-            covering_radius: covering_radius(
+            covering_radius: covering_radius_free(
                 &sc.workspace,
+                &sc.obstacles,
                 &last.agents.iter().map(|a| a.real).collect::<Vec<_>>(),
             ),
             chebyshev_radius_sum: last.agents.iter().map(|a| a.chebyshev_radius).sum(),

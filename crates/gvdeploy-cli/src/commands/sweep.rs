@@ -112,7 +112,8 @@ fn simulate(mut sim: Simulation<Vehicle>, seed: u64) -> Row {
         real.clear();
         real.extend(step.agents.iter().map(|a| a.real));
     }
-    let covering = gvdeploy::voronoi::covering_radius(&sim.scenario().workspace, &real);
+    let sc = sim.scenario();
+    let covering = gvdeploy::voronoi::covering_radius_free(&sc.workspace, &sc.obstacles, &real);
     let m = sim.monitor();
     let time_to_converge = progress.converged_at();
     Row {

@@ -10,6 +10,20 @@ use crate::geometry::{ConvexPolygon, HalfPlane, Vec2};
 
 /// The covering radius of `sites` in `workspace`; `None` without a finite site.
 pub fn covering_radius(workspace: &ConvexPolygon, sites: &[Vec2]) -> Option<f64> {
+    covering_radius_free(workspace, &[], sites)
+}
+
+/// The covering radius of `sites` over the free area, `workspace` minus the interiors of
+/// `obstacles` (convex): `max_{x free} min_i ‖x − p_i‖`. In a site's clipped Voronoi cell the
+/// distance is convex, so its largest value over the cell's free part is at a corner of that
+/// part: a vertex of the cell outside every obstacle, a vertex of an obstacle inside the cell
+/// and outside the others, or a crossing of the cell's edges with an obstacle's. Equal to
+/// [`covering_radius`] without obstacles.
+pub fn covering_radius_free(
+    workspace: &ConvexPolygon,
+    obstacles: &[ConvexPolygon],
+    sites: &[Vec2],
+) -> Option<f64> {
     let finite: Vec<Vec2> = sites
         .iter()
         .copied()
@@ -50,15 +64,126 @@ pub fn covering_radius(workspace: &ConvexPolygon, sites: &[Vec2]) -> Option<f64>
             }
             rho = radius(&cell);
         }
-        worst = worst.max(rho);
+        worst = worst.max(if obstacles.is_empty() {
+            rho
+        } else {
+            free_radius(&cell, p, obstacles)
+        });
     }
     Some(worst)
+}
+
+/// Strictly inside a convex polygon (by more than a relative hair).
+fn inside(o: &ConvexPolygon, x: Vec2) -> bool {
+    o.margin(x) > 1e-12 * (1.0 + x.norm())
+}
+
+/// The largest distance from `p` to a free corner of `cell` (see [`covering_radius_free`]).
+fn free_radius(cell: &ConvexPolygon, p: Vec2, obstacles: &[ConvexPolygon]) -> f64 {
+    let free = |x: Vec2| !obstacles.iter().any(|o| inside(o, x));
+    let mut worst = 0.0f64;
+    let mut consider = |x: Vec2| {
+        if free(x) {
+            worst = worst.max((x - p).norm());
+        }
+    };
+    let cv = cell.vertices();
+    for &v in cv {
+        consider(v);
+    }
+    for o in obstacles {
+        for &v in o.vertices() {
+            if cell.margin(v) >= 0.0 {
+                consider(v);
+            }
+        }
+        let ov = o.vertices();
+        for i in 0..cv.len() {
+            let (a, b) = (cv[i], cv[(i + 1) % cv.len()]);
+            for j in 0..ov.len() {
+                if let Some(x) = crossing(a, b, ov[j], ov[(j + 1) % ov.len()]) {
+                    consider(x);
+                }
+            }
+        }
+    }
+    worst
+}
+
+/// Where segments `[a, b]` and `[c, d]` cross, if they do.
+fn crossing(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> Option<Vec2> {
+    let (r, s) = (b - a, d - c);
+    let den = r.x * s.y - r.y * s.x;
+    if den.abs() < 1e-15 {
+        return None;
+    }
+    let q = c - a;
+    let t = (q.x * s.y - q.y * s.x) / den;
+    let u = (q.x * r.y - q.y * r.x) / den;
+    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then(|| a + r * t)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::rng::SplitMix64;
+
+    /// The free area's radius against a brute force on a fine grid of the free area and of the
+    /// boundaries of the workspace and the obstacles (random convex obstacles, overlapping).
+    #[test]
+    fn the_free_covering_radius_against_a_brute_force() {
+        let mut rng = SplitMix64::new(0xF0EE);
+        for case in 0..40 {
+            let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::repeat(4.0)).unwrap();
+            let obstacles: Vec<ConvexPolygon> = (0..1 + case % 4)
+                .map(|_| {
+                    let c = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+                    let pts: Vec<Vec2> = (0..5)
+                        .map(|_| c + Vec2::new(rng.range(-1.2, 1.2), rng.range(-1.2, 1.2)))
+                        .collect();
+                    ConvexPolygon::from_points(&pts).unwrap().intersection(&w)
+                })
+                .collect();
+            let sites: Vec<Vec2> = (0..1 + (rng.next_u64() % 12) as usize)
+                .map(|_| Vec2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0)))
+                .collect();
+            let exact = covering_radius_free(&w, &obstacles, &sites).unwrap();
+            let nearest =
+                |x: Vec2| (sites.iter().map(|s| (s - x).norm())).fold(f64::INFINITY, f64::min);
+            let free = |x: Vec2| obstacles.iter().all(|o| o.margin(x) <= 0.0);
+            let h = 0.02;
+            let mut brute = 0.0f64;
+            let mut edge = |v: &[Vec2]| {
+                for (k, &a) in v.iter().enumerate() {
+                    let b = v[(k + 1) % v.len()];
+                    let m = ((b - a).norm() / h).ceil() as usize + 1;
+                    for t in 0..=m {
+                        let x = a + (b - a) * (t as f64 / m as f64);
+                        if w.margin(x) >= -1e-12 && free(x) {
+                            brute = brute.max(nearest(x));
+                        }
+                    }
+                }
+            };
+            edge(w.vertices());
+            for o in &obstacles {
+                edge(o.vertices());
+            }
+            let n = (8.0 / h) as usize;
+            for a in 0..=n {
+                for b in 0..=n {
+                    let x = Vec2::new(-4.0 + a as f64 * h, -4.0 + b as f64 * h);
+                    if free(x) {
+                        brute = brute.max(nearest(x));
+                    }
+                }
+            }
+            assert!(exact >= brute - 1e-9, "case {case}: {exact} < {brute}");
+            assert!(exact <= brute + h, "case {case}: {exact} > {brute} + {h}");
+            let plain = covering_radius(&w, &sites).unwrap();
+            assert!(exact <= plain + 1e-12);
+        }
+    }
 
     /// Against a brute force on a fine grid of the workspace and its boundary: the exact radius
     /// is at least the brute force's (its samples are points of W) and within the resolution.

@@ -40,7 +40,7 @@ pub use cell::{
     guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder, ToleranceError,
     MIN_RELATIVE_TOLERANCE,
 };
-pub use coverage::covering_radius;
+pub use coverage::{covering_radius, covering_radius_free};
 pub use grid::{closest_pair_distance, PointGrid};
 pub use heard::Heard;
 pub use local::Neighbourhood;
