@@ -174,6 +174,14 @@ pub fn build(dir: &Path) -> Result<String> {
         "steps": frames,
         "compact": compact,
     });
+    // only with obstacles: a page without them is what it was
+    let mut data = data;
+    if !sc.obstacles.is_empty() {
+        data["obstacles"] = (sc.obstacles.iter())
+            .map(|o| o.vertices().iter().map(|v| [v.x, v.y]).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+            .into();
+    }
     // `</` never appears in JSON numbers or the fixed strings, but a title could carry one
     let data = serde_json::to_string(&data)?.replace("</", "<\\/");
     let page = PAGE.replacen(
