@@ -56,7 +56,7 @@ radii: float64 array (N,), the Chebyshev radii (0 for an empty cell).
 OUTCOMES = {0: "optimal", 1: "plan_tail", 2: "hold", 3: "recover", 4: "fallback"}
 
 
-def cells(workspace, centers, half_extents, tolerance=None, comm_range=None):
+def cells(workspace, centers, half_extents, tolerance=None, comm_range=None, obstacles=None):
     """The guaranteed Voronoi cells (Section II of the paper) of N uncertain rectangles.
 
     workspace: (m, 2) array-like, the convex workspace's vertices (m).
@@ -66,11 +66,14 @@ def cells(workspace, centers, half_extents, tolerance=None, comm_range=None):
         or the largest gap (m) between an arc and its chords; both are inner approximations.
     comm_range: None (every agent hears every other) or a range (m): each cell is then built
         from the neighbours within range only, and cut to the disc of that radius.
+    obstacles: None, or a list of (k, 2) array-likes, convex polygons inside the workspace and
+        clear of every rectangle: each cell is then cut to keep them out while it holds its
+        rectangle (docs/obstacles.md).
 
     Returns a `Cells(vertices, centers, radii)` (see `Cells`). The same cells as
     `gvdeploy cells` for the same input. A float64 C-contiguous input is read without a copy.
     """
-    return Cells(*_native.cells(workspace, centers, half_extents, tolerance, comm_range))
+    return Cells(*_native.cells(workspace, centers, half_extents, tolerance, comm_range, obstacles))
 
 
 cells.__wrapped_native__ = _native.cells

@@ -36,6 +36,7 @@ def cells(
     half_extents: ArrayLike,
     tolerance: Optional[float] = None,
     comm_range: Optional[float] = None,
+    obstacles: Optional[List[ArrayLike]] = None,
 ) -> Cells:
     """The guaranteed Voronoi cells of N rectangles: workspace [m, 2], centers [N, 2],
     half_extents [N, 2] (m); tolerance: None (the paper's chords) or the largest arc-chord gap
@@ -89,6 +90,7 @@ class Scenario:
     workspace: Dict[str, Any]  # {"vertices": [[x, y], ...]}
     agents: List[Dict[str, Any]]  # [{"initial": [x, y] (optional), "half_extent": [rx, ry]}]
     faults: Optional[List[Dict[str, Any]]]
+    obstacles: Optional[List[Dict[str, Any]]]  # [{"vertices": [[x, y], ...]}]
     controller: Dict[str, Any]  # assigning a dict updates the keys it names; None resets one
     plant: Dict[str, Any]  # {"kind": ..., "quadrotor": {...}}; assign "integrator"/"quadrotor"
     output: Dict[str, Any]
@@ -116,6 +118,8 @@ class SimResult:
     agents: int
     def cells(self, k: int) -> List[F64]:
         """Every agent's cell [k_i, 2] at step k (record="full")."""
+    def to_mcap(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """The run as an MCAP recording of ROS 2 messages, as `gvdeploy run --mcap` (record="full")."""
     def to_pandas(self) -> Any: ...
     def to_xarray(self) -> Any: ...
 
