@@ -175,17 +175,18 @@ class Insider:
         self.inbox = queue.Queue()
 
     def connect(self):
-        # the run's keys, made in its staging directory until the run ends
-        names = ("ca.crt", "agent-3.crt", "agent-3-tls.key", "agent-3.key")
+        # the run's keys, made in its staging directory until the run ends; acl.json is
+        # written last (waiting for the keys alone once read it before it was there)
+        names = ("ca.crt", "agent-3.crt", "agent-3-tls.key", "agent-3.key", "acl.json")
         for _ in range(3000):
             found = list(self.out.glob(".gvdeploy-partial-*/agents/keys"))
             files = [found[0] / f for f in names] if found else []
-            if files and all(f.is_file() for f in files):
+            if files and all(f.is_file() and f.stat().st_size > 0 for f in files):
                 break
             time.sleep(0.01)
         seed = bytes.fromhex(files[3].read_text().strip())
         # the fleet id, as agent 3's machine knows it (its --fleet; here from the run's acl.json)
-        acl = (files[0].parent / "acl.json").read_text()
+        acl = files[4].read_text()
         self.root = re.search(r"gvdeploy/[0-9a-f]{16}", acl).group(0)
         self.signer = Ed25519PrivateKey.from_private_bytes(seed)
         conf = client_config(f"quic/127.0.0.1:{self.port}", {
