@@ -73,7 +73,7 @@ pub fn build(raw: FileToml, base: Option<&Path>, keys: &mut KeyLines) -> Result<
         .map(|(k, f)| fault(k, f, sc, base, keys))
         .collect::<Result<_>>()?;
     sc.obstacles = (raw.obstacles.unwrap_or_default().into_iter().enumerate())
-        .map(|(k, o)| obstacle(k, o, keys))
+        .map(|(k, o)| super::obstacles::obstacle(k, o, keys))
         .collect::<Result<_>>()?;
     let plant_toml = raw.plant.map(|p| keys.take("plant", p));
     plant(plant_toml.unwrap_or_default(), &mut file, keys)?;
@@ -242,34 +242,6 @@ fn fleet(
         })
         .collect();
     Ok(())
-}
-
-/// `[[obstacles]]` number `k + 1`: its vertices as a convex polygon (any orientation).
-fn obstacle(
-    k: usize,
-    o: Spanned<super::schema::ObstacleToml>,
-    keys: &mut KeyLines,
-) -> Result<ConvexPolygon> {
-    let key = format!("obstacles[{}]", k + 1);
-    let o = keys.take(&key, o);
-    let vertices = format!("{key}.vertices");
-    let pts: Vec<Vec2> = keys
-        .take(&vertices, o.vertices)
-        .iter()
-        .map(|&p| vec2(p))
-        .collect();
-    if pts.len() > gvdeploy::voronoi::MAX_OBSTACLE_VERTICES {
-        let msg = format!(
-            "{} vertices; allowed: at most {} in all",
-            pts.len(),
-            gvdeploy::voronoi::MAX_OBSTACLE_VERTICES
-        );
-        return Err(keys.err(&vertices, msg));
-    }
-    ConvexPolygon::from_boundary(&pts).map_err(|e| {
-        let what = super::explain::geometry(&e).replacen("the workspace", "the obstacle", 1);
-        keys.err(&vertices, what)
-    })
 }
 
 fn fault(

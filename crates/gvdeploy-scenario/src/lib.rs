@@ -13,6 +13,7 @@ mod convert;
 mod error;
 mod explain;
 mod keys;
+mod obstacles;
 mod overrides;
 pub mod palette;
 pub mod positions;

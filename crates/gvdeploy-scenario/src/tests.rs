@@ -330,3 +330,38 @@ fn a_summary_reads_back_as_written() {
     assert_eq!(back, s);
     assert_eq!(serde_json::to_string_pretty(&back).unwrap(), text);
 }
+
+#[test]
+fn obstacles_read_write_back_and_are_refused_at_their_line() {
+    let town = include_str!("../../../examples/town.toml");
+    let file = parse(town, "town.toml").unwrap();
+    assert_eq!(file.scenario.obstacles.len(), 5);
+    // written back (scenario.toml) and read again: the same scenario
+    let again = parse(&to_toml(&file).unwrap(), "scenario.toml").unwrap();
+    assert_eq!(again.scenario, file.scenario);
+    // none: no [[obstacles]] in the written file
+    assert!(!to_toml(&parse(PAPER, "paper.toml").unwrap())
+        .unwrap()
+        .contains("obstacles"));
+    let outside = town.replacen(
+        "[[-2.5, -2.0], [2.5, -2.0]",
+        "[[-22.5, -2.0], [2.5, -2.0]",
+        1,
+    );
+    let e = parse(&outside, "t.toml")
+        .unwrap()
+        .plan()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("t.toml:16: obstacles[1].vertices: the obstacle is not inside"),
+        "{e}"
+    );
+    let concave =
+        "[[obstacles]]\nvertices = [[0.0, 0.0], [2.0, 0.0], [1.0, 0.5], [2.0, 2.0], [0.0, 2.0]]\n";
+    let e = parse(concave, "c.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("c.toml:2: obstacles[1].vertices: the obstacle is not convex"),
+        "{e}"
+    );
+}

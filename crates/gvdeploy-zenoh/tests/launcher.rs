@@ -94,6 +94,32 @@ fn the_papers_run_over_zenoh_in_lockstep_equals_the_in_process_run() {
     let _ = std::fs::remove_dir_all(&zenoh);
 }
 
+/// Obstacles come from the scenario file to every agent process: the town block over Zenoh in
+/// lockstep is the in-process run, to the bit.
+#[test]
+fn the_town_among_its_buildings_over_zenoh_in_lockstep_equals_the_in_process_run() {
+    let (local, zenoh) = (out_dir("town-local"), out_dir("town-zenoh"));
+    let town = example("town.toml");
+    let town = town.to_str().unwrap();
+    let args = [town, "--duration", "4", "--plant", "integrator"];
+    let mut a = run(&args, &local);
+    let mut b = run(&[&args[..], &["--transport", "zenoh"]].concat(), &zenoh);
+    assert_eq!(
+        b.as_object_mut().unwrap().remove("transport").unwrap()["processes"],
+        12
+    );
+    for s in [&mut a, &mut b] {
+        s.as_object_mut().unwrap().remove("wall_time_s");
+    }
+    assert_eq!(a, b);
+    for f in ["steps.jsonl", "positions.csv", "fig3.svg"] {
+        let (x, y) = (std::fs::read(local.join(f)), std::fs::read(zenoh.join(f)));
+        assert!(x.unwrap() == y.unwrap(), "{f} differs");
+    }
+    let _ = std::fs::remove_dir_all(&local);
+    let _ = std::fs::remove_dir_all(&zenoh);
+}
+
 /// `run --transport ros2` in lockstep: each vehicle in a process of its own, its pose in and
 /// its command out over ROS 2 topics; with nothing lost, the outputs are the in-process run's.
 #[test]
