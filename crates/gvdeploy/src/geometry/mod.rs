@@ -29,11 +29,13 @@ mod minkowski;
 mod polygon;
 mod pontryagin;
 mod separation;
+mod union;
 
 pub use error::GeometryError;
 pub use halfplane::HalfPlane;
 pub(crate) use polygon::check_coordinates;
 pub use polygon::ConvexPolygon;
+pub use union::union_area;
 
 /// A point or vector of the plane.
 pub type Vec2 = nalgebra::Vector2<f64>;

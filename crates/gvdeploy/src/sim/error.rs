@@ -256,6 +256,16 @@ pub enum ScenarioError {
         /// The workspace's area (m²).
         area: f64,
     },
+    /// The fleet cannot fit among the obstacles: its tubes cover more than the free area.
+    #[error("{agents} agents cannot fit among the obstacles: their tubes cover {needed:.1} m², the free area (the workspace minus the obstacles) has {free:.1} m²; use fewer agents, smaller rectangles or fewer obstacles")]
+    FleetDoesNotFitAmongObstacles {
+        /// The agents.
+        agents: usize,
+        /// The sum of their tubes' areas (m²).
+        needed: f64,
+        /// The workspace's area minus the obstacles' union's (m²).
+        free: f64,
+    },
     /// An agent asked of a plan ([`FleetPlan::agent`](super::FleetPlan::agent)) that it does
     /// not have.
     #[error("the plan is for {planned} agents, agent index {agents} was asked")]

@@ -1,12 +1,12 @@
 //! The obstacles' rules ([`Scenario::plan`]): each a polygon with area inside the workspace, at
-//! most [`MAX_OBSTACLE_VERTICES`] vertices in all, and no given initial position whose tube
-//! could meet one.
+//! most [`MAX_OBSTACLE_VERTICES`] vertices in all, a fleet whose tubes fit in the free area, and
+//! no given initial position whose tube could meet one.
 
 use super::error::{Invalid, ScenarioError};
 use super::param::Param;
 use super::scenario::Scenario;
 use crate::design::TubeDesign;
-use crate::geometry::{ConvexPolygon, Vec2};
+use crate::geometry::{union_area, ConvexPolygon, Vec2};
 use crate::voronoi::{ObstacleError, Obstacles, MAX_OBSTACLE_VERTICES};
 use std::sync::Arc;
 
@@ -45,6 +45,17 @@ impl Scenario {
         }
         let obstacles =
             Obstacles::new(self.obstacles.clone()).map_err(|e| bad(0, Invalid::Obstacles(e)))?;
+        // the cells are disjoint, each holds its tube and none meets an obstacle
+        let needed: f64 = designs.iter().map(|d| d.tube().area()).sum();
+        let free = self.workspace.area() - union_area(&self.obstacles);
+        if needed > free {
+            let agents = designs.len();
+            return Err(ScenarioError::FleetDoesNotFitAmongObstacles {
+                agents,
+                needed,
+                free,
+            });
+        }
         for (agent, (a, d)) in self.agents.iter().zip(designs).enumerate() {
             let Some(reach) = a.initial.and_then(|p| start_reach(p, d)) else {
                 continue;
