@@ -88,7 +88,7 @@ mod tests {
     fn the_union_of_random_polygons_against_a_grid_and_the_exact_cases() {
         let sq = |c: Vec2, r: f64| ConvexPolygon::centered_box(c, Vec2::repeat(r)).unwrap();
         let a = sq(Vec2::zeros(), 1.0);
-        assert!((union_area(&[a.clone()]) - 4.0).abs() < 1e-12);
+        assert!((union_area(std::slice::from_ref(&a)) - 4.0).abs() < 1e-12);
         assert!((union_area(&[a.clone(), a.clone()]) - 4.0).abs() < 1e-12);
         assert!((union_area(&[a.clone(), sq(Vec2::new(5.0, 0.0), 1.0)]) - 8.0).abs() < 1e-12);
         // two unit-half squares overlapping by a 1 x 2 strip
