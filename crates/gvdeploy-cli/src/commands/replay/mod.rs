@@ -21,6 +21,12 @@ use std::path::{Path, PathBuf};
 
 const PAGE: &str = include_str!("page.html");
 
+/// The page's line that draws the workspace, after which the obstacles are drawn.
+const WORKSPACE_DRAWN: &str = "  poly(D.workspace, true); ctx.stroke();\n";
+
+/// The obstacles, filled, over the cells.
+const OBSTACLES_DRAWN: &str = "  ctx.fillStyle = \"rgba(60, 60, 60, 0.55)\";\n  for (const o of D.obstacles) { poly(o, true); ctx.fill(); ctx.stroke(); }\n";
+
 #[derive(Debug, clap::Args)]
 pub struct ReplayArgs {
     /// A run's output directory (with steps.jsonl and scenario.toml).
@@ -189,5 +195,15 @@ pub fn build(dir: &Path) -> Result<String> {
         &crate::figures::plot::palette::js_array(),
         1,
     );
+    // the obstacles drawn only in the pages of runs that have them: a page without is as it was
+    let page = if sc.obstacles.is_empty() {
+        page
+    } else {
+        page.replacen(
+            WORKSPACE_DRAWN,
+            &format!("{WORKSPACE_DRAWN}{OBSTACLES_DRAWN}"),
+            1,
+        )
+    };
     Ok(page.replacen("/*DATA*/null", &data, 1))
 }
