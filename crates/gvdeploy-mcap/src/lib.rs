@@ -227,6 +227,18 @@ impl<S: Sink> FleetMessages<S> {
         list
     }
 
+    /// A quadrotor's samples as odometry: agent `i` (0-based), each at its own time.
+    pub fn samples(
+        &mut self,
+        i: usize,
+        samples: &[gvdeploy::plant::QuadrotorSample],
+    ) -> Result<(), RecordError> {
+        for s in samples {
+            self.odometry(i, s.t, &s.state.into())?;
+        }
+        Ok(())
+    }
+
     /// A quadrotor's sample: agent `i` (0-based) at simulated time `t`, its 12 states.
     pub fn odometry(&mut self, i: usize, t: f64, state: &[f64; 12]) -> Result<(), RecordError> {
         let n = self.agents.len();

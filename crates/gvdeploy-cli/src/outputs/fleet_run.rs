@@ -10,7 +10,7 @@ use crate::outputs::live::Live;
 use crate::outputs::recorder::Recorder;
 use crate::outputs::summary::{Progress, Summary};
 use crate::outputs::writer::{Job, Paths, Writer};
-use crate::outputs::{step_line, Staging};
+use crate::outputs::Staging;
 use anyhow::Result;
 use gvdeploy::geometry::ConvexPolygon;
 use gvdeploy::sim::{Scenario, StepRecord};
@@ -127,13 +127,15 @@ pub fn execute(
         progress.observe(rec);
         live_detail.clear();
         live_detail.extend(detail.iter().copied().filter(|&i| run.live(i)));
-        if output.steps {
-            let mut line = step_line(rec, &live_detail)?.into_bytes();
-            line.push(b'\n');
-            writer.send(Job::Steps(line));
-        }
-        if recorder.is_some() || live.is_some() {
-            let line = StepsLine::of(rec, &live_detail);
+        // one line for steps.jsonl, the recording and the live view
+        let line = (output.steps || recorder.is_some() || live.is_some())
+            .then(|| StepsLine::of(rec, &live_detail));
+        if let Some(line) = line {
+            if output.steps {
+                let mut bytes = line.to_json()?.into_bytes();
+                bytes.push(b'\n');
+                writer.send(Job::Steps(bytes));
+            }
             if let Some(l) = live.as_mut() {
                 l.step(&line)?;
             }

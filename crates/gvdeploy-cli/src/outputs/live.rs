@@ -54,14 +54,12 @@ impl Live {
 
     /// A quadrotor's samples as odometry.
     pub fn samples(&mut self, logs: &Samples) -> Result<()> {
+        #[cfg(feature = "foxglove")]
         for (i, samples) in logs.iter() {
-            for s in samples {
-                let state: [f64; 12] = s.state.into();
-                #[cfg(feature = "foxglove")]
-                self.view.messages.odometry(*i, s.t, &state)?;
-                let _ = (i, state);
-            }
+            self.view.messages.samples(*i, samples)?;
         }
+        #[cfg(not(feature = "foxglove"))]
+        let _ = logs;
         Ok(())
     }
 

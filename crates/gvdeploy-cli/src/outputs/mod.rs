@@ -10,14 +10,7 @@ pub mod warnings;
 pub mod writer;
 
 use anyhow::{Context, Result};
-use gvdeploy::sim::StepRecord;
-use gvdeploy_scenario::steps::StepsLine;
 use std::path::{Path, PathBuf};
-
-/// One line of `steps.jsonl` (agent ids from 1, as in the paper).
-pub fn step_line(rec: &StepRecord, detail: &[usize]) -> Result<String> {
-    Ok(StepsLine::of(rec, detail).to_json()?)
-}
 
 /// Every file a run may write (`agents`: the directory of the agent processes' records).
 const OUTPUT_FILES: [&str; 12] = [

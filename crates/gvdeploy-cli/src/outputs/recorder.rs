@@ -31,10 +31,7 @@ pub fn close_mcap(mcap: McapFile) -> Result<()> {
 /// A quadrotor's samples as odometry in the recording.
 pub fn record_samples(mcap: &mut McapFile, logs: &Samples) -> Result<()> {
     for (i, samples) in logs.iter() {
-        for s in samples {
-            let state: [f64; 12] = s.state.into();
-            (mcap.odometry(*i, s.t, &state)).context("cannot write the MCAP recording")?;
-        }
+        (mcap.samples(*i, samples)).context("cannot write the MCAP recording")?;
     }
     Ok(())
 }

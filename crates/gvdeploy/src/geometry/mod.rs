@@ -33,8 +33,8 @@ mod union;
 
 pub use error::GeometryError;
 pub use halfplane::HalfPlane;
-pub(crate) use polygon::check_coordinates;
 pub use polygon::ConvexPolygon;
+pub(crate) use polygon::{check_coordinates, segment_crossing};
 pub use union::union_area;
 
 /// A point or vector of the plane.

@@ -304,8 +304,8 @@ pub(crate) fn check_coordinates(points: &[Vec2]) -> Result<(), GeometryError> {
     Ok(())
 }
 
-/// Distance from `p` to the segment `[a, b]`.
-pub(crate) fn segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+/// The point of segment `[a, b]` nearest `p`.
+pub(crate) fn nearest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
     let e = b - a;
     let l2 = e.norm_squared();
     let t = if l2 > 0.0 {
@@ -313,7 +313,26 @@ pub(crate) fn segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     } else {
         0.0
     };
-    (p - (a + e * t)).norm()
+    a + e * t
+}
+
+/// Distance from `p` to the segment `[a, b]`.
+pub(crate) fn segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    (p - nearest_on_segment(p, a, b)).norm()
+}
+
+/// Where segments `[a, b]` and `[c, d]` cross (ends included), if they do; `None` for parallel
+/// ones.
+pub(crate) fn segment_crossing(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> Option<Vec2> {
+    let (r, s) = (b - a, d - c);
+    let den = r.x * s.y - r.y * s.x;
+    if den == 0.0 {
+        return None;
+    }
+    let q = c - a;
+    let t = (q.x * s.y - q.y * s.x) / den;
+    let u = (q.x * r.y - q.y * r.x) / den;
+    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then(|| a + r * t)
 }
 
 /// The crossing point of the boundary lines of two half-planes; `None` when (nearly) parallel.

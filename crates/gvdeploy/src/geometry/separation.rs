@@ -2,19 +2,8 @@
 //! as large as it can be for the first (the supporting line of the second at its point nearest
 //! the first).
 
+use super::polygon::nearest_on_segment;
 use super::{ConvexPolygon, HalfPlane, Vec2};
-
-/// The point of segment `[a, b]` nearest `p`.
-fn nearest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
-    let e = b - a;
-    let l2 = e.norm_squared();
-    let t = if l2 > 0.0 {
-        ((p - a).dot(&e) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    a + e * t
-}
 
 /// The nearest pair of points `(p in a, q in b)` of two convex polygons whose interiors do not
 /// meet, by every vertex against every edge of the other (both ways): exact for convex polygons

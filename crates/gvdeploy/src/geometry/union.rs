@@ -4,7 +4,8 @@
 //! linearly and never cross another's, so the length of the union is linear in the slab and the
 //! midpoint rule integrates it exactly.
 
-use super::{ConvexPolygon, Vec2};
+use super::polygon::segment_crossing;
+use super::ConvexPolygon;
 
 /// The y-interval of `p`'s cross-section at abscissa `x`, if the line meets it.
 fn cross_section(p: &ConvexPolygon, x: f64) -> Option<(f64, f64)> {
@@ -20,19 +21,6 @@ fn cross_section(p: &ConvexPolygon, x: f64) -> Option<(f64, f64)> {
         hi = hi.max(y);
     }
     (lo <= hi).then_some((lo, hi))
-}
-
-/// The abscissa where segments `[a, b]` and `[c, d]` cross, if they do.
-fn crossing_x(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> Option<f64> {
-    let (r, s) = (b - a, d - c);
-    let den = r.x * s.y - r.y * s.x;
-    if den == 0.0 {
-        return None;
-    }
-    let q = c - a;
-    let t = (q.x * s.y - q.y * s.x) / den;
-    let u = (q.x * r.y - q.y * r.x) / den;
-    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then(|| a.x + r.x * t)
 }
 
 /// The area of the union of `polygons`.
@@ -52,7 +40,7 @@ pub fn union_area(polygons: &[ConvexPolygon]) -> f64 {
                 for l in 0..qv.len() {
                     let (a, b) = (pv[k], pv[(k + 1) % pv.len()]);
                     let (c, d) = (qv[l], qv[(l + 1) % qv.len()]);
-                    xs.extend(crossing_x(a, b, c, d));
+                    xs.extend(segment_crossing(a, b, c, d).map(|x| x.x));
                 }
             }
         }
@@ -82,6 +70,7 @@ pub fn union_area(polygons: &[ConvexPolygon]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::Vec2;
     use crate::rng::SplitMix64;
 
     #[test]

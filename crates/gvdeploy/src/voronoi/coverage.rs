@@ -6,7 +6,7 @@
 //! unvisited agent can cut it (one farther than twice the cell's radius cannot): about O(N).
 
 use super::grid::PointGrid;
-use crate::geometry::{ConvexPolygon, HalfPlane, Vec2};
+use crate::geometry::{segment_crossing, ConvexPolygon, HalfPlane, Vec2};
 
 /// The covering radius of `sites` in `workspace`; `None` without a finite site.
 pub fn covering_radius(workspace: &ConvexPolygon, sites: &[Vec2]) -> Option<f64> {
@@ -101,26 +101,13 @@ fn free_radius(cell: &ConvexPolygon, p: Vec2, obstacles: &[ConvexPolygon]) -> f6
         for i in 0..cv.len() {
             let (a, b) = (cv[i], cv[(i + 1) % cv.len()]);
             for j in 0..ov.len() {
-                if let Some(x) = crossing(a, b, ov[j], ov[(j + 1) % ov.len()]) {
+                if let Some(x) = segment_crossing(a, b, ov[j], ov[(j + 1) % ov.len()]) {
                     consider(x);
                 }
             }
         }
     }
     worst
-}
-
-/// Where segments `[a, b]` and `[c, d]` cross, if they do.
-fn crossing(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> Option<Vec2> {
-    let (r, s) = (b - a, d - c);
-    let den = r.x * s.y - r.y * s.x;
-    if den.abs() < 1e-15 {
-        return None;
-    }
-    let q = c - a;
-    let t = (q.x * s.y - q.y * s.x) / den;
-    let u = (q.x * r.y - q.y * r.x) / den;
-    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then(|| a + r * t)
 }
 
 #[cfg(test)]
