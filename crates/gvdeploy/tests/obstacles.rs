@@ -1,5 +1,6 @@
 //! Obstacles (issue 26): a seeded random campaign of fleets among random convex obstacles (any
-//! orientation, touching and overlapping), on both plants, judged by checks written here that
+//! orientation, touching and overlapping), on both plants, every sensor erring over its whole
+//! rectangle (noise, a bias, or its loop's worst-case sequence), judged by checks written here that
 //! share no code with the cells: every real position at every step outside every obstacle and
 //! inside the exact guaranteed Voronoi cell of the nominal rectangles (the farthest- and
 //! nearest-point distances of (6), in closed form), and every cell meeting no obstacle (no
@@ -7,7 +8,9 @@
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{PointMass, Vehicle};
-use gvdeploy::sim::{AgentSpec, PlantModel, Scenario, Simulation, SplitMix64, StepRecord};
+use gvdeploy::sim::{
+    AgentSpec, Fault, FaultKind, PlantModel, Scenario, Simulation, SplitMix64, StepRecord,
+};
 
 fn cross(o: Vec2, a: Vec2, b: Vec2) -> f64 {
     (a - o).x * (b - o).y - (a - o).y * (b - o).x
@@ -90,6 +93,25 @@ fn scenario(seed: u64, plant: PlantModel) -> Scenario {
             half_extent: Vec2::new(rng.range(0.05, 0.2), rng.range(0.05, 0.2)),
         })
         .collect();
+    // every agent's sensor errs over its whole rectangle: noise, a bias, or the worst-case
+    // sequence of its own loop
+    let faults = (agents.iter().enumerate())
+        .map(|(i, a)| Fault {
+            agent: i,
+            start: 0.0,
+            beyond_rectangle: false,
+            kind: match i % 3 {
+                0 => FaultKind::UniformNoise {
+                    half_extent: a.half_extent,
+                },
+                1 => FaultKind::WorstCase,
+                _ => FaultKind::ConstantBias(Vec2::new(
+                    rng.range(-a.half_extent.x, a.half_extent.x),
+                    rng.range(-a.half_extent.y, a.half_extent.y),
+                )),
+            },
+        })
+        .collect();
     let count = 1 + (rng.range(0.0, 6.0) as usize);
     let obstacles = (0..count)
         .map(|_| random_obstacle(&mut rng, half - 1.5))
@@ -98,7 +120,7 @@ fn scenario(seed: u64, plant: PlantModel) -> Scenario {
         workspace: ConvexPolygon::centered_box(Vec2::zeros(), Vec2::repeat(half)).unwrap(),
         agents,
         seed,
-        faults: Vec::new(),
+        faults,
         obstacles,
         plant,
         ..Scenario::paper()
@@ -186,10 +208,12 @@ fn quadrotor_fleets_among_obstacles_keep_out_of_them() {
     let mut ran = 0;
     for seed in 101..=104u64 {
         let mut sc = scenario(seed, PlantModel::Quadrotor(Default::default()));
-        // the paper's rectangles, for which its tuning certifies the quadrotor
+        // the paper's rectangles, and an observer slow enough that errors over the whole
+        // rectangle cannot saturate a motor (the cascade check's suggestion)
         for a in &mut sc.agents {
             a.half_extent = Scenario::paper().agents[0].half_extent;
         }
+        sc.controller.tube.l = nalgebra::Matrix2::identity() * 0.3;
         let plan = match sc.clone().plan() {
             Ok(p) => p,
             Err(e) => {
