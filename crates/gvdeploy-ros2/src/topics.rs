@@ -135,9 +135,9 @@ pub fn markers(stamp: Time, v: &MarkerView<'_>) -> MarkerArray {
         }
     };
     let mut list = vec![
-        line(0, v.cell, 1.0, 0.03),
-        line(1, v.tightened, 0.6, 0.015),
-        line(2, v.tube, 0.8, 0.01),
+        line(0, v.cell, 1.0, 0.05),
+        line(1, v.tightened, 0.6, 0.03),
+        line(2, v.tube, 0.8, 0.03),
     ];
     let (centre, radius, action) = match v.chebyshev {
         Some((c, r)) => (c, r, 0),
