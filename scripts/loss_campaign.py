@@ -19,7 +19,9 @@ a private network namespace (loopback only), e.g.
     unshare -rn sh -c "ip link set lo up && python3 scripts/loss_campaign.py --bin-dir target/release --csv loss.csv --svg loss.svg"
 
 --quick is the short runs that CI makes (scripts/test.sh); --full adds jitter 0 and 200 ms and a
-second seed to every loss (120 runs, about an hour).
+second seed to every loss (120 runs, about an hour). --ack-steps N runs the fleet with that
+window of the acknowledged-motion rule; CI also runs fleet16's quick cases with --ack-steps 1
+--strict (docs/protocol.md, "Choosing the window").
 """
 
 import argparse
@@ -127,8 +129,7 @@ def figure(rows):
     return "\n".join(out) + "\n"
 
 
-def matrix(quick, full):
-    scenarios = ["paper.toml", "fleet16.toml"]
+def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml")):
     clocks = ["lockstep", "realtime"]
     if quick:
         cases = []
@@ -136,7 +137,8 @@ def matrix(quick, full):
             for loss, jitter in [(0.3, 80), (0.6, 80), (0.8, 200)]:
                 cases.append((sc, clock, loss, jitter, 11))
         # the paper on the point mass, whose neighbours move 0.6 m per unheard period
-        cases += [("paper.toml", c, 0.6, 80, 11) for c in clocks]
+        if "paper.toml" in scenarios:
+            cases += [("paper.toml", c, 0.6, 80, 11) for c in clocks]
         return cases, 6.0
     cases = []
     jitters, seeds = ([0, 80, 200], [11, 12]) if full else ([80], [11])
@@ -148,7 +150,7 @@ def matrix(quick, full):
     return cases, None
 
 
-def run_case(bin_dir, work, case, duration, deadline_ms, plant):
+def run_case(bin_dir, work, case, duration, deadline_ms, plant, ack_steps=None):
     sc, clock, loss, jitter, seed = case
     name = f"{Path(sc).stem}-{plant or 'default'}-{clock}-{loss}-{jitter}-{seed}"
     out = work / name
@@ -162,6 +164,8 @@ def run_case(bin_dir, work, case, duration, deadline_ms, plant):
         cmd += ["--duration", str(duration)]
     if plant:
         cmd += ["--plant", plant]
+    if ack_steps is not None:
+        cmd += ["--ack-steps", str(ack_steps)]
     env = dict(os.environ, GVDEPLOY_BIN_DIR=str(bin_dir))
     t0 = time.monotonic()
     p = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3600)
@@ -179,16 +183,19 @@ def main():
     ap.add_argument("--out", help="keep the runs here (default: a temporary directory)")
     ap.add_argument("--csv", help="write the table here")
     ap.add_argument("--deadline-ms", type=int, default=150)
+    ap.add_argument("--ack-steps", type=int, help="the acknowledged-motion rule's window (default: gvdeploy's)")
+    ap.add_argument("--scenarios", default="paper.toml,fleet16.toml", help="examples to run, comma-separated")
     a = ap.parse_args()
     bin_dir = Path(a.bin_dir).resolve()
     work = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="gvdeploy-loss-"))
     work.mkdir(parents=True, exist_ok=True)
-    cases, duration = matrix(a.quick, a.full)
+    scenarios = [s for s in a.scenarios.split(",") if s]
+    cases, duration = matrix(a.quick, a.full, scenarios)
     rows, failures, monitor_breaches = [], [], []
     for i, case in enumerate(cases):
         # the paper is flown on its quadrotors, and once more on the point mass (last cases)
-        plant = "integrator" if a.quick and i >= len(cases) - 2 else None
-        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, plant)
+        plant = "integrator" if a.quick and "paper.toml" in scenarios and i >= len(cases) - 2 else None
+        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, plant, a.ack_steps)
         if p.returncode not in (0, 3) or not (out / "summary.json").is_file():
             failures.append(f"{name}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
             continue
@@ -206,6 +213,7 @@ def main():
             "monitor_margin_m": summary["min_cell_margin"],
             "exact_real_margin_m": round(real_min, 6),
             "exact_vertex_margin_m": round(vertex_min, 9),
+            "ack_steps": t.get("ack_steps"),
             "kept_cells": t["kept_cells"], "braked_steps": t["braked_steps"],
             "stale": t["stale_broadcasts"],
             "fallback_steps": summary["fallback_steps"],

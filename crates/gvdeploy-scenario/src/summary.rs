@@ -200,6 +200,9 @@ pub struct TransportOut {
     /// Agent steps that braked under the acknowledged-motion rule.
     #[serde(default)]
     pub braked_steps: u64,
+    /// The acknowledged-motion rule's window (`--ack-steps`; absent in older runs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ack_steps: Option<u64>,
     /// Control steps per second of wall time, the fleet's (its last step's end over the
     /// number of steps after step 0).
     #[serde(default, deserialize_with = "crate::record::num")]

@@ -253,6 +253,13 @@ pub enum ClockArg {
     Realtime,
 }
 
+/// The default of the acknowledged-motion rule's window (`--ack-steps`, `docs/protocol.md`): the
+/// steps an agent may go on moving after its last broadcast that every live agent is known to
+/// have heard. Every agent of a fleet must use the same window (the launcher gives each the
+/// same). 1, the least an acknowledgement can lag, keeps each agent's own cell guarantee under
+/// heavy loss but brakes an agent whenever one broadcast to it is lost (docs/benchmarks.md).
+pub const ACK_STEPS: u64 = 2;
+
 /// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
 /// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
 #[derive(Debug, Clone, PartialEq, clap::Args)]
@@ -272,6 +279,12 @@ pub struct LinkArgs {
     /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
     #[arg(long, default_value_t = 2)]
     pub hold_steps: u64,
+    /// Zenoh: the acknowledged-motion rule's window: an agent moves freely at step k only if
+    /// every live agent is known to have heard its broadcast of step k − N, else it brakes (1
+    /// to 100; every agent of a fleet uses the same). 1 kept every agent in its own cell under
+    /// heavy loss, where 2 did not, but brakes far more under light loss (docs/protocol.md).
+    #[arg(long, default_value_t = ACK_STEPS, value_parser = clap::value_parser!(u64).range(1..=100))]
+    pub ack_steps: u64,
 }
 
 impl LinkArgs {
@@ -283,6 +296,7 @@ impl LinkArgs {
             ("--jitter-ms", self.jitter_ms.to_string()),
             ("--fault-seed", self.fault_seed.to_string()),
             ("--hold-steps", self.hold_steps.to_string()),
+            ("--ack-steps", self.ack_steps.to_string()),
         ]
         .into_iter()
         .flat_map(|(k, v)| [k.to_string(), v])

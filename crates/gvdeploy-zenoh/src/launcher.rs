@@ -103,6 +103,7 @@ impl TransportArgs {
         let zenoh_only = self.link.loss != 0.0
             || self.link.delay_ms != 0
             || self.link.jitter_ms != 0
+            || self.link.ack_steps != crate::args::ACK_STEPS
             || self.deadline_ms.is_some()
             || self.router.is_some()
             || self.insecure
@@ -111,7 +112,7 @@ impl TransportArgs {
             || !self.pause.is_empty()
             || self.clock != ClockArg::Lockstep;
         if zenoh_only && !self.distributed() {
-            bail!("--clock, --router, --insecure, --no-acl, --loss, --delay-ms, --jitter-ms, --deadline-ms, --kill and --pause need --transport zenoh or ros2");
+            bail!("--clock, --router, --insecure, --no-acl, --loss, --delay-ms, --jitter-ms, --ack-steps, --deadline-ms, --kill and --pause need --transport zenoh or ros2");
         }
         if let Some(r) = &self.router {
             let scheme = if self.insecure { "tcp/" } else { "quic/" };
@@ -187,6 +188,7 @@ impl TransportArgs {
             held_broadcasts: 0,
             kept_cells: 0,
             braked_steps: 0,
+            ack_steps: Some(self.link.ack_steps),
             steps_per_second: 0.0,
             step_ms_median: 0.0,
             step_ms_p99: 0.0,

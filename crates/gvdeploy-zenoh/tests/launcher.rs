@@ -395,6 +395,11 @@ fn the_real_time_clock_steps_every_period() {
 fn transport_options_without_zenoh_and_bad_values_are_refused_in_one_line() {
     for (args, needle) in [
         (vec!["--loss", "0.1"], "need --transport zenoh"),
+        (vec!["--ack-steps", "1"], "need --transport zenoh"),
+        (
+            vec!["--transport", "zenoh", "--ack-steps", "0"],
+            "0 is not in 1..=100",
+        ),
         (
             vec!["--transport", "zenoh", "--loss", "1.5"],
             "--loss must be",

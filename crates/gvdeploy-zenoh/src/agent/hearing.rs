@@ -80,11 +80,6 @@ pub(super) fn reach(
     }
 }
 
-/// Steps an agent may go on moving after the last broadcast of it that some live agent is known
-/// to have heard (the acknowledged-motion rule, `docs/protocol.md`): every agent of a fleet
-/// must use the same, so it is the protocol's, not an option.
-pub const ACK_STEPS: u64 = 2;
-
 /// The acknowledgements: what this agent has heard of each agent, and what each has said it
 /// heard.
 #[derive(Debug, Clone)]
@@ -101,16 +96,19 @@ pub(super) struct Acks {
     pub(super) floor: u64,
     /// The tubes' half-extents, per agent (for the hold rule).
     pub(super) tubes: Vec<Vec2>,
+    /// The acknowledged-motion rule's window.
+    window: u64,
 }
 
 impl Acks {
-    pub(super) fn new(n: usize, me: usize) -> Self {
+    pub(super) fn new(n: usize, me: usize, window: u64) -> Self {
         Self {
             me,
             latest: vec![0; n],
             acked: vec![0; n],
             floor: 0,
             tubes: vec![Vec2::zeros(); n],
+            window,
         }
     }
 
@@ -146,20 +144,20 @@ impl Acks {
             .fold(0, |m, (j, _)| m | 1 << j)
     }
 
-    /// The last step at which agent `j` may have moved freely: `ACK_STEPS` after the latest
+    /// The last step at which agent `j` may have moved freely: the window after the latest
     /// broadcast of it heard here (every acknowledgement this agent sent, or will send before it
     /// hears a newer one, is at most that step).
     pub(super) fn free_until(&self, j: usize) -> u64 {
-        self.latest[j].saturating_add(ACK_STEPS)
+        self.latest[j].saturating_add(self.window)
     }
 
     /// Whether this agent must brake at step `k`: some live agent is not known to have heard a
-    /// broadcast of it from `k − ACK_STEPS` or later.
+    /// broadcast of it from `k − window` or later.
     pub(super) fn unacknowledged(&self, view: &StepView, k: u64) -> bool {
         (0..self.acked.len()).any(|j| {
             j != self.me
                 && !view.dead.get(j).copied().unwrap_or(false)
-                && self.acked[j].saturating_add(ACK_STEPS) < k
+                && self.acked[j].saturating_add(self.window) < k
         })
     }
 }
@@ -197,26 +195,33 @@ mod tests {
     #[test]
     fn acknowledgements_say_only_what_was_heard_and_brake_whoever_is_not_heard() {
         // agent 0 of 3 hears agent 1 at step 7 and agent 2 at step 4
-        let mut a = Acks::new(3, 0);
-        let v = view(
-            vec![None, Some(msg(1, 7, 3, 0b001)), Some(msg(2, 4, 2, 0))],
-            vec![false; 3],
-        );
-        a.hear(&v);
-        assert_eq!(a.floor, 4, "the oldest of the latest heard");
-        // its broadcast of step 8 acknowledges agent 1's step 7, not agent 2's
-        assert_eq!(a.mask_for(8), 0b010);
-        assert_eq!(a.mask_for(5), 0b110);
-        // agent 1 heard agent 0 up to step 6 (its mask), agent 2 up to 2 (its floor)
-        assert_eq!(a.acked, vec![0, 6, 2]);
-        assert!(!a.unacknowledged(&v, 4), "2 + ACK_STEPS >= 4");
-        assert!(a.unacknowledged(&v, 5), "agent 2 has not heard step 3");
-        // a dead agent neither holds the others back nor counts in the floor
-        let gone = view(v.latest.clone(), vec![false, false, true]);
-        a.hear(&gone);
-        assert_eq!(a.floor, 7);
-        assert!(!a.unacknowledged(&gone, 8));
-        // the neighbour's growth stops ACK_STEPS after the latest step heard of it
-        assert_eq!(a.free_until(1), 7 + ACK_STEPS);
+        // every window, the default and the least included
+        for w in [1, 2, 3, crate::args::ACK_STEPS] {
+            let mut a = Acks::new(3, 0, w);
+            let v = view(
+                vec![None, Some(msg(1, 7, 3, 0b001)), Some(msg(2, 4, 2, 0))],
+                vec![false; 3],
+            );
+            a.hear(&v);
+            assert_eq!(a.floor, 4, "the oldest of the latest heard");
+            // its broadcast of step 8 acknowledges agent 1's step 7, not agent 2's
+            assert_eq!(a.mask_for(8), 0b010);
+            assert_eq!(a.mask_for(5), 0b110);
+            // agent 1 heard agent 0 up to step 6 (its mask), agent 2 up to 2 (its floor)
+            assert_eq!(a.acked, vec![0, 6, 2]);
+            assert!(!a.unacknowledged(&v, 2 + w), "agent 2 heard step 2");
+            assert!(a.unacknowledged(&v, 3 + w), "agent 2 has not heard step 3");
+            // a dead agent neither holds the others back nor counts in the floor
+            let gone = view(v.latest.clone(), vec![false, false, true]);
+            a.hear(&gone);
+            assert_eq!(a.floor, 7);
+            assert!(!a.unacknowledged(&gone, 6 + w));
+            assert!(
+                a.unacknowledged(&gone, 7 + w),
+                "agent 1 has not heard step 7"
+            );
+            // the neighbour's growth stops the window after the latest step heard of it
+            assert_eq!(a.free_until(1), 7 + w);
+        }
     }
 }

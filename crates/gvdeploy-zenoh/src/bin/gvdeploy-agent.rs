@@ -53,6 +53,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
             seed: a.link.fault_seed,
         },
         hold_steps: a.link.hold_steps,
+        ack_steps: a.link.ack_steps,
         halt_at: a.halt_at,
         keys: a.session.keys,
         io: match a.io {
