@@ -256,8 +256,8 @@ pub enum ClockArg {
 /// The default of the acknowledged-motion rule's window (`--ack-steps`, `docs/protocol.md`): the
 /// steps an agent may go on moving after its last broadcast that every live agent is known to
 /// have heard. Every agent of a fleet must use the same window (the launcher gives each the
-/// same). 1, the least an acknowledgement can lag, keeps each agent's own cell guarantee under
-/// heavy loss but brakes an agent whenever one broadcast to it is lost (docs/benchmarks.md).
+/// same). 1, the least an acknowledgement can lag, kept every agent in its own cell in the loss
+/// campaign but brakes an agent whenever one broadcast to it is lost (docs/benchmarks.md).
 pub const ACK_STEPS: u64 = 2;
 
 /// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
