@@ -135,10 +135,10 @@ def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml")):
         cases = []
         for sc, clock in itertools.product(scenarios, clocks):
             for loss, jitter in [(0.3, 80), (0.6, 80), (0.8, 200)]:
-                cases.append((sc, clock, loss, jitter, 11))
+                cases.append((sc, clock, loss, jitter, 11, None))
         # the paper on the point mass, whose neighbours move 0.6 m per unheard period
         if "paper.toml" in scenarios:
-            cases += [("paper.toml", c, 0.6, 80, 11) for c in clocks]
+            cases += [("paper.toml", c, 0.6, 80, 11, "integrator") for c in clocks]
         return cases, 6.0
     cases = []
     jitters, seeds = ([0, 80, 200], [11, 12]) if full else ([80], [11])
@@ -146,12 +146,13 @@ def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml")):
         for loss in [0.0, 0.2, 0.4, 0.6, 0.8]:
             for jitter in jitters:
                 for seed in seeds:
-                    cases.append((sc, clock, loss, jitter, seed))
+                    cases.append((sc, clock, loss, jitter, seed, None))
     return cases, None
 
 
-def run_case(bin_dir, work, case, duration, deadline_ms, plant, ack_steps=None):
-    sc, clock, loss, jitter, seed = case
+def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None):
+    """One case (scenario, clock, loss, jitter, seed, plant: None for the scenario's own)."""
+    sc, clock, loss, jitter, seed, plant = case
     name = f"{Path(sc).stem}-{plant or 'default'}-{clock}-{loss}-{jitter}-{seed}"
     out = work / name
     cmd = [
@@ -192,10 +193,9 @@ def main():
     scenarios = [s for s in a.scenarios.split(",") if s]
     cases, duration = matrix(a.quick, a.full, scenarios)
     rows, failures, monitor_breaches = [], [], []
-    for i, case in enumerate(cases):
-        # the paper is flown on its quadrotors, and once more on the point mass (last cases)
-        plant = "integrator" if a.quick and "paper.toml" in scenarios and i >= len(cases) - 2 else None
-        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, plant, a.ack_steps)
+    for case in cases:
+        plant = case[5]
+        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, a.ack_steps)
         if p.returncode not in (0, 3) or not (out / "summary.json").is_file():
             failures.append(f"{name}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
             continue

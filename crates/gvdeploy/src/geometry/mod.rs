@@ -37,6 +37,22 @@ pub use polygon::ConvexPolygon;
 pub(crate) use polygon::{check_coordinates, segment_crossing};
 pub use union::union_area;
 
+/// A random convex polygon for the tests: the hull of `points` points spread by up to `spread`
+/// per axis around a centre drawn in `[-around, around]²` (that order of draws).
+#[cfg(test)]
+pub(crate) fn random_convex(
+    rng: &mut crate::rng::SplitMix64,
+    around: f64,
+    spread: f64,
+    points: usize,
+) -> ConvexPolygon {
+    let c = Vec2::new(rng.range(-around, around), rng.range(-around, around));
+    let pts: Vec<Vec2> = (0..points)
+        .map(|_| c + Vec2::new(rng.range(-spread, spread), rng.range(-spread, spread)))
+        .collect();
+    ConvexPolygon::from_points(&pts).expect("random points in general position")
+}
+
 /// A point or vector of the plane.
 pub type Vec2 = nalgebra::Vector2<f64>;
 

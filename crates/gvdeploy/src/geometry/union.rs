@@ -85,13 +85,7 @@ mod tests {
         let mut rng = SplitMix64::new(0x0A1);
         for case in 0..15 {
             let ps: Vec<ConvexPolygon> = (0..1 + case % 5)
-                .map(|_| {
-                    let c = Vec2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
-                    let pts: Vec<Vec2> = (0..6)
-                        .map(|_| c + Vec2::new(rng.range(-1.5, 1.5), rng.range(-1.5, 1.5)))
-                        .collect();
-                    ConvexPolygon::from_points(&pts).unwrap()
-                })
+                .map(|_| crate::geometry::random_convex(&mut rng, 2.0, 1.5, 6))
                 .collect();
             let exact = union_area(&ps);
             let h = 0.01;

@@ -123,13 +123,7 @@ mod tests {
         for case in 0..40 {
             let w = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::repeat(4.0)).unwrap();
             let obstacles: Vec<ConvexPolygon> = (0..1 + case % 4)
-                .map(|_| {
-                    let c = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
-                    let pts: Vec<Vec2> = (0..5)
-                        .map(|_| c + Vec2::new(rng.range(-1.2, 1.2), rng.range(-1.2, 1.2)))
-                        .collect();
-                    ConvexPolygon::from_points(&pts).unwrap().intersection(&w)
-                })
+                .map(|_| crate::geometry::random_convex(&mut rng, 3.0, 1.2, 5).intersection(&w))
                 .collect();
             let sites: Vec<Vec2> = (0..1 + (rng.next_u64() % 12) as usize)
                 .map(|_| Vec2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0)))
