@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh clone: system packages, then every test of the workspace
-# (unit, property, integration, CLI and documentation tests). The Zenoh transport's tests run
-# inside a private network namespace that has only the loopback interface, so that no traffic
-# can leave the machine.
+# (unit, property, integration, CLI and documentation tests), all of them inside a private network
+# namespace that has only the loopback interface, so that none of the Zenoh transport's traffic can
+# leave the machine (one `cargo test --workspace`: a second run of a subset of the workspace would
+# build the workspace a second time with other features, minutes and gigabytes of disk).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 cargo fetch --locked
-cargo test --workspace --locked --exclude gvdeploy-zenoh
 # the loss campaign (scripts/loss_campaign.py --quick; fleet16 again with --ack-steps 1, where a monitor
 # breach fails it) judges its runs with an exact-cell check of
 # its own; the ROS 2 client that checks the agents' ROS 2 side, and the attacker on the fleet's router,
@@ -16,12 +16,12 @@ cargo test --workspace --locked --exclude gvdeploy-zenoh
 python3 -m venv target/ros2-env
 target/ros2-env/bin/pip install -q --upgrade pip
 target/ros2-env/bin/pip install -q eclipse-zenoh==1.10.2 rosbags==0.11.9 xxhash==4.1.0 cryptography==51.0.1 mcap==1.6.0 mcap-ros2-support==0.6.0 websockets==15.0.1 pytest
-transport_tests='cargo test -p gvdeploy-zenoh --locked --offline && GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q -s crates/gvdeploy-zenoh/tests/ros2_client crates/gvdeploy-zenoh/tests/attacker && python3 scripts/loss_campaign.py --bin-dir target/debug --quick && python3 scripts/loss_campaign.py --bin-dir target/debug --quick --scenarios fleet16.toml --ack-steps 1 --strict'
+namespaced_tests='cargo test --workspace --locked --offline && GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q -s crates/gvdeploy-zenoh/tests/ros2_client crates/gvdeploy-zenoh/tests/attacker && python3 scripts/loss_campaign.py --bin-dir target/debug --quick && python3 scripts/loss_campaign.py --bin-dir target/debug --quick --scenarios fleet16.toml --ack-steps 1 --strict'
 if unshare -n true 2>/dev/null; then
-    unshare -n sh -c "ip link set lo up && $transport_tests"
+    unshare -n sh -c "ip link set lo up && $namespaced_tests"
 else
-    echo "test.sh: no private network namespace here (unshare -n needs root): the transport tests run on the host's loopback" >&2
-    sh -c "$transport_tests"
+    echo "test.sh: no private network namespace here (unshare -n needs root): the tests run on the host's loopback" >&2
+    sh -c "$namespaced_tests"
 fi
 # MCAP recordings (run --mcap, replay --mcap) read back by Foxglove's mcap + mcap-ros2-support and by
 # rosbags, which share no code with gvdeploy-mcap; the live Foxglove server (run --foxglove) by a
