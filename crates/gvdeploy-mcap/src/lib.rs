@@ -102,6 +102,8 @@ pub struct FleetMessages<S: Sink> {
     markers: u16,
     /// The buffer odometry is written in (one message a millisecond per quadrotor).
     buffer: Vec<u8>,
+    /// The odometry message each sample is written into (its frames made once).
+    odom: gvdeploy_ros2::msgs::Odometry,
 }
 
 /// An MCAP recording being written.
@@ -160,6 +162,7 @@ impl<S: Sink> FleetMessages<S> {
             agents,
             markers,
             buffer: Vec::with_capacity(1024),
+            odom: topics::odometry(Time::default(), &[0.0; 12]),
         })
     }
 
@@ -251,7 +254,8 @@ impl<S: Sink> FleetMessages<S> {
         };
         let ns = nanos(t);
         let mut buffer = std::mem::take(&mut self.buffer);
-        gvdeploy_ros2::encode_odometry(&topics::odometry(Time::from_ns(ns), state), &mut buffer);
+        topics::set_odometry(&mut self.odom, Time::from_ns(ns), state);
+        gvdeploy_ros2::encode_odometry(&self.odom, &mut buffer);
         let written = self.sink.write(ch, ns, &buffer);
         self.buffer = buffer;
         written

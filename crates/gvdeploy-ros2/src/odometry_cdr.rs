@@ -93,4 +93,21 @@ mod tests {
             assert_eq!(crate::decode::<Odometry>(&out), Some(m));
         }
     }
+
+    /// A recording reuses one message for every sample: what it writes equals a fresh
+    /// message's bytes, sample after sample.
+    #[test]
+    fn a_reused_message_writes_what_a_fresh_one_writes() {
+        let mut seed = 11;
+        let mut reused = crate::topics::odometry(Time::default(), &[0.0; 12]);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for i in 0..500 {
+            let state: [f64; 12] = std::array::from_fn(|_| next(&mut seed));
+            let stamp = Time::from_ns(i * 1_000_000);
+            crate::topics::set_odometry(&mut reused, stamp, &state);
+            encode_odometry(&reused, &mut a);
+            encode_odometry(&crate::topics::odometry(stamp, &state), &mut b);
+            assert_eq!(a, b, "sample {i}");
+        }
+    }
 }

@@ -14,8 +14,7 @@
 
 use crate::msgs::{
     ColorRgba, Header, Marker, MarkerArray, Odometry, Point, Point32, Polygon, PolygonStamped,
-    Pose, PoseStamped, PoseWithCovariance, Quaternion, Time, Twist, TwistStamped,
-    TwistWithCovariance, Vector3,
+    Pose, PoseStamped, Quaternion, Time, Twist, TwistStamped, Vector3,
 };
 use gvdeploy::geometry::Vec2;
 
@@ -173,42 +172,45 @@ pub fn markers(stamp: Time, v: &MarkerView<'_>) -> MarkerArray {
 /// with the state's own velocities — linear in `map`, angular the body rates — so that
 /// `child_frame_id` is `map` too (no covariance: 0).
 pub fn odometry(stamp: Time, state: &[f64; 12]) -> Odometry {
+    let mut m = Odometry {
+        header: header(stamp),
+        child_frame_id: FRAME.to_string(),
+        ..Odometry::default()
+    };
+    set_odometry(&mut m, stamp, state);
+    m
+}
+
+/// [`odometry`] into a message already made (its frames kept): the stamp, the pose and the
+/// twist of `state` — a recording's thousand messages a second per quadrotor without a string
+/// allocated for each.
+pub fn set_odometry(m: &mut Odometry, stamp: Time, state: &[f64; 12]) {
     let [x, y, z, phi, theta, psi, vx, vy, vz, wx, wy, wz] = *state;
     let (sr, cr) = (phi / 2.0).sin_cos();
     let (sp, cp) = (theta / 2.0).sin_cos();
     let (sy, cy) = (psi / 2.0).sin_cos();
-    let orientation = Quaternion {
-        x: sr * cp * cy - cr * sp * sy,
-        y: cr * sp * cy + sr * cp * sy,
-        z: cr * cp * sy - sr * sp * cy,
-        w: cr * cp * cy + sr * sp * sy,
+    m.header.stamp = stamp;
+    m.pose.pose = Pose {
+        position: Point { x, y, z },
+        orientation: Quaternion {
+            x: sr * cp * cy - cr * sp * sy,
+            y: cr * sp * cy + sr * cp * sy,
+            z: cr * cp * sy - sr * sp * cy,
+            w: cr * cp * cy + sr * sp * sy,
+        },
     };
-    Odometry {
-        header: header(stamp),
-        child_frame_id: FRAME.to_string(),
-        pose: PoseWithCovariance {
-            pose: Pose {
-                position: Point { x, y, z },
-                orientation,
-            },
-            ..PoseWithCovariance::default()
+    m.twist.twist = Twist {
+        linear: Vector3 {
+            x: vx,
+            y: vy,
+            z: vz,
         },
-        twist: TwistWithCovariance {
-            twist: Twist {
-                linear: Vector3 {
-                    x: vx,
-                    y: vy,
-                    z: vz,
-                },
-                angular: Vector3 {
-                    x: wx,
-                    y: wy,
-                    z: wz,
-                },
-            },
-            ..TwistWithCovariance::default()
+        angular: Vector3 {
+            x: wx,
+            y: wy,
+            z: wz,
         },
-    }
+    };
 }
 
 /// Agent `n`'s fault marker (namespace `agent_N`, id 4): the text "fault" above its real
