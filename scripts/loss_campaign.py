@@ -19,7 +19,8 @@ a private network namespace (loopback only), e.g.
     unshare -rn sh -c "ip link set lo up && python3 scripts/loss_campaign.py --bin-dir target/release --csv loss.csv --svg loss.svg"
 
 --quick is the short runs that CI makes (scripts/test.sh); --full adds jitter 0 and 200 ms and a
-second seed to every loss (120 runs, about an hour). --ack-steps N runs the fleet with that
+second seed to every loss (120 runs, about an hour); --jitters and --seeds run a slice of it
+(e.g. --jitters 200). --ack-steps N runs the fleet with that
 window of the acknowledged-motion rule; CI also runs fleet16's quick cases with --ack-steps 1
 --strict (docs/protocol.md, "Choosing the window").
 """
@@ -129,7 +130,7 @@ def figure(rows):
     return "\n".join(out) + "\n"
 
 
-def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml")):
+def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, seeds=None):
     clocks = ["lockstep", "realtime"]
     if quick:
         cases = []
@@ -141,7 +142,8 @@ def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml")):
             cases += [("paper.toml", c, 0.6, 80, 11, "integrator") for c in clocks]
         return cases, 6.0
     cases = []
-    jitters, seeds = ([0, 80, 200], [11, 12]) if full else ([80], [11])
+    jitters = jitters or ([0, 80, 200] if full else [80])
+    seeds = seeds or ([11, 12] if full else [11])
     for sc, clock in itertools.product(scenarios, clocks):
         for loss in [0.0, 0.2, 0.4, 0.6, 0.8]:
             for jitter in jitters:
@@ -186,12 +188,17 @@ def main():
     ap.add_argument("--deadline-ms", type=int, default=150)
     ap.add_argument("--ack-steps", type=int, help="the acknowledged-motion rule's window (default: gvdeploy's)")
     ap.add_argument("--scenarios", default="paper.toml,fleet16.toml", help="examples to run, comma-separated")
+    ap.add_argument("--jitters", help="jitters (ms) of every loss, comma-separated (default 80; --full: 0,80,200)")
+    ap.add_argument("--seeds", help="fault seeds of every loss, comma-separated (default 11; --full: 11,12)")
     a = ap.parse_args()
     bin_dir = Path(a.bin_dir).resolve()
     work = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="gvdeploy-loss-"))
     work.mkdir(parents=True, exist_ok=True)
     scenarios = [s for s in a.scenarios.split(",") if s]
-    cases, duration = matrix(a.quick, a.full, scenarios)
+    ints = lambda text: [int(v) for v in text.split(",") if v] if text else None
+    if a.quick and (a.jitters or a.seeds):
+        sys.exit("loss_campaign.py: --jitters and --seeds do not apply to --quick (its cases are fixed)")
+    cases, duration = matrix(a.quick, a.full, scenarios, ints(a.jitters), ints(a.seeds))
     rows, failures, monitor_breaches = [], [], []
     for case in cases:
         plant = case[5]
