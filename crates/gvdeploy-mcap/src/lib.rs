@@ -253,11 +253,8 @@ impl<S: Sink> FleetMessages<S> {
             };
         };
         let ns = nanos(t);
-        let mut buffer = std::mem::take(&mut self.buffer);
         topics::set_odometry(&mut self.odom, Time::from_ns(ns), state);
-        gvdeploy_ros2::encode_odometry(&self.odom, &mut buffer);
-        let written = self.sink.write(ch, ns, &buffer);
-        self.buffer = buffer;
-        written
+        gvdeploy_ros2::encode_odometry(&self.odom, &mut self.buffer);
+        self.sink.write(ch, ns, &self.buffer)
     }
 }
