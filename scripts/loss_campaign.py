@@ -20,9 +20,10 @@ a private network namespace (loopback only), e.g.
 
 --quick is the short runs that CI makes (scripts/test.sh); --full adds jitter 0 and 200 ms and a
 second seed to every loss (120 runs, about an hour); --jitters and --seeds run a slice of it
-(e.g. --jitters 200). --ack-steps N runs the fleet with that
-window of the acknowledged-motion rule; CI also runs fleet16's quick cases with --ack-steps 1
---strict (docs/protocol.md, "Choosing the window").
+(e.g. --jitters 200). --point-masses adds the paper on the point mass (with its quadrotors'
+change limit) at every loss, as the table of record does. --ack-steps N runs every fleet with
+that window of the acknowledged-motion rule instead of its default (docs/protocol.md, "Choosing
+the window"); CI runs --quick --strict.
 """
 
 import argparse
@@ -130,26 +131,47 @@ def figure(rows):
     return "\n".join(out) + "\n"
 
 
-def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, seeds=None):
+def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, seeds=None,
+           point_masses=False):
     clocks = ["lockstep", "realtime"]
     if quick:
         cases = []
         for sc, clock in itertools.product(scenarios, clocks):
-            for loss, jitter in [(0.3, 80), (0.6, 80), (0.8, 200)]:
+            for loss, jitter in [(0.0, 0), (0.2, 80), (0.3, 80), (0.6, 80), (0.8, 200)]:
                 cases.append((sc, clock, loss, jitter, 11, None))
-        # the paper on the point mass, whose neighbours move 0.6 m per unheard period
+        # the paper on the point mass, with the quadrotors' change limit (see point_mass_paper)
         if "paper.toml" in scenarios:
-            cases += [("paper.toml", c, 0.6, 80, 11, "integrator") for c in clocks]
+            cases += [("paper.toml", c, loss, 80, 11, "integrator") for c in clocks for loss in (0.3, 0.6)]
         return cases, 6.0
     cases = []
     jitters = jitters or ([0, 80, 200] if full else [80])
     seeds = seeds or ([11, 12] if full else [11])
-    for sc, clock in itertools.product(scenarios, clocks):
+    plants = [None]
+    if point_masses:
+        plants.append("integrator")
+    for sc, clock, plant in itertools.product(scenarios, clocks, plants):
+        if plant and sc != "paper.toml":
+            continue
         for loss in [0.0, 0.2, 0.4, 0.6, 0.8]:
             for jitter in jitters:
                 for seed in seeds:
-                    cases.append((sc, clock, loss, jitter, seed, None))
+                    cases.append((sc, clock, loss, jitter, seed, plant))
     return cases, None
+
+
+def point_mass_paper(work):
+    """The paper's scenario on model (1) with the change limit its quadrotors derive (1.16 m/s
+    per period): without a limit a silent neighbour may jump to full speed (5 m/s) at once and
+    move 2 m per axis before it brakes, and gvdeploy warns that an agent's own cell may then
+    shrink off it (docs/protocol.md, "Choosing the window")."""
+    text = (ROOT / "examples" / "paper.toml").read_text()
+    text = text.replace('kind = "quadrotor"', 'kind = "integrator"', 1)
+    text = text.replace("# input_change = 1.16 ", "input_change = 1.16   ", 1)
+    if 'kind = "integrator"' not in text or "\ninput_change = 1.16" not in text:
+        sys.exit("loss_campaign.py: examples/paper.toml no longer has the lines the point-mass case edits")
+    path = work / "paper-integrator.toml"
+    path.write_text(text)
+    return path
 
 
 def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None):
@@ -157,16 +179,15 @@ def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None):
     sc, clock, loss, jitter, seed, plant = case
     name = f"{Path(sc).stem}-{plant or 'default'}-{clock}-{loss}-{jitter}-{seed}"
     out = work / name
+    scenario = point_mass_paper(work) if plant else ROOT / "examples" / sc
     cmd = [
-        str(bin_dir / "gvdeploy"), "run", str(ROOT / "examples" / sc),
+        str(bin_dir / "gvdeploy"), "run", str(scenario),
         "--transport", "zenoh", "--clock", clock,
         "--loss", str(loss), "--jitter-ms", str(jitter), "--fault-seed", str(seed),
         "--deadline-ms", str(deadline_ms), "--out", str(out), "--quiet",
     ]
     if duration is not None:
         cmd += ["--duration", str(duration)]
-    if plant:
-        cmd += ["--plant", plant]
     if ack_steps is not None:
         cmd += ["--ack-steps", str(ack_steps)]
     env = dict(os.environ, GVDEPLOY_BIN_DIR=str(bin_dir))
@@ -189,6 +210,7 @@ def main():
     ap.add_argument("--ack-steps", type=int, help="the acknowledged-motion rule's window (default: gvdeploy's)")
     ap.add_argument("--scenarios", default="paper.toml,fleet16.toml", help="examples to run, comma-separated")
     ap.add_argument("--jitters", help="jitters (ms) of every loss, comma-separated (default 80; --full: 0,80,200)")
+    ap.add_argument("--point-masses", action="store_true", help="also the paper on model (1) at every loss (see point_mass_paper)")
     ap.add_argument("--seeds", help="fault seeds of every loss, comma-separated (default 11; --full: 11,12)")
     a = ap.parse_args()
     bin_dir = Path(a.bin_dir).resolve()
@@ -198,7 +220,7 @@ def main():
     ints = lambda text: [int(v) for v in text.split(",") if v] if text else None
     if a.quick and (a.jitters or a.seeds):
         sys.exit("loss_campaign.py: --jitters and --seeds do not apply to --quick (its cases are fixed)")
-    cases, duration = matrix(a.quick, a.full, scenarios, ints(a.jitters), ints(a.seeds))
+    cases, duration = matrix(a.quick, a.full, scenarios, ints(a.jitters), ints(a.seeds), a.point_masses)
     rows, failures, monitor_breaches = [], [], []
     for case in cases:
         plant = case[5]

@@ -1,6 +1,7 @@
 //! The options of one agent process (`gvdeploy-agent`), typed, with their defaults, and the
 //! command line the launcher starts each agent with: defined once, for both.
 
+use gvdeploy::sim::FleetPlan;
 use std::path::PathBuf;
 
 /// One gvdeploy agent in a process of its own, over Zenoh (docs/protocol.md).
@@ -253,12 +254,17 @@ pub enum ClockArg {
     Realtime,
 }
 
-/// The default of the acknowledged-motion rule's window (`--ack-steps`, `docs/protocol.md`): the
-/// steps an agent may go on moving after its last broadcast that every live agent is known to
-/// have heard. Every agent of a fleet must use the same window (the launcher gives each the
-/// same). 1, the least an acknowledgement can lag, kept every agent in its own cell in the loss
-/// campaign but brakes an agent whenever one broadcast to it is lost (docs/benchmarks.md).
-pub const ACK_STEPS: u64 = 2;
+/// The acknowledged-motion rule's window (`--ack-steps`, `docs/protocol.md`, "Choosing the
+/// window"): the steps an agent may go on moving after its last broadcast that every live agent
+/// is known to have heard. Every agent of a fleet must use the same (each resolves it from the
+/// same scenario, and the launcher gives each the same option). By default 1 where the plant's
+/// tube is proved for every input sequence, braking ones included (model (1), a certified
+/// quadrotor fleet): a silent neighbour then grows least, and the loss campaign kept every agent
+/// in its own cell. Otherwise 2: a declared plant's tube is not proved for a brake and go
+/// again, which the window 1 makes far more frequent (docs/benchmarks.md).
+pub fn ack_window(given: Option<u64>, plan: &FleetPlan) -> u64 {
+    given.unwrap_or(if plan.every_input_proved() { 1 } else { 2 })
+}
 
 /// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
 /// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
@@ -281,10 +287,10 @@ pub struct LinkArgs {
     pub hold_steps: u64,
     /// Zenoh: the acknowledged-motion rule's window: an agent moves freely at step k only if
     /// every live agent is known to have heard its broadcast of step k − N, else it brakes (1
-    /// to 100; every agent of a fleet uses the same). 1 kept every agent in its own cell under
-    /// heavy loss, where 2 did not, but brakes far more under light loss (docs/protocol.md).
-    #[arg(long, default_value_t = ACK_STEPS, value_parser = clap::value_parser!(u64).range(1..=100))]
-    pub ack_steps: u64,
+    /// to 100; every agent of a fleet uses the same). Default: 1 where the plant's tube is
+    /// proved for every input (model (1), a certified quadrotor), else 2 (docs/protocol.md).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
+    pub ack_steps: Option<u64>,
 }
 
 impl LinkArgs {
@@ -296,9 +302,9 @@ impl LinkArgs {
             ("--jitter-ms", self.jitter_ms.to_string()),
             ("--fault-seed", self.fault_seed.to_string()),
             ("--hold-steps", self.hold_steps.to_string()),
-            ("--ack-steps", self.ack_steps.to_string()),
         ]
         .into_iter()
+        .chain(self.ack_steps.map(|n| ("--ack-steps", n.to_string())))
         .flat_map(|(k, v)| [k.to_string(), v])
         .collect()
     }

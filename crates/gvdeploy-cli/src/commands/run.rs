@@ -162,6 +162,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
         let mut staging = Staging::new(&output.directory)?;
         let bar = crate::outputs::fleet_run::progress(args.quiet, file.scenario.steps() + 1);
         let dir = staging.path("agents");
+        crate::outputs::warnings::print(&args.transport.warnings(&plan));
         let mut merged = launcher::launch(&args.transport, &file, plan, &dir, &bar)?;
         return execute(&mut merged, staging, &output, &shown, started);
     }

@@ -85,14 +85,15 @@ pub(super) fn reach(
 #[derive(Debug, Clone)]
 pub(super) struct Acks {
     me: usize,
-    /// Per agent, the latest step of it heard (its start from the plan counts as step 0).
+    /// Per agent, one past the latest step of its broadcasts heard (0: none yet; its start
+    /// from the plan is known but no broadcast, so it acknowledges nothing).
     latest: Vec<u64>,
-    /// Per agent, the latest step of this agent's that it is known to have heard: the largest
-    /// of its `heard_floor`s, and of `step − 1` over its broadcasts whose `heard_mask` has this
-    /// agent's bit.
+    /// Per agent, one past the latest step of this agent's that it is known to have heard: the
+    /// largest of its `heard_floor`s, and of `step` over its broadcasts whose `heard_mask` has
+    /// this agent's bit (0: none known).
     acked: Vec<u64>,
-    /// This agent's own floor: the oldest of `latest` over the live others, as of the last step
-    /// (what its next broadcast says).
+    /// This agent's own floor: the least of `latest` over the live others, as of the last step
+    /// (what its next broadcast says: every live agent heard up to step `floor − 1`).
     pub(super) floor: u64,
     /// The tubes' half-extents, per agent (for the hold rule).
     pub(super) tubes: Vec<Vec2>,
@@ -125,10 +126,11 @@ impl Acks {
     }
 
     fn note(&mut self, j: usize, m: &WireBroadcast) {
-        self.latest[j] = self.latest[j].max(m.step);
+        self.latest[j] = self.latest[j].max(m.step.saturating_add(1));
         let mut acked = m.heard_floor;
         if self.latest.len() <= 64 && m.heard_mask >> self.me & 1 == 1 {
-            acked = acked.max(m.step.saturating_sub(1));
+            // it had heard this agent's broadcast of `step − 1`
+            acked = acked.max(m.step);
         }
         self.acked[j] = self.acked[j].max(acked);
     }
@@ -140,24 +142,26 @@ impl Acks {
             return 0;
         }
         (self.latest.iter().enumerate())
-            .filter(|&(j, &l)| j != self.me && l.saturating_add(1) >= step)
+            .filter(|&(j, &l)| j != self.me && l >= step)
             .fold(0, |m, (j, _)| m | 1 << j)
     }
 
-    /// The last step at which agent `j` may have moved freely: the window after the latest
-    /// broadcast of it heard here (every acknowledgement this agent sent, or will send before it
-    /// hears a newer one, is at most that step).
+    /// The last step at which agent `j` may have moved freely: `j` moves at step `t` only if
+    /// this agent is known to have heard it up to step `t − window`, and every acknowledgement
+    /// this agent sent, or will send before it hears a newer broadcast, is at most the latest
+    /// step heard (`latest[j] − 1`): so `t ≤ latest[j] − 1 + window`. Never heard: its inputs
+    /// of steps `0 … window − 1` only (at the start nobody has acknowledged anybody).
     pub(super) fn free_until(&self, j: usize) -> u64 {
-        self.latest[j].saturating_add(self.window)
+        (self.latest[j] + self.window).saturating_sub(1)
     }
 
     /// Whether this agent must brake at step `k`: some live agent is not known to have heard a
-    /// broadcast of it from `k − window` or later.
+    /// broadcast of it from `k − window` or later (`acked[j] − 1 < k − window`).
     pub(super) fn unacknowledged(&self, view: &StepView, k: u64) -> bool {
         (0..self.acked.len()).any(|j| {
             j != self.me
                 && !view.dead.get(j).copied().unwrap_or(false)
-                && self.acked[j].saturating_add(self.window) < k
+                && self.acked[j].saturating_add(self.window) <= k
         })
     }
 }
@@ -195,26 +199,26 @@ mod tests {
     #[test]
     fn acknowledgements_say_only_what_was_heard_and_brake_whoever_is_not_heard() {
         // agent 0 of 3 hears agent 1 at step 7 and agent 2 at step 4
-        // every window, the default and the least included
-        for w in [1, 2, 3, crate::args::ACK_STEPS] {
+        // every window of the defaults, and a longer one
+        for w in [1, 2, 3] {
             let mut a = Acks::new(3, 0, w);
             let v = view(
                 vec![None, Some(msg(1, 7, 3, 0b001)), Some(msg(2, 4, 2, 0))],
                 vec![false; 3],
             );
             a.hear(&v);
-            assert_eq!(a.floor, 4, "the oldest of the latest heard");
+            assert_eq!(a.floor, 5, "one past the oldest of the latest heard");
             // its broadcast of step 8 acknowledges agent 1's step 7, not agent 2's
             assert_eq!(a.mask_for(8), 0b010);
             assert_eq!(a.mask_for(5), 0b110);
-            // agent 1 heard agent 0 up to step 6 (its mask), agent 2 up to 2 (its floor)
-            assert_eq!(a.acked, vec![0, 6, 2]);
-            assert!(!a.unacknowledged(&v, 2 + w), "agent 2 heard step 2");
-            assert!(a.unacknowledged(&v, 3 + w), "agent 2 has not heard step 3");
+            // agent 1 heard agent 0 up to step 6 (its mask), agent 2 up to 1 (its floor)
+            assert_eq!(a.acked, vec![0, 7, 2]);
+            assert!(!a.unacknowledged(&v, 1 + w), "agent 2 heard step 1");
+            assert!(a.unacknowledged(&v, 2 + w), "agent 2 has not heard step 2");
             // a dead agent neither holds the others back nor counts in the floor
             let gone = view(v.latest.clone(), vec![false, false, true]);
             a.hear(&gone);
-            assert_eq!(a.floor, 7);
+            assert_eq!(a.floor, 8);
             assert!(!a.unacknowledged(&gone, 6 + w));
             assert!(
                 a.unacknowledged(&gone, 7 + w),
@@ -222,6 +226,27 @@ mod tests {
             );
             // the neighbour's growth stops the window after the latest step heard of it
             assert_eq!(a.free_until(1), 7 + w);
+        }
+    }
+
+    #[test]
+    fn at_the_start_nobody_is_acknowledged_and_a_silent_neighbour_moves_for_the_window_only() {
+        for w in [1, 2, 3] {
+            let a = Acks::new(3, 0, w);
+            let v = view(vec![None; 3], vec![false; 3]);
+            assert_eq!(a.floor, 0, "nothing heard");
+            // steps 0 … w − 1 need no acknowledgement; step w needs step 0 heard by everyone
+            assert!(!a.unacknowledged(&v, w - 1));
+            assert!(a.unacknowledged(&v, w));
+            // a neighbour never heard moved freely at steps 0 … w − 1 at most
+            assert_eq!(a.free_until(1), w - 1);
+            let mut b = a.clone();
+            b.hear(&view(
+                vec![None, Some(msg(1, 0, 0, 0)), None],
+                vec![false; 3],
+            ));
+            assert_eq!(b.free_until(1), w, "heard step 0: free up to step w");
+            assert_eq!(b.floor, 0, "agent 2 still unheard");
         }
     }
 }

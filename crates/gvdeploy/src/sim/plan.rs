@@ -46,6 +46,13 @@ impl FleetPlan {
         self.guarantees.get(i).copied()
     }
 
+    /// Whether every agent's tube is proved for every input sequence its controller can issue on
+    /// the plant flown, a brake and go again included: model (1) always, a quadrotor fleet only
+    /// with its certificate ([`Guarantee::Rectangle`]).
+    pub fn every_input_proved(&self) -> bool {
+        self.quadrotor.is_none() || self.scenario.controller.guarantee == Guarantee::Rectangle
+    }
+
     /// Agent `i`'s quadrotor certificate, where it has one.
     pub fn certificate(&self, i: usize) -> Option<&QuadrotorCertificate> {
         self.certificates.get(i).and_then(|c| c.as_deref())

@@ -1,4 +1,4 @@
-//! The broadcast payload of `docs/protocol.md`, version 3: 144 little-endian bytes, decoded
+//! The broadcast payload of `docs/protocol.md`, version 4: 144 little-endian bytes, decoded
 //! without allocation and never trusted — another version, another fleet, an unknown sender,
 //! a non-finite or negative field is a [`WireError`], not a broadcast.
 
@@ -6,7 +6,7 @@ use super::{Heard, UncertainRect};
 use crate::geometry::{Vec2, MAX_COORDINATE};
 
 /// The protocol's magic and version.
-pub const MAGIC: [u8; 4] = *b"GVD3";
+pub const MAGIC: [u8; 4] = *b"GVD4";
 
 /// Bytes of an encoded broadcast.
 pub const WIRE_LEN: usize = 144;
@@ -37,8 +37,9 @@ pub struct WireBroadcast {
     /// The sender's limit on the change of its nominal input per period (`2 max σ` when it has
     /// none).
     pub input_change: f64,
-    /// The sender's acknowledgement: the oldest of the latest steps it has heard from each live
-    /// agent of the fleet (a start from the plan counts as step 0), when it sent this.
+    /// The sender's acknowledgement: one past the oldest of the latest steps it has heard from
+    /// each live agent of the fleet (it had heard every live agent up to `heard_floor − 1`; 0:
+    /// some live agent not yet), when it sent this.
     pub heard_floor: u64,
     /// The sender's acknowledgement per agent, for fleets of up to 64: bit `j` set when it had
     /// heard agent `j`'s broadcast of the step before this one's (`step − 1`).
@@ -56,7 +57,7 @@ pub enum WireError {
         len: usize,
     },
     /// Another protocol or version.
-    #[error("not a gvdeploy broadcast of version 3")]
+    #[error("not a gvdeploy broadcast of version 4")]
     Version,
     /// Another fleet's.
     #[error("a broadcast of another fleet")]
