@@ -74,7 +74,7 @@ pub struct AgentOptions {
     /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
     pub hold_steps: u64,
     /// The acknowledged-motion rule's window (the fleet's: every agent uses the same; `None`:
-    /// the scenario's default, [`ack_window`](crate::args::ack_window)).
+    /// the scenario's default, [`ack_window`](crate::window::ack_window)).
     pub ack_steps: Option<u64>,
     /// Fault injection: once the step at this time (s) is logged, the process stops working and
     /// waits to be killed (the launcher's `--kill`, exactly at that step).
@@ -218,7 +218,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let spacing = mean_spacing(&sc.workspace, n);
     let (mut grid, mut centres, mut rects) = (PointGrid::new(), Vec::new(), Vec::new());
     let mut reach = Vec::new();
-    let mut acks = Acks::new(n, i, crate::args::ack_window(opts.ack_steps, &plan));
+    let mut acks = Acks::new(n, i, crate::window::ack_window(opts.ack_steps, &plan));
     acks.tubes.clone_from(&tubes);
     let wire = |h: &Heard, k: u64, acks: &Acks| WireBroadcast {
         fleet: opts.fleet,

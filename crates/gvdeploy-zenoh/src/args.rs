@@ -1,7 +1,6 @@
 //! The options of one agent process (`gvdeploy-agent`), typed, with their defaults, and the
 //! command line the launcher starts each agent with: defined once, for both.
 
-use gvdeploy::sim::FleetPlan;
 use std::path::PathBuf;
 
 /// One gvdeploy agent in a process of its own, over Zenoh (docs/protocol.md).
@@ -252,18 +251,6 @@ pub enum ClockArg {
     Lockstep,
     /// Step k runs at wall-clock time start + k Ts with whatever has arrived.
     Realtime,
-}
-
-/// The acknowledged-motion rule's window (`--ack-steps`, `docs/protocol.md`, "Choosing the
-/// window"): the steps an agent may go on moving after its last broadcast that every live agent
-/// is known to have heard. Every agent of a fleet must use the same (each resolves it from the
-/// same scenario, and the launcher gives each the same option). By default 1 where the plant's
-/// tube is proved for every input sequence, braking ones included (model (1), a certified
-/// quadrotor fleet): a silent neighbour then grows least, and the loss campaign kept every agent
-/// in its own cell. Otherwise 2: a declared plant's tube is not proved for a brake and go
-/// again, which the window 1 makes far more frequent (docs/benchmarks.md).
-pub fn ack_window(given: Option<u64>, plan: &FleetPlan) -> u64 {
-    given.unwrap_or(if plan.every_input_proved() { 1 } else { 2 })
 }
 
 /// The injected link faults and the rule for a dead agent: options of both `gvdeploy run

@@ -169,22 +169,9 @@ impl TransportArgs {
         }
     }
 
-    /// What the user should know before the fleet starts. Without a change limit on the
-    /// nominal inputs a silent neighbour may move `N + 1` periods at full speed before it
-    /// brakes (docs/protocol.md, "Choosing the window"): said, with the distance.
+    /// What the user should know before the fleet starts ([`crate::window::loss_warnings`]).
     pub fn warnings(&self, plan: &FleetPlan) -> Vec<String> {
-        if plan.input_change().is_some() {
-            return Vec::new();
-        }
-        let n = plan.scenario().agents.len();
-        let sigma = (0..n)
-            .filter_map(|j| plan.agent(j).ok())
-            .fold(0.0_f64, |m, a| m.max(a.heard(0).speed.amax()));
-        let periods = crate::args::ack_window(self.link.ack_steps, plan) + 1;
-        vec![format!(
-            "controller.input_change is not set: under message loss a silent neighbour may move {:.2} m per axis before it brakes ({periods} periods at full speed), and an agent's own cell may shrink off it (the fleet's cells stay disjoint); set input_change (m/s per period) to bound that",
-            periods as f64 * plan.scenario().controller.ts() * sigma
-        )]
+        crate::window::loss_warnings(self.link.ack_steps, plan)
     }
 
     /// `summary.json`'s transport section as configured (the merge adds what was measured).
@@ -206,7 +193,7 @@ impl TransportArgs {
             held_broadcasts: 0,
             kept_cells: 0,
             braked_steps: 0,
-            ack_steps: Some(crate::args::ack_window(self.link.ack_steps, plan)),
+            ack_steps: Some(crate::window::ack_window(self.link.ack_steps, plan)),
             steps_per_second: 0.0,
             step_ms_median: 0.0,
             step_ms_p99: 0.0,

@@ -35,6 +35,7 @@ pub mod ros2;
 pub mod tls;
 #[cfg(feature = "bus")]
 pub mod vehicle;
+pub mod window;
 
 #[cfg(feature = "bus")]
 mod session;
