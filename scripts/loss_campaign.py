@@ -161,8 +161,8 @@ def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, 
 
 def point_mass_paper(work):
     """The paper's scenario on model (1) with the change limit its quadrotors derive (1.16 m/s
-    per period): without a limit a silent neighbour may jump to full speed (5 m/s) at once and
-    move 2 m per axis before it brakes, and gvdeploy warns that an agent's own cell may then
+    per period): without a limit a silent neighbour may jump to full speed (3 m/s) at once and
+    move 1.2 m per axis before it brakes, and gvdeploy warns that an agent's own cell may then
     shrink off it (docs/protocol.md, "Choosing the window")."""
     text = (ROOT / "examples" / "paper.toml").read_text()
     text = text.replace('kind = "quadrotor"', 'kind = "integrator"', 1)

@@ -22,10 +22,7 @@ pub fn loss_warnings(window: Option<u64>, plan: &FleetPlan) -> Vec<String> {
     if plan.input_change().is_some() {
         return Vec::new();
     }
-    let n = plan.scenario().agents.len();
-    let sigma = (0..n)
-        .filter_map(|j| plan.agent(j).ok())
-        .fold(0.0_f64, |m, a| m.max(a.heard(0).speed.amax()));
+    let sigma = (plan.designs().iter()).fold(0.0_f64, |m, d| m.max(d.nominal_speed_bound().amax()));
     let periods = ack_window(window, plan) + 1;
     vec![format!(
         "controller.input_change is not set: under message loss a silent neighbour may move {:.2} m per axis before it brakes ({periods} periods at full speed), and an agent's own cell may shrink off it (the fleet's cells stay disjoint); set input_change (m/s per period) to bound that",
