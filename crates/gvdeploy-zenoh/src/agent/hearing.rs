@@ -249,4 +249,123 @@ mod tests {
             assert_eq!(b.floor, 0, "agent 2 still unheard");
         }
     }
+
+    /// A seeded fleet under the acknowledged-motion rule with random loss and delay: every
+    /// sender moves freely (random and bang-bang inputs within its bounds) unless its `Acks` say
+    /// it is unacknowledged, then brakes as the rule says; every receiver grows the latest
+    /// broadcast it heard of each neighbour (its start from the plan before any) up to
+    /// `free_until`. The true rectangle of every neighbour at every step must lie inside.
+    #[test]
+    fn every_true_rectangle_lies_in_its_grown_one_under_random_loss_from_the_start() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut rand = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (ts, sigma, h) = (0.2, 3.0, Vec2::repeat(0.2));
+        let (mut checked, mut grown, mut braked) = (0, 0, 0);
+        for case in 0..240 {
+            let n = 2 + case % 5;
+            let window = 1 + (case / 5) as u64 % 3;
+            let limit = (case % 2 == 0).then_some(0.5);
+            let delta = limit.unwrap_or(2.0 * sigma);
+            let loss = 0.1 + 0.8 * rand();
+            let mut x: Vec<Vec2> = (0..n)
+                .map(|_| Vec2::new(10.0 * rand(), 10.0 * rand()))
+                .collect();
+            let mut v = vec![Vec2::zeros(); n];
+            let mut acks: Vec<Acks> = (0..n).map(|i| Acks::new(n, i, window)).collect();
+            // (delivered at step, to, broadcast)
+            let mut wire: Vec<(u64, usize, WireBroadcast)> = Vec::new();
+            let mut heard: Vec<Vec<Option<WireBroadcast>>> = vec![vec![None; n]; n];
+            let send = |wire: &mut Vec<_>,
+                        rand: &mut dyn FnMut() -> f64,
+                        b: WireBroadcast,
+                        from: usize| {
+                for to in (0..n).filter(|&to| to != from) {
+                    if rand() >= loss {
+                        wire.push((b.step + (3.0 * rand()) as u64, to, b));
+                    }
+                }
+            };
+            let broadcast = |j: usize, k: u64, x: &[Vec2], v: &[Vec2], a: &Acks| WireBroadcast {
+                id: j as u32,
+                step: k,
+                nominal: x[j],
+                half_extent: h,
+                speed: Vec2::repeat(sigma),
+                input: v[j],
+                input_change: delta,
+                heard_floor: a.floor,
+                heard_mask: a.mask_for(k),
+                ..msg(j as u32, k, 0, 0)
+            };
+            // the start from the plan, as every receiver knows it before hearing anything
+            let starts: Vec<WireBroadcast> =
+                (0..n).map(|j| broadcast(j, 0, &x, &v, &acks[j])).collect();
+            for (j, b) in starts.iter().enumerate() {
+                send(&mut wire, &mut rand, *b, j);
+            }
+            for k in 0..30u64 {
+                for (_, to, b) in wire.iter().filter(|w| w.0 == k) {
+                    let slot = &mut heard[*to][b.id as usize];
+                    if slot.is_none_or(|old| old.step < b.step) {
+                        *slot = Some(*b);
+                    }
+                }
+                let mut inputs = Vec::with_capacity(n);
+                for i in 0..n {
+                    let view = view(heard[i].clone(), vec![false; n]);
+                    acks[i].hear(&view);
+                    for j in (0..n).filter(|&j| j != i) {
+                        let last = heard[i][j].unwrap_or(starts[j]).heard();
+                        let r = last.at_step_braking(k, ts, acks[i].free_until(j));
+                        let gap = (r.center() - x[j]).abs() + h - r.half_extent();
+                        assert!(
+                            gap.max() <= 1e-9,
+                            "case {case}: agent {i}'s rectangle of {j} at step {k} misses its true one by {:.3e} m",
+                            gap.max()
+                        );
+                        checked += 1;
+                        grown += usize::from(last.step != k);
+                    }
+                    let brake = acks[i].unacknowledged(&view, k);
+                    braked += usize::from(brake);
+                    let prev = v[i];
+                    inputs.push(if brake {
+                        let c = prev.amax();
+                        match limit {
+                            Some(d) if c > d => prev * ((c - d) / c),
+                            _ => Vec2::zeros(),
+                        }
+                    } else {
+                        // free: within the change limit and the speed bound, half of them extreme
+                        let pick = |a: f64, r: f64| {
+                            let (lo, hi) = ((a - delta).max(-sigma), (a + delta).min(sigma));
+                            if r < 0.25 {
+                                lo
+                            } else if r < 0.5 {
+                                hi
+                            } else {
+                                lo + (hi - lo) * (r - 0.5) * 2.0
+                            }
+                        };
+                        Vec2::new(pick(prev.x, rand()), pick(prev.y, rand()))
+                    });
+                }
+                for i in 0..n {
+                    v[i] = inputs[i];
+                    x[i] += v[i] * ts;
+                    let b = broadcast(i, k + 1, &x, &v, &acks[i]);
+                    send(&mut wire, &mut rand, b, i);
+                }
+            }
+        }
+        assert!(
+            checked > 50_000 && grown > checked / 4 && braked > 5_000,
+            "{checked} {grown} {braked}"
+        );
+    }
 }
