@@ -242,6 +242,13 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     // membership first: step 0 starts once every agent has joined (or the join time is up; a
     // missing agent is then taken at its start from the plan, grown)
     bus.wait_for_members(opts.join);
+    if opts.clock == Clock::RealTime {
+        // step 0's broadcast before its tick (each later one is sent after the step before): a
+        // start from the plan acknowledges nothing, so without it every agent would brake at
+        // step `window` for want of an acknowledgement of its step 0
+        bus.publish(&wire(&agent.heard(0), 0, &acks))
+            .map_err(transport)?;
+    }
     for k in 0..=steps as u64 {
         let waited = Instant::now();
         let view = match opts.clock {

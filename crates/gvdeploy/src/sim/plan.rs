@@ -46,11 +46,10 @@ impl FleetPlan {
         self.guarantees.get(i).copied()
     }
 
-    /// Whether every agent's tube is proved for every input sequence its controller can issue on
-    /// the plant flown, a brake and go again included: model (1) always, a quadrotor fleet only
-    /// with its certificate ([`Guarantee::Rectangle`]).
+    /// Whether every agent's tube is proved for every input sequence its controller can issue
+    /// ([`Scenario::every_input_proved`](super::Scenario::every_input_proved)).
     pub fn every_input_proved(&self) -> bool {
-        self.quadrotor.is_none() || self.scenario.controller.guarantee == Guarantee::Rectangle
+        self.scenario.every_input_proved()
     }
 
     /// Agent `i`'s quadrotor certificate, where it has one.

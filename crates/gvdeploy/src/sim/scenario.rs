@@ -136,6 +136,15 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// Whether every agent's tube is proved for every input sequence its controller can issue
+    /// on the plant flown, a brake and go again included, once [`plan`](Self::plan) accepts
+    /// it: model (1) always, a quadrotor fleet only with its certificate
+    /// ([`Guarantee::Rectangle`]).
+    pub fn every_input_proved(&self) -> bool {
+        matches!(self.plant, PlantModel::PointMass)
+            || self.controller.guarantee == Guarantee::Rectangle
+    }
+
     /// The paper's scenario (Section IV-B, C): 4 quadrotors in `{|x| <= 5}` with
     /// `R0 = {|r| <= 0.2}` ([`DesignParams::paper`]), a random feasible start, agent 4's sensor
     /// (index 3) biased by `[−0.2, 0.2]` from 13 s, 30 s.

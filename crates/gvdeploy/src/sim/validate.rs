@@ -97,8 +97,7 @@ impl Scenario {
     /// rectangle for model (1) and for a certified quadrotor fleet, unless one of the agent's
     /// faults is declared beyond it.
     pub fn guarantees(&self) -> Vec<Guarantee> {
-        let proved = matches!(self.plant, PlantModel::PointMass)
-            || self.controller.guarantee == Guarantee::Rectangle;
+        let proved = self.every_input_proved();
         (0..self.agents.len())
             .map(|i| {
                 let beyond = self
