@@ -249,6 +249,7 @@ fn check_faulted(summary: &Value, out: &Path, label: &str, centre_bar: f64) {
     );
     // convergence, not to the lossless run's end: an agent that brakes under the
     // acknowledged-motion rule takes another path, and the fleet may settle in other cells
+    let mut farthest = 0.0_f64;
     for f in summary["final"].as_array().unwrap() {
         let d = f["dist_nominal_chebyshev"].as_f64().unwrap();
         assert!(
@@ -256,8 +257,9 @@ fn check_faulted(summary: &Value, out: &Path, label: &str, centre_bar: f64) {
             "{label}: agent {}: {d} from its centre (bar {centre_bar})",
             f["id"]
         );
+        farthest = farthest.max(d);
     }
-    println!("{label}: safe, margin {}, {checked} cell pairs disjoint, {stale} stale broadcasts, transport {}", summary["min_cell_margin"], summary["transport"]);
+    println!("{label}: safe, margin {}, farthest from its centre {farthest:.3} m, {checked} cell pairs disjoint, {stale} stale broadcasts, transport {}", summary["min_cell_margin"], summary["transport"]);
 }
 
 #[test]
@@ -280,10 +282,16 @@ fn ten_percent_loss_and_fifty_ms_jitter_keep_the_paper_and_sixteen_agents_safe()
     let fleet = example("fleet16.toml");
     let fleet = fleet.to_str().unwrap();
     let out16 = out_dir("fleet16-faults");
-    let mut args = vec![fleet];
+    // the window 2, not the point mass's default 1: with 1 an agent brakes whenever one of 15
+    // acknowledgements of its last step is lost (two broadcasts, each lost at 10 %), 2,074 of
+    // 2,416 agent-steps here, and where it ends depends on the machine's load (0.56 m alone,
+    // 1.57 m beside the other tests of this file); the default's safety under loss is the loss
+    // campaign's (scripts/loss_campaign.py --quick --strict), its price docs/protocol.md's
+    let mut args = vec![fleet, "--ack-steps", "2"];
     args.extend(faults);
     let s = run(&args, &out16);
-    // 16 agents brake more often (any of 15 not heard for 2 steps): 0.41 m measured
+    assert_eq!(s["transport"]["ack_steps"], 2);
+    // 538 agent-steps braked, 0.41 m measured, alone and beside 4 busy loops
     check_faulted(&s, &out16, "fleet16", 0.6);
     for d in ["paper-faults", "fleet16-faults"] {
         let _ = std::fs::remove_dir_all(out_dir(d));
