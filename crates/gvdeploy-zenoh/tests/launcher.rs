@@ -283,15 +283,15 @@ fn ten_percent_loss_and_fifty_ms_jitter_keep_the_paper_and_sixteen_agents_safe()
     let fleet = fleet.to_str().unwrap();
     let out16 = out_dir("fleet16-faults");
     // the window 2, not the point mass's default 1: with 1 an agent brakes whenever one of 15
-    // acknowledgements of its last step is lost (two broadcasts, each lost at 10 %), 2,074 of
-    // 2,416 agent-steps here, and where it ends depends on the machine's load (0.56 m alone,
+    // acknowledgements of its last step is lost (two broadcasts, each lost at 10 %), 2,069 of
+    // 2,416 agent-steps here, and where it ends depends on the machine's load (0.57 m alone,
     // 1.57 m beside the other tests of this file); the default's safety under loss is the loss
     // campaign's (scripts/loss_campaign.py --quick --strict), its price docs/protocol.md's
     let mut args = vec![fleet, "--ack-steps", "2"];
     args.extend(faults);
     let s = run(&args, &out16);
     assert_eq!(s["transport"]["ack_steps"], 2);
-    // 538 agent-steps braked, 0.41 m measured, alone and beside 4 busy loops
+    // 470 agent-steps braked and 0.42 m alone, 474 and 0.41 m beside the other tests
     check_faulted(&s, &out16, "fleet16", 0.6);
     for d in ["paper-faults", "fleet16-faults"] {
         let _ = std::fs::remove_dir_all(out_dir(d));
