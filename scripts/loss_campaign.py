@@ -19,8 +19,8 @@ a private network namespace (loopback only), e.g.
     unshare -rn sh -c "ip link set lo up && python3 scripts/loss_campaign.py --bin-dir target/release --csv loss.csv --svg loss.svg"
 
 --quick is the short runs that CI makes (scripts/test.sh); --full adds jitter 0 and 200 ms and a
-second seed to every loss (120 runs, about an hour); --jitters and --seeds run a slice of it
-(e.g. --jitters 200). --point-masses adds the paper on the point mass (with its quadrotors'
+second seed to every loss (120 runs, about an hour); --jitters, --seeds and --clocks run a slice
+of it (e.g. --jitters 200, --clocks realtime). --point-masses adds the paper on the point mass (with its quadrotors'
 change limit) at every loss, as the table of record does. --ack-steps N runs every fleet with
 that window of the acknowledged-motion rule instead of its default (docs/protocol.md, "Choosing
 the window"); CI runs --quick --strict.
@@ -132,8 +132,8 @@ def figure(rows):
 
 
 def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, seeds=None,
-           point_masses=False):
-    clocks = ["lockstep", "realtime"]
+           point_masses=False, clocks=None):
+    clocks = clocks or ["lockstep", "realtime"]
     if quick:
         cases = []
         for sc, clock in itertools.product(scenarios, clocks):
@@ -212,15 +212,19 @@ def main():
     ap.add_argument("--jitters", help="jitters (ms) of every loss, comma-separated (default 80; --full: 0,80,200)")
     ap.add_argument("--point-masses", action="store_true", help="also the paper on model (1) at every loss (see point_mass_paper)")
     ap.add_argument("--seeds", help="fault seeds of every loss, comma-separated (default 11; --full: 11,12)")
+    ap.add_argument("--clocks", help="clocks to run, comma-separated (default lockstep,realtime)")
     a = ap.parse_args()
     bin_dir = Path(a.bin_dir).resolve()
     work = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="gvdeploy-loss-"))
     work.mkdir(parents=True, exist_ok=True)
     scenarios = [s for s in a.scenarios.split(",") if s]
     ints = lambda text: [int(v) for v in text.split(",") if v] if text else None
-    if a.quick and (a.jitters or a.seeds):
-        sys.exit("loss_campaign.py: --jitters and --seeds do not apply to --quick (its cases are fixed)")
-    cases, duration = matrix(a.quick, a.full, scenarios, ints(a.jitters), ints(a.seeds), a.point_masses)
+    if a.quick and (a.jitters or a.seeds or a.clocks):
+        sys.exit("loss_campaign.py: --jitters, --seeds and --clocks do not apply to --quick (its cases are fixed)")
+    clocks = [c for c in (a.clocks or "").split(",") if c] or None
+    if clocks and not set(clocks) <= {"lockstep", "realtime"}:
+        sys.exit(f"loss_campaign.py: --clocks {a.clocks}: each must be lockstep or realtime")
+    cases, duration = matrix(a.quick, a.full, scenarios, ints(a.jitters), ints(a.seeds), a.point_masses, clocks)
     rows, failures, monitor_breaches = [], [], []
     for case in cases:
         plant = case[5]
