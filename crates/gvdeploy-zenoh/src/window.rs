@@ -12,7 +12,8 @@ use gvdeploy::sim::FleetPlan;
 /// in its own cell. Otherwise 2: a declared plant's tube is not proved for a brake and go
 /// again, which the window 1 makes far more frequent (docs/benchmarks.md).
 pub fn ack_window(given: Option<u64>, plan: &FleetPlan) -> u64 {
-    given.unwrap_or(if plan.every_input_proved() { 1 } else { 2 })
+    let proved = plan.scenario().every_input_proved();
+    given.unwrap_or(if proved { 1 } else { 2 })
 }
 
 /// What a fleet under message loss should know before it starts. Without a change limit on the

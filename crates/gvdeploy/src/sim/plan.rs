@@ -46,12 +46,6 @@ impl FleetPlan {
         self.guarantees.get(i).copied()
     }
 
-    /// Whether every agent's tube is proved for every input sequence its controller can issue
-    /// ([`Scenario::every_input_proved`](super::Scenario::every_input_proved)).
-    pub fn every_input_proved(&self) -> bool {
-        self.scenario.every_input_proved()
-    }
-
     /// Agent `i`'s quadrotor certificate, where it has one.
     pub fn certificate(&self, i: usize) -> Option<&QuadrotorCertificate> {
         self.certificates.get(i).and_then(|c| c.as_deref())
