@@ -8,28 +8,28 @@
 //!
 //! What it does on each kind of silence (`docs/protocol.md`):
 //! - a neighbour's broadcast of step `k` missing (lost, late, or the neighbour paused): its
-//!   last broadcast heard, grown by [`Heard::at_step`] (never heard: its start, from the plan);
+//!   last broadcast heard, grown (never heard: its start, from the plan);
 //! - a neighbour's liveliness token gone (its process died, or finished the run): its broadcast
-//!   of step `k` if it was heard, else its last broadcast held by [`Heard::held`] after
-//!   `hold_steps` periods, for the rest of the run, and no more waiting for it.
+//!   of step `k` if it was heard, else its last broadcast held after `hold_steps` periods, for
+//!   the rest of the run, and no more waiting for it.
+//!
+//! Both are the library's protocol, [`Hearing`], which the in-process simulation runs too.
 
 use crate::acl::{access_control, RosKeys};
 use crate::keys::FleetKeys;
 use crate::ros2::io::{AgentEnd, RosPlace};
 use crate::{session_config, BroadcastBus, LinkFaults, LinkSecurity, Mode, StepView};
 use gvdeploy::geometry::Vec2;
+use gvdeploy::protocol::{FleetConstants, Hearing};
 use gvdeploy::sim::{mean_spacing, AgentRecord};
-use gvdeploy::voronoi::{Heard, Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
+use gvdeploy::voronoi::WireBroadcast;
 use gvdeploy_scenario::record::{agent_record_path, AgentLine};
 use side::Side;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
 
-mod hearing;
 mod side;
-
-use hearing::{neighbours, Acks};
 
 /// How the agents keep time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -141,8 +141,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let plan = file.plan().map_err(input)?;
     let mut agent = plan.agent(i).map_err(input)?;
     // every agent's start and tube, from the plan: what a never-heard neighbour is taken as
-    let mut known: Vec<Heard> = Vec::with_capacity(n);
-    let mut tubes: Vec<Vec2> = Vec::with_capacity(n);
+    let mut starts = Vec::with_capacity(n);
+    let mut tubes = Vec::with_capacity(n);
     for j in 0..n {
         let a = if j == i {
             None
@@ -150,9 +150,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             Some(plan.agent(j).map_err(input)?)
         };
         let a = a.as_ref().unwrap_or(&agent);
-        known.push(a.heard(0));
-        let tube = a.design().tube().bounding_box();
-        tubes.push(tube.map_or(Vec2::zeros(), |(lo, hi)| (hi - lo) * 0.5));
+        starts.push(a.heard(0));
+        tubes.push(a.tube_half_extent());
     }
     let sensor = plan.sensors()[i].clone();
     let detail = file.output.detail(n).binary_search(&i).is_ok();
@@ -193,7 +192,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         )),
         None => None,
     };
-    let bus = BroadcastBus::open(config, opts.fleet, i as u32, n as u32, opts.faults, keys)
+    let faults = (opts.faults, opts.clock == Clock::Lockstep);
+    let bus = BroadcastBus::open(config, opts.fleet, i as u32, n as u32, faults, keys)
         .map_err(transport)?;
     let mut side = match &opts.io {
         VehicleIo::Sim => Side::Sim(plant, sensor),
@@ -215,25 +215,18 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let path = agent_record_path(&opts.out, i + 1);
     let mut log = std::fs::File::create(&path)
         .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
-    let spacing = mean_spacing(&sc.workspace, n);
-    let (mut grid, mut centres, mut rects) = (PointGrid::new(), Vec::new(), Vec::new());
-    let mut reach = Vec::new();
-    let mut acks = Acks::new(n, i, crate::window::ack_window(opts.ack_steps, &plan));
-    acks.tubes.clone_from(&tubes);
-    let wire = |h: &Heard, k: u64, acks: &Acks| WireBroadcast {
-        fleet: opts.fleet,
-        id: i as u32,
-        step: k,
-        sent_ns: unix_ns(SystemTime::now()),
-        nominal: h.rect.center(),
-        half_extent: h.rect.half_extent(),
-        speed: h.speed,
-        tube: tubes[i],
-        h_bound: plan.h_max(),
-        input: h.input,
-        input_change: h.input_change,
-        heard_floor: acks.floor,
-        heard_mask: acks.mask_for(k),
+    let fleet = FleetConstants {
+        ts,
+        spacing: mean_spacing(&sc.workspace, n),
+        h_max: plan.h_max(),
+        range: sc.controller.comm_range,
+        window: crate::window::ack_window(opts.ack_steps, &plan),
+        hold_steps: opts.hold_steps,
+    };
+    let mut hearing = Hearing::new(i, starts, tubes, fleet);
+    let h_bound = plan.h_max();
+    let wire = |hearing: &Hearing, heard: &gvdeploy::voronoi::Heard| {
+        hearing.wire(opts.fleet, heard, unix_ns(SystemTime::now()), h_bound)
     };
     let start = opts
         .start
@@ -246,14 +239,14 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         // step 0's broadcast before its tick (each later one is sent after the step before): a
         // start from the plan acknowledges nothing, so without it every agent would brake at
         // step `window` for want of an acknowledgement of its step 0
-        bus.publish(&wire(&agent.heard(0), 0, &acks))
+        bus.publish(&wire(&hearing, &agent.heard(0)))
             .map_err(transport)?;
     }
     for k in 0..=steps as u64 {
         let waited = Instant::now();
         let view = match opts.clock {
             Clock::Lockstep => {
-                let msg = wire(&agent.heard(k), k, &acks);
+                let msg = wire(&hearing, &agent.heard(k));
                 let waits = (opts.deadline, opts.max_stale);
                 let view = lockstep_wait(&bus, k, &msg, previous.as_ref(), waits)?;
                 previous = Some(msg);
@@ -268,47 +261,12 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             }
         };
         let wait_ns = waited.elapsed().as_nanos() as u64;
-        let own = agent.broadcast();
-        acks.hear(&view);
-        let (stale, held) = neighbours(&view, &mut known, &acks, (i, k, ts), opts, own, &mut rects);
-        hearing::reach(
-            &known,
-            &view,
-            &acks,
-            (i, k, ts),
-            opts.hold_steps,
-            &rects,
-            &mut reach,
-        );
-        let brake = acks.unacknowledged(&view, k);
-        centres.clear();
-        centres.extend(rects.iter().map(UncertainRect::center));
-        grid.rebuild(&centres, spacing);
-        let hood = Neighbourhood {
-            rects: &rects,
-            grid: &grid,
-            h_max: plan.h_max(),
-            range: sc.controller.comm_range,
-        };
         let t = k as f64 * ts;
         // lockstep: the first pose is waited for as long as the other agents are (the vehicle
         // may start after its agent), each later one up to the deadline
         let pose_wait = if k == 0 { opts.join } else { opts.deadline };
         let m = side.measure(k, ts, opts.clock, pose_wait)?;
-        // under loss the agent plans into the cell of every rectangle's next-step reach
-        let reach_hood = Neighbourhood {
-            rects: &reach,
-            h_max: Neighbourhood::largest_half_diagonal(&reach).max(plan.h_max()),
-            ..hood
-        };
-        let under_loss = stale + held > 0;
-        let step = agent.step_heard(
-            m.measured,
-            i,
-            &hood,
-            under_loss.then_some(&reach_hood),
-            brake,
-        );
+        let (step, heard) = hearing.step(&mut agent, &view, k, m.measured);
         let kept_cell = step.kept;
         let rec = AgentRecord::from_step(
             i,
@@ -321,15 +279,15 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         side.command(k, ts, opts.clock, command, last, &agent, &rec)?;
         if opts.clock == Clock::RealTime && !last {
             // the next step's broadcast is known now: send it for the neighbours' next tick
-            bus.publish(&wire(&agent.heard(k + 1), k + 1, &acks))
+            bus.publish(&wire(&hearing, &agent.heard(k + 1)))
                 .map_err(transport)?;
         }
         let mut line = AgentLine::new(k, t, &rec);
         line.altitude_error = m.altitude_error;
-        line.stale = stale;
-        line.held = held;
+        line.stale = heard.stale;
+        line.held = heard.held;
         line.kept_cell = kept_cell;
-        line.braked = brake;
+        line.braked = heard.braked;
         line.pose_missing = m.measured.is_none();
         line.rejected = bus.rejections();
         line.wait_ns = wait_ns;
@@ -348,7 +306,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     }
     // finished: say so with a broadcast past the last step, and stay a member until every other
     // agent has finished or gone (bounded), so that none takes this one for dead at its last step
-    let done = wire(&agent.heard(steps as u64 + 1), steps as u64 + 1, &acks);
+    let done = wire(&hearing, &agent.heard(steps as u64 + 1));
     let linger = opts.deadline * 3 + Duration::from_secs(1);
     let waits = (linger, u64::MAX / 2);
     lockstep_wait(&bus, steps as u64 + 1, &done, None, waits)?;

@@ -257,22 +257,23 @@ pub enum ClockArg {
 /// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
 #[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct LinkArgs {
-    /// Zenoh: probability that a broadcast is lost on a link, in [0, 1).
+    /// Probability that a broadcast is lost on a link, in [0, 1) (in process too).
     #[arg(long, default_value_t = 0.0)]
     pub loss: f64,
-    /// Zenoh: delay added to every broadcast (ms).
+    /// Delay added to every broadcast (ms; in process: real time only).
     #[arg(long, default_value_t = 0)]
     pub delay_ms: u64,
-    /// Zenoh: largest extra delay, uniform per broadcast and link (ms).
+    /// Largest extra delay, uniform per broadcast and link (ms; in process: real time only).
     #[arg(long, default_value_t = 0)]
     pub jitter_ms: u64,
-    /// Zenoh: seed of the injected loss and jitter.
+    /// Seed of the injected loss and jitter: one stream per link and step, the same in process
+    /// and over Zenoh.
     #[arg(long, default_value_t = 1)]
     pub fault_seed: u64,
     /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
     #[arg(long, default_value_t = 2)]
     pub hold_steps: u64,
-    /// Zenoh: the acknowledged-motion rule's window: an agent moves freely at step k only if
+    /// The acknowledged-motion rule's window: an agent moves freely at step k only if
     /// every live agent is known to have heard its broadcast of step k − N, else it brakes (1
     /// to 100; every agent of a fleet uses the same). Default: 1 where the plant's tube is
     /// proved for every input (model (1), a certified quadrotor), else 2 (docs/protocol.md).
@@ -281,6 +282,16 @@ pub struct LinkArgs {
 }
 
 impl LinkArgs {
+    /// The injected faults these options ask for.
+    pub fn faults(&self) -> gvdeploy::protocol::LinkFaults {
+        gvdeploy::protocol::LinkFaults {
+            loss: self.loss,
+            delay: std::time::Duration::from_millis(self.delay_ms),
+            jitter: std::time::Duration::from_millis(self.jitter_ms),
+            seed: self.fault_seed,
+        }
+    }
+
     /// The options as an agent process is given them (numbers that read back to the same).
     pub fn to_args(&self) -> Vec<String> {
         [

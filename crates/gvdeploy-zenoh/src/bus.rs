@@ -1,9 +1,9 @@
 //! The broadcast bus over Zenoh (feature `bus`): sessions with multicast scouting off and
 //! explicit endpoints, each agent's broadcast published and the others' heard.
 
-pub use crate::faults::LinkFaults;
 use crate::keys::{FleetKeys, Rejection, SIGNED_LEN};
 use crate::session::{zenoh_err, BusError};
+pub use gvdeploy::protocol::{LinkFaults, StepView};
 use gvdeploy_scenario::record::Rejections;
 
 use gvdeploy::voronoi::WireBroadcast;
@@ -20,6 +20,10 @@ const HISTORY: usize = 8;
 struct Arrived {
     msg: WireBroadcast,
     visible: Instant,
+    /// Lost by the injected faults: in lockstep a lost broadcast is received (every agent
+    /// waits for every other's) but never used, so that what each agent hears is the fault
+    /// draw's alone, as in process ([`gvdeploy::protocol::LossyLinks`]).
+    lost: bool,
 }
 
 /// What the subscriptions have heard.
@@ -124,17 +128,6 @@ impl Heard {
     }
 }
 
-/// What an agent knows of the others at one step.
-#[derive(Debug, Clone, Default)]
-pub struct StepView {
-    /// Per agent, its broadcast of the step if it was heard, else its latest (`None`: never).
-    pub latest: Vec<Option<WireBroadcast>>,
-    /// Per agent, whether its liveliness token is gone.
-    pub dead: Vec<bool>,
-    /// Whether every live agent's broadcast of the step (or a later one) was heard.
-    pub complete: bool,
-}
-
 /// One agent's end of the bus.
 pub struct BroadcastBus {
     fleet: u64,
@@ -145,6 +138,8 @@ pub struct BroadcastBus {
     _token: zenoh::liveliness::LivelinessToken,
     heard: Arc<(Mutex<Heard>, Condvar)>,
     keys: Option<Arc<FleetKeys>>,
+    /// Lockstep: injected losses are received and not used (see [`Arrived::lost`]).
+    lockstep: bool,
 }
 
 impl BroadcastBus {
@@ -157,7 +152,7 @@ impl BroadcastBus {
         fleet: u64,
         id: u32,
         agents: u32,
-        faults: LinkFaults,
+        (faults, lockstep): (LinkFaults, bool),
         keys: Option<Arc<FleetKeys>>,
     ) -> Result<Self, BusError> {
         let session = zenoh::open(config).wait().map_err(zenoh_err)?;
@@ -192,10 +187,12 @@ impl BroadcastBus {
                     h.ignored += 1;
                     return;
                 };
-                let Some(delay) = faults.draw(m.id, id, m.step) else {
+                let fate = faults.draw(m.id, id, m.step);
+                if fate.is_none() && !lockstep {
                     h.lost += 1;
                     return;
-                };
+                }
+                let delay = fate.unwrap_or(faults.delay);
                 let newest = &mut h.newest[m.id as usize];
                 *newest = Some(newest.map_or(m.step, |n| n.max(m.step)));
                 let kept = &mut h.history[m.id as usize];
@@ -204,11 +201,13 @@ impl BroadcastBus {
                     let arrived = Arrived {
                         msg: m,
                         visible: Instant::now() + delay,
+                        lost: fate.is_none(),
                     };
                     kept.insert(at.unwrap_or(kept.len()), arrived);
                     if kept.len() > HISTORY {
                         kept.pop_front();
                     }
+                    h.lost += u64::from(fate.is_none());
                 }
                 ready.notify_all();
             })
@@ -248,6 +247,7 @@ impl BroadcastBus {
             _token: token,
             heard,
             keys,
+            lockstep,
         })
     }
 
@@ -262,8 +262,10 @@ impl BroadcastBus {
         self.publisher.put(payload).wait().map_err(zenoh_err)
     }
 
-    /// Lockstep: waits until every live sender has been heard at step `k` or later, or for
-    /// `wait` at most; returns what is known then.
+    /// Lockstep: waits until every live sender's broadcast of step `k` has been received (lost
+    /// by the injected faults or not), or for `wait` at most; returns what is known then, per
+    /// sender the newest broadcast up to step `k` not lost. Real time (`wait` zero): per sender
+    /// its broadcast of step `k`, else the latest received.
     pub fn wait_for_step(&self, k: u64, wait: Duration) -> StepView {
         let (lock, ready) = &*self.heard;
         let until = Instant::now() + wait;
@@ -274,10 +276,24 @@ impl BroadcastBus {
         loop {
             let now = Instant::now();
             let visible = |a: &&Arrived| a.visible <= now;
+            // lockstep: exactly step k (a later one may pass an earlier one under jitter), and
+            // then the newest broadcast up to k that the faults did not lose, which every
+            // earlier step waited for: what the in-process links deliver
+            let arrived = |a: &Arrived| {
+                if self.lockstep {
+                    a.msg.step == k
+                } else {
+                    a.msg.step >= k
+                }
+            };
             let done = (h.history.iter().zip(&h.dead))
-                .all(|(kept, &dead)| dead || kept.iter().filter(visible).any(|a| a.msg.step >= k));
+                .all(|(kept, &dead)| dead || kept.iter().filter(visible).any(arrived));
             if done || now >= until {
                 let at_k = |kept: &VecDeque<Arrived>| {
+                    if self.lockstep {
+                        let heard = |a: &&Arrived| visible(a) && !a.lost && a.msg.step <= k;
+                        return kept.iter().rev().find(heard).map(|a| a.msg);
+                    }
                     let mut seen = kept.iter().filter(visible);
                     let latest = kept.iter().rev().find(visible);
                     seen.find(|a| a.msg.step == k).or(latest).map(|a| a.msg)

@@ -22,6 +22,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
+mod in_process;
 mod router;
 mod vehicles;
 
@@ -44,7 +45,8 @@ pub struct TransportArgs {
     /// process per vehicle over ROS 2 topics (docs/protocol.md).
     #[arg(long, value_enum, default_value = "local")]
     transport: TransportKind,
-    /// Zenoh: lockstep (a simulation) or realtime (a wall-clock period Ts).
+    /// lockstep (a simulation) or realtime (a wall-clock period Ts; in process: a broadcast
+    /// delayed past a period is heard late).
     #[arg(long, value_enum, default_value = "lockstep")]
     clock: ClockArg,
     /// Zenoh: the router's listen endpoint (default: loopback, a free port; quic/ADDRESS:PORT,
@@ -98,21 +100,18 @@ impl TransportArgs {
         self.transport != TransportKind::Local
     }
 
-    /// Refuses transport options without `--transport zenoh`, and values out of range.
+    /// Refuses process options without `--transport zenoh`, and values out of range. The link
+    /// faults, the window and the clock are the protocol's, which runs in process too
+    /// ([`in_process_faults`](Self::in_process_faults)).
     pub fn check(&self) -> Result<()> {
-        let zenoh_only = self.link.loss != 0.0
-            || self.link.delay_ms != 0
-            || self.link.jitter_ms != 0
-            || self.link.ack_steps.is_some()
-            || self.deadline_ms.is_some()
+        let zenoh_only = self.deadline_ms.is_some()
             || self.router.is_some()
             || self.insecure
             || self.no_acl
             || !self.kill.is_empty()
-            || !self.pause.is_empty()
-            || self.clock != ClockArg::Lockstep;
+            || !self.pause.is_empty();
         if zenoh_only && !self.distributed() {
-            bail!("--clock, --router, --insecure, --no-acl, --loss, --delay-ms, --jitter-ms, --ack-steps, --deadline-ms, --kill and --pause need --transport zenoh or ros2");
+            bail!("--router, --insecure, --no-acl, --deadline-ms, --kill and --pause need --transport zenoh or ros2 (--loss, --delay-ms, --jitter-ms, --fault-seed, --ack-steps and --clock also run in process)");
         }
         if let Some(r) = &self.router {
             let scheme = if self.insecure { "tcp/" } else { "quic/" };
@@ -175,7 +174,7 @@ impl TransportArgs {
     }
 
     /// `summary.json`'s transport section as configured (the merge adds what was measured).
-    fn configured(&self, plan: &FleetPlan) -> TransportOut {
+    pub(crate) fn configured(&self, plan: &FleetPlan) -> TransportOut {
         TransportOut {
             kind: match self.transport {
                 TransportKind::Ros2 => "ros2",

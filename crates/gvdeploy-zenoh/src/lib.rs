@@ -24,7 +24,6 @@ pub mod args;
 #[cfg(feature = "bus")]
 mod bus;
 #[cfg(feature = "bus")]
-mod faults;
 #[cfg(feature = "bus")]
 pub mod keys;
 pub mod launcher;

@@ -1,19 +1,11 @@
 //! The acknowledged-motion rule's window, as each agent of a fleet resolves it from the same
-//! scenario, and what a fleet under message loss is told before it starts.
+//! scenario, and what a fleet under message loss is told before it starts (in process too).
 
 use gvdeploy::sim::FleetPlan;
 
-/// The acknowledged-motion rule's window (`--ack-steps`, `docs/protocol.md`, "Choosing the
-/// window"): the steps an agent may go on moving after its last broadcast that every live agent
-/// is known to have heard. Every agent of a fleet must use the same (each resolves it from the
-/// same scenario, and the launcher gives each the same option). By default 1 where the plant's
-/// tube is proved for every input sequence, braking ones included (model (1), a certified
-/// quadrotor fleet): a silent neighbour then grows least, and the loss campaign kept every agent
-/// in its own cell. Otherwise 2: a declared plant's tube is not proved for a brake and go
-/// again, which the window 1 makes far more frequent (docs/benchmarks.md).
+/// The acknowledged-motion rule's window (`--ack-steps`): [`FleetPlan::ack_window`].
 pub fn ack_window(given: Option<u64>, plan: &FleetPlan) -> u64 {
-    let proved = plan.scenario().every_input_proved();
-    given.unwrap_or(if proved { 1 } else { 2 })
+    plan.ack_window(given)
 }
 
 /// What a fleet under message loss should know before it starts. Without a change limit on the

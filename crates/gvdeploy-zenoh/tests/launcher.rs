@@ -298,6 +298,56 @@ fn ten_percent_loss_and_fifty_ms_jitter_keep_the_paper_and_sixteen_agents_safe()
     }
 }
 
+/// One protocol: `gvdeploy run --loss` in process and the same run over Zenoh in lockstep lose
+/// the same broadcasts (one seeded stream per link and step) and hear the same, so every output
+/// is the same to the bit but the transport's own figures (wall times, processes).
+#[test]
+fn lossy_runs_in_process_equal_the_lockstep_runs_over_zenoh_byte_for_byte() {
+    let faults = ["--loss", "0.1", "--jitter-ms", "50", "--fault-seed", "7"];
+    for (name, plant) in [("paper.toml", None), ("fleet16.toml", Some("integrator"))] {
+        let file = example(name);
+        let mut args = vec![file.to_str().unwrap()];
+        args.extend(faults);
+        if let Some(p) = plant {
+            args.extend(["--plant", p]);
+        }
+        let (local, zenoh) = (out_dir("lossy-local"), out_dir("lossy-zenoh"));
+        let mut a = run(&args, &local);
+        args.extend(["--transport", "zenoh"]);
+        let mut b = run(&args, &zenoh);
+        let (ta, tb) = (a["transport"].clone(), b["transport"].clone());
+        for key in [
+            "stale_broadcasts",
+            "held_broadcasts",
+            "kept_cells",
+            "braked_steps",
+            "ack_steps",
+            "loss",
+            "fault_seed",
+        ] {
+            assert_eq!(ta[key], tb[key], "{name}: transport.{key}");
+        }
+        assert_eq!(ta["kind"], "local");
+        assert!(
+            ta["stale_broadcasts"].as_u64().unwrap() > 50,
+            "{name}: {ta}"
+        );
+        for s in [&mut a, &mut b] {
+            let o = s.as_object_mut().unwrap();
+            o.remove("wall_time_s");
+            o.remove("transport");
+        }
+        assert_eq!(a, b, "{name}: the summaries differ");
+        for f in ["steps.jsonl", "positions.csv"] {
+            let (x, y) = (std::fs::read(local.join(f)), std::fs::read(zenoh.join(f)));
+            assert!(x.unwrap() == y.unwrap(), "{name}: {f} differs");
+        }
+        println!("{name} at 10 % loss: in process and over Zenoh equal; {ta}");
+        let _ = std::fs::remove_dir_all(&local);
+        let _ = std::fs::remove_dir_all(&zenoh);
+    }
+}
+
 #[test]
 fn agent_three_killed_at_ten_seconds_leaves_a_complete_record_and_a_safe_fleet() {
     let out = out_dir("kill");
@@ -402,8 +452,10 @@ fn the_real_time_clock_steps_every_period() {
 #[test]
 fn transport_options_without_zenoh_and_bad_values_are_refused_in_one_line() {
     for (args, needle) in [
-        (vec!["--loss", "0.1"], "need --transport zenoh"),
-        (vec!["--ack-steps", "1"], "need --transport zenoh"),
+        (vec!["--deadline-ms", "100"], "need --transport zenoh"),
+        (vec!["--kill", "3@1"], "need --transport zenoh"),
+        (vec!["--loss", "1.5"], "--loss must be"),
+        (vec!["--ack-steps", "0"], "0 is not in 1..=100"),
         (
             vec!["--transport", "zenoh", "--ack-steps", "0"],
             "0 is not in 1..=100",

@@ -55,7 +55,9 @@ fn four_agents_exchange_lockstep_broadcasts_to_the_last_bit() {
         c
     };
     let buses: Vec<BroadcastBus> = (0..4)
-        .map(|i| BroadcastBus::open(config(i), fleet, i, 4, LinkFaults::default(), None).unwrap())
+        .map(|i| {
+            BroadcastBus::open(config(i), fleet, i, 4, (LinkFaults::default(), true), None).unwrap()
+        })
         .collect();
     // let the peers meet: publish step 0 until everyone has heard everyone
     let mut met = false;
@@ -141,7 +143,8 @@ fn injected_loss_and_jitter_drop_and_delay_what_a_bus_hears() {
         fleet,
         0,
         2,
-        faults,
+        // dropped on arrival, as in real time
+        (faults, false),
         None,
     )
     .unwrap();
@@ -157,7 +160,7 @@ fn injected_loss_and_jitter_drop_and_delay_what_a_bus_hears() {
         fleet,
         1,
         2,
-        LinkFaults::default(),
+        (LinkFaults::default(), false),
         None,
     )
     .unwrap();

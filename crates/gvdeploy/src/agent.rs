@@ -275,6 +275,12 @@ impl Agent {
         }
     }
 
+    /// The half-extents of the box bounding its tube `S̃ ⊕ S` (for [`Heard::held`]).
+    pub fn tube_half_extent(&self) -> crate::geometry::Vec2 {
+        (self.design.tube().bounding_box())
+            .map_or(crate::geometry::Vec2::zeros(), |(lo, hi)| (hi - lo) * 0.5)
+    }
+
     /// One control step: measurement `y(k)` and the others' broadcasts in; the record of the
     /// step, with the command `v(k)`, out.
     pub fn step(&mut self, y: Vec2, others: &[Broadcast]) -> AgentStep<'_> {

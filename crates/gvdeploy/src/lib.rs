@@ -59,6 +59,7 @@ pub mod geometry;
 #[cfg(feature = "clarabel")]
 pub mod mpc;
 pub mod plant;
+pub mod protocol;
 pub mod qp;
 pub mod riccati;
 pub mod rng;

@@ -5,7 +5,7 @@ use crate::outputs::Staging;
 use anyhow::{bail, Context, Result};
 use gvdeploy::geometry::ConvexPolygon;
 use gvdeploy::plant::{QuadrotorSample, Vehicle};
-use gvdeploy::sim::{PlantModel, SafetyMonitor, Scenario, Simulation, StepRecord};
+use gvdeploy::sim::{FleetPlan, PlantModel, SafetyMonitor, Scenario, Simulation, StepRecord};
 use gvdeploy_scenario::{self as scenario_file, Overrides, PlantChoice, ScenarioFile};
 use gvdeploy_zenoh::launcher::{self, TransportArgs};
 use std::path::PathBuf;
@@ -181,14 +181,31 @@ fn run_here(args: &RunArgs) -> Result<()> {
             0
         }
     };
-    let sim = Simulation::flown(plan, log_every).map_err(|e| file.explain(&e))?;
+    let lossy = args.transport.in_process_faults();
+    let window = args.transport.window(&plan);
+    if lossy.is_some() {
+        crate::outputs::warnings::print(&args.transport.warnings(&plan));
+    }
+    let figures = lossy.map(|_| args.transport.clone());
+    let plan_kept = lossy.is_some().then(|| plan.clone());
+    let mut sim = Simulation::flown(plan, log_every).map_err(|e| file.explain(&e))?;
+    if let Some((faults, realtime)) = lossy {
+        let n = sim.agents().len();
+        sim = sim.with_faults(faults, realtime, window).with_context(|| {
+            format!(
+                "{n} agents: allowed over lossy links in process: at most {}",
+                gvdeploy::sim::MAX_LOSSY_AGENTS
+            )
+        })?;
+    }
     // created only once the scenario is known to be valid: a refused run leaves nothing
     let staging = Staging::new(&output.directory)?;
-    execute(&mut Local(sim), staging, &output, &shown, started)
+    let lossy = figures.zip(plan_kept);
+    execute(&mut Local(sim, lossy), staging, &output, &shown, started)
 }
 
-/// The in-process run.
-struct Local(Simulation<Vehicle>);
+/// The in-process run (over lossy links: the options and plan its transport figures need).
+struct Local(Simulation<Vehicle>, Option<(TransportArgs, FleetPlan)>);
 
 impl FleetRun for Local {
     fn total_steps(&self) -> usize {
@@ -221,6 +238,10 @@ impl FleetRun for Local {
     }
     fn clamped_steps(&self) -> usize {
         self.0.plants().iter().map(Vehicle::clamped_steps).sum()
+    }
+    fn transport(&self) -> Option<gvdeploy_scenario::summary::TransportOut> {
+        let (args, plan) = self.1.as_ref()?;
+        Some(args.in_process_figures(plan, self.0.loss_counts()?))
     }
 }
 

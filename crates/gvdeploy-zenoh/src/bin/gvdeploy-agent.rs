@@ -10,7 +10,7 @@ use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock, VehicleI
 use gvdeploy_zenoh::args::{AgentArgs, ClockArg, IoArg, ModeArg};
 use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::tls::Identity;
-use gvdeploy_zenoh::{LinkFaults, Mode};
+use gvdeploy_zenoh::Mode;
 use std::process::ExitCode;
 use std::time::{Duration, SystemTime};
 
@@ -46,12 +46,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         start: a
             .start_ns
             .map(|ns| SystemTime::UNIX_EPOCH + Duration::from_nanos(ns)),
-        faults: LinkFaults {
-            loss: a.link.loss,
-            delay: Duration::from_millis(a.link.delay_ms),
-            jitter: Duration::from_millis(a.link.jitter_ms),
-            seed: a.link.fault_seed,
-        },
+        faults: a.link.faults(),
         hold_steps: a.link.hold_steps,
         ack_steps: a.link.ack_steps,
         halt_at: a.halt_at,

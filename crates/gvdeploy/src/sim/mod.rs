@@ -22,9 +22,9 @@
 
 mod cascade_check;
 mod certify_check;
-mod channel;
 mod error;
 mod fault_check;
+mod lossy;
 mod monitor;
 mod obstacle_check;
 mod param;
@@ -36,10 +36,10 @@ mod start;
 mod validate;
 
 pub use crate::rng::SplitMix64;
-pub use channel::LossyChannel;
 pub use error::{
     CascadeProblem, Invalid, NotCertified, ScenarioError, INITIAL_HINT, NO_RANDOM_START,
 };
+pub use lossy::{LossCounts, MAX_LOSSY_AGENTS};
 pub use monitor::{SafetyMonitor, Violation, ViolationKind};
 pub use param::{Allowed, Param, QuadrotorParam};
 pub use plan::FleetPlan;
@@ -50,6 +50,7 @@ pub use validate::{MAX_STEPS, MAX_WORKSPACE_VERTICES};
 
 use crate::agent::{Agent, Broadcast};
 use crate::geometry::{ConvexPolygon, Vec2};
+use crate::protocol::{FleetConstants, HeardCounts, Hearing, LinkFaults};
 use crate::voronoi::{closest_pair_distance, Neighbourhood, PointGrid};
 use rayon::prelude::*;
 
@@ -63,9 +64,6 @@ use crate::plant::{Plant, Vehicle};
 
 /// Fleets smaller than this step on the caller's thread (see [`Simulation`]).
 pub const PARALLEL_FROM: usize = 16;
-
-/// The most agents a [`LossyChannel`] run takes (its views are all pairs).
-pub const MAX_CHANNEL_AGENTS: usize = 1000;
 
 /// A running simulation over plants of type `P`. The agents step in parallel (on rayon's
 /// current thread pool; fleets under [`PARALLEL_FROM`] agents on the caller's thread), each from the broadcasts of its neighbourhood only
@@ -88,10 +86,12 @@ pub struct Simulation<P: Plant> {
     h_max: f64,
     real: Vec<Vec2>,
     record: StepRecord,
-    /// A lossy channel between the agents, if one is set.
-    channel: Option<LossyChannel>,
-    views: Vec<Vec<Broadcast>>,
-    heard: Vec<crate::voronoi::Heard>,
+    /// The protocol over lossy links, if the run has faults.
+    lossy: Option<lossy::Lossy>,
+    /// Per agent, its hearing of the fleet (lossy runs).
+    hearings: Vec<Option<Hearing>>,
+    /// Per agent, what its hearing counted at the last step (lossy runs).
+    heard_counts: Vec<(HeardCounts, bool)>,
 }
 
 impl Simulation<Vehicle> {
@@ -160,28 +160,40 @@ impl<P: Plant> Simulation<P> {
             broadcasts: Vec::with_capacity(n),
             real: Vec::with_capacity(n),
             record,
-            channel: None,
-            views: Vec::new(),
-            heard: Vec::new(),
+            lossy: None,
+            hearings: vec![None; n],
+            heard_counts: vec![(HeardCounts::default(), false); n],
             scenario,
         })
     }
 
-    /// The same run over a [`LossyChannel`]: every agent uses the last broadcasts it heard,
-    /// grown (for fleets of up to [`MAX_CHANNEL_AGENTS`] agents: each agent keeps a view of
-    /// every other). `None` when the fleet is larger or has a communication range.
-    pub fn with_channel(mut self, channel: LossyChannel) -> Option<Self> {
-        // a limited range is the transport's to model (who hears whom), not this channel's
-        if self.agents.len() > MAX_CHANNEL_AGENTS || self.scenario.controller.comm_range.is_some() {
+    /// The same run over lossy links: every agent hears the others through the protocol every
+    /// agent process runs ([`Hearing`](crate::protocol::Hearing): grown stale broadcasts, the
+    /// acknowledged-motion rule with `window`, kept cells), the links losing and delaying
+    /// broadcasts as `faults` draws it per link and step ([`LossyLinks`](crate::protocol::LossyLinks):
+    /// lockstep, or `realtime`). With the same faults and window a lockstep run of one process
+    /// per agent hears the same. `None` for a fleet of more than [`MAX_LOSSY_AGENTS`] agents.
+    pub fn with_faults(mut self, faults: LinkFaults, realtime: bool, window: u64) -> Option<Self> {
+        if self.agents.len() > MAX_LOSSY_AGENTS {
             return None;
         }
-        self.channel = Some(channel);
+        let fleet = FleetConstants {
+            ts: self.scenario.controller.ts(),
+            spacing: self.spacing,
+            h_max: self.h_max,
+            range: self.scenario.controller.comm_range,
+            window,
+            hold_steps: DEFAULT_HOLD_STEPS,
+        };
+        let (lossy, hearings) = lossy::Lossy::new(&self.agents, faults, realtime, fleet);
+        self.lossy = Some(lossy);
+        self.hearings = hearings.into_iter().map(Some).collect();
         Some(self)
     }
 
-    /// The lossy channel, if the run has one.
-    pub fn channel(&self) -> Option<&LossyChannel> {
-        self.channel.as_ref()
+    /// What the protocol did so far, for a run over lossy links.
+    pub fn loss_counts(&self) -> Option<LossCounts> {
+        self.lossy.as_ref().map(lossy::Lossy::counts)
     }
 
     /// Control steps of a full run: `t = 0, Ts, …, duration` (the last one closes the run).
@@ -222,28 +234,18 @@ impl<P: Plant> Simulation<P> {
         self.broadcasts
             .extend(self.agents.iter().map(Agent::broadcast));
         self.record.t = t;
-        // with a lossy channel every agent has its own, stale view (all pairs: the channel is
-        // for small fleets); without, every agent's neighbourhood comes from one grid
-        let views = match self.channel.as_mut() {
-            Some(channel) => {
-                let k = self.k as u64;
-                self.heard.clear();
-                self.heard.extend(self.agents.iter().map(|a| a.heard(k)));
-                channel.deliver(&self.heard);
-                self.views.resize_with(self.agents.len(), Vec::new);
-                for (i, view) in self.views.iter_mut().enumerate() {
-                    channel.view_into(i, k, ts, view);
-                }
-                Some(&self.views)
-            }
-            None => {
-                self.centres.clear();
-                self.centres
-                    .extend(self.broadcasts.iter().map(|b| b.center()));
-                self.grid.rebuild(&self.centres, self.spacing);
-                None
-            }
-        };
+        // over lossy links every agent has its own view of the fleet; without, every agent's
+        // neighbourhood comes from one grid
+        if let Some(lossy) = self.lossy.as_mut() {
+            lossy.send(&self.agents, &self.hearings, self.k as u64, self.h_max);
+        } else {
+            self.centres.clear();
+            self.centres
+                .extend(self.broadcasts.iter().map(|b| b.center()));
+            self.grid.rebuild(&self.centres, self.spacing);
+        }
+        let k = self.k as u64;
+        let views = self.lossy.as_ref().map(|l| l.links.views());
         let hood = Neighbourhood {
             rects: &self.broadcasts,
             grid: &self.grid,
@@ -251,36 +253,57 @@ impl<P: Plant> Simulation<P> {
             range: self.scenario.controller.comm_range,
         };
         let sensors = &self.sensors;
-        let step_agent =
-            |(i, ((agent, plant), rec)): (usize, ((&mut Agent, &P), &mut AgentRecord))| {
-                let real = plant.position();
-                let measured = match given {
-                    Given::Sensors => Some(sensors[i].measure(real, t)),
-                    Given::All(y) => Some(y[i]),
-                    Given::Some(y) => y[i],
-                };
-                let step = match (views, measured) {
-                    (Some(views), Some(y)) => agent.step(y, &views[i]),
-                    (Some(views), None) => agent.step_blind(&views[i]),
-                    (None, Some(y)) => agent.step_local(y, i, &hood),
-                    (None, None) => agent.step_local_blind(i, &hood),
-                };
-                rec.update(real, measured.unwrap_or(Vec2::repeat(f64::NAN)), &step);
+        let step_agent = |(i, ((agent, plant), (rec, (hearing, counts)))): StepItem<'_, P>| {
+            let real = plant.position();
+            let measured = match given {
+                Given::Sensors => Some(sensors[i].measure(real, t)),
+                Given::All(y) => Some(y[i]),
+                Given::Some(y) => y[i],
             };
+            let step = match (hearing.as_mut(), views) {
+                (Some(hearing), Some(views)) => {
+                    let (step, c) = hearing.step(agent, &views[i], k, measured);
+                    *counts = (c, step.kept);
+                    step
+                }
+                _ => match measured {
+                    Some(y) => agent.step_local(y, i, &hood),
+                    None => agent.step_local_blind(i, &hood),
+                },
+            };
+            rec.update(real, measured.unwrap_or(Vec2::repeat(f64::NAN)), &step);
+        };
+
         // a small fleet steps on this thread: waking the pool costs more than it saves, and
         // leaves the other cores to the outputs' writer (the same result either way)
         if self.agents.len() < PARALLEL_FROM {
             (self.agents.iter_mut())
                 .zip(self.plants.iter())
-                .zip(self.record.agents.iter_mut())
+                .zip(
+                    self.record
+                        .agents
+                        .iter_mut()
+                        .zip(self.hearings.iter_mut().zip(self.heard_counts.iter_mut())),
+                )
                 .enumerate()
                 .for_each(step_agent);
         } else {
             (self.agents.par_iter_mut())
                 .zip(self.plants.par_iter())
-                .zip(self.record.agents.par_iter_mut())
+                .zip(
+                    self.record.agents.par_iter_mut().zip(
+                        self.hearings
+                            .par_iter_mut()
+                            .zip(self.heard_counts.par_iter_mut()),
+                    ),
+                )
                 .enumerate()
                 .for_each(step_agent);
+        }
+        if let Some(lossy) = self.lossy.as_mut() {
+            for &(c, kept) in &self.heard_counts {
+                lossy.count(c, kept);
+            }
         }
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
@@ -340,6 +363,23 @@ impl<P: Plant> Simulation<P> {
         &self.scenario
     }
 }
+
+/// One agent's part of a step: its agent, plant, record, and over lossy links its hearing and
+/// the counts of its step.
+type StepItem<'a, P> = (
+    usize,
+    (
+        (&'a mut Agent, &'a P),
+        (
+            &'a mut AgentRecord,
+            (&'a mut Option<Hearing>, &'a mut (HeardCounts, bool)),
+        ),
+    ),
+);
+
+/// Periods after a dead agent's last broadcast until its vehicle holds position (in process no
+/// agent dies; an agent process takes `--hold-steps`).
+pub const DEFAULT_HOLD_STEPS: u64 = 2;
 
 /// Where a step's measurements come from.
 #[derive(Clone, Copy)]

@@ -94,6 +94,19 @@ impl FleetPlan {
         })
     }
 
+    /// The acknowledged-motion rule's window (`docs/protocol.md`, "Choosing the window"): `given`,
+    /// else 1 where the plant's tube is proved for every input sequence, braking ones included
+    /// (model (1), a certified quadrotor fleet: a silent neighbour then grows least), else 2 (a
+    /// declared plant's tube is not proved for a brake and go again, which the window 1 makes
+    /// far more frequent). Every agent of a fleet resolves the same from the same scenario.
+    pub fn ack_window(&self, given: Option<u64>) -> u64 {
+        given.unwrap_or(if self.scenario.every_input_proved() {
+            1
+        } else {
+            2
+        })
+    }
+
     /// The obstacles the agents' cells keep out, if there are any.
     pub fn obstacles(&self) -> Option<&crate::voronoi::Obstacles> {
         self.obstacles.as_deref()

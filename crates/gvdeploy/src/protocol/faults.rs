@@ -4,7 +4,7 @@
 //! the link and the step, so a broadcast republished while its sender waits meets the same fate,
 //! and a run's losses do not depend on timing.
 
-use gvdeploy::sim::SplitMix64;
+use crate::rng::SplitMix64;
 use std::time::Duration;
 
 /// The faults of every link of a fleet.

@@ -1,89 +1,13 @@
-//! What an agent makes of what it heard: every neighbour's rectangle of this step, and of the
-//! next (its reach), from its last broadcast heard, grown, or held when it is dead.
+//! The acknowledgements of the acknowledged-motion rule (`docs/protocol.md`): what an agent has
+//! heard of each agent, what each has said it heard, and whether the agent must brake.
 
-use super::AgentOptions;
-use crate::StepView;
-use gvdeploy::geometry::Vec2;
-use gvdeploy::voronoi::WireBroadcast;
-use gvdeploy::voronoi::{Heard, UncertainRect};
-
-/// The rectangles of step `k` into `rects` (the agent's own at `i`): each neighbour's step-`k`
-/// broadcast if heard, else its last one grown, or held when it is dead. Returns how many were
-/// stale and how many held.
-pub(super) fn neighbours(
-    view: &StepView,
-    known: &mut [Heard],
-    acks: &Acks,
-    (i, k, ts): (usize, u64, f64),
-    opts: &AgentOptions,
-    own: UncertainRect,
-    rects: &mut Vec<UncertainRect>,
-) -> (u32, u32) {
-    rects.clear();
-    let (mut stale, mut held) = (0, 0);
-    for (j, last) in known.iter_mut().enumerate() {
-        if j == i {
-            rects.push(own);
-            continue;
-        }
-        if let Some(m) = view.latest.get(j).copied().flatten() {
-            // the broadcast heard closest to step k (the newer of two as close)
-            let (new, old) = (m.step.abs_diff(k), last.step.abs_diff(k));
-            if new < old || (new == old && m.step > last.step) {
-                *last = m.heard();
-            }
-        }
-        // a dead agent's broadcast of step k itself is still exact for step k
-        let dead = view.dead.get(j).copied().unwrap_or(false) && last.step != k;
-        let r = if dead {
-            held += 1;
-            last.held(acks.tubes[j], opts.hold_steps, ts)
-        } else {
-            last.at_step_braking(k, ts, acks.free_until(j))
-        };
-        stale += u32::from(!dead && last.step != k);
-        rects.push(r);
-    }
-    (stale, held)
-}
-
-/// For every neighbour, a rectangle centred on its rectangle of step `k` (in `rects`) that
-/// holds all its rectangles of step `k + 1`: its last broadcast moved to `k + 1`
-/// ([`Heard::at_step`]), or held, when it is dead (both when it died after its broadcast of
-/// `k`). The agent's own entry is a copy of `rects[i]` (the agent replaces it).
-pub(super) fn reach(
-    known: &[Heard],
-    view: &StepView,
-    acks: &Acks,
-    (i, k, ts): (usize, u64, f64),
-    hold_steps: u64,
-    rects: &[UncertainRect],
-    out: &mut Vec<UncertainRect>,
-) {
-    out.clear();
-    for (j, (last, now)) in known.iter().zip(rects).enumerate() {
-        if j == i {
-            out.push(*now);
-            continue;
-        }
-        let dead = view.dead.get(j).copied().unwrap_or(false);
-        let moved = || last.at_step_braking(k + 1, ts, acks.free_until(j));
-        let held = || last.held(acks.tubes[j], hold_steps, ts);
-        let next = if dead && last.step != k {
-            UncertainRect::around(now.center(), &[held()])
-        } else if dead {
-            UncertainRect::around(now.center(), &[held(), moved()])
-        } else {
-            UncertainRect::around(now.center(), &[moved()])
-        };
-        out.push(next);
-    }
-}
+use super::StepView;
+use crate::voronoi::WireBroadcast;
 
 /// The acknowledgements: what this agent has heard of each agent, and what each has said it
 /// heard.
 #[derive(Debug, Clone)]
-pub(super) struct Acks {
+pub struct Acks {
     me: usize,
     /// Per agent, one past the latest step of its broadcasts heard (0: none yet; its start
     /// from the plan is known but no broadcast, so it acknowledges nothing).
@@ -94,27 +18,35 @@ pub(super) struct Acks {
     acked: Vec<u64>,
     /// This agent's own floor: the least of `latest` over the live others, as of the last step
     /// (what its next broadcast says: every live agent heard up to step `floor − 1`).
-    pub(super) floor: u64,
-    /// The tubes' half-extents, per agent (for the hold rule).
-    pub(super) tubes: Vec<Vec2>,
+    floor: u64,
     /// The acknowledged-motion rule's window.
     window: u64,
 }
 
 impl Acks {
-    pub(super) fn new(n: usize, me: usize, window: u64) -> Self {
+    /// Agent `me`'s acknowledgements in a fleet of `n`, under the window `window`.
+    pub fn new(n: usize, me: usize, window: u64) -> Self {
         Self {
             me,
             latest: vec![0; n],
             acked: vec![0; n],
             floor: 0,
-            tubes: vec![Vec2::zeros(); n],
             window,
         }
     }
 
+    /// The floor its next broadcast sends (`heard_floor`).
+    pub fn floor(&self) -> u64 {
+        self.floor
+    }
+
+    /// The acknowledged-motion rule's window.
+    pub fn window(&self) -> u64 {
+        self.window
+    }
+
     /// Takes in what the step's view holds, and sets the floor the next broadcast sends.
-    pub(super) fn hear(&mut self, view: &StepView) {
+    pub fn hear(&mut self, view: &StepView) {
         for (j, m) in view.latest.iter().enumerate() {
             if let Some(m) = m.as_ref().filter(|_| j != self.me) {
                 self.note(j, m);
@@ -137,7 +69,7 @@ impl Acks {
 
     /// The `heard_mask` of this agent's broadcast of step `step`: bit `j` when it has heard
     /// agent `j`'s broadcast of `step − 1` (none past 64 agents: the floor alone then).
-    pub(super) fn mask_for(&self, step: u64) -> u64 {
+    pub fn mask_for(&self, step: u64) -> u64 {
         if self.latest.len() > 64 {
             return 0;
         }
@@ -151,13 +83,13 @@ impl Acks {
     /// this agent sent, or will send before it hears a newer broadcast, is at most the latest
     /// step heard (`latest[j] − 1`): so `t ≤ latest[j] − 1 + window`. Never heard: its inputs
     /// of steps `0 … window − 1` only (at the start nobody has acknowledged anybody).
-    pub(super) fn free_until(&self, j: usize) -> u64 {
+    pub fn free_until(&self, j: usize) -> u64 {
         (self.latest[j] + self.window).saturating_sub(1)
     }
 
     /// Whether this agent must brake at step `k`: some live agent is not known to have heard a
     /// broadcast of it from `k − window` or later (`acked[j] − 1 < k − window`).
-    pub(super) fn unacknowledged(&self, view: &StepView, k: u64) -> bool {
+    pub fn unacknowledged(&self, view: &StepView, k: u64) -> bool {
         (0..self.acked.len()).any(|j| {
             j != self.me
                 && !view.dead.get(j).copied().unwrap_or(false)
@@ -169,6 +101,7 @@ impl Acks {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::Vec2;
 
     fn msg(id: u32, step: u64, floor: u64, mask: u64) -> WireBroadcast {
         WireBroadcast {

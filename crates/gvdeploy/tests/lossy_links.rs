@@ -1,0 +1,184 @@
+//! Runs over lossy links in process ([`Simulation::with_faults`]): every agent hears the fleet
+//! through the protocol every agent process runs (grown stale broadcasts, the acknowledged-motion
+//! rule, kept cells). Judged by checks that do not reuse the cell code: every pair of cells of
+//! every step disjoint (polygon clipping), and every real position inside the exact guaranteed
+//! cell of the true nominal rectangles (6), computed here from distances to rectangles.
+//! Without loss the run is the plain in-process run to the bit, and any run is the same for any
+//! number of threads.
+//!
+//! The campaign: seeded fleets of 2 to 9 point masses, random starts, loss 0–90 %, both clocks,
+//! with and without jitter, with and without a change limit.
+
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
+use gvdeploy::plant::{PointMass, Quadrotor};
+use gvdeploy::protocol::LinkFaults;
+use gvdeploy::sim::{LossCounts, PlantModel, Scenario, Simulation, SplitMix64, StepRecord};
+use std::time::Duration;
+
+fn overlap(a: &[Vec2], b: &[Vec2]) -> f64 {
+    let (Ok(a), Ok(b)) = (ConvexPolygon::from_points(a), ConvexPolygon::from_points(b)) else {
+        return 0.0;
+    };
+    if a.is_empty() || b.is_empty() {
+        return 0.0;
+    }
+    let mut both = a;
+    for h in b.halfplanes() {
+        both = both.clip(&h);
+    }
+    both.area()
+}
+
+/// The largest pairwise overlap of cells at any step.
+fn largest_overlap(records: &[StepRecord]) -> f64 {
+    let mut worst = 0.0_f64;
+    for r in records {
+        for i in 0..r.agents.len() {
+            for j in i + 1..r.agents.len() {
+                worst = worst.max(overlap(&r.agents[i].cell, &r.agents[j].cell));
+            }
+        }
+    }
+    worst
+}
+
+/// Distance from `p` to the box `c ± h`, and the largest distance from `p` to a point of it.
+fn box_distances(p: Vec2, c: Vec2, h: Vec2) -> (f64, f64) {
+    let d = (p - c).abs();
+    let near = Vec2::new((d.x - h.x).max(0.0), (d.y - h.y).max(0.0)).norm();
+    (near, (d + h).norm())
+}
+
+/// The smallest slack of (6) of a real position against the true nominal rectangles of the
+/// others: `min dist to R_j − max dist to R_i` (negative: outside its exact cell).
+fn exact_slack(records: &[StepRecord], h: Vec2) -> f64 {
+    let mut slack = f64::INFINITY;
+    for r in records {
+        for (i, a) in r.agents.iter().enumerate() {
+            let (_, far) = box_distances(a.real, a.nominal, h);
+            for (j, b) in r.agents.iter().enumerate() {
+                if j != i {
+                    let (near, _) = box_distances(a.real, b.nominal, h);
+                    slack = slack.min(near - far);
+                }
+            }
+        }
+    }
+    slack
+}
+
+/// The farthest nominal from its Chebyshev centre at the last step.
+fn farthest(records: &[StepRecord]) -> f64 {
+    let last = records.last().map_or(&[][..], |r| &r.agents[..]);
+    (last.iter())
+        .filter_map(|a| a.chebyshev.map(|c| (a.nominal - c).norm()))
+        .fold(0.0, f64::max)
+}
+
+fn run<P: gvdeploy::plant::Plant>(mut sim: Simulation<P>) -> (Vec<StepRecord>, bool, LossCounts) {
+    let mut records = Vec::new();
+    while !sim.finished() {
+        records.push(sim.step().clone());
+    }
+    let counts = sim.loss_counts().unwrap_or_default();
+    (records, sim.monitor().safe(), counts)
+}
+
+fn loss(loss: f64, seed: u64) -> LinkFaults {
+    LinkFaults {
+        loss,
+        seed,
+        ..LinkFaults::default()
+    }
+}
+
+#[test]
+fn the_papers_quadrotors_stay_safe_with_ten_percent_loss() {
+    let scenario = Scenario::paper();
+    let PlantModel::Quadrotor(q) = scenario.plant.clone() else {
+        panic!()
+    };
+    let sim = Simulation::new(scenario, |x| Quadrotor::new(q.clone(), x).unwrap()).unwrap();
+    let (records, safe, c) = run(sim.with_faults(loss(0.1, 7), false, 2).unwrap());
+    let exact = exact_slack(&records, Vec2::new(0.2, 0.2));
+    println!(
+        "paper, 10 % loss: {c:?}, final |x̄ − centre| {:.4}, exact slack {exact:.4}",
+        farthest(&records)
+    );
+    assert!(safe && c.lost > 100 && exact > 0.0);
+    assert!(largest_overlap(&records) <= 1e-9);
+}
+
+#[test]
+fn sixteen_point_masses_under_loss_are_the_same_on_any_threads_and_without_loss_the_plain_run() {
+    let mut s = Scenario::grid_fleet(16, 4.0, None, 5);
+    s.duration = 30.0;
+    s.controller.agent.mpc.input_change = Some(0.5);
+    let go = |threads: usize, faults: LinkFaults| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let sim = Simulation::new(s.clone(), PointMass::new).unwrap();
+            run(sim.with_faults(faults, false, 1).unwrap())
+        })
+    };
+    let (records, safe, c) = go(2, loss(0.1, 11));
+    let exact = exact_slack(&records, s.agents[0].half_extent);
+    println!("16 agents, δ = 0.5 m/s, 10 % loss: {c:?}; safe per the monitor: {safe}; exact slack {exact:.4}, final |x̄ − centre| {:.4}", farthest(&records));
+    assert!(safe && exact > 0.0 && c.lost > 1000);
+    assert!(largest_overlap(&records) <= 1e-9);
+    assert!(
+        go(1, loss(0.1, 11)).0 == records,
+        "one thread and two differ"
+    );
+    // no loss: the protocol hears everything at its step, nobody brakes: the plain run, to the bit
+    let plain = run(Simulation::new(s.clone(), PointMass::new).unwrap()).0;
+    let (lossless, _, c) = go(2, LinkFaults::default());
+    assert_eq!((c.lost, c.stale, c.braked, c.kept), (0, 0, 0, 0));
+    assert!(
+        lossless == plain,
+        "the lossless protocol is not the plain run"
+    );
+}
+
+/// The seeded campaign: every run safe by both independent checks.
+#[test]
+fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell() {
+    let mut rng = SplitMix64::new(0x5eed_1055);
+    let (mut runs, mut lost, mut braked, mut kept) = (0, 0, 0, 0);
+    let mut worst = f64::INFINITY;
+    for case in 0..48u64 {
+        let n = 2 + (case % 8) as usize;
+        let mut s = Scenario::grid_fleet(n, 3.0 + 2.0 * rng.uniform(), None, case);
+        s.duration = 8.0;
+        if case % 3 != 0 {
+            s.controller.agent.mpc.input_change = Some(0.3 + 0.5 * rng.uniform());
+        }
+        let realtime = case % 2 == 1;
+        let faults = LinkFaults {
+            loss: [0.0, 0.1, 0.3, 0.6, 0.9][(case % 5) as usize],
+            jitter: Duration::from_millis(if case % 4 < 2 { 0 } else { 400 }),
+            seed: case,
+            ..LinkFaults::default()
+        };
+        let window = 1 + case % 2;
+        let Ok(sim) = Simulation::new(s.clone(), PointMass::new) else {
+            continue;
+        };
+        let (records, _, c) = run(sim.with_faults(faults, realtime, window).unwrap());
+        let slack = exact_slack(&records, s.agents[0].half_extent);
+        assert!(
+            slack >= -1e-9,
+            "case {case}: a real position left its exact cell by {slack}"
+        );
+        let o = largest_overlap(&records);
+        assert!(o <= 1e-9, "case {case}: two cells overlap by {o}");
+        worst = worst.min(slack);
+        runs += 1;
+        (lost, braked, kept) = (lost + c.lost, braked + c.braked, kept + c.kept);
+    }
+    println!("{runs} runs: {lost} broadcasts lost, {braked} agent-steps braked, {kept} kept cells, smallest exact slack {worst:.4} m");
+    assert!(runs >= 40 && lost > 1000 && braked > 100);
+}
