@@ -18,6 +18,13 @@ a private network namespace (loopback only), e.g.
 
     unshare -rn sh -c "ip link set lo up && python3 scripts/loss_campaign.py --bin-dir target/release --csv loss.csv --svg loss.svg"
 
+--in-process runs the same cases without a transport (`gvdeploy run --loss …`: the library's
+protocol, which a lockstep run over Zenoh equals to the bit; seconds instead of minutes), so that
+a campaign of thousands of runs fits on one machine: e.g. --in-process --seeds 1-200. Each row
+also gives the convergence time (the first time from which every nominal stays within 0.1 m of
+its cell's Chebyshev centre; empty when the run ends before) and the braked fraction of the
+agent-steps.
+
 --quick is the short runs that CI makes (scripts/test.sh); --full adds jitter 0 and 200 ms and a
 second seed to every loss (120 runs, about an hour); --jitters, --seeds and --clocks run a slice
 of it (e.g. --jitters 200, --clocks realtime). --point-masses adds the paper on the point mass (with its quadrotors'
@@ -85,6 +92,25 @@ def judge(out):
                     vertex_min = min(vertex_min, exact_margin(v, i, nominals, halves, box))
             steps += 1
     return real_min, vertex_min, steps
+
+
+def convergence(out, tol=0.1):
+    """The first time from which every nominal stays within `tol` of its cell's Chebyshev centre
+    (None when the last step is still farther)."""
+    settled, last = None, None
+    with open(out / "steps.jsonl") as f:
+        for line in f:
+            rec = json.loads(line)
+            last = rec["t"]
+            far = max(
+                math.dist(a["nominal"], a["chebyshev"]) if a["chebyshev"] else math.inf
+                for a in rec["agents"]
+            )
+            if far > tol:
+                settled = None
+            elif settled is None:
+                settled = rec["t"]
+    return settled if last is not None else None
 
 
 def final_distance(summary):
@@ -174,18 +200,19 @@ def point_mass_paper(work):
     return path
 
 
-def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None):
+def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_process=False):
     """One case (scenario, clock, loss, jitter, seed, plant: None for the scenario's own)."""
     sc, clock, loss, jitter, seed, plant = case
     name = f"{Path(sc).stem}-{plant or 'default'}-{clock}-{loss}-{jitter}-{seed}"
     out = work / name
     scenario = point_mass_paper(work) if plant else ROOT / "examples" / sc
     cmd = [
-        str(bin_dir / "gvdeploy"), "run", str(scenario),
-        "--transport", "zenoh", "--clock", clock,
+        str(bin_dir / "gvdeploy"), "run", str(scenario), "--clock", clock,
         "--loss", str(loss), "--jitter-ms", str(jitter), "--fault-seed", str(seed),
-        "--deadline-ms", str(deadline_ms), "--out", str(out), "--quiet",
+        "--out", str(out), "--quiet",
     ]
+    if not in_process:
+        cmd += ["--transport", "zenoh", "--deadline-ms", str(deadline_ms)]
     if duration is not None:
         cmd += ["--duration", str(duration)]
     if ack_steps is not None:
@@ -213,12 +240,21 @@ def main():
     ap.add_argument("--point-masses", action="store_true", help="also the paper on model (1) at every loss (see point_mass_paper)")
     ap.add_argument("--seeds", help="fault seeds of every loss, comma-separated (default 11; --full: 11,12)")
     ap.add_argument("--clocks", help="clocks to run, comma-separated (default lockstep,realtime)")
+    ap.add_argument("--in-process", action="store_true", help="the same runs without a transport (the library's protocol)")
     a = ap.parse_args()
     bin_dir = Path(a.bin_dir).resolve()
     work = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="gvdeploy-loss-"))
     work.mkdir(parents=True, exist_ok=True)
     scenarios = [s for s in a.scenarios.split(",") if s]
-    ints = lambda text: [int(v) for v in text.split(",") if v] if text else None
+    def ints(text):
+        """Comma-separated integers, each a number or a range A-B."""
+        if not text:
+            return None
+        out = []
+        for v in (v for v in text.split(",") if v):
+            lo, _, hi = v.partition("-")
+            out += list(range(int(lo), int(hi or lo) + 1))
+        return out
     if a.quick and (a.jitters or a.seeds or a.clocks):
         sys.exit("loss_campaign.py: --jitters, --seeds and --clocks do not apply to --quick (its cases are fixed)")
     clocks = [c for c in (a.clocks or "").split(",") if c] or None
@@ -228,7 +264,7 @@ def main():
     rows, failures, monitor_breaches = [], [], []
     for case in cases:
         plant = case[5]
-        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, a.ack_steps)
+        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, a.ack_steps, a.in_process)
         if p.returncode not in (0, 3) or not (out / "summary.json").is_file():
             failures.append(f"{name}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
             continue
@@ -237,7 +273,9 @@ def main():
         n = len(summary["final"])
         bound = 20.0 + steps * a.deadline_ms * 1e-3 * max(n - 1, 1)
         mean_d, max_d = final_distance(summary)
-        t = summary["transport"]
+        t = summary.get("transport") or {
+            "steps_per_second": 0.0, "kept_cells": 0, "braked_steps": 0, "stale_broadcasts": 0,
+        }
         row = {
             "scenario": Path(case[0]).stem + ("-integrator" if plant else ""),
             "clock": case[1], "loss": case[2], "jitter_ms": case[3], "seed": case[4],
@@ -251,6 +289,9 @@ def main():
             "stale": t["stale_broadcasts"],
             "fallback_steps": summary["fallback_steps"],
             "final_mean_dist_m": round(mean_d, 4), "final_max_dist_m": round(max_d, 4),
+            "converged_s": convergence(out),
+            "braked_fraction": round(t["braked_steps"] / max(steps * n, 1), 4),
+            "transport": "local" if a.in_process else "zenoh",
         }
         rows.append(row)
         bad = []
