@@ -158,7 +158,7 @@ def figure(rows):
 
 
 def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, seeds=None,
-           point_masses=False, clocks=None):
+           point_masses=False, clocks=None, losses=None):
     clocks = clocks or ["lockstep", "realtime"]
     if quick:
         cases = []
@@ -178,7 +178,7 @@ def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, 
     for sc, clock, plant in itertools.product(scenarios, clocks, plants):
         if plant and sc != "paper.toml":
             continue
-        for loss in [0.0, 0.2, 0.4, 0.6, 0.8]:
+        for loss in losses or [0.0, 0.2, 0.4, 0.6, 0.8]:
             for jitter in jitters:
                 for seed in seeds:
                     cases.append((sc, clock, loss, jitter, seed, plant))
@@ -240,6 +240,7 @@ def main():
     ap.add_argument("--point-masses", action="store_true", help="also the paper on model (1) at every loss (see point_mass_paper)")
     ap.add_argument("--seeds", help="fault seeds of every loss, comma-separated (default 11; --full: 11,12)")
     ap.add_argument("--clocks", help="clocks to run, comma-separated (default lockstep,realtime)")
+    ap.add_argument("--losses", help="loss probabilities, comma-separated (default 0,0.2,0.4,0.6,0.8)")
     ap.add_argument("--in-process", action="store_true", help="the same runs without a transport (the library's protocol)")
     a = ap.parse_args()
     bin_dir = Path(a.bin_dir).resolve()
@@ -255,12 +256,15 @@ def main():
             lo, _, hi = v.partition("-")
             out += list(range(int(lo), int(hi or lo) + 1))
         return out
-    if a.quick and (a.jitters or a.seeds or a.clocks):
-        sys.exit("loss_campaign.py: --jitters, --seeds and --clocks do not apply to --quick (its cases are fixed)")
+    if a.quick and (a.jitters or a.seeds or a.clocks or a.losses):
+        sys.exit("loss_campaign.py: --jitters, --seeds, --clocks and --losses do not apply to --quick (its cases are fixed)")
+    losses = [float(v) for v in a.losses.split(",") if v] if a.losses else None
+    if losses and not all(0.0 <= v < 1.0 for v in losses):
+        sys.exit(f"loss_campaign.py: --losses {a.losses}: each must be in [0, 1)")
     clocks = [c for c in (a.clocks or "").split(",") if c] or None
     if clocks and not set(clocks) <= {"lockstep", "realtime"}:
         sys.exit(f"loss_campaign.py: --clocks {a.clocks}: each must be lockstep or realtime")
-    cases, duration = matrix(a.quick, a.full, scenarios, ints(a.jitters), ints(a.seeds), a.point_masses, clocks)
+    cases, duration = matrix(a.quick, a.full, scenarios, ints(a.jitters), ints(a.seeds), a.point_masses, clocks, losses)
     rows, failures, monitor_breaches = [], [], []
     for case in cases:
         plant = case[5]

@@ -143,31 +143,38 @@ fn sixteen_point_masses_under_loss_are_the_same_on_any_threads_and_without_loss_
     );
 }
 
-/// The seeded campaign: every run safe by both independent checks.
+/// The seeded campaign: 240 fleets of 2 to 9 point masses from random starts, loss 0–90 %, both
+/// clocks, jitter up to two periods, windows 1 and 2, with and without a change limit: every run
+/// passes both independent checks. The monitor (every real position in the cell its agent used:
+/// the agent's own guarantee) is counted, and must hold with a change limit and the window 1, a
+/// point mass's default: with the window 2 a silent neighbour grows further, and 8 of the 80
+/// limited runs with it breach (at 30–90 % loss, the fleet's cells disjoint all the same).
 #[test]
 fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell() {
     let mut rng = SplitMix64::new(0x5eed_1055);
     let (mut runs, mut lost, mut braked, mut kept) = (0, 0, 0, 0);
+    let (mut breaches, mut breaches_limited, mut breaches_default) = (0, 0, 0);
     let mut worst = f64::INFINITY;
-    for case in 0..48u64 {
+    for case in 0..240u64 {
         let n = 2 + (case % 8) as usize;
         let mut s = Scenario::grid_fleet(n, 3.0 + 2.0 * rng.uniform(), None, case);
-        s.duration = 8.0;
-        if case % 3 != 0 {
+        s.duration = 6.0;
+        let limited = case % 3 != 0;
+        if limited {
             s.controller.agent.mpc.input_change = Some(0.3 + 0.5 * rng.uniform());
         }
         let realtime = case % 2 == 1;
         let faults = LinkFaults {
             loss: [0.0, 0.1, 0.3, 0.6, 0.9][(case % 5) as usize],
-            jitter: Duration::from_millis(if case % 4 < 2 { 0 } else { 400 }),
+            jitter: Duration::from_millis([0, 150, 400][(case % 3) as usize]),
             seed: case,
             ..LinkFaults::default()
         };
-        let window = 1 + case % 2;
+        let window = 1 + (case / 8) % 2;
         let Ok(sim) = Simulation::new(s.clone(), PointMass::new) else {
             continue;
         };
-        let (records, _, c) = run(sim.with_faults(faults, realtime, window).unwrap());
+        let (records, safe, c) = run(sim.with_faults(faults, realtime, window).unwrap());
         let slack = exact_slack(&records, s.agents[0].half_extent);
         assert!(
             slack >= -1e-9,
@@ -177,8 +184,18 @@ fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell
         assert!(o <= 1e-9, "case {case}: two cells overlap by {o}");
         worst = worst.min(slack);
         runs += 1;
+        breaches += usize::from(!safe);
+        breaches_limited += usize::from(!safe && limited);
+        breaches_default += usize::from(!safe && limited && window == 1);
+        if !safe && limited {
+            println!("monitor breach, change limit set: case {case}, {n} agents, loss {}, jitter {:?}, realtime {realtime}, window {window}", faults.loss, faults.jitter);
+        }
         (lost, braked, kept) = (lost + c.lost, braked + c.braked, kept + c.kept);
     }
-    println!("{runs} runs: {lost} broadcasts lost, {braked} agent-steps braked, {kept} kept cells, smallest exact slack {worst:.4} m");
-    assert!(runs >= 40 && lost > 1000 && braked > 100);
+    println!("{runs} runs: {lost} broadcasts lost, {braked} agent-steps braked, {kept} kept cells, smallest exact slack {worst:.4} m; monitor breaches {breaches} ({breaches_limited} with a change limit, {breaches_default} of them with the window 1)");
+    assert!(runs >= 200 && lost > 10_000 && braked > 1000);
+    assert_eq!(
+        breaches_default, 0,
+        "a fleet with a change limit and the window 1 left its own cells"
+    );
 }
