@@ -168,7 +168,7 @@ impl<P: Plant> Simulation<P> {
     }
 
     /// The same run over lossy links: every agent hears the others through the protocol every
-    /// agent process runs ([`Hearing`](crate::protocol::Hearing): grown stale broadcasts, the
+    /// agent process runs ([`Hearing`]: grown stale broadcasts, the
     /// acknowledged-motion rule with `window`, kept cells), the links losing and delaying
     /// broadcasts as `faults` draws it per link and step ([`LossyLinks`](crate::protocol::LossyLinks):
     /// lockstep, or `realtime`). With the same faults and window a lockstep run of one process
