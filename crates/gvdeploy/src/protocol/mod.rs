@@ -151,15 +151,17 @@ impl Hearing {
         self.centres
             .extend(self.rects.iter().map(UncertainRect::center));
         self.grid.rebuild(&self.centres, self.fleet.spacing);
+        // a grown rectangle's half-diagonal exceeds the fleet's bound, which the pruning of far
+        // agents and the range rely on: the largest one bounds them (the fleet's without loss)
         let hood = Neighbourhood {
             rects: &self.rects,
             grid: &self.grid,
-            h_max: self.fleet.h_max,
+            h_max: Neighbourhood::largest_half_diagonal(&self.rects).max(self.fleet.h_max),
             range: self.fleet.range,
         };
         let reach = Neighbourhood {
             rects: &self.reach,
-            h_max: Neighbourhood::largest_half_diagonal(&self.reach).max(self.fleet.h_max),
+            h_max: Neighbourhood::largest_half_diagonal(&self.reach).max(hood.h_max),
             ..hood
         };
         let under_loss = counts.stale + counts.held > 0;
