@@ -276,18 +276,22 @@ impl BroadcastBus {
         loop {
             let now = Instant::now();
             let visible = |a: &&Arrived| a.visible <= now;
-            // lockstep: exactly step k (a later one may pass an earlier one under jitter), and
-            // then the newest broadcast up to k that the faults did not lose, which every
-            // earlier step waited for: what the in-process links deliver
-            let arrived = |a: &Arrived| {
-                if self.lockstep {
-                    a.msg.step == k
-                } else {
-                    a.msg.step >= k
+            // lockstep: step k itself once it is visible (a later one may pass it under jitter:
+            // it was received first, over the sender's one ordered link, and is waited for), or
+            // a later one when step k never came (a sender far ahead of a paused agent); then
+            // the newest broadcast up to k that the faults did not lose, which every earlier
+            // step waited for: what the in-process links deliver
+            let arrived = |kept: &VecDeque<Arrived>| {
+                let later = kept.iter().filter(visible).any(|a| a.msg.step >= k);
+                if !self.lockstep {
+                    return later;
+                }
+                match kept.iter().find(|a| a.msg.step == k) {
+                    Some(a) => a.visible <= now,
+                    None => later,
                 }
             };
-            let done = (h.history.iter().zip(&h.dead))
-                .all(|(kept, &dead)| dead || kept.iter().filter(visible).any(arrived));
+            let done = (h.history.iter().zip(&h.dead)).all(|(kept, &dead)| dead || arrived(kept));
             if done || now >= until {
                 let at_k = |kept: &VecDeque<Arrived>| {
                     if self.lockstep {
