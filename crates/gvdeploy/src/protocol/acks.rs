@@ -40,11 +40,6 @@ impl Acks {
         self.floor
     }
 
-    /// The acknowledged-motion rule's window.
-    pub fn window(&self) -> u64 {
-        self.window
-    }
-
     /// Takes in what the step's view holds, and sets the floor the next broadcast sends.
     pub fn hear(&mut self, view: &StepView) {
         for (j, m) in view.latest.iter().enumerate() {

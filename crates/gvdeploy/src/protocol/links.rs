@@ -13,7 +13,8 @@
 use super::{LinkFaults, StepView};
 use crate::voronoi::WireBroadcast;
 
-/// Every receiver's view of the fleet, kept up to date step by step (no allocation per step).
+/// Every receiver's view of the fleet, kept up to date step by step (no allocation per step;
+/// `complete` is left unset: nobody in process waits on it).
 #[derive(Debug, Clone)]
 pub struct LossyLinks {
     faults: LinkFaults,
@@ -78,9 +79,6 @@ impl LossyLinks {
             }
             !arrived
         });
-        for v in &mut self.views {
-            v.complete = v.latest.iter().all(|m| m.is_some_and(|m| m.step >= k));
-        }
     }
 
     /// Keeps the newer of what `view` holds of `j` and `m`.
@@ -89,11 +87,6 @@ impl LossyLinks {
         if slot.is_none_or(|old| old.step < m.step) {
             *slot = Some(*m);
         }
-    }
-
-    /// Agent `i`'s view of the fleet now.
-    pub fn view(&self, i: usize) -> &StepView {
-        &self.views[i]
     }
 
     /// Every agent's view, in fleet order.
