@@ -21,6 +21,8 @@
 //! * [`mpc`] — the nominal MPC (19) of one agent;
 //! * [`agent`] — one decentralised agent: cell, centre, MPC, control law (11), observer (12);
 //! * [`plant`] — the point-mass model (1) and the nonlinear quadrotor with its inner loops;
+//! * [`protocol`] — what an agent does with what it heard under message loss: acknowledgements,
+//!   growth of stale rectangles, hold, reach and brake, and the in-process lossy links;
 //! * [`sim`] — scenarios and their validation, fleets of agents, plants, sensors with faults, and
 //!   the safety monitor;
 //!
@@ -59,6 +61,7 @@ pub mod geometry;
 #[cfg(feature = "clarabel")]
 pub mod mpc;
 pub mod plant;
+#[cfg(feature = "clarabel")]
 pub mod protocol;
 pub mod qp;
 pub mod riccati;
