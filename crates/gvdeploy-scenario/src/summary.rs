@@ -203,6 +203,10 @@ pub struct TransportOut {
     /// The acknowledged-motion rule's window (`--ack-steps`; absent in older runs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ack_steps: Option<u64>,
+    /// The longest half-size of the leash every agent flew (m; absent: none, `--leash off`
+    /// or a run without faults).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leash_m: Option<f64>,
     /// Control steps per second of wall time, the fleet's (its last step's end over the
     /// number of steps after step 0).
     #[serde(default, deserialize_with = "crate::record::num")]

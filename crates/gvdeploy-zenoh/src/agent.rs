@@ -76,6 +76,9 @@ pub struct AgentOptions {
     /// The acknowledged-motion rule's window (the fleet's: every agent uses the same; `None`:
     /// the scenario's default, [`ack_window`](crate::window::ack_window)).
     pub ack_steps: Option<u64>,
+    /// The leash (`--leash`; `None`: the default, on under injected faults or the real-time
+    /// clock, [`leash_bounds`](crate::window::leash_bounds)).
+    pub leash: Option<crate::window::LeashArg>,
     /// Fault injection: once the step at this time (s) is logged, the process stops working and
     /// waits to be killed (the launcher's `--kill`, exactly at that step).
     pub halt_at: Option<f64>,
@@ -139,15 +142,22 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         )));
     }
     let plan = file.plan().map_err(input)?;
-    let mut agent = plan.agent(i).map_err(input)?;
-    // every agent's start and tube, from the plan: what a never-heard neighbour is taken as
+    let lossy = opts.clock == Clock::RealTime || !opts.faults.none();
+    let leash = crate::window::leash_bounds(opts.leash, &plan, lossy);
+    let leashed = |mut a: gvdeploy::agent::Agent| match leash {
+        Some(l) if !a.fly_leash(l) => Err(input(format!("the leash {l:?} is refused"))),
+        _ => Ok(a),
+    };
+    let mut agent = leashed(plan.agent(i).map_err(input)?)?;
+    // every agent's start, leash and tube, from the plan: what a never-heard neighbour is
+    // taken as
     let mut starts = Vec::with_capacity(n);
     let mut tubes = Vec::with_capacity(n);
     for j in 0..n {
         let a = if j == i {
             None
         } else {
-            Some(plan.agent(j).map_err(input)?)
+            Some(leashed(plan.agent(j).map_err(input)?)?)
         };
         let a = a.as_ref().unwrap_or(&agent);
         starts.push(a.heard(0));

@@ -1,6 +1,8 @@
 //! The options of one agent process (`gvdeploy-agent`), typed, with their defaults, and the
 //! command line the launcher starts each agent with: defined once, for both.
 
+use crate::window::{leash_bounds, parse_leash, LeashArg};
+use gvdeploy::protocol::LeashBounds;
 use std::path::PathBuf;
 
 /// One gvdeploy agent in a process of its own, over Zenoh (docs/protocol.md).
@@ -279,9 +281,21 @@ pub struct LinkArgs {
     /// proved for every input (model (1), a certified quadrotor), else 2 (docs/protocol.md).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
     pub ack_steps: Option<u64>,
+    /// The leash every agent flies under loss instead of braking (docs/protocol.md, "The
+    /// leash"): its longest half-size in metres (> 0, at most 1e6), or `off` for the
+    /// acknowledged-motion rule's brake. Default: on, of the fleet's default length, when a
+    /// fault is injected (--loss, --delay-ms, --jitter-ms) or the clock is real time.
+    #[arg(long, value_parser = parse_leash)]
+    pub leash: Option<LeashArg>,
 }
 
 impl LinkArgs {
+    /// The leash a fleet of `plan` flies: as `--leash` says, else on (the fleet's default
+    /// length) when faults are injected or the clock is real time (`lossy`).
+    pub fn leash(&self, plan: &gvdeploy::sim::FleetPlan, lossy: bool) -> Option<LeashBounds> {
+        leash_bounds(self.leash, plan, lossy || !self.faults().none())
+    }
+
     /// The injected faults these options ask for.
     pub fn faults(&self) -> gvdeploy::protocol::LinkFaults {
         gvdeploy::protocol::LinkFaults {
@@ -303,6 +317,7 @@ impl LinkArgs {
         ]
         .into_iter()
         .chain(self.ack_steps.map(|n| ("--ack-steps", n.to_string())))
+        .chain(self.leash.map(|l| ("--leash", l.to_arg())))
         .flat_map(|(k, v)| [k.to_string(), v])
         .collect()
     }

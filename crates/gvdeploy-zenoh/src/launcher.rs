@@ -170,6 +170,10 @@ impl TransportArgs {
 
     /// What the user should know before the fleet starts ([`crate::window::loss_warnings`]).
     pub fn warnings(&self, plan: &FleetPlan) -> Vec<String> {
+        if self.leash(plan).is_some() {
+            // the leash bounds a silent neighbour and brings its own change limit
+            return Vec::new();
+        }
         crate::window::loss_warnings(self.link.ack_steps, plan)
     }
 
@@ -193,6 +197,7 @@ impl TransportArgs {
             kept_cells: 0,
             braked_steps: 0,
             ack_steps: Some(crate::window::ack_window(self.link.ack_steps, plan)),
+            leash_m: self.leash(plan).map(|l| l.max),
             steps_per_second: 0.0,
             step_ms_median: 0.0,
             step_ms_p99: 0.0,

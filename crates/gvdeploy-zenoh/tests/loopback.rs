@@ -26,6 +26,9 @@ fn broadcast(fleet: u64, id: u32, step: u64) -> WireBroadcast {
         input_change: 0.5,
         heard_floor: 0,
         heard_mask: 0,
+        leash_anchor: Vec2::new(id as f64, 1.0),
+        leash_half: 0.3,
+        leash_next: 0.1,
     }
 }
 

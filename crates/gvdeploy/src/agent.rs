@@ -29,17 +29,20 @@ use crate::design::{SetsScratch, TightenedSets, TubeDesign};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::mpc::{MpcConfig, MpcError, TubeMpc};
 use crate::qp::{QpSolution, QpStatus};
-use crate::voronoi::{CellApproximation, CellBuilder, Heard, UncertainRect};
+use crate::voronoi::{CellApproximation, CellBuilder, UncertainRect};
 use std::sync::Arc;
 
 mod fallback;
+mod heard;
 mod kept_cell;
+mod leash;
 mod local;
 mod next_cell;
 mod obstacle_cut;
 
 use fallback::SafeFallback;
 use kept_cell::KeptCell;
+use leash::LeashState;
 use next_cell::NextCell;
 use obstacle_cut::ObstacleCut;
 
@@ -190,6 +193,11 @@ pub struct Agent {
     kept_now: bool,
     /// This step brakes whatever the MPC would do (the acknowledged-motion rule).
     brake: bool,
+    /// The leash it flies under loss, if any.
+    leash: Option<LeashState>,
+    /// Under loss with a leash: the cell of the last broadcasts heard, ungrown, and whether
+    /// this step aims at its centre.
+    aim: (NextCell, bool),
     sets: TightenedSets,
     sets_scratch: SetsScratch,
     ball: Option<ChebyshevBall>,
@@ -237,6 +245,8 @@ impl Agent {
             kept: KeptCell::default(),
             kept_now: false,
             brake: false,
+            leash: None,
+            aim: (NextCell::default(), false),
             sets: TightenedSets::default(),
             sets_scratch: SetsScratch::default(),
             ball: None,
@@ -254,31 +264,6 @@ impl Agent {
     /// The agent's index in the fleet.
     pub fn id(&self) -> usize {
         self.id
-    }
-
-    /// What it broadcasts now: `{x̄(k)} ⊕ R0`.
-    pub fn broadcast(&self) -> Broadcast {
-        UncertainRect::new_unchecked(self.x_bar, self.design.params().half_extent)
-    }
-
-    /// Its broadcast of step `step` as a neighbour hears it: the rectangle, and the bounds that
-    /// let a neighbour grow it when later broadcasts are lost ([`Heard`]): the nominal input
-    /// box `σ`, the last nominal input and the limit on its change (`2 max σ` without one).
-    pub fn heard(&self, step: u64) -> Heard {
-        let speed = self.design.nominal_speed_bound();
-        Heard {
-            step,
-            rect: self.broadcast(),
-            speed,
-            input: self.v_bar_prev,
-            input_change: self.mpc.input_change().unwrap_or(2.0 * speed.amax()),
-        }
-    }
-
-    /// The half-extents of the box bounding its tube `S̃ ⊕ S` (for [`Heard::held`]).
-    pub fn tube_half_extent(&self) -> crate::geometry::Vec2 {
-        (self.design.tube().bounding_box())
-            .map_or(crate::geometry::Vec2::zeros(), |(lo, hi)| (hi - lo) * 0.5)
     }
 
     /// One control step: measurement `y(k)` and the others' broadcasts in; the record of the
@@ -318,6 +303,7 @@ impl Agent {
     fn keep_cell(&mut self) {
         self.under_loss = false;
         self.brake = false;
+        self.aim.1 = false;
         self.cut_obstacles();
         self.kept_now = (self.kept).keep(&mut self.cell, self.design.tube(), self.x_bar);
         if self.kept_now {
@@ -347,7 +333,13 @@ impl Agent {
         };
         self.mpc.set_start_outside(self.under_loss);
         self.kept.remember(into_next.then_some(planned));
-        self.ball = self.chebyshev_solver.solve(planned);
+        // under loss a leashed agent aims at the centre of the cell of what it last heard
+        let aim = if self.aim.1 {
+            &self.aim.0.cell
+        } else {
+            planned
+        };
+        self.ball = self.chebyshev_solver.solve(aim);
         if y.is_some() {
             self.hold = None;
         }
@@ -361,6 +353,9 @@ impl Agent {
             let d = ball.center - self.x_obj;
             self.x_obj += Vec2::new(d.x.clamp(-max, max), d.y.clamp(-max, max));
         }
+        if let Some(l) = &self.leash {
+            self.x_obj = l.clip(self.x_obj);
+        }
         self.design.tightened_sets_into(
             planned,
             self.x_obj,
@@ -368,6 +363,9 @@ impl Agent {
             &mut self.sets,
             &mut self.sets_scratch,
         );
+        if let Some(l) = &mut self.leash {
+            l.constrain(&mut self.sets);
+        }
         self.qp = self.mpc.solve(
             self.x_bar,
             self.v_bar_prev,
@@ -386,12 +384,13 @@ impl Agent {
             speed: self
                 .next_motion()
                 .map(|m| m / self.design.params().settings.ts),
+            leash: self.leash.as_ref(),
         };
         let (v_bar, outcome) = if self.brake {
             self.fallbacks += 1;
             let v = fallback.brake(&mut self.plan);
             (v, StepOutcome::Fallback(Fallback::Hold))
-        } else if self.qp.status == QpStatus::Optimal {
+        } else if self.qp.status == QpStatus::Optimal && fallback.admits(self.plan[0]) {
             (self.plan[0], StepOutcome::Optimal)
         } else {
             self.fallbacks += 1;
@@ -409,6 +408,7 @@ impl Agent {
         self.x_hat = self.x_hat + v * ts + self.design.params().settings.l * (y - self.x_hat);
         self.x_bar += v_bar * ts;
         self.v_bar_prev = v_bar;
+        self.leash_end_step(v_bar);
         AgentStep {
             estimate,
             nominal,

@@ -184,6 +184,17 @@ impl TubeMpc {
         })
     }
 
+    /// Limits the change of the nominal input per period to `delta` (m/s) when the MPC has no
+    /// limit yet (a leash under loss, `docs/protocol.md`); one it has is kept. False, and
+    /// nothing changed, unless `delta` is a finite number > 0.
+    pub fn limit_input_change(&mut self, delta: f64) -> bool {
+        let ok = delta.is_finite() && delta > 0.0;
+        if ok && self.input_change.is_none() {
+            self.input_change = Some(delta);
+        }
+        ok
+    }
+
     /// Horizon `Np`.
     pub fn horizon(&self) -> usize {
         self.np

@@ -48,6 +48,7 @@ fn braking_senders_stay_inside_their_grown_rectangles_and_the_growth_stops() {
             speed: sigma,
             input: a,
             input_change: delta.unwrap_or(2.0 * sigma.amax()),
+            leash: None,
         };
         let horizon = 40u64;
         for run in 0..24 {
@@ -105,6 +106,7 @@ fn the_growth_equals_the_free_growth_until_the_braking_starts() {
         speed: Vec2::new(3.0, 3.0),
         input: Vec2::new(0.5, -0.25),
         input_change: 0.5,
+        leash: None,
     };
     for k in 0..=13 {
         assert_eq!(

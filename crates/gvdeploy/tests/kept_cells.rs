@@ -53,6 +53,7 @@ impl Fleet {
                 .checked_sub(1)
                 .map_or(Vec2::zeros(), |p| self.inputs[j][p]),
             input_change: self.delta,
+            leash: None,
         }
     }
 }

@@ -99,7 +99,7 @@ fn the_papers_quadrotors_stay_safe_with_ten_percent_loss() {
         panic!()
     };
     let sim = Simulation::new(scenario, |x| Quadrotor::new(q.clone(), x).unwrap()).unwrap();
-    let (records, safe, c) = run(sim.with_faults(loss(0.1, 7), false, 2).unwrap());
+    let (records, safe, c) = run(sim.with_faults(loss(0.1, 7), false, 2, None).unwrap());
     let exact = exact_slack(&records, Vec2::new(0.2, 0.2));
     println!(
         "paper, 10 % loss: {c:?}, final |x̄ − centre| {:.4}, exact slack {exact:.4}",
@@ -121,7 +121,7 @@ fn sixteen_point_masses_under_loss_are_the_same_on_any_threads_and_without_loss_
             .unwrap();
         pool.install(|| {
             let sim = Simulation::new(s.clone(), PointMass::new).unwrap();
-            run(sim.with_faults(faults, false, 1).unwrap())
+            run(sim.with_faults(faults, false, 1, None).unwrap())
         })
     };
     let (records, safe, c) = go(2, loss(0.1, 11));
@@ -174,7 +174,7 @@ fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell
         let Ok(sim) = Simulation::new(s.clone(), PointMass::new) else {
             continue;
         };
-        let (records, safe, c) = run(sim.with_faults(faults, realtime, window).unwrap());
+        let (records, safe, c) = run(sim.with_faults(faults, realtime, window, None).unwrap());
         let slack = exact_slack(&records, s.agents[0].half_extent);
         assert!(
             slack >= -1e-9,
@@ -198,4 +198,54 @@ fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell
         breaches_default, 0,
         "a fleet with a change limit and the window 1 left its own cells"
     );
+}
+
+/// The leash's campaign: 240 fleets of 2 to 9 point masses from random starts, loss 0–90 %,
+/// both clocks, jitter up to two periods, with and without a change limit of their own, every
+/// agent flying the default leash: both independent checks hold in every run, and so does the
+/// monitor (every real position in the cell its agent used), and nobody brakes.
+#[test]
+fn a_seeded_campaign_of_leashed_fleets_keeps_every_agent_in_its_cells() {
+    let mut rng = SplitMix64::new(0x01ea_54ed);
+    let (mut runs, mut lost, mut breaches) = (0, 0, 0);
+    let mut worst = f64::INFINITY;
+    for case in 0..240u64 {
+        let n = 2 + (case % 8) as usize;
+        let mut s = Scenario::grid_fleet(n, 3.0 + 2.0 * rng.uniform(), None, case);
+        s.duration = 6.0;
+        if case % 3 != 0 {
+            s.controller.agent.mpc.input_change = Some(0.3 + 0.5 * rng.uniform());
+        }
+        let realtime = case % 2 == 1;
+        let faults = LinkFaults {
+            loss: [0.0, 0.1, 0.3, 0.6, 0.9][(case % 5) as usize],
+            jitter: Duration::from_millis([0, 150, 400][(case % 3) as usize]),
+            seed: case,
+            ..LinkFaults::default()
+        };
+        let (Ok(plan), Ok(sim)) = (s.clone().plan(), Simulation::new(s.clone(), PointMass::new))
+        else {
+            continue;
+        };
+        let leash = plan.leash(None);
+        let (records, safe, c) = run(sim.with_faults(faults, realtime, 1, Some(leash)).unwrap());
+        let slack = exact_slack(&records, s.agents[0].half_extent);
+        assert!(
+            slack >= -1e-9,
+            "case {case}: a real position left its exact cell by {slack}"
+        );
+        let o = largest_overlap(&records);
+        assert!(o <= 1e-9, "case {case}: two cells overlap by {o}");
+        worst = worst.min(slack);
+        runs += 1;
+        breaches += usize::from(!safe);
+        if !safe {
+            println!("monitor breach: case {case}, {n} agents, loss {}, jitter {:?}, realtime {realtime}", faults.loss, faults.jitter);
+        }
+        assert_eq!(c.braked, 0, "case {case}: a leashed agent braked");
+        lost += c.lost;
+    }
+    println!("{runs} leashed runs: {lost} broadcasts lost, smallest exact slack {worst:.4} m; monitor breaches {breaches}");
+    assert!(runs >= 200 && lost > 10_000);
+    assert_eq!(breaches, 0, "a leashed fleet left its own cells");
 }

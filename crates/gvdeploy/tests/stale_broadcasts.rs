@@ -79,6 +79,7 @@ fn cells_from_stale_broadcasts_stay_inside_the_exact_cells_of_the_true_positions
                                 .checked_sub(1)
                                 .map_or(Vec2::zeros(), |p| inputs[j][p as usize]),
                             input_change: d,
+                            leash: None,
                         },
                     };
                     let grown = heard.at_step(k, ts);
@@ -141,6 +142,7 @@ fn a_held_sender_keeps_its_last_tube_grown_by_the_motion_before_the_hold() {
     let slow = Heard {
         input: Vec2::zeros(),
         input_change: 0.5,
+        leash: None,
         ..heard
     };
     let one = slow.at_step(8, 0.2);

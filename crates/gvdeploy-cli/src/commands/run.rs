@@ -183,6 +183,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
     };
     let lossy = args.transport.in_process_faults();
     let window = args.transport.window(&plan);
+    let leash = args.transport.leash(&plan);
     if lossy.is_some() {
         crate::outputs::warnings::print(&args.transport.warnings(&plan));
     }
@@ -191,12 +192,14 @@ fn run_here(args: &RunArgs) -> Result<()> {
     let mut sim = Simulation::flown(plan, log_every).map_err(|e| file.explain(&e))?;
     if let Some((faults, realtime)) = lossy {
         let n = sim.agents().len();
-        sim = sim.with_faults(faults, realtime, window).with_context(|| {
-            format!(
-                "{n} agents: allowed over lossy links in process: at most {}",
-                gvdeploy::sim::MAX_LOSSY_AGENTS
-            )
-        })?;
+        sim = sim
+            .with_faults(faults, realtime, window, leash)
+            .with_context(|| {
+                format!(
+                    "{n} agents: allowed over lossy links in process: at most {}",
+                    gvdeploy::sim::MAX_LOSSY_AGENTS
+                )
+            })?;
     }
     // created only once the scenario is known to be valid: a refused run leaves nothing
     let staging = Staging::new(&output.directory)?;

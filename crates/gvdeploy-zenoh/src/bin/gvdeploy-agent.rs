@@ -49,6 +49,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         faults: a.link.faults(),
         hold_steps: a.link.hold_steps,
         ack_steps: a.link.ack_steps,
+        leash: a.link.leash,
         halt_at: a.halt_at,
         keys: a.session.keys,
         io: match a.io {

@@ -12,7 +12,13 @@ impl TransportArgs {
     pub fn in_process_faults(&self) -> Option<(gvdeploy::protocol::LinkFaults, bool)> {
         let faults = self.link.faults();
         let realtime = self.clock == ClockArg::Realtime;
-        (!faults.none() || realtime || self.link.ack_steps.is_some()).then_some((faults, realtime))
+        let asked = self.link.ack_steps.is_some() || self.link.leash.is_some();
+        (!faults.none() || realtime || asked).then_some((faults, realtime))
+    }
+
+    /// The leash an in-process run over lossy links flies.
+    pub fn leash(&self, plan: &FleetPlan) -> Option<gvdeploy::protocol::LeashBounds> {
+        self.link.leash(plan, self.clock == ClockArg::Realtime)
     }
 
     /// The window an in-process run over lossy links uses.

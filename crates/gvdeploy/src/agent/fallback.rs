@@ -1,5 +1,6 @@
 //! The safe fallback of a step whose MPC failed.
 
+use super::leash::braked;
 use super::Fallback;
 use crate::geometry::{ConvexPolygon, Vec2};
 
@@ -15,6 +16,8 @@ pub(super) struct SafeFallback<'a> {
     /// With braking plans, the largest speed per axis a plan can have (`Np δ`): a recovery
     /// never goes faster, so that the others' bound on this nominal's motion holds.
     pub(super) speed: Option<f64>,
+    /// The leash the agent flies, if any: an input is admitted only if it keeps the invariant.
+    pub(super) leash: Option<&'a super::leash::LeashState>,
 }
 
 impl SafeFallback<'_> {
@@ -31,7 +34,7 @@ impl SafeFallback<'_> {
                 && self
                     .change
                     .is_none_or(|(prev, d)| (v - prev).amax() <= d * (1.0 + 1e-9));
-            if admissible && x_set.margin(next) >= 0.0 {
+            if admissible && x_set.margin(next) >= 0.0 && self.admits(v) {
                 plan.remove(0);
                 plan.push(Vec2::zeros());
                 return (v, Fallback::PlanTail);
@@ -54,6 +57,12 @@ impl SafeFallback<'_> {
                 if let Some(c) = self.speed {
                     v = Vec2::new(v.x.clamp(-c, c), v.y.clamp(-c, c));
                 }
+                if !self.admits(v) {
+                    // the leash's hardest brake instead (always admitted)
+                    let v = self.limited(Vec2::zeros());
+                    plan[0] = v;
+                    return (v, Fallback::Hold);
+                }
                 plan[0] = v;
                 (v, Fallback::Recover)
             }
@@ -63,6 +72,13 @@ impl SafeFallback<'_> {
                 (v, Fallback::Hold)
             }
         }
+    }
+
+    /// Whether the leash (if any) admits the input `v` at this step.
+    pub(super) fn admits(&self, v: Vec2) -> bool {
+        let delta = self.change.map(|(_, d)| d);
+        self.leash
+            .is_none_or(|l| l.admits(self.x_bar, v, self.ts, delta))
     }
 
     /// Braking, whatever the sets: the last input moved towards zero by the change limit (zero
@@ -92,23 +108,5 @@ impl SafeFallback<'_> {
             }
             None => target,
         }
-    }
-}
-
-/// The braking input after `prev`: moved towards zero by the change limit `δ` (`amax` norm),
-/// zero at once without one — [`SafeFallback::limited`] towards zero, and what the agent's
-/// neighbours assume of it under the acknowledged-motion rule.
-pub(super) fn braked(prev: Vec2, delta: Option<f64>) -> Vec2 {
-    let target = Vec2::zeros();
-    match delta {
-        Some(d) => {
-            let change = (target - prev).amax();
-            if change <= d {
-                target
-            } else {
-                prev + (target - prev) * (d / change)
-            }
-        }
-        None => target,
     }
 }

@@ -61,16 +61,33 @@ impl Agent {
     /// step. With
     /// `brake` (the acknowledged-motion rule of `docs/protocol.md`: some live agent has not
     /// acknowledged a recent broadcast of this one) the step brakes whatever the MPC would do.
+    /// With `aim` (under loss, for an agent that flies a leash: every agent's last broadcast
+    /// heard, ungrown) the objective moves towards the Chebyshev centre of the cell of those —
+    /// where its cell is if nobody moved since — rather than of the cell it plans into, which
+    /// every lost broadcast shrinks and moves; the constraints are the same.
     pub fn step_heard(
         &mut self,
         y: Option<Vec2>,
         me: usize,
         hood: &Neighbourhood<'_>,
-        reach: Option<&Neighbourhood<'_>>,
+        (reach, aim): (Option<&Neighbourhood<'_>>, Option<&Neighbourhood<'_>>),
         brake: bool,
     ) -> AgentStep<'_> {
         self.cell_from_hood(me, hood);
         self.brake = brake;
+        if let Some(aim) = aim.filter(|_| self.leash.is_some()) {
+            // built as the cell it plans into is when it hears everything
+            let motion = self.next_motion();
+            let (w, approx) = (&self.workspace, self.config.approximation);
+            let (builder, cell) = (&mut self.cell_builder, &mut self.aim.0);
+            match motion {
+                Some(m) => cell.build_local(builder, w, me, aim, m, approx),
+                None => builder.local_cell_into(w, me, aim, approx, &mut cell.cell),
+            }
+            let (tube, x_bar) = (self.design.tube(), self.x_bar);
+            self.obstacle_cut.apply(&mut self.aim.0.cell, tube, x_bar);
+            self.aim.1 = true;
+        }
         if let Some(reach) = reach {
             let own = self.own_reach();
             let (w, approx) = (&self.workspace, self.config.approximation);
@@ -89,7 +106,7 @@ impl Agent {
         let heard = self.heard(0);
         if self.brake {
             // braking: the next nominal is known
-            let v = super::fallback::braked(self.v_bar_prev, self.mpc.input_change());
+            let v = super::leash::braked(self.v_bar_prev, self.mpc.input_change());
             let c = heard.rect.center();
             let ts = self.design.params().settings.ts;
             let next = UncertainRect::new_unchecked(c + v * ts, heard.rect.half_extent());

@@ -82,6 +82,14 @@ impl Acks {
         (self.latest[j] + self.window).saturating_sub(1)
     }
 
+    /// Whether every live agent is known to have heard a broadcast of this agent's of step `t`
+    /// or later (`acked[j] > t`): what moving a leash's anchor waits for.
+    pub fn all_heard_since(&self, view: &StepView, t: u64) -> bool {
+        (0..self.acked.len()).all(|j| {
+            j == self.me || view.dead.get(j).copied().unwrap_or(false) || self.acked[j] > t
+        })
+    }
+
     /// Whether this agent must brake at step `k`: some live agent is not known to have heard a
     /// broadcast of it from `k − window` or later (`acked[j] − 1 < k − window`).
     pub fn unacknowledged(&self, view: &StepView, k: u64) -> bool {
@@ -113,6 +121,9 @@ mod tests {
             input_change: 0.5,
             heard_floor: floor,
             heard_mask: mask,
+            leash_anchor: Vec2::zeros(),
+            leash_half: 0.0,
+            leash_next: 0.0,
         }
     }
 

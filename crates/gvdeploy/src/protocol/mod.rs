@@ -20,6 +20,8 @@
 
 mod acks;
 mod faults;
+#[cfg(test)]
+mod leash_campaign;
 mod links;
 
 pub use acks::Acks;
@@ -28,7 +30,7 @@ pub use links::LossyLinks;
 
 use crate::agent::{Agent, AgentStep};
 use crate::geometry::Vec2;
-use crate::voronoi::{Heard, Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
+use crate::voronoi::{Heard, Leash, Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
 
 /// What an agent knows of the others at one step.
 #[derive(Debug, Clone, Default)]
@@ -70,6 +72,38 @@ pub struct FleetConstants {
     pub hold_steps: u64,
 }
 
+/// The bounds of the leash every agent flies under loss (`docs/protocol.md`, "The leash"):
+/// its box's half-size is `max` at first, then the distance to its Chebyshev centre within
+/// `[min, max]` (m); an agent whose MPC has no limit on its input's change gets `input_change`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeashBounds {
+    /// The longest half-size (m).
+    pub max: f64,
+    /// The shortest half-size (m).
+    pub min: f64,
+    /// The limit on the nominal input's change per period (m/s) for an agent without one.
+    pub input_change: f64,
+}
+
+impl LeashBounds {
+    /// The default for a fleet of control period `ts` and objective rate `rate` (m/s) whose
+    /// cells leave `room` (m) for a nominal ([`FleetPlan::leash`](crate::sim::FleetPlan::leash):
+    /// half the mean spacing less the largest half-diagonal and tube), given the longest
+    /// half-size `max` or not: `max` = the smaller of 16 `Ts` × rate (16 periods of the
+    /// objective's motion: an anchor moved every 8 periods keeps up with it) and `room` / 3 (a
+    /// silent neighbour grows by at most twice that, and a dense fleet's cells keep room for
+    /// their tubes), at least 1 mm; `min` = `max` / 8; and the change limit 2 × rate per period
+    /// (the objective's speed reached in one period; at least 1 mm/s).
+    pub fn for_fleet(ts: f64, rate: f64, room: f64, max: Option<f64>) -> Self {
+        let max = max.unwrap_or((16.0 * ts * rate).min(room / 2.0).max(1e-3));
+        Self {
+            max,
+            min: max / 8.0,
+            input_change: (2.0 * rate).max(1e-3),
+        }
+    }
+}
+
 /// One agent's hearing of the fleet: the latest broadcast heard of every agent, the
 /// acknowledgements, and the buffers of its neighbourhood (reused every step).
 #[derive(Debug, Clone)]
@@ -81,10 +115,14 @@ pub struct Hearing {
     /// Per agent, the half-extents of the box bounding its `S̃ ⊕ S` (for the hold rule).
     tubes: Vec<Vec2>,
     acks: Acks,
+    /// The agent's leash as of its last step, and the first step whose broadcast carried it.
+    leash: (Option<Leash>, u64),
     rects: Vec<UncertainRect>,
     reach: Vec<UncertainRect>,
     centres: Vec<Vec2>,
     grid: PointGrid,
+    /// The last broadcasts heard, ungrown, and their grid (where a leashed agent aims).
+    heard: (Vec<UncertainRect>, PointGrid),
 }
 
 impl Hearing {
@@ -93,7 +131,9 @@ impl Hearing {
     /// every start) with tubes bounded by the half-extents `tubes`.
     pub fn new(me: usize, starts: Vec<Heard>, tubes: Vec<Vec2>, fleet: FleetConstants) -> Self {
         let n = starts.len();
+        let leash = (starts.get(me).and_then(|h| h.leash), 0);
         Self {
+            leash,
             me,
             fleet,
             known: starts,
@@ -103,6 +143,7 @@ impl Hearing {
             reach: Vec::with_capacity(n),
             centres: Vec::with_capacity(n),
             grid: PointGrid::new(),
+            heard: (Vec::with_capacity(n), PointGrid::new()),
         }
     }
 
@@ -115,6 +156,7 @@ impl Hearing {
     /// [`Agent::heard`]) and its acknowledgements. `sent_ns` is the sender's clock (latency
     /// figures only); `tube` and `h_bound` its own.
     pub fn wire(&self, fleet: u64, heard: &Heard, sent_ns: u64, h_bound: f64) -> WireBroadcast {
+        let (leash_anchor, leash_half, leash_next) = WireBroadcast::leash_fields(heard.leash);
         WireBroadcast {
             fleet,
             id: self.me as u32,
@@ -129,13 +171,18 @@ impl Hearing {
             input_change: heard.input_change,
             heard_floor: self.acks.floor(),
             heard_mask: self.acks.mask_for(heard.step),
+            leash_anchor,
+            leash_half,
+            leash_next,
         }
     }
 
     /// Step `k` of `agent` (this hearing's agent) with measurement `y` (`None`: the pose did not
     /// arrive) from what `view` holds: the cell from every neighbour's rectangle of step `k`,
     /// under loss the plan into the cell of their reach, and the brake of the
-    /// acknowledged-motion rule ([`Agent::step_heard`]).
+    /// acknowledged-motion rule ([`Agent::step_heard`]) — or, for an agent that flies a leash,
+    /// no brake, and its anchor allowed to move once every live agent is known to have heard a
+    /// broadcast carrying its current leash.
     pub fn step<'a>(
         &mut self,
         agent: &'a mut Agent,
@@ -146,7 +193,17 @@ impl Hearing {
         self.acks.hear(view);
         let counts = self.neighbours(view, k, agent.broadcast());
         self.reach_into(view, k);
-        let brake = self.acks.unacknowledged(view, k);
+        let leash = agent.leash();
+        if leash != self.leash.0 {
+            // moved at the end of the last step: first carried by the broadcast of this one
+            self.leash = (leash, k);
+        }
+        let brake = leash.is_none() && self.acks.unacknowledged(view, k);
+        agent.allow_anchor_move(leash.is_some() && self.acks.all_heard_since(view, self.leash.1));
+        let under_loss = counts.stale + counts.held > 0;
+        if under_loss && leash.is_some() {
+            self.last_heard(agent.broadcast());
+        }
         self.centres.clear();
         self.centres
             .extend(self.rects.iter().map(UncertainRect::center));
@@ -164,10 +221,43 @@ impl Hearing {
             h_max: Neighbourhood::largest_half_diagonal(&self.reach).max(hood.h_max),
             ..hood
         };
-        let under_loss = counts.stale + counts.held > 0;
-        let step = agent.step_heard(y, self.me, &hood, under_loss.then_some(&reach), brake);
+        let aim = Neighbourhood {
+            rects: &self.heard.0,
+            grid: &self.heard.1,
+            h_max: Neighbourhood::largest_half_diagonal(&self.heard.0).max(self.fleet.h_max),
+            range: self.fleet.range,
+        };
+        let lossy = (
+            under_loss.then_some(&reach),
+            (under_loss && leash.is_some()).then_some(&aim),
+        );
+        let step = agent.step_heard(y, self.me, &hood, lossy, brake);
         let braked = brake;
         (step, HeardCounts { braked, ..counts })
+    }
+
+    /// Every agent's last broadcast heard, ungrown (the agent's own, `own`, at its index), and
+    /// their grid.
+    fn last_heard(&mut self, own: UncertainRect) {
+        let (rects, grid) = &mut self.heard;
+        rects.clear();
+        rects.extend(self.known.iter().map(|h| h.rect));
+        if let Some(slot) = rects.get_mut(self.me) {
+            *slot = own;
+        }
+        self.centres.clear();
+        self.centres.extend(rects.iter().map(UncertainRect::center));
+        grid.rebuild(&self.centres, self.fleet.spacing);
+    }
+
+    /// The last step at which `j` may have moved freely: for ever when it flies a leash (its
+    /// leash bounds it instead), else as the acknowledgements say ([`Acks::free_until`]).
+    fn free_until(acks: &Acks, j: usize, last: &Heard) -> u64 {
+        if last.leash.is_some() {
+            u64::MAX
+        } else {
+            acks.free_until(j)
+        }
     }
 
     /// The rectangles of step `k` (the agent's own, `own`, at its index): each neighbour's
@@ -193,7 +283,7 @@ impl Hearing {
                 counts.held += 1;
                 last.held(self.tubes[j], self.fleet.hold_steps, self.fleet.ts)
             } else {
-                last.at_step_braking(k, self.fleet.ts, self.acks.free_until(j))
+                last.at_step_braking(k, self.fleet.ts, Self::free_until(&self.acks, j, last))
             };
             counts.stale += u32::from(!dead && last.step != k);
             self.rects.push(r);
@@ -214,7 +304,7 @@ impl Hearing {
                 continue;
             }
             let dead = view.dead.get(j).copied().unwrap_or(false);
-            let moved = || last.at_step_braking(k + 1, ts, self.acks.free_until(j));
+            let moved = || last.at_step_braking(k + 1, ts, Self::free_until(&self.acks, j, last));
             let held = || last.held(self.tubes[j], hold, ts);
             let next = if dead && last.step != k {
                 UncertainRect::around(now.center(), &[held()])

@@ -50,7 +50,7 @@ pub use validate::{MAX_STEPS, MAX_WORKSPACE_VERTICES};
 
 use crate::agent::{Agent, Broadcast};
 use crate::geometry::{ConvexPolygon, Vec2};
-use crate::protocol::{FleetConstants, HeardCounts, Hearing, LinkFaults};
+use crate::protocol::{FleetConstants, HeardCounts, Hearing, LeashBounds, LinkFaults};
 use crate::voronoi::{closest_pair_distance, Neighbourhood, PointGrid};
 use rayon::prelude::*;
 
@@ -172,10 +172,23 @@ impl<P: Plant> Simulation<P> {
     /// acknowledged-motion rule with `window`, kept cells), the links losing and delaying
     /// broadcasts as `faults` draws it per link and step ([`LossyLinks`](crate::protocol::LossyLinks):
     /// lockstep, or `realtime`). With the same faults and window a lockstep run of one process
-    /// per agent hears the same. `None` for a fleet of more than [`MAX_LOSSY_AGENTS`] agents.
-    pub fn with_faults(mut self, faults: LinkFaults, realtime: bool, window: u64) -> Option<Self> {
+    /// per agent hears the same. With `leash` every agent flies a leash of those bounds
+    /// instead of braking ([`Agent::fly_leash`]). `None` for a fleet of more than
+    /// [`MAX_LOSSY_AGENTS`] agents, or a leash whose bounds are not `0 < min <= max`.
+    pub fn with_faults(
+        mut self,
+        faults: LinkFaults,
+        realtime: bool,
+        window: u64,
+        leash: Option<LeashBounds>,
+    ) -> Option<Self> {
         if self.agents.len() > MAX_LOSSY_AGENTS {
             return None;
+        }
+        if let Some(l) = leash {
+            for a in &mut self.agents {
+                a.fly_leash(l).then_some(())?;
+            }
         }
         let fleet = FleetConstants {
             ts: self.scenario.controller.ts(),

@@ -107,6 +107,21 @@ impl FleetPlan {
         })
     }
 
+    /// The leash every agent flies under loss (`docs/protocol.md`, "The leash"): the default,
+    /// or with the longest half-size `max` ([`LeashBounds::for_fleet`]), from the room the
+    /// fleet's cells leave a nominal: half the mean spacing less the largest half-diagonal and
+    /// the largest half-extent of a tube.
+    pub fn leash(&self, max: Option<f64>) -> crate::protocol::LeashBounds {
+        let s = &self.scenario;
+        let tube = (self.designs.iter())
+            .filter_map(|d| d.tube().bounding_box())
+            .fold(0.0_f64, |m, (lo, hi)| m.max(((hi - lo) * 0.5).amax()));
+        let spacing = super::mean_spacing(&s.workspace, self.initial.len());
+        let room = spacing / 2.0 - self.h_max - tube;
+        let (ts, rate) = (s.controller.ts(), s.controller.agent.objective_rate);
+        crate::protocol::LeashBounds::for_fleet(ts, rate, room, max)
+    }
+
     /// The obstacles the agents' cells keep out, if there are any.
     pub fn obstacles(&self) -> Option<&crate::voronoi::Obstacles> {
         self.obstacles.as_deref()

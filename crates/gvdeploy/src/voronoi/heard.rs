@@ -42,6 +42,47 @@ pub struct Heard {
     /// The sender's limit `δ_j` on the change of its nominal input per period (m/s; `2σ` when
     /// it has none).
     pub input_change: f64,
+    /// The sender's leash, if it flies one.
+    pub leash: Option<Leash>,
+}
+
+/// A sender's leash (`docs/protocol.md`, "The leash"): its nominal stays in the box
+/// `anchor ± half` (per axis) until it moves the anchor, which it does only once every live
+/// agent is known to have heard one of its broadcasts carrying this leash, and then to a box of
+/// half-size `next` inside `anchor ± (half + next)`. So a receiver whose newest broadcast of the
+/// sender carries this leash knows its nominal within `anchor ± (half + next)` at every later
+/// step, however long it hears nothing more: a second move would need its acknowledgement of a
+/// broadcast it has not heard.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Leash {
+    /// The anchor: the centre of the box.
+    pub anchor: Vec2,
+    /// The box's half-size per axis (m, > 0).
+    pub half: f64,
+    /// The half-size of the sender's next box (m, > 0).
+    pub next: f64,
+}
+
+impl Leash {
+    /// Per axis, the interval `[lo, hi]` holding the sender's nominal at this broadcast's step
+    /// and every later one, whatever the receiver hears later: `anchor ± (half + next)` (with
+    /// the slack of the solver's tolerance).
+    pub fn reach(&self) -> (Vec2, Vec2) {
+        let r = (self.half + self.next) * (1.0 + SLACK) + 1e-9;
+        (self.anchor - Vec2::repeat(r), self.anchor + Vec2::repeat(r))
+    }
+
+    /// Whether the box `anchor ± half` holds the box `[lo, hi]`.
+    pub fn holds(&self, lo: Vec2, hi: Vec2) -> bool {
+        let (blo, bhi) = self.bounds();
+        lo.x >= blo.x && lo.y >= blo.y && hi.x <= bhi.x && hi.y <= bhi.y
+    }
+
+    /// The box `anchor ± half`, as its corners.
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        let h = Vec2::repeat(self.half);
+        (self.anchor - h, self.anchor + h)
+    }
 }
 
 impl Heard {
@@ -54,6 +95,7 @@ impl Heard {
             speed,
             input: Vec2::zeros(),
             input_change: 2.0 * speed.amax(),
+            leash: None,
         }
     }
 
@@ -82,10 +124,18 @@ impl Heard {
         } else {
             self.displacement(m, false, ts, u64::MAX)
         };
-        // the nominal at k lies in x̄(s) + [lo, hi] per axis
-        let centre = self.rect.center() + (lo + hi) * 0.5;
+        // the nominal at k lies in x̄(s) + [lo, hi] per axis, and forwards in its leash's reach
+        let x = self.rect.center();
+        let (mut lo, mut hi) = (x + lo, x + hi);
+        if let Some((rlo, rhi)) = self.leash.filter(|_| forward).map(|l| l.reach()) {
+            let (clo, chi) = (lo.sup(&rlo), hi.inf(&rhi));
+            // empty only for a sender that broke its leash: the growth alone then
+            if clo.x <= chi.x && clo.y <= chi.y {
+                (lo, hi) = (clo, chi);
+            }
+        }
         let grown = self.rect.half_extent() + (hi - lo) * 0.5;
-        UncertainRect::new_unchecked(centre, grown)
+        UncertainRect::new_unchecked((lo + hi) * 0.5, grown)
     }
 
     /// Per axis, the interval `[lo, hi]` of `x̄(s ± m) − x̄(s)` over `m` periods, forwards or

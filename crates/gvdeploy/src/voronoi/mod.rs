@@ -42,7 +42,7 @@ pub use cell::{
 };
 pub use coverage::{covering_radius, covering_radius_free};
 pub use grid::{closest_pair_distance, PointGrid};
-pub use heard::Heard;
+pub use heard::{Heard, Leash};
 pub use local::Neighbourhood;
 pub use obstacles::{ObstacleError, Obstacles, CLEARANCE, MAX_OBSTACLE_VERTICES};
 pub use rect::UncertainRect;

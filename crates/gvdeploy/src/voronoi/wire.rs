@@ -1,15 +1,15 @@
-//! The broadcast payload of `docs/protocol.md`, version 4: 144 little-endian bytes, decoded
+//! The broadcast payload of `docs/protocol.md`, version 5: 176 little-endian bytes, decoded
 //! without allocation and never trusted — another version, another fleet, an unknown sender,
 //! a non-finite or negative field is a [`WireError`], not a broadcast.
 
-use super::{Heard, UncertainRect};
+use super::{Heard, Leash, UncertainRect};
 use crate::geometry::{Vec2, MAX_COORDINATE};
 
 /// The protocol's magic and version.
-pub const MAGIC: [u8; 4] = *b"GVD4";
+pub const MAGIC: [u8; 4] = *b"GVD5";
 
 /// Bytes of an encoded broadcast.
-pub const WIRE_LEN: usize = 144;
+pub const WIRE_LEN: usize = 176;
 
 /// A broadcast as sent on the wire (see `docs/protocol.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,20 +44,26 @@ pub struct WireBroadcast {
     /// The sender's acknowledgement per agent, for fleets of up to 64: bit `j` set when it had
     /// heard agent `j`'s broadcast of the step before this one's (`step − 1`).
     pub heard_mask: u64,
+    /// The sender's leash ([`Leash`]; all zero: it flies none).
+    pub leash_anchor: Vec2,
+    /// Its box's half-size (0: no leash).
+    pub leash_half: f64,
+    /// Its next box's half-size.
+    pub leash_next: f64,
 }
 
 /// Why bytes are not a broadcast of this fleet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum WireError {
-    /// Not 144 bytes.
+    /// Not 176 bytes.
     #[error("a broadcast has {WIRE_LEN} bytes, this message {len}")]
     Length {
         /// The message's length.
         len: usize,
     },
     /// Another protocol or version.
-    #[error("not a gvdeploy broadcast of version 4")]
+    #[error("not a gvdeploy broadcast of version 5")]
     Version,
     /// Another fleet's.
     #[error("a broadcast of another fleet")]
@@ -76,7 +82,7 @@ pub enum WireError {
 }
 
 impl WireBroadcast {
-    /// The 144 bytes.
+    /// The 176 bytes.
     pub fn encode(&self) -> [u8; WIRE_LEN] {
         let mut out = [0u8; WIRE_LEN];
         let mut at = 0;
@@ -99,6 +105,10 @@ impl WireBroadcast {
         put(&self.input_change.to_le_bytes());
         put(&self.heard_floor.to_le_bytes());
         put(&self.heard_mask.to_le_bytes());
+        put(&self.leash_anchor.x.to_le_bytes());
+        put(&self.leash_anchor.y.to_le_bytes());
+        put(&self.leash_half.to_le_bytes());
+        put(&self.leash_next.to_le_bytes());
         out
     }
 
@@ -134,6 +144,9 @@ impl WireBroadcast {
             input_change: f64_at(120),
             heard_floor: u64_at(128),
             heard_mask: u64_at(136),
+            leash_anchor: vec_at(144),
+            leash_half: f64_at(160),
+            leash_next: f64_at(168),
         };
         if msg.fleet != fleet {
             return Err(WireError::OtherFleet);
@@ -150,10 +163,14 @@ impl WireBroadcast {
             (msg.speed, false),
             (msg.tube, false),
             (msg.input, true),
+            (msg.leash_anchor, true),
         ];
         let numbers_ok = vectors.iter().all(|&(v, s)| ok(v.x, s) && ok(v.y, s))
             && ok(msg.h_bound, false)
-            && ok(msg.input_change, false);
+            && ok(msg.input_change, false)
+            && ok(msg.leash_half, false)
+            && ok(msg.leash_next, false)
+            && (msg.leash_half == 0.0 || msg.leash_next > 0.0);
         if !numbers_ok {
             return Err(WireError::BadNumber);
         }
@@ -168,7 +185,17 @@ impl WireBroadcast {
             speed: self.speed,
             input: self.input,
             input_change: self.input_change,
+            leash: (self.leash_half > 0.0).then_some(Leash {
+                anchor: self.leash_anchor,
+                half: self.leash_half,
+                next: self.leash_next,
+            }),
         }
+    }
+
+    /// The leash fields of `leash` (all zero for none).
+    pub fn leash_fields(leash: Option<Leash>) -> (Vec2, f64, f64) {
+        leash.map_or((Vec2::zeros(), 0.0, 0.0), |l| (l.anchor, l.half, l.next))
     }
 }
 
@@ -191,6 +218,9 @@ mod tests {
             input_change: 0.525_7,
             heard_floor: 64,
             heard_mask: 0b1011,
+            leash_anchor: Vec2::new(-2.5, 0.25),
+            leash_half: 0.32,
+            leash_next: 0.04,
         }
     }
 
@@ -200,6 +230,12 @@ mod tests {
         let bytes = m.encode();
         assert_eq!(WireBroadcast::decode(&bytes, 0xfeed, 4), Ok(m));
         assert_eq!(m.heard().rect.center(), m.nominal);
+        assert_eq!(m.heard().leash.map(|l| l.next), Some(0.04));
+        let none = WireBroadcast {
+            leash_half: 0.0,
+            ..m
+        };
+        assert_eq!(none.heard().leash, None);
     }
 
     #[test]

@@ -1,0 +1,154 @@
+//! The leash an agent flies under message loss (`docs/protocol.md`, "The leash"): its nominal
+//! stays in a box around an anchor, so that a neighbour that hears nothing of it knows where it
+//! is however long the silence lasts, and nobody has to brake for lost acknowledgements.
+//!
+//! The invariant kept at every step: the agent's *hardest brake* from its state — the nominal
+//! `x̄(k)` and the input applied last `v̄(k − 1)`, then every input moved towards zero by the
+//! change limit `δ` (zero at once without one) — stays in the box. An input is admitted only if
+//! the invariant holds after it; the hold of the fallback is the hardest brake's next input, so
+//! it is always admitted, and the nominal never leaves the box. The anchor moves only when the
+//! agent's hearing says every live agent has heard a broadcast carrying the current leash, to the
+//! centre of the bounding box of the hardest brake from the new state (inside the current box, by
+//! the invariant), with the half-size announced as `next`; the invariant then holds in the new
+//! box too. The next half-size is the distance to the Chebyshev centre, within `[min, max]` and
+//! at most a third of the room its cell leaves: a converged agent flies a short leash, and its
+//! silence grows it little in its neighbours' cells.
+
+use crate::design::TightenedSets;
+use crate::geometry::{ConvexPolygon, Vec2};
+use crate::voronoi::Leash;
+
+/// The most brake steps followed (a brake from any admissible input ends long before).
+const MAX_BRAKE_STEPS: usize = 100_000;
+
+/// An agent's leash, its bounds and the box as a polygon (for the MPC's sets).
+#[derive(Debug, Clone)]
+pub(super) struct LeashState {
+    pub(super) leash: Leash,
+    max: f64,
+    min: f64,
+    /// Whether the hearing allowed a move of the anchor at the end of this step.
+    pub(super) may_move: bool,
+    shape: ConvexPolygon,
+    clip: Vec<Vec2>,
+}
+
+/// The bounding box of the hardest brake from the nominal `x` after it applied `v`: `x`, then
+/// `x + Ts b1`, `x + Ts (b1 + b2)`, … with `b_{i+1}` the brake after `b_i` ([`braked`]).
+fn brake_bounds(x: Vec2, v: Vec2, ts: f64, delta: Option<f64>) -> (Vec2, Vec2) {
+    let (mut lo, mut hi, mut x, mut v) = (x, x, x, v);
+    for _ in 0..MAX_BRAKE_STEPS {
+        if v == Vec2::zeros() {
+            break;
+        }
+        v = braked(v, delta);
+        x += v * ts;
+        (lo, hi) = (lo.inf(&x), hi.sup(&x));
+    }
+    (lo, hi)
+}
+
+impl LeashState {
+    /// A leash around the start `x0` (the agent at rest), of half-size `min`, its later boxes'
+    /// between `min` and `max`; `None` unless `0 < min <= max`, both finite.
+    pub(super) fn new(x0: Vec2, max: f64, min: f64) -> Option<Self> {
+        let ok = min > 0.0 && min <= max && max.is_finite();
+        ok.then(|| {
+            // the shortest at first: nothing is known yet of how close the neighbours are
+            let leash = Leash {
+                anchor: x0,
+                half: min,
+                next: min,
+            };
+            Self {
+                shape: box_of(&leash),
+                leash,
+                max,
+                min,
+                may_move: false,
+                clip: Vec::new(),
+            }
+        })
+    }
+
+    /// The point of the box nearest `p` (the objective point, kept in the box).
+    pub(super) fn clip(&self, p: Vec2) -> Vec2 {
+        let (lo, hi) = self.leash.bounds();
+        p.sup(&lo).inf(&hi)
+    }
+
+    /// The MPC's state and terminal sets intersected with the box.
+    pub(super) fn constrain(&mut self, sets: &mut TightenedSets) {
+        sets.x.intersect_in_place(&self.shape, &mut self.clip);
+        sets.terminal
+            .intersect_in_place(&self.shape, &mut self.clip);
+    }
+
+    /// Whether the invariant holds after the nominal at `x` applies `v`: the hardest brake from
+    /// `x + Ts v` stays in the box (the same arithmetic as the nominal's update).
+    pub(super) fn admits(&self, x: Vec2, v: Vec2, ts: f64, delta: Option<f64>) -> bool {
+        let next = x + v * ts;
+        let (lo, hi) = brake_bounds(next, v, ts, delta);
+        self.leash.holds(lo, hi)
+    }
+
+    /// At the end of a step (nominal `x` after applying `v`): the anchor moved if the hearing
+    /// allowed it and the hardest brake from here fits a box of the half-size announced; the
+    /// next half-size is the distance to the centre aimed at, `aim.0`, at most a third of the
+    /// room `aim.1` the agent's cell leaves a nominal (its Chebyshev radius less the tube:
+    /// where the fleet is dense its neighbours' cells have little room for this agent's
+    /// growth), within `[min, max]`.
+    pub(super) fn end_step(
+        &mut self,
+        (x, v): (Vec2, Vec2),
+        ts: f64,
+        delta: Option<f64>,
+        aim: Option<(Vec2, f64)>,
+    ) {
+        if !std::mem::take(&mut self.may_move) {
+            return;
+        }
+        let (lo, hi) = brake_bounds(x, v, ts, delta);
+        let half = self.leash.next;
+        let mid = (lo + hi) * 0.5;
+        let fits = (hi - lo).amax() * 0.5 <= half;
+        // inside the current box by the invariant (the receivers' reach allows for rounding)
+        let inside = self.leash.holds(mid, mid);
+        if !(fits && inside) {
+            return;
+        }
+        let (far, room) = aim.map_or((self.max, f64::INFINITY), |(c, room)| {
+            ((c - x).amax(), room)
+        });
+        let next = (far + self.min).min(room / 3.0).clamp(self.min, self.max);
+        self.leash = Leash {
+            anchor: mid,
+            half,
+            next,
+        };
+        self.shape = box_of(&self.leash);
+    }
+}
+
+fn box_of(leash: &Leash) -> ConvexPolygon {
+    let (lo, hi) = leash.bounds();
+    ConvexPolygon::rectangle(lo, hi).unwrap_or_else(|_| ConvexPolygon::empty())
+}
+
+/// The braking input after `prev`: moved towards zero by the change limit `δ` (`amax` norm),
+/// zero at once without one — `SafeFallback::limited` towards zero, and what the agent's
+/// neighbours assume of it under the acknowledged-motion rule.
+pub(super) fn braked(prev: Vec2, delta: Option<f64>) -> Vec2 {
+    let target = Vec2::zeros();
+    match delta {
+        Some(d) => {
+            let change = (target - prev).amax();
+            if change <= d {
+                target
+            } else {
+                prev + (target - prev) * (d / change)
+            }
+        }
+        None => target,
+    }
+}
