@@ -27,10 +27,15 @@ agent-steps.
 
 --quick is the short runs that CI makes (scripts/test.sh); --full adds jitter 0 and 200 ms and a
 second seed to every loss (120 runs, about an hour); --jitters, --seeds and --clocks run a slice
-of it (e.g. --jitters 200, --clocks realtime). --point-masses adds the paper on the point mass (with its quadrotors'
-change limit) at every loss, as the table of record does. --ack-steps N runs every fleet with
-that window of the acknowledged-motion rule instead of its default (docs/protocol.md, "Choosing
-the window"); CI runs --quick --strict.
+of it (e.g. --jitters 200, --clocks realtime). --point-masses adds the paper as shipped on the
+point mass (`--plant integrator`) at every loss. --ack-steps N runs every fleet with that window
+of the acknowledged-motion rule instead of its default, --leash M|off with that leash (every
+fleet flies its default leash under loss: docs/protocol.md, "The leash"). At the end, per
+scenario and loss, how many runs converged and by when. CI runs --quick --strict over Zenoh and
+the leash's campaign in process (scripts/test.sh):
+
+    python3 scripts/loss_campaign.py --in-process --strict --point-masses --losses 0.1,0.3,0.6 \
+        --jitters 0,80 --seeds 1-10
 """
 
 import argparse
@@ -165,7 +170,7 @@ def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, 
         for sc, clock in itertools.product(scenarios, clocks):
             for loss, jitter in [(0.0, 0), (0.2, 80), (0.3, 80), (0.6, 80), (0.8, 200)]:
                 cases.append((sc, clock, loss, jitter, 11, None))
-        # the paper on the point mass, with the quadrotors' change limit (see point_mass_paper)
+        # the paper as shipped on the point mass (`--plant integrator`)
         if "paper.toml" in scenarios:
             cases += [("paper.toml", c, loss, 80, 11, "integrator") for c in clocks for loss in (0.3, 0.6)]
         return cases, 6.0
@@ -185,27 +190,15 @@ def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, 
     return cases, None
 
 
-def point_mass_paper(work):
-    """The paper's scenario on model (1) with the change limit its quadrotors derive (1.16 m/s
-    per period): without a limit a silent neighbour may jump to full speed (3 m/s) at once and
-    move 1.2 m per axis before it brakes, and gvdeploy warns that an agent's own cell may then
-    shrink off it (docs/protocol.md, "Choosing the window")."""
-    text = (ROOT / "examples" / "paper.toml").read_text()
-    text = text.replace('kind = "quadrotor"', 'kind = "integrator"', 1)
-    text = text.replace("# input_change = 1.16 ", "input_change = 1.16   ", 1)
-    if 'kind = "integrator"' not in text or "\ninput_change = 1.16" not in text:
-        sys.exit("loss_campaign.py: examples/paper.toml no longer has the lines the point-mass case edits")
-    path = work / "paper-integrator.toml"
-    path.write_text(text)
-    return path
 
 
-def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_process=False):
+def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_process=False, leash=None):
     """One case (scenario, clock, loss, jitter, seed, plant: None for the scenario's own)."""
     sc, clock, loss, jitter, seed, plant = case
     name = f"{Path(sc).stem}-{plant or 'default'}-{clock}-{loss}-{jitter}-{seed}"
     out = work / name
-    scenario = point_mass_paper(work) if plant else ROOT / "examples" / sc
+    # the plant case is the scenario as shipped on another plant (`--plant`), nothing else changed
+    scenario = ROOT / "examples" / sc
     cmd = [
         str(bin_dir / "gvdeploy"), "run", str(scenario), "--clock", clock,
         "--loss", str(loss), "--jitter-ms", str(jitter), "--fault-seed", str(seed),
@@ -217,6 +210,10 @@ def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_proc
         cmd += ["--duration", str(duration)]
     if ack_steps is not None:
         cmd += ["--ack-steps", str(ack_steps)]
+    if plant:
+        cmd += ["--plant", plant]
+    if leash is not None:
+        cmd += ["--leash", leash]
     env = dict(os.environ, GVDEPLOY_BIN_DIR=str(bin_dir))
     t0 = time.monotonic()
     p = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3600)
@@ -237,7 +234,8 @@ def main():
     ap.add_argument("--ack-steps", type=int, help="the acknowledged-motion rule's window (default: gvdeploy's)")
     ap.add_argument("--scenarios", default="paper.toml,fleet16.toml", help="examples to run, comma-separated")
     ap.add_argument("--jitters", help="jitters (ms) of every loss, comma-separated (default 80; --full: 0,80,200)")
-    ap.add_argument("--point-masses", action="store_true", help="also the paper on model (1) at every loss (see point_mass_paper)")
+    ap.add_argument("--point-masses", action="store_true", help="also the paper as shipped on model (1) (--plant integrator) at every loss")
+    ap.add_argument("--leash", help="every fleet with this leash (metres, or off; default: gvdeploy's)")
     ap.add_argument("--seeds", help="fault seeds of every loss, comma-separated (default 11; --full: 11,12)")
     ap.add_argument("--clocks", help="clocks to run, comma-separated (default lockstep,realtime)")
     ap.add_argument("--losses", help="loss probabilities, comma-separated (default 0,0.2,0.4,0.6,0.8)")
@@ -268,7 +266,7 @@ def main():
     rows, failures, monitor_breaches = [], [], []
     for case in cases:
         plant = case[5]
-        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, a.ack_steps, a.in_process)
+        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, a.ack_steps, a.in_process, a.leash)
         if p.returncode not in (0, 3) or not (out / "summary.json").is_file():
             failures.append(f"{name}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
             continue
@@ -289,6 +287,7 @@ def main():
             "exact_real_margin_m": round(real_min, 6),
             "exact_vertex_margin_m": round(vertex_min, 9),
             "ack_steps": t.get("ack_steps"),
+            "leash_m": t.get("leash_m"),
             "kept_cells": t["kept_cells"], "braked_steps": t["braked_steps"],
             "stale": t["stale_broadcasts"],
             "fallback_steps": summary["fallback_steps"],
@@ -320,6 +319,13 @@ def main():
             w.writerows(rows)
     if a.svg and rows:
         Path(a.svg).write_text(figure(rows))
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["scenario"], r["loss"]), []).append(r["converged_s"])
+    for (sc, loss), conv in sorted(groups.items()):
+        done = [c for c in conv if c is not None]
+        print(f"{sc} at loss {loss}: converged in {len(done)} of {len(conv)} runs"
+              + (f", by {max(done):.1f} s at the latest" if done else ""), flush=True)
     print(f"{len(rows)} runs judged, {len(failures)} failed, {len(monitor_breaches)} monitor breaches", flush=True)
     for b in monitor_breaches:
         print("MONITOR", b, flush=True)

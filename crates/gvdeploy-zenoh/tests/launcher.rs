@@ -247,8 +247,8 @@ fn check_faulted(summary: &Value, out: &Path, label: &str, centre_bar: f64) {
         stale > 50,
         "{label}: only {stale} stale broadcasts: were faults injected?"
     );
-    // convergence, not to the lossless run's end: an agent that brakes under the
-    // acknowledged-motion rule takes another path, and the fleet may settle in other cells
+    // convergence, not to the lossless run's end: under loss an agent takes another path, and
+    // the fleet may settle in other cells
     let mut farthest = 0.0_f64;
     for f in summary["final"].as_array().unwrap() {
         let d = f["dist_nominal_chebyshev"].as_f64().unwrap();
@@ -282,16 +282,12 @@ fn ten_percent_loss_and_fifty_ms_jitter_keep_the_paper_and_sixteen_agents_safe()
     let fleet = example("fleet16.toml");
     let fleet = fleet.to_str().unwrap();
     let out16 = out_dir("fleet16-faults");
-    // the window 2, not the point mass's default 1: with 1 an agent brakes whenever one of 15
-    // acknowledgements of its last step is lost (two broadcasts, each lost at 10 %), 2,069 of
-    // 2,416 agent-steps here, and where it ends depends on the machine's load (0.57 m alone,
-    // 1.57 m beside the other tests of this file); the default's safety under loss is the loss
-    // campaign's (scripts/loss_campaign.py --quick --strict), its price docs/protocol.md's
-    let mut args = vec![fleet, "--ack-steps", "2"];
+    // every agent flies the leash (on under injected faults): nobody brakes
+    let mut args = vec![fleet];
     args.extend(faults);
     let s = run(&args, &out16);
-    assert_eq!(s["transport"]["ack_steps"], 2);
-    // 470 agent-steps braked and 0.42 m alone, 474 and 0.41 m beside the other tests
+    assert!(s["transport"]["leash_m"].as_f64().is_some_and(|m| m > 0.0));
+    assert_eq!(s["transport"]["braked_steps"], 0);
     check_faulted(&s, &out16, "fleet16", 0.6);
     for d in ["paper-faults", "fleet16-faults"] {
         let _ = std::fs::remove_dir_all(out_dir(d));
@@ -322,6 +318,7 @@ fn lossy_runs_in_process_equal_the_lockstep_runs_over_zenoh_byte_for_byte() {
             "kept_cells",
             "braked_steps",
             "ack_steps",
+            "leash_m",
             "loss",
             "fault_seed",
         ] {
@@ -440,9 +437,12 @@ fn the_real_time_clock_steps_every_period() {
         "a step every {median} ms, Ts = 200 ms"
     );
     assert_eq!(t["clock"], "realtime");
+    // under the real-time clock every agent flies the leash (a broadcast may be late)
+    assert!(t["leash_m"].as_f64().is_some_and(|m| m > 0.0), "{t}");
     if t["stale_broadcasts"] == 0 {
-        // every broadcast in time: the same run as in process
-        let local = run(&["--duration", "3"], &out_dir("realtime-local"));
+        // every broadcast in time: the same run as in process under the same clock
+        let args = ["--duration", "3", "--clock", "realtime"];
+        let local = run(&args, &out_dir("realtime-local"));
         assert_eq!(s["final"], local["final"]);
     }
     let _ = std::fs::remove_dir_all(&out);
