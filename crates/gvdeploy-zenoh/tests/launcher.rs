@@ -457,6 +457,14 @@ fn transport_options_without_zenoh_and_bad_values_are_refused_in_one_line() {
         (vec!["--loss", "1.5"], "--loss must be"),
         (vec!["--ack-steps", "0"], "0 is not in 1..=100"),
         (
+            vec!["--leash", "0"],
+            "'0' is not a leash; allowed: off, or a length",
+        ),
+        (
+            vec!["--transport", "zenoh", "--leash", "nope"],
+            "'nope' is not a leash",
+        ),
+        (
             vec!["--transport", "zenoh", "--ack-steps", "0"],
             "0 is not in 1..=100",
         ),

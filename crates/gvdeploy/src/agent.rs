@@ -39,6 +39,7 @@ mod leash;
 mod local;
 mod next_cell;
 mod obstacle_cut;
+mod state;
 
 use fallback::SafeFallback;
 use kept_cell::KeptCell;
@@ -374,13 +375,22 @@ impl Agent {
             &self.sets.terminal,
             &mut self.plan,
         );
+        // a recovery heads for the cell it plans in, wherever it aims
+        let recover_to = match self.aim.1 {
+            true => (self.chebyshev_solver).solve(if into_next {
+                &self.next.cell
+            } else {
+                &self.cell
+            }),
+            false => self.ball,
+        };
         let fallback = SafeFallback {
             x_bar: self.x_bar,
             ts: self.design.params().settings.ts,
             input_set: self.mpc.input_set(),
             change: self.mpc.input_change().map(|d| (self.v_bar_prev, d)),
             horizon: self.mpc.horizon(),
-            centre: self.ball.map(|b| b.center),
+            centre: recover_to.map(|b| b.center),
             speed: self
                 .next_motion()
                 .map(|m| m / self.design.params().settings.ts),
@@ -423,26 +433,6 @@ impl Agent {
         }
     }
 
-    /// The estimate `x̂` (after the last step: `x̂(k+1)`).
-    pub fn estimate(&self) -> Vec2 {
-        self.x_hat
-    }
-    /// The nominal position `x̄` (after the last step: `x̄(k+1)`).
-    pub fn nominal(&self) -> Vec2 {
-        self.x_bar
-    }
-    /// The GV cell of the last step.
-    pub fn cell(&self) -> &ConvexPolygon {
-        &self.cell
-    }
-    /// The tightened cell `X` of the last step, where the nominal must stay.
-    pub fn tightened(&self) -> &ConvexPolygon {
-        &self.sets.x
-    }
-    /// Steps that used the fallback so far.
-    pub fn fallbacks(&self) -> usize {
-        self.fallbacks
-    }
     /// The tube design the agent runs.
     pub fn design(&self) -> &TubeDesign {
         &self.design

@@ -57,30 +57,27 @@ impl Agent {
     }
 
     /// The leash's end of a step that applied `v_bar` ([`LeashState::end_step`]): the room is
-    /// that of the agent's cell (the Chebyshev radius of the cell of this step, less the tube),
-    /// computed only when the anchor may move.
+    /// half the gap to the nearest neighbour less the tube.
     pub(super) fn leash_end_step(&mut self, v_bar: Vec2) {
         let Some(may) = self.leash.as_ref().map(|l| l.may_move) else {
             return;
         };
         let tube = self.tube_half_extent().amax();
-        let room = if may {
-            self.chebyshev_solver
-                .solve(&self.cell)
-                .map(|b| b.radius - tube)
-        } else {
-            None
-        };
-        let aim = self.ball.map(|b| (b.center, room.unwrap_or(f64::INFINITY)));
+        // half the gap to the nearest neighbour, less the tube: what that neighbour's cell
+        // leaves between them for this agent's growth (the same for both of a pair)
+        let room = may.map_or(f64::INFINITY, |gap| gap / 2.0 - tube);
+        let aim = self.ball.map(|b| (b.center, room));
         let (ts, delta) = (self.design.params().settings.ts, self.mpc.input_change());
         if let Some(l) = &mut self.leash {
             l.end_step((self.x_bar, v_bar), ts, delta, aim);
         }
     }
 
-    /// Whether the anchor may move at the end of the next step: every live agent is known to
-    /// have heard a broadcast carrying the current leash (the hearing's call).
-    pub fn allow_anchor_move(&mut self, allowed: bool) {
+    /// Whether the anchor may move at the end of the next step — every live agent is known to
+    /// have heard a broadcast carrying the current leash (the hearing's call) — and if so the
+    /// distance from the agent's rectangle to the nearest other rectangle it heard (m), which
+    /// bounds the next leash.
+    pub fn allow_anchor_move(&mut self, allowed: Option<f64>) {
         if let Some(l) = &mut self.leash {
             l.may_move = allowed;
         }

@@ -11,8 +11,8 @@
 //! centre of the bounding box of the hardest brake from the new state (inside the current box, by
 //! the invariant), with the half-size announced as `next`; the invariant then holds in the new
 //! box too. The next half-size is the distance to the Chebyshev centre, within `[min, max]` and
-//! at most a third of the room its cell leaves: a converged agent flies a short leash, and its
-//! silence grows it little in its neighbours' cells.
+//! at most half the room between it and its nearest neighbour: a converged agent flies a short
+//! leash, and its silence grows it little in its neighbours' cells.
 
 use crate::design::TightenedSets;
 use crate::geometry::{ConvexPolygon, Vec2};
@@ -27,8 +27,9 @@ pub(super) struct LeashState {
     pub(super) leash: Leash,
     max: f64,
     min: f64,
-    /// Whether the hearing allowed a move of the anchor at the end of this step.
-    pub(super) may_move: bool,
+    /// Whether the hearing allowed a move of the anchor at the end of this step, with the gap
+    /// to the nearest neighbour.
+    pub(super) may_move: Option<f64>,
     shape: ConvexPolygon,
     clip: Vec<Vec2>,
 }
@@ -65,7 +66,7 @@ impl LeashState {
                 leash,
                 max,
                 min,
-                may_move: false,
+                may_move: None,
                 clip: Vec::new(),
             }
         })
@@ -94,10 +95,10 @@ impl LeashState {
 
     /// At the end of a step (nominal `x` after applying `v`): the anchor moved if the hearing
     /// allowed it and the hardest brake from here fits a box of the half-size announced; the
-    /// next half-size is the distance to the centre aimed at, `aim.0`, at most a third of the
-    /// room `aim.1` the agent's cell leaves a nominal (its Chebyshev radius less the tube:
-    /// where the fleet is dense its neighbours' cells have little room for this agent's
-    /// growth), within `[min, max]`.
+    /// next half-size is the distance to the centre aimed at, `aim.0`, at most half the
+    /// room `aim.1` (half the gap to the nearest neighbour less the tube: where the fleet is
+    /// dense its neighbours' cells have little room for this agent's growth), within
+    /// `[min, max]`.
     pub(super) fn end_step(
         &mut self,
         (x, v): (Vec2, Vec2),
@@ -105,7 +106,7 @@ impl LeashState {
         delta: Option<f64>,
         aim: Option<(Vec2, f64)>,
     ) {
-        if !std::mem::take(&mut self.may_move) {
+        if self.may_move.take().is_none() {
             return;
         }
         let (lo, hi) = brake_bounds(x, v, ts, delta);
@@ -120,7 +121,7 @@ impl LeashState {
         let (far, room) = aim.map_or((self.max, f64::INFINITY), |(c, room)| {
             ((c - x).amax(), room)
         });
-        let next = (far + self.min).min(room / 3.0).clamp(self.min, self.max);
+        let next = (far + self.min).min(room / 2.0).clamp(self.min, self.max);
         self.leash = Leash {
             anchor: mid,
             half,

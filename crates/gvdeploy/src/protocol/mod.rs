@@ -89,13 +89,13 @@ impl LeashBounds {
     /// The default for a fleet of control period `ts` and objective rate `rate` (m/s) whose
     /// cells leave `room` (m) for a nominal ([`FleetPlan::leash`](crate::sim::FleetPlan::leash):
     /// half the mean spacing less the largest half-diagonal and tube), given the longest
-    /// half-size `max` or not: `max` = the smaller of 16 `Ts` × rate (16 periods of the
-    /// objective's motion: an anchor moved every 8 periods keeps up with it) and `room` / 3 (a
+    /// half-size `max` or not: `max` = the smaller of 24 `Ts` × rate (24 periods of the
+    /// objective's motion: an anchor moved every 12 periods keeps up with it) and `room` / 2 (a
     /// silent neighbour grows by at most twice that, and a dense fleet's cells keep room for
     /// their tubes), at least 1 mm; `min` = `max` / 8; and the change limit 2 × rate per period
     /// (the objective's speed reached in one period; at least 1 mm/s).
     pub fn for_fleet(ts: f64, rate: f64, room: f64, max: Option<f64>) -> Self {
-        let max = max.unwrap_or((16.0 * ts * rate).min(room / 2.0).max(1e-3));
+        let max = max.unwrap_or((24.0 * ts * rate).min(room / 2.0).max(1e-3));
         Self {
             max,
             min: max / 8.0,
@@ -199,7 +199,8 @@ impl Hearing {
             self.leash = (leash, k);
         }
         let brake = leash.is_none() && self.acks.unacknowledged(view, k);
-        agent.allow_anchor_move(leash.is_some() && self.acks.all_heard_since(view, self.leash.1));
+        let may = leash.is_some() && self.acks.all_heard_since(view, self.leash.1);
+        agent.allow_anchor_move(may.then(|| self.nearest_gap()));
         let under_loss = counts.stale + counts.held > 0;
         if under_loss && leash.is_some() {
             self.last_heard(agent.broadcast());
@@ -234,6 +235,22 @@ impl Hearing {
         let step = agent.step_heard(y, self.me, &hood, lossy, brake);
         let braked = brake;
         (step, HeardCounts { braked, ..counts })
+    }
+
+    /// The distance from this agent's rectangle to the nearest other one of this step (their
+    /// boxes', as grown).
+    fn nearest_gap(&self) -> f64 {
+        let Some(own) = self.rects.get(self.me) else {
+            return f64::INFINITY;
+        };
+        let gap = |r: &UncertainRect| {
+            let d = (r.center() - own.center()).abs() - r.half_extent() - own.half_extent();
+            Vec2::new(d.x.max(0.0), d.y.max(0.0)).norm()
+        };
+        (self.rects.iter().enumerate())
+            .filter(|&(j, _)| j != self.me)
+            .map(|(_, r)| gap(r))
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Every agent's last broadcast heard, ungrown (the agent's own, `own`, at its index), and
