@@ -31,11 +31,15 @@ of it (e.g. --jitters 200, --clocks realtime). --point-masses adds the paper as 
 point mass (`--plant integrator`) at every loss. --ack-steps N runs every fleet with that window
 of the acknowledged-motion rule instead of its default, --leash M|off with that leash (every
 fleet flies its default leash under loss: docs/protocol.md, "The leash"). At the end, per
-scenario and loss, how many runs converged and by when. CI runs --quick --strict over Zenoh and
-the leash's campaign in process (scripts/test.sh):
+scenario and loss, how many runs converged and by when. --burst-steps N and --mute N@T+D apply
+gvdeploy's options of those names to every run (losses in bursts of 1 to N steps; agent N
+silent for D seconds). CI runs --quick --strict over Zenoh and the leash's campaign in process
+(scripts/test.sh; in process a jitter under one period changes nothing, so one is enough):
 
     python3 scripts/loss_campaign.py --in-process --strict --point-masses --losses 0.1,0.3,0.6 \
-        --jitters 0,80 --seeds 1-10
+        --jitters 80 --seeds 1-10
+    python3 scripts/loss_campaign.py --in-process --strict --point-masses --losses 0.1,0.3,0.6 \
+        --jitters 80 --seeds 1-3 --burst-steps 10 --mute 2@10+5
 """
 
 import argparse
@@ -192,7 +196,8 @@ def matrix(quick, full, scenarios=("paper.toml", "fleet16.toml"), jitters=None, 
 
 
 
-def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_process=False, leash=None):
+def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_process=False, leash=None,
+             extra=()):
     """One case (scenario, clock, loss, jitter, seed, plant: None for the scenario's own)."""
     sc, clock, loss, jitter, seed, plant = case
     name = f"{Path(sc).stem}-{plant or 'default'}-{clock}-{loss}-{jitter}-{seed}"
@@ -214,6 +219,7 @@ def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_proc
         cmd += ["--plant", plant]
     if leash is not None:
         cmd += ["--leash", leash]
+    cmd += list(extra)
     env = dict(os.environ, GVDEPLOY_BIN_DIR=str(bin_dir))
     t0 = time.monotonic()
     p = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3600)
@@ -236,6 +242,8 @@ def main():
     ap.add_argument("--jitters", help="jitters (ms) of every loss, comma-separated (default 80; --full: 0,80,200)")
     ap.add_argument("--point-masses", action="store_true", help="also the paper as shipped on model (1) (--plant integrator) at every loss")
     ap.add_argument("--leash", help="every fleet with this leash (metres, or off; default: gvdeploy's)")
+    ap.add_argument("--burst-steps", type=int, help="every run's losses in bursts of 1 to N steps")
+    ap.add_argument("--mute", help="every run with agent N silent from T for D seconds (N@T+D)")
     ap.add_argument("--seeds", help="fault seeds of every loss, comma-separated (default 11; --full: 11,12)")
     ap.add_argument("--clocks", help="clocks to run, comma-separated (default lockstep,realtime)")
     ap.add_argument("--losses", help="loss probabilities, comma-separated (default 0,0.2,0.4,0.6,0.8)")
@@ -263,10 +271,12 @@ def main():
     if clocks and not set(clocks) <= {"lockstep", "realtime"}:
         sys.exit(f"loss_campaign.py: --clocks {a.clocks}: each must be lockstep or realtime")
     cases, duration = matrix(a.quick, a.full, scenarios, ints(a.jitters), ints(a.seeds), a.point_masses, clocks, losses)
+    extra = (["--burst-steps", str(a.burst_steps)] if a.burst_steps else []) + (["--mute", a.mute] if a.mute else [])
     rows, failures, monitor_breaches = [], [], []
     for case in cases:
         plant = case[5]
-        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, a.ack_steps, a.in_process, a.leash)
+        name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, a.ack_steps, a.in_process, a.leash,
+                                      extra)
         if p.returncode not in (0, 3) or not (out / "summary.json").is_file():
             failures.append(f"{name}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
             continue

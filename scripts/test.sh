@@ -9,14 +9,15 @@ cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 cargo fetch --locked
 # the loss campaign (scripts/loss_campaign.py --strict: a breach of its own exact-cell check or of
-# the monitor fails it; the quick cases over Zenoh, then 180 leashed runs in process: the paper,
-# the paper as shipped on the point mass and fleet16 at 10, 30 and 60 % loss) judges its runs with an exact-cell check of its own; the ROS 2 client that checks the agents' ROS 2 side, and the attacker on the fleet's router,
+# the monitor fails it; the quick cases over Zenoh, then 234 leashed runs in process: the paper,
+# the paper as shipped on the point mass and fleet16 at 10, 30 and 60 % loss, independent and in
+# bursts with agent 2 silent for 5 s) judges its runs with an exact-cell check of its own; the ROS 2 client that checks the agents' ROS 2 side, and the attacker on the fleet's router,
 # share no code with them: Zenoh, rosbags' CDR and type hashes, XXH3, and X.509 and ed25519 (cryptography) from PyPI, in a virtual
 # environment of their own
 python3 -m venv target/ros2-env
 target/ros2-env/bin/pip install -q --upgrade pip
 target/ros2-env/bin/pip install -q eclipse-zenoh==1.10.2 rosbags==0.11.9 xxhash==4.1.0 cryptography==51.0.1 mcap==1.6.0 mcap-ros2-support==0.6.0 websockets==15.0.1 pytest
-namespaced_tests='cargo test --workspace --locked --offline && GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q -s crates/gvdeploy-zenoh/tests/ros2_client crates/gvdeploy-zenoh/tests/attacker && python3 scripts/loss_campaign.py --bin-dir target/debug --quick --strict && python3 scripts/loss_campaign.py --bin-dir target/debug --in-process --strict --point-masses --losses 0.1,0.3,0.6 --jitters 0,80 --seeds 1-5'
+namespaced_tests='cargo test --workspace --locked --offline && GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q -s crates/gvdeploy-zenoh/tests/ros2_client crates/gvdeploy-zenoh/tests/attacker && python3 scripts/loss_campaign.py --bin-dir target/debug --quick --strict && python3 scripts/loss_campaign.py --bin-dir target/debug --in-process --strict --point-masses --losses 0.1,0.3,0.6 --jitters 80 --seeds 1-10 && python3 scripts/loss_campaign.py --bin-dir target/debug --in-process --strict --point-masses --losses 0.1,0.3,0.6 --jitters 80 --seeds 1-3 --burst-steps 10 --mute 2@10+5'
 if unshare -n true 2>/dev/null; then
     unshare -n sh -c "ip link set lo up && $namespaced_tests"
 else

@@ -69,8 +69,10 @@ pub struct AgentOptions {
     pub join: Duration,
     /// Real time: the wall-clock time of step 0 (`None`: one second after start-up).
     pub start: Option<SystemTime>,
-    /// The faults injected into what this agent hears.
+    /// The faults injected into what this agent hears (its mute aside).
     pub faults: LinkFaults,
+    /// `--mute N@T+D` (seconds: made steps with the scenario's period).
+    pub mute: Option<(usize, f64, f64)>,
     /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
     pub hold_steps: u64,
     /// The acknowledged-motion rule's window (the fleet's: every agent uses the same; `None`:
@@ -142,7 +144,13 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         )));
     }
     let plan = file.plan().map_err(input)?;
-    let lossy = opts.clock == Clock::RealTime || !opts.faults.none();
+    let faults = LinkFaults {
+        mute: opts
+            .mute
+            .map(|m| crate::link_args::mute_steps(m, sc.controller.ts())),
+        ..opts.faults
+    };
+    let lossy = opts.clock == Clock::RealTime || !faults.none();
     let leash = crate::window::leash_bounds(opts.leash, &plan, lossy);
     let leashed = |mut a: gvdeploy::agent::Agent| match leash {
         Some(l) if !a.fly_leash(l) => Err(input(format!("the leash {l:?} is refused"))),
@@ -202,7 +210,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         )),
         None => None,
     };
-    let faults = (opts.faults, opts.clock == Clock::Lockstep);
+    let faults = (faults, opts.clock == Clock::Lockstep);
     let bus = BroadcastBus::open(config, opts.fleet, i as u32, n as u32, faults, keys)
         .map_err(transport)?;
     let mut side = match &opts.io {

@@ -1,8 +1,7 @@
 //! The options of one agent process (`gvdeploy-agent`), typed, with their defaults, and the
 //! command line the launcher starts each agent with: defined once, for both.
 
-use crate::window::{leash_bounds, parse_leash, LeashArg};
-use gvdeploy::protocol::LeashBounds;
+pub use crate::link_args::LinkArgs;
 use std::path::PathBuf;
 
 /// One gvdeploy agent in a process of its own, over Zenoh (docs/protocol.md).
@@ -253,74 +252,6 @@ pub enum ClockArg {
     Lockstep,
     /// Step k runs at wall-clock time start + k Ts with whatever has arrived.
     Realtime,
-}
-
-/// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
-/// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
-#[derive(Debug, Clone, PartialEq, clap::Args)]
-pub struct LinkArgs {
-    /// Probability that a broadcast is lost on a link, in [0, 1) (in process too).
-    #[arg(long, default_value_t = 0.0)]
-    pub loss: f64,
-    /// Delay added to every broadcast (ms; in process: real time only).
-    #[arg(long, default_value_t = 0)]
-    pub delay_ms: u64,
-    /// Largest extra delay, uniform per broadcast and link (ms; in process: real time only).
-    #[arg(long, default_value_t = 0)]
-    pub jitter_ms: u64,
-    /// Seed of the injected loss and jitter: one stream per link and step, the same in process
-    /// and over Zenoh.
-    #[arg(long, default_value_t = 1)]
-    pub fault_seed: u64,
-    /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
-    #[arg(long, default_value_t = 2)]
-    pub hold_steps: u64,
-    /// The acknowledged-motion rule's window: an agent moves freely at step k only if
-    /// every live agent is known to have heard its broadcast of step k − N, else it brakes (1
-    /// to 100; every agent of a fleet uses the same). Default: 1 where the plant's tube is
-    /// proved for every input (model (1), a certified quadrotor), else 2 (docs/protocol.md).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
-    pub ack_steps: Option<u64>,
-    /// The leash every agent flies under loss instead of braking (docs/protocol.md, "The
-    /// leash"): its longest half-size in metres (> 0, at most 1e6), or `off` for the
-    /// acknowledged-motion rule's brake. Default: on, of the fleet's default length, when a
-    /// fault is injected (--loss, --delay-ms, --jitter-ms) or the clock is real time.
-    #[arg(long, value_parser = parse_leash)]
-    pub leash: Option<LeashArg>,
-}
-
-impl LinkArgs {
-    /// The leash a fleet of `plan` flies: as `--leash` says, else on (the fleet's default
-    /// length) when faults are injected or the clock is real time (`lossy`).
-    pub fn leash(&self, plan: &gvdeploy::sim::FleetPlan, lossy: bool) -> Option<LeashBounds> {
-        leash_bounds(self.leash, plan, lossy || !self.faults().none())
-    }
-
-    /// The injected faults these options ask for.
-    pub fn faults(&self) -> gvdeploy::protocol::LinkFaults {
-        gvdeploy::protocol::LinkFaults {
-            loss: self.loss,
-            delay: std::time::Duration::from_millis(self.delay_ms),
-            jitter: std::time::Duration::from_millis(self.jitter_ms),
-            seed: self.fault_seed,
-        }
-    }
-
-    /// The options as an agent process is given them (numbers that read back to the same).
-    pub fn to_args(&self) -> Vec<String> {
-        [
-            ("--loss", format!("{:?}", self.loss)),
-            ("--delay-ms", self.delay_ms.to_string()),
-            ("--jitter-ms", self.jitter_ms.to_string()),
-            ("--fault-seed", self.fault_seed.to_string()),
-            ("--hold-steps", self.hold_steps.to_string()),
-        ]
-        .into_iter()
-        .chain(self.ack_steps.map(|n| ("--ack-steps", n.to_string())))
-        .chain(self.leash.map(|l| ("--leash", l.to_arg())))
-        .flat_map(|(k, v)| [k.to_string(), v])
-        .collect()
-    }
 }
 
 /// A command-line error in one line: clap's message and what it lists, before its usage.

@@ -10,6 +10,7 @@
 
 use crate::args::{AgentArgs, IoArg, ModeArg, SessionArgs};
 pub use crate::args::{ClockArg, LinkArgs};
+use crate::link_args::parse_at;
 use crate::merge::Merged;
 use anyhow::{bail, Context, Result};
 use clap::Parser;
@@ -79,21 +80,6 @@ pub struct TransportArgs {
 }
 
 /// `N@T` or `N@T+D`.
-fn parse_at(s: &str) -> Result<(usize, f64, f64), String> {
-    let bad = || format!("{s:?}: expected AGENT@TIME (e.g. 3@10) or AGENT@TIME+SECONDS (3@10+2)");
-    let (agent, rest) = s.split_once('@').ok_or_else(bad)?;
-    let (t, d) = rest.split_once('+').unwrap_or((rest, "0"));
-    let agent: usize = agent.trim().parse().map_err(|_| bad())?;
-    let (t, d): (f64, f64) = (
-        t.trim().parse().map_err(|_| bad())?,
-        d.trim().parse().map_err(|_| bad())?,
-    );
-    if agent == 0 || !(t.is_finite() && t >= 0.0 && d.is_finite() && d >= 0.0) {
-        return Err(bad());
-    }
-    Ok((agent, t, d))
-}
-
 impl TransportArgs {
     /// Whether the run goes over Zenoh (agents and, with `ros2`, vehicles in processes).
     pub fn distributed(&self) -> bool {

@@ -27,6 +27,7 @@ mod bus;
 #[cfg(feature = "bus")]
 pub mod keys;
 pub mod launcher;
+pub mod link_args;
 pub mod merge;
 #[cfg(feature = "bus")]
 pub mod ros2;

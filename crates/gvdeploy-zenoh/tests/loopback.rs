@@ -133,6 +133,7 @@ fn injected_loss_and_jitter_drop_and_delay_what_a_bus_hears() {
         delay: Duration::from_millis(30),
         jitter: Duration::from_millis(20),
         seed: 9,
+        ..LinkFaults::default()
     };
     let a = BroadcastBus::open(
         session_config(

@@ -200,10 +200,11 @@ fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell
     );
 }
 
-/// The leash's campaign: 240 fleets of 2 to 9 point masses from random starts, loss 0–90 %,
-/// both clocks, jitter up to two periods, with and without a change limit of their own, every
-/// agent flying the default leash: both independent checks hold in every run, and so does the
-/// monitor (every real position in the cell its agent used), and nobody brakes.
+/// The leash's campaign: 240 fleets of 2 to 9 point masses from random starts, loss 0–90 %
+/// (independent, or in bursts of up to 5 or 20 steps), one agent silent for 1.5 s in a third of
+/// them, both clocks, jitter up to two periods, with and without a change limit of their own,
+/// every agent flying the default leash: both independent checks hold in every run, and so does
+/// the monitor (every real position in the cell its agent used), and nobody brakes.
 #[test]
 fn a_seeded_campaign_of_leashed_fleets_keeps_every_agent_in_its_cells() {
     let mut rng = SplitMix64::new(0x01ea_54ed);
@@ -221,6 +222,8 @@ fn a_seeded_campaign_of_leashed_fleets_keeps_every_agent_in_its_cells() {
             loss: [0.0, 0.1, 0.3, 0.6, 0.9][(case % 5) as usize],
             jitter: Duration::from_millis([0, 150, 400][(case % 3) as usize]),
             seed: case,
+            burst: [0, 5, 20][(case / 5 % 3) as usize],
+            mute: (case % 3 == 2).then_some(((case % n as u64) as u32, 5, 13)),
             ..LinkFaults::default()
         };
         let (Ok(plan), Ok(sim)) = (s.clone().plan(), Simulation::new(s.clone(), PointMass::new))

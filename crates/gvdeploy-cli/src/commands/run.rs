@@ -181,7 +181,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
             0
         }
     };
-    let lossy = args.transport.in_process_faults();
+    let lossy = args.transport.in_process_faults(&plan);
     let window = args.transport.window(&plan);
     let leash = args.transport.leash(&plan);
     if lossy.is_some() {

@@ -46,7 +46,9 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         start: a
             .start_ns
             .map(|ns| SystemTime::UNIX_EPOCH + Duration::from_nanos(ns)),
-        faults: a.link.faults(),
+        // the mute's times become steps with the scenario's period (run_agent)
+        faults: a.link.faults(1.0),
+        mute: a.link.mute,
         hold_steps: a.link.hold_steps,
         ack_steps: a.link.ack_steps,
         leash: a.link.leash,

@@ -9,8 +9,11 @@ impl TransportArgs {
     /// The links of an in-process run: `Some((faults, realtime))` when a fault, the window or
     /// the real-time clock is asked for (every agent then hears the fleet through the protocol,
     /// [`gvdeploy::sim::Simulation::with_faults`]), `None` for the plain in-process run.
-    pub fn in_process_faults(&self) -> Option<(gvdeploy::protocol::LinkFaults, bool)> {
-        let faults = self.link.faults();
+    pub fn in_process_faults(
+        &self,
+        plan: &FleetPlan,
+    ) -> Option<(gvdeploy::protocol::LinkFaults, bool)> {
+        let faults = self.link.faults(plan.scenario().controller.ts());
         let realtime = self.clock == ClockArg::Realtime;
         let asked = self.link.ack_steps.is_some() || self.link.leash.is_some();
         (!faults.none() || realtime || asked).then_some((faults, realtime))
