@@ -97,7 +97,7 @@ impl TransportArgs {
             || !self.kill.is_empty()
             || !self.pause.is_empty();
         if zenoh_only && !self.distributed() {
-            bail!("--router, --insecure, --no-acl, --deadline-ms, --kill and --pause need --transport zenoh or ros2 (--loss, --delay-ms, --jitter-ms, --fault-seed, --ack-steps and --clock also run in process)");
+            bail!("--router, --insecure, --no-acl, --deadline-ms, --kill and --pause need --transport zenoh or ros2 (--loss, --delay-ms, --jitter-ms, --fault-seed, --burst-steps, --mute, --ack-steps, --leash and --clock also run in process)");
         }
         if let Some(r) = &self.router {
             let scheme = if self.insecure { "tcp/" } else { "quic/" };

@@ -49,7 +49,7 @@ pub enum LeashArg {
 }
 
 impl LeashArg {
-    /// The option's value, as [`parse_leash`] reads it back (numbers to the bit).
+    /// The option's value, as `--leash` reads it back (numbers to the bit).
     pub fn to_arg(self) -> String {
         match self {
             LeashArg::Off => "off".to_string(),

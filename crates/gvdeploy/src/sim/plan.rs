@@ -108,7 +108,7 @@ impl FleetPlan {
     }
 
     /// The leash every agent flies under loss (`docs/protocol.md`, "The leash"): the default,
-    /// or with the longest half-size `max` ([`LeashBounds::for_fleet`]), from the room the
+    /// or with the longest half-size `max` ([`LeashBounds::for_fleet`](crate::protocol::LeashBounds::for_fleet)), from the room the
     /// fleet's cells leave a nominal: half the mean spacing less the largest half-diagonal and
     /// the largest half-extent of a tube.
     pub fn leash(&self, max: Option<f64>) -> crate::protocol::LeashBounds {
