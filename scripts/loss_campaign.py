@@ -48,6 +48,7 @@ import itertools
 import json
 import math
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -227,6 +228,52 @@ def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_proc
     return name, out, p, wall
 
 
+def deploy_figure(rows):
+    """An SVG of two panels against loss, one line per scenario (both clocks together): the
+    median time to converge of the runs that did (left) and the share of runs that did (right)."""
+    series = {}
+    for r in rows:
+        c = r["converged_s"]
+        series.setdefault(r["scenario"], {}).setdefault(float(r["loss"]), []).append(
+            float(c) if c not in (None, "") else None)
+    w, h, m, gap = 900, 380, 60, 80
+    pw = (w - 2 * m - gap) / 2
+    done = [c for s in series.values() for v in s.values() for c in v if c is not None]
+    tmax = max(10.0, math.ceil(max(done, default=30.0) / 10) * 10)
+    colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
+           f'<rect width="{w}" height="{h}" fill="white"/>']
+    def median_done(v):
+        d = [c for c in v if c is not None]
+        return statistics.median(d) if d else None
+    panels = [(m, tmax, "converged by, median of the runs that did (s)", median_done, 10.0),
+              (m + pw + gap, 1.0, "share of runs converged", lambda v: sum(c is not None for c in v) / len(v), 0.25)]
+    for x0, ymax, label, stat, tick in panels:
+        sx = lambda x, x0=x0: x0 + x / 0.9 * pw
+        sy = lambda y, ymax=ymax: h - m - y / ymax * (h - 2 * m)
+        out.append(f'<line x1="{x0}" y1="{h-m}" x2="{x0+pw}" y2="{h-m}" stroke="black"/>')
+        out.append(f'<line x1="{x0}" y1="{m}" x2="{x0}" y2="{h-m}" stroke="black"/>')
+        for i in range(10):
+            out.append(f'<text x="{sx(i * 0.1):.1f}" y="{h-m+18}" text-anchor="middle">{i * 0.1:.1f}</text>')
+        for i in range(int(round(ymax / tick)) + 1):
+            y = i * tick
+            out.append(f'<text x="{x0-8}" y="{sy(y)+4:.1f}" text-anchor="end">{y:g}</text>')
+            out.append(f'<line x1="{x0}" y1="{sy(y):.1f}" x2="{x0+pw}" y2="{sy(y):.1f}" stroke="#ddd"/>')
+        out.append(f'<text x="{x0+pw/2}" y="{h-15}" text-anchor="middle">loss (probability a broadcast is lost on a link)</text>')
+        out.append(f'<text x="{x0+pw/2}" y="{m-20}" text-anchor="middle">{label}</text>')
+        for k, (key, pts) in enumerate(sorted(series.items())):
+            c = colours[k % len(colours)]
+            xy = [(x, stat(v)) for x, v in sorted(pts.items())]
+            xy = [(x, y) for x, y in xy if y is not None]
+            path = " ".join(f"{sx(x):.1f},{sy(y):.1f}" for x, y in xy)
+            out.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="2"/>')
+            for x, y in xy:
+                out.append(f'<circle cx="{sx(x):.1f}" cy="{sy(y):.1f}" r="3" fill="{c}"/>')
+            out.append(f'<text x="{x0+10}" y="{m+16*(k+1)}" fill="{c}">{key}</text>')
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--bin-dir", default="target/release", help="where gvdeploy and its agents are")
@@ -234,6 +281,8 @@ def main():
     ap.add_argument("--full", action="store_true", help="every jitter and two seeds per loss")
     ap.add_argument("--strict", action="store_true", help="a monitor breach fails the campaign")
     ap.add_argument("--svg", help="draw the final distance to the centres against loss here")
+    ap.add_argument("--deploy-svg", help="draw the time to converge and the share converged against loss here")
+    ap.add_argument("--from-csv", help="draw the figures from this table of an earlier campaign, run nothing")
     ap.add_argument("--out", help="keep the runs here (default: a temporary directory)")
     ap.add_argument("--csv", help="write the table here")
     ap.add_argument("--deadline-ms", type=int, default=150)
@@ -249,6 +298,16 @@ def main():
     ap.add_argument("--losses", help="loss probabilities, comma-separated (default 0,0.2,0.4,0.6,0.8)")
     ap.add_argument("--in-process", action="store_true", help="the same runs without a transport (the library's protocol)")
     a = ap.parse_args()
+    if a.from_csv:
+        with open(a.from_csv, newline="") as f:
+            rows = list(csv.DictReader(f))
+        for r in rows:
+            r["loss"], r["final_mean_dist_m"] = float(r["loss"]), float(r["final_mean_dist_m"])
+        if a.svg:
+            Path(a.svg).write_text(figure(rows))
+        if a.deploy_svg:
+            Path(a.deploy_svg).write_text(deploy_figure(rows))
+        return
     bin_dir = Path(a.bin_dir).resolve()
     work = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="gvdeploy-loss-"))
     work.mkdir(parents=True, exist_ok=True)
@@ -329,6 +388,8 @@ def main():
             w.writerows(rows)
     if a.svg and rows:
         Path(a.svg).write_text(figure(rows))
+    if a.deploy_svg and rows:
+        Path(a.deploy_svg).write_text(deploy_figure(rows))
     groups = {}
     for r in rows:
         groups.setdefault((r["scenario"], r["loss"]), []).append(r["converged_s"])

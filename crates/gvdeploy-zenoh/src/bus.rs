@@ -192,7 +192,12 @@ impl BroadcastBus {
                     h.lost += 1;
                     return;
                 }
-                let delay = fate.unwrap_or(faults.delay);
+                // in lockstep a step waits for its broadcasts whatever their delay: the injected
+                // delay would change nothing but the wall time, so it is not slept
+                let delay = match lockstep {
+                    true => Duration::ZERO,
+                    false => fate.unwrap_or(faults.delay),
+                };
                 let newest = &mut h.newest[m.id as usize];
                 *newest = Some(newest.map_or(m.step, |n| n.max(m.step)));
                 let kept = &mut h.history[m.id as usize];
