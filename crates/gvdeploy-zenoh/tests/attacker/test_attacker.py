@@ -54,7 +54,7 @@ def run(out, port, *extra):
     return subprocess.Popen(
         [BIN / "gvdeploy", "run", PAPER, "--plant", "integrator", "--transport", "zenoh",
          "--router", f"quic/127.0.0.1:{port}", "--out", out, "--quiet",
-         # without loss or jitter a lockstep run is the same with or without the delay
+         # a fault injected: the fleet flies its leash, with or without the attacker
          "--delay-ms", "10", *extra],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         env={**os.environ, "GVDEPLOY_BIN_DIR": str(BIN)},
@@ -136,11 +136,12 @@ def gate_crasher(port, work, stop, tries):
 def test_a_client_without_the_fleets_credentials_cannot_connect():
     work = Path(tempfile.mkdtemp(prefix="gvdeploy-gate-"))
     impostor(work)
-    clean = run(work / "clean", free_udp_port())
-    finish(clean)
-    for clock in ("lockstep", "realtime"):
+    # lockstep does not sleep the injected delay: a long run, attacked for seconds
+    for clock, extra in (("lockstep", ("--duration", "400")), ("realtime", ())):
+        clean = work / f"clean-{clock}"
+        finish(run(clean, free_udp_port(), *extra))
         port = free_udp_port()
-        attacked = run(work / clock, port, "--clock", clock)
+        attacked = run(work / clock, port, "--clock", clock, *extra)
         stop, tries = threading.Event(), {}
         t = threading.Thread(target=gate_crasher, args=(port, work, stop, tries), daemon=True)
         t.start()
@@ -153,8 +154,8 @@ def test_a_client_without_the_fleets_credentials_cannot_connect():
         assert all(tries.get(w, 0) >= 2 for w in ("no certificate", "own authority", "plain tcp")), tries
         if clock == "lockstep":
             for f in ("steps.jsonl", "positions.csv"):
-                assert (work / "clean" / f).read_bytes() == (work / clock / f).read_bytes(), f
-        a, b = nominals(work / "clean" / "steps.jsonl"), nominals(work / clock / "steps.jsonl")
+                assert (clean / f).read_bytes() == (work / clock / f).read_bytes(), f
+        a, b = nominals(clean / "steps.jsonl"), nominals(work / clock / "steps.jsonl")
         assert len(a) == len(b)
         worst = max(abs(p - q) for sa, sb in zip(a, b) for pa, pb in zip(sa, sb)
                     for p, q in zip(pa, pb))
