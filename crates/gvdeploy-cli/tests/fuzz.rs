@@ -8,7 +8,7 @@
 //! `GVDEPLOY_FUZZ_CASES=1000000 GVDEPLOY_FUZZ_LIMIT_S=5 cargo test --release -p gvdeploy-cli
 //! fuzz -- --nocapture`.
 
-use gvdeploy::sim::SplitMix64;
+use gvdeploy::rng::SplitMix64;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
 use toml::Value;

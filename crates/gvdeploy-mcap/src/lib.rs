@@ -166,11 +166,6 @@ impl<S: Sink> FleetMessages<S> {
         })
     }
 
-    /// The sink, once every message is in.
-    pub fn into_sink(self) -> S {
-        self.sink
-    }
-
     fn put<M: RosMessage>(&mut self, channel: u16, t: u64, m: &M) -> Result<(), RecordError> {
         let data = encode(m)?;
         self.sink.write(channel, t, &data)

@@ -172,7 +172,7 @@ fn every_example_survives_to_toml_and_back_to_the_last_bit() {
 fn random_scenarios_survive_to_toml_and_back() {
     // a seeded campaign over every field the writer knows: awkward floats, faults of each
     // kind, optional keys on and off, both plants
-    let mut rng = gvdeploy::sim::SplitMix64::new(2024);
+    let mut rng = gvdeploy::rng::SplitMix64::new(2024);
     for case in 0..300 {
         let mut file = ScenarioFile::paper();
         let sc = &mut file.scenario;

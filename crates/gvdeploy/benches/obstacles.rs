@@ -6,7 +6,8 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::PointMass;
-use gvdeploy::sim::{Scenario, Simulation, SplitMix64};
+use gvdeploy::rng::SplitMix64;
+use gvdeploy::sim::{Scenario, Simulation};
 use std::time::Duration;
 
 fn obstacles(side: f64, count: usize) -> Vec<ConvexPolygon> {

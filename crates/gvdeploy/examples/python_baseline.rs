@@ -6,7 +6,8 @@
 
 use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::sim::{Scenario, Simulation, SplitMix64};
+use gvdeploy::rng::SplitMix64;
+use gvdeploy::sim::{Scenario, Simulation};
 use gvdeploy::voronoi::{guaranteed_cells, CellApproximation, UncertainRect};
 use std::time::Instant;
 

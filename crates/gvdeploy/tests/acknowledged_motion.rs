@@ -7,7 +7,7 @@
 //! at rest.
 
 use gvdeploy::geometry::Vec2;
-use gvdeploy::sim::SplitMix64;
+use gvdeploy::rng::SplitMix64;
 use gvdeploy::voronoi::{Heard, UncertainRect};
 
 /// The agent's brake (`SafeFallback::limited` towards zero), written again here.

@@ -11,7 +11,8 @@ use campaign_common::{cases, random_workspace};
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::Plant;
-use gvdeploy::sim::{AgentSpec, Guarantee, PlantModel, Scenario, Simulation, SplitMix64};
+use gvdeploy::rng::SplitMix64;
+use gvdeploy::sim::{AgentSpec, Guarantee, PlantModel, Scenario, Simulation};
 use gvdeploy::voronoi::UncertainRect;
 use nalgebra::Matrix2;
 

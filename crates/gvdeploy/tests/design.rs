@@ -132,8 +132,8 @@ fn a_general_observer_gain_gets_its_invariant_set_by_the_rpi_algorithm() {
 /// tried by brute force and each leaves `U ⊖ K S` without an interior, as the proof says.
 #[test]
 fn no_gain_refusal_matches_the_exact_inequality_and_brute_force() {
+    use gvdeploy::rng::SplitMix64;
     use gvdeploy::sets::mrpi;
-    use gvdeploy::sim::SplitMix64;
     use nalgebra::Matrix2;
     let mut rng = SplitMix64::new(21);
     let (mut refused, mut designed) = (0, 0);

@@ -10,9 +10,9 @@ use campaign_common::{cases, random_workspace};
 use gvdeploy::design::DesignError;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::QuadrotorParams;
+use gvdeploy::rng::SplitMix64;
 use gvdeploy::sim::{
     AgentSpec, CascadeProblem, Fault, FaultKind, PlantModel, Scenario, ScenarioError, Simulation,
-    SplitMix64,
 };
 use gvdeploy::voronoi::UncertainRect;
 use nalgebra::Matrix2;

@@ -68,7 +68,7 @@ fn hexagon(r: f64) -> ConvexPolygon {
 #[test]
 fn randomised_hexagon_fleets_keep_the_guarantees() {
     for seed in 1..=6u64 {
-        let mut rng = gvdeploy::sim::SplitMix64::new(seed * 7919);
+        let mut rng = gvdeploy::rng::SplitMix64::new(seed * 7919);
         let agents: Vec<AgentSpec> = (0..8)
             .map(|_| AgentSpec {
                 initial: None,

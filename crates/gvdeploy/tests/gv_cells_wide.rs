@@ -6,7 +6,7 @@
 //! is deeper than `2 t` inside every exact `H_αβ`.
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::sim::SplitMix64;
+use gvdeploy::rng::SplitMix64;
 use gvdeploy::voronoi::{guaranteed_cells, CellApproximation, UncertainRect};
 
 /// A random workspace: a rectangle of width 1–30 m and aspect 1 to 1/100, rotated half the time.

@@ -11,7 +11,7 @@
 //! the exact boundary (seen here on fresh cells of the true rectangles, not on kept ones).
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::sim::SplitMix64;
+use gvdeploy::rng::SplitMix64;
 use gvdeploy::voronoi::{guaranteed_cell, CellApproximation, Heard, UncertainRect};
 
 const TOL: f64 = 1e-6;

@@ -5,7 +5,7 @@
 //! zero-extent and degenerate rectangles, jittered grids and uniform draws.
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::sim::SplitMix64;
+use gvdeploy::rng::SplitMix64;
 use gvdeploy::voronoi::{CellApproximation, CellBuilder, Neighbourhood, PointGrid, UncertainRect};
 
 /// A random fleet of `n` disjoint rectangles in a `side` square.

@@ -12,7 +12,8 @@
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{PointMass, Quadrotor};
 use gvdeploy::protocol::LinkFaults;
-use gvdeploy::sim::{LossCounts, PlantModel, Scenario, Simulation, SplitMix64, StepRecord};
+use gvdeploy::rng::SplitMix64;
+use gvdeploy::sim::{LossCounts, PlantModel, Scenario, Simulation, StepRecord};
 use std::time::Duration;
 
 fn overlap(a: &[Vec2], b: &[Vec2]) -> f64 {

@@ -8,9 +8,8 @@
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{PointMass, Vehicle};
-use gvdeploy::sim::{
-    AgentSpec, Fault, FaultKind, PlantModel, Scenario, Simulation, SplitMix64, StepRecord,
-};
+use gvdeploy::rng::SplitMix64;
+use gvdeploy::sim::{AgentSpec, Fault, FaultKind, PlantModel, Scenario, Simulation, StepRecord};
 
 fn cross(o: Vec2, a: Vec2, b: Vec2) -> f64 {
     (a - o).x * (b - o).y - (a - o).y * (b - o).x

@@ -13,9 +13,10 @@ use gvdeploy::plant::Vehicle;
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorParams;
+use gvdeploy::rng::SplitMix64;
 use gvdeploy::sim::{
     AgentSpec, ErrorTrace, Fault, FaultKind, Guarantee, PlantModel, Scenario, ScenarioError,
-    Simulation, SplitMix64,
+    Simulation,
 };
 use gvdeploy::voronoi::UncertainRect;
 use nalgebra::Matrix2;

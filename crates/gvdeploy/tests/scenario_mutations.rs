@@ -3,7 +3,8 @@
 //! parameter.
 
 use gvdeploy::geometry::Vec2;
-use gvdeploy::sim::{Fault, FaultKind, Param, PlantModel, Scenario, ScenarioError, SplitMix64};
+use gvdeploy::rng::SplitMix64;
+use gvdeploy::sim::{Fault, FaultKind, Param, PlantModel, Scenario, ScenarioError};
 use nalgebra::Matrix2;
 
 /// One parameter drawn from a range that straddles its rule: (the mutation, whether the rule

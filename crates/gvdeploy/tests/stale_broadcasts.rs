@@ -6,7 +6,7 @@
 
 use gvdeploy::design::TubeDesign;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::sim::SplitMix64;
+use gvdeploy::rng::SplitMix64;
 use gvdeploy::voronoi::{guaranteed_cell, CellApproximation, Heard, UncertainRect};
 
 #[test]

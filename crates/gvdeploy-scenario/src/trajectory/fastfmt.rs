@@ -184,7 +184,7 @@ mod tests {
 
     #[test]
     fn fixed_formatting_equals_std_on_a_million_values() {
-        let mut rng = gvdeploy::sim::SplitMix64::new(0x5eed);
+        let mut rng = gvdeploy::rng::SplitMix64::new(0x5eed);
         let mut next = || rng.next_u64();
         for _ in 0..1_000_000 {
             let bits = next();

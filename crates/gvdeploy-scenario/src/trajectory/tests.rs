@@ -62,7 +62,7 @@ fn a_flights_samples_are_written_as_std_writes_them() {
 #[test]
 fn awkward_values_are_written_as_std_writes_them() {
     // a seeded campaign: ties at 6 and 3 decimals, huge, tiny, negative zero, non-finite
-    let mut rng = gvdeploy::sim::SplitMix64::new(0x7ac3);
+    let mut rng = gvdeploy::rng::SplitMix64::new(0x7ac3);
     let mut next = || rng.next_u64();
     let mut log = Vec::new();
     for k in 0..20_000 {

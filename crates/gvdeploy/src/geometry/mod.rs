@@ -69,9 +69,3 @@ pub const LINEAR_TOL: f64 = 1e-12;
 pub fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
-
-/// The vector rotated by +90 degrees.
-#[inline]
-pub fn perp(a: Vec2) -> Vec2 {
-    Vec2::new(-a.y, a.x)
-}

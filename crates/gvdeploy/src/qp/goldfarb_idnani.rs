@@ -89,11 +89,6 @@ impl GoldfarbIdnani {
         &self.settings
     }
 
-    /// Forgets the warm-start active set.
-    pub fn reset_warm_start(&mut self) {
-        self.prev_active.clear();
-    }
-
     /// Solves `min ½ zᵀHz + fᵀz s.t. G z <= b` (H the factored Hessian, `qp.h()` is not read)
     /// into `x`; an error when `qp` or `x` does not have the factored Hessian's `n` variables.
     pub fn solve(&mut self, qp: &DenseQp, x: &mut [f64]) -> Result<QpSolution, QpError> {

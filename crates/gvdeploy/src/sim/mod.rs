@@ -35,7 +35,6 @@ mod sensor;
 mod start;
 mod validate;
 
-pub use crate::rng::SplitMix64;
 pub use error::{
     CascadeProblem, Invalid, NotCertified, ScenarioError, INITIAL_HINT, NO_RANDOM_START,
 };

@@ -2,7 +2,7 @@
 //! (`GVDEPLOY_CAMPAIGN`).
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::sim::SplitMix64;
+use gvdeploy::rng::SplitMix64;
 
 /// A random convex 5–8-gon: vertices on a circle of radius in `[r_lo, r_hi]`, angles jittered.
 pub fn random_workspace(rng: &mut SplitMix64, r_lo: f64, r_hi: f64) -> ConvexPolygon {

@@ -1,7 +1,8 @@
 //! What a sweep draws for each run beyond its seed (`[sweep]`), and how a row says so.
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy::sim::{FaultKind, Scenario, SplitMix64};
+use gvdeploy::rng::SplitMix64;
+use gvdeploy::sim::{FaultKind, Scenario};
 use gvdeploy_scenario::ScenarioFile;
 
 /// The scenario of run `seed`: the file's, reseeded, its faults redrawn per `[sweep]`.
