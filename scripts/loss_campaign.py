@@ -229,12 +229,16 @@ def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_proc
 
 
 def deploy_figure(rows):
-    """An SVG of two panels against loss, one line per scenario (both clocks together): the
-    median time to converge of the runs that did (left) and the share of runs that did (right)."""
+    """An SVG of two panels against loss, one line per scenario (both clocks together; runs over
+    a transport apart): the median time to converge of the runs that did (left) and the share of
+    runs that did (right)."""
     series = {}
     for r in rows:
         c = r["converged_s"]
-        series.setdefault(r["scenario"], {}).setdefault(float(r["loss"]), []).append(
+        # runs over a transport are drawn apart, beside the in-process ones
+        over = r.get("transport", "local")
+        key = r["scenario"] + ("" if over == "local" else f" ({over}, {r['clock']})")
+        series.setdefault(key, {}).setdefault(float(r["loss"]), []).append(
             float(c) if c not in (None, "") else None)
     w, h, m, gap = 900, 380, 60, 80
     pw = (w - 2 * m - gap) / 2
@@ -269,7 +273,9 @@ def deploy_figure(rows):
             out.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="2"/>')
             for x, y in xy:
                 out.append(f'<circle cx="{sx(x):.1f}" cy="{sy(y):.1f}" r="3" fill="{c}"/>')
-            out.append(f'<text x="{x0+10}" y="{m+16*(k+1)}" fill="{c}">{key}</text>')
+            if x0 == m:
+                # one key, low right in the first panel (loss 0.6 and below in the campaigns)
+                out.append(f'<text x="{sx(0.5):.1f}" y="{h-m-16*(len(series)-k)}" fill="{c}">{key}</text>')
     out.append("</svg>")
     return "\n".join(out) + "\n"
 
