@@ -6,7 +6,11 @@
 //! [`gvdeploy_zenoh::acl`]). Secret files are readable by their owner only. Give each machine
 //! `ca.crt`, `fleet.pub` and its own files only. `gvdeploy fleet-keys` runs this.
 //!
-//! Exit codes: 0 written, 2 bad input or a file that cannot be written.
+//! A directory that already holds a fleet's credentials is refused (exit 2, nothing written)
+//! unless `--force` says to replace them.
+//!
+//! Exit codes: 0 written, 2 bad input, a fleet's credentials already there, or a file that
+//! cannot be written.
 
 #![warn(missing_docs)]
 
@@ -39,13 +43,27 @@ struct Args {
     /// ROS 2: domain and namespace of the fleet's topics (for acl.json).
     #[command(flatten)]
     ros: RosArgs,
+    /// Replace the credentials of a fleet already in DIR: a new authority, so that every
+    /// certificate and key already handed out stops working.
+    #[arg(long)]
+    force: bool,
 }
+
+/// The files whose presence says that DIR already holds a fleet's credentials.
+const FLEET_FILES: [&str; 3] = ["ca.crt", "ca.key", "fleet.pub"];
 
 fn parse_hex(s: &str) -> Result<u64, String> {
     u64::from_str_radix(s, 16).map_err(|_| format!("{s:?} is not a hexadecimal fleet id"))
 }
 
 fn write(args: &Args) -> Result<String, String> {
+    let held = FLEET_FILES.iter().find(|f| args.dir.join(f).exists());
+    if let (Some(f), false) = (held, args.force) {
+        return Err(format!(
+            "{} already holds a fleet's credentials ({f}): a new authority would invalidate every certificate and key handed out from it; allowed: a new or empty directory, or --force to replace them",
+            args.dir.display()
+        ));
+    }
     let n = args.agents as usize;
     let hosts: Vec<String> = if args.host.is_empty() {
         LOOPBACK_HOSTS.iter().map(|h| h.to_string()).collect()
