@@ -259,3 +259,36 @@ fn errors_name_the_key_at_their_root() {
         assert!(err.contains(needle), "{err}");
     }
 }
+
+/// An interrupted run leaves its staging directory behind; the next run into the same directory
+/// removes those of processes that no longer run, and keeps a live one's.
+#[test]
+fn a_run_removes_what_interrupted_runs_left_and_keeps_a_live_runs() {
+    let out = scratch("abandoned");
+    // a PID above any pid_max (2^22): no such process
+    let dead = out.join(".gvdeploy-partial-4294967");
+    let live = out.join(format!(".gvdeploy-partial-{}", std::process::id()));
+    for d in [&dead, &live] {
+        std::fs::create_dir_all(d).unwrap();
+        std::fs::write(d.join("steps.jsonl"), "{}\n").unwrap();
+    }
+    let r = gvdeploy(&[
+        "run",
+        "--duration",
+        "0.4",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert!(
+        !dead.exists(),
+        "an interrupted run's staging directory is still there"
+    );
+    assert!(
+        live.join("steps.jsonl").exists(),
+        "a live process's staging directory was removed"
+    );
+    assert!(out.join("summary.json").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}

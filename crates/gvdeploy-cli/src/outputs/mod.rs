@@ -37,10 +37,35 @@ pub struct Staging {
     committed: bool,
 }
 
+/// The staging directories an interrupted run left in `dir` (Ctrl-C, `timeout`, a kill): those
+/// of a process that no longer runs, removed (Linux: no `/proc/PID`; elsewhere none are, a live
+/// run's must not be). Failures are ignored: the leftovers are not this run's.
+fn remove_abandoned(dir: &Path) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let pid = (name.to_str())
+            .and_then(|n| n.strip_prefix(".gvdeploy-partial-"))
+            .and_then(|p| p.parse::<u32>().ok());
+        let alive = |pid: u32| Path::new("/proc").join(pid.to_string()).exists();
+        if let Some(pid) = pid.filter(|&p| p != std::process::id() && !alive(p)) {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
 impl Staging {
+    /// Stages a run's files in `dir` (created if missing), removing the staging directories of
+    /// earlier runs that were interrupted.
     pub fn new(dir: &Path) -> Result<Self> {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
+        remove_abandoned(dir);
         let tmp = dir.join(format!(".gvdeploy-partial-{}", std::process::id()));
         std::fs::create_dir_all(&tmp)
             .with_context(|| format!("cannot write into {}", dir.display()))?;
