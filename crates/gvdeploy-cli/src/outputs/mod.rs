@@ -53,7 +53,7 @@ fn remove_abandoned(dir: &Path) {
             .and_then(|n| n.strip_prefix(".gvdeploy-partial-"))
             .and_then(|p| p.parse::<u32>().ok());
         let alive = |pid: u32| Path::new("/proc").join(pid.to_string()).exists();
-        if let Some(pid) = pid.filter(|&p| p != std::process::id() && !alive(p)) {
+        if pid.is_some_and(|p| p != std::process::id() && !alive(p)) {
             let _ = std::fs::remove_dir_all(e.path());
         }
     }
