@@ -397,3 +397,24 @@ fn the_summary_reports_coverage_and_convergence() {
             >= s["min_chebyshev_radius_sum"].as_f64().unwrap()
     );
 }
+
+/// The text summary says whether the fleet deployed, and when, as summary.json does.
+#[test]
+fn the_text_summary_says_whether_and_when_the_fleet_deployed() {
+    for (duration, want) in [
+        (
+            "30",
+            "deployed: every nominal within 0.05 m of its Chebyshev centre from t = 21.4 s on",
+        ),
+        ("5", "not deployed: at the end the farthest nominal is "),
+    ] {
+        let dir = out_dir(&format!("deployed-{duration}"));
+        let args = ["run", "--plant", "integrator", "--duration", duration];
+        let out = gvdeploy(&[&args[..], &["--out", dir.to_str().unwrap()]].concat());
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success() && text.contains(want), "{text}");
+        let s = summary(&dir);
+        assert_eq!(s["converged"], duration == "30", "{text}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

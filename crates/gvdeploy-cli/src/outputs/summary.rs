@@ -79,6 +79,24 @@ fn fleet_table(s: &Summary) -> String {
     t
 }
 
+/// Whether the fleet deployed: from when every nominal stayed within
+/// [`Progress::CONVERGED`](gvdeploy_scenario::summary::Progress::CONVERGED) of its Chebyshev
+/// centre, or how far the farthest one still was at the end.
+fn deployment_line(s: &Summary) -> String {
+    let tol = gvdeploy_scenario::summary::Progress::CONVERGED;
+    match s.time_to_converge_s {
+        Some(t) => format!(
+            "deployed: every nominal within {tol} m of its Chebyshev centre from t = {t:.1} s on\n"
+        ),
+        None => {
+            let far = (s.final_agents.iter())
+                .map(|f| f.dist_nominal_chebyshev.unwrap_or(f64::INFINITY))
+                .fold(0.0_f64, f64::max);
+            format!("not deployed: at the end the farthest nominal is {far:.3} m from its Chebyshev centre (deployed: all within {tol} m)\n")
+        }
+    }
+}
+
 /// The table printed after a run.
 pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     let mut t = String::new();
@@ -101,6 +119,7 @@ pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     if let Some(a) = s.max_altitude_error {
         t += &format!("largest altitude error {a:.4} m\n");
     }
+    t += &deployment_line(s);
     let declared: Vec<usize> = (s.final_agents.iter())
         .filter(|f| f.guarantee != "rectangle")
         .map(|f| f.id)
