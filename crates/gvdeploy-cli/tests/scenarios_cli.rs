@@ -314,3 +314,44 @@ fn fig4_shows_the_faulty_agents_unless_told_otherwise() {
     let svg = std::fs::read_to_string(out.join("fig4.svg")).unwrap();
     assert!(legend(&svg, 2) && legend(&svg, 4) && !legend(&svg, 1) && !legend(&svg, 3));
 }
+
+/// Counts in the singular where there is one, the plant named as `run` names it, and a single
+/// agent without a distance to nobody (issue 34's "1 faults", "Quadrotor plant", "inf m").
+#[test]
+fn texts_count_in_words_and_name_the_plant_as_run_does() {
+    let dir = tmp("one-agent");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("one.toml");
+    std::fs::write(
+        &file,
+        "duration = 1.0\n[fleet]\ncount = 1\n[plant]\nkind = \"integrator\"\n",
+    )
+    .unwrap();
+    let text = |out: std::process::Output| String::from_utf8_lossy(&out.stdout).into_owned();
+    let v = text(gvdeploy(&["validate", file.to_str().unwrap()]));
+    assert!(
+        v.contains("ok — 1 agent, 0 faults, point-mass plant,"),
+        "{v}"
+    );
+    let paper = text(gvdeploy(&[
+        "validate",
+        examples().join("paper.toml").to_str().unwrap(),
+    ]));
+    assert!(
+        paper.contains("ok — 4 agents, 1 fault, quadrotor plant,"),
+        "{paper}"
+    );
+    let out = dir.join("out");
+    let r = text(gvdeploy(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    assert!(
+        r.starts_with("1 agent, point-mass plant,") && r.contains(", no other agent,"),
+        "{r}"
+    );
+    assert!(!r.contains("inf m"), "{r}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -48,14 +48,12 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     if args.json {
         return print_stdout(&format!("{}\n", validate_json(&file.scenario, &plan)));
     }
-    let plant = match file.scenario.plant {
-        PlantModel::PointMass => "Integrator",
-        _ => "Quadrotor",
-    };
+    use crate::outputs::summary::{counted, plant_words};
+    let plant = plant_words(file.scenario.plant.name());
     let mut out = format!(
-        "{name}: ok — {} agents, {} faults, {plant} plant, {:.1} s at Ts = {} s; the start is feasible",
-        plan.initial_positions().len(),
-        file.scenario.faults.len(),
+        "{name}: ok — {}, {}, {plant} plant, {:.1} s at Ts = {} s; the start is feasible",
+        counted(plan.initial_positions().len(), "agent"),
+        counted(file.scenario.faults.len(), "fault"),
         file.scenario.duration,
         file.scenario.controller.ts()
     );

@@ -79,6 +79,23 @@ fn fleet_table(s: &Summary) -> String {
     t
 }
 
+/// `n` things, the noun in the plural unless there is one ("1 agent", "4 agents", "0 faults").
+pub fn counted(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// The plant's name as the run's texts say it: `point-mass` (model (1)) or `quadrotor`.
+pub fn plant_words(name: &str) -> &str {
+    match name {
+        "integrator" => "point-mass",
+        other => other,
+    }
+}
+
 /// Whether the fleet deployed: from when every nominal stayed within
 /// [`Progress::CONVERGED`](gvdeploy_scenario::summary::Progress::CONVERGED) of its Chebyshev
 /// centre, or how far the farthest one still was at the end.
@@ -100,21 +117,29 @@ fn deployment_line(s: &Summary) -> String {
 /// The table printed after a run.
 pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     let mut t = String::new();
-    let plant = match s.plant.as_ref() {
-        "integrator" => "point-mass",
-        other => other,
-    };
+    let plant = plant_words(&s.plant);
     t += &format!(
-        "{} agents, {plant} plant, {} control steps over {:.1} s (simulated in {:.3} s)\n",
-        s.agents, s.steps, s.duration_s, s.wall_time_s
+        "{}, {plant} plant, {} control steps over {:.1} s (simulated in {:.3} s)\n",
+        counted(s.agents, "agent"),
+        s.steps,
+        s.duration_s,
+        s.wall_time_s
     );
     let verdict = match &s.first_violation {
         None => "every real position stayed in its cell".to_string(),
         Some(v) => format!("UNSAFE: {}", v.describe()),
     };
+    // one agent has no other to be near
+    let apart = match s.min_pair_distance.is_finite() {
+        true => format!(
+            "smallest distance between agents {:.3} m",
+            s.min_pair_distance
+        ),
+        false => "no other agent".to_string(),
+    };
     t += &format!(
-        "smallest cell margin {:.4} m ({verdict}), smallest distance between agents {:.3} m, fallbacks {}, clamped duty cycles {}\n",
-        s.min_cell_margin, s.min_pair_distance, s.fallback_steps, s.clamped_steps
+        "smallest cell margin {:.4} m ({verdict}), {apart}, fallbacks {}, clamped duty cycles {}\n",
+        s.min_cell_margin, s.fallback_steps, s.clamped_steps
     );
     if let Some(a) = s.max_altitude_error {
         t += &format!("largest altitude error {a:.4} m\n");
