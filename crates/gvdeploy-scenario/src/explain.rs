@@ -75,8 +75,9 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
             &format!("agents[{}].initial", i + 1),
             format!("infeasible start for agent {}: {INITIAL_HINT}", i + 1),
         ),
-        ScenarioError::InfeasibleStart { agent: None } => anyhow::anyhow!(
-            "{name}: no random feasible start found for {agents} agents; give initial positions, shrink the rectangles or enlarge the workspace"
+        ScenarioError::InfeasibleStart { agent: None } => keys.err(
+            "fleet.count",
+            format!("no random feasible start found for {agents} agents; give initial positions, shrink the rectangles or enlarge the workspace"),
         ),
         ScenarioError::FleetDoesNotFit { .. } => keys.err("fleet.count", e),
         ScenarioError::Cascade { agent, problem } => {

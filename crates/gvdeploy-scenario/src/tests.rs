@@ -114,6 +114,10 @@ const BAD: &[(&str, &str)] = &[
         "[controller]\nR = [[0.0, 0.0], [0.0, 1.0]]",
         "s.toml:2: controller.R: must be positive definite",
     ),
+    (
+        "[workspace]\nvertices = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]\n[fleet]\ncount = 30\n[plant]\nkind = \"integrator\"",
+        "s.toml:4: fleet.count: no random feasible start found for 30 agents",
+    ),
 ];
 
 #[test]
