@@ -197,3 +197,33 @@ fn the_run_animates_into_a_gif_and_refuses_other_formats() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains(".gif") && err.lines().count() == 1, "{err}");
 }
+
+/// `replay` of something that is not a run's output says what it is and what is allowed, in
+/// one line, exit 2 (issue 34: "nope/scenario.toml is missing (rerun the scenario)").
+#[test]
+fn replay_of_what_is_not_a_run_says_so() {
+    let dir = common::scratch("replay-not-a-run");
+    let _ = std::fs::remove_dir_all(&dir);
+    for (path, want) in [
+        (
+            dir.join("nope"),
+            "does not exist; allowed: the output directory of a run",
+        ),
+        (
+            dir.clone(),
+            "has no scenario.toml, so it is not the output of a run",
+        ),
+    ] {
+        if path == dir {
+            std::fs::create_dir_all(&dir).unwrap();
+        }
+        let out = common::gvdeploy(&["replay", path.to_str().unwrap()]);
+        let err = common::stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains(want) && err.trim().lines().count() == 1,
+            "{err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

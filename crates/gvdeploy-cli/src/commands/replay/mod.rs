@@ -76,11 +76,22 @@ fn flat(points: &[Vec2]) -> Value {
 
 /// The `scenario.toml` of the run in `dir`, which replay needs.
 fn scenario_path(dir: &Path) -> Result<PathBuf> {
+    if !dir.is_dir() {
+        let what = if dir.exists() {
+            "is not a directory"
+        } else {
+            "does not exist"
+        };
+        bail!(
+            "{} {what}; allowed: the output directory of a run (gvdeploy run --out DIR)",
+            dir.display()
+        );
+    }
     let scenario = dir.join("scenario.toml");
     if !scenario.is_file() {
         bail!(
-            "{} is missing: replay needs the scenario.toml that gvdeploy run writes beside its outputs (rerun the scenario)",
-            scenario.display()
+            "{} has no scenario.toml, so it is not the output of a run; allowed: a directory gvdeploy run wrote (it writes scenario.toml beside steps.jsonl)",
+            dir.display()
         );
     }
     Ok(scenario)
