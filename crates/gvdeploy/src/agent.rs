@@ -375,32 +375,35 @@ impl Agent {
             &self.sets.terminal,
             &mut self.plan,
         );
-        // a recovery heads for the cell it plans in, wherever it aims
-        let recover_to = match self.aim.1 {
-            true => (self.chebyshev_solver).solve(if into_next {
+        let ts = self.design.params().settings.ts;
+        let optimal = !self.brake
+            && self.qp.status == QpStatus::Optimal
+            && (self.leash.as_ref())
+                .is_none_or(|l| l.admits(self.x_bar, self.plan[0], ts, self.mpc.input_change()));
+        // a recovery heads for the cell it plans in, wherever it aims (solved only for one)
+        let recover_to = match (self.aim.1, optimal || self.brake) {
+            (true, false) => (self.chebyshev_solver).solve(if into_next {
                 &self.next.cell
             } else {
                 &self.cell
             }),
-            false => self.ball,
+            _ => self.ball,
         };
         let fallback = SafeFallback {
             x_bar: self.x_bar,
-            ts: self.design.params().settings.ts,
+            ts,
             input_set: self.mpc.input_set(),
             change: self.mpc.input_change().map(|d| (self.v_bar_prev, d)),
             horizon: self.mpc.horizon(),
             centre: recover_to.map(|b| b.center),
-            speed: self
-                .next_motion()
-                .map(|m| m / self.design.params().settings.ts),
+            speed: self.next_motion().map(|m| m / ts),
             leash: self.leash.as_ref(),
         };
         let (v_bar, outcome) = if self.brake {
             self.fallbacks += 1;
             let v = fallback.brake(&mut self.plan);
             (v, StepOutcome::Fallback(Fallback::Hold))
-        } else if self.qp.status == QpStatus::Optimal && fallback.admits(self.plan[0]) {
+        } else if optimal {
             (self.plan[0], StepOutcome::Optimal)
         } else {
             self.fallbacks += 1;
@@ -412,7 +415,6 @@ impl Agent {
         if !(v.x.is_finite() && v.y.is_finite()) {
             v = Vec2::zeros();
         }
-        let ts = self.design.params().settings.ts;
         // (12) observer, and the nominal system driven by v̄
         let y = y.unwrap_or(self.x_hat);
         self.x_hat = self.x_hat + v * ts + self.design.params().settings.l * (y - self.x_hat);

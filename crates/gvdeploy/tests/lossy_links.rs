@@ -144,6 +144,38 @@ fn sixteen_point_masses_under_loss_are_the_same_on_any_threads_and_without_loss_
     );
 }
 
+/// Case `case` of the seeded campaigns: a fleet of 2 to 9 point masses from a random start,
+/// with a change limit in two cases of three (drawn from `rng`), over links losing 0–90 % with
+/// jitter up to two periods; and whether it runs in real time.
+fn campaign_case(rng: &mut SplitMix64, case: u64) -> (Scenario, bool, LinkFaults) {
+    let n = 2 + (case % 8) as usize;
+    let mut s = Scenario::grid_fleet(n, 3.0 + 2.0 * rng.uniform(), None, case);
+    s.duration = 6.0;
+    if case % 3 != 0 {
+        s.controller.agent.mpc.input_change = Some(0.3 + 0.5 * rng.uniform());
+    }
+    let faults = LinkFaults {
+        loss: [0.0, 0.1, 0.3, 0.6, 0.9][(case % 5) as usize],
+        jitter: Duration::from_millis([0, 150, 400][(case % 3) as usize]),
+        seed: case,
+        ..LinkFaults::default()
+    };
+    (s, case % 2 == 1, faults)
+}
+
+/// Both independent checks of a run: every real position in its exact cell, every pair of cells
+/// disjoint; the smallest slack of the first.
+fn checked(case: u64, records: &[StepRecord], h: Vec2) -> f64 {
+    let slack = exact_slack(records, h);
+    assert!(
+        slack >= -1e-9,
+        "case {case}: a real position left its exact cell by {slack}"
+    );
+    let o = largest_overlap(records);
+    assert!(o <= 1e-9, "case {case}: two cells overlap by {o}");
+    slack
+}
+
 /// The seeded campaign: 240 fleets of 2 to 9 point masses from random starts, loss 0–90 %, both
 /// clocks, jitter up to two periods, windows 1 and 2, with and without a change limit: every run
 /// passes both independent checks. The monitor (every real position in the cell its agent used:
@@ -157,32 +189,14 @@ fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell
     let (mut breaches, mut breaches_limited, mut breaches_default) = (0, 0, 0);
     let mut worst = f64::INFINITY;
     for case in 0..240u64 {
-        let n = 2 + (case % 8) as usize;
-        let mut s = Scenario::grid_fleet(n, 3.0 + 2.0 * rng.uniform(), None, case);
-        s.duration = 6.0;
-        let limited = case % 3 != 0;
-        if limited {
-            s.controller.agent.mpc.input_change = Some(0.3 + 0.5 * rng.uniform());
-        }
-        let realtime = case % 2 == 1;
-        let faults = LinkFaults {
-            loss: [0.0, 0.1, 0.3, 0.6, 0.9][(case % 5) as usize],
-            jitter: Duration::from_millis([0, 150, 400][(case % 3) as usize]),
-            seed: case,
-            ..LinkFaults::default()
-        };
+        let (s, realtime, faults) = campaign_case(&mut rng, case);
+        let (n, limited) = (s.agents.len(), case % 3 != 0);
         let window = 1 + (case / 8) % 2;
         let Ok(sim) = Simulation::new(s.clone(), PointMass::new) else {
             continue;
         };
         let (records, safe, c) = run(sim.with_faults(faults, realtime, window, None).unwrap());
-        let slack = exact_slack(&records, s.agents[0].half_extent);
-        assert!(
-            slack >= -1e-9,
-            "case {case}: a real position left its exact cell by {slack}"
-        );
-        let o = largest_overlap(&records);
-        assert!(o <= 1e-9, "case {case}: two cells overlap by {o}");
+        let slack = checked(case, &records, s.agents[0].half_extent);
         worst = worst.min(slack);
         runs += 1;
         breaches += usize::from(!safe);
@@ -212,20 +226,12 @@ fn a_seeded_campaign_of_leashed_fleets_keeps_every_agent_in_its_cells() {
     let (mut runs, mut lost, mut breaches) = (0, 0, 0);
     let mut worst = f64::INFINITY;
     for case in 0..240u64 {
-        let n = 2 + (case % 8) as usize;
-        let mut s = Scenario::grid_fleet(n, 3.0 + 2.0 * rng.uniform(), None, case);
-        s.duration = 6.0;
-        if case % 3 != 0 {
-            s.controller.agent.mpc.input_change = Some(0.3 + 0.5 * rng.uniform());
-        }
-        let realtime = case % 2 == 1;
+        let (s, realtime, faults) = campaign_case(&mut rng, case);
+        let n = s.agents.len();
         let faults = LinkFaults {
-            loss: [0.0, 0.1, 0.3, 0.6, 0.9][(case % 5) as usize],
-            jitter: Duration::from_millis([0, 150, 400][(case % 3) as usize]),
-            seed: case,
             burst: [0, 5, 20][(case / 5 % 3) as usize],
             mute: (case % 3 == 2).then_some(((case % n as u64) as u32, 5, 13)),
-            ..LinkFaults::default()
+            ..faults
         };
         let (Ok(plan), Ok(sim)) = (s.clone().plan(), Simulation::new(s.clone(), PointMass::new))
         else {
@@ -233,13 +239,7 @@ fn a_seeded_campaign_of_leashed_fleets_keeps_every_agent_in_its_cells() {
         };
         let leash = plan.leash(None);
         let (records, safe, c) = run(sim.with_faults(faults, realtime, 1, Some(leash)).unwrap());
-        let slack = exact_slack(&records, s.agents[0].half_extent);
-        assert!(
-            slack >= -1e-9,
-            "case {case}: a real position left its exact cell by {slack}"
-        );
-        let o = largest_overlap(&records);
-        assert!(o <= 1e-9, "case {case}: two cells overlap by {o}");
+        let slack = checked(case, &records, s.agents[0].half_extent);
         worst = worst.min(slack);
         runs += 1;
         breaches += usize::from(!safe);

@@ -1,6 +1,6 @@
 //! The safe fallback of a step whose MPC failed.
 
-use super::leash::braked;
+use super::leash::{braked, limited_towards};
 use super::Fallback;
 use crate::geometry::{ConvexPolygon, Vec2};
 
@@ -75,7 +75,7 @@ impl SafeFallback<'_> {
     }
 
     /// Whether the leash (if any) admits the input `v` at this step.
-    pub(super) fn admits(&self, v: Vec2) -> bool {
+    fn admits(&self, v: Vec2) -> bool {
         let delta = self.change.map(|(_, d)| d);
         self.leash
             .is_none_or(|l| l.admits(self.x_bar, v, self.ts, delta))
@@ -93,19 +93,10 @@ impl SafeFallback<'_> {
         v
     }
 
-    /// `target` when the change limit allows it, else the point of the segment from the last
-    /// input to `target` that changes by exactly the limit (a convex combination of two
-    /// admissible inputs: admissible).
+    /// `target` limited by the change limit after the last input ([`limited_towards`]).
     fn limited(&self, target: Vec2) -> Vec2 {
         match self.change {
-            Some((prev, d)) => {
-                let change = (target - prev).amax();
-                if change <= d {
-                    target
-                } else {
-                    prev + (target - prev) * (d / change)
-                }
-            }
+            Some((prev, d)) => limited_towards(prev, target, Some(d)),
             None => target,
         }
     }

@@ -137,10 +137,16 @@ fn box_of(leash: &Leash) -> ConvexPolygon {
 }
 
 /// The braking input after `prev`: moved towards zero by the change limit `δ` (`amax` norm),
-/// zero at once without one — `SafeFallback::limited` towards zero, and what the agent's
-/// neighbours assume of it under the acknowledged-motion rule.
+/// zero at once without one — [`limited_towards`] zero, and what the agent's neighbours assume
+/// of it under the acknowledged-motion rule.
 pub(super) fn braked(prev: Vec2, delta: Option<f64>) -> Vec2 {
-    let target = Vec2::zeros();
+    limited_towards(prev, Vec2::zeros(), delta)
+}
+
+/// `target` when the change limit `delta` allows it after `prev` (or there is none), else the
+/// point of the segment from `prev` to `target` that changes by exactly the limit (a convex
+/// combination of two admissible inputs: admissible).
+pub(super) fn limited_towards(prev: Vec2, target: Vec2, delta: Option<f64>) -> Vec2 {
     match delta {
         Some(d) => {
             let change = (target - prev).amax();
