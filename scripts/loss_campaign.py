@@ -43,6 +43,7 @@ silent for D seconds). CI runs --quick --strict over Zenoh and the leash's campa
 """
 
 import argparse
+import bisect
 import csv
 import itertools
 import json
@@ -51,6 +52,7 @@ import os
 import statistics
 import subprocess
 import sys
+import shutil
 import tempfile
 import time
 from pathlib import Path
@@ -70,16 +72,51 @@ def maxdist(p, c, h):
     return math.hypot(abs(p[0] - c[0]) + h[0], abs(p[1] - c[1]) + h[1])
 
 
-def exact_margin(p, i, nominals, halves, box):
+def exact_margin(p, i, nominals, halves, box, by_x=None):
     """How far p is inside agent i's exact guaranteed cell (negative: outside), in metres of
-    the inequality's slack; the workspace is the box (lo, hi)."""
+    the inequality's slack; the workspace is the box (lo, hi). With `by_x` (the agents sorted by
+    their nominal's x, from `sorted_by_x`) only the agents that can lower the minimum are
+    visited, outwards from p's x: the same value, in a large fleet much sooner."""
     own = maxdist(p, nominals[i], halves[i])
-    m = min(
-        (mindist(p, nominals[j], halves[j]) - own for j in range(len(nominals)) if j != i),
-        default=math.inf,
-    )
     (lx, ly), (hx, hy) = box
-    return min(m, p[0] - lx, hx - p[0], p[1] - ly, hy - p[1])
+    best = min(p[0] - lx, hx - p[0], p[1] - ly, hy - p[1])
+    if by_x is None:
+        m = min(
+            (mindist(p, nominals[j], halves[j]) - own for j in range(len(nominals)) if j != i),
+            default=math.inf,
+        )
+        return min(m, best)
+    keys, order, hx_max = by_x
+    start = bisect.bisect_left(keys, p[0])
+    left, right = start - 1, start
+    # mindist(p, j) >= |x_j - p_x| - hx_j >= |x_j - p_x| - hx_max: a side ends where that bound
+    # less own reaches the best margin so far
+    while left >= 0 or right < len(keys):
+        for side in (0, 1):
+            k = left if side == 0 else right
+            if k < 0 or k >= len(keys):
+                continue
+            if abs(keys[k] - p[0]) - hx_max - own >= best:
+                if side == 0:
+                    left = -1
+                else:
+                    right = len(keys)
+                continue
+            j = order[k]
+            if j != i:
+                best = min(best, mindist(p, nominals[j], halves[j]) - own)
+            if side == 0:
+                left -= 1
+            else:
+                right += 1
+    return best
+
+
+def sorted_by_x(nominals, halves):
+    """The agents sorted by their nominal's x: (the x's, the agents' indices, the largest
+    x half-extent), for `exact_margin`."""
+    order = sorted(range(len(nominals)), key=lambda j: nominals[j][0])
+    return [nominals[j][0] for j in order], order, max((h[0] for h in halves), default=0.0)
 
 
 def judge(out):
@@ -96,10 +133,11 @@ def judge(out):
             rec = json.loads(line)
             agents = rec["agents"]
             nominals = [a["nominal"] for a in agents]
+            by_x = sorted_by_x(nominals, halves)
             for i, a in enumerate(agents):
-                real_min = min(real_min, exact_margin(a["real"], i, nominals, halves, box))
+                real_min = min(real_min, exact_margin(a["real"], i, nominals, halves, box, by_x))
                 for v in a["cell"]:
-                    vertex_min = min(vertex_min, exact_margin(v, i, nominals, halves, box))
+                    vertex_min = min(vertex_min, exact_margin(v, i, nominals, halves, box, by_x))
             steps += 1
     return real_min, vertex_min, steps
 
@@ -229,9 +267,9 @@ def run_case(bin_dir, work, case, duration, deadline_ms, ack_steps=None, in_proc
 
 
 def deploy_figure(rows):
-    """An SVG of two panels against loss, one line per scenario (both clocks together; runs over
-    a transport apart): the median time to converge of the runs that did (left) and the share of
-    runs that did (right)."""
+    """An SVG of three panels against loss, one line per scenario (both clocks together; runs over
+    a transport apart): the median time to converge of the runs that did, the share of runs that
+    did, and the mean share of agent-steps braked; the key below them."""
     series = {}
     for r in rows:
         c = r["converged_s"]
@@ -239,19 +277,20 @@ def deploy_figure(rows):
         over = r.get("transport", "local")
         key = r["scenario"] + ("" if over == "local" else f" ({over}, {r['clock']})")
         series.setdefault(key, {}).setdefault(float(r["loss"]), []).append(
-            float(c) if c not in (None, "") else None)
-    w, h, m, gap = 900, 380, 60, 80
-    pw = (w - 2 * m - gap) / 2
-    done = [c for s in series.values() for v in s.values() for c in v if c is not None]
+            (float(c) if c not in (None, "") else None, float(r.get("braked_fraction") or 0.0)))
+    w, h, m, gap, key_h = 1320, 380, 60, 80, 28
+    pw = (w - 2 * m - 2 * gap) / 3
+    done = [c for s in series.values() for v in s.values() for c, _ in v if c is not None]
     tmax = max(10.0, math.ceil(max(done, default=30.0) / 10) * 10)
     colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
-           f'<rect width="{w}" height="{h}" fill="white"/>']
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h + key_h}" font-family="sans-serif" font-size="12">',
+           f'<rect width="{w}" height="{h + key_h}" fill="white"/>']
     def median_done(v):
-        d = [c for c in v if c is not None]
+        d = [c for c, _ in v if c is not None]
         return statistics.median(d) if d else None
     panels = [(m, tmax, "converged by, median of the runs that did (s)", median_done, 10.0),
-              (m + pw + gap, 1.0, "share of runs converged", lambda v: sum(c is not None for c in v) / len(v), 0.25)]
+              (m + pw + gap, 1.0, "share of runs converged", lambda v: sum(c is not None for c, _ in v) / len(v), 0.25),
+              (m + 2 * (pw + gap), 1.0, "share of agent-steps braked, mean", lambda v: sum(b for _, b in v) / len(v), 0.25)]
     for x0, ymax, label, stat, tick in panels:
         sx = lambda x, x0=x0: x0 + x / 0.9 * pw
         sy = lambda y, ymax=ymax: h - m - y / ymax * (h - 2 * m)
@@ -273,9 +312,13 @@ def deploy_figure(rows):
             out.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="2"/>')
             for x, y in xy:
                 out.append(f'<circle cx="{sx(x):.1f}" cy="{sy(y):.1f}" r="3" fill="{c}"/>')
-            if x0 == m:
-                # one key, low right in the first panel (loss 0.6 and below in the campaigns)
-                out.append(f'<text x="{sx(0.5):.1f}" y="{h-m-16*(len(series)-k)}" fill="{c}">{key}</text>')
+    # one key, in a row below the panels
+    x = m
+    for k, key in enumerate(sorted(series)):
+        c = colours[k % len(colours)]
+        out.append(f'<line x1="{x}" y1="{h + 8}" x2="{x + 24}" y2="{h + 8}" stroke="{c}" stroke-width="2"/>')
+        out.append(f'<text x="{x + 30}" y="{h + 12}">{key}</text>')
+        x += 30 + 7 * len(key) + 24
     out.append("</svg>")
     return "\n".join(out) + "\n"
 
@@ -289,7 +332,7 @@ def main():
     ap.add_argument("--svg", help="draw the final distance to the centres against loss here")
     ap.add_argument("--deploy-svg", help="draw the time to converge and the share converged against loss here")
     ap.add_argument("--from-csv", help="draw the figures from this table of an earlier campaign, run nothing")
-    ap.add_argument("--out", help="keep the runs here (default: a temporary directory)")
+    ap.add_argument("--out", help="keep every run here (default: a temporary directory that keeps only the failed runs)")
     ap.add_argument("--csv", help="write the table here")
     ap.add_argument("--deadline-ms", type=int, default=150)
     ap.add_argument("--ack-steps", type=int, help="the acknowledged-motion rule's window (default: gvdeploy's)")
@@ -343,7 +386,7 @@ def main():
         name, out, p, wall = run_case(bin_dir, work, case, duration, a.deadline_ms, a.ack_steps, a.in_process, a.leash,
                                       extra)
         if p.returncode not in (0, 3) or not (out / "summary.json").is_file():
-            failures.append(f"{name}: exit {p.returncode}: {p.stderr.strip()[-300:]}")
+            failures.append(f"{name}: exit {p.returncode}: {p.stderr.strip()[-300:]} (kept in {out})")
             continue
         summary = json.loads((out / "summary.json").read_text())
         real_min, vertex_min, steps = judge(out)
@@ -385,7 +428,10 @@ def main():
         if case[1] == "lockstep" and wall > bound:
             bad.append(f"lockstep took {wall:.1f} s, bound {bound:.1f} s")
         if bad:
-            failures.append(f"{name}: " + "; ".join(bad))
+            failures.append(f"{name}: " + "; ".join(bad) + f" (kept in {out})")
+        elif not a.out and p.returncode == 0 and summary["safe"]:
+            # a campaign of thousands of runs would fill the disk: only failed runs are kept
+            shutil.rmtree(out, ignore_errors=True)
         print(json.dumps(row), flush=True)
     if a.csv and rows:
         with open(a.csv, "w", newline="") as f:
@@ -396,6 +442,8 @@ def main():
         Path(a.svg).write_text(figure(rows))
     if a.deploy_svg and rows:
         Path(a.deploy_svg).write_text(deploy_figure(rows))
+    if not a.out and not any(work.iterdir()):
+        work.rmdir()
     groups = {}
     for r in rows:
         groups.setdefault((r["scenario"], r["loss"]), []).append(r["converged_s"])

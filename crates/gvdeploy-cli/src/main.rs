@@ -31,6 +31,11 @@ enum Command {
     /// Guaranteed Voronoi cells and Chebyshev centres of a fleet of uncertain rectangles.
     Cells(cells::CellsArgs),
     /// One agent's tube (the paper's data, or a scenario's with --scenario): gains, invariant sets, tightened constraints.
+    ///
+    /// The tube gain K comes from LMIs over the workspace's edges (about its Chebyshev centre)
+    /// and the velocity box v_max, so it depends on the workspace's shape as well as on the
+    /// rectangle: the paper's 10 × 10 m square gives K = diag(-4.68, -4.68), a 12 × 8 m
+    /// rectangle K = diag(-4.50, -4.76).
     Design(design::DesignArgs),
     /// Simulate a scenario (default: the paper's) and write steps, summary, trajectories, figures.
     Run(Box<run::RunArgs>),
@@ -187,7 +192,8 @@ fn error_json(e: &anyhow::Error, line: &str) -> serde_json::Value {
 }
 
 /// The argument parser's error as one line: its first line without clap's `error: ` prefix,
-/// control characters escaped, and where to look for what is allowed.
+/// its tips ("a similar subcommand exists: 'run'"), control characters escaped, and where to
+/// look for what is allowed.
 fn argument_error(e: &clap::Error) -> String {
     let rendered = e.render().to_string();
     let first = rendered
@@ -196,8 +202,15 @@ fn argument_error(e: &clap::Error) -> String {
         .find(|l| !l.is_empty())
         .unwrap_or("invalid arguments");
     let first = first.strip_prefix("error: ").unwrap_or(first);
+    let tips: Vec<&str> = (rendered.lines().map(str::trim))
+        .filter_map(|l| l.strip_prefix("tip: "))
+        .collect();
+    let tips = match tips.is_empty() {
+        true => String::new(),
+        false => format!(" ({})", tips.join("; ")),
+    };
     format!(
-        "{}; see gvdeploy --help",
+        "{}{tips}; see gvdeploy --help",
         gvdeploy_scenario::text::printable(first)
     )
 }

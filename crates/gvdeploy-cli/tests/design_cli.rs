@@ -45,3 +45,34 @@ fn a_scenarios_design_error_names_the_key_and_line() {
         "{err}"
     );
 }
+
+/// `design --help` says that the tube depends on the workspace's shape, and the numbers it
+/// quotes are what `design` prints for those workspaces.
+#[test]
+fn design_help_says_the_tube_follows_the_workspace_and_its_numbers_hold() {
+    let help = common::gvdeploy(&["design", "--help"]);
+    let text = String::from_utf8_lossy(&help.stdout);
+    assert!(
+        help.status.success() && text.contains("depends on the workspace's shape"),
+        "{text}"
+    );
+    assert!(text.contains("K = diag(-4.68, -4.68)") && text.contains("K = diag(-4.50, -4.76)"));
+    let dir = common::scratch("design-shape");
+    let file = dir.join("ws.toml");
+    let ws = "[workspace]\nvertices = [[-6.0, -4.0], [6.0, -4.0], [6.0, 4.0], [-6.0, 4.0]]\n[plant]\nkind = \"integrator\"\n";
+    std::fs::write(&file, ws).unwrap();
+    for (args, want) in [
+        (vec!["design"], [-4.68, -4.68]),
+        (
+            vec!["design", "--scenario", file.to_str().unwrap()],
+            [-4.50, -4.76],
+        ),
+    ] {
+        let out = common::gvdeploy(&args);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        for (i, w) in want.iter().enumerate() {
+            let k = v["K"][i][i].as_f64().unwrap();
+            assert!((k - w).abs() < 0.005, "{args:?}: K[{i}][{i}] = {k}");
+        }
+    }
+}

@@ -31,6 +31,14 @@ fn argument_errors_are_one_line() {
         let err = assert_one_clean_line(&gvdeploy(args), &format!("{args:?}"));
         assert!(err.contains("gvdeploy --help"), "{args:?}: {err}");
     }
+    // clap's tips are kept, in the line
+    let err = assert_one_clean_line(&gvdeploy(&["rum"]), "rum");
+    assert!(
+        err.contains("(a similar subcommand exists: 'run')"),
+        "{err}"
+    );
+    let err = assert_one_clean_line(&gvdeploy(&["run", "--qiet"]), "--qiet");
+    assert!(err.contains("similar argument exists: '--quiet'"), "{err}");
     // help and version still print in full, with success
     let help = gvdeploy(&["--help"]);
     assert!(help.status.success());
@@ -123,7 +131,7 @@ fn arrays_of_the_wrong_length_are_refused_not_cut() {
         ),
         (
             "[[agents]]\ninitial = [1, 2, 99]\n",
-            ":2: agents.initial: invalid length 3",
+            ":2: agents[1].initial: invalid length 3",
         ),
         (
             "[controller]\nQ = [[1.0, 0.0, 3.0], [0.0, 1.0]]\n",

@@ -122,7 +122,7 @@ fn one_palette_for_the_figures_and_the_replay_distinct_for_twenty_agents() {
     // the key says what each line style is
     for style in [
         "final cell",
-        "tightened cell (S~ ⊕ S)",
+        "tightened cell (cell ⊖ tube)",
         "real path",
         "nominal path",
         "Chebyshev centres",
@@ -186,4 +186,26 @@ fn cells_svg_numbers_the_agents() {
     for k in 1..=3 {
         assert!(svg.contains(&format!(">\n{k}\n</text>")), "agent {k}");
     }
+}
+
+/// Obstacles have an entry of their own in Fig. 3's key, drawn as they are (dark), apart from
+/// the cells' (light); a figure without obstacles has none.
+#[test]
+fn obstacles_have_their_own_key_entry_apart_from_the_cells() {
+    let dir = scratch("obstacle-key");
+    let town = std::fs::read_to_string(common::examples().join("town.toml")).unwrap();
+    let town = town.replace("duration = 40.0", "duration = 2.0");
+    run(&dir, "town.toml", &town, &[]);
+    run(
+        &dir,
+        "open.toml",
+        "duration = 2.0\n[plant]\nkind = \"integrator\"\n",
+        &[],
+    );
+    let key = |name: &str| std::fs::read_to_string(dir.join(name).join("fig3.svg")).unwrap();
+    let (town, open) = (key("town"), key("open"));
+    for style in ["final cell", "obstacle", "tightened cell (cell ⊖ tube)"] {
+        assert!(town.contains(&format!(">\n{style}\n</text>")), "{style}");
+    }
+    assert!(!open.contains(">\nobstacle\n</text>"));
 }

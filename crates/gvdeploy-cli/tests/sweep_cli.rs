@@ -101,6 +101,13 @@ fn an_unsafe_run_fails_the_sweep_and_names_its_seed() {
             && err.contains("runs/seed-5.toml`"),
         "{err}"
     );
+    // the breach is the declared study's, not a broken guarantee: said so
+    assert!(
+        err.contains("2 of 2 runs had a breach, each by an agent flying a fault declared beyond its rectangle")
+            && err.contains("none broke a guarantee")
+            && !err.contains("broke their guarantee"),
+        "{err}"
+    );
     assert_eq!(err.trim_end().lines().count(), 1);
 }
 

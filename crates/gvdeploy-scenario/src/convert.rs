@@ -4,7 +4,7 @@
 
 use super::keys::KeyLines;
 use super::schema::{
-    ControllerToml, FaultToml, FileToml, FleetToml, OutputToml, PlantToml, QuadrotorToml, A2, M2,
+    vec2, ControllerToml, FileToml, FleetToml, OutputToml, PlantToml, QuadrotorToml, A2, M2,
 };
 use super::{OutputSpec, ScenarioFile};
 use anyhow::Result;
@@ -12,13 +12,10 @@ use gvdeploy::design::DesignParams;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::qp::QpSolverKind;
-use gvdeploy::sim::{
-    AgentSpec, Fault, FaultKind, Guarantee, PlantModel, Scenario, MAX_WORKSPACE_VERTICES,
-};
+use gvdeploy::sim::{AgentSpec, Guarantee, PlantModel, Scenario, MAX_WORKSPACE_VERTICES};
 use gvdeploy::voronoi::CellApproximation;
 use nalgebra::Matrix2;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use toml::Spanned;
 
 /// Most agents a file may declare.
@@ -70,7 +67,7 @@ pub fn build(raw: FileToml, base: Option<&Path>, keys: &mut KeyLines) -> Result<
         .unwrap_or_default()
         .into_iter()
         .enumerate()
-        .map(|(k, f)| fault(k, f, sc, base, keys))
+        .map(|(k, f)| crate::faults::fault(k, f, sc, base, keys))
         .collect::<Result<_>>()?;
     sc.obstacles = (raw.obstacles.unwrap_or_default().into_iter().enumerate())
         .map(|(k, o)| super::obstacles::obstacle(k, o, keys))
@@ -89,10 +86,6 @@ pub fn build(raw: FileToml, base: Option<&Path>, keys: &mut KeyLines) -> Result<
 
 fn matrix(m: M2) -> Matrix2<f64> {
     Matrix2::new(m[0][0], m[0][1], m[1][0], m[1][1])
-}
-
-fn vec2(v: A2) -> Vec2 {
-    Vec2::new(v[0], v[1])
 }
 
 /// The value named `name` among `options`, or an error listing them.
@@ -242,69 +235,6 @@ fn fleet(
         })
         .collect();
     Ok(())
-}
-
-fn fault(
-    k: usize,
-    f: Spanned<FaultToml>,
-    sc: &Scenario,
-    base: Option<&Path>,
-    keys: &mut KeyLines,
-) -> Result<Fault> {
-    let key = format!("faults[{}]", k + 1);
-    let ft = keys.take(&key, f);
-    let count = sc.agents.len();
-    let agent = keys.take(&format!("{key}.agent"), ft.agent);
-    if agent < 1 {
-        let msg = format!("{agent} is not an agent; allowed: 1 to {count}");
-        return Err(keys.err(&format!("{key}.agent"), msg));
-    }
-    let agent = usize::try_from(agent - 1).unwrap_or(usize::MAX);
-    let r0 = sc
-        .agents
-        .get(agent)
-        .map_or(Vec2::zeros(), |a| a.half_extent);
-    let start = keys.take(&format!("{key}.start"), ft.start);
-    let kind = keys.take(&format!("{key}.kind"), ft.kind);
-    let mut take = |name: &str, v: Option<Spanned<A2>>| {
-        v.map(|v| vec2(keys.take(&format!("{key}.{name}"), v)))
-    };
-    let (bias, rate) = (take("bias", ft.bias), take("rate", ft.rate));
-    let (limit, noise) = (take("limit", ft.limit), take("half_extent", ft.half_extent));
-    let need = |name: &str, v: Option<Vec2>| {
-        v.ok_or_else(|| keys.err(&key, format!("kind \"{kind}\" needs `{name}`")))
-    };
-    let kind = match kind.as_str() {
-        "constant_bias" => FaultKind::ConstantBias(need("bias", bias)?),
-        "drift" => FaultKind::Drift {
-            rate: need("rate", rate)?,
-            limit: limit.unwrap_or(r0),
-        },
-        "noise" => FaultKind::UniformNoise {
-            half_extent: noise.unwrap_or(r0),
-        },
-        "trace" => {
-            let rows = crate::trace_csv::from_toml(&key, ft.file, ft.errors, base, keys)?;
-            FaultKind::Trace(Arc::new(rows))
-        }
-        "worst_case" => FaultKind::WorstCase,
-        other => {
-            let other = crate::text::printable(other);
-            let msg = format!(
-                "\"{other}\" is not a fault kind; allowed: \"constant_bias\", \"drift\", \"noise\", \"trace\", \"worst_case\""
-            );
-            return Err(keys.err(&format!("{key}.kind"), msg));
-        }
-    };
-    let beyond_rectangle = ft
-        .beyond_rectangle
-        .is_some_and(|b| keys.take(&format!("{key}.beyond_rectangle"), b));
-    Ok(Fault {
-        agent,
-        start,
-        kind,
-        beyond_rectangle,
-    })
 }
 
 fn plant(p: PlantToml, file: &mut ScenarioFile, keys: &mut KeyLines) -> Result<()> {

@@ -12,6 +12,7 @@ pub mod cells_file;
 mod convert;
 mod error;
 mod explain;
+mod faults;
 mod keys;
 mod obstacles;
 mod overrides;
@@ -168,11 +169,30 @@ impl ScenarioFile {
     }
 }
 
+/// The largest scenario file read (a 100,000-agent fleet with every start given is 6 MB).
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
+/// The text of `path`, at most [`MAX_FILE_BYTES`] of it (`/dev/zero` is not read until memory
+/// runs out): an error naming the file otherwise.
+pub fn read_text(path: &Path) -> std::result::Result<String, String> {
+    use std::io::Read;
+    let mut text = String::new();
+    let read = std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_string(&mut text))
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    if read as u64 > MAX_FILE_BYTES {
+        return Err(format!(
+            "{} is larger than {} MiB; a scenario or trace is a text file of at most that",
+            path.display(),
+            MAX_FILE_BYTES >> 20
+        ));
+    }
+    Ok(text)
+}
+
 /// Reads a scenario file.
 pub fn load(path: &Path) -> Result<ScenarioFile> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        ScenarioFileError::new(anyhow!("cannot read {}: {e}", path.display()), Kind::Read)
-    })?;
+    let text = read_text(path).map_err(|e| ScenarioFileError::new(anyhow!("{e}"), Kind::Read))?;
     let base = path.parent().unwrap_or(Path::new(""));
     parse_in(&text, &path.display().to_string(), Some(base))
 }
@@ -195,6 +215,45 @@ pub fn parse_in(text: &str, name: &str, base: Option<&Path>) -> Result<ScenarioF
     Ok(file)
 }
 
+/// `key` with the index of its array of tables (`agents.initial` on the second `[[agents]]` is
+/// `agents[2].initial`), counted from the headers up to the error's `line`; as it is otherwise.
+fn indexed(key: &str, text: &str, line: Option<usize>) -> String {
+    let (head, rest) = key.split_once('.').unwrap_or((key, ""));
+    let header = format!("[[{head}]]");
+    let n = line.map_or(0, |l| {
+        (text.lines().take(l))
+            .filter(|t| t.trim_start().starts_with(&header))
+            .count()
+    });
+    match (n, rest) {
+        (0, _) => key.to_string(),
+        (n, "") => format!("{head}[{n}]"),
+        (n, rest) => format!("{head}[{n}].{rest}"),
+    }
+}
+
+/// serde's names of Rust types in a message in the file's words: "expected i64" is "expected an
+/// integer".
+fn plain_types(message: &str) -> String {
+    let words = [
+        ("expected i64", "expected an integer"),
+        ("expected u64", "expected a whole number >= 0"),
+        ("expected usize", "expected a whole number >= 0"),
+        ("expected u32", "expected a whole number >= 0"),
+        ("expected f64", "expected a number"),
+        ("expected a sequence", "expected an array"),
+    ];
+    (words.iter()).fold(message.to_string(), |m, (rust, file)| m.replace(rust, file))
+}
+
+/// `text` cut to `n` characters, with an ellipsis where it was cut (a 5 MB line is not echoed).
+fn clipped(text: &str, n: usize) -> String {
+    match text.char_indices().nth(n) {
+        Some((at, _)) => format!("{}…", &text[..at]),
+        None => text.to_string(),
+    }
+}
+
 /// A TOML error as one line: the line of its span, the dotted key toml names (with the field
 /// of an unknown-field error), its message; a syntax error, which names no key, quotes its line.
 fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Error {
@@ -213,7 +272,11 @@ fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Er
         (Some(t), Some(f)) => Some(format!("{t}.{f}")),
         (t, f) => t.or(f).map(str::to_string),
     };
-    let (name, msg) = (keys.name(), printable(&message));
+    let key = key.map(|k| indexed(&k, text, line));
+    let (name, msg) = (
+        keys.name(),
+        clipped(&printable(&plain_types(&message)), 240),
+    );
     match (line, key) {
         (line, Some(k)) => anyhow::Error::new(KeyError {
             file: name.to_string(),
@@ -223,7 +286,10 @@ fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Er
         }),
         (Some(l), None) => {
             let quoted = text.lines().nth(l - 1).unwrap_or("").trim();
-            anyhow!("{name}:{l}: {msg} (in `{}`)", printable(quoted))
+            anyhow!(
+                "{name}:{l}: {msg} (in `{}`)",
+                clipped(&printable(quoted), 80)
+            )
         }
         (None, None) => anyhow!("{name}: {msg}"),
     }

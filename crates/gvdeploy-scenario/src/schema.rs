@@ -14,6 +14,11 @@ pub struct Arr<T, const N: usize>(pub [T; N]);
 
 /// `[x, y]`.
 pub type A2 = Arr<f64, 2>;
+
+/// An `[x, y]` as the library's vector.
+pub fn vec2(v: A2) -> gvdeploy::geometry::Vec2 {
+    gvdeploy::geometry::Vec2::new(v[0], v[1])
+}
 /// A 2 × 2 matrix, `[[a, b], [c, d]]`.
 pub type M2 = Arr<Arr<f64, 2>, 2>;
 

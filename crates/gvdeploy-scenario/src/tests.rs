@@ -103,6 +103,14 @@ const BAD: &[(&str, &str)] = &[
         "s.toml:2: controller.L: I − L must be Schur stable",
     ),
     (
+        "[controller]\nTs = 1e-7",
+        "s.toml:2: controller.Ts: 30 s of Ts = 0.0000001 s is 3e8 control steps; allowed: at most 1e7",
+    ),
+    (
+        "duration = 1e7",
+        "s.toml:1: duration: 10000000 s of Ts = 0.2 s is 5e7 control steps",
+    ),
+    (
         "duration = 0.1",
         "s.toml:1: duration: 0.1 s is shorter than one control period Ts = 0.2 s",
     ),
@@ -131,11 +139,67 @@ fn library_errors_name_the_files_keys() {
 }
 
 #[test]
+fn a_key_that_its_fault_kind_does_not_use_is_refused_not_dropped() {
+    let fault = |body: &str| format!("[[faults]]\nagent = 1\nstart = 1.0\n{body}");
+    let cases = [
+        (
+            "kind = \"constant_bias\"\nbias = [0.1, 0.0]\nrate = [0.01, 0.0]",
+            "s.toml:6: faults[1].rate: kind \"constant_bias\" does not use `rate`; its keys: `bias`",
+        ),
+        (
+            "kind = \"worst_case\"\nhalf_extent = [0.1, 0.1]",
+            "s.toml:5: faults[1].half_extent: kind \"worst_case\" does not use `half_extent`; its keys: none",
+        ),
+        (
+            "kind = \"noise\"\nlimit = [0.1, 0.1]",
+            "s.toml:5: faults[1].limit: kind \"noise\" does not use `limit`; its keys: `half_extent`",
+        ),
+    ];
+    for (body, want) in cases {
+        let err = parse(&fault(body), "s.toml").unwrap_err().to_string();
+        assert_eq!(err, want);
+    }
+    assert!(parse(
+        &fault("kind = \"drift\"\nrate = [0.01, 0.0]\nlimit = [0.1, 0.1]"),
+        "s.toml"
+    )
+    .is_ok());
+}
+
+#[test]
 fn toml_errors_are_one_line_with_the_key() {
     let err = parse("[controller]\nhorizon = \"five\"", "s.toml")
         .unwrap_err()
         .to_string();
     assert!(err.starts_with("s.toml:2: controller.horizon: "), "{err}");
+    let err = parse(
+        "[[agents]]\n[[agents]]  # the second\ninitial = [1.0]",
+        "s.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.starts_with("s.toml:3: agents[2].initial: "), "{err}");
+    let both = "[[faults]]\nagent = 1\nstart = 1.0\nkind = \"trace\"\nfile = \"x.csv\"\nerrors = [[0.0, 0.0, 0.0]]";
+    let err = parse(both, "s.toml").unwrap_err().to_string();
+    assert_eq!(
+        err,
+        "s.toml:6: faults[1].errors: `file` and `errors` both given; a trace takes one of them"
+    );
+    let err = parse("[fleet]\ncount = 1.5", "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("expected an integer") && !err.contains("i64"),
+        "{err}"
+    );
+    // a huge line is not echoed whole
+    let long = format!("x = [{}", "1, ".repeat(100_000));
+    let err = parse(&long, "s.toml").unwrap_err().to_string();
+    assert!(
+        err.len() < 500 && err.lines().count() == 1,
+        "{} bytes",
+        err.len()
+    );
     let err = parse("durration = 3.0\n", "s.toml")
         .unwrap_err()
         .to_string();
@@ -368,4 +432,14 @@ fn obstacles_read_write_back_and_are_refused_at_their_line() {
         e.contains("c.toml:2: obstacles[1].vertices: the obstacle is not convex"),
         "{e}"
     );
+}
+
+#[test]
+fn an_endless_file_is_refused_at_its_limit_not_read_until_memory_runs_out() {
+    let zero = std::path::Path::new("/dev/zero");
+    if !zero.exists() {
+        return;
+    }
+    let err = load(zero).unwrap_err().to_string();
+    assert!(err.contains("/dev/zero is larger than 64 MiB"), "{err}");
 }

@@ -22,8 +22,7 @@ pub fn from_toml(
             let fkey = format!("{key}.file");
             let name = keys.take(&fkey, f);
             let path = base.map_or_else(|| PathBuf::from(&name), |b| b.join(&name));
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| keys.err(&fkey, format!("cannot read {}: {e}", path.display())))?;
+            let text = crate::read_text(&path).map_err(|e| keys.err(&fkey, e))?;
             let rows =
                 parse(&text).map_err(|e| keys.err(&fkey, format!("{}:{e}", path.display())))?;
             (rows, fkey)
@@ -34,7 +33,14 @@ pub fn from_toml(
             let rows = rows.iter().map(|r| (r[0], Vec2::new(r[1], r[2]))).collect();
             (rows, ekey)
         }
-        _ => {
+        (Some(_), Some(e)) => {
+            // said where the second of the two is
+            let ekey = format!("{key}.errors");
+            keys.take(&ekey, e);
+            let msg = "`file` and `errors` both given; a trace takes one of them";
+            return Err(keys.err(&ekey, msg.to_string()));
+        }
+        (None, None) => {
             let msg = "kind \"trace\" needs `file` (a CSV of t, r_x, r_y) or `errors` ([[t, r_x, r_y], …]), one of them";
             return Err(keys.err(key, msg.to_string()));
         }

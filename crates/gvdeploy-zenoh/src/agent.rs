@@ -211,8 +211,26 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         None => None,
     };
     let faults = (faults, opts.clock == Clock::Lockstep);
-    let bus = BroadcastBus::open(config, opts.fleet, i as u32, n as u32, faults, keys)
-        .map_err(transport)?;
+    // a process whose endpoints reach nobody says where it looked, not Zenoh's source paths
+    let unreached = |why: String| {
+        transport(format!(
+            "nothing answered at {} ({why}): is `gvdeploy router` (or the agent it names) running there and reachable (its address and port, and --insecure on both or the fleet's certificates)?",
+            opts.connect.join(", ")
+        ))
+    };
+    let bus =
+        BroadcastBus::open(config, opts.fleet, i as u32, n as u32, faults, keys).map_err(|e| {
+            match opts.connect.is_empty() {
+                true => transport(e),
+                false => unreached(crate::session::without_source_paths(&e.to_string())),
+            }
+        })?;
+    if !opts.connect.is_empty() && !bus.reaches_anyone(opts.join) {
+        return Err(unreached(format!(
+            "no link within {:.1} s",
+            opts.join.as_secs_f64()
+        )));
+    }
     let mut side = match &opts.io {
         VehicleIo::Sim => Side::Sim(plant, sensor),
         VehicleIo::Ros2 {

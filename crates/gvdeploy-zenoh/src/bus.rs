@@ -371,6 +371,26 @@ impl BroadcastBus {
     pub fn session(&self) -> &zenoh::Session {
         &self.session
     }
+
+    /// Waits up to `patience` for a router or a peer to be linked to this session; false if
+    /// none was. A process whose endpoints reach nobody would otherwise wait for members, then
+    /// step alone on its neighbours' starts, saying nothing of why.
+    pub fn reaches_anyone(&self, patience: Duration) -> bool {
+        use zenoh::Wait;
+        let until = Instant::now() + patience;
+        loop {
+            let info = self.session.info();
+            if info.routers_zid().wait().next().is_some()
+                || info.peers_zid().wait().next().is_some()
+            {
+                return true;
+            }
+            if Instant::now() >= until {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
 }
 
 #[cfg(test)]

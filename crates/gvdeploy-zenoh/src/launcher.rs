@@ -206,8 +206,11 @@ pub fn binary(name: &str) -> Result<PathBuf> {
     };
     let path = dir.join(name);
     if !path.is_file() {
+        // the build that puts it beside this gvdeploy: cargo's profile is the folder's name
+        let release = dir.file_name().is_some_and(|d| d == "release");
+        let profile = if release { " --release" } else { "" };
         bail!(
-            "{name} (for --transport zenoh or ros2, gvdeploy agent and gvdeploy vehicle) is not beside gvdeploy (looked for {}); build it with `cargo build -p gvdeploy-zenoh` (or install it with `cargo install --path crates/gvdeploy-zenoh`), or set GVDEPLOY_BIN_DIR",
+            "{name} (for --transport zenoh or ros2, gvdeploy agent, router, vehicle and fleet-keys) is not beside gvdeploy (looked for {}); build it there with `cargo build{profile} -p gvdeploy-zenoh --bins` (./scripts/run.sh does for those commands), install both with `cargo install --path crates/gvdeploy-cli && cargo install --path crates/gvdeploy-zenoh`, or set GVDEPLOY_BIN_DIR",
             path.display()
         );
     }

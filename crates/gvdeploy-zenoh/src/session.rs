@@ -23,19 +23,46 @@ pub enum BusError {
     },
 }
 
+/// Zenoh's error text without the source locations it appends (` at /…/orchestrator.rs:447.`).
+pub(crate) fn without_source_paths(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(at) = rest.find(" at /") {
+        let tail = &rest[at + 4..];
+        // the location ends after `.rs:` and its digits (and a full stop)
+        let Some(rs) = tail.find(".rs:") else { break };
+        let digits = tail[rs + 4..]
+            .chars()
+            .take_while(char::is_ascii_digit)
+            .count();
+        let mut end = rs + 4 + digits;
+        if tail[end..].starts_with('.') {
+            end += 1;
+        }
+        out.push_str(&rest[..at]);
+        rest = &tail[end..];
+    }
+    out.push_str(rest);
+    out.trim_end().to_string()
+}
+
 pub(crate) fn zenoh_err(e: impl std::fmt::Display) -> BusError {
     BusError::Zenoh(e.to_string())
 }
 
-/// Zenoh's log on standard error, at `RUST_LOG`'s level or `warn` (each process's standard
-/// error is its log file; standard output carries only what the process says it is).
+/// Zenoh's log on standard error, at `RUST_LOG`'s level or `error` (each process's standard
+/// error is its log file; standard output carries only what the process says it is). Zenoh's
+/// warnings (a refused connection, retried) carry its source paths and say nothing the
+/// process's own error does not; `RUST_LOG=warn` shows them.
 pub fn init_log() {
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("error"));
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
         .with_ansi(false)
+        // the level and the message: Zenoh's module paths say nothing to an operator
+        .with_target(false)
         .try_init();
 }
 
@@ -161,4 +188,22 @@ pub fn session_config(
         c.insert_json5(key, &value).map_err(zenoh_err)?;
     }
     Ok(c)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn zenoh_errors_lose_their_source_locations_only() {
+        let e = "Unable to connect to any of [Single(tcp/127.0.0.1:37029)]!  at /root/.cargo/registry/src/index.crates.io-1949cf8c6b5b557f/zenoh-1.10.2/src/net/runtime/orchestrator.rs:447.";
+        assert_eq!(
+            super::without_source_paths(e),
+            "Unable to connect to any of [Single(tcp/127.0.0.1:37029)]!"
+        );
+        let two = "a at /x/a.rs:1. b at /y/b.rs:22 c";
+        assert_eq!(super::without_source_paths(two), "a b c");
+        assert_eq!(
+            super::without_source_paths("look at /etc/hosts"),
+            "look at /etc/hosts"
+        );
+    }
 }

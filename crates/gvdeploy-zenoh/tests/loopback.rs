@@ -29,6 +29,8 @@ fn broadcast(fleet: u64, id: u32, step: u64) -> WireBroadcast {
         leash_anchor: Vec2::new(id as f64, 1.0),
         leash_half: 0.3,
         leash_next: 0.1,
+        leash_epoch: 0,
+        leash_mask: 0,
     }
 }
 

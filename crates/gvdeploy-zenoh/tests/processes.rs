@@ -114,3 +114,44 @@ fn lockstep_equals_in_process(plant: &str, fleet: &str, duration: f64, secure: b
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An agent whose endpoint reaches nobody says so, naming the endpoint, and exits with the
+/// transport's code 4 once its join time is up (it waited for members, then stepped alone on its
+/// neighbours' starts, saying nothing).
+#[test]
+fn an_agent_that_reaches_nobody_says_where_it_looked_and_exits_4() {
+    let end = format!("tcp/127.0.0.1:{}", free_loopback_port().unwrap());
+    let paper = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/paper.toml");
+    for mode in ["client", "peer"] {
+        let t = Instant::now();
+        let out = Command::new(env!("CARGO_BIN_EXE_gvdeploy-agent"))
+            .arg(&paper)
+            .args([
+                "--id",
+                "1",
+                "--fleet",
+                "e1",
+                "--insecure",
+                "--join-ms",
+                "1500",
+            ])
+            .args(["--mode", mode, "--connect", &end])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(4), "{mode}: {err}");
+        assert!(
+            err.contains(&format!("nothing answered at {end} (")),
+            "{mode}: {err}"
+        );
+        assert!(
+            !err.contains("zenoh::net") && !err.contains(".rs:"),
+            "{mode}: {err}"
+        );
+        assert!(
+            t.elapsed() < Duration::from_secs(20),
+            "{mode}: {:?}",
+            t.elapsed()
+        );
+    }
+}

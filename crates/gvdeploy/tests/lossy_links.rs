@@ -220,12 +220,17 @@ fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell
 /// them, both clocks, jitter up to two periods, with and without a change limit of their own,
 /// every agent flying the default leash: both independent checks hold in every run, and so does
 /// the monitor (every real position in the cell its agent used), and nobody brakes.
+/// `GVDEPLOY_CAMPAIGN=N` flies N cases instead.
 #[test]
 fn a_seeded_campaign_of_leashed_fleets_keeps_every_agent_in_its_cells() {
     let mut rng = SplitMix64::new(0x01ea_54ed);
     let (mut runs, mut lost, mut breaches) = (0, 0, 0);
     let mut worst = f64::INFINITY;
-    for case in 0..240u64 {
+    let cases = std::env::var("GVDEPLOY_CAMPAIGN")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(240u64);
+    for case in 0..cases {
         let (s, realtime, faults) = campaign_case(&mut rng, case);
         let n = s.agents.len();
         let faults = LinkFaults {
@@ -250,6 +255,7 @@ fn a_seeded_campaign_of_leashed_fleets_keeps_every_agent_in_its_cells() {
         lost += c.lost;
     }
     println!("{runs} leashed runs: {lost} broadcasts lost, smallest exact slack {worst:.4} m; monitor breaches {breaches}");
-    assert!(runs >= 200 && lost > 10_000);
+    assert!(lost > 10_000);
     assert_eq!(breaches, 0, "a leashed fleet left its own cells");
+    assert!(runs * 6 >= cases * 5, "{runs} of {cases} cases ran");
 }

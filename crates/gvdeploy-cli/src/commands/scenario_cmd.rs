@@ -72,7 +72,7 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     for d in plan.distinct_designs() {
         let (_, hi) = d.s_sum().bounding_box().unwrap_or_default();
         out += &format!(
-            "\n  R0 = ±[{}, {}]: K = diag({:.4}, {:.4}), S~ ⊕ S within ±[{:.4}, {:.4}], {} RPI terms",
+            "\n  R0 = ±[{}, {}]: K = diag({:.4}, {:.4}), S̃ ⊕ S within ±[{:.4}, {:.4}] (the tube of model (1)), {} RPI terms",
             d.params().half_extent.x, d.params().half_extent.y, d.k()[(0, 0)], d.k()[(1, 1)], hi.x, hi.y, d.rpi().s
         );
         let index = plan
@@ -81,7 +81,7 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
             .position(|e| std::sync::Arc::ptr_eq(e, d));
         if let Some(c) = index.and_then(|i| plan.certificate(i)) {
             out += &format!(
-                "; certified |x − x̄| within ±[{:.4}, {:.4}] m at every 1 ms (errors {:.4}, input changes {:.4}, nonlinear residual {:.4}; duty {:.3} of {:.3}), the cells tightened by it",
+                "; certified |x − x̄| within ±[{:.4}, {:.4}] m at every 1 ms (errors {:.4}, input changes {:.4}, nonlinear residual {:.4}; duty {:.3} of {:.3}): the tube the cells are tightened by",
                 c.deviation[0], c.deviation[1], c.from_errors[0], c.from_input_change[0], c.from_residual[0], c.duty, c.headroom
             );
         }

@@ -64,6 +64,9 @@ struct Row {
     seed: u64,
     /// `None`: refused by `validate` (the reason); else whether it was safe.
     outcome: Result<bool, String>,
+    /// Whether its first breach was by an agent flying a fault declared beyond its rectangle
+    /// (outside the guarantees, as declared).
+    breach_beyond: bool,
     min_cell_margin: f64,
     fallback_steps: usize,
     clamped_steps: usize,
@@ -116,9 +119,11 @@ fn simulate(mut sim: Simulation<Vehicle>, seed: u64) -> Row {
     let covering = gvdeploy::voronoi::covering_radius_free(&sc.workspace, &sc.obstacles, &real);
     let m = sim.monitor();
     let time_to_converge = progress.converged_at();
+    let beyond = |agent: usize| (sc.faults.iter()).any(|f| f.beyond_rectangle && f.agent == agent);
     Row {
         seed,
         outcome: Ok(m.safe()),
+        breach_beyond: m.first_violation.as_ref().is_some_and(|v| beyond(v.agent)),
         min_cell_margin: m.min_cell_margin,
         fallback_steps: m.fallback_steps,
         clamped_steps: sim.plants().iter().map(Vehicle::clamped_steps).sum(),
@@ -150,6 +155,7 @@ fn flight(sc: Scenario, seed: u64) -> Row {
     let refused = |reason: String| Row {
         seed,
         outcome: Err(reason),
+        breach_beyond: false,
         min_cell_margin: f64::NAN,
         fallback_steps: 0,
         clamped_steps: 0,
@@ -321,19 +327,34 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     } else {
         print_stdout(&table(&summary, &written))?;
     }
-    match unsafe_seeds.first() {
-        None => Ok(()),
-        Some(seed) => Err(UnsafeRun::new(
-            format!(
-                "{} of {} runs broke their guarantee; replay the first, exactly as flown, with `gvdeploy run {}`",
-                unsafe_seeds.len(),
-                args.runs,
-                dir.join("runs").join(format!("seed-{seed}.toml")).display()
-            ),
-            &dir,
-        )
-        .into()),
-    }
+    let broke: Vec<u64> = (rows.iter())
+        .filter(|r| r.outcome == Ok(false) && !r.breach_beyond)
+        .map(|r| r.seed)
+        .collect();
+    let replay = |seed: &u64| dir.join("runs").join(format!("seed-{seed}.toml"));
+    let (n, beyond) = (unsafe_seeds.len(), unsafe_seeds.len() - broke.len());
+    // a breach by an agent flying beyond its rectangle is the study declared, not a broken
+    // guarantee: said apart, and the run to replay is one that broke a guarantee if any did
+    let what = match (broke.first(), unsafe_seeds.first()) {
+        (_, None) => return Ok(()),
+        (Some(seed), _) if beyond == 0 => format!(
+            "{n} of {} runs broke their guarantee; replay the first, exactly as flown, with `gvdeploy run {}`",
+            args.runs,
+            replay(seed).display()
+        ),
+        (Some(seed), _) => format!(
+            "{n} of {} runs had a breach: {} broke a guarantee, {beyond} by an agent flying a fault declared beyond its rectangle; replay the first that broke one, exactly as flown, with `gvdeploy run {}`",
+            args.runs,
+            broke.len(),
+            replay(seed).display()
+        ),
+        (None, Some(seed)) => format!(
+            "{n} of {} runs had a breach, each by an agent flying a fault declared beyond its rectangle (outside the guarantees, as declared; none broke a guarantee); replay the first, exactly as flown, with `gvdeploy run {}`",
+            args.runs,
+            replay(seed).display()
+        ),
+    };
+    Err(UnsafeRun::new(what, &dir).into())
 }
 
 fn table(s: &SweepSummary, written: &[PathBuf]) -> String {

@@ -94,7 +94,7 @@ pub fn fig3(
         mark_breach(&mut fig, tracks, b);
     }
     if !crowded {
-        style_key(&mut fig, s_sums.is_empty());
+        style_key(&mut fig, s_sums.is_empty(), !obstacles.is_empty());
     }
     fig
 }
@@ -120,12 +120,19 @@ fn mark_breach(fig: &mut Figure, tracks: &[StepRecord], b: Breach) {
 }
 
 /// What each line style of Fig. 3 means.
-fn style_key(fig: &mut Figure, no_tightened: bool) {
+fn style_key(fig: &mut Figure, no_tightened: bool, obstacles: bool) {
     let k = plot::BLACK;
     fig.legend(Entry::new("", k, Glyph::Blank));
-    fig.legend(Entry::new("final cell", k, Glyph::Swatch));
+    fig.legend(Entry::new("final cell", k, Glyph::Cell));
+    if obstacles {
+        fig.legend(Entry::new("obstacle", k, Glyph::Obstacle));
+    }
     if !no_tightened {
-        fig.legend(Entry::new("tightened cell (S~ ⊕ S)", k, Glyph::DashedBox));
+        fig.legend(Entry::new(
+            "tightened cell (cell ⊖ tube)",
+            k,
+            Glyph::DashedBox,
+        ));
     }
     fig.legend(Entry::new("real path", k, Glyph::Solid));
     fig.legend(Entry::new("nominal path", k, Glyph::Dashed));

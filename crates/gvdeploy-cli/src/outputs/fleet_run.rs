@@ -310,6 +310,7 @@ fn animate(
             s_sums,
             (&title, seen),
         )
+        .for_raster()
         .draw_on(root.clone())
     })
 }

@@ -114,6 +114,43 @@ fn deployment_line(s: &Summary) -> String {
     }
 }
 
+/// What the links did to a run with a transport or injected faults: the faults, the broadcasts
+/// its agents went without (and why fallbacks ran), the leash or the brakes, and the agents lost.
+fn transport_lines(s: &Summary) -> String {
+    let Some(tr) = &s.transport else {
+        return String::new();
+    };
+    let mut faults = Vec::new();
+    if tr.loss > 0.0 {
+        faults.push(format!("{:.0} % loss", tr.loss * 100.0));
+    }
+    if tr.delay_ms > 0 {
+        faults.push(format!("{} ms delay", tr.delay_ms));
+    }
+    if tr.jitter_ms > 0 {
+        faults.push(format!("{} ms jitter", tr.jitter_ms));
+    }
+    let faults = match faults.is_empty() {
+        true => "no injected fault".to_string(),
+        false => format!("{} (fault seed {})", faults.join(", "), tr.fault_seed),
+    };
+    let restraint = match tr.leash_m {
+        Some(l) => format!("every agent on a leash of at most {l:.2} m"),
+        None => format!("{} agent-steps braked", tr.braked_steps),
+    };
+    let mut t = format!(
+        "links ({}, {}): {faults}; {} neighbour-steps on a grown stale broadcast, {} held; {restraint}\n",
+        tr.kind, tr.clock, tr.stale_broadcasts, tr.held_broadcasts
+    );
+    for a in &tr.lost_agents {
+        t += &format!(
+            "lost: agent {} at t = {:.1} s (its process ended; its row below is its last step, and its neighbours held it)\n",
+            a.agent, a.last_t
+        );
+    }
+    t
+}
+
 /// The table printed after a run.
 pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     let mut t = String::new();
@@ -145,6 +182,7 @@ pub fn table(s: &Summary, written: &[PathBuf]) -> String {
         t += &format!("largest altitude error {a:.4} m\n");
     }
     t += &deployment_line(s);
+    t += &transport_lines(s);
     let declared: Vec<usize> = (s.final_agents.iter())
         .filter(|f| f.guarantee != "rectangle")
         .map(|f| f.id)
@@ -155,16 +193,22 @@ pub fn table(s: &Summary, written: &[PathBuf]) -> String {
         t += &fleet_table(s);
     } else {
         t += "\nagent   real x   real y   |x − x̄| [m]   |x̄ − cheb| [m]   off model (1) [m]\n";
+        let lost = |id: usize| {
+            (s.transport.iter().flat_map(|tr| &tr.lost_agents))
+                .find(|a| a.agent == id)
+                .map_or(String::new(), |a| format!("   lost at {:.1} s", a.last_t))
+        };
         for f in &s.final_agents {
             let cheb = f.dist_nominal_chebyshev.map_or("-".into(), sci);
             t += &format!(
-                "{:>5} {:>8.3} {:>8.3} {:>13.4} {:>16} {:>19}\n",
+                "{:>5} {:>8.3} {:>8.3} {:>13.4} {:>16} {:>19}{}\n",
                 f.id,
                 f.real[0],
                 f.real[1],
                 f.dist_real_nominal,
                 cheb,
-                sci(f.max_model_deviation)
+                sci(f.max_model_deviation),
+                lost(f.id)
             );
         }
     }
@@ -183,5 +227,47 @@ pub fn guarantee_line(declared: &[usize], agents: usize) -> String {
         n if n == agents => "guarantee: declared for every agent (only the declared faults were checked, not every error in R0)".into(),
         1 => format!("guarantee: rectangle, but declared for agent {} (a fault declared beyond its rectangle)", ids[0]),
         _ => format!("guarantee: rectangle, but declared for agents {} (faults declared beyond their rectangles)", ids.join(", ")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A two-agent run over Zenoh whose agent 2 was lost at 10 s, as `summary.json` holds it.
+    const LOST: &str = r#"{"plant": "integrator", "guarantee": "rectangle", "agents": 2, "steps": 101,
+        "duration_s": 20.0, "seed": 1, "workspace": [[0, 0], [1, 0], [1, 1]],
+        "half_extents": [[0.2, 0.2], [0.2, 0.2]], "safe": true, "beyond_guarantees": [],
+        "first_violation": null, "min_cell_margin": 0.5, "min_pair_distance": 2.0,
+        "fallback_steps": 7, "clamped_steps": 0, "max_altitude_error": null, "converged": false,
+        "time_to_converge_s": null, "covering_radius": null, "chebyshev_radius_sum": 1.0,
+        "min_chebyshev_radius_sum": 1.0, "wall_time_s": 3.0,
+        "final": [
+          {"id": 1, "real": [0, 0], "nominal": [0, 0], "chebyshev": [0, 0], "dist_real_nominal": 0,
+           "dist_nominal_chebyshev": 0, "max_model_deviation": 0, "guarantee": "rectangle"},
+          {"id": 2, "real": [1, 1], "nominal": [1, 1], "chebyshev": [1, 0], "dist_real_nominal": 0,
+           "dist_nominal_chebyshev": 1, "max_model_deviation": 0, "guarantee": "rectangle"}],
+        "transport": {"kind": "zenoh", "clock": "lockstep", "processes": 2, "loss": 0.1,
+          "delay_ms": 0, "jitter_ms": 50, "fault_seed": 7,
+          "lost_agents": [{"agent": 2, "last_step": 50, "last_t": 10.0}],
+          "stale_broadcasts": 12, "held_broadcasts": 50, "step_ms_median": 1.0,
+          "step_ms_p99": 2.0, "leash_m": 0.8}}"#;
+
+    #[test]
+    fn the_text_says_what_the_links_did_and_which_agent_was_lost_when() {
+        let s = Summary::parse(LOST).unwrap();
+        let text = table(&s, &[]);
+        assert!(text.contains("links (zenoh, lockstep): 10 % loss, 50 ms jitter (fault seed 7); 12 neighbour-steps on a grown stale broadcast, 50 held; every agent on a leash of at most 0.80 m\n"), "{text}");
+        assert!(
+            text.contains("lost: agent 2 at t = 10.0 s (its process ended"),
+            "{text}"
+        );
+        let row = text.lines().find(|l| l.starts_with("    2 ")).unwrap();
+        assert!(row.ends_with("lost at 10.0 s"), "{row}");
+        let alone = Summary {
+            transport: None,
+            ..s
+        };
+        assert!(!table(&alone, &[]).contains("links"));
     }
 }

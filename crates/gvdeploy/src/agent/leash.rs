@@ -7,10 +7,10 @@
 //! change limit `δ` (zero at once without one) — stays in the box. An input is admitted only if
 //! the invariant holds after it; the hold of the fallback is the hardest brake's next input, so
 //! it is always admitted, and the nominal never leaves the box. The anchor moves only when the
-//! agent's hearing says every live agent has heard a broadcast carrying the current leash, to the
-//! centre of the bounding box of the hardest brake from the new state (inside the current box, by
-//! the invariant), with the half-size announced as `next`; the invariant then holds in the new
-//! box too. The next half-size is the distance to the Chebyshev centre, within `[min, max]` and
+//! agent's hearing says every live agent has heard a broadcast carrying the current leash, to an
+//! anchor in the current box whose box of the half-size announced as `next` holds the bounding
+//! box of the hardest brake from the new state (the one nearest the centre aimed at); the
+//! invariant then holds in the new box too. The next half-size is the distance to the Chebyshev centre, within `[min, max]` and
 //! at most half the room between it and its nearest neighbour: a converged agent flies a short
 //! leash, and its silence grows it little in its neighbours' cells.
 
@@ -20,6 +20,10 @@ use crate::voronoi::Leash;
 
 /// The most brake steps followed (a brake from any admissible input ends long before).
 const MAX_BRAKE_STEPS: usize = 100_000;
+
+/// The share of the room between an agent and its nearest neighbour its next box may take
+/// (`docs/protocol.md`, "The lengths": 3/4 let a dense random fleet breach its own cell).
+const ROOM_SHARE: f64 = 0.5;
 
 /// An agent's leash, its bounds and the box as a polygon (for the MPC's sets).
 #[derive(Debug, Clone)]
@@ -32,6 +36,8 @@ pub(super) struct LeashState {
     pub(super) may_move: Option<f64>,
     shape: ConvexPolygon,
     clip: Vec<Vec2>,
+    /// The nominal when the anchor last moved.
+    moved_from: Vec2,
 }
 
 /// The bounding box of the hardest brake from the nominal `x` after it applied `v`: `x`, then
@@ -60,6 +66,7 @@ impl LeashState {
                 anchor: x0,
                 half: min,
                 next: min,
+                epoch: 0,
             };
             Self {
                 shape: box_of(&leash),
@@ -68,6 +75,7 @@ impl LeashState {
                 min,
                 may_move: None,
                 clip: Vec::new(),
+                moved_from: x0,
             }
         })
     }
@@ -94,9 +102,10 @@ impl LeashState {
     }
 
     /// At the end of a step (nominal `x` after applying `v`): the anchor moved if the hearing
-    /// allowed it and the hardest brake from here fits a box of the half-size announced; the
-    /// next half-size is the distance to the centre aimed at, `aim.0`, at most half the
-    /// room `aim.1` (half the gap to the nearest neighbour less the tube: where the fleet is
+    /// allowed it and the hardest brake from here fits a box of the half-size announced whose
+    /// anchor lies in the current box (to the one nearest the centre aimed at, `aim.0`); the
+    /// next half-size is the distance to the centre aimed at, `aim.0`, plus the distance
+    /// travelled since the anchor last moved, at most half the room `aim.1` (half the gap to the nearest neighbour less the tube: where the fleet is
     /// dense its neighbours' cells have little room for this agent's growth), within
     /// `[min, max]`.
     pub(super) fn end_step(
@@ -111,21 +120,30 @@ impl LeashState {
         }
         let (lo, hi) = brake_bounds(x, v, ts, delta);
         let half = self.leash.next;
-        let mid = (lo + hi) * 0.5;
-        let fits = (hi - lo).amax() * 0.5 <= half;
-        // inside the current box by the invariant (the receivers' reach allows for rounding)
-        let inside = self.leash.holds(mid, mid);
-        if !(fits && inside) {
+        // the anchors whose box holds the hardest brake and lies in the current box's reach
+        // (an anchor in the current box): the one nearest the centre aimed at
+        let (blo, bhi) = self.leash.bounds();
+        let flo = (hi - Vec2::repeat(half)).sup(&blo);
+        let fhi = (lo + Vec2::repeat(half)).inf(&bhi);
+        if flo.x > fhi.x || flo.y > fhi.y {
             return;
         }
+        let target = aim.map_or((lo + hi) * 0.5, |(c, _)| c);
+        let anchor = target.sup(&flo).inf(&fhi);
         let (far, room) = aim.map_or((self.max, f64::INFINITY), |(c, room)| {
             ((c - x).amax(), room)
         });
-        let next = (far + self.min).min(room / 2.0).clamp(self.min, self.max);
+        // a centre that moves with the agent stays near it: the box also holds the last one's
+        // travel, so that an agent that moved keeps moving for the next round of acknowledgements
+        let moved = (x - std::mem::replace(&mut self.moved_from, x)).amax();
+        let next = (far + moved + self.min)
+            .min(room * ROOM_SHARE)
+            .clamp(self.min, self.max);
         self.leash = Leash {
-            anchor: mid,
+            anchor,
             half,
             next,
+            epoch: self.leash.epoch + 1,
         };
         self.shape = box_of(&self.leash);
     }

@@ -21,6 +21,26 @@ pub struct Acks {
     floor: u64,
     /// The acknowledged-motion rule's window.
     window: u64,
+    /// The leashes' acknowledgements ([`LeashAcks`]).
+    leash: LeashAcks,
+}
+
+/// The acknowledgements of the leashes (`docs/protocol.md`, "The leash"): an agent moves its
+/// anchor only once every live agent is known to have heard its current leash, of epoch `E`.
+/// Each broadcast carries, per agent, the parity of the newest epoch of its leash the sender
+/// has heard (`leash_mask`); that suffices: once this agent knows that `j` had heard epoch
+/// `E − 1` by `j`'s broadcast of step `m`, every broadcast of `j`'s of a step `≥ m` was sent
+/// knowing `E − 1` or `E` (knowledge only grows, and no epoch past `E` exists before `j`'s
+/// acknowledgement of `E`), which the parity tells apart, however late or reordered.
+#[derive(Debug, Clone, Default)]
+struct LeashAcks {
+    /// Per agent, the newest epoch of its leash heard (0: its start's, known from the plan).
+    heard: Vec<u64>,
+    /// Per agent, the newest epoch of this agent's leash it is known to have heard, and the step
+    /// of its broadcast that showed it (every agent knows epoch 0 from the plan).
+    known: Vec<(u64, u64)>,
+    /// This agent's leash: its epoch and the first step whose broadcast carried it.
+    own: Option<(u64, u64)>,
 }
 
 impl Acks {
@@ -32,7 +52,46 @@ impl Acks {
             acked: vec![0; n],
             floor: 0,
             window,
+            leash: LeashAcks {
+                heard: vec![0; n],
+                known: vec![(0, 0); n],
+                own: None,
+            },
         }
+    }
+
+    /// This agent flies a leash of epoch `epoch`, first carried by its broadcast of step
+    /// `since` (`None`: no leash); set before [`Acks::hear`] at every step.
+    pub fn fly_leash(&mut self, leash: Option<(u64, u64)>) {
+        self.leash.own = leash;
+    }
+
+    /// The `leash_mask` of its next broadcast: bit `j` the parity of the newest epoch of agent
+    /// `j`'s leash heard (none past 64 agents).
+    pub fn leash_mask(&self) -> u64 {
+        self.mask(|j| self.leash.heard[j] & 1 == 1)
+    }
+
+    /// Bit `j` set for every other agent `j` with `set(j)`, in fleets of up to 64 (0 beyond:
+    /// the bits do not fit).
+    fn mask(&self, set: impl Fn(usize) -> bool) -> u64 {
+        if self.latest.len() > 64 {
+            return 0;
+        }
+        (0..self.latest.len())
+            .filter(|&j| j != self.me && set(j))
+            .fold(0, |m, j| m | 1 << j)
+    }
+
+    /// Whether every live agent is known to have heard this agent's current leash: what moving
+    /// its anchor waits for.
+    pub fn all_know_leash(&self, view: &StepView) -> bool {
+        let Some((epoch, _)) = self.leash.own else {
+            return false;
+        };
+        (self.leash.known.iter().enumerate()).all(|(j, &(e, _))| {
+            j == self.me || view.dead.get(j).copied().unwrap_or(false) || e >= epoch
+        })
     }
 
     /// The floor its next broadcast sends (`heard_floor`).
@@ -60,17 +119,35 @@ impl Acks {
             acked = acked.max(m.step);
         }
         self.acked[j] = self.acked[j].max(acked);
+        if m.leash_half > 0.0 {
+            self.leash.heard[j] = self.leash.heard[j].max(m.leash_epoch);
+        }
+        self.note_leash(j, m, acked);
+    }
+
+    /// What `j`'s broadcast `m` shows of its hearing of this agent's leash: it heard the current
+    /// epoch if it heard a broadcast of this agent's from the epoch's first step on (`acked`
+    /// past it), or if its parity bit says the epoch after the one it is known to have heard,
+    /// which it can be only when that is the current one and `m` is no older than the
+    /// broadcast that showed the last (else the parity alone would be ambiguous).
+    fn note_leash(&mut self, j: usize, m: &WireBroadcast, acked: u64) {
+        let Some((epoch, since)) = self.leash.own else {
+            return;
+        };
+        let (known, at) = self.leash.known[j];
+        if known >= epoch || m.step < at {
+            return;
+        }
+        let bit = self.latest.len() <= 64 && m.leash_mask >> self.me & 1 == (known + 1) & 1;
+        if acked > since || (bit && known + 1 == epoch) {
+            self.leash.known[j] = (epoch, m.step);
+        }
     }
 
     /// The `heard_mask` of this agent's broadcast of step `step`: bit `j` when it has heard
     /// agent `j`'s broadcast of `step − 1` (none past 64 agents: the floor alone then).
     pub fn mask_for(&self, step: u64) -> u64 {
-        if self.latest.len() > 64 {
-            return 0;
-        }
-        (self.latest.iter().enumerate())
-            .filter(|&(j, &l)| j != self.me && l >= step)
-            .fold(0, |m, (j, _)| m | 1 << j)
+        self.mask(|j| self.latest[j] >= step)
     }
 
     /// The last step at which agent `j` may have moved freely: `j` moves at step `t` only if
@@ -80,14 +157,6 @@ impl Acks {
     /// of steps `0 … window − 1` only (at the start nobody has acknowledged anybody).
     pub fn free_until(&self, j: usize) -> u64 {
         (self.latest[j] + self.window).saturating_sub(1)
-    }
-
-    /// Whether every live agent is known to have heard a broadcast of this agent's of step `t`
-    /// or later (`acked[j] > t`): what moving a leash's anchor waits for.
-    pub fn all_heard_since(&self, view: &StepView, t: u64) -> bool {
-        (0..self.acked.len()).all(|j| {
-            j == self.me || view.dead.get(j).copied().unwrap_or(false) || self.acked[j] > t
-        })
     }
 
     /// Whether this agent must brake at step `k`: some live agent is not known to have heard a
@@ -124,6 +193,8 @@ mod tests {
             leash_anchor: Vec2::zeros(),
             leash_half: 0.0,
             leash_next: 0.0,
+            leash_epoch: 0,
+            leash_mask: 0,
         }
     }
 
@@ -133,6 +204,61 @@ mod tests {
             dead,
             complete: false,
         }
+    }
+
+    /// A broadcast of a leashed sender's whose parity bit for agent 0 is `bit`.
+    fn leashed(id: u32, step: u64, floor: u64, bit: u64, epoch: u64) -> WireBroadcast {
+        WireBroadcast {
+            leash_half: 0.3,
+            leash_next: 0.2,
+            leash_epoch: epoch,
+            leash_mask: bit,
+            ..msg(id, step, floor, 0)
+        }
+    }
+
+    #[test]
+    fn a_leash_is_known_by_the_parity_of_what_was_heard_or_by_a_step_heard_since() {
+        let mut a = Acks::new(3, 0, 1);
+        let hear = |a: &mut Acks, m: Vec<Option<WireBroadcast>>| {
+            a.hear(&view(m, vec![false; 3]));
+            a.all_know_leash(&view(vec![None; 3], vec![false; 3]))
+        };
+        // epoch 0 (the start's) is known from the plan
+        a.fly_leash(Some((0, 0)));
+        assert!(hear(&mut a, vec![None, None, None]));
+        // epoch 1 from step 4: agent 1 says parity 1, agent 2 parity 0 (it knows epoch 0 only)
+        a.fly_leash(Some((1, 4)));
+        let m1 = leashed(1, 5, 0, 0b1, 6);
+        assert!(!hear(
+            &mut a,
+            vec![None, Some(m1), Some(leashed(2, 6, 0, 0, 0))]
+        ));
+        // agent 2's floor says it heard agent 0's broadcast of step 4 or later
+        assert!(hear(&mut a, vec![None, None, Some(leashed(2, 7, 5, 0, 0))]));
+        // epoch 2 from step 9: agent 1's broadcast of step 3 (parity 0: it knew epoch 0 then)
+        // is older than the one that showed epoch 1, and shows nothing
+        a.fly_leash(Some((2, 9)));
+        let old = leashed(1, 3, 0, 0, 0);
+        assert!(!hear(
+            &mut a,
+            vec![None, Some(old), Some(leashed(2, 10, 0, 0, 1))]
+        ));
+        assert!(!a.all_know_leash(&view(vec![None; 3], vec![false; 3])));
+        assert!(hear(
+            &mut a,
+            vec![None, Some(leashed(1, 10, 0, 0, 7)), None]
+        ));
+        // what it says of the others: agent 1's newest epoch heard is 7 (odd), agent 2's 1 (odd)
+        assert_eq!(a.leash_mask(), 0b110);
+        // a dead agent is not waited for
+        a.fly_leash(Some((3, 12)));
+        let dead = view(
+            vec![None, Some(leashed(1, 13, 0, 1, 7)), None],
+            vec![false, false, true],
+        );
+        a.hear(&dead);
+        assert!(a.all_know_leash(&dead));
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! The leash's claim attacked by brute force (`docs/protocol.md`, "The leash"): senders written
 //! here from the rule alone (not the agent's code) fly random and bang-bang inputs to the
-//! corners of their boxes and move their anchors whenever [`Acks::all_heard_since`] allows,
+//! corners of their boxes and move their anchors whenever [`Acks::all_know_leash`] allows,
 //! over links that lose 10–90 % and delay up to 3 steps; every receiver bounds each neighbour
 //! by the newest broadcast it heard ([`Heard::at_step_braking`] with the leash, never braking).
 //! The true rectangle of every neighbour at every step must lie inside.
@@ -17,6 +17,7 @@ struct Box_ {
     half: f64,
     next: f64,
     since: u64,
+    epoch: u64,
 }
 
 /// The hardest brake's positions from `x` after input `v` (zero at once without a limit).
@@ -62,6 +63,7 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
                 half: 0.5,
                 next: 0.5,
                 since: 0,
+                epoch: 0,
             })
             .collect();
         let mut acks: Vec<Acks> = (0..n).map(|i| Acks::new(n, i, 1)).collect();
@@ -83,6 +85,8 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
                 leash_anchor: b.anchor,
                 leash_half: b.half,
                 leash_next: b.next,
+                leash_epoch: b.epoch,
+                leash_mask: a.leash_mask(),
             };
         let mut wire: Vec<(u64, usize, WireBroadcast)> = Vec::new();
         let mut heard: Vec<Vec<Option<WireBroadcast>>> = vec![vec![None; n]; n];
@@ -114,8 +118,9 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
                     dead: vec![false; n],
                     complete: false,
                 };
+                acks[i].fly_leash(Some((boxes[i].epoch, boxes[i].since)));
                 acks[i].hear(&view);
-                allowed[i] = acks[i].all_heard_since(&view, boxes[i].since);
+                allowed[i] = acks[i].all_know_leash(&view);
                 for j in (0..n).filter(|&j| j != i) {
                     let last = heard[i][j].unwrap_or(starts[j]).heard();
                     let r = last.at_step_braking(k, ts, u64::MAX);
@@ -165,13 +170,18 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
                     let path = brake_path(x[i], v[i], ts, limit);
                     let lo = path.iter().fold(x[i], |m, p| m.inf(p));
                     let hi = path.iter().fold(x[i], |m, p| m.sup(p));
-                    let mid = (lo + hi) * 0.5;
-                    if (hi - lo).amax() * 0.5 <= b.next && inside(&b, mid) {
+                    // any anchor whose box holds the brake and lies in the current box's reach
+                    let r = Vec2::repeat(b.half);
+                    let flo = (hi - Vec2::repeat(b.next)).sup(&(b.anchor - r));
+                    let fhi = (lo + Vec2::repeat(b.next)).inf(&(b.anchor + r));
+                    if flo.x <= fhi.x && flo.y <= fhi.y {
+                        let pick = Vec2::new(rand(), rand());
                         boxes[i] = Box_ {
-                            anchor: mid,
+                            anchor: flo + (fhi - flo).component_mul(&pick),
                             half: b.next,
                             next: 0.05 + 0.55 * rand(),
                             since: k + 1,
+                            epoch: b.epoch + 1,
                         };
                         moves += 1;
                     }

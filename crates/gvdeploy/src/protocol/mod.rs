@@ -156,7 +156,8 @@ impl Hearing {
     /// [`Agent::heard`]) and its acknowledgements. `sent_ns` is the sender's clock (latency
     /// figures only); `tube` and `h_bound` its own.
     pub fn wire(&self, fleet: u64, heard: &Heard, sent_ns: u64, h_bound: f64) -> WireBroadcast {
-        let (leash_anchor, leash_half, leash_next) = WireBroadcast::leash_fields(heard.leash);
+        let (leash_anchor, leash_half, leash_next, leash_epoch) =
+            WireBroadcast::leash_fields(heard.leash);
         WireBroadcast {
             fleet,
             id: self.me as u32,
@@ -174,6 +175,8 @@ impl Hearing {
             leash_anchor,
             leash_half,
             leash_next,
+            leash_epoch,
+            leash_mask: self.acks.leash_mask(),
         }
     }
 
@@ -190,16 +193,17 @@ impl Hearing {
         k: u64,
         y: Option<Vec2>,
     ) -> (AgentStep<'a>, HeardCounts) {
-        self.acks.hear(view);
-        let counts = self.neighbours(view, k, agent.broadcast());
-        self.reach_into(view, k);
         let leash = agent.leash();
         if leash != self.leash.0 {
             // moved at the end of the last step: first carried by the broadcast of this one
             self.leash = (leash, k);
         }
+        (self.acks).fly_leash(leash.map(|l| (l.epoch, self.leash.1)));
+        self.acks.hear(view);
+        let counts = self.neighbours(view, k, agent.broadcast());
+        self.reach_into(view, k);
         let brake = leash.is_none() && self.acks.unacknowledged(view, k);
-        let may = leash.is_some() && self.acks.all_heard_since(view, self.leash.1);
+        let may = self.acks.all_know_leash(view);
         agent.allow_anchor_move(may.then(|| self.nearest_gap()));
         let under_loss = counts.stale + counts.held > 0;
         if under_loss && leash.is_some() {

@@ -55,8 +55,12 @@ pub enum Invalid {
         spectral_radius: f64,
     },
     /// The run would take more control steps than [`MAX_STEPS`](super::MAX_STEPS).
-    #[error("{steps:e} control steps of Ts; allowed: at most {max:e}")]
+    #[error("{duration} s of Ts = {ts} s is {steps:e} control steps; allowed: at most {max:e} (a longer Ts or a shorter duration)")]
     TooManySteps {
+        /// The duration (s).
+        duration: f64,
+        /// The control period (s).
+        ts: f64,
         /// `duration / Ts`.
         steps: f64,
         /// The cap.
@@ -299,6 +303,24 @@ impl ScenarioError {
     /// A shorthand for [`ScenarioError::Invalid`].
     pub(crate) fn invalid(param: Param, reason: Invalid) -> Self {
         ScenarioError::Invalid { param, reason }
+    }
+
+    /// A run of `duration` at the period `ts` past [`MAX_STEPS`](super::MAX_STEPS): blamed on
+    /// `Ts` when it is under the quadrotor's 1 ms inner loop (the slip is then the period's),
+    /// else on the duration.
+    pub(crate) fn too_many_steps(duration: f64, ts: f64) -> Self {
+        let reason = Invalid::TooManySteps {
+            duration,
+            ts,
+            steps: duration / ts,
+            max: super::MAX_STEPS as f64,
+        };
+        let param = if ts < 1e-3 {
+            Param::Ts
+        } else {
+            Param::Duration
+        };
+        Self::invalid(param, reason)
     }
 }
 

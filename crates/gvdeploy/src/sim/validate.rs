@@ -129,13 +129,8 @@ impl Scenario {
                 },
             ));
         }
-        let steps = self.duration / ts;
-        if steps > MAX_STEPS as f64 {
-            let reason = Invalid::TooManySteps {
-                steps,
-                max: MAX_STEPS as f64,
-            };
-            return Err(ScenarioError::invalid(Param::Duration, reason));
+        if self.duration / ts > MAX_STEPS as f64 {
+            return Err(ScenarioError::too_many_steps(self.duration, ts));
         }
         if self.workspace.len() > MAX_WORKSPACE_VERTICES {
             let reason = Invalid::TooManyVertices {

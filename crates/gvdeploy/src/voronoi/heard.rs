@@ -61,6 +61,9 @@ pub struct Leash {
     pub half: f64,
     /// The half-size of the sender's next box (m, > 0).
     pub next: f64,
+    /// How many times the sender has moved its anchor (0: its box around its start, which every
+    /// agent knows from the plan).
+    pub epoch: u64,
 }
 
 impl Leash {

@@ -1,4 +1,4 @@
-//! The broadcast payload of `docs/protocol.md`, version 5: 176 little-endian bytes, decoded
+//! The broadcast payload of `docs/protocol.md`, version 6: 192 little-endian bytes, decoded
 //! without allocation and never trusted — another version, another fleet, an unknown sender,
 //! a non-finite or negative field is a [`WireError`], not a broadcast.
 
@@ -6,10 +6,10 @@ use super::{Heard, Leash, UncertainRect};
 use crate::geometry::{Vec2, MAX_COORDINATE};
 
 /// The protocol's magic and version.
-pub const MAGIC: [u8; 4] = *b"GVD5";
+pub const MAGIC: [u8; 4] = *b"GVD6";
 
 /// Bytes of an encoded broadcast.
-pub const WIRE_LEN: usize = 176;
+pub const WIRE_LEN: usize = 192;
 
 /// A broadcast as sent on the wire (see `docs/protocol.md`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,20 +50,25 @@ pub struct WireBroadcast {
     pub leash_half: f64,
     /// Its next box's half-size.
     pub leash_next: f64,
+    /// Its leash's epoch: how many times it has moved its anchor.
+    pub leash_epoch: u64,
+    /// The sender's acknowledgement of the others' leashes, for fleets of up to 64: bit `j` is
+    /// the parity of the newest epoch of agent `j`'s leash it had heard when it sent this.
+    pub leash_mask: u64,
 }
 
 /// Why bytes are not a broadcast of this fleet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum WireError {
-    /// Not 176 bytes.
+    /// Not 192 bytes.
     #[error("a broadcast has {WIRE_LEN} bytes, this message {len}")]
     Length {
         /// The message's length.
         len: usize,
     },
     /// Another protocol or version.
-    #[error("not a gvdeploy broadcast of version 5")]
+    #[error("not a gvdeploy broadcast of version 6")]
     Version,
     /// Another fleet's.
     #[error("a broadcast of another fleet")]
@@ -82,7 +87,7 @@ pub enum WireError {
 }
 
 impl WireBroadcast {
-    /// The 176 bytes.
+    /// The 192 bytes.
     pub fn encode(&self) -> [u8; WIRE_LEN] {
         let mut out = [0u8; WIRE_LEN];
         let mut at = 0;
@@ -109,6 +114,8 @@ impl WireBroadcast {
         put(&self.leash_anchor.y.to_le_bytes());
         put(&self.leash_half.to_le_bytes());
         put(&self.leash_next.to_le_bytes());
+        put(&self.leash_epoch.to_le_bytes());
+        put(&self.leash_mask.to_le_bytes());
         out
     }
 
@@ -147,6 +154,8 @@ impl WireBroadcast {
             leash_anchor: vec_at(144),
             leash_half: f64_at(160),
             leash_next: f64_at(168),
+            leash_epoch: u64_at(176),
+            leash_mask: u64_at(184),
         };
         if msg.fleet != fleet {
             return Err(WireError::OtherFleet);
@@ -189,13 +198,16 @@ impl WireBroadcast {
                 anchor: self.leash_anchor,
                 half: self.leash_half,
                 next: self.leash_next,
+                epoch: self.leash_epoch,
             }),
         }
     }
 
     /// The leash fields of `leash` (all zero for none).
-    pub fn leash_fields(leash: Option<Leash>) -> (Vec2, f64, f64) {
-        leash.map_or((Vec2::zeros(), 0.0, 0.0), |l| (l.anchor, l.half, l.next))
+    pub fn leash_fields(leash: Option<Leash>) -> (Vec2, f64, f64, u64) {
+        leash.map_or((Vec2::zeros(), 0.0, 0.0, 0), |l| {
+            (l.anchor, l.half, l.next, l.epoch)
+        })
     }
 }
 
@@ -221,6 +233,8 @@ mod tests {
             leash_anchor: Vec2::new(-2.5, 0.25),
             leash_half: 0.32,
             leash_next: 0.04,
+            leash_epoch: 17,
+            leash_mask: 0b0110,
         }
     }
 
@@ -230,7 +244,7 @@ mod tests {
         let bytes = m.encode();
         assert_eq!(WireBroadcast::decode(&bytes, 0xfeed, 4), Ok(m));
         assert_eq!(m.heard().rect.center(), m.nominal);
-        assert_eq!(m.heard().leash.map(|l| l.next), Some(0.04));
+        assert_eq!(m.heard().leash.map(|l| (l.next, l.epoch)), Some((0.04, 17)));
         let none = WireBroadcast {
             leash_half: 0.0,
             ..m

@@ -29,6 +29,8 @@ pub struct Figure {
     items: Vec<Item>,
     legend: Vec<Entry>,
     units: (String, String),
+    /// Whether it is drawn on a raster ([`super::thick_line`]).
+    raster: bool,
 }
 
 /// Figures drawn side by side on one SVG canvas of `w × h` pixels.
@@ -69,6 +71,7 @@ impl Figure {
             items: Vec::new(),
             legend: Vec::new(),
             units: ("x [m]".into(), "y [m]".into()),
+            raster: false,
         };
         fig.frame(lo, hi);
         fig
@@ -182,7 +185,13 @@ impl Figure {
     /// The figure as a PNG file.
     pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
         let w = 1000 + self.key_width(1000);
-        crate::figures::raster::write_png(path, (w, 1000), |root| self.draw_on(root))
+        crate::figures::raster::write_png(path, (w, 1000), |root| self.for_raster().draw_on(root))
+    }
+
+    /// The figure to draw on a raster (a PNG, an animation's frame).
+    pub(crate) fn for_raster(mut self) -> Self {
+        self.raster = true;
+        self
     }
 
     /// The figure as an SVG document.
@@ -268,7 +277,7 @@ impl Figure {
         };
         let font = ("sans-serif", (f64::from(pw) / 55.0).clamp(10.0, 18.0)).into_font();
         for item in self.items {
-            draw_item(&mut chart, item, scale, &font).map_err(err)?;
+            draw_item(&mut chart, item, (scale, self.raster), &font).map_err(err)?;
         }
         legend::draw(&key_area, &self.legend)
     }
@@ -283,7 +292,7 @@ type Chart<'a, DB> = ChartContext<
 fn draw_item<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     item: Item,
-    scale: f64,
+    (scale, raster): (f64, bool),
     font: &FontDesc<'_>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     match item {
@@ -291,7 +300,7 @@ fn draw_item<DB: DrawingBackend>(
             chart.draw_series(std::iter::once(Polygon::new(pts, c.mix(a).filled())))?;
         }
         Item::Outline(pts, c, w) => {
-            chart.draw_series(std::iter::once(PathElement::new(pts, c.stroke_width(w))))?;
+            chart.draw_series(super::thick_line(pts, c.stroke_width(w), raster))?;
         }
         Item::Dashed(pts, c) => {
             chart.draw_series(std::iter::once(DashedPathElement::new(

@@ -22,6 +22,10 @@ pub enum Glyph {
     Cross,
     /// A dashed square (a tightened set).
     DashedBox,
+    /// A square filled and outlined as a cell is drawn (light, its edge solid).
+    Cell,
+    /// A square filled and outlined as an obstacle is drawn (dark).
+    Obstacle,
     /// A bold cross in a circle (a breach).
     Breach,
     /// Nothing: a blank line between groups.
@@ -125,6 +129,12 @@ fn glyph<DB: DrawingBackend>(
             3,
             c.stroke_width(1),
         )),
+        Glyph::Cell | Glyph::Obstacle => {
+            let fill = if e.glyph == Glyph::Cell { 0.12 } else { 0.45 };
+            let corners = [(x + 2, y - half), (x + len - 2, y + half)];
+            area.draw(&Rectangle::new(corners, c.mix(fill).filled()))?;
+            area.draw(&Rectangle::new(corners, c.stroke_width(1)))
+        }
         Glyph::Blank => Ok(()),
         Glyph::Breach => {
             area.draw(&Circle::new((mid, y), 7, c.stroke_width(2)))?;

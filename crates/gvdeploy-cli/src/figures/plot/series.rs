@@ -47,17 +47,20 @@ impl TimeSeries {
     }
 
     pub fn finish(self) -> Result<String> {
-        super::svg((900 + legend::width(900), 700), |root| self.draw_on(root))
+        super::svg((900 + legend::width(900), 700), |root| {
+            self.draw_on(root, false)
+        })
     }
 
     pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
         let w = 1200 + legend::width(1200);
-        crate::figures::raster::write_png(path, (w, 930), |root| self.draw_on(root))
+        crate::figures::raster::write_png(path, (w, 930), |root| self.draw_on(root, true))
     }
 
     fn draw_on<DB: DrawingBackend>(
         self,
         root: DrawingArea<DB, plotters::coord::Shift>,
+        raster: bool,
     ) -> Result<()>
     where
         DB::ErrorType: 'static,
@@ -96,7 +99,7 @@ impl TimeSeries {
                 .map_err(err)?;
             for (c, pts) in panel.series {
                 chart
-                    .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                    .draw_series(super::thick_line(pts, c.stroke_width(2), raster))
                     .map_err(err)?;
             }
         }
