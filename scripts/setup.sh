@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the system packages gvdeploy needs on a fresh Debian or Ubuntu machine (idempotent):
+# Installs the system packages gvdeploy needs on a fresh Debian or Ubuntu machine (idempotent;
+# `--tests` adds what only the tests need):
 # OpenBLAS/LAPACK for Clarabel's semidefinite cones (gfortran for its libgfortran-N-dev, whichever
 # N the release has), fontconfig/freetype and a font for figures,
 # iproute2 and util-linux for the transport tests' private network namespace (ip, unshare), procps
@@ -23,8 +24,9 @@ if ! python3 -m venv --help >/dev/null 2>&1; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq python3-venv
 fi
-# the replay page's browser test: Debian's Chromium, headless (without its recommends)
-if ! dpkg -s chromium >/dev/null 2>&1; then
+# the replay page's browser test (`setup.sh --tests`, as test.sh calls it; run.sh does not need
+# it): Debian's Chromium, headless (without its recommends)
+if [ "${1:-}" = --tests ] && ! dpkg -s chromium >/dev/null 2>&1; then
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update -qq

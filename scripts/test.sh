@@ -6,7 +6,7 @@
 # build the workspace a second time with other features, minutes and gigabytes of disk).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/setup.sh
+./scripts/setup.sh --tests
 cargo fetch --locked
 # the loss campaign (scripts/loss_campaign.py --strict: a breach of its own exact-cell check or of
 # the monitor fails it; the quick cases over Zenoh, then 234 leashed runs in process: the paper,

@@ -79,7 +79,29 @@ impl Scenario {
                 table.remove(section);
             }
         }
+        if section == "agents" {
+            keep_fig4_within_fleet(&mut table);
+        }
         self.set_table(table)
+    }
+}
+
+/// A fleet set smaller keeps only the agents of `[output] fig4_agents` it still has (the file's
+/// parser refuses an agent beyond the fleet; the paper's choice of agents 2 and 4 was never the
+/// editor's).
+fn keep_fig4_within_fleet(table: &mut toml::Table) {
+    let count = match table.get("agents") {
+        Some(toml::Value::Array(a)) => a.len() as i64,
+        _ => return,
+    };
+    let Some(toml::Value::Table(output)) = table.get_mut("output") else {
+        return;
+    };
+    if let Some(toml::Value::Array(shown)) = output.get_mut("fig4_agents") {
+        shown.retain(|a| a.as_integer().is_some_and(|a| a <= count));
+        if shown.is_empty() {
+            output.remove("fig4_agents");
+        }
     }
 }
 
@@ -222,7 +244,8 @@ impl Scenario {
         self.set("workspace", w, false)
     }
     /// The agents: `[{"initial": [x, y] (absent: a random feasible start), "half_extent":
-    /// [rx, ry]}, ...]` (m).
+    /// [rx, ry]}, ...]` (m). Setting fewer agents drops those of `output["fig4_agents"]` beyond
+    /// the new fleet.
     #[getter]
     fn agents(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         self.get(py, "agents")

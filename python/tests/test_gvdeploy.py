@@ -180,6 +180,8 @@ def test_a_scenario_edits_round_trips_and_runs():
     sc.plant = "integrator"
     sc.controller = {"input_change": 0.5}
     sc.agents = sc.agents[:3]
+    # the paper's Fig. 4 agents 2 and 4: agent 4 is gone with the fleet, agent 2 stays
+    assert sc.output["fig4_agents"] == [2]
     sc.faults = []
     assert len(sc) == 3 and sc.plant["kind"] == "integrator"
     text = sc.to_toml()

@@ -9,7 +9,7 @@ mod figures;
 mod outputs;
 
 use clap::{Parser, Subcommand};
-use commands::{cells, design, replay, run, scenario_cmd, sweep};
+use commands::{cells, design, merge, replay, run, scenario_cmd, sweep};
 use outputs::summary;
 use std::process::ExitCode;
 
@@ -48,6 +48,9 @@ enum Command {
     Init(scenario_cmd::InitArgs),
     /// Write one self-contained HTML page that replays a run's output directory.
     Replay(replay::ReplayArgs),
+    /// Merge the records of agent processes started by hand (DIR/agent-N.jsonl) into a run's
+    /// outputs: summary, steps, positions, figures (the merge of `run --transport zenoh`).
+    Merge(merge::MergeArgs),
     /// One agent of a scenario in a process of its own, over Zenoh (runs gvdeploy-agent; see
     /// `gvdeploy agent --help` and docs/protocol.md).
     #[command(disable_help_flag = true)]
@@ -140,6 +143,7 @@ fn main() -> ExitCode {
         Command::Run(a) => a.json(),
         Command::Validate(a) => a.json(),
         Command::Sweep(a) => a.json(),
+        Command::Merge(a) => a.json(),
         _ => false,
     };
     let result = match cli.command {
@@ -150,6 +154,7 @@ fn main() -> ExitCode {
         Command::Validate(args) => scenario_cmd::validate(&args),
         Command::Init(args) => scenario_cmd::init(&args),
         Command::Replay(args) => replay::run(&args),
+        Command::Merge(args) => merge::run(&args),
         Command::Agent(args) => return pass_to("gvdeploy-agent", &args),
         Command::Vehicle(args) => return pass_to("gvdeploy-vehicle", &args),
         Command::FleetKeys(args) => return pass_to("gvdeploy-fleet-keys", &args),

@@ -176,6 +176,28 @@ fn outline_view(img: &(u32, u32, Vec<u8>), ws: &[[f64; 2]]) -> (f64, f64, f64) {
     )
 }
 
+/// Every label of the page's axes lies inside the canvas, above its controls (a label cut by the
+/// canvas's edge, as fleet2000's once were, or drawn under the buttons, fails).
+fn labels_in_view(attrs: &[(String, String)]) {
+    let room: Vec<f64> = get(attrs, "room")
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let (w, bar) = (room[0], room[2]);
+    let labels = get(attrs, "axis-labels");
+    assert!(
+        labels.split(';').count() >= 4,
+        "axes with few labels: {labels}"
+    );
+    for label in labels.split(';') {
+        let b: Vec<f64> = label.split(' ').map(|v| v.parse().unwrap()).collect();
+        assert!(
+            b[0] >= 0.0 && b[1] >= 0.0 && b[2] <= w && b[3] <= bar,
+            "an axis label at {b:?} leaves the canvas ({w} wide, {bar} above the controls)"
+        );
+    }
+}
+
 /// Drives one run's page; returns the screenshots taken (first and last frames, and `extra`).
 fn drive(chromium: &Path, dir: &Path, steps: usize, extra: &[f64]) -> Vec<PathBuf> {
     let page = dir.join("replay.html");
@@ -183,6 +205,7 @@ fn drive(chromium: &Path, dir: &Path, steps: usize, extra: &[f64]) -> Vec<PathBu
     let duration = s["duration_s"].as_f64().unwrap();
     let last = state(chromium, &page, &format!("t={duration}&bench=1"));
     assert_eq!(get(&last, "frame"), (steps - 1).to_string());
+    labels_in_view(&last);
     // the frame time is a benchmark's figure (docs/benchmarks.md), not a test's bar
     let ms: f64 = get(&last, "ms-per-frame").parse().unwrap();
     println!("{ms} ms a frame");

@@ -154,7 +154,7 @@ fn fig2_draws_errors_in_metres_and_inputs_in_metres_per_second() {
     for text in [
         "x [m]",
         "v_x [m/s]",
-        "S~ ⊕ S",
+        "S̃ ⊕ S (tube)",
         "K S (feedback inputs)",
         "U ⊖ K S (nominal inputs)",
     ] {
@@ -162,6 +162,27 @@ fn fig2_draws_errors_in_metres_and_inputs_in_metres_per_second() {
     }
     // one SVG document, not two
     assert_eq!(svg.matches("</svg>").count(), 1);
+    // the nested sets are filled opaque (translucent fills blend where they overlap into colours
+    // the key does not show), each in a colour that a key swatch shows
+    let attr = |el: &str, name: &str| -> Option<String> {
+        let at = el.find(&format!(" {name}=\""))? + name.len() + 3;
+        Some(el[at..].split('"').next()?.to_string())
+    };
+    let elements = |tag: &str| -> Vec<String> {
+        (svg.split(&format!("<{tag} ")).skip(1))
+            .map(|e| format!(" {}", e.split('>').next().unwrap()))
+            .collect()
+    };
+    let swatches: Vec<Option<String>> = elements("rect").iter().map(|r| attr(r, "fill")).collect();
+    let fills = elements("polygon");
+    assert_eq!(fills.len(), 6, "six sets");
+    for p in &fills {
+        assert_eq!(attr(p, "opacity").as_deref(), Some("1"), "{p}");
+        assert!(
+            swatches.contains(&attr(p, "fill")),
+            "no key swatch shows {p}"
+        );
+    }
 }
 
 #[test]
@@ -208,4 +229,37 @@ fn obstacles_have_their_own_key_entry_apart_from_the_cells() {
         assert!(town.contains(&format!(">\n{style}\n</text>")), "{style}");
     }
     assert!(!open.contains(">\nobstacle\n</text>"));
+}
+
+/// The width and height of a PNG file (its IHDR chunk).
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    let be = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+/// A long thin workspace gets a strip of a figure, not a square of blank paper (the corridor's
+/// 40 × 4 m once left 85 % of the canvas blank), tall enough for its whole key; and a fleet too
+/// crowded for a colour key still says what its lines and dots are.
+#[test]
+fn fig3_fits_the_workspaces_shape_and_a_crowded_fleet_has_a_key() {
+    let dir = scratch("fig3-shape");
+    let corridor = std::fs::read_to_string(common::examples().join("corridor.toml")).unwrap();
+    let corridor = corridor.replace("duration = 60.0", "duration = 1.0")
+        + "\n[plant]\nkind = \"integrator\"\n";
+    run(&dir, "corridor.toml", &corridor, &[]);
+    let (w, h) = png_size(&dir.join("corridor/fig3.png"));
+    assert!(h * 2 <= w, "a 40 × 4 m corridor in a {w} × {h} canvas");
+    let svg = std::fs::read_to_string(dir.join("corridor/fig3.svg")).unwrap();
+    // every line of the key fits (the last one is drawn)
+    assert!(
+        svg.contains(">\nlast Chebyshev centre\n</text>"),
+        "the key is cut"
+    );
+    let crowded = "duration = 0.4\n[workspace]\nvertices = [[-40, -40], [40, -40], [40, 40], [-40, 40]]\n[fleet]\ncount = 150\n[plant]\nkind = \"integrator\"\n[output]\ndetail_agents = [1]\n";
+    run(&dir, "crowded.toml", crowded, &[]);
+    let svg = std::fs::read_to_string(dir.join("crowded/fig3.svg")).unwrap();
+    for entry in ["final cell", "last real position", "real path"] {
+        assert!(svg.contains(&format!(">\n{entry}\n</text>")), "{entry}");
+    }
 }

@@ -54,6 +54,23 @@ fn detail_agents_choose_the_full_record() {
     );
 }
 
+/// Fig. 4's agents follow the rule of `detail_agents`: one beyond the fleet is refused, not
+/// silently left out of the figure.
+#[test]
+fn fig4_agents_beyond_the_fleet_are_refused_like_detail_agents() {
+    let dir = scratch("fig4");
+    let file = dir.join("fig4.toml");
+    let text = "duration = 1.0\n[fleet]\ncount = 4\n[plant]\nkind = \"integrator\"\n[output]\nfig4_agents = [2, 99]\n";
+    std::fs::write(&file, text).unwrap();
+    let r = gvdeploy(&["validate", file.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(
+        stderr(&r).contains(":7: output.fig4_agents: 99 is not an agent; allowed: 1 to 4"),
+        "{}",
+        stderr(&r)
+    );
+}
+
 #[test]
 fn a_range_too_short_and_a_fleet_too_big_are_refused_in_one_line() {
     let dir = scratch("refusals");

@@ -299,14 +299,14 @@ fn output(o: OutputToml, count: usize, keys: &mut KeyLines) -> Result<OutputSpec
     out.trajectory = flag("trajectory", o.trajectory);
     out.figures = flag("figures", o.figures);
     out.positions = flag("positions", o.positions);
-    // agents counted from 1, up to `max`
-    let mut agents = |key: &str, list: Option<Spanned<Vec<i64>>>, max: i64| -> Result<_> {
+    // agents counted from 1, up to the fleet's count
+    let mut agents = |key: &str, list: Option<Spanned<Vec<i64>>>| -> Result<_> {
         let Some(list) = list else { return Ok(None) };
         let key = format!("output.{key}");
         let list = keys.take(&key, list);
         let mut agents = Vec::with_capacity(list.len());
         for a in list {
-            if !(1..=max).contains(&a) {
+            if !(1..=count as i64).contains(&a) {
                 let msg = format!("{a} is not an agent; allowed: 1 to {count}");
                 return Err(keys.err(&key, msg));
             }
@@ -314,10 +314,8 @@ fn output(o: OutputToml, count: usize, keys: &mut KeyLines) -> Result<OutputSpec
         }
         Ok(Some(agents))
     };
-    out.detail_agents = agents("detail_agents", o.detail_agents, count as i64)?;
-    // Fig. 4's agents beyond the fleet are left out of the figure (a fleet edited smaller keeps
-    // the paper's choice of agents 2 and 4 without an error about a key it never wrote)
-    out.fig4_agents = agents("fig4_agents", o.fig4_agents, i64::MAX)?;
+    out.detail_agents = agents("detail_agents", o.detail_agents)?;
+    out.fig4_agents = agents("fig4_agents", o.fig4_agents)?;
     if let Some(d) = o.decimation {
         let d = keys.take("output.decimation", d);
         out.decimation = usize::try_from(d).ok().filter(|&d| d >= 1).ok_or_else(|| {

@@ -164,12 +164,16 @@ pub struct LostAgent {
     pub last_t: f64,
 }
 
+/// [`TransportOut::clock`] of records merged by hand (`gvdeploy merge`): the agents' clock and
+/// injected faults are their own options, not in their records.
+pub const UNKNOWN_CLOCK: &str = "unknown";
+
 /// `summary.json`'s figures of a run over the Zenoh transport.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TransportOut {
     /// The transport: `"zenoh"`.
     pub kind: Cow<'static, str>,
-    /// `"lockstep"` or `"realtime"`.
+    /// `"lockstep"` or `"realtime"` ([`UNKNOWN_CLOCK`] for records merged by hand).
     pub clock: Cow<'static, str>,
     /// Agent processes started.
     pub processes: usize,

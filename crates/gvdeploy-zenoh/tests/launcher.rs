@@ -510,3 +510,98 @@ fn transport_options_without_zenoh_and_bad_values_are_refused_in_one_line() {
         assert!(!out.join("summary.json").exists());
     }
 }
+
+/// A fleet started by hand (four `gvdeploy-agent` processes, no launcher, as on four vehicles)
+/// leaves only `agent-N.jsonl`; `gvdeploy merge` turns them into the run's outputs, equal to the
+/// in-process run's (summary but wall time and transport, `steps.jsonl` and `positions.csv`
+/// byte for byte), and refuses a directory that lacks a record or a scenario in one line.
+#[test]
+fn a_fleet_started_by_hand_is_merged_into_the_outputs_of_the_in_process_run() {
+    let dir = out_dir("by-hand");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("mission.toml");
+    let text = "duration = 3.0\n[plant]\nkind = \"integrator\"\n[output]\nfigures = false\n";
+    std::fs::write(&file, text).unwrap();
+    let records = dir.join("records");
+    let hub = format!(
+        "tcp/127.0.0.1:{}",
+        gvdeploy_zenoh::free_loopback_port().unwrap()
+    );
+    let mut children = Vec::new();
+    for id in 1..=4 {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_gvdeploy-agent"));
+        cmd.arg(&file)
+            .args(["--id", &id.to_string(), "--fleet", "5eed", "--insecure"])
+            .arg("--out")
+            .arg(&records);
+        if id == 1 {
+            cmd.args(["--listen", &hub]);
+        } else {
+            let own = format!(
+                "tcp/127.0.0.1:{}",
+                gvdeploy_zenoh::free_loopback_port().unwrap()
+            );
+            cmd.args(["--listen", &own, "--connect", &hub]);
+        }
+        children.push(cmd.spawn().unwrap());
+    }
+    for mut c in children {
+        assert!(c.wait().unwrap().success());
+    }
+    let merge = |args: &[&str]| {
+        gvdeploy()
+            .arg("merge")
+            .arg(&records)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let refused = merge(&["--quiet"]);
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("holds no scenario.toml; allowed: --scenario FILE"),
+        "{err}"
+    );
+    let (merged, local) = (dir.join("merged"), dir.join("local"));
+    let o = merge(&[
+        "--scenario",
+        file.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut b: Value =
+        serde_json::from_str(&std::fs::read_to_string(merged.join("summary.json")).unwrap())
+            .unwrap();
+    let mut a = run(&[file.to_str().unwrap()], &local);
+    let t = b.as_object_mut().unwrap().remove("transport").unwrap();
+    assert_eq!(
+        (t["processes"].as_u64(), t["clock"].as_str()),
+        (Some(4), Some("unknown"))
+    );
+    for s in [&mut a, &mut b] {
+        s.as_object_mut().unwrap().remove("wall_time_s");
+    }
+    assert_eq!(a, b);
+    for f in ["steps.jsonl", "positions.csv"] {
+        let (x, y) = (std::fs::read(local.join(f)), std::fs::read(merged.join(f)));
+        assert!(x.unwrap() == y.unwrap(), "{f} differs");
+    }
+    std::fs::remove_file(records.join("agent-4.jsonl")).unwrap();
+    let o = merge(&[
+        "--scenario",
+        file.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("has no agent-4.jsonl; allowed: the records of all 4 agents"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -6,6 +6,7 @@ use anyhow::Result;
 use gvdeploy::design::TubeDesign;
 use gvdeploy::geometry::ConvexPolygon;
 use nalgebra::Matrix2;
+use plotters::style::RGBColor;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -111,28 +112,31 @@ pub fn run(args: &DesignArgs) -> Result<()> {
 pub fn fig2(d: &TubeDesign) -> Result<String> {
     let mut position = Figure::new(d.s_sum(), "Tube sets: errors (Fig. 2)");
     let sets = [
-        (&d.s_sum(), "S~ ⊕ S", plot::palette(2)),
-        (&d.s(), "S", plot::palette(1)),
-        (&d.s_tilde(), "S~ (observer error)", plot::palette(0)),
+        (d.s_sum(), "S̃ ⊕ S (tube)", plot::palette(2)),
+        (d.s(), "S (tracking error)", plot::palette(1)),
+        (d.s_tilde(), "S̃ (observer error)", plot::palette(0)),
     ];
-    for (set, label, colour) in sets {
-        position.polygon_filled(set, colour, 0.35);
-        position.legend(Entry::new(label, *colour, Glyph::Swatch));
-    }
+    nested_sets(&mut position, &sets);
     let mut input = Figure::new(d.u(), "Tube sets: inputs");
     input.units("v_x [m/s]", "v_y [m/s]");
     let sets = [
-        (&d.u(), "U", plot::palette(8)),
-        (&d.ks(), "K S (feedback inputs)", plot::palette(3)),
+        (d.u(), "U", plot::palette(8)),
+        (d.ks(), "K S (feedback inputs)", plot::palette(3)),
         (
-            &d.u_tightened(),
+            d.u_tightened(),
             "U ⊖ K S (nominal inputs)",
             plot::palette(4),
         ),
     ];
-    for (set, label, colour) in sets {
-        input.polygon_filled(set, colour, 0.35);
-        input.legend(Entry::new(label, *colour, Glyph::Swatch));
-    }
+    nested_sets(&mut input, &sets);
     plot::side_by_side(vec![position, input], (1440, 620))
+}
+
+/// Fig. 2's sets on one axes, each in the colour of its key entry.
+fn nested_sets(fig: &mut Figure, sets: &[(&ConvexPolygon, &str, &RGBColor)]) {
+    let drawn: Vec<_> = sets.iter().map(|(p, _, c)| (*p, *c)).collect();
+    fig.sets_tinted(&drawn);
+    for (_, label, colour) in sets {
+        fig.legend(Entry::new(*label, **colour, Glyph::Tint));
+    }
 }

@@ -2,6 +2,7 @@
 
 pub mod cells;
 pub mod design;
+pub mod merge;
 pub mod replay;
 pub mod run;
 pub mod scenario_cmd;

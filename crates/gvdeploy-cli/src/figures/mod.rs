@@ -93,10 +93,26 @@ pub fn fig3(
     if let Some(b) = breach {
         mark_breach(&mut fig, tracks, b);
     }
-    if !crowded {
+    if crowded {
+        crowded_key(&mut fig, !obstacles.is_empty(), !ids.is_empty());
+    } else {
         style_key(&mut fig, s_sums.is_empty(), !obstacles.is_empty());
     }
     fig
+}
+
+/// What a crowded fleet's Fig. 3 draws: each cell's edge and last real position in the agent's
+/// colour, and the paths of the agents recorded in full (`paths`).
+fn crowded_key(fig: &mut Figure, obstacles: bool, paths: bool) {
+    let k = plot::BLACK;
+    fig.legend(Entry::new("final cell", k, Glyph::Outline));
+    fig.legend(Entry::new("last real position", k, Glyph::Dot));
+    if obstacles {
+        fig.legend(Entry::new("obstacle", k, Glyph::Obstacle));
+    }
+    if paths {
+        path_key(fig);
+    }
 }
 
 /// The breach at the agent's real position at the breach's step (the last recorded before it).
@@ -134,6 +150,12 @@ fn style_key(fig: &mut Figure, no_tightened: bool, obstacles: bool) {
             Glyph::DashedBox,
         ));
     }
+    path_key(fig);
+}
+
+/// The key of an agent's paths.
+fn path_key(fig: &mut Figure) {
+    let k = plot::BLACK;
     fig.legend(Entry::new("real path", k, Glyph::Solid));
     fig.legend(Entry::new("nominal path", k, Glyph::Dashed));
     fig.legend(Entry::new("Chebyshev centres", k, Glyph::Dots));

@@ -131,6 +131,9 @@ fn transport_lines(s: &Summary) -> String {
         faults.push(format!("{} ms jitter", tr.jitter_ms));
     }
     let faults = match faults.is_empty() {
+        _ if tr.clock == gvdeploy_scenario::summary::UNKNOWN_CLOCK => {
+            "faults injected by the agents' options, if any, not recorded".to_string()
+        }
         true => "no injected fault".to_string(),
         false => format!("{} (fault seed {})", faults.join(", "), tr.fault_seed),
     };

@@ -182,7 +182,12 @@ pub fn build(dir: &Path) -> Result<String> {
         })
     };
     let data = json!({
-        "title": format!("{} agents, {} plant, {} s", n, sc.plant.name(), sc.duration),
+        "title": format!(
+            "{} agents, {} plant, {} s",
+            n,
+            crate::outputs::summary::plant_words(sc.plant.name()),
+            sc.duration
+        ),
         "ts": sc.controller.ts(),
         "workspace": sc.workspace.vertices().iter().map(|v| [v.x, v.y]).collect::<Vec<_>>(),
         "agents": sc.agents.iter().map(|a| json!({"half_extent": [a.half_extent.x, a.half_extent.y]})).collect::<Vec<_>>(),

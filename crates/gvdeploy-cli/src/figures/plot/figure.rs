@@ -31,6 +31,8 @@ pub struct Figure {
     units: (String, String),
     /// Whether it is drawn on a raster ([`super::thick_line`]).
     raster: bool,
+    /// The key in columns under the plot (a wide frame), not beside it.
+    key_below: bool,
 }
 
 /// Figures drawn side by side on one SVG canvas of `w × h` pixels.
@@ -58,6 +60,10 @@ fn closed(p: &ConvexPolygon) -> Vec<(f64, f64)> {
     pts
 }
 
+/// The pixels around the plotting area (label areas, margins; the caption above), across and
+/// along.
+const PLOT_MARGINS: (u32, u32) = (72, 94);
+
 impl Figure {
     /// A figure framing `frame` with a margin.
     pub fn new(frame: &ConvexPolygon, title: &str) -> Self {
@@ -72,6 +78,7 @@ impl Figure {
             legend: Vec::new(),
             units: ("x [m]".into(), "y [m]".into()),
             raster: false,
+            key_below: false,
         };
         fig.frame(lo, hi);
         fig
@@ -81,6 +88,22 @@ impl Figure {
         if !p.is_empty() {
             self.items
                 .push(Item::Fill(p.vertices().iter().map(xy).collect(), *c, alpha));
+            self.polygon_outline(p, c, 1);
+        }
+    }
+
+    /// Sets filled opaque in their colours' tints, the largest first, then outlined in their
+    /// colours: where sets nest, each region shows the colour of its set's key (translucent fills
+    /// would blend into colours no key shows), and every edge stays visible where they do not.
+    pub fn sets_tinted(&mut self, sets: &[(&ConvexPolygon, &RGBColor)]) {
+        let mut by_area: Vec<_> = sets.iter().filter(|(p, _)| !p.is_empty()).collect();
+        by_area.sort_by(|a, b| b.0.area().total_cmp(&a.0.area()));
+        for (p, c) in &by_area {
+            let fill = super::palette::tint(c, super::palette::SET_TINT);
+            let pts = p.vertices().iter().map(xy).collect();
+            self.items.push(Item::Fill(pts, fill, 1.0));
+        }
+        for (p, c) in by_area {
             self.polygon_outline(p, c, 1);
         }
     }
@@ -183,9 +206,9 @@ impl Figure {
     }
 
     /// The figure as a PNG file.
-    pub fn finish_png(self, path: &std::path::Path) -> Result<()> {
-        let w = 1000 + self.key_width(1000);
-        crate::figures::raster::write_png(path, (w, 1000), |root| self.for_raster().draw_on(root))
+    pub fn finish_png(mut self, path: &std::path::Path) -> Result<()> {
+        let size = self.canvas(1000);
+        crate::figures::raster::write_png(path, size, |root| self.for_raster().draw_on(root))
     }
 
     /// The figure to draw on a raster (a PNG, an animation's frame).
@@ -195,9 +218,32 @@ impl Figure {
     }
 
     /// The figure as an SVG document.
-    pub fn finish(self) -> Result<String> {
-        let w = 720 + self.key_width(720);
-        super::svg((w, 720), |root| self.draw_on(root))
+    pub fn finish(mut self) -> Result<String> {
+        let size = self.canvas(720);
+        super::svg(size, |root| self.draw_on(root))
+    }
+
+    /// The canvas for a plot `plot_width` pixels wide and its key: as tall as the frame needs at
+    /// equal aspect, at most square; the key beside the plot, or, where the plot is too low for
+    /// it (a 40 × 4 m corridor), in columns under it, so that a strip of a workspace gets a strip
+    /// of a figure, not a square of blank paper. Sets where the key goes.
+    fn canvas(&mut self, plot_width: u32) -> (u32, u32) {
+        let span = self.hi - self.lo;
+        let inner = f64::from(plot_width.saturating_sub(PLOT_MARGINS.0));
+        let plot = inner * span.y / span.x + f64::from(PLOT_MARGINS.1);
+        let plot = match plot.is_finite() {
+            true => (plot.ceil() as u32).clamp(plot_width / 8, plot_width),
+            false => plot_width,
+        };
+        let column = legend::width(plot_width);
+        let beside = legend::height(column, self.legend.len());
+        self.key_below = beside > plot;
+        if self.key_below {
+            let rows = legend::rows(&self.legend, plot_width / column);
+            (plot_width, plot + legend::height(column, rows))
+        } else {
+            (plot_width + self.key_width(plot_width), plot)
+        }
     }
 
     fn key_width(&self, plot_width: u32) -> u32 {
@@ -206,6 +252,26 @@ impl Figure {
         } else {
             legend::width(plot_width)
         }
+    }
+
+    /// The plot's area and the key's: the key beside the plot (a quarter of the plot's width,
+    /// clamped), or under it in columns of that width ([`Figure::canvas`]).
+    fn split<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+    ) -> (
+        DrawingArea<DB, plotters::coord::Shift>,
+        DrawingArea<DB, plotters::coord::Shift>,
+    ) {
+        let (w, h) = root.dim_in_pixel();
+        if self.legend.is_empty() {
+            return root.split_horizontally(w);
+        }
+        if self.key_below {
+            let rows = legend::rows(&self.legend, w / legend::width(w));
+            return root.split_vertically(h - legend::height(legend::width(w), rows));
+        }
+        root.split_horizontally(w - legend::width(w * 4 / 5))
     }
 
     /// The frame widened on one axis so that a metre is as long on both (`w × h` pixels).
@@ -240,17 +306,13 @@ impl Figure {
     {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("cannot draw the figure: {e}");
         root.fill(&WHITE).map_err(err)?;
-        let (w, _) = root.dim_in_pixel();
-        let key = if self.legend.is_empty() {
-            0
-        } else {
-            legend::width(w * 4 / 5)
-        };
-        let (plot_area, key_area) = root.split_horizontally(w - key);
+        let (plot_area, key_area) = self.split(root);
         let (pw, ph) = plot_area.dim_in_pixel();
         // the caption, margins and label areas around the plotting area
-        let (lo, hi) =
-            self.equal_aspect((pw.saturating_sub(72).max(1), ph.saturating_sub(94).max(1)));
+        let (lo, hi) = self.equal_aspect((
+            pw.saturating_sub(PLOT_MARGINS.0).max(1),
+            ph.saturating_sub(PLOT_MARGINS.1).max(1),
+        ));
         let mut chart = ChartBuilder::on(&plot_area)
             .caption(&self.title, ("sans-serif", 22))
             .margin(12)
@@ -279,7 +341,10 @@ impl Figure {
         for item in self.items {
             draw_item(&mut chart, item, (scale, self.raster), &font).map_err(err)?;
         }
-        legend::draw(&key_area, &self.legend)
+        match self.key_below {
+            true => legend::draw_columns(&key_area, &self.legend, legend::width(pw)),
+            false => legend::draw(&key_area, &self.legend),
+        }
     }
 }
 

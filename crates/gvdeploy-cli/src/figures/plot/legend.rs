@@ -26,8 +26,15 @@ pub enum Glyph {
     Cell,
     /// A square filled and outlined as an obstacle is drawn (dark).
     Obstacle,
+    /// A square filled opaque in the colour's tint and outlined in it (a set of nested sets drawn
+    /// with [`super::Figure::sets_tinted`]).
+    Tint,
     /// A bold cross in a circle (a breach).
     Breach,
+    /// An unfilled square, its edge solid (a crowded fleet's cell).
+    Outline,
+    /// One dot (a crowded fleet's last real position).
+    Dot,
     /// Nothing: a blank line between groups.
     Blank,
 }
@@ -55,6 +62,53 @@ pub fn width(canvas_width: u32) -> u32 {
     (canvas_width / 4).clamp(120, 300)
 }
 
+/// The font size of a key `width` pixels wide.
+fn font_size(width: u32) -> f64 {
+    (f64::from(width) / 16.0).clamp(11.0, 16.0)
+}
+
+/// The height a key `width` pixels wide needs for `entries` lines (as [`draw`] lays them out).
+pub fn height(width: u32, entries: usize) -> u32 {
+    if entries == 0 {
+        return 0;
+    }
+    let line = (font_size(width) * 1.6) as u32;
+    // the top margin is at least a line and a twelfth of the height
+    ((entries as u32 + 2) * line * 12).div_ceil(11)
+}
+
+/// The rows of a key in `columns` columns ([`draw_columns`]; its blank separators left out).
+pub fn rows(entries: &[Entry], columns: u32) -> usize {
+    let n = entries.iter().filter(|e| e.glyph != Glyph::Blank).count();
+    n.div_ceil(columns.max(1) as usize)
+}
+
+/// Draws `entries` in columns `column` pixels wide across `area`, top-down in each, without
+/// blank separators (a key under a wide plot).
+pub fn draw_columns<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[Entry],
+    column: u32,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let (w, _) = area.dim_in_pixel();
+    let columns = (w / column).max(1);
+    let shown: Vec<Entry> = (entries.iter())
+        .filter(|e| e.glyph != Glyph::Blank)
+        .cloned()
+        .collect();
+    let rows = rows(entries, columns).max(1);
+    let mut rest = area.clone();
+    for chunk in shown.chunks(rows) {
+        let (this, next) = rest.split_horizontally(column.min(rest.dim_in_pixel().0));
+        draw(&this, chunk)?;
+        rest = next;
+    }
+    Ok(())
+}
+
 /// Draws `entries` top-down in `area` (pixel coordinates), each a glyph and its label.
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
@@ -65,7 +119,7 @@ where
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("cannot draw the key: {e}");
     let (w, h) = area.dim_in_pixel();
-    let size = (w as f64 / 16.0).clamp(11.0, 16.0);
+    let size = font_size(w);
     let line = (size * 1.6) as i32;
     let font = ("sans-serif", size).into_font();
     let top = (h as i32 / 12).max(line);
@@ -135,6 +189,17 @@ fn glyph<DB: DrawingBackend>(
             area.draw(&Rectangle::new(corners, c.mix(fill).filled()))?;
             area.draw(&Rectangle::new(corners, c.stroke_width(1)))
         }
+        Glyph::Tint => {
+            let corners = [(x + 2, y - half), (x + len - 2, y + half)];
+            let fill = super::palette::tint(&c, super::palette::SET_TINT);
+            area.draw(&Rectangle::new(corners, fill.filled()))?;
+            area.draw(&Rectangle::new(corners, c.stroke_width(1)))
+        }
+        Glyph::Outline => area.draw(&Rectangle::new(
+            [(x + 2, y - half), (x + len - 2, y + half)],
+            c.stroke_width(1),
+        )),
+        Glyph::Dot => area.draw(&Circle::new((mid, y), 1, c.filled())),
         Glyph::Blank => Ok(()),
         Glyph::Breach => {
             area.draw(&Circle::new((mid, y), 7, c.stroke_width(2)))?;

@@ -15,6 +15,16 @@ pub const PALETTE: [RGBColor; 20] = {
     out
 };
 
+/// How much of a set's colour its opaque fill takes ([`tint`]).
+pub const SET_TINT: f64 = 0.35;
+
+/// `c` mixed with white, `share` of it `c`: the opaque colour a fill of `c` at that opacity shows
+/// on white, so that nested sets drawn opaque, largest first, each show the colour of their key.
+pub fn tint(c: &RGBColor, share: f64) -> RGBColor {
+    let mix = |v: u8| (255.0 - share * (255.0 - f64::from(v))).round() as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
 /// Agent `i`'s colour (0-based), cycling after [`PALETTE`]'s twenty.
 pub fn palette(i: usize) -> &'static RGBColor {
     &PALETTE[i % PALETTE.len()]
