@@ -179,15 +179,27 @@ impl SimResult {
         Ok(out)
     }
     /// Writes the run as an MCAP recording of ROS 2 messages, as `gvdeploy run --mcap` does
-    /// (without odometry: `simulate` keeps no 1 ms samples); needs `record="full"`.
-    fn to_mcap(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+    /// (without odometry: `simulate` keeps no 1 ms samples); needs `record="full"`. Its chunks
+    /// are compressed by `compression`: `"zstd"` (the default), `"lz4"` or `"none"`.
+    #[pyo3(signature = (path, compression = "zstd"))]
+    fn to_mcap(&self, py: Python<'_>, path: std::path::PathBuf, compression: &str) -> PyResult<()> {
+        let compression = match compression {
+            "zstd" => gvdeploy_mcap::Compression::Zstd,
+            "lz4" => gvdeploy_mcap::Compression::Lz4,
+            "none" => gvdeploy_mcap::Compression::None,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "compression {other:?}: allowed: \"zstd\", \"lz4\", \"none\""
+                )))
+            }
+        };
         let Some(steps) = &self.steps else {
             return Err(PyValueError::new_err(
                 "to_mcap needs the cells; simulate(scenario, record=\"full\") keeps them",
             ));
         };
         let fleet = self.fleet.clone();
-        py.detach(|| write_mcap(&path, fleet, steps))
+        py.detach(|| write_mcap(&path, (fleet, compression), steps))
             .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", path.display())))
     }
     /// Agents.
@@ -220,7 +232,7 @@ impl SimResult {
 /// The recording of `steps` in `path`, written beside it and renamed into place.
 fn write_mcap(
     path: &std::path::Path,
-    fleet: gvdeploy_mcap::Fleet,
+    (fleet, compression): (gvdeploy_mcap::Fleet, gvdeploy_mcap::Compression),
     steps: &[StepsLine],
 ) -> Result<(), String> {
     use std::io::Write;
@@ -233,7 +245,8 @@ fn write_mcap(
     let result = (|| -> Result<(), String> {
         let f = std::fs::File::create(&tmp).map_err(|e| e.to_string())?;
         let w = std::io::BufWriter::new(f);
-        let mut rec = gvdeploy_mcap::Recording::new(w, fleet).map_err(|e| e.to_string())?;
+        let mut rec =
+            gvdeploy_mcap::Recording::new(w, fleet, compression).map_err(|e| e.to_string())?;
         for s in steps {
             rec.step(s).map_err(|e| e.to_string())?;
         }

@@ -388,6 +388,10 @@ def test_to_mcap_writes_the_command_lines_recording(gvdeploy_cli, tmp_path, root
     py, cli = messages(tmp_path / "py.mcap"), messages(tmp_path / "cli.mcap")
     assert len(py) == len(result.t) * (5 * result.agents + 1)
     assert py == cli
+    result.to_mcap(str(tmp_path / "lz4.mcap"), compression="lz4")
+    assert messages(tmp_path / "lz4.mcap") == cli
+    with pytest.raises(ValueError, match="allowed"):
+        result.to_mcap(str(tmp_path / "gz.mcap"), compression="gzip")
     with pytest.raises(ValueError, match="record"):
         gvdeploy.simulate(sc, record="positions").to_mcap(str(tmp_path / "no.mcap"))
     with pytest.raises(OSError):

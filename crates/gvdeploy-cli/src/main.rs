@@ -214,8 +214,13 @@ fn argument_error(e: &clap::Error) -> String {
         true => String::new(),
         false => format!(" ({})", tips.join("; ")),
     };
+    // clap's "[possible values: zstd, lz4, none]": what is allowed
+    let allowed = (rendered.lines().map(str::trim))
+        .find_map(|l| l.strip_prefix("[possible values: "))
+        .and_then(|l| l.strip_suffix(']'))
+        .map_or(String::new(), |v| format!("; allowed: {v}"));
     format!(
-        "{}{tips}; see gvdeploy --help",
+        "{}{allowed}{tips}; see gvdeploy --help",
         gvdeploy_scenario::text::printable(first)
     )
 }

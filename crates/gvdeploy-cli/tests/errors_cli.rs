@@ -39,6 +39,9 @@ fn argument_errors_are_one_line() {
     );
     let err = assert_one_clean_line(&gvdeploy(&["run", "--qiet"]), "--qiet");
     assert!(err.contains("similar argument exists: '--quiet'"), "{err}");
+    // a value outside a list says which values are allowed
+    let err = assert_one_clean_line(&gvdeploy(&["run", "--mcap-compression", "gzip"]), "gzip");
+    assert!(err.contains("allowed: zstd, lz4, none"), "{err}");
     // help and version still print in full, with success
     let help = gvdeploy(&["--help"]);
     assert!(help.status.success());

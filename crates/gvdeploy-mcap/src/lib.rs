@@ -115,12 +115,13 @@ fn nanos(t: f64) -> u64 {
 }
 
 mod mcap_sink;
-pub use mcap_sink::McapSink;
+pub use mcap_sink::{Compression, McapSink};
 
 impl<W: Write + Seek> Recording<W> {
-    /// Starts a recording of `fleet` into `w`: the header, the schemas and every channel.
-    pub fn new(w: W, fleet: Fleet) -> Result<Self, RecordError> {
-        FleetMessages::with_sink(McapSink::new(w)?, fleet)
+    /// Starts a recording of `fleet` into `w`: the header, the schemas and every channel; its
+    /// chunks compressed by `compression`.
+    pub fn new(w: W, fleet: Fleet, compression: Compression) -> Result<Self, RecordError> {
+        FleetMessages::with_sink(McapSink::new(w, compression)?, fleet)
     }
 
     /// Writes the summary and the footer, and gives the writer back (a buffered one still to be

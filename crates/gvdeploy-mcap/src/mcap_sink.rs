@@ -1,5 +1,5 @@
 //! The MCAP file as a [`Sink`]: profile `ros2`, schemas `ros2msg`, messages `cdr`, chunks
-//! uncompressed and without CRCs.
+//! compressed as asked ([`Compression`]) and without CRCs.
 
 use crate::{RecordError, Sink};
 use std::collections::{BTreeMap, HashMap};
@@ -12,13 +12,35 @@ pub struct McapSink<W: Write + Seek> {
     sequence: u32,
 }
 
+/// How a recording's chunks are compressed (`--mcap-compression`; sizes and costs in
+/// docs/benchmarks.md, "MCAP compression").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Compression {
+    /// Zstandard (level 3), what Foxglove and rosbag2 write.
+    #[default]
+    Zstd,
+    /// LZ4 frames: faster, larger.
+    Lz4,
+    /// None: every reader opens it, nothing to decompress.
+    None,
+}
+
+impl Compression {
+    fn mcap(self) -> Option<mcap::Compression> {
+        match self {
+            Compression::Zstd => Some(mcap::Compression::Zstd),
+            Compression::Lz4 => Some(mcap::Compression::Lz4),
+            Compression::None => None,
+        }
+    }
+}
+
 impl<W: Write + Seek> McapSink<W> {
-    /// Writes the header into `w`.
-    pub fn new(w: W) -> Result<Self, RecordError> {
-        // no CRCs: a recording is read where it was written, and they cost a tenth of its time;
-        // no compression: lz4 made the paper's recording 5 times smaller and its run slower
+    /// Writes the header into `w`; its chunks compressed by `compression`.
+    pub fn new(w: W, compression: Compression) -> Result<Self, RecordError> {
+        // no CRCs: a recording is read where it was written, and they cost a tenth of its time
         let options = mcap::WriteOptions::new()
-            .compression(None)
+            .compression(compression.mcap())
             .calculate_chunk_crcs(false)
             .calculate_data_section_crc(false)
             .profile("ros2")

@@ -118,8 +118,9 @@ class SimResult:
     agents: int
     def cells(self, k: int) -> List[F64]:
         """Every agent's cell [k_i, 2] at step k (record="full")."""
-    def to_mcap(self, path: Union[str, "os.PathLike[str]"]) -> None:
-        """The run as an MCAP recording of ROS 2 messages, as `gvdeploy run --mcap` (record="full")."""
+    def to_mcap(self, path: Union[str, "os.PathLike[str]"], compression: str = "zstd") -> None:
+        """The run as an MCAP recording of ROS 2 messages, as `gvdeploy run --mcap` (record="full");
+        chunks compressed by "zstd", "lz4" or "none"."""
     def to_pandas(self) -> Any: ...
     def to_xarray(self) -> Any: ...
 

@@ -81,6 +81,7 @@ pub fn run(args: &MergeArgs) -> Result<()> {
         replay: args.replay,
         animate: None,
         mcap: None,
+        mcap_compression: Default::default(),
         foxglove: None,
         painters: match file.output.figures {
             true => Some(crate::figures::raster::Painters::start(2)?),

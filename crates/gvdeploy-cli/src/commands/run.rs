@@ -62,6 +62,9 @@ pub struct RunArgs {
     /// every sample of trajectory.csv.
     #[arg(long, value_name = "FILE.mcap")]
     mcap: Option<PathBuf>,
+    /// How --mcap compresses its chunks (sizes: docs/benchmarks.md, "MCAP compression").
+    #[arg(long, value_enum, default_value_t, value_name = "KIND")]
+    mcap_compression: crate::outputs::recorder::McapCompression,
     /// Serve the run live to Foxglove (a WebSocket server; default 127.0.0.1:8765, loopback
     /// only unless an address is given) with the channels of --mcap.
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = "127.0.0.1:8765")]
@@ -154,6 +157,7 @@ fn run_here(args: &RunArgs) -> Result<()> {
         replay: args.replay,
         animate: args.animate.clone(),
         mcap: args.mcap.clone(),
+        mcap_compression: args.mcap_compression,
         foxglove: args.foxglove.map(|a| (a, args.realtime)),
         painters,
     };

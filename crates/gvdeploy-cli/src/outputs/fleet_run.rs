@@ -64,6 +64,8 @@ pub struct Shown {
     pub animate: Option<std::path::PathBuf>,
     /// Where to write the MCAP recording, if anywhere.
     pub mcap: Option<std::path::PathBuf>,
+    /// How the MCAP recording's chunks are compressed.
+    pub mcap_compression: super::recorder::McapCompression,
     /// Where to serve the run live to Foxglove, if anywhere, and whether to pace it at
     /// simulated time.
     pub foxglove: Option<(std::net::SocketAddr, bool)>,
@@ -90,7 +92,7 @@ pub fn execute(
     let writer = Writer::start(paths)?;
     let mcap = shown.mcap.as_deref().map(Partial::new).transpose()?;
     let recorder = (mcap.as_ref())
-        .map(|m| Recorder::start(m.path(), mcap_fleet(run, output)))
+        .map(|m| Recorder::start(m.path(), mcap_fleet(run, output), shown.mcap_compression))
         .transpose()?;
     let mut live = (shown.foxglove)
         .map(|(addr, pace)| Live::start(addr, mcap_fleet(run, output), pace))

@@ -5,7 +5,7 @@
 
 use super::writer::Samples;
 use anyhow::{Context, Result};
-use gvdeploy_mcap::{Fleet, Recording};
+use gvdeploy_mcap::{Compression, Fleet, Recording};
 use gvdeploy_scenario::steps::StepsLine;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -15,11 +15,37 @@ use std::thread::JoinHandle;
 
 type McapFile = Recording<BufWriter<File>>;
 
+/// `--mcap-compression`: how the recording's chunks are compressed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum McapCompression {
+    /// Zstandard: the smallest (what Foxglove and rosbag2 write).
+    #[default]
+    Zstd,
+    /// LZ4: faster to write, larger.
+    Lz4,
+    /// Uncompressed.
+    None,
+}
+
+impl McapCompression {
+    pub fn chunks(self) -> Compression {
+        match self {
+            McapCompression::Zstd => Compression::Zstd,
+            McapCompression::Lz4 => Compression::Lz4,
+            McapCompression::None => Compression::None,
+        }
+    }
+}
+
 /// Opens a recording in `path` (buffered: the MCAP writer writes a chunk message by message).
-pub fn open_mcap(path: &Path, fleet: Fleet) -> Result<McapFile> {
+pub fn open_mcap(path: &Path, fleet: Fleet, compression: McapCompression) -> Result<McapFile> {
     let f = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    Recording::new(BufWriter::with_capacity(1 << 20, f), fleet)
-        .with_context(|| format!("cannot write {}", path.display()))
+    Recording::new(
+        BufWriter::with_capacity(1 << 20, f),
+        fleet,
+        compression.chunks(),
+    )
+    .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Writes the summary and footer.
@@ -49,8 +75,8 @@ pub struct Recorder {
 
 impl Recorder {
     /// Opens the recording in `path` and starts its thread.
-    pub fn start(path: &Path, fleet: Fleet) -> Result<Self> {
-        let mut mcap = open_mcap(path, fleet)?;
+    pub fn start(path: &Path, fleet: Fleet, compression: McapCompression) -> Result<Self> {
+        let mut mcap = open_mcap(path, fleet, compression)?;
         let (tx, rx) = sync_channel::<Job>(64);
         let thread = std::thread::Builder::new().name("gvdeploy-mcap".into());
         let handle = thread.spawn(move || -> Result<()> {

@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from mcap.reader import make_reader
+from mcap.records import Chunk
+from mcap.stream_reader import StreamReader
 from mcap_ros2.decoder import DecoderFactory
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
@@ -48,11 +50,35 @@ def decoded(path):
     return out
 
 
-@pytest.fixture(scope="module", params=["paper.toml", "fleet20.toml"])
+# the paper with the default compression (zstd), fleet20 with lz4: every test below reads both
+@pytest.fixture(scope="module", params=[("paper.toml", []), ("fleet20.toml", ["--mcap-compression", "lz4"])])
 def recorded(request, tmp_path_factory):
-    out = tmp_path_factory.mktemp(request.param.removesuffix(".toml"))
-    steps = run(request.param, out)
-    return request.param, out, steps
+    name, extra = request.param
+    out = tmp_path_factory.mktemp(name.removesuffix(".toml"))
+    steps = run(name, out, *extra)
+    return name, out, steps
+
+
+def chunk_compressions(path):
+    with open(path, "rb") as f:
+        return {r.compression for r in StreamReader(f, emit_chunks=True).records if isinstance(r, Chunk)}
+
+
+def test_chunks_are_compressed_as_asked_and_hold_the_same_messages(tmp_path):
+    files, messages = {}, {}
+    for kind, want in [("zstd", "zstd"), ("lz4", "lz4"), ("none", "")]:
+        out = tmp_path / kind
+        out.mkdir()
+        run("paper.toml", out, "--plant", "integrator", "--mcap-compression", kind)
+        files[kind] = out / "run.mcap"
+        assert chunk_compressions(files[kind]) == {want}, kind
+        messages[kind] = [(c.topic, m.log_time, m.data) for _, c, m, _ in decoded(files[kind])]
+    assert messages["zstd"] == messages["lz4"] == messages["none"]
+    sizes = {k: f.stat().st_size for k, f in files.items()}
+    assert sizes["zstd"] < sizes["lz4"] < sizes["none"], sizes
+    bad = subprocess.run([str(BIN), "run", "--mcap", str(tmp_path / "x.mcap"), "--mcap-compression", "gzip"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "gzip" in bad.stderr and "zstd" in bad.stderr, bad.stderr
 
 
 def test_every_message_decodes_and_equals_steps_jsonl(recorded):

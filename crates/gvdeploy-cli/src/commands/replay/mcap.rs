@@ -2,7 +2,7 @@
 //! for a fleet of quadrotors) as the MCAP recording `gvdeploy run --mcap` writes.
 
 use crate::outputs::files::Partial;
-use crate::outputs::recorder::{close_mcap, open_mcap};
+use crate::outputs::recorder::{close_mcap, open_mcap, McapCompression};
 use anyhow::{bail, Context, Result};
 use gvdeploy_scenario::steps::StepsLine;
 use gvdeploy_scenario::trajectory::TrajectoryRow;
@@ -10,7 +10,7 @@ use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
 /// Writes the recording of the run in `dir` to `target`; returns the steps it holds.
-pub fn write(dir: &Path, target: &Path) -> Result<usize> {
+pub fn write(dir: &Path, target: &Path, compression: McapCompression) -> Result<usize> {
     crate::outputs::files::check_target("--mcap", target)?;
     let file = gvdeploy_scenario::load(&super::scenario_path(dir)?)?;
     let plan = file.plan()?;
@@ -28,7 +28,7 @@ pub fn write(dir: &Path, target: &Path) -> Result<usize> {
         ..gvdeploy_mcap::Fleet::of(sc, tubes)
     };
     let partial = Partial::new(target)?;
-    let mut mcap = open_mcap(partial.path(), fleet)?;
+    let mut mcap = open_mcap(partial.path(), fleet, compression)?;
     let steps = dir.join("steps.jsonl");
     let text = std::fs::read_to_string(&steps).with_context(|| {
         format!(

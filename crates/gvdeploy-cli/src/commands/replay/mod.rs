@@ -38,11 +38,14 @@ pub struct ReplayArgs {
     /// odometry from trajectory.csv).
     #[arg(long, value_name = "FILE.mcap")]
     mcap: Option<PathBuf>,
+    /// How --mcap compresses its chunks.
+    #[arg(long, value_enum, default_value_t, value_name = "KIND")]
+    mcap_compression: crate::outputs::recorder::McapCompression,
 }
 
 pub fn run(args: &ReplayArgs) -> Result<()> {
     if let Some(target) = &args.mcap {
-        let steps = mcap::write(&args.dir, target)?;
+        let steps = mcap::write(&args.dir, target, args.mcap_compression)?;
         print_stdout(&format!("wrote {} ({steps} steps)", target.display()))?;
         if args.output.is_none() {
             return Ok(());
