@@ -3,12 +3,18 @@
 # given arguments; with none, `gvdeploy run`: the paper's quadrotor scenario, written to out/.
 # The commands that start agent processes (`--transport zenoh` or `ros2`, `agent`, `router`,
 # `vehicle`, `fleet-keys`) also get the release build of their binaries (gvdeploy-zenoh), beside
-# gvdeploy; the others do not wait for it.
+# gvdeploy; the others do not wait for it. `run.sh --all [ARGS…]` builds every binary the README
+# uses first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 cargo build --release --locked -p gvdeploy-cli
 needs_agents=0
+# --all: every binary the README uses (the agents' too), then the job
+if [ "${1:-}" = --all ]; then
+  needs_agents=1
+  shift
+fi
 case "${1:-}" in agent | router | vehicle | fleet-keys) needs_agents=1 ;; esac
 prev=""
 for a in "$@"; do

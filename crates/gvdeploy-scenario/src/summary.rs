@@ -120,6 +120,9 @@ pub struct Summary {
     pub min_pair_distance: f64,
     /// Agent-steps that used a safe fallback.
     pub fallback_steps: usize,
+    /// Those agent-steps by the fallback used (absent in older runs).
+    #[serde(default)]
+    pub fallbacks: FallbacksOut,
     /// Agent-steps with an empty cell (held in the last non-empty one; no breach by itself).
     #[serde(default)]
     pub empty_cell_steps: usize,
@@ -162,6 +165,18 @@ pub struct LostAgent {
     /// The last step's time (s).
     #[serde(deserialize_with = "crate::record::num")]
     pub last_t: f64,
+}
+
+/// `summary.json`'s `fallbacks`: the agent-steps whose MPC problem had no solution, by the safe
+/// fallback applied (`docs/protocol.md`; each keeps the guarantee).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FallbacksOut {
+    /// The previous plan's next input (still admissible).
+    pub plan_tail: usize,
+    /// The nominal held in place.
+    pub hold: usize,
+    /// The nominal driven back towards its cell's Chebyshev centre (the cell moved away).
+    pub recover: usize,
 }
 
 /// [`TransportOut::clock`] of records merged by hand (`gvdeploy merge`): the agents' clock and
@@ -309,6 +324,11 @@ impl Summary {
             min_cell_margin: m.min_cell_margin,
             min_pair_distance: m.min_pair_distance,
             fallback_steps: m.fallback_steps,
+            fallbacks: FallbacksOut {
+                plan_tail: m.fallbacks.plan_tail,
+                hold: m.fallbacks.hold,
+                recover: m.fallbacks.recover,
+            },
             empty_cell_steps: m.empty_cell_steps,
             clamped_steps,
             max_altitude_error: m.max_altitude_error,

@@ -96,6 +96,29 @@ pub fn plant_words(name: &str) -> &str {
     }
 }
 
+/// Why the MPC fell back, when it did: by the fallback used (each keeps the guarantee).
+fn fallback_line(s: &Summary) -> String {
+    // an older summary.json has no breakdown
+    if s.fallback_steps == 0 || s.fallbacks == Default::default() {
+        return String::new();
+    }
+    let f = &s.fallbacks;
+    let parts: Vec<String> = [
+        (f.plan_tail, "kept the previous plan"),
+        (f.hold, "held the nominal"),
+        (f.recover, "steered the nominal back into the cell"),
+    ]
+    .iter()
+    .filter(|(n, _)| *n > 0)
+    .map(|(n, what)| format!("{n} {what}"))
+    .collect();
+    format!(
+        "fallbacks: in {} the MPC had no solution (that step's constraints admitted no plan from the nominal): {} (each keeps the guarantee)\n",
+        counted(s.fallback_steps, "agent-step"),
+        parts.join(", ")
+    )
+}
+
 /// Whether the fleet deployed: from when every nominal stayed within
 /// [`Progress::CONVERGED`](gvdeploy_scenario::summary::Progress::CONVERGED) of its Chebyshev
 /// centre, or how far the farthest one still was at the end.
@@ -184,6 +207,7 @@ pub fn table(s: &Summary, written: &[PathBuf]) -> String {
     if let Some(a) = s.max_altitude_error {
         t += &format!("largest altitude error {a:.4} m\n");
     }
+    t += &fallback_line(s);
     t += &deployment_line(s);
     t += &transport_lines(s);
     let declared: Vec<usize> = (s.final_agents.iter())
@@ -242,7 +266,8 @@ mod tests {
         "duration_s": 20.0, "seed": 1, "workspace": [[0, 0], [1, 0], [1, 1]],
         "half_extents": [[0.2, 0.2], [0.2, 0.2]], "safe": true, "beyond_guarantees": [],
         "first_violation": null, "min_cell_margin": 0.5, "min_pair_distance": 2.0,
-        "fallback_steps": 7, "clamped_steps": 0, "max_altitude_error": null, "converged": false,
+        "fallback_steps": 7, "fallbacks": {"plan_tail": 5, "hold": 2, "recover": 0},
+        "clamped_steps": 0, "max_altitude_error": null, "converged": false,
         "time_to_converge_s": null, "covering_radius": null, "chebyshev_radius_sum": 1.0,
         "min_chebyshev_radius_sum": 1.0, "wall_time_s": 3.0,
         "final": [
@@ -265,6 +290,7 @@ mod tests {
             text.contains("lost: agent 2 at t = 10.0 s (its process ended"),
             "{text}"
         );
+        assert!(text.contains("fallbacks: in 7 agent-steps the MPC had no solution (that step's constraints admitted no plan from the nominal): 5 kept the previous plan, 2 held the nominal (each keeps the guarantee)\n"), "{text}");
         let row = text.lines().find(|l| l.starts_with("    2 ")).unwrap();
         assert!(row.ends_with("lost at 10.0 s"), "{row}");
         let alone = Summary {

@@ -39,7 +39,7 @@ pub use error::{
     CascadeProblem, Invalid, NotCertified, ScenarioError, INITIAL_HINT, NO_RANDOM_START,
 };
 pub use lossy::{LossCounts, MAX_LOSSY_AGENTS};
-pub use monitor::{SafetyMonitor, Violation, ViolationKind};
+pub use monitor::{FallbackCounts, SafetyMonitor, Violation, ViolationKind};
 pub use param::{Allowed, Param, QuadrotorParam};
 pub use plan::FleetPlan;
 pub use record::{AgentRecord, StepRecord};

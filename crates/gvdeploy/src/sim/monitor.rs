@@ -39,6 +39,29 @@ pub struct Violation {
     pub kind: ViolationKind,
 }
 
+/// Agent-steps by the safe fallback the MPC's step used when its problem had no solution
+/// ([`Fallback`](crate::agent::Fallback)).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FallbackCounts {
+    /// The previous plan's next input.
+    pub plan_tail: usize,
+    /// The nominal held.
+    pub hold: usize,
+    /// The nominal driven back into its tightened cell.
+    pub recover: usize,
+}
+
+impl FallbackCounts {
+    fn count(&mut self, f: crate::agent::Fallback) {
+        use crate::agent::Fallback;
+        match f {
+            Fallback::PlanTail => self.plan_tail += 1,
+            Fallback::Hold => self.hold += 1,
+            Fallback::Recover => self.recover += 1,
+        }
+    }
+}
+
 /// Running safety figures of a simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SafetyMonitor {
@@ -50,6 +73,8 @@ pub struct SafetyMonitor {
     pub min_pair_distance: f64,
     /// Agent-steps that used the fallback.
     pub fallback_steps: usize,
+    /// Those agent-steps by the fallback used.
+    pub fallbacks: FallbackCounts,
     /// Steps where some real position was outside its cell or not finite.
     pub violations: usize,
     /// Control steps observed.
@@ -95,6 +120,7 @@ impl Default for SafetyMonitor {
             min_cell_margin_at: (0.0, 0),
             min_pair_distance: f64::INFINITY,
             fallback_steps: 0,
+            fallbacks: FallbackCounts::default(),
             violations: 0,
             steps: 0,
             max_altitude_error: None,
@@ -198,9 +224,12 @@ impl SafetyMonitor {
         } else {
             self.min_pair_distance.min(pair_distance)
         };
-        self.fallback_steps += outcomes
-            .filter(|o| matches!(o, StepOutcome::Fallback(_)))
-            .count();
+        for o in outcomes {
+            if let StepOutcome::Fallback(f) = o {
+                self.fallback_steps += 1;
+                self.fallbacks.count(f);
+            }
+        }
     }
 
     /// The plants' altitude errors at the same step.
