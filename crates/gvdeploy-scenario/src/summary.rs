@@ -184,7 +184,7 @@ pub struct FallbacksOut {
 pub const UNKNOWN_CLOCK: &str = "unknown";
 
 /// `summary.json`'s figures of a run over the Zenoh transport.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct TransportOut {
     /// The transport: `"zenoh"`.
     pub kind: Cow<'static, str>,

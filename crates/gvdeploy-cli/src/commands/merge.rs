@@ -2,6 +2,7 @@
 //! on each vehicle, `agent-N.jsonl` copied into one directory) merged into the outputs of a run:
 //! the same merge, monitor and files as `gvdeploy run --transport zenoh`.
 
+use crate::outputs::files::check_input_dir;
 use crate::outputs::fleet_run::{execute, Shown};
 use crate::outputs::Staging;
 use anyhow::{bail, Result};
@@ -41,12 +42,7 @@ impl MergeArgs {
 
 pub fn run(args: &MergeArgs) -> Result<()> {
     let dir = &args.dir;
-    if !dir.is_dir() {
-        bail!(
-            "{}: allowed: a directory of agent records (agent-N.jsonl)",
-            describe(dir)
-        );
-    }
+    check_input_dir(dir, "a directory of agent records (agent-N.jsonl)")?;
     let path = args
         .scenario
         .clone()
@@ -99,30 +95,10 @@ fn configured(dir: &Path, n: usize) -> TransportOut {
         kind: if ros2 { "ros2" } else { "zenoh" }.into(),
         clock: UNKNOWN_CLOCK.into(),
         processes: n,
-        loss: 0.0,
-        delay_ms: 0,
-        jitter_ms: 0,
-        fault_seed: 0,
-        lost_agents: Vec::new(),
-        stale_broadcasts: 0,
-        held_broadcasts: 0,
-        kept_cells: 0,
-        braked_steps: 0,
-        ack_steps: None,
-        leash_m: None,
-        steps_per_second: 0.0,
-        step_ms_median: 0.0,
-        step_ms_p99: 0.0,
         poses_missing: ros2.then_some(0),
         // an insecure agent's records count no refusal: the sum is 0 for them
         rejected: Some(Default::default()),
-        security: None,
-    }
-}
-
-fn describe(p: &Path) -> String {
-    match p.exists() {
-        true => format!("{} is not a directory", p.display()),
-        false => format!("{} does not exist", p.display()),
+        // the injected faults, the acknowledgement window and the leash: the agents' options
+        ..TransportOut::default()
     }
 }

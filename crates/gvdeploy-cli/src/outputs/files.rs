@@ -66,6 +66,19 @@ pub fn check_target(flag: &str, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Refuses an input `dir` that does not exist or is not a directory: "DIR does not exist;
+/// allowed: `allowed`".
+pub fn check_input_dir(dir: &Path, allowed: &str) -> Result<()> {
+    if !dir.is_dir() {
+        let what = match dir.exists() {
+            true => "is not a directory",
+            false => "does not exist",
+        };
+        anyhow::bail!("{} {what}; allowed: {allowed}", dir.display());
+    }
+    Ok(())
+}
+
 /// A file written under a temporary sibling name, renamed onto its target by
 /// [`Partial::commit`]; dropped uncommitted, the temporary file is removed.
 pub struct Partial {

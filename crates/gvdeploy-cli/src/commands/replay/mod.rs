@@ -79,17 +79,10 @@ fn flat(points: &[Vec2]) -> Value {
 
 /// The `scenario.toml` of the run in `dir`, which replay needs.
 fn scenario_path(dir: &Path) -> Result<PathBuf> {
-    if !dir.is_dir() {
-        let what = if dir.exists() {
-            "is not a directory"
-        } else {
-            "does not exist"
-        };
-        bail!(
-            "{} {what}; allowed: the output directory of a run (gvdeploy run --out DIR)",
-            dir.display()
-        );
-    }
+    crate::outputs::files::check_input_dir(
+        dir,
+        "the output directory of a run (gvdeploy run --out DIR)",
+    )?;
     let scenario = dir.join("scenario.toml");
     if !scenario.is_file() {
         bail!(

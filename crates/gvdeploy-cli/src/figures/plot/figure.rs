@@ -239,8 +239,7 @@ impl Figure {
         let beside = legend::height(column, self.legend.len());
         self.key_below = beside > plot;
         if self.key_below {
-            let rows = legend::rows(&self.legend, plot_width / column);
-            (plot_width, plot + legend::height(column, rows))
+            (plot_width, plot + self.key_under_height(plot_width))
         } else {
             (plot_width + self.key_width(plot_width), plot)
         }
@@ -268,10 +267,15 @@ impl Figure {
             return root.split_horizontally(w);
         }
         if self.key_below {
-            let rows = legend::rows(&self.legend, w / legend::width(w));
-            return root.split_vertically(h - legend::height(legend::width(w), rows));
+            return root.split_vertically(h - self.key_under_height(w));
         }
         root.split_horizontally(w - legend::width(w * 4 / 5))
+    }
+
+    /// The height of the key in columns under a plot `width` pixels wide.
+    fn key_under_height(&self, width: u32) -> u32 {
+        let column = legend::width(width);
+        legend::height(column, legend::rows(&self.legend, width / column))
     }
 
     /// The frame widened on one axis so that a metre is as long on both (`w × h` pixels).
