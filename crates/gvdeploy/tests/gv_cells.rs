@@ -73,11 +73,29 @@ proptest! {
     ) {
         let agents = fleet(&w, &centers, &halves);
         let cells = guaranteed_cells(&w, &agents, CellApproximation::Tolerance(1e-4));
+        // inner: no point of a cell lies outside the exact cell (a grid of samples, checked by the
+        // exact rule of the test's own, not the library's cell code); tight: every chord is within
+        // the tolerance of its arc, so the exact cell exceeds the inner one by at most a band of
+        // that width along its perimeter (the scanline area falls short of the exact one by its
+        // quadrature's error, up to 5e-4 of it on shrunk cases: a lower bound, so only this side)
+        let tol = 1e-4_f64.max(CellApproximation::finest(&w));
         for (i, cell) in cells.iter().enumerate().take(3) {
-                        if cell.area() < 1e-2 { continue; }
+            if cell.area() < 1e-2 { continue; }
+            let (lo, hi) = cell.bounding_box().unwrap();
+            for a in 0..60 {
+                for b in 0..60 {
+                    let p = lo + (hi - lo).component_mul(&Vec2::new(a as f64 + 0.5, b as f64 + 0.5)) / 60.0;
+                    // a sample on the workspace's edge is outside it by rounding only
+                    let edge = w.margin(p).abs() <= 1e-9;
+                    let q = if edge { p + (w.centroid().unwrap() - p) * 1e-9 } else { p };
+                    prop_assert!(!cell.contains(p) || common::exact_member(&w, &agents, i, q), "cell {} holds {:?}, outside the exact cell", i, p);
+                }
+            }
             let exact = exact_area(&w, &agents, i, cell, 2000);
-            let rel = (exact - cell.area()) / exact;
-            prop_assert!(rel.abs() <= 1e-3, "cell {} area {} vs exact {} (rel {})", i, cell.area(), exact, rel);
+            let v = cell.vertices();
+            let perimeter: f64 = (0..v.len()).map(|k| (v[(k + 1) % v.len()] - v[k]).norm()).sum();
+            let gap = exact - cell.area();
+            prop_assert!(gap <= tol * perimeter + 1e-5 * exact, "cell {} area {} vs exact {}: {} more than a {} m band along its {} m perimeter", i, cell.area(), exact, gap, tol, perimeter);
         }
     }
 
