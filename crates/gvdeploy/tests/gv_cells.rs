@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{exact_area, fleet, workspace};
+use common::{fleet, workspace};
 use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::voronoi::{
@@ -66,36 +66,50 @@ proptest! {
     }
 
     #[test]
-    fn fine_cells_match_the_exact_area(
+    fn fine_cells_lie_in_the_exact_cell_within_their_tolerance_of_its_boundary(
         w in workspace(),
         centers in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64), 2..8),
         halves in prop::collection::vec((0.0..0.5f64, 0.0..0.5f64), 8),
     ) {
         let agents = fleet(&w, &centers, &halves);
         let cells = guaranteed_cells(&w, &agents, CellApproximation::Tolerance(1e-4));
-        // inner: no point of a cell lies outside the exact cell (a grid of samples, checked by the
-        // exact rule of the test's own, not the library's cell code); tight: every chord is within
-        // the tolerance of its arc, so the exact cell exceeds the inner one by at most a band of
-        // that width along its perimeter (the scanline area falls short of the exact one by its
-        // quadrature's error, up to 5e-4 of it on shrunk cases: a lower bound, so only this side)
         let tol = 1e-4_f64.max(CellApproximation::finest(&w));
+        // by the test's own exact rule, not the library's cell code (a scanline area of the exact
+        // cell was the reference once: at 2,000 lines it is off by up to 1e-4 of the area either
+        // way, as much as the tolerance allows the cell to miss)
+        let member = |i: usize, p: Vec2| {
+            // a point on the workspace's edge is outside it by rounding only
+            let q = if w.margin(p).abs() <= 1e-9 { p + (w.centroid().unwrap() - p) * 1e-9 } else { p };
+            common::exact_member(&w, &agents, i, q)
+        };
         for (i, cell) in cells.iter().enumerate().take(3) {
             if cell.area() < 1e-2 { continue; }
+            // inner: every sample of a grid over the cell is in the exact cell
             let (lo, hi) = cell.bounding_box().unwrap();
             for a in 0..60 {
                 for b in 0..60 {
                     let p = lo + (hi - lo).component_mul(&Vec2::new(a as f64 + 0.5, b as f64 + 0.5)) / 60.0;
-                    // a sample on the workspace's edge is outside it by rounding only
-                    let edge = w.margin(p).abs() <= 1e-9;
-                    let q = if edge { p + (w.centroid().unwrap() - p) * 1e-9 } else { p };
-                    prop_assert!(!cell.contains(p) || common::exact_member(&w, &agents, i, q), "cell {} holds {:?}, outside the exact cell", i, p);
+                    prop_assert!(!cell.contains(p) || member(i, p), "cell {} holds {:?}, outside the exact cell", i, p);
                 }
             }
-            let exact = exact_area(&w, &agents, i, cell, 2000);
+            // tight: from points along each edge, the exact cell's boundary is at most the
+            // tolerance away outwards (the gap of a chord to its arc)
             let v = cell.vertices();
-            let perimeter: f64 = (0..v.len()).map(|k| (v[(k + 1) % v.len()] - v[k]).norm()).sum();
-            let gap = exact - cell.area();
-            prop_assert!(gap <= tol * perimeter + 1e-5 * exact, "cell {} area {} vs exact {}: {} more than a {} m band along its {} m perimeter", i, cell.area(), exact, gap, tol, perimeter);
+            for k in 0..v.len() {
+                let (a, d) = (v[k], v[(k + 1) % v.len()] - v[k]);
+                let normal = Vec2::new(d.y, -d.x).normalize();
+                let out = if cell.contains((v[k] + d * 0.5) + normal * 1e-7) { -normal } else { normal };
+                for t in 1..20 {
+                    let m = a + d * (f64::from(t) / 20.0);
+                    if !member(i, m + out * 1e-9) { continue; }
+                    let (mut inside, mut outside) = (0.0, 10.0 * tol);
+                    for _ in 0..50 {
+                        let mid = 0.5 * (inside + outside);
+                        if member(i, m + out * mid) { inside = mid } else { outside = mid }
+                    }
+                    prop_assert!(inside <= tol * (1.0 + 1e-6), "cell {} edge {} is {} m inside the exact boundary; tolerance {}", i, k, inside, tol);
+                }
+            }
         }
     }
 
