@@ -2,7 +2,7 @@
 //! checked, the cells computed, the output written — one home for the format, which the command
 //! line and the fuzz campaign use.
 
-use anyhow::{bail, Context, Result};
+use crate::error::{refuse as bail, Context, Refusal, Refused as Result};
 use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::sim::MAX_WORKSPACE_VERTICES;
@@ -118,13 +118,13 @@ fn compute_inner(text: &str, source: &str, tolerance: Option<f64>) -> Result<Com
     let approximation = match tolerance {
         None => CellApproximation::PaperChords,
         Some(t) => CellApproximation::tolerance(t, &workspace)
-            .map_err(|e| anyhow::anyhow!("--tolerance {e}"))?,
+            .map_err(|e| Refusal::msg(format!("--tolerance {e}")))?,
     };
     let mut cells = guaranteed_cells(&workspace, &agents, approximation);
     let obstacles = obstacles(&input, &workspace, &agents).with_context(|| source.to_string())?;
     if !obstacles.is_empty() {
-        let set =
-            Obstacles::new(obstacles.clone()).map_err(|e| anyhow::anyhow!("obstacles: {e}"))?;
+        let set = Obstacles::new(obstacles.clone())
+            .map_err(|e| Refusal::msg(format!("obstacles: {e}")))?;
         let mut scratch = Vec::new();
         for (cell, a) in cells.iter_mut().zip(&agents) {
             set.cut(cell, &a.polygon(), &mut scratch);

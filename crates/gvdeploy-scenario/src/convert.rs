@@ -7,7 +7,7 @@ use super::schema::{
     vec2, ControllerToml, FileToml, FleetToml, OutputToml, PlantToml, QuadrotorToml, A2, M2,
 };
 use super::{OutputSpec, ScenarioFile};
-use anyhow::Result;
+use crate::error::Refused as Result;
 use gvdeploy::design::DesignParams;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorParams;

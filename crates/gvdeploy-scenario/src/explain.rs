@@ -2,6 +2,7 @@
 //! and its line, what is wrong and what is allowed, with agents counted from 1.
 
 use super::keys::KeyLines;
+use crate::error::Refusal;
 use gvdeploy::design::{DesignError, DesignParam, RpiError, TightenedSet};
 use gvdeploy::geometry::GeometryError;
 use gvdeploy::sim::{CascadeProblem, Invalid, Param, ScenarioError, INITIAL_HINT};
@@ -17,7 +18,7 @@ const TUNING: &[&str] = &[
 ];
 
 /// A scenario error as one line.
-pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Error {
+pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> Refusal {
     let name = keys.name();
     match e {
         ScenarioError::Invalid { param, reason } => {
@@ -67,7 +68,7 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
                     keys.err("controller.rpi_epsilon", what)
                 }
                 DesignError::Rpi(RpiError::NotSchur { .. }) => keys.err("controller.L", what),
-                _ => anyhow::anyhow!("{name}: {what}"),
+                _ => Refusal::msg(format!("{name}: {what}")),
             }
         }
         ScenarioError::NoAgents => keys.err("fleet.count", "a scenario needs at least one agent; allowed: 1 or more"),
@@ -92,13 +93,13 @@ pub fn scenario(e: &ScenarioError, keys: &KeyLines, agents: usize) -> anyhow::Er
             format!("agent {}: {problem}", agent + 1),
         ),
         ScenarioError::Agent { agent, source } => {
-            anyhow::anyhow!("{name}: agent {}: {source}", agent + 1)
+            Refusal::msg(format!("{name}: agent {}: {source}", agent + 1))
         }
         ScenarioError::InnerLoops(source) => keys.err(
             "plant.quadrotor",
             format!("the inner loops cannot be designed: {source}"),
         ),
-        other => anyhow::anyhow!("{name}: {other}"),
+        other => Refusal::msg(format!("{name}: {other}")),
     }
 }
 

@@ -3,7 +3,7 @@
 
 use super::keys::KeyLines;
 use super::schema::{vec2, FaultToml, A2};
-use anyhow::Result;
+use crate::error::Refused as Result;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::sim::{Fault, FaultKind, Scenario};
 use std::path::Path;

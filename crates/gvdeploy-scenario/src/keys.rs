@@ -2,6 +2,7 @@
 //! identifiers ([`Param`]) to file keys: what turns the library's typed errors into one line
 //! naming the file, the key and its line.
 
+use crate::error::Refusal;
 use gvdeploy::sim::Param;
 use std::ops::Range;
 use toml::Spanned;
@@ -79,8 +80,8 @@ impl KeyLines {
 
     /// An error about `key`: `file:line: key: what`, at the key's line or its table's, or
     /// `file: key: what` when the file has neither (a default).
-    pub fn err(&self, key: &str, what: impl std::fmt::Display) -> anyhow::Error {
-        anyhow::Error::new(KeyError {
+    pub fn err(&self, key: &str, what: impl std::fmt::Display) -> Refusal {
+        Refusal::from(KeyError {
             file: self.name.clone(),
             line: self.line_or_table(key),
             key: key.to_string(),
@@ -135,7 +136,7 @@ impl KeyLines {
     }
 }
 
-/// An error about one key of a scenario file, inside the crate's `anyhow::Error`s until a public
+/// An error about one key of a scenario file, inside the crate's refusals until a public
 /// function returns it as a [`ScenarioFileError`](crate::ScenarioFileError).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct KeyError {

@@ -31,9 +31,8 @@ pub mod trajectory;
 mod write;
 
 use crate::text::printable;
-use anyhow::anyhow;
-use error::FileErrorKind as Kind;
-pub use error::{FileErrorKind, Result, ScenarioFileError};
+pub use error::{FileErrorKind, ReadError, Result, RowError, ScenarioFileError};
+use error::{FileErrorKind as Kind, Refusal};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::sim::{FleetPlan, Scenario, ScenarioError};
 use keys::{KeyError, KeyLines};
@@ -161,7 +160,7 @@ impl ScenarioFile {
     /// A library error about this scenario as a one-line message, on its key and line.
     pub fn explain(&self, e: &ScenarioError) -> ScenarioFileError {
         let e = if self.keys.name().is_empty() {
-            anyhow!("{e}")
+            Refusal::msg(e)
         } else {
             explain::scenario(e, &self.keys, self.scenario.agents.len())
         };
@@ -174,25 +173,27 @@ pub const MAX_FILE_BYTES: u64 = 64 << 20;
 
 /// The text of `path`, at most [`MAX_FILE_BYTES`] of it (`/dev/zero` is not read until memory
 /// runs out): an error naming the file otherwise.
-pub fn read_text(path: &Path) -> std::result::Result<String, String> {
+pub fn read_text(path: &Path) -> std::result::Result<String, ReadError> {
     use std::io::Read;
     let mut text = String::new();
     let read = std::fs::File::open(path)
         .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_string(&mut text))
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        .map_err(|error| ReadError::Io {
+            path: path.display().to_string(),
+            error,
+        })?;
     if read as u64 > MAX_FILE_BYTES {
-        return Err(format!(
-            "{} is larger than {} MiB; a scenario or trace is a text file of at most that",
-            path.display(),
-            MAX_FILE_BYTES >> 20
-        ));
+        return Err(ReadError::TooLarge {
+            path: path.display().to_string(),
+            limit_mib: MAX_FILE_BYTES >> 20,
+        });
     }
     Ok(text)
 }
 
 /// Reads a scenario file.
 pub fn load(path: &Path) -> Result<ScenarioFile> {
-    let text = read_text(path).map_err(|e| ScenarioFileError::new(anyhow!("{e}"), Kind::Read))?;
+    let text = read_text(path).map_err(|e| ScenarioFileError::new(Refusal::msg(e), Kind::Read))?;
     let base = path.parent().unwrap_or(Path::new(""));
     parse_in(&text, &path.display().to_string(), Some(base))
 }
@@ -256,7 +257,7 @@ fn clipped(text: &str, n: usize) -> String {
 
 /// A TOML error as one line: the line of its span, the dotted key toml names (with the field
 /// of an unknown-field error), its message; a syntax error, which names no key, quotes its line.
-fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Error {
+fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> Refusal {
     let line = e.span().map(|s| keys.line_of(s.start));
     let message = e.message().replace('\n', " ");
     // without the input, toml's own rendering names the key path on a line `in `a.b``
@@ -278,7 +279,7 @@ fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Er
         clipped(&printable(&plain_types(&message)), 240),
     );
     match (line, key) {
-        (line, Some(k)) => anyhow::Error::new(KeyError {
+        (line, Some(k)) => Refusal::from(KeyError {
             file: name.to_string(),
             line,
             key: printable(&k),
@@ -286,11 +287,11 @@ fn toml_error(mut e: toml::de::Error, keys: &KeyLines, text: &str) -> anyhow::Er
         }),
         (Some(l), None) => {
             let quoted = text.lines().nth(l - 1).unwrap_or("").trim();
-            anyhow!(
+            Refusal::msg(format!(
                 "{name}:{l}: {msg} (in `{}`)",
                 clipped(&printable(quoted), 80)
-            )
+            ))
         }
-        (None, None) => anyhow!("{name}: {msg}"),
+        (None, None) => Refusal::msg(format!("{name}: {msg}")),
     }
 }

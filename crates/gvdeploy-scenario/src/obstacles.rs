@@ -1,9 +1,9 @@
 //! `[[obstacles]]`: each table's vertices as a convex polygon, with the key and line of any
 //! refusal (the rules on the obstacles as a whole are the library's, `Scenario::plan`).
 
+use crate::error::Refused as Result;
 use crate::keys::KeyLines;
 use crate::schema::ObstacleToml;
-use anyhow::Result;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use toml::Spanned;
 

@@ -2,9 +2,9 @@
 //! applies them, and hands them to its agent processes as the same options, so that every
 //! process runs exactly the scenario of the in-process run.
 
+use crate::error::{refuse, Refused};
 use crate::error::{FileErrorKind, Result, ScenarioFileError};
 use crate::ScenarioFile;
-use anyhow::bail;
 use gvdeploy::sim::PlantModel;
 
 /// The plant an override picks.
@@ -36,14 +36,14 @@ impl Overrides {
             .map_err(ScenarioFileError::of(FileErrorKind::Invalid))
     }
 
-    fn apply_inner(&self, file: &mut ScenarioFile) -> anyhow::Result<()> {
+    fn apply_inner(&self, file: &mut ScenarioFile) -> Refused<()> {
         let scenario = &mut file.scenario;
         if let Some(seed) = self.seed {
             scenario.seed = seed;
         }
         if let Some(d) = self.duration {
             if !(d.is_finite() && d >= scenario.controller.ts()) {
-                bail!(
+                refuse!(
                     "--duration must be a number of seconds >= Ts = {} s, got {d}",
                     scenario.controller.ts()
                 );

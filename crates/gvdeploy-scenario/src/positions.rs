@@ -36,10 +36,10 @@ pub fn write_step(
 
 impl PositionRow {
     /// A row read back; an error (saying what the line lacks) for a line that is not one.
-    pub fn parse(line: &str) -> Result<Self, String> {
+    pub fn parse(line: &str) -> Result<Self, crate::RowError> {
         let fields: Vec<&str> = line.split(',').collect();
         let [t, agent, rx, ry, nx, ny] = fields[..] else {
-            return Err(format!("expected {HEADER}"));
+            return Err(format!("expected {HEADER}").into());
         };
         let num = |v: &str| {
             v.parse::<f64>()

@@ -5,7 +5,7 @@
 //! back exactly (serde_json's `float_roundtrip`), so a merged run equals the in-process run to
 //! the bit. A non-finite number (a diverged plant) is written `null` and read back as NaN.
 
-use anyhow::{bail, Context, Result};
+use crate::error::{refuse as bail, Context, Refused as Result};
 use gvdeploy::agent::StepOutcome;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::QuadrotorSample;

@@ -2,7 +2,7 @@
 //! three numbers a line need no CSV library; blank lines are skipped) or inline.
 
 use super::keys::KeyLines;
-use anyhow::Result;
+use crate::error::Refused as Result;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::sim::ErrorTrace;
 use std::path::{Path, PathBuf};
@@ -56,11 +56,14 @@ pub fn from_toml(
 }
 
 /// The rows of the text; an error names the line (from 1) and what is wrong.
-pub fn parse(text: &str) -> Result<Vec<(f64, Vec2)>, String> {
+pub fn parse(text: &str) -> Result<Vec<(f64, Vec2)>, crate::RowError> {
     let mut lines = text.lines().enumerate();
     match lines.next() {
         Some((_, header)) if header.split(',').count() == 3 => {}
-        _ => return Err("1: the first line must be a header of 3 columns (t, r_x, r_y)".into()),
+        _ => {
+            let what = "1: the first line must be a header of 3 columns (t, r_x, r_y)";
+            return Err(what.to_string().into());
+        }
     }
     let mut rows = Vec::new();
     for (i, line) in lines {
@@ -76,7 +79,8 @@ pub fn parse(text: &str) -> Result<Vec<(f64, Vec2)>, String> {
                 return Err(format!(
                     "{}: expected 3 numbers (t, r_x, r_y), got `{quoted}`",
                     i + 1
-                ));
+                )
+                .into());
             }
         }
     }
@@ -91,10 +95,14 @@ mod tests {
         assert_eq!(rows.len(), 2);
         assert_eq!(rows[1].1.x, 0.2);
         assert!(super::parse("0,1,2\n").is_ok()); // a numeric header is still a header
-        assert!(super::parse("t,x\n").unwrap_err().starts_with("1:"));
-        assert!(super::parse("t,x,y\n0,1\n").unwrap_err().starts_with("2:"));
+        assert!(super::parse("t,x\n").unwrap_err().what.starts_with("1:"));
+        assert!(super::parse("t,x,y\n0,1\n")
+            .unwrap_err()
+            .what
+            .starts_with("2:"));
         assert!(super::parse("t,x,y\n0,1,nan_\n")
             .unwrap_err()
+            .what
             .starts_with("2:"));
     }
 }

@@ -52,10 +52,10 @@ pub fn to_toml(file: &ScenarioFile) -> crate::Result<String> {
     to_toml_inner(file).map_err(crate::ScenarioFileError::of(crate::FileErrorKind::Format))
 }
 
-fn to_toml_inner(file: &ScenarioFile) -> anyhow::Result<String> {
+fn to_toml_inner(file: &ScenarioFile) -> crate::error::Refused<String> {
     let sc = &file.scenario;
     let Ok(seed) = i64::try_from(sc.seed) else {
-        anyhow::bail!(
+        crate::error::refuse!(
             "seed {} does not fit a TOML integer; allowed: 0 to {}",
             sc.seed,
             i64::MAX

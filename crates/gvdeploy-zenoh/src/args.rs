@@ -225,13 +225,16 @@ impl SessionArgs {
     /// The links' security these options ask for: TLS with `who`'s certificate from `--keys`,
     /// or plain TCP with `--insecure`; neither is an error that says what to give.
     #[cfg(feature = "bus")]
-    pub fn security(&self, who: crate::tls::Identity) -> Result<crate::LinkSecurity, String> {
+    pub fn security(
+        &self,
+        who: crate::tls::Identity,
+    ) -> Result<crate::LinkSecurity, crate::keys::KeyError> {
         match (&self.keys, self.insecure) {
             (_, true) => Ok(crate::LinkSecurity::Insecure),
-            (Some(dir), false) => crate::tls::TlsFiles::find(dir, who)
-                .map(crate::LinkSecurity::Tls)
-                .map_err(|e| e.to_string()),
-            (None, false) => Err("links are mutual TLS: give --keys DIR (made by gvdeploy fleet-keys), or --insecure for plain TCP on a network you trust".into()),
+            (Some(dir), false) => {
+                crate::tls::TlsFiles::find(dir, who).map(crate::LinkSecurity::Tls)
+            }
+            (None, false) => Err(crate::keys::KeyError::NoKeys),
         }
     }
 }

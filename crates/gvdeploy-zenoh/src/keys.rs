@@ -51,6 +51,9 @@ pub enum KeyError {
     /// A host name for the certificates that is neither an IP address nor a DNS name.
     #[error("--host {0:?}: allowed an IP address (127.0.0.1, ::1) or a DNS name (localhost, drone1.lab)")]
     Host(String),
+    /// Links are mutual TLS, and no directory of keys was given (nor `--insecure`).
+    #[error("links are mutual TLS: give --keys DIR (made by gvdeploy fleet-keys), or --insecure for plain TCP on a network you trust")]
+    NoKeys,
 }
 
 pub(crate) fn file_err(path: &Path, e: impl std::fmt::Display) -> KeyError {

@@ -10,9 +10,9 @@
 
 use crate::args::{AgentArgs, IoArg, ModeArg, SessionArgs};
 pub use crate::args::{ClockArg, LinkArgs};
+use crate::fleet_error::{FleetError, Result};
 use crate::link_args::parse_at;
 use crate::merge::Merged;
-use anyhow::{bail, Context, Result};
 use clap::Parser;
 use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::summary::TransportOut;
@@ -97,26 +97,27 @@ impl TransportArgs {
             || !self.kill.is_empty()
             || !self.pause.is_empty();
         if zenoh_only && !self.distributed() {
-            bail!("--router, --insecure, --no-acl, --deadline-ms, --kill and --pause need --transport zenoh or ros2 (--loss, --delay-ms, --jitter-ms, --fault-seed, --burst-steps, --mute, --ack-steps, --leash and --clock also run in process)");
+            let what = "--router, --insecure, --no-acl, --deadline-ms, --kill and --pause need --transport zenoh or ros2 (--loss, --delay-ms, --jitter-ms, --fault-seed, --burst-steps, --mute, --ack-steps, --leash and --clock also run in process)";
+            return Err(FleetError::Refused(what.into()));
         }
         if let Some(r) = &self.router {
             let scheme = if self.insecure { "tcp/" } else { "quic/" };
             if !r.starts_with(scheme) || !r.contains(':') {
-                bail!(
+                return Err(FleetError::Refused(format!(
                     "--router {r}: allowed {scheme}<address>:<port>{}",
                     if self.insecure {
                         " (with --insecure)"
                     } else {
                         " (links are mutual TLS over QUIC; plain tcp/ only with --insecure)"
                     }
-                );
+                )));
             }
         }
         if !(0.0..1.0).contains(&self.link.loss) {
-            bail!(
+            return Err(FleetError::Refused(format!(
                 "--loss must be a probability in [0, 1), got {}",
                 self.link.loss
-            );
+            )));
         }
         Ok(())
     }
@@ -199,7 +200,7 @@ pub fn binary(name: &str) -> Result<PathBuf> {
     let dir = match std::env::var_os("GVDEPLOY_BIN_DIR") {
         Some(d) => PathBuf::from(d),
         None => std::env::current_exe()
-            .context("cannot find this executable")?
+            .map_err(FleetError::io("cannot find this executable"))?
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default(),
@@ -209,10 +210,10 @@ pub fn binary(name: &str) -> Result<PathBuf> {
         // the build that puts it beside this gvdeploy: cargo's profile is the folder's name
         let release = dir.file_name().is_some_and(|d| d == "release");
         let profile = if release { " --release" } else { "" };
-        bail!(
+        return Err(FleetError::Process(format!(
             "{name} (for --transport zenoh or ros2, gvdeploy agent, router, vehicle and fleet-keys) is not beside gvdeploy (looked for {}); build it there with `cargo build{profile} -p gvdeploy-zenoh --bins` (./scripts/run.sh does for those commands), install both with `cargo install --path crates/gvdeploy-cli && cargo install --path crates/gvdeploy-zenoh`, or set GVDEPLOY_BIN_DIR",
             path.display()
-        );
+        )));
     }
     Ok(path)
 }
@@ -269,9 +270,10 @@ fn signal(child: &Child, name: &str) -> Result<()> {
     let status = Command::new("kill")
         .args([&format!("-{name}"), &child.id().to_string()])
         .status()
-        .context("cannot run kill (procps) to pause an agent")?;
+        .map_err(FleetError::io("cannot run kill (procps) to pause an agent"))?;
     if !status.success() {
-        bail!("kill -{name} {} failed", child.id());
+        let what = format!("kill -{name} {} failed", child.id());
+        return Err(FleetError::Process(what));
     }
     Ok(())
 }
@@ -288,19 +290,24 @@ pub fn launch(
     let n = sc.agents.len();
     for &(a, _, _) in args.kill.iter().chain(&args.pause) {
         if a > n {
-            bail!("--kill/--pause agent {a}: allowed 1 to {n}");
+            let what = format!("--kill/--pause agent {a}: allowed 1 to {n}");
+            return Err(FleetError::Refused(what));
         }
     }
     let agent_bin = binary("gvdeploy-agent")?;
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    std::fs::create_dir_all(dir)
+        .map_err(FleetError::io(format!("cannot create {}", dir.display())))?;
     // every agent reads the scenario as resolved here (file, overrides, defaults): one parse
     // of the user's file and flags, not one per process
     let scenario_path = dir.join("scenario.toml");
-    let text = gvdeploy_scenario::to_toml(file).context(
-        "the scenario has no TOML form for the agent processes (a seed beyond 2^63?); run it in process",
-    )?;
-    std::fs::write(&scenario_path, text)
-        .with_context(|| format!("cannot write {}", scenario_path.display()))?;
+    let text = gvdeploy_scenario::to_toml(file).map_err(|error| FleetError::Scenario {
+        context: "the scenario has no TOML form for the agent processes (a seed beyond 2^63?); run it in process: ".into(),
+        error: Box::new(error),
+    })?;
+    std::fs::write(&scenario_path, text).map_err(FleetError::io(format!(
+        "cannot write {}",
+        scenario_path.display()
+    )))?;
     let now = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
         .unwrap_or_default();
@@ -315,7 +322,7 @@ pub fn launch(
     let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
     // the options every agent process takes by default (the join wait, the staleness bound)
     let defaults = AgentArgs::try_parse_from(["gvdeploy-agent", "-", "--id", "1", "--fleet", "0"])
-        .context("the agent's default options")?;
+        .map_err(|e| FleetError::Refused(format!("the agent's default options: {e}")))?;
     let ros2 = args.transport == TransportKind::Ros2;
     let mut vehicles = Vec::new();
     if ros2 {
@@ -325,7 +332,7 @@ pub fn launch(
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
         let log = std::fs::File::create(dir.join(format!("agent-{id}.log")))
-            .context("cannot write an agent's log")?;
+            .map_err(FleetError::io("cannot write an agent's log"))?;
         let agent = AgentArgs {
             file: scenario_path.clone(),
             id: id as u64,
@@ -345,7 +352,9 @@ pub fn launch(
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(log);
-        let child = cmd.spawn().context("cannot start gvdeploy-agent")?;
+        let child = cmd
+            .spawn()
+            .map_err(FleetError::io("cannot start gvdeploy-agent"))?;
         agents.push(Process { child, done: None });
     }
     let killed = supervise(args, &mut agents, dir, sc, bar)?;
@@ -377,7 +386,10 @@ fn supervise(
     loop {
         for (i, p) in agents.iter_mut().enumerate() {
             if p.done.is_none() {
-                p.done = p.child.try_wait().context("cannot watch an agent")?;
+                p.done = p
+                    .child
+                    .try_wait()
+                    .map_err(FleetError::io("cannot watch an agent"))?;
                 tails[i].update(&gvdeploy_scenario::record::agent_record_path(dir, i + 1));
             }
         }
@@ -410,11 +422,11 @@ fn supervise(
             if let Some(status) = p.done.filter(|s| !s.success() && !killed[i]) {
                 let log = std::fs::read_to_string(dir.join(format!("agent-{}.log", i + 1)));
                 let why = log.unwrap_or_default();
-                bail!(
+                return Err(FleetError::Process(format!(
                     "agent {}'s process failed ({status}): {}",
                     i + 1,
                     why.lines().last().unwrap_or("no message")
-                );
+                )));
             }
         }
         let low = (tails.iter().enumerate())
@@ -431,7 +443,9 @@ fn supervise(
             return Ok(killed);
         }
         if last_progress.elapsed() > Duration::from_secs(120) {
-            bail!("the agents made no progress for 120 s (at step {progress} of {total})");
+            let what =
+                format!("the agents made no progress for 120 s (at step {progress} of {total})");
+            return Err(FleetError::Process(what));
         }
         std::thread::sleep(Duration::from_millis(10));
     }

@@ -23,7 +23,7 @@ pub mod agent;
 pub mod args;
 #[cfg(feature = "bus")]
 mod bus;
-#[cfg(feature = "bus")]
+pub mod fleet_error;
 #[cfg(feature = "bus")]
 pub mod keys;
 pub mod launcher;

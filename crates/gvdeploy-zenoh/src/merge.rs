@@ -8,7 +8,7 @@
 //! and the monitor's cell checks from then on, kept in the distance between agents (its vehicle
 //! is still there), and listed in `summary.json`'s `transport.lost_agents`.
 
-use anyhow::{bail, Result};
+use crate::fleet_error::{FleetError, Result};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::QuadrotorSample;
 use gvdeploy::sim::{mean_spacing, FleetPlan, SafetyMonitor, Scenario, StepRecord};
@@ -54,27 +54,28 @@ impl Merged {
             let l = read_agent_record(&agent_record_path(dir, i + 1))?;
             for (k, line) in l.iter().enumerate() {
                 if line.k != k as u64 || line.agent != i + 1 {
-                    bail!(
+                    return Err(FleetError::Record(format!(
                         "agent {}'s record: line {} is step {} of agent {}, expected step {k}",
                         i + 1,
                         k + 1,
                         line.k,
                         line.agent
-                    );
+                    )));
                 }
             }
             if l.is_empty() {
-                bail!("agent {}'s process logged no step", i + 1);
+                let what = format!("agent {}'s process logged no step", i + 1);
+                return Err(FleetError::Record(what));
             }
             let mut l = l;
             overlay_vehicle(&mut l, dir, i)?;
             if l.len() < total {
                 if !was_killed {
-                    bail!(
+                    return Err(FleetError::Record(format!(
                         "agent {}'s record stops at step {} of {total}",
                         i + 1,
                         l.len()
-                    );
+                    )));
                 }
                 lost_agents.push(LostAgent {
                     agent: i + 1,
@@ -125,11 +126,13 @@ fn overlay_vehicle(lines: &mut [AgentLine], dir: &Path, i: usize) -> Result<()> 
     for line in lines.iter_mut() {
         match vehicle.get(line.k as usize) {
             Some(v) if v.k == line.k => line.merge_vehicle(v),
-            _ => bail!(
-                "vehicle {}'s record has no step {} of its agent's",
-                i + 1,
-                line.k
-            ),
+            _ => {
+                return Err(FleetError::Record(format!(
+                    "vehicle {}'s record has no step {} of its agent's",
+                    i + 1,
+                    line.k
+                )))
+            }
         }
     }
     Ok(())

@@ -48,10 +48,10 @@ pub struct TrajectoryRow {
 
 impl TrajectoryRow {
     /// A row read back; an error saying what the line lacks for a line that is not one.
-    pub fn parse(line: &str) -> Result<Self, String> {
+    pub fn parse(line: &str) -> Result<Self, crate::RowError> {
         let fields: Vec<&str> = line.split(',').collect();
         if fields.len() != 18 {
-            return Err(format!("expected {HEADER}"));
+            return Err(format!("expected {HEADER}").into());
         }
         let num = |v: &str| {
             v.parse::<f64>()

@@ -28,7 +28,10 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         file: a.file,
         id: id - 1,
         fleet: a.fleet,
-        security: a.session.security(Identity::Agent(id))?,
+        security: a
+            .session
+            .security(Identity::Agent(id))
+            .map_err(|e| e.to_string())?,
         mode: match a.session.mode {
             ModeArg::Peer => Mode::Peer,
             ModeArg::Client => Mode::Client,

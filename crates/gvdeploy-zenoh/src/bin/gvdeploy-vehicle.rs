@@ -20,7 +20,10 @@ fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
     Ok(VehicleOptions {
         file: a.file,
         id: id - 1,
-        security: a.session.security(Identity::Vehicle(id))?,
+        security: a
+            .session
+            .security(Identity::Vehicle(id))
+            .map_err(|e| e.to_string())?,
         mode: match a.session.mode {
             ModeArg::Peer => Mode::Peer,
             ModeArg::Client => Mode::Client,

@@ -2,7 +2,7 @@
 //! `gvdeploy-router` with them (or plain TCP with `--insecure`).
 
 use super::{binary, Process, TransportArgs};
-use anyhow::{bail, Context, Result};
+use crate::fleet_error::{FleetError, Result};
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -24,13 +24,16 @@ pub(super) fn start_router(
             } else {
                 std::net::UdpSocket::bind("127.0.0.1:0").and_then(|l| l.local_addr())
             };
-            let port = port.context("cannot find a free loopback port")?.port();
+            let port = port
+                .map_err(FleetError::io("cannot find a free loopback port"))?
+                .port();
             let scheme = if args.insecure { "tcp" } else { "quic" };
             format!("{scheme}/127.0.0.1:{port}")
         }
     };
     let log_path = dir.join("router.log");
-    let log = std::fs::File::create(&log_path).context("cannot write the router's log")?;
+    let log = std::fs::File::create(&log_path)
+        .map_err(FleetError::io("cannot write the router's log"))?;
     let mut security: Vec<std::ffi::OsString> = vec!["--keys".into(), keys.into()];
     if args.insecure {
         security = vec!["--insecure".into()];
@@ -44,7 +47,7 @@ pub(super) fn start_router(
         .stdout(Stdio::piped())
         .stderr(log)
         .spawn()
-        .context("cannot start gvdeploy-router")?;
+        .map_err(FleetError::io("cannot start gvdeploy-router"))?;
     let out = child.stdout.take();
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
@@ -60,10 +63,10 @@ pub(super) fn start_router(
         _ => {
             let _ = router.child.kill();
             let err = std::fs::read_to_string(&log_path).unwrap_or_default();
-            bail!(
+            Err(FleetError::Process(format!(
                 "the router did not start on {endpoint}: {}",
                 err.lines().last().unwrap_or("no message")
-            )
+            )))
         }
     }
 }
@@ -76,12 +79,12 @@ pub(super) fn make_keys(keys: &Path, n: usize, fleet: u64) -> Result<()> {
         .args(["--agents", &n.to_string(), "--fleet", &format!("{fleet:x}")])
         .stdout(Stdio::null())
         .output()
-        .context("cannot run gvdeploy-fleet-keys")?;
+        .map_err(FleetError::io("cannot run gvdeploy-fleet-keys"))?;
     if !made.status.success() {
-        bail!(
+        return Err(FleetError::Process(format!(
             "cannot make the fleet's keys: {}",
             String::from_utf8_lossy(&made.stderr).trim()
-        );
+        )));
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 
 use super::{binary, Process};
 use crate::args::{ClockArg, SessionArgs, VehicleArgs};
-use anyhow::{bail, Context, Result};
+use crate::fleet_error::{FleetError, Result};
 use clap::Parser;
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -22,10 +22,10 @@ pub(super) fn start(
     let mut vehicles = Vec::with_capacity(n);
     let vehicle_bin = binary("gvdeploy-vehicle")?;
     let vdefaults = VehicleArgs::try_parse_from(["gvdeploy-vehicle", "-", "--id", "1"])
-        .context("the vehicle's default options")?;
+        .map_err(|e| FleetError::Refused(format!("the vehicle's default options: {e}")))?;
     for id in 1..=n {
         let log = std::fs::File::create(dir.join(format!("vehicle-{id}.log")))
-            .context("cannot write a vehicle's log")?;
+            .map_err(FleetError::io("cannot write a vehicle's log"))?;
         let vehicle = VehicleArgs {
             file: scenario_path.to_path_buf(),
             id: id as u64,
@@ -40,7 +40,7 @@ pub(super) fn start(
             .stdout(Stdio::null())
             .stderr(log)
             .spawn()
-            .context("cannot start gvdeploy-vehicle")?;
+            .map_err(FleetError::io("cannot start gvdeploy-vehicle"))?;
         vehicles.push(Process { child, done: None });
     }
     Ok(vehicles)
@@ -57,22 +57,26 @@ pub(super) fn finish(vehicles: &mut [Process], killed: &[bool], dir: &Path) -> R
             continue;
         }
         while v.done.is_none() {
-            v.done = v.child.try_wait().context("cannot watch a vehicle")?;
+            v.done = v
+                .child
+                .try_wait()
+                .map_err(FleetError::io("cannot watch a vehicle"))?;
             if since.elapsed() > Duration::from_secs(30) {
-                bail!("vehicle {}'s process did not end after its agent's", i + 1);
+                let what = format!("vehicle {}'s process did not end after its agent's", i + 1);
+                return Err(FleetError::Process(what));
             }
             std::thread::sleep(Duration::from_millis(5));
         }
         if let Some(status) = v.done.filter(|s| !s.success()) {
             let log = std::fs::read_to_string(dir.join(format!("vehicle-{}.log", i + 1)));
-            bail!(
+            return Err(FleetError::Process(format!(
                 "vehicle {}'s process failed ({status}): {}",
                 i + 1,
                 log.unwrap_or_default()
                     .lines()
                     .last()
                     .unwrap_or("no message")
-            );
+            )));
         }
     }
     Ok(())

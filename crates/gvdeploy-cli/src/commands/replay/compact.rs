@@ -20,7 +20,7 @@ pub fn positions(path: &Path, steps: usize, n: usize) -> Result<String> {
     let (mut step, mut last_t) = (0usize, None);
     for (k, line) in text.lines().enumerate().skip(1) {
         let at = |what: &str| format!("{} line {}: {what}", path.display(), k + 1);
-        let row = PositionRow::parse(line).map_err(|e| anyhow::anyhow!(at(&e)))?;
+        let row = PositionRow::parse(line).map_err(|e| anyhow::anyhow!(at(&e.what)))?;
         if last_t.is_some_and(|l| l != row.t) {
             step += 1;
         }
