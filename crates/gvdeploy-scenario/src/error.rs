@@ -2,8 +2,6 @@
 //! file — the file, the line and the key where there are ones, the kind, and the one-line
 //! message the command line prints.
 
-use crate::keys::KeyError;
-
 /// What kind of refusal.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
@@ -191,3 +189,28 @@ macro_rules! refuse {
     };
 }
 pub(crate) use refuse;
+
+/// An error about one key of a scenario file, inside the crate's refusals until a public
+/// function returns it as a [`ScenarioFileError`](crate::ScenarioFileError).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KeyError {
+    /// The file's name.
+    pub file: String,
+    /// The key's line (or its table's), if the file has it.
+    pub line: Option<usize>,
+    /// The dotted key, agents and faults counted from 1 (`agents[2].initial`).
+    pub key: String,
+    /// What is wrong and what is allowed.
+    pub what: String,
+}
+
+impl std::fmt::Display for KeyError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{l}: {}: {}", self.file, self.key, self.what),
+            None => write!(f, "{}: {}: {}", self.file, self.key, self.what),
+        }
+    }
+}
+
+impl std::error::Error for KeyError {}

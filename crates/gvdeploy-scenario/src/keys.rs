@@ -2,7 +2,7 @@
 //! identifiers ([`Param`]) to file keys: what turns the library's typed errors into one line
 //! naming the file, the key and its line.
 
-use crate::error::Refusal;
+use crate::error::{KeyError, Refusal};
 use gvdeploy::sim::Param;
 use std::ops::Range;
 use toml::Spanned;
@@ -135,28 +135,3 @@ impl KeyLines {
         }
     }
 }
-
-/// An error about one key of a scenario file, inside the crate's refusals until a public
-/// function returns it as a [`ScenarioFileError`](crate::ScenarioFileError).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct KeyError {
-    /// The file's name.
-    pub file: String,
-    /// The key's line (or its table's), if the file has it.
-    pub line: Option<usize>,
-    /// The dotted key, agents and faults counted from 1 (`agents[2].initial`).
-    pub key: String,
-    /// What is wrong and what is allowed.
-    pub what: String,
-}
-
-impl std::fmt::Display for KeyError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.line {
-            Some(l) => write!(f, "{}:{l}: {}: {}", self.file, self.key, self.what),
-            None => write!(f, "{}: {}: {}", self.file, self.key, self.what),
-        }
-    }
-}
-
-impl std::error::Error for KeyError {}

@@ -31,11 +31,12 @@ pub mod trajectory;
 mod write;
 
 use crate::text::printable;
+use error::KeyError;
 pub use error::{FileErrorKind, ReadError, Result, RowError, ScenarioFileError};
 use error::{FileErrorKind as Kind, Refusal};
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::sim::{FleetPlan, Scenario, ScenarioError};
-use keys::{KeyError, KeyLines};
+use keys::KeyLines;
 pub use overrides::{Overrides, PlantChoice};
 use schema::FileToml;
 use std::path::{Path, PathBuf};

@@ -20,9 +20,9 @@ use crate::keys::FleetKeys;
 use crate::ros2::io::{AgentEnd, RosPlace};
 use crate::{session_config, BroadcastBus, LinkFaults, LinkSecurity, Mode, StepView};
 use gvdeploy::geometry::Vec2;
+use gvdeploy::protocol::Message;
 use gvdeploy::protocol::{FleetConstants, Hearing};
 use gvdeploy::sim::{mean_spacing, AgentRecord};
-use gvdeploy::voronoi::WireBroadcast;
 use gvdeploy_scenario::record::{agent_record_path, AgentLine};
 use side::Side;
 use std::io::Write;
@@ -262,12 +262,12 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let mut hearing = Hearing::new(i, starts, tubes, fleet);
     let h_bound = plan.h_max();
     let wire = |hearing: &Hearing, heard: &gvdeploy::voronoi::Heard| {
-        hearing.wire(opts.fleet, heard, unix_ns(SystemTime::now()), h_bound)
+        hearing.message(opts.fleet, heard, unix_ns(SystemTime::now()), h_bound)
     };
     let start = opts
         .start
         .unwrap_or_else(|| SystemTime::now() + Duration::from_secs(1));
-    let mut previous: Option<WireBroadcast> = None;
+    let mut previous: Option<Message> = None;
     // membership first: step 0 starts once every agent has joined (or the join time is up; a
     // missing agent is then taken at its start from the plan, grown)
     bus.wait_for_members(opts.join);
@@ -364,8 +364,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
 fn lockstep_wait(
     bus: &BroadcastBus,
     k: u64,
-    msg: &WireBroadcast,
-    previous: Option<&WireBroadcast>,
+    msg: &Message,
+    previous: Option<&Message>,
     (deadline, max_stale): (Duration, u64),
 ) -> Result<StepView, AgentError> {
     let start = Instant::now();

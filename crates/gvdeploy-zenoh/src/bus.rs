@@ -6,7 +6,7 @@ use crate::session::{zenoh_err, BusError};
 pub use gvdeploy::protocol::{LinkFaults, StepView};
 use gvdeploy_scenario::record::Rejections;
 
-use gvdeploy::voronoi::WireBroadcast;
+use gvdeploy::protocol::Message;
 use std::collections::VecDeque;
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
@@ -18,7 +18,7 @@ const HISTORY: usize = 8;
 /// A broadcast as it arrived, visible from `visible` (the injected delay).
 #[derive(Debug, Clone, Copy)]
 struct Arrived {
-    msg: WireBroadcast,
+    msg: Message,
     visible: Instant,
     /// Lost by the injected faults: in lockstep a lost broadcast is received (every agent
     /// waits for every other's) but never used, so that what each agent hears is the fault
@@ -182,7 +182,7 @@ impl BroadcastBus {
                     Some(k) => h.admit(&bytes, k, agents),
                 };
                 let Some(wire) = wire else { return };
-                let decoded = WireBroadcast::decode(wire, fleet, agents);
+                let decoded = crate::wire::decode(wire, fleet, agents);
                 let Ok(m) = decoded else {
                     h.ignored += 1;
                     return;
@@ -257,9 +257,9 @@ impl BroadcastBus {
     }
 
     /// Publishes this agent's broadcast.
-    pub fn publish(&self, m: &WireBroadcast) -> Result<(), BusError> {
+    pub fn publish(&self, m: &Message) -> Result<(), BusError> {
         debug_assert_eq!(m.fleet, self.fleet);
-        let wire = m.encode();
+        let wire = crate::wire::encode(m);
         let payload = match &self.keys {
             Some(k) => k.sign(&wire).to_vec(),
             None => wire.to_vec(),
@@ -396,7 +396,7 @@ impl BroadcastBus {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gvdeploy::voronoi::WIRE_LEN;
+    use crate::wire::WIRE_LEN;
 
     #[test]
     fn refusals_are_counted_by_reason_and_the_first_names_the_claimed_sender() {

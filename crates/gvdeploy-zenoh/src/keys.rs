@@ -5,8 +5,8 @@
 //! by its owner only) and `fleet.pub` (every agent's public key, hex, one line each, in fleet
 //! order). `gvdeploy fleet-keys DIR --agents N` makes one; the launcher makes one per run.
 
+use crate::wire::WIRE_LEN;
 use ed25519_dalek::{Signature, Signer, SigningKey, Verifier, VerifyingKey};
-use gvdeploy::voronoi::WIRE_LEN;
 use std::path::{Path, PathBuf};
 
 /// The length of a signed broadcast: the broadcast, then its signature.

@@ -18,14 +18,16 @@ use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::summary::TransportOut;
 use gvdeploy_scenario::ScenarioFile;
 use indicatif::ProgressBar;
-use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
 mod in_process;
+mod process;
 mod router;
 mod vehicles;
+
+use process::{signal, Process, Tail};
 
 /// How a run's agents talk.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -218,44 +220,6 @@ pub fn binary(name: &str) -> Result<PathBuf> {
     Ok(path)
 }
 
-/// A process of the run, killed if the launcher returns early.
-struct Process {
-    child: Child,
-    done: Option<std::process::ExitStatus>,
-}
-
-impl Drop for Process {
-    fn drop(&mut self) {
-        if self.done.is_none() {
-            let _ = self.child.kill();
-            let _ = self.child.wait();
-        }
-    }
-}
-
-/// Lines logged so far in an agent's record, read incrementally.
-#[derive(Default)]
-struct Tail {
-    offset: u64,
-    lines: usize,
-}
-
-impl Tail {
-    fn update(&mut self, path: &Path) {
-        let Ok(mut f) = std::fs::File::open(path) else {
-            return;
-        };
-        if f.seek(SeekFrom::Start(self.offset)).is_err() {
-            return;
-        }
-        let mut buf = Vec::new();
-        if let Ok(n) = f.read_to_end(&mut buf) {
-            self.offset += n as u64;
-            self.lines += buf.iter().filter(|&&b| b == b'\n').count();
-        }
-    }
-}
-
 /// The time agent `id` (from 1) is killed at, if it is: it halts there and waits for the
 /// launcher's SIGKILL, so that it dies exactly after logging that step.
 fn halt_at(args: &TransportArgs, id: usize) -> Option<f64> {
@@ -263,19 +227,6 @@ fn halt_at(args: &TransportArgs, id: usize) -> Option<f64> {
         .filter(|&&(a, _, _)| a == id)
         .map(|&(_, t, _)| t)
         .reduce(f64::min)
-}
-
-/// Sends a signal to a process (`STOP`, `CONT`) with the system's `kill`.
-fn signal(child: &Child, name: &str) -> Result<()> {
-    let status = Command::new("kill")
-        .args([&format!("-{name}"), &child.id().to_string()])
-        .status()
-        .map_err(FleetError::io("cannot run kill (procps) to pause an agent"))?;
-    if !status.success() {
-        let what = format!("kill -{name} {} failed", child.id());
-        return Err(FleetError::Process(what));
-    }
-    Ok(())
 }
 
 /// Runs the fleet over Zenoh and merges the agents' records.

@@ -1,7 +1,7 @@
 //! # gvdeploy-zenoh
 //!
 //! gvdeploy's agents as separate processes over Zenoh (`docs/protocol.md`): each agent
-//! publishes its [`WireBroadcast`](gvdeploy::voronoi::WireBroadcast) under
+//! publishes its [`Message`](gvdeploy::protocol::Message) (its bytes: [`wire`]) under
 //! `gvdeploy/<fleet>/broadcast/<id>` every control step, hears the others' through one
 //! subscription, and declares its membership with a liveliness token under
 //! `gvdeploy/<fleet>/alive/<id>`. Messages of another fleet or protocol version, of unknown
@@ -36,6 +36,7 @@ pub mod tls;
 #[cfg(feature = "bus")]
 pub mod vehicle;
 pub mod window;
+pub mod wire;
 
 #[cfg(feature = "bus")]
 mod session;

@@ -5,14 +5,14 @@
 //! private network namespace that has only the loopback interface (`.ci/run`).
 
 use gvdeploy::geometry::Vec2;
-use gvdeploy::voronoi::WireBroadcast;
+use gvdeploy::protocol::Message;
 use gvdeploy_zenoh::{
     free_loopback_port, session_config, BroadcastBus, LinkFaults, LinkSecurity, Mode,
 };
 use std::time::Duration;
 
-fn broadcast(fleet: u64, id: u32, step: u64) -> WireBroadcast {
-    WireBroadcast {
+fn broadcast(fleet: u64, id: u32, step: u64) -> Message {
+    Message {
         fleet,
         id,
         step,
@@ -102,7 +102,9 @@ fn four_agents_exchange_lockstep_broadcasts_to_the_last_bit() {
     let before = buses[0].counts().0;
     for _ in 0..50 {
         let s = buses[3].session();
-        s.put(&key, foreign.encode().to_vec()).wait().unwrap();
+        s.put(&key, gvdeploy_zenoh::wire::encode(&foreign).to_vec())
+            .wait()
+            .unwrap();
         s.put(&key, b"not a broadcast".to_vec()).wait().unwrap();
         std::thread::sleep(Duration::from_millis(20));
         if buses[0].counts().0 >= before + 2 {

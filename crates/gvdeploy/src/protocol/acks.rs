@@ -2,7 +2,7 @@
 //! heard of each agent, what each has said it heard, and whether the agent must brake.
 
 use super::StepView;
-use crate::voronoi::WireBroadcast;
+use crate::protocol::Message;
 
 /// The acknowledgements: what this agent has heard of each agent, and what each has said it
 /// heard.
@@ -111,7 +111,7 @@ impl Acks {
         self.floor = live.map(|j| self.latest[j]).min().unwrap_or(u64::MAX / 4);
     }
 
-    fn note(&mut self, j: usize, m: &WireBroadcast) {
+    fn note(&mut self, j: usize, m: &Message) {
         self.latest[j] = self.latest[j].max(m.step.saturating_add(1));
         let mut acked = m.heard_floor;
         if self.latest.len() <= 64 && m.heard_mask >> self.me & 1 == 1 {
@@ -130,7 +130,7 @@ impl Acks {
     /// past it), or if its parity bit says the epoch after the one it is known to have heard,
     /// which it can be only when that is the current one and `m` is no older than the
     /// broadcast that showed the last (else the parity alone would be ambiguous).
-    fn note_leash(&mut self, j: usize, m: &WireBroadcast, acked: u64) {
+    fn note_leash(&mut self, j: usize, m: &Message, acked: u64) {
         let Some((epoch, since)) = self.leash.own else {
             return;
         };
@@ -175,8 +175,8 @@ mod tests {
     use super::*;
     use crate::geometry::Vec2;
 
-    fn msg(id: u32, step: u64, floor: u64, mask: u64) -> WireBroadcast {
-        WireBroadcast {
+    fn msg(id: u32, step: u64, floor: u64, mask: u64) -> Message {
+        Message {
             fleet: 1,
             id,
             step,
@@ -198,7 +198,7 @@ mod tests {
         }
     }
 
-    fn view(latest: Vec<Option<WireBroadcast>>, dead: Vec<bool>) -> StepView {
+    fn view(latest: Vec<Option<Message>>, dead: Vec<bool>) -> StepView {
         StepView {
             latest,
             dead,
@@ -207,8 +207,8 @@ mod tests {
     }
 
     /// A broadcast of a leashed sender's whose parity bit for agent 0 is `bit`.
-    fn leashed(id: u32, step: u64, floor: u64, bit: u64, epoch: u64) -> WireBroadcast {
-        WireBroadcast {
+    fn leashed(id: u32, step: u64, floor: u64, bit: u64, epoch: u64) -> Message {
+        Message {
             leash_half: 0.3,
             leash_next: 0.2,
             leash_epoch: epoch,
@@ -220,7 +220,7 @@ mod tests {
     #[test]
     fn a_leash_is_known_by_the_parity_of_what_was_heard_or_by_a_step_heard_since() {
         let mut a = Acks::new(3, 0, 1);
-        let hear = |a: &mut Acks, m: Vec<Option<WireBroadcast>>| {
+        let hear = |a: &mut Acks, m: Vec<Option<Message>>| {
             a.hear(&view(m, vec![false; 3]));
             a.all_know_leash(&view(vec![None; 3], vec![false; 3]))
         };
@@ -343,19 +343,17 @@ mod tests {
             let mut v = vec![Vec2::zeros(); n];
             let mut acks: Vec<Acks> = (0..n).map(|i| Acks::new(n, i, window)).collect();
             // (delivered at step, to, broadcast)
-            let mut wire: Vec<(u64, usize, WireBroadcast)> = Vec::new();
-            let mut heard: Vec<Vec<Option<WireBroadcast>>> = vec![vec![None; n]; n];
-            let send = |wire: &mut Vec<_>,
-                        rand: &mut dyn FnMut() -> f64,
-                        b: WireBroadcast,
-                        from: usize| {
-                for to in (0..n).filter(|&to| to != from) {
-                    if rand() >= loss {
-                        wire.push((b.step + (3.0 * rand()) as u64, to, b));
+            let mut wire: Vec<(u64, usize, Message)> = Vec::new();
+            let mut heard: Vec<Vec<Option<Message>>> = vec![vec![None; n]; n];
+            let send =
+                |wire: &mut Vec<_>, rand: &mut dyn FnMut() -> f64, b: Message, from: usize| {
+                    for to in (0..n).filter(|&to| to != from) {
+                        if rand() >= loss {
+                            wire.push((b.step + (3.0 * rand()) as u64, to, b));
+                        }
                     }
-                }
-            };
-            let broadcast = |j: usize, k: u64, x: &[Vec2], v: &[Vec2], a: &Acks| WireBroadcast {
+                };
+            let broadcast = |j: usize, k: u64, x: &[Vec2], v: &[Vec2], a: &Acks| Message {
                 id: j as u32,
                 step: k,
                 nominal: x[j],
@@ -368,8 +366,7 @@ mod tests {
                 ..msg(j as u32, k, 0, 0)
             };
             // the start from the plan, as every receiver knows it before hearing anything
-            let starts: Vec<WireBroadcast> =
-                (0..n).map(|j| broadcast(j, 0, &x, &v, &acks[j])).collect();
+            let starts: Vec<Message> = (0..n).map(|j| broadcast(j, 0, &x, &v, &acks[j])).collect();
             for (j, b) in starts.iter().enumerate() {
                 send(&mut wire, &mut rand, *b, j);
             }

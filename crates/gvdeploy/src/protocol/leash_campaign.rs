@@ -7,7 +7,7 @@
 
 use super::{Acks, StepView};
 use crate::geometry::Vec2;
-use crate::voronoi::WireBroadcast;
+use crate::protocol::Message;
 
 /// A sender's leash as the rule states it: the box, the next half-size, the first step whose
 /// broadcast carried it.
@@ -67,40 +67,38 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
             })
             .collect();
         let mut acks: Vec<Acks> = (0..n).map(|i| Acks::new(n, i, 1)).collect();
-        let broadcast =
-            |j: usize, k: u64, x: &[Vec2], v: &[Vec2], b: &Box_, a: &Acks| WireBroadcast {
-                fleet: 1,
-                id: j as u32,
-                step: k,
-                sent_ns: 0,
-                nominal: x[j],
-                half_extent: h,
-                speed: Vec2::repeat(sigma),
-                tube: Vec2::repeat(0.6),
-                h_bound: 0.3,
-                input: v[j],
-                input_change: limit.unwrap_or(2.0 * sigma),
-                heard_floor: a.floor(),
-                heard_mask: a.mask_for(k),
-                leash_anchor: b.anchor,
-                leash_half: b.half,
-                leash_next: b.next,
-                leash_epoch: b.epoch,
-                leash_mask: a.leash_mask(),
-            };
-        let mut wire: Vec<(u64, usize, WireBroadcast)> = Vec::new();
-        let mut heard: Vec<Vec<Option<WireBroadcast>>> = vec![vec![None; n]; n];
-        let starts: Vec<WireBroadcast> = (0..n)
+        let broadcast = |j: usize, k: u64, x: &[Vec2], v: &[Vec2], b: &Box_, a: &Acks| Message {
+            fleet: 1,
+            id: j as u32,
+            step: k,
+            sent_ns: 0,
+            nominal: x[j],
+            half_extent: h,
+            speed: Vec2::repeat(sigma),
+            tube: Vec2::repeat(0.6),
+            h_bound: 0.3,
+            input: v[j],
+            input_change: limit.unwrap_or(2.0 * sigma),
+            heard_floor: a.floor(),
+            heard_mask: a.mask_for(k),
+            leash_anchor: b.anchor,
+            leash_half: b.half,
+            leash_next: b.next,
+            leash_epoch: b.epoch,
+            leash_mask: a.leash_mask(),
+        };
+        let mut wire: Vec<(u64, usize, Message)> = Vec::new();
+        let mut heard: Vec<Vec<Option<Message>>> = vec![vec![None; n]; n];
+        let starts: Vec<Message> = (0..n)
             .map(|j| broadcast(j, 0, &x, &v, &boxes[j], &acks[j]))
             .collect();
-        let send =
-            |wire: &mut Vec<_>, rand: &mut dyn FnMut() -> f64, b: WireBroadcast, from: usize| {
-                for to in (0..n).filter(|&to| to != from) {
-                    if rand() >= loss {
-                        wire.push((b.step + (3.0 * rand()) as u64, to, b));
-                    }
+        let send = |wire: &mut Vec<_>, rand: &mut dyn FnMut() -> f64, b: Message, from: usize| {
+            for to in (0..n).filter(|&to| to != from) {
+                if rand() >= loss {
+                    wire.push((b.step + (3.0 * rand()) as u64, to, b));
                 }
-            };
+            }
+        };
         for (j, b) in starts.iter().enumerate() {
             send(&mut wire, &mut rand, *b, j);
         }

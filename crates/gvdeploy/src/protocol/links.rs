@@ -11,7 +11,7 @@
 //!   is not modelled).
 
 use super::{LinkFaults, StepView};
-use crate::voronoi::WireBroadcast;
+use crate::protocol::Message;
 
 /// Every receiver's view of the fleet, kept up to date step by step (no allocation per step;
 /// `complete` is left unset: nobody in process waits on it).
@@ -24,7 +24,7 @@ pub struct LossyLinks {
     /// Per receiver, what it has heard: the newest broadcast of each sender.
     views: Vec<StepView>,
     /// Broadcasts on their way: (step from which visible, receiver, broadcast).
-    in_flight: Vec<(u64, usize, WireBroadcast)>,
+    in_flight: Vec<(u64, usize, Message)>,
     lost: u64,
     delivered: u64,
 }
@@ -50,7 +50,7 @@ impl LossyLinks {
 
     /// Sends every agent's broadcast of step `k` (`sent[j]` is agent `j`'s), and makes visible
     /// what is due at step `k`.
-    pub fn deliver(&mut self, k: u64, sent: &[WireBroadcast]) {
+    pub fn deliver(&mut self, k: u64, sent: &[Message]) {
         let n = self.views.len();
         for (j, m) in sent.iter().enumerate() {
             for i in 0..n {
@@ -82,7 +82,7 @@ impl LossyLinks {
     }
 
     /// Keeps the newer of what `view` holds of `j` and `m`.
-    fn hear(view: &mut StepView, j: usize, m: &WireBroadcast) {
+    fn hear(view: &mut StepView, j: usize, m: &Message) {
         let slot = &mut view.latest[j];
         if slot.is_none_or(|old| old.step < m.step) {
             *slot = Some(*m);

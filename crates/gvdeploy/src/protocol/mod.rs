@@ -23,20 +23,22 @@ mod faults;
 #[cfg(test)]
 mod leash_campaign;
 mod links;
+mod message;
 
 pub use acks::Acks;
 pub use faults::LinkFaults;
 pub use links::LossyLinks;
+pub use message::Message;
 
 use crate::agent::{Agent, AgentStep};
 use crate::geometry::Vec2;
-use crate::voronoi::{Heard, Leash, Neighbourhood, PointGrid, UncertainRect, WireBroadcast};
+use crate::voronoi::{Heard, Leash, Neighbourhood, PointGrid, UncertainRect};
 
 /// What an agent knows of the others at one step.
 #[derive(Debug, Clone, Default)]
 pub struct StepView {
     /// Per agent, its broadcast of the step if it was heard, else its latest (`None`: never).
-    pub latest: Vec<Option<WireBroadcast>>,
+    pub latest: Vec<Option<Message>>,
     /// Per agent, whether its process is gone (its liveliness token, over a network).
     pub dead: Vec<bool>,
     /// Whether every live agent's broadcast of the step (or a later one) was heard.
@@ -152,13 +154,13 @@ impl Hearing {
         &self.acks
     }
 
-    /// The agent's broadcast of step `k` on the wire: its rectangle and bounds (`heard`, from
+    /// The agent's broadcast of step `k`: its rectangle and bounds (`heard`, from
     /// [`Agent::heard`]) and its acknowledgements. `sent_ns` is the sender's clock (latency
     /// figures only); `tube` and `h_bound` its own.
-    pub fn wire(&self, fleet: u64, heard: &Heard, sent_ns: u64, h_bound: f64) -> WireBroadcast {
+    pub fn message(&self, fleet: u64, heard: &Heard, sent_ns: u64, h_bound: f64) -> Message {
         let (leash_anchor, leash_half, leash_next, leash_epoch) =
-            WireBroadcast::leash_fields(heard.leash);
-        WireBroadcast {
+            Message::leash_fields(heard.leash);
+        Message {
             fleet,
             id: self.me as u32,
             step: heard.step,

@@ -2,8 +2,8 @@
 //! protocol every agent process runs, `docs/protocol.md`) from what [`LossyLinks`] delivered.
 
 use crate::agent::Agent;
+use crate::protocol::Message;
 use crate::protocol::{FleetConstants, HeardCounts, Hearing, LinkFaults, LossyLinks};
-use crate::voronoi::WireBroadcast;
 
 /// The most agents a lossy run takes (every agent keeps a view of every other).
 pub const MAX_LOSSY_AGENTS: usize = 1000;
@@ -29,7 +29,7 @@ pub struct LossCounts {
 #[derive(Debug, Clone)]
 pub(super) struct Lossy {
     pub(super) links: LossyLinks,
-    sent: Vec<WireBroadcast>,
+    sent: Vec<Message>,
     pub(super) counts: LossCounts,
 }
 
@@ -65,7 +65,7 @@ impl Lossy {
     ) {
         self.sent.clear();
         let wire = |(a, h): (&Agent, &Option<Hearing>)| {
-            h.as_ref().map(|h| h.wire(0, &a.heard(k), 0, h_bound))
+            h.as_ref().map(|h| h.message(0, &a.heard(k), 0, h_bound))
         };
         self.sent
             .extend(agents.iter().zip(hearings).filter_map(wire));

@@ -6,8 +6,8 @@
 //! * [`guaranteed_cell`] — the safe inner polygonal approximation of `V^g_α` (6);
 //! * [`CellBuilder::local_cell_into`] — the same from the agent's [`Neighbourhood`] only: far
 //!   agents pruned exactly through a [`PointGrid`], optionally a limited communication range;
-//! * [`Heard`] — a broadcast received late or not at all, grown to stay safe; [`WireBroadcast`]
-//!   its bytes (`docs/protocol.md`).
+//! * [`Heard`] — a broadcast received late or not at all, grown to stay safe (the broadcast
+//!   itself: [`Message`](crate::protocol::Message), `docs/protocol.md`).
 //!
 //! ```
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
@@ -33,7 +33,6 @@ mod heard;
 mod local;
 mod obstacles;
 mod rect;
-mod wire;
 
 pub use boundary::{exact_boundary, BoundaryPiece, Directrix};
 pub use cell::{
@@ -46,4 +45,3 @@ pub use heard::{Heard, Leash};
 pub use local::Neighbourhood;
 pub use obstacles::{ObstacleError, Obstacles, CLEARANCE, MAX_OBSTACLE_VERTICES};
 pub use rect::UncertainRect;
-pub use wire::{WireBroadcast, WireError, MAGIC, WIRE_LEN};
