@@ -94,8 +94,8 @@ fn pass_to(name: &str, args: &PassArgs) -> ExitCode {
 }
 
 /// Restarts this process with `OPENBLAS_NUM_THREADS=1` unless it is set: OpenBLAS starts its
-/// threads when it is loaded, before `main`, and they spin for about 0.1 s of CPU beside the run
-/// (a third of the paper's run on two cores) although the library uses one thread
+/// threads when it is loaded, before `main`, and they spin beside the run (docs/benchmarks.md,
+/// "Figures that were comments") although the library uses one thread
 /// (`gvdeploy`'s `blas` module, which also makes the numbers the same for any core count). `exec`
 /// keeps the process id; if it fails, the run goes on here.
 #[cfg(unix)]

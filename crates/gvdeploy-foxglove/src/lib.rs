@@ -24,22 +24,24 @@ pub struct FoxgloveSink {
 
 impl Sink for FoxgloveSink {
     fn channel(&mut self, topic: &str, schema: &str, text: &str) -> Result<u16, RecordError> {
-        let id = u16::try_from(self.channels.len())
-            .map_err(|_| RecordError::Sink("more than 65,536 channels".into()))?;
+        let id = u16::try_from(self.channels.len()).map_err(|_| RecordError::TooManyChannels)?;
         let schema = Schema::new(schema, "ros2msg", text.as_bytes().to_vec());
         let channel = ChannelBuilder::new(topic)
             .message_encoding("cdr")
             .schema(schema)
             .context(&self.context)
             .build_raw()
-            .map_err(|e| RecordError::Sink(format!("channel {topic}: {e}")))?;
+            .map_err(|e| RecordError::Channel {
+                topic: topic.to_string(),
+                error: Box::new(e),
+            })?;
         self.channels.push(channel);
         Ok(id)
     }
 
     fn write(&mut self, channel: u16, t: u64, data: &[u8]) -> Result<(), RecordError> {
         let ch = self.channels.get(usize::from(channel));
-        let ch = ch.ok_or_else(|| RecordError::Sink(format!("no channel {channel}")))?;
+        let ch = ch.ok_or(RecordError::NoChannel(channel))?;
         ch.log_with_meta(data, PartialMetadata { log_time: Some(t) });
         Ok(())
     }

@@ -35,9 +35,20 @@ pub enum RecordError {
     /// A message type without a definition.
     #[error(transparent)]
     Type(#[from] gvdeploy_ros2::type_hash::UnknownType),
-    /// A live sink failed.
-    #[error("{0}")]
-    Sink(String),
+    /// A sink has no room for another channel (its ids are 16-bit).
+    #[error("more than 65,536 channels")]
+    TooManyChannels,
+    /// A live sink refused a channel.
+    #[error("channel {topic}: {error}")]
+    Channel {
+        /// The channel's topic.
+        topic: String,
+        /// Why.
+        error: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// A message for a channel the sink never made.
+    #[error("no channel {0}")]
+    NoChannel(u16),
     /// A line names an agent the recording was not set up for.
     #[error("agent {0} is not in the recording's fleet of {1}")]
     UnknownAgent(usize, usize),

@@ -19,6 +19,7 @@ use crate::acl::{access_control, RosKeys};
 use crate::keys::FleetKeys;
 use crate::ros2::io::{AgentEnd, RosPlace};
 use crate::{session_config, BroadcastBus, LinkFaults, LinkSecurity, Mode, StepView};
+pub use error::AgentError;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::protocol::Message;
 use gvdeploy::protocol::{FleetConstants, Hearing};
@@ -29,6 +30,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
 
+mod error;
 mod side;
 
 /// How the agents keep time.
@@ -107,25 +109,6 @@ pub enum VehicleIo {
     },
 }
 
-/// Why an agent process stopped early.
-#[derive(Debug, thiserror::Error)]
-pub enum AgentError {
-    /// The scenario or an option is wrong (exit code 2).
-    #[error("{0}")]
-    Input(String),
-    /// The bus or the record failed (exit code 4).
-    #[error("{0}")]
-    Transport(String),
-}
-
-fn input(e: impl std::fmt::Display) -> AgentError {
-    AgentError::Input(e.to_string())
-}
-
-fn transport(e: impl std::fmt::Display) -> AgentError {
-    AgentError::Transport(e.to_string())
-}
-
 fn unix_ns(t: SystemTime) -> u64 {
     t.duration_since(SystemTime::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos() as u64)
@@ -133,17 +116,17 @@ fn unix_ns(t: SystemTime) -> u64 {
 
 /// Runs agent `opts.id` to the end of the scenario.
 pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
-    let file = gvdeploy_scenario::load(&opts.file).map_err(input)?;
+    let file = gvdeploy_scenario::load(&opts.file).map_err(AgentError::Scenario)?;
     let sc = file.scenario.clone();
     let n = sc.agents.len();
     let i = opts.id;
     if i >= n {
-        return Err(input(format!(
+        return Err(AgentError::Options(format!(
             "--id {} is not an agent; allowed: 1 to {n}",
             i + 1
         )));
     }
-    let plan = file.plan().map_err(input)?;
+    let plan = file.plan().map_err(AgentError::Scenario)?;
     let faults = LinkFaults {
         mute: opts
             .mute
@@ -153,10 +136,12 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let lossy = opts.clock == Clock::RealTime || !faults.none();
     let leash = crate::window::leash_bounds(opts.leash, &plan, lossy);
     let leashed = |mut a: gvdeploy::agent::Agent| match leash {
-        Some(l) if !a.fly_leash(l) => Err(input(format!("the leash {l:?} is refused"))),
+        Some(l) if !a.fly_leash(l) => {
+            Err(AgentError::Options(format!("the leash {l:?} is refused")))
+        }
         _ => Ok(a),
     };
-    let mut agent = leashed(plan.agent(i).map_err(input)?)?;
+    let mut agent = leashed(plan.agent(i).map_err(AgentError::Plan)?)?;
     // every agent's start, leash and tube, from the plan: what a never-heard neighbour is
     // taken as
     let mut starts = Vec::with_capacity(n);
@@ -165,7 +150,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         let a = if j == i {
             None
         } else {
-            Some(leashed(plan.agent(j).map_err(input)?)?)
+            Some(leashed(plan.agent(j).map_err(AgentError::Plan)?)?)
         };
         let a = a.as_ref().unwrap_or(&agent);
         starts.push(a.heard(0));
@@ -181,7 +166,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let (ts, steps) = (sc.controller.ts(), sc.steps());
     let plant = plan
         .vehicle(i, every)
-        .ok_or_else(|| input(format!("agent {} has no start in the plan", i + 1)))?;
+        .ok_or_else(|| AgentError::Options(format!("agent {} has no start in the plan", i + 1)))?;
     // a peer that listens guards what it hears as a router does; a client trusts its router
     let acl = match (&opts.security, opts.mode) {
         (LinkSecurity::Tls(_), Mode::Peer) => {
@@ -203,25 +188,23 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         &opts.security,
         acl.as_ref(),
     )
-    .map_err(input)?;
+    .map_err(AgentError::Config)?;
     let keys = match &opts.keys {
         Some(dir) => Some(std::sync::Arc::new(
-            FleetKeys::load(dir, i + 1, n).map_err(input)?,
+            FleetKeys::load(dir, i + 1, n).map_err(AgentError::Keys)?,
         )),
         None => None,
     };
     let faults = (faults, opts.clock == Clock::Lockstep);
     // a process whose endpoints reach nobody says where it looked, not Zenoh's source paths
-    let unreached = |why: String| {
-        transport(format!(
-            "nothing answered at {} ({why}): is `gvdeploy router` (or the agent it names) running there and reachable (its address and port, and --insecure on both or the fleet's certificates)?",
-            opts.connect.join(", ")
-        ))
+    let unreached = |why: String| AgentError::Unreached {
+        endpoints: opts.connect.join(", "),
+        why,
     };
     let bus =
         BroadcastBus::open(config, opts.fleet, i as u32, n as u32, faults, keys).map_err(|e| {
             match opts.connect.is_empty() {
-                true => transport(e),
+                true => AgentError::Bus(e),
                 false => unreached(crate::session::without_source_paths(&e.to_string())),
             }
         })?;
@@ -237,7 +220,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             place,
             pose_timeout,
         } => {
-            let end = Box::new(AgentEnd::open(bus.session(), place, i + 1).map_err(transport)?);
+            let end =
+                Box::new(AgentEnd::open(bus.session(), place, i + 1).map_err(AgentError::Ros)?);
             let tube = agent.design().tube().clone();
             Side::Ros2 {
                 end,
@@ -247,10 +231,9 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             }
         }
     };
-    std::fs::create_dir_all(&opts.out).map_err(transport)?;
+    std::fs::create_dir_all(&opts.out).map_err(AgentError::record(&opts.out))?;
     let path = agent_record_path(&opts.out, i + 1);
-    let mut log = std::fs::File::create(&path)
-        .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
+    let mut log = std::fs::File::create(&path).map_err(AgentError::record(&path))?;
     let fleet = FleetConstants {
         ts,
         spacing: mean_spacing(&sc.workspace, n),
@@ -276,7 +259,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         // start from the plan acknowledges nothing, so without it every agent would brake at
         // step `window` for want of an acknowledgement of its step 0
         bus.publish(&wire(&hearing, &agent.heard(0)))
-            .map_err(transport)?;
+            .map_err(AgentError::Bus)?;
     }
     for k in 0..=steps as u64 {
         let waited = Instant::now();
@@ -316,7 +299,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         if opts.clock == Clock::RealTime && !last {
             // the next step's broadcast is known now: send it for the neighbours' next tick
             bus.publish(&wire(&hearing, &agent.heard(k + 1)))
-                .map_err(transport)?;
+                .map_err(AgentError::Bus)?;
         }
         let mut line = AgentLine::new(k, t, &rec);
         line.altitude_error = m.altitude_error;
@@ -329,11 +312,11 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         line.wait_ns = wait_ns;
         line.wall_ns = unix_ns(SystemTime::now());
         side.log(&mut line);
-        let mut text = serde_json::to_string(&line).map_err(transport)?;
+        let mut text = serde_json::to_string(&line).map_err(AgentError::encode(&path))?;
         text.push('\n');
         log.write_all(text.as_bytes())
             .and_then(|()| log.flush())
-            .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
+            .map_err(AgentError::record(&path))?;
         if opts.halt_at.is_some_and(|h| t >= h - 1e-9) {
             loop {
                 std::thread::park();
@@ -374,9 +357,9 @@ fn lockstep_wait(
     let mut gap = Duration::from_millis(25);
     loop {
         if let Some(p) = previous {
-            bus.publish(p).map_err(transport)?;
+            bus.publish(p).map_err(AgentError::Bus)?;
         }
-        bus.publish(msg).map_err(transport)?;
+        bus.publish(msg).map_err(AgentError::Bus)?;
         let slice = gap;
         gap = (gap * 2).min(Duration::from_millis(200));
         let republish = start.elapsed() + slice;

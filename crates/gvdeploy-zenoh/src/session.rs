@@ -10,7 +10,7 @@ use crate::tls::TlsFiles;
 pub enum BusError {
     /// Zenoh refused the configuration or the session.
     #[error("zenoh: {0}")]
-    Zenoh(String),
+    Zenoh(zenoh::Error),
     /// An endpoint of another protocol than the session's links.
     #[error("{endpoint} is not a {allowed} endpoint; allowed: {example}")]
     Endpoint {
@@ -21,6 +21,9 @@ pub enum BusError {
         /// What an allowed one looks like.
         example: &'static str,
     },
+    /// No free loopback port could be found.
+    #[error("no free loopback port: {0}")]
+    Port(std::io::Error),
 }
 
 /// Zenoh's error text without the source locations it appends (` at /…/orchestrator.rs:447.`).
@@ -46,8 +49,8 @@ pub(crate) fn without_source_paths(text: &str) -> String {
     out.trim_end().to_string()
 }
 
-pub(crate) fn zenoh_err(e: impl std::fmt::Display) -> BusError {
-    BusError::Zenoh(e.to_string())
+pub(crate) fn zenoh_err(e: impl Into<zenoh::Error>) -> BusError {
+    BusError::Zenoh(e.into())
 }
 
 /// Zenoh's log on standard error, at `RUST_LOG`'s level or `error` (each process's standard
@@ -69,8 +72,8 @@ pub fn init_log() {
 /// A free TCP port on the loopback interface (bound, read and released: the session binds it
 /// right after, so another process taking it in between is the only, unlikely, failure).
 pub fn free_loopback_port() -> Result<u16, BusError> {
-    let l = std::net::TcpListener::bind("127.0.0.1:0").map_err(zenoh_err)?;
-    Ok(l.local_addr().map_err(zenoh_err)?.port())
+    let l = std::net::TcpListener::bind("127.0.0.1:0").map_err(BusError::Port)?;
+    Ok(l.local_addr().map_err(BusError::Port)?.port())
 }
 
 /// A session's role.

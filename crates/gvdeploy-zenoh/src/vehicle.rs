@@ -52,29 +52,21 @@ pub struct VehicleOptions {
     pub silent_at: Option<f64>,
 }
 
-fn input(e: impl std::fmt::Display) -> AgentError {
-    AgentError::Input(e.to_string())
-}
-
-fn transport(e: impl std::fmt::Display) -> AgentError {
-    AgentError::Transport(e.to_string())
-}
-
 const RESEND: Duration = Duration::from_millis(25);
 
 /// Runs vehicle `opts.id` to the end of the scenario (or until its agent stops commanding).
 pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
-    let file = gvdeploy_scenario::load(&opts.file).map_err(input)?;
+    let file = gvdeploy_scenario::load(&opts.file).map_err(AgentError::Scenario)?;
     let n = file.scenario.agents.len();
     let i = opts.id;
     if i >= n {
-        return Err(input(format!(
+        return Err(AgentError::Options(format!(
             "--id {} is not an agent; allowed: 1 to {n}",
             i + 1
         )));
     }
     let (ts, steps) = (file.scenario.controller.ts(), file.scenario.steps());
-    let plan = file.plan().map_err(input)?;
+    let plan = file.plan().map_err(AgentError::Scenario)?;
     let detail = file.output.detail(n).binary_search(&i).is_ok();
     let every = if detail && file.output.trajectory {
         file.output.decimation
@@ -84,15 +76,14 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
     let sensor = plan.sensors()[i].clone();
     let mut plant = plan
         .vehicle(i, every)
-        .ok_or_else(|| input(format!("agent {} has no start in the plan", i + 1)))?;
+        .ok_or_else(|| AgentError::Options(format!("agent {} has no start in the plan", i + 1)))?;
     let config = session_config(opts.mode, &opts.listen, &opts.connect, &opts.security, None)
-        .map_err(input)?;
+        .map_err(AgentError::Config)?;
     let session = zenoh_open(config)?;
-    let end = VehicleEnd::open(&session, &opts.place, i + 1).map_err(transport)?;
-    std::fs::create_dir_all(&opts.out).map_err(transport)?;
+    let end = VehicleEnd::open(&session, &opts.place, i + 1).map_err(AgentError::Ros)?;
+    std::fs::create_dir_all(&opts.out).map_err(AgentError::record(&opts.out))?;
     let path = vehicle_record_path(&opts.out, i + 1);
-    let mut log = std::fs::File::create(&path)
-        .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
+    let mut log = std::fs::File::create(&path).map_err(AgentError::record(&path))?;
     let start = opts
         .start
         .unwrap_or_else(|| SystemTime::now() + Duration::from_secs(1));
@@ -121,10 +112,10 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
             // the true pose first: the agent takes it for the record once the pose is there
             end.true_pose
                 .publish(&rosio::pose(stamp, real, z))
-                .map_err(transport)?;
+                .map_err(AgentError::Ros)?;
             end.pose
                 .publish(&rosio::pose(stamp, y, z))
-                .map_err(transport)
+                .map_err(AgentError::Ros)
         };
         let command = match opts.clock {
             Clock::Lockstep => {
@@ -166,13 +157,13 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
             line.clamped = q.clamped_steps();
             line.samples = q.take_samples().iter().map(sample_row).collect();
         }
-        let mut text = serde_json::to_string(&line).map_err(transport)?;
+        let mut text = serde_json::to_string(&line).map_err(AgentError::encode(&path))?;
         text.push('\n');
         log.write_all(text.as_bytes())
             .and_then(|()| log.flush())
-            .map_err(|e| transport(format!("cannot write {}: {e}", path.display())))?;
+            .map_err(AgentError::record(&path))?;
         if opts.clock == Clock::Lockstep && command.is_none() {
-            return Err(transport(format!(
+            return Err(AgentError::Gone(format!(
                 "no command for step {k} within {} ms: agent {} is gone",
                 opts.join.as_millis(),
                 i + 1
@@ -184,7 +175,7 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
 
 fn zenoh_open(config: zenoh::Config) -> Result<zenoh::Session, AgentError> {
     use zenoh::Wait;
-    zenoh::open(config).wait().map_err(transport)
+    zenoh::open(config).wait().map_err(AgentError::Zenoh)
 }
 
 fn unix_ns() -> u64 {

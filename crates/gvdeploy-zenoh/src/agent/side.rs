@@ -1,7 +1,7 @@
 //! The agent's end of its vehicle: the plant and sensor simulated in the agent's process, or
 //! the vehicle's topics over ROS 2 ([`crate::ros2::io`]), behind one measure/command pair.
 
-use super::{transport, unix_ns, AgentError, Clock};
+use super::{unix_ns, AgentError, Clock};
 use crate::ros2::io::{self as rosio, AgentEnd, MarkerView};
 use crate::ros2::msgs::{Time, TwistStamped};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
@@ -77,7 +77,7 @@ impl Side {
                     }
                     // the vehicle may have missed the command it waits for
                     if let Some((_, c)) = last_command.as_ref().filter(|(j, _)| j + 1 == k) {
-                        end.cmd_vel.publish(c).map_err(transport)?;
+                        end.cmd_vel.publish(c).map_err(AgentError::Ros)?;
                     }
                 }
             }
@@ -139,11 +139,11 @@ impl Side {
             Clock::RealTime => Time::from_ns(unix_ns(SystemTime::now())),
         };
         let c = rosio::twist(stamp, command);
-        end.cmd_vel.publish(&c).map_err(transport)?;
+        end.cmd_vel.publish(&c).map_err(AgentError::Ros)?;
         *last_command = Some((k, c));
         let n = rec.id + 1;
-        (end.nominal.publish(&rosio::pose(stamp, rec.nominal, 0.0))).map_err(transport)?;
-        (end.cell.publish(&rosio::polygon(stamp, &rec.cell))).map_err(transport)?;
+        (end.nominal.publish(&rosio::pose(stamp, rec.nominal, 0.0))).map_err(AgentError::Ros)?;
+        (end.cell.publish(&rosio::polygon(stamp, &rec.cell))).map_err(AgentError::Ros)?;
         let around: Vec<Vec2> = tube.vertices().iter().map(|v| v + rec.nominal).collect();
         let view = MarkerView {
             agent: n,
@@ -153,7 +153,7 @@ impl Side {
             chebyshev: rec.chebyshev.map(|c| (c, rec.chebyshev_radius)),
             color: gvdeploy_scenario::palette::unit_rgb(rec.id),
         };
-        (end.markers.publish(&rosio::markers(stamp, &view))).map_err(transport)
+        (end.markers.publish(&rosio::markers(stamp, &view))).map_err(AgentError::Ros)
     }
 
     /// Lockstep, after the last step: resends the last command until the vehicle has left
@@ -170,7 +170,7 @@ impl Side {
         };
         let since = Instant::now();
         while end.cmd_vel.matched() && since.elapsed() < bound {
-            end.cmd_vel.publish(c).map_err(transport)?;
+            end.cmd_vel.publish(c).map_err(AgentError::Ros)?;
             std::thread::sleep(RESEND);
         }
         Ok(())

@@ -78,16 +78,13 @@ fn main() -> ExitCode {
         Err(code) => return code,
     };
     let result = options(args)
-        .map_err(AgentError::Input)
+        .map_err(AgentError::Options)
         .and_then(|o| run_agent(&o));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("gvdeploy-agent: error: {e}");
-            ExitCode::from(match e {
-                AgentError::Input(_) => 2,
-                AgentError::Transport(_) => 4,
-            })
+            ExitCode::from(e.exit_code())
         }
     }
 }

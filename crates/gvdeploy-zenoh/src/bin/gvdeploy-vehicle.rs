@@ -58,16 +58,13 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     let result = options(args)
-        .map_err(AgentError::Input)
+        .map_err(AgentError::Options)
         .and_then(|o| run_vehicle(&o));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("gvdeploy-vehicle: error: {e}");
-            ExitCode::from(match e {
-                AgentError::Input(_) => 2,
-                AgentError::Transport(_) => 4,
-            })
+            ExitCode::from(e.exit_code())
         }
     }
 }

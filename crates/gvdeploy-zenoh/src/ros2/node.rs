@@ -20,7 +20,7 @@ use zenoh::Wait;
 pub enum RosError {
     /// Zenoh refused a declaration or a put.
     #[error("zenoh: {0}")]
-    Zenoh(String),
+    Zenoh(zenoh::Error),
     /// A message could not be written as CDR.
     #[error(transparent)]
     Cdr(#[from] gvdeploy_ros2::CdrError),
@@ -29,8 +29,8 @@ pub enum RosError {
     Type(#[from] gvdeploy_ros2::type_hash::UnknownType),
 }
 
-fn zenoh_err(e: impl std::fmt::Display) -> RosError {
-    RosError::Zenoh(e.to_string())
+fn zenoh_err(e: impl Into<zenoh::Error>) -> RosError {
+    RosError::Zenoh(e.into())
 }
 
 fn unix_ns() -> i64 {
