@@ -342,7 +342,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
 /// staler than that is probably late, not lost (with independent losses a newer broadcast
 /// comes soon), so the step waits one more deadline for each such agent — never longer, so
 /// that a step waits at most its deadline per missing neighbour whatever the loss: past that
-/// the agent steps with grown rectangles, and its kept cell ([`gvdeploy::agent::Agent::step_heard`])
+/// the agent steps with grown rectangles, and its kept cell ([`gvdeploy::agent::Lossy`])
 /// holds its tube when they shrink its cell.
 fn lockstep_wait(
     bus: &BroadcastBus,

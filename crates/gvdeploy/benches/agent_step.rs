@@ -2,7 +2,7 @@
 //! law, observer) among 4 agents, with the own active-set QP solver and with Clarabel.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use gvdeploy::agent::{Agent, AgentConfig};
+use gvdeploy::agent::{Agent, AgentConfig, StepInput};
 use gvdeploy::design::TubeDesign;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::qp::QpSolverKind;
@@ -31,12 +31,17 @@ fn bench_step(c: &mut Criterion) {
         let mut agent = Agent::new(0, design.clone(), config, w.clone(), y).unwrap();
         // warm up: a few steps so that the plan and the warm start are in place
         for _ in 0..3 {
-            agent.step(y, &others);
+            agent.step(StepInput::all(Some(y), &others));
         }
         c.bench_function(&format!("agent_step/{name}/4_agents"), |b| {
             b.iter_batched(
                 || agent.clone(),
-                |mut a| black_box(a.step(black_box(y), black_box(&others)).command),
+                |mut a| {
+                    black_box(
+                        a.step(StepInput::all(Some(black_box(y)), black_box(&others)))
+                            .command,
+                    )
+                },
                 BatchSize::SmallInput,
             )
         });

@@ -7,7 +7,7 @@
 //! then the control law (11), the observer (12) and the nominal update.
 //!
 //! ```
-//! use gvdeploy::agent::{Agent, AgentConfig, StepOutcome};
+//! use gvdeploy::agent::{Agent, AgentConfig, StepInput, StepOutcome};
 //! use gvdeploy::design::TubeDesign;
 //! use gvdeploy::geometry::{ConvexPolygon, Vec2};
 //! use gvdeploy::voronoi::UncertainRect;
@@ -18,7 +18,7 @@
 //! let mut agent = Agent::new(0, design, AgentConfig::paper(), w, Vec2::new(-2.0, -2.0)).unwrap();
 //! // one neighbour broadcast its nominal position and rectangle
 //! let others = [UncertainRect::new(Vec2::new(2.0, 2.0), Vec2::new(0.2, 0.2)).unwrap()];
-//! let step = agent.step(Vec2::new(-2.0, -2.0), &others);
+//! let step = agent.step(StepInput::all(Some(Vec2::new(-2.0, -2.0)), &others));
 //! assert!(step.command.x.is_finite() && step.command.y.is_finite());
 //! assert!(step.cell.contains(Vec2::new(-2.0, -2.0)));
 //! assert_eq!(step.outcome, StepOutcome::Optimal);
@@ -34,14 +34,15 @@ use std::sync::Arc;
 
 mod fallback;
 mod heard;
+mod input;
 mod kept_cell;
 mod leash;
-mod local;
 mod next_cell;
 mod obstacle_cut;
 mod state;
 
 use fallback::SafeFallback;
+pub use input::{Lossy, Others, StepInput};
 use kept_cell::KeptCell;
 use leash::LeashState;
 use next_cell::NextCell;
@@ -142,7 +143,7 @@ pub struct AgentStep<'a> {
     pub outcome: StepOutcome,
     /// The QP solve's status and iterations.
     pub qp: QpSolution,
-    /// Whether `cell` is a kept cell (heavy loss: [`Agent::step_heard`]).
+    /// Whether `cell` is a kept cell (heavy loss: [`Lossy`]).
     pub kept: bool,
 }
 
@@ -265,20 +266,6 @@ impl Agent {
     /// The agent's index in the fleet.
     pub fn id(&self) -> usize {
         self.id
-    }
-
-    /// One control step: measurement `y(k)` and the others' broadcasts in; the record of the
-    /// step, with the command `v(k)`, out.
-    pub fn step(&mut self, y: Vec2, others: &[Broadcast]) -> AgentStep<'_> {
-        self.cell_from(others);
-        self.step_in_cell(Some(y))
-    }
-
-    /// [`step`](Self::step) without a measurement: see
-    /// [`step_local_blind`](Self::step_local_blind).
-    pub fn step_blind(&mut self, others: &[Broadcast]) -> AgentStep<'_> {
-        self.cell_from(others);
-        self.step_in_cell(None)
     }
 
     /// The GV cell (and with braking plans the next one) from all the others' broadcasts.

@@ -4,7 +4,7 @@
 //! the duty cycles by the step-response peak times its size; a worst-case noise sequence (the
 //! signs of the impulse response) by the ℓ1 gain times its bound.
 
-use gvdeploy::agent::{Agent, AgentConfig};
+use gvdeploy::agent::{Agent, AgentConfig, StepInput};
 use gvdeploy::design::{DesignParams, TubeDesign, TubeSettings};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::{analyse_cascade, InnerLoopGains, Plant, Quadrotor, QuadrotorParams};
@@ -37,7 +37,7 @@ fn fly(l: f64, r: impl Fn(usize) -> Vec2, periods: usize) -> (f64, f64, TubeDesi
         .log_every(1);
     for k in 0..periods {
         let y = q.position() + r(k);
-        let v = agent.step(y, &[]).command;
+        let v = agent.step(StepInput::all(Some(y), &[])).command;
         q.advance(v, design.params().settings.ts);
     }
     let hover = params.hover_duty();
@@ -112,7 +112,9 @@ fn worst_case_noise(l: f64) {
             } else {
                 Vec2::zeros()
             };
-            let v = agent.step(q.position() + r, &[]).command;
+            let v = agent
+                .step(StepInput::all(Some(q.position() + r), &[]))
+                .command;
             q.advance(v, design.params().settings.ts);
         }
         let per = (design.params().settings.ts / p.inner_dt).round() as usize;

@@ -30,7 +30,7 @@ pub use faults::LinkFaults;
 pub use links::LossyLinks;
 pub use message::Message;
 
-use crate::agent::{Agent, AgentStep};
+use crate::agent::{Agent, AgentStep, Lossy, Others, StepInput};
 use crate::geometry::Vec2;
 use crate::voronoi::{Heard, Leash, Neighbourhood, PointGrid, UncertainRect};
 
@@ -185,7 +185,7 @@ impl Hearing {
     /// Step `k` of `agent` (this hearing's agent) with measurement `y` (`None`: the pose did not
     /// arrive) from what `view` holds: the cell from every neighbour's rectangle of step `k`,
     /// under loss the plan into the cell of their reach, and the brake of the
-    /// acknowledged-motion rule ([`Agent::step_heard`]) — or, for an agent that flies a leash,
+    /// acknowledged-motion rule ([`Lossy`]) — or, for an agent that flies a leash,
     /// no brake, and its anchor allowed to move once every live agent is known to have heard a
     /// broadcast carrying its current leash.
     pub fn step<'a>(
@@ -234,11 +234,17 @@ impl Hearing {
             h_max: Neighbourhood::largest_half_diagonal(&self.heard.0).max(self.fleet.h_max),
             range: self.fleet.range,
         };
-        let lossy = (
-            under_loss.then_some(&reach),
-            (under_loss && leash.is_some()).then_some(&aim),
-        );
-        let step = agent.step_heard(y, self.me, &hood, lossy, brake);
+        let lossy = Lossy {
+            reach: under_loss.then_some(&reach),
+            aim: (under_loss && leash.is_some()).then_some(&aim),
+            brake,
+        };
+        let (me, hood) = (self.me, &hood);
+        let others = Others::Near { me, hood, lossy };
+        let step = agent.step(StepInput {
+            measured: y,
+            others,
+        });
         let braked = brake;
         (step, HeardCounts { braked, ..counts })
     }

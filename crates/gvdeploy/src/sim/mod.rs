@@ -47,7 +47,7 @@ pub use scenario::{AgentSpec, ControllerParams, Guarantee, PlantModel, Scenario}
 pub use sensor::{ErrorTrace, Fault, FaultKind, Sensor, TraceError, WorstCaseErrors};
 pub use validate::{MAX_STEPS, MAX_WORKSPACE_VERTICES};
 
-use crate::agent::{Agent, Broadcast};
+use crate::agent::{Agent, Broadcast, StepInput};
 use crate::geometry::{ConvexPolygon, Vec2};
 use crate::protocol::{FleetConstants, HeardCounts, Hearing, LeashBounds, LinkFaults};
 use crate::voronoi::{closest_pair_distance, Neighbourhood, PointGrid};
@@ -66,7 +66,7 @@ pub const PARALLEL_FROM: usize = 16;
 
 /// A running simulation over plants of type `P`. The agents step in parallel (on rayon's
 /// current thread pool; fleets under [`PARALLEL_FROM`] agents on the caller's thread), each from the broadcasts of its neighbourhood only
-/// ([`Agent::step_local`]); every agent's step depends only on the broadcasts, so a run is
+/// ([`Others::Near`](crate::agent::Others::Near)); every agent's step depends only on the broadcasts, so a run is
 /// bit-identical for any number of threads.
 pub struct Simulation<P: Plant> {
     scenario: Scenario,
@@ -231,7 +231,7 @@ impl<P: Plant> Simulation<P> {
     }
 
     /// One control step in which some vehicles' poses did not arrive (`None`): those agents
-    /// step without a measurement and brake to hold ([`Agent::step_local_blind`]), the others
+    /// step without a measurement and brake to hold ([`StepInput::measured`](crate::agent::StepInput::measured)), the others
     /// use the measurement given. What an agent over ROS 2 does when its vehicle falls silent;
     /// a missing measurement is recorded as NaN. `None` where the slice's length is not the
     /// fleet's.
@@ -278,10 +278,7 @@ impl<P: Plant> Simulation<P> {
                     *counts = (c, step.kept);
                     step
                 }
-                _ => match measured {
-                    Some(y) => agent.step_local(y, i, &hood),
-                    None => agent.step_local_blind(i, &hood),
-                },
+                _ => agent.step(StepInput::near(measured, i, &hood)),
             };
             rec.update(real, measured.unwrap_or(Vec2::repeat(f64::NAN)), &step);
         };
