@@ -3,7 +3,10 @@
 
 * no import cycle between the files of one crate (a `use crate::a` or `use super::a` is an
   edge from the file to the file of module `a`);
-* no Rust source file over MAX_LINES lines.
+* no Rust source file over MAX_LINES lines;
+* in the core library, no module imports one of a layer above it (LAYERS: the paper's concepts,
+  data flowing one way: geometry, guaranteed Voronoi, sets and design, MPC and agent, plants,
+  the protocol, the simulation).
 
 Exits 1 naming every cycle and every long file, 0 otherwise.
 """
@@ -14,6 +17,19 @@ import sys
 MAX_LINES = 450
 CRATES = ["crates/gvdeploy/src", "crates/gvdeploy-scenario/src", "crates/gvdeploy-ros2/src", "crates/gvdeploy-mcap/src", "crates/gvdeploy-foxglove/src", "crates/gvdeploy-cli/src", "crates/gvdeploy-zenoh/src"]
 TEST_DIRS = ["crates/gvdeploy/tests", "crates/gvdeploy-cli/tests", "crates/gvdeploy/benches"]
+CORE = "crates/gvdeploy/src"
+LAYERS = [
+    ["rng", "blas", "serde_by_name"],
+    ["geometry"],
+    ["voronoi", "chebyshev", "sets", "riccati", "qp"],
+    ["design"],
+    ["mpc"],
+    ["agent"],
+    ["plant"],
+    ["protocol"],
+    ["sim"],
+    ["error"],
+]
 PATH = re.compile(r"\b(crate|super)::((?:[a-z_][a-z0-9_]*::)*)([A-Za-z_][A-Za-z0-9_]*|\{)")
 
 
@@ -73,8 +89,35 @@ def cycles(graph):
     return found
 
 
+def layer_of(root, path):
+    """The layer of the top-level module of a file of the core, None for lib.rs."""
+    top = module_path(root, path)[:1]
+    for i, names in enumerate(LAYERS):
+        if top and top[0] in names:
+            return i, top[0]
+    return None
+
+
+def upward(root, graph):
+    """Imports of a module from one of a layer above it."""
+    found = []
+    for f, targets in sorted(graph.items()):
+        here = layer_of(root, f)
+        if here is None:
+            continue
+        for t in sorted(targets):
+            there = layer_of(root, t)
+            if there is not None and there[0] > here[0]:
+                found.append(f"{os.path.relpath(f, root)} ({here[1]}) imports {there[1]}, a layer above it")
+    return found
+
+
 def main():
     problems = []
+    unknown = [m for m in os.listdir(CORE) if m.endswith(".rs") and m[:-3] not in sum(LAYERS, []) + ["lib"]]
+    unknown += [m for m in os.listdir(CORE) if os.path.isdir(os.path.join(CORE, m)) and m not in sum(LAYERS, [])]
+    problems += [f"{CORE}/{m}: a module of no layer (add it to LAYERS)" for m in unknown]
+    problems += ["layers: " + u for u in upward(CORE, edges(CORE))]
     for root in CRATES:
         for cycle in cycles(edges(root)):
             problems.append("import cycle: " + " -> ".join(os.path.relpath(c, root) for c in cycle))

@@ -44,6 +44,7 @@ mod state;
 use fallback::SafeFallback;
 pub use input::{Lossy, Others, StepInput};
 use kept_cell::KeptCell;
+pub use leash::LeashBounds;
 use leash::LeashState;
 use next_cell::NextCell;
 use obstacle_cut::ObstacleCut;

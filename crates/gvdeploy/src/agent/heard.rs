@@ -2,9 +2,9 @@
 //! when later ones are lost, and the leash it flies under loss ([`LeashState`]).
 
 use super::leash::LeashState;
+use super::LeashBounds;
 use super::{Agent, Broadcast};
 use crate::geometry::Vec2;
-use crate::protocol::LeashBounds;
 use crate::voronoi::{Heard, Leash, UncertainRect};
 
 impl Agent {

@@ -25,6 +25,7 @@ mod leash_campaign;
 mod links;
 mod message;
 
+pub use crate::agent::LeashBounds;
 pub use acks::Acks;
 pub use faults::LinkFaults;
 pub use links::LossyLinks;
@@ -72,38 +73,6 @@ pub struct FleetConstants {
     pub window: u64,
     /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
     pub hold_steps: u64,
-}
-
-/// The bounds of the leash every agent flies under loss (`docs/protocol.md`, "The leash"):
-/// its box's half-size is `max` at first, then the distance to its Chebyshev centre within
-/// `[min, max]` (m); an agent whose MPC has no limit on its input's change gets `input_change`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LeashBounds {
-    /// The longest half-size (m).
-    pub max: f64,
-    /// The shortest half-size (m).
-    pub min: f64,
-    /// The limit on the nominal input's change per period (m/s) for an agent without one.
-    pub input_change: f64,
-}
-
-impl LeashBounds {
-    /// The default for a fleet of control period `ts` and objective rate `rate` (m/s) whose
-    /// cells leave `room` (m) for a nominal ([`FleetPlan::leash`](crate::sim::FleetPlan::leash):
-    /// half the mean spacing less the largest half-diagonal and tube), given the longest
-    /// half-size `max` or not: `max` = the smaller of 24 `Ts` × rate (24 periods of the
-    /// objective's motion: an anchor moved every 12 periods keeps up with it) and `room` / 2 (a
-    /// silent neighbour grows by at most twice that, and a dense fleet's cells keep room for
-    /// their tubes), at least 1 mm; `min` = `max` / 8; and the change limit 2 × rate per period
-    /// (the objective's speed reached in one period; at least 1 mm/s).
-    pub fn for_fleet(ts: f64, rate: f64, room: f64, max: Option<f64>) -> Self {
-        let max = max.unwrap_or((24.0 * ts * rate).min(room / 2.0).max(1e-3));
-        Self {
-            max,
-            min: max / 8.0,
-            input_change: (2.0 * rate).max(1e-3),
-        }
-    }
 }
 
 /// One agent's hearing of the fleet: the latest broadcast heard of every agent, the
