@@ -6,7 +6,7 @@ use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::voronoi::{
     exact_boundary as boundary, guaranteed_cells, CellApproximation, CellBuilder, Neighbourhood,
-    Obstacles, PointGrid, UncertainRect,
+    ObstacleError, Obstacles, PointGrid, UncertainRect,
 };
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
@@ -87,24 +87,22 @@ fn obstacles(
         let pts = points(o, &name)?;
         let poly = ConvexPolygon::from_boundary(&pts)
             .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
-        if !poly.is_subset_of(w, 1e-9) {
-            return Err(PyValueError::new_err(format!(
-                "{name} is not inside the workspace; allowed: a convex polygon within it"
-            )));
-        }
-        if let Some(i) = agents
-            .iter()
-            .position(|a| !a.polygon().is_disjoint_from(&poly))
-        {
-            return Err(PyValueError::new_err(format!(
-                "{name} meets agent {i}'s rectangle; allowed: obstacles clear of every rectangle"
-            )));
-        }
         polygons.push(poly);
     }
-    Obstacles::new(polygons)
+    // the rules are the library's; the words Python's (counted from 0)
+    Obstacles::in_workspace(polygons, w, agents)
         .map(Some)
-        .map_err(|e| PyValueError::new_err(format!("obstacles: {e}")))
+        .map_err(|e| {
+            PyValueError::new_err(match e {
+                ObstacleError::OutsideWorkspace(k) => format!(
+                    "obstacles[{k}] is not inside the workspace; allowed: a convex polygon within it"
+                ),
+                ObstacleError::MeetsRectangle { obstacle, agent } => format!(
+                    "obstacles[{obstacle}] meets agent {agent}'s rectangle; allowed: obstacles clear of every rectangle"
+                ),
+                e => format!("obstacles: {e}"),
+            })
+        })
 }
 
 /// `cells(workspace, centers, half_extents, tolerance=None, comm_range=None, obstacles=None)`

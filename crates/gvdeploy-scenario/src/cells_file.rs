@@ -7,7 +7,8 @@ use gvdeploy::chebyshev::chebyshev_center;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::sim::MAX_WORKSPACE_VERTICES;
 use gvdeploy::voronoi::{
-    guaranteed_cells, CellApproximation, Obstacles, UncertainRect, MAX_OBSTACLE_VERTICES,
+    guaranteed_cells, CellApproximation, ObstacleError, Obstacles, UncertainRect,
+    MAX_OBSTACLE_VERTICES,
 };
 use serde::{Deserialize, Serialize};
 
@@ -121,10 +122,10 @@ fn compute_inner(text: &str, source: &str, tolerance: Option<f64>) -> Result<Com
             .map_err(|e| Refusal::msg(format!("--tolerance {e}")))?,
     };
     let mut cells = guaranteed_cells(&workspace, &agents, approximation);
-    let obstacles = obstacles(&input, &workspace, &agents).with_context(|| source.to_string())?;
+    let obstacles = obstacles(&input).with_context(|| source.to_string())?;
     if !obstacles.is_empty() {
-        let set = Obstacles::new(obstacles.clone())
-            .map_err(|e| Refusal::msg(format!("obstacles: {e}")))?;
+        let set = Obstacles::in_workspace(obstacles.clone(), &workspace, &agents)
+            .map_err(|e| obstacle_refusal(e, source))?;
         let mut scratch = Vec::new();
         for (cell, a) in cells.iter_mut().zip(&agents) {
             set.cut(cell, &a.polygon(), &mut scratch);
@@ -181,37 +182,35 @@ fn geometry(input: &Input) -> Result<(ConvexPolygon, Vec<UncertainRect>)> {
     Ok((workspace, agents))
 }
 
-/// The obstacles of the input: convex, with area, inside the workspace, clear of every
-/// rectangle.
-fn obstacles(
-    input: &Input,
-    workspace: &ConvexPolygon,
-    agents: &[UncertainRect],
-) -> Result<Vec<ConvexPolygon>> {
+/// The obstacles of the input as convex polygons (the rules on them are the library's,
+/// [`Obstacles::in_workspace`]).
+fn obstacles(input: &Input) -> Result<Vec<ConvexPolygon>> {
     let total: usize = input.obstacles.iter().map(Vec::len).sum();
     if total > MAX_OBSTACLE_VERTICES {
         bail!("obstacles: {total} vertices in all; allowed: at most {MAX_OBSTACLE_VERTICES}");
     }
-    let mut out = Vec::with_capacity(input.obstacles.len());
-    for (k, o) in input.obstacles.iter().enumerate() {
+    let polygon = |(k, o): (usize, &Vec<[f64; 2]>)| {
         let pts: Vec<Vec2> = o.iter().map(|p| Vec2::new(p[0], p[1])).collect();
-        let key = format!("obstacles[{}]", k + 1);
-        let poly = ConvexPolygon::from_boundary(&pts).with_context(|| key.clone())?;
-        if !poly.is_subset_of(workspace, 1e-9) {
-            bail!("{key}: not inside the workspace; allowed: a convex polygon within it");
-        }
-        if let Some(i) = agents
-            .iter()
-            .position(|a| !a.polygon().is_disjoint_from(&poly))
-        {
-            bail!(
-                "{key} meets agents[{}]'s rectangle; allowed: obstacles clear of every rectangle",
-                i + 1
-            );
-        }
-        out.push(poly);
-    }
-    Ok(out)
+        ConvexPolygon::from_boundary(&pts).with_context(|| format!("obstacles[{}]", k + 1))
+    };
+    input.obstacles.iter().enumerate().map(polygon).collect()
+}
+
+/// The library's refusal of the obstacles, in this format's words (counted from 1).
+fn obstacle_refusal(e: ObstacleError, source: &str) -> Refusal {
+    let what = match e {
+        ObstacleError::OutsideWorkspace(k) => format!(
+            "obstacles[{}]: not inside the workspace; allowed: a convex polygon within it",
+            k + 1
+        ),
+        ObstacleError::MeetsRectangle { obstacle, agent } => format!(
+            "obstacles[{}] meets agents[{}]'s rectangle; allowed: obstacles clear of every rectangle",
+            obstacle + 1,
+            agent + 1
+        ),
+        e => return Refusal::msg(format!("obstacles: {e}")),
+    };
+    Refusal::msg(what).context(source)
 }
 
 /// The first pair (by the first index) of intersecting rectangles: a sweep along x over the

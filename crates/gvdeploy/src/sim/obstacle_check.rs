@@ -1,5 +1,5 @@
 //! The obstacles' rules ([`Scenario::plan`]): each a polygon with area inside the workspace, at
-//! most [`MAX_OBSTACLE_VERTICES`] vertices in all, a fleet whose tubes fit in the free area, and
+//! most [`MAX_OBSTACLE_VERTICES`](crate::voronoi::MAX_OBSTACLE_VERTICES) vertices in all, a fleet whose tubes fit in the free area, and
 //! no given initial position whose tube could meet one.
 
 use super::error::{Invalid, ScenarioError};
@@ -7,7 +7,7 @@ use super::param::Param;
 use super::scenario::Scenario;
 use crate::design::TubeDesign;
 use crate::geometry::{union_area, ConvexPolygon, Vec2};
-use crate::voronoi::{ObstacleError, Obstacles, MAX_OBSTACLE_VERTICES};
+use crate::voronoi::{ObstacleError, Obstacles};
 use std::sync::Arc;
 
 /// The box around `p` that holds every tube about a first measurement in `p ⊕ R0`: where an
@@ -27,24 +27,21 @@ impl Scenario {
         if self.obstacles.is_empty() {
             return Ok(None);
         }
-        let total: usize = self.obstacles.iter().map(ConvexPolygon::len).sum();
         let bad = |obstacle: usize, reason: Invalid| {
             ScenarioError::invalid(Param::Obstacle { obstacle }, reason)
         };
-        if total > MAX_OBSTACLE_VERTICES {
-            let e = ObstacleError::TooManyVertices(total);
-            return Err(bad(self.obstacles.len() - 1, Invalid::Obstacles(e)));
-        }
-        for (i, o) in self.obstacles.iter().enumerate() {
-            if !o.is_full_dimensional() || o.area() <= 0.0 {
-                return Err(bad(i, Invalid::Obstacles(ObstacleError::Degenerate(i + 1))));
-            }
-            if !o.is_subset_of(&self.workspace, 1e-9) {
-                return Err(bad(i, Invalid::ObstacleOutsideWorkspace));
-            }
-        }
-        let obstacles =
-            Obstacles::new(self.obstacles.clone()).map_err(|e| bad(0, Invalid::Obstacles(e)))?;
+        // the rectangles are not placed yet: the starts keep their tubes clear (below)
+        let obstacles = Obstacles::in_workspace(self.obstacles.clone(), &self.workspace, &[])
+            .map_err(|e| match e {
+                ObstacleError::TooManyVertices(_) => {
+                    bad(self.obstacles.len() - 1, Invalid::Obstacles(e))
+                }
+                ObstacleError::OutsideWorkspace(i) => bad(i, Invalid::ObstacleOutsideWorkspace),
+                ObstacleError::Degenerate(i) => {
+                    bad(i, Invalid::Obstacles(ObstacleError::Degenerate(i + 1)))
+                }
+                e => bad(0, Invalid::Obstacles(e)),
+            })?;
         // the cells are disjoint, each holds its tube and none meets an obstacle
         let needed: f64 = designs.iter().map(|d| d.tube().area()).sum();
         let free = self.workspace.area() - union_area(&self.obstacles);

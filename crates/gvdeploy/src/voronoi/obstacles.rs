@@ -8,6 +8,7 @@
 //! meets no obstacle; it is a subset of the guaranteed Voronoi cell, so the cells stay
 //! disjoint; and it is convex, so the Chebyshev centre and the MPC are unchanged.
 
+use super::UncertainRect;
 use crate::geometry::{ConvexPolygon, Vec2};
 
 /// How far a cut cell stays from an obstacle's boundary (m), at most half the gap to the tube.
@@ -34,6 +35,17 @@ pub enum ObstacleError {
     /// More vertices than [`MAX_OBSTACLE_VERTICES`].
     #[error("{0} obstacle vertices in all; allowed: at most {MAX_OBSTACLE_VERTICES}")]
     TooManyVertices(usize),
+    /// An obstacle (from 0) not inside the workspace.
+    #[error("obstacle {0} is not inside the workspace; allowed: a convex polygon within it")]
+    OutsideWorkspace(usize),
+    /// An obstacle (from 0) that meets an agent's rectangle (from 0).
+    #[error("obstacle {obstacle} meets agent {agent}'s rectangle; allowed: obstacles clear of every rectangle")]
+    MeetsRectangle {
+        /// The obstacle.
+        obstacle: usize,
+        /// The agent.
+        agent: usize,
+    },
 }
 
 impl Obstacles {
@@ -51,6 +63,34 @@ impl Obstacles {
             }
         }
         Ok(Self { polygons, boxes })
+    }
+
+    /// The obstacles of a fleet in `workspace`: at most [`MAX_OBSTACLE_VERTICES`] vertices in
+    /// all, each with area, inside the workspace and clear of every rectangle of `rects` (the
+    /// first obstacle that breaks one is the error): the rules every front end checks, here
+    /// once.
+    pub fn in_workspace(
+        polygons: Vec<ConvexPolygon>,
+        workspace: &ConvexPolygon,
+        rects: &[UncertainRect],
+    ) -> Result<Self, ObstacleError> {
+        let total: usize = polygons.iter().map(ConvexPolygon::len).sum();
+        if total > MAX_OBSTACLE_VERTICES {
+            return Err(ObstacleError::TooManyVertices(total));
+        }
+        for (obstacle, p) in polygons.iter().enumerate() {
+            if !p.is_full_dimensional() || p.area() <= 0.0 {
+                return Err(ObstacleError::Degenerate(obstacle));
+            }
+            if !p.is_subset_of(workspace, 1e-9) {
+                return Err(ObstacleError::OutsideWorkspace(obstacle));
+            }
+            let meets = |r: &UncertainRect| !r.polygon().is_disjoint_from(p);
+            if let Some(agent) = rects.iter().position(meets) {
+                return Err(ObstacleError::MeetsRectangle { obstacle, agent });
+            }
+        }
+        Self::new(polygons)
     }
 
     /// The polygons.
@@ -97,5 +137,69 @@ impl Obstacles {
             }
         }
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    /// `[lo, hi]` boxes: inside and disjoint by their intervals, not by the polygon code.
+    fn inside(o: (Vec2, Vec2), w: (Vec2, Vec2)) -> bool {
+        o.0.x >= w.0.x && o.0.y >= w.0.y && o.1.x <= w.1.x && o.1.y <= w.1.y
+    }
+
+    fn apart(a: (Vec2, Vec2), b: (Vec2, Vec2)) -> bool {
+        a.1.x < b.0.x || b.1.x < a.0.x || a.1.y < b.0.y || b.1.y < a.0.y
+    }
+
+    #[test]
+    fn obstacles_are_refused_exactly_when_outside_or_on_a_rectangle_first_one_named() {
+        let mut rng = SplitMix64::new(0x0b57);
+        let w = (Vec2::new(-10.0, -10.0), Vec2::new(10.0, 10.0));
+        let workspace = ConvexPolygon::rectangle(w.0, w.1).unwrap();
+        let boxed = |rng: &mut SplitMix64, size: f64| {
+            let c = Vec2::new(rng.range(-9.5, 9.5), rng.range(-9.5, 9.5));
+            let h = Vec2::new(rng.range(0.05, size), rng.range(0.05, size));
+            (c - h, c + h)
+        };
+        let (mut accepted, mut outside, mut meets) = (0, 0, 0);
+        for _ in 0..2_000 {
+            let obstacles: Vec<_> = (0..1 + rng.next_u64() % 4)
+                .map(|_| boxed(&mut rng, 2.0))
+                .collect();
+            let rects: Vec<_> = (0..rng.next_u64() % 9)
+                .map(|_| boxed(&mut rng, 1.0))
+                .collect();
+            let expected = obstacles.iter().enumerate().find_map(|(k, &o)| {
+                if !inside(o, w) {
+                    return Some(ObstacleError::OutsideWorkspace(k));
+                }
+                let agent = rects.iter().position(|&r| !apart(o, r))?;
+                Some(ObstacleError::MeetsRectangle { obstacle: k, agent })
+            });
+            let polygons = (obstacles.iter())
+                .map(|&(lo, hi)| ConvexPolygon::rectangle(lo, hi).unwrap())
+                .collect();
+            let rects: Vec<_> = (rects.iter())
+                .map(|&(lo, hi)| UncertainRect::new((lo + hi) * 0.5, (hi - lo) * 0.5).unwrap())
+                .collect();
+            let got = Obstacles::in_workspace(polygons, &workspace, &rects).err();
+            assert_eq!(
+                got, expected,
+                "obstacles {obstacles:?}, rectangles {rects:?}"
+            );
+            match expected {
+                None => accepted += 1,
+                Some(ObstacleError::OutsideWorkspace(_)) => outside += 1,
+                Some(_) => meets += 1,
+            }
+        }
+        // every verdict is drawn often
+        assert!(
+            accepted > 100 && outside > 100 && meets > 100,
+            "{accepted} {outside} {meets}"
+        );
     }
 }
