@@ -1,28 +1,29 @@
-//! The broadcast payload of `docs/protocol.md`, version 6: a [`Message`] as 192 little-endian
+//! The broadcast payload of `docs/protocol.md`, version 7: a [`Message`] as 224 little-endian
 //! bytes, decoded without allocation and never trusted — another version, another fleet, an
 //! unknown sender, a non-finite or negative field is a [`WireError`], not a broadcast.
 
 use gvdeploy::geometry::{Vec2, MAX_COORDINATE};
 use gvdeploy::protocol::Message;
+use gvdeploy::voronoi::Leash;
 
 /// The protocol's magic and version.
-pub const MAGIC: [u8; 4] = *b"GVD6";
+pub const MAGIC: [u8; 4] = *b"GVD7";
 
 /// Bytes of an encoded broadcast.
-pub const WIRE_LEN: usize = 192;
+pub const WIRE_LEN: usize = 224;
 
 /// Why bytes are not a broadcast of this fleet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum WireError {
-    /// Not 192 bytes.
+    /// Not 224 bytes.
     #[error("a broadcast has {WIRE_LEN} bytes, this message {len}")]
     Length {
         /// The message's length.
         len: usize,
     },
     /// Another protocol or version.
-    #[error("not a gvdeploy broadcast of version 6")]
+    #[error("not a gvdeploy broadcast of version 7")]
     Version,
     /// Another fleet's.
     #[error("a broadcast of another fleet")]
@@ -40,7 +41,7 @@ pub enum WireError {
     BadNumber,
 }
 
-/// The 192 bytes of a broadcast.
+/// The 224 bytes of a broadcast.
 pub fn encode(m: &Message) -> [u8; WIRE_LEN] {
     let mut out = [0u8; WIRE_LEN];
     let mut at = 0;
@@ -63,11 +64,14 @@ pub fn encode(m: &Message) -> [u8; WIRE_LEN] {
     put(&m.input_change.to_le_bytes());
     put(&m.heard_floor.to_le_bytes());
     put(&m.heard_mask.to_le_bytes());
-    put(&m.leash_anchor.x.to_le_bytes());
-    put(&m.leash_anchor.y.to_le_bytes());
-    put(&m.leash_half.to_le_bytes());
-    put(&m.leash_next.to_le_bytes());
-    put(&m.leash_epoch.to_le_bytes());
+    // no leash: all zero
+    let z = Vec2::zeros();
+    let l = m.leash;
+    for v in l.map_or([z; 4], |l| [l.lo, l.hi, l.below, l.above]) {
+        put(&v.x.to_le_bytes());
+        put(&v.y.to_le_bytes());
+    }
+    put(&l.map_or(0, |l| l.epoch).to_le_bytes());
     put(&m.leash_mask.to_le_bytes());
     out
 }
@@ -104,11 +108,15 @@ pub fn decode(bytes: &[u8], fleet: u64, agents: u32) -> Result<Message, WireErro
         input_change: f64_at(120),
         heard_floor: u64_at(128),
         heard_mask: u64_at(136),
-        leash_anchor: vec_at(144),
-        leash_half: f64_at(160),
-        leash_next: f64_at(168),
-        leash_epoch: u64_at(176),
-        leash_mask: u64_at(184),
+        leash: None,
+        leash_mask: u64_at(216),
+    };
+    let leash = Leash {
+        lo: vec_at(144),
+        hi: vec_at(160),
+        below: vec_at(176),
+        above: vec_at(192),
+        epoch: u64_at(208),
     };
     if msg.fleet != fleet {
         return Err(WireError::OtherFleet);
@@ -124,18 +132,29 @@ pub fn decode(bytes: &[u8], fleet: u64, agents: u32) -> Result<Message, WireErro
         (msg.speed, false),
         (msg.tube, false),
         (msg.input, true),
-        (msg.leash_anchor, true),
+        (leash.lo, true),
+        (leash.hi, true),
+        (leash.below, false),
+        (leash.above, false),
     ];
     let numbers_ok = vectors.iter().all(|&(v, s)| ok(v.x, s) && ok(v.y, s))
         && ok(msg.h_bound, false)
-        && ok(msg.input_change, false)
-        && ok(msg.leash_half, false)
-        && ok(msg.leash_next, false)
-        && (msg.leash_half == 0.0 || msg.leash_next > 0.0);
-    if !numbers_ok {
+        && ok(msg.input_change, false);
+    // a leash has a box and reaches out on every side; none is all zero
+    let positive = |v: Vec2| v.x > 0.0 && v.y > 0.0;
+    let z = Vec2::zeros();
+    let none = leash.lo == z && leash.hi == z && leash.below == z && leash.above == z;
+    let some = leash.lo.x <= leash.hi.x
+        && leash.lo.y <= leash.hi.y
+        && positive(leash.below)
+        && positive(leash.above);
+    if !numbers_ok || !(none || some) {
         return Err(WireError::BadNumber);
     }
-    Ok(msg)
+    Ok(Message {
+        leash: some.then_some(leash),
+        ..msg
+    })
 }
 
 #[cfg(test)]
@@ -158,10 +177,13 @@ mod tests {
             input_change: 0.525_7,
             heard_floor: 64,
             heard_mask: 0b1011,
-            leash_anchor: Vec2::new(-2.5, 0.25),
-            leash_half: 0.32,
-            leash_next: 0.04,
-            leash_epoch: 17,
+            leash: Some(Leash {
+                lo: Vec2::new(-2.82, -0.07),
+                hi: Vec2::new(-2.18, 0.57),
+                below: Vec2::new(0.04, 0.5),
+                above: Vec2::new(0.96, 0.04),
+                epoch: 17,
+            }),
             leash_mask: 0b0110,
         }
     }
@@ -172,11 +194,12 @@ mod tests {
         let bytes = encode(&m);
         assert_eq!(decode(&bytes, 0xfeed, 4), Ok(m));
         assert_eq!(m.heard().rect.center(), m.nominal);
-        assert_eq!(m.heard().leash.map(|l| (l.next, l.epoch)), Some((0.04, 17)));
-        let none = Message {
-            leash_half: 0.0,
-            ..m
-        };
+        assert_eq!(
+            m.heard().leash.map(|l| (l.above.x, l.epoch)),
+            Some((0.96, 17))
+        );
+        let none = Message { leash: None, ..m };
+        assert_eq!(decode(&encode(&none), 0xfeed, 4), Ok(none));
         assert_eq!(none.heard().leash, None);
     }
 

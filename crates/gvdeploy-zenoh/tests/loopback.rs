@@ -26,10 +26,13 @@ fn broadcast(fleet: u64, id: u32, step: u64) -> Message {
         input_change: 0.5,
         heard_floor: 0,
         heard_mask: 0,
-        leash_anchor: Vec2::new(id as f64, 1.0),
-        leash_half: 0.3,
-        leash_next: 0.1,
-        leash_epoch: 0,
+        leash: Some(gvdeploy::voronoi::Leash {
+            lo: Vec2::new(id as f64 - 0.3, 0.7),
+            hi: Vec2::new(id as f64 + 0.3, 1.3),
+            below: Vec2::repeat(0.1),
+            above: Vec2::repeat(0.1),
+            epoch: 0,
+        }),
         leash_mask: 0,
     }
 }

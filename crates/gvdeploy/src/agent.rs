@@ -44,8 +44,8 @@ mod state;
 use fallback::SafeFallback;
 pub use input::{Lossy, Others, StepInput};
 use kept_cell::KeptCell;
-pub use leash::LeashBounds;
 use leash::LeashState;
+pub use leash::{LeashBounds, Sides};
 use next_cell::NextCell;
 use obstacle_cut::ObstacleCut;
 

@@ -222,7 +222,7 @@ class Insider:
 
     def forge(self, key, payload):
         self.heard += 1
-        wire = payload[:-64]  # the broadcast (192 bytes, version 6), without its signature
+        wire = payload[:-64]  # the broadcast (224 bytes, version 7), without its signature
         step = struct.unpack_from("<Q", wire, 16)[0]
         x, y = struct.unpack_from("<dd", wire, 32)
         moved = bytearray(wire)

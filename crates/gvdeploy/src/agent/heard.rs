@@ -1,7 +1,7 @@
 //! What an agent tells its neighbours: its broadcast, the bounds that let a neighbour grow it
 //! when later ones are lost, and the leash it flies under loss ([`LeashState`]).
 
-use super::leash::LeashState;
+use super::leash::{LeashState, Sides};
 use super::LeashBounds;
 use super::{Agent, Broadcast};
 use crate::geometry::Vec2;
@@ -56,8 +56,8 @@ impl Agent {
         self.leash.as_ref().map(|l| l.leash)
     }
 
-    /// The leash's end of a step that applied `v_bar` ([`LeashState::end_step`]): the room is
-    /// half the gap to the nearest neighbour less the tube.
+    /// The leash's end of a step that applied `v_bar` ([`LeashState::end_step`]): the room on
+    /// each side is half the gap to the nearest neighbour facing it, less the tube.
     pub(super) fn leash_end_step(&mut self, v_bar: Vec2) {
         let Some(may) = self.leash.as_ref().map(|l| l.may_move) else {
             return;
@@ -65,7 +65,9 @@ impl Agent {
         let tube = self.tube_half_extent().amax();
         // half the gap to the nearest neighbour, less the tube: what that neighbour's cell
         // leaves between them for this agent's growth (the same for both of a pair)
-        let room = may.map_or(f64::INFINITY, |gap| gap / 2.0 - tube);
+        let room = may.map_or(Sides::all(f64::INFINITY), |gaps| {
+            gaps.map(|gap| gap / 2.0 - tube)
+        });
         let aim = self.ball.map(|b| (b.center, room));
         let (ts, delta) = (self.design.params().settings.ts, self.mpc.input_change());
         if let Some(l) = &mut self.leash {
@@ -73,11 +75,11 @@ impl Agent {
         }
     }
 
-    /// Whether the anchor may move at the end of the next step — every live agent is known to
-    /// have heard a broadcast carrying the current leash (the hearing's call) — and if so the
-    /// distance from the agent's rectangle to the nearest other rectangle it heard (m), which
-    /// bounds the next leash.
-    pub fn allow_anchor_move(&mut self, allowed: Option<f64>) {
+    /// Whether the box may move at the end of the next step — every live agent is known to
+    /// have heard a broadcast carrying the current leash (the hearing's call) — and if so, on
+    /// each side, the distance from the agent's rectangle to the nearest other rectangle facing
+    /// that side (m), which bounds the next box there.
+    pub fn allow_anchor_move(&mut self, allowed: Option<Sides>) {
         if let Some(l) = &mut self.leash {
             l.may_move = allowed;
         }

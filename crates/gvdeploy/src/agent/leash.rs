@@ -25,15 +25,43 @@ const MAX_BRAKE_STEPS: usize = 100_000;
 /// (`docs/protocol.md`, "The lengths": 3/4 let a dense random fleet breach its own cell).
 const ROOM_SHARE: f64 = 0.5;
 
+/// A length on each side of an agent, below and above its nominal per axis (m): the gaps to the
+/// nearest neighbours that face each side, or the room they leave (infinite: none faces it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sides {
+    /// Below the nominal, per axis (towards −x, −y).
+    pub below: Vec2,
+    /// Above the nominal, per axis (towards +x, +y).
+    pub above: Vec2,
+}
+
+impl Sides {
+    /// The same length on every side.
+    pub fn all(l: f64) -> Self {
+        Self {
+            below: Vec2::repeat(l),
+            above: Vec2::repeat(l),
+        }
+    }
+
+    /// Each side's length mapped by `f`.
+    pub fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        Self {
+            below: self.below.map(&f),
+            above: self.above.map(&f),
+        }
+    }
+}
+
 /// An agent's leash, its bounds and the box as a polygon (for the MPC's sets).
 #[derive(Debug, Clone)]
 pub(super) struct LeashState {
     pub(super) leash: Leash,
     max: f64,
     min: f64,
-    /// Whether the hearing allowed a move of the anchor at the end of this step, with the gap
-    /// to the nearest neighbour.
-    pub(super) may_move: Option<f64>,
+    /// Whether the hearing allowed a move of the box at the end of this step, with the gaps
+    /// to the nearest neighbours on each side.
+    pub(super) may_move: Option<Sides>,
     shape: ConvexPolygon,
     clip: Vec<Vec2>,
     /// The nominal when the anchor last moved.
@@ -62,10 +90,12 @@ impl LeashState {
         let ok = min > 0.0 && min <= max && max.is_finite();
         ok.then(|| {
             // the shortest at first: nothing is known yet of how close the neighbours are
+            let m = Vec2::repeat(min);
             let leash = Leash {
-                anchor: x0,
-                half: min,
-                next: min,
+                lo: x0 - m,
+                hi: x0 + m,
+                below: m,
+                above: m,
                 epoch: 0,
             };
             Self {
@@ -101,48 +131,49 @@ impl LeashState {
         self.leash.holds(lo, hi)
     }
 
-    /// At the end of a step (nominal `x` after applying `v`): the anchor moved if the hearing
-    /// allowed it and the hardest brake from here fits a box of the half-size announced whose
-    /// anchor lies in the current box (to the one nearest the centre aimed at, `aim.0`); the
-    /// next half-size is the distance to the centre aimed at, `aim.0`, plus the distance
-    /// travelled since the anchor last moved, at most half the room `aim.1` (half the gap to the nearest neighbour less the tube: where the fleet is
-    /// dense its neighbours' cells have little room for this agent's growth), within
-    /// `[min, max]`.
+    /// At the end of a step (nominal `x` after applying `v`): the box moved if the hearing
+    /// allowed it and the hardest brake from here fits the next box announced about an anchor
+    /// in the current box (the one nearest the centre aimed at, `aim.0`). The next box reaches,
+    /// on each side, the distance to the centre aimed at plus the distance travelled since the
+    /// box last moved, at most half the room `aim.1` on that side (half the gap to the nearest
+    /// neighbour facing it, less the tube: where the fleet is dense its neighbours' cells have
+    /// little room for this agent's growth, and a side that faces nobody close has the room
+    /// to go), within `[min, max]`.
     pub(super) fn end_step(
         &mut self,
         (x, v): (Vec2, Vec2),
         ts: f64,
         delta: Option<f64>,
-        aim: Option<(Vec2, f64)>,
+        aim: Option<(Vec2, Sides)>,
     ) {
         if self.may_move.take().is_none() {
             return;
         }
         let (lo, hi) = brake_bounds(x, v, ts, delta);
-        let half = self.leash.next;
-        // the anchors whose box holds the hardest brake and lies in the current box's reach
-        // (an anchor in the current box): the one nearest the centre aimed at
+        let (below, above) = (self.leash.below, self.leash.above);
+        // the anchors whose box holds the hardest brake and lie in the current box: the one
+        // nearest the centre aimed at
         let (blo, bhi) = self.leash.bounds();
-        let flo = (hi - Vec2::repeat(half)).sup(&blo);
-        let fhi = (lo + Vec2::repeat(half)).inf(&bhi);
+        let flo = (hi - above).sup(&blo);
+        let fhi = (lo + below).inf(&bhi);
         if flo.x > fhi.x || flo.y > fhi.y {
             return;
         }
         let target = aim.map_or((lo + hi) * 0.5, |(c, _)| c);
         let anchor = target.sup(&flo).inf(&fhi);
-        let (far, room) = aim.map_or((self.max, f64::INFINITY), |(c, room)| {
+        let (far, room) = aim.map_or((self.max, Sides::all(f64::INFINITY)), |(c, room)| {
             ((c - x).amax(), room)
         });
         // a centre that moves with the agent stays near it: the box also holds the last one's
         // travel, so that an agent that moved keeps moving for the next round of acknowledgements
         let moved = (x - std::mem::replace(&mut self.moved_from, x)).amax();
-        let next = (far + moved + self.min)
-            .min(room * ROOM_SHARE)
-            .clamp(self.min, self.max);
+        let need = far + moved + self.min;
+        let next = room.map(|r| need.min(r * ROOM_SHARE).clamp(self.min, self.max));
         self.leash = Leash {
-            anchor,
-            half,
-            next,
+            lo: anchor - below,
+            hi: anchor + above,
+            below: next.below,
+            above: next.above,
             epoch: self.leash.epoch + 1,
         };
         self.shape = box_of(&self.leash);

@@ -119,8 +119,8 @@ impl Acks {
             acked = acked.max(m.step);
         }
         self.acked[j] = self.acked[j].max(acked);
-        if m.leash_half > 0.0 {
-            self.leash.heard[j] = self.leash.heard[j].max(m.leash_epoch);
+        if let Some(l) = m.leash {
+            self.leash.heard[j] = self.leash.heard[j].max(l.epoch);
         }
         self.note_leash(j, m, acked);
     }
@@ -174,6 +174,7 @@ impl Acks {
 mod tests {
     use super::*;
     use crate::geometry::Vec2;
+    use crate::voronoi::Leash;
 
     fn msg(id: u32, step: u64, floor: u64, mask: u64) -> Message {
         Message {
@@ -190,10 +191,7 @@ mod tests {
             input_change: 0.5,
             heard_floor: floor,
             heard_mask: mask,
-            leash_anchor: Vec2::zeros(),
-            leash_half: 0.0,
-            leash_next: 0.0,
-            leash_epoch: 0,
+            leash: None,
             leash_mask: 0,
         }
     }
@@ -209,9 +207,13 @@ mod tests {
     /// A broadcast of a leashed sender's whose parity bit for agent 0 is `bit`.
     fn leashed(id: u32, step: u64, floor: u64, bit: u64, epoch: u64) -> Message {
         Message {
-            leash_half: 0.3,
-            leash_next: 0.2,
-            leash_epoch: epoch,
+            leash: Some(Leash {
+                lo: Vec2::repeat(-0.3),
+                hi: Vec2::repeat(0.3),
+                below: Vec2::repeat(0.2),
+                above: Vec2::repeat(0.2),
+                epoch,
+            }),
             leash_mask: bit,
             ..msg(id, step, floor, 0)
         }

@@ -8,16 +8,24 @@
 use super::{Acks, StepView};
 use crate::geometry::Vec2;
 use crate::protocol::Message;
+use crate::voronoi::Leash;
 
-/// A sender's leash as the rule states it: the box, the next half-size, the first step whose
-/// broadcast carried it.
+/// A sender's leash as the rule states it: the box `[lo, hi]`, how far the next box reaches
+/// below and above its anchor on each axis, the first step whose broadcast carried it.
 #[derive(Clone, Copy)]
 struct Box_ {
-    anchor: Vec2,
-    half: f64,
-    next: f64,
+    lo: Vec2,
+    hi: Vec2,
+    below: Vec2,
+    above: Vec2,
     since: u64,
     epoch: u64,
+}
+
+/// Random next extents, each side its own (0.05 to 0.6 m).
+fn extents(rand: &mut dyn FnMut() -> f64) -> (Vec2, Vec2) {
+    let mut side = || 0.05 + 0.55 * rand();
+    (Vec2::new(side(), side()), Vec2::new(side(), side()))
 }
 
 /// The hardest brake's positions from `x` after input `v` (zero at once without a limit).
@@ -35,7 +43,7 @@ fn brake_path(mut x: Vec2, mut v: Vec2, ts: f64, limit: Option<f64>) -> Vec<Vec2
 }
 
 fn inside(b: &Box_, p: Vec2) -> bool {
-    (p - b.anchor).amax() <= b.half
+    p.x >= b.lo.x && p.y >= b.lo.y && p.x <= b.hi.x && p.y <= b.hi.y
 }
 
 #[test]
@@ -48,7 +56,7 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
     let (ts, sigma, h) = (0.2, 3.0, Vec2::repeat(0.2));
-    let (mut checked, mut moves, mut far) = (0, 0, 0_f64);
+    let (mut checked, mut moves, mut far, mut swapped_misses) = (0, 0, 0_f64, 0);
     for case in 0..240 {
         let n = 2 + case % 6;
         let limit = (case % 2 == 0).then_some(0.5);
@@ -58,12 +66,16 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
             .collect();
         let mut v = vec![Vec2::zeros(); n];
         let mut boxes: Vec<Box_> = (0..n)
-            .map(|i| Box_ {
-                anchor: x[i],
-                half: 0.5,
-                next: 0.5,
-                since: 0,
-                epoch: 0,
+            .map(|i| {
+                let (below, above) = extents(&mut rand);
+                Box_ {
+                    lo: x[i] - Vec2::repeat(0.5),
+                    hi: x[i] + Vec2::repeat(0.5),
+                    below,
+                    above,
+                    since: 0,
+                    epoch: 0,
+                }
             })
             .collect();
         let mut acks: Vec<Acks> = (0..n).map(|i| Acks::new(n, i, 1)).collect();
@@ -81,10 +93,13 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
             input_change: limit.unwrap_or(2.0 * sigma),
             heard_floor: a.floor(),
             heard_mask: a.mask_for(k),
-            leash_anchor: b.anchor,
-            leash_half: b.half,
-            leash_next: b.next,
-            leash_epoch: b.epoch,
+            leash: Some(Leash {
+                lo: b.lo,
+                hi: b.hi,
+                below: b.below,
+                above: b.above,
+                epoch: b.epoch,
+            }),
             leash_mask: a.leash_mask(),
         };
         let mut wire: Vec<(u64, usize, Message)> = Vec::new();
@@ -130,6 +145,14 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
                     );
                     far = far.max((x[j] - last.rect.center()).amax());
                     checked += 1;
+                    // the check has teeth: a receiver that swaps the next box's sides misses
+                    let mut wrong = last;
+                    if let Some(l) = &mut wrong.leash {
+                        std::mem::swap(&mut l.below, &mut l.above);
+                    }
+                    let r = wrong.at_step_braking(k, ts, u64::MAX);
+                    let gap = (r.center() - x[j]).abs() + h - r.half_extent();
+                    swapped_misses += usize::from(gap.max() > 1e-9);
                 }
             }
             for i in 0..n {
@@ -146,11 +169,10 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
                     }
                 };
                 let b = boxes[i];
-                let corner = b.anchor
-                    + Vec2::new(b.half, b.half).component_mul(&Vec2::new(
-                        if rand() < 0.5 { -1.0 } else { 1.0 },
-                        if rand() < 0.5 { -1.0 } else { 1.0 },
-                    ));
+                let corner = Vec2::new(
+                    if rand() < 0.5 { b.lo.x } else { b.hi.x },
+                    if rand() < 0.5 { b.lo.y } else { b.hi.y },
+                );
                 let want = (corner - x[i]) / ts;
                 let try_v = Vec2::new(pick(prev.x, rand(), want.x), pick(prev.y, rand(), want.y));
                 let ok = brake_path(x[i] + try_v * ts, try_v, ts, limit)
@@ -168,16 +190,18 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
                     let path = brake_path(x[i], v[i], ts, limit);
                     let lo = path.iter().fold(x[i], |m, p| m.inf(p));
                     let hi = path.iter().fold(x[i], |m, p| m.sup(p));
-                    // any anchor whose box holds the brake and lies in the current box's reach
-                    let r = Vec2::repeat(b.half);
-                    let flo = (hi - Vec2::repeat(b.next)).sup(&(b.anchor - r));
-                    let fhi = (lo + Vec2::repeat(b.next)).inf(&(b.anchor + r));
+                    // any anchor in the current box whose next box holds the brake
+                    let flo = (hi - b.above).sup(&b.lo);
+                    let fhi = (lo + b.below).inf(&b.hi);
                     if flo.x <= fhi.x && flo.y <= fhi.y {
                         let pick = Vec2::new(rand(), rand());
+                        let anchor = flo + (fhi - flo).component_mul(&pick);
+                        let (below, above) = extents(&mut rand);
                         boxes[i] = Box_ {
-                            anchor: flo + (fhi - flo).component_mul(&pick),
-                            half: b.next,
-                            next: 0.05 + 0.55 * rand(),
+                            lo: anchor - b.below,
+                            hi: anchor + b.above,
+                            below,
+                            above,
                             since: k + 1,
                             epoch: b.epoch + 1,
                         };
@@ -189,6 +213,6 @@ fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
             }
         }
     }
-    println!("{checked} rectangles checked, {moves} anchor moves, a neighbour up to {far:.2} m from its last broadcast");
-    assert!(checked > 50_000 && moves > 1000 && far > 1.0);
+    println!("{checked} rectangles checked, {moves} box moves, a neighbour up to {far:.2} m from its last broadcast; with the next box's sides swapped {swapped_misses} missed");
+    assert!(checked > 50_000 && moves > 1000 && far > 1.0 && swapped_misses > 0);
 }

@@ -39,14 +39,8 @@ pub struct Message {
     /// The sender's acknowledgement per agent, for fleets of up to 64: bit `j` set when it had
     /// heard agent `j`'s broadcast of the step before this one's (`step − 1`).
     pub heard_mask: u64,
-    /// The sender's leash ([`Leash`]; all zero: it flies none).
-    pub leash_anchor: Vec2,
-    /// Its box's half-size (0: no leash).
-    pub leash_half: f64,
-    /// Its next box's half-size.
-    pub leash_next: f64,
-    /// Its leash's epoch: how many times it has moved its anchor.
-    pub leash_epoch: u64,
+    /// The sender's leash, if it flies one.
+    pub leash: Option<Leash>,
     /// The sender's acknowledgement of the others' leashes, for fleets of up to 64: bit `j` is
     /// the parity of the newest epoch of agent `j`'s leash it had heard when it sent this.
     pub leash_mask: u64,
@@ -61,19 +55,7 @@ impl Message {
             speed: self.speed,
             input: self.input,
             input_change: self.input_change,
-            leash: (self.leash_half > 0.0).then_some(Leash {
-                anchor: self.leash_anchor,
-                half: self.leash_half,
-                next: self.leash_next,
-                epoch: self.leash_epoch,
-            }),
+            leash: self.leash,
         }
-    }
-
-    /// The leash fields of `leash` (all zero for none).
-    pub fn leash_fields(leash: Option<Leash>) -> (Vec2, f64, f64, u64) {
-        leash.map_or((Vec2::zeros(), 0.0, 0.0, 0), |l| {
-            (l.anchor, l.half, l.next, l.epoch)
-        })
     }
 }

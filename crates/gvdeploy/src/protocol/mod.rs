@@ -31,7 +31,7 @@ pub use faults::LinkFaults;
 pub use links::LossyLinks;
 pub use message::Message;
 
-use crate::agent::{Agent, AgentStep, Lossy, Others, StepInput};
+use crate::agent::{Agent, AgentStep, Lossy, Others, Sides, StepInput};
 use crate::geometry::Vec2;
 use crate::voronoi::{Heard, Leash, Neighbourhood, PointGrid, UncertainRect};
 
@@ -127,8 +127,6 @@ impl Hearing {
     /// [`Agent::heard`]) and its acknowledgements. `sent_ns` is the sender's clock (latency
     /// figures only); `tube` and `h_bound` its own.
     pub fn message(&self, fleet: u64, heard: &Heard, sent_ns: u64, h_bound: f64) -> Message {
-        let (leash_anchor, leash_half, leash_next, leash_epoch) =
-            Message::leash_fields(heard.leash);
         Message {
             fleet,
             id: self.me as u32,
@@ -143,10 +141,7 @@ impl Hearing {
             input_change: heard.input_change,
             heard_floor: self.acks.floor(),
             heard_mask: self.acks.mask_for(heard.step),
-            leash_anchor,
-            leash_half,
-            leash_next,
-            leash_epoch,
+            leash: heard.leash,
             leash_mask: self.acks.leash_mask(),
         }
     }
@@ -175,7 +170,7 @@ impl Hearing {
         self.reach_into(view, k);
         let brake = leash.is_none() && self.acks.unacknowledged(view, k);
         let may = self.acks.all_know_leash(view);
-        agent.allow_anchor_move(may.then(|| self.nearest_gap()));
+        agent.allow_anchor_move(may.then(|| self.side_gaps()));
         let under_loss = counts.stale + counts.held > 0;
         if under_loss && leash.is_some() {
             self.last_heard(agent.broadcast());
@@ -218,20 +213,34 @@ impl Hearing {
         (step, HeardCounts { braked, ..counts })
     }
 
-    /// The distance from this agent's rectangle to the nearest other one of this step (their
-    /// boxes', as grown).
-    fn nearest_gap(&self) -> f64 {
+    /// On each side of this agent (below and above its nominal, per axis), the distance from its
+    /// rectangle to the nearest other rectangle of this step (their boxes', as grown) that
+    /// faces that side: that reaches past the agent's nominal on it. A neighbour beside the
+    /// agent faces its side and, where it spans the agent's nominal, the sides across it too;
+    /// so a side faces nobody only where every neighbour lies wholly beyond the other side
+    /// (2026-12-25: facing by the rectangles' edges alone let a neighbour that came round
+    /// an agent meet a box grown on its free side, docs/protocol.md, "The lengths").
+    fn side_gaps(&self) -> Sides {
+        let mut gaps = Sides::all(f64::INFINITY);
         let Some(own) = self.rects.get(self.me) else {
-            return f64::INFINITY;
+            return gaps;
         };
-        let gap = |r: &UncertainRect| {
-            let d = (r.center() - own.center()).abs() - r.half_extent() - own.half_extent();
-            Vec2::new(d.x.max(0.0), d.y.max(0.0)).norm()
-        };
-        (self.rects.iter().enumerate())
-            .filter(|&(j, _)| j != self.me)
-            .map(|(_, r)| gap(r))
-            .fold(f64::INFINITY, f64::min)
+        let c = own.center();
+        for (_, r) in (self.rects.iter().enumerate()).filter(|&(j, _)| j != self.me) {
+            let (lo, hi) = (r.center() - r.half_extent(), r.center() + r.half_extent());
+            let d = (r.center() - c).abs() - r.half_extent() - own.half_extent();
+            let gap = Vec2::new(d.x.max(0.0), d.y.max(0.0)).norm();
+            let note = |side: &mut f64, faces: bool| {
+                if faces {
+                    *side = side.min(gap);
+                }
+            };
+            note(&mut gaps.below.x, lo.x < c.x);
+            note(&mut gaps.above.x, hi.x > c.x);
+            note(&mut gaps.below.y, lo.y < c.y);
+            note(&mut gaps.above.y, hi.y > c.y);
+        }
+        gaps
     }
 
     /// Every agent's last broadcast heard, ungrown (the agent's own, `own`, at its index), and

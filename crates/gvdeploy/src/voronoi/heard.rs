@@ -47,44 +47,53 @@ pub struct Heard {
 }
 
 /// A sender's leash (`docs/protocol.md`, "The leash"): its nominal stays in the box
-/// `anchor ± half` (per axis) until it moves the anchor, which it does only once every live
-/// agent is known to have heard one of its broadcasts carrying this leash, and then to a box of
-/// half-size `next` inside `anchor ± (half + next)`. So a receiver whose newest broadcast of the
-/// sender carries this leash knows its nominal within `anchor ± (half + next)` at every later
-/// step, however long it hears nothing more: a second move would need its acknowledgement of a
-/// broadcast it has not heard.
+/// `[lo, hi]` until it moves the box, which it does only once every live agent is known to have
+/// heard one of its broadcasts carrying this leash, and then to a box
+/// `[a − below, a + above]` (per axis) about an anchor `a` in `[lo, hi]`. So a receiver whose
+/// newest broadcast of the sender carries this leash knows its nominal within
+/// `[lo − below, hi + above]` at every later step, however long it hears nothing more: a second
+/// move would need its acknowledgement of a broadcast it has not heard. The next box is longer
+/// on the sides that face no close neighbour (version 7 of the payload).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Leash {
-    /// The anchor: the centre of the box.
-    pub anchor: Vec2,
-    /// The box's half-size per axis (m, > 0).
-    pub half: f64,
-    /// The half-size of the sender's next box (m, > 0).
-    pub next: f64,
-    /// How many times the sender has moved its anchor (0: its box around its start, which every
+    /// The box's lower corner.
+    pub lo: Vec2,
+    /// The box's upper corner.
+    pub hi: Vec2,
+    /// How far the sender's next box reaches below its anchor, per axis (m, > 0).
+    pub below: Vec2,
+    /// How far the sender's next box reaches above its anchor, per axis (m, > 0).
+    pub above: Vec2,
+    /// How many times the sender has moved its box (0: its box around its start, which every
     /// agent knows from the plan).
     pub epoch: u64,
 }
 
 impl Leash {
     /// Per axis, the interval `[lo, hi]` holding the sender's nominal at this broadcast's step
-    /// and every later one, whatever the receiver hears later: `anchor ± (half + next)` (with
+    /// and every later one, whatever the receiver hears later: `[lo − below, hi + above]` (with
     /// the slack of the solver's tolerance).
     pub fn reach(&self) -> (Vec2, Vec2) {
-        let r = (self.half + self.next) * (1.0 + SLACK) + 1e-9;
-        (self.anchor - Vec2::repeat(r), self.anchor + Vec2::repeat(r))
+        let c = (self.lo + self.hi) * 0.5;
+        let half = (self.hi - self.lo) * 0.5;
+        let grow = |e: Vec2| (half + e) * (1.0 + SLACK) + Vec2::repeat(1e-9);
+        (c - grow(self.below), c + grow(self.above))
     }
 
-    /// Whether the box `anchor ± half` holds the box `[lo, hi]`.
+    /// Whether the box `[lo, hi]` holds the box `[lo, hi]` given.
     pub fn holds(&self, lo: Vec2, hi: Vec2) -> bool {
-        let (blo, bhi) = self.bounds();
-        lo.x >= blo.x && lo.y >= blo.y && hi.x <= bhi.x && hi.y <= bhi.y
+        lo.x >= self.lo.x && lo.y >= self.lo.y && hi.x <= self.hi.x && hi.y <= self.hi.y
     }
 
-    /// The box `anchor ± half`, as its corners.
+    /// The box, as its corners.
     pub fn bounds(&self) -> (Vec2, Vec2) {
-        let h = Vec2::repeat(self.half);
-        (self.anchor - h, self.anchor + h)
+        (self.lo, self.hi)
+    }
+
+    /// The longest half-size of the box and of the next one (m).
+    pub fn longest(&self) -> f64 {
+        let half = ((self.hi - self.lo) * 0.5).amax();
+        half.max(self.below.amax()).max(self.above.amax())
     }
 }
 
