@@ -257,6 +257,31 @@ pub enum ClockArg {
     Realtime,
 }
 
+#[cfg(feature = "bus")]
+impl From<ModeArg> for crate::Mode {
+    fn from(m: ModeArg) -> Self {
+        match m {
+            ModeArg::Peer => Self::Peer,
+            ModeArg::Client => Self::Client,
+        }
+    }
+}
+
+#[cfg(feature = "bus")]
+impl From<ClockArg> for crate::agent::Clock {
+    fn from(c: ClockArg) -> Self {
+        match c {
+            ClockArg::Lockstep => Self::Lockstep,
+            ClockArg::Realtime => Self::RealTime,
+        }
+    }
+}
+
+/// `--start-ns`: the common start as a time (`None`: when the process is ready).
+pub fn start_time(ns: Option<u64>) -> Option<std::time::SystemTime> {
+    ns.map(|ns| std::time::SystemTime::UNIX_EPOCH + std::time::Duration::from_nanos(ns))
+}
+
 /// A command-line error in one line: clap's message and what it lists, before its usage.
 pub fn one_line(e: &clap::Error) -> String {
     let text = e.render().to_string();

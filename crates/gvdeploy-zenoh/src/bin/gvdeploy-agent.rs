@@ -6,13 +6,12 @@
 
 #![warn(missing_docs)]
 
-use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, Clock, VehicleIo};
-use gvdeploy_zenoh::args::{AgentArgs, ClockArg, IoArg, ModeArg};
+use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, VehicleIo};
+use gvdeploy_zenoh::args::{start_time, AgentArgs, IoArg};
 use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::tls::Identity;
-use gvdeploy_zenoh::Mode;
 use std::process::ExitCode;
-use std::time::{Duration, SystemTime};
+use std::time::Duration;
 
 fn options(a: AgentArgs) -> Result<AgentOptions, String> {
     if !(0.0..1.0).contains(&a.link.loss) {
@@ -32,23 +31,15 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
             .session
             .security(Identity::Agent(id))
             .map_err(|e| e.to_string())?,
-        mode: match a.session.mode {
-            ModeArg::Peer => Mode::Peer,
-            ModeArg::Client => Mode::Client,
-        },
+        mode: a.session.mode.into(),
         listen: a.session.listen,
         connect: a.session.connect,
         out: a.out,
-        clock: match a.clock {
-            ClockArg::Lockstep => Clock::Lockstep,
-            ClockArg::Realtime => Clock::RealTime,
-        },
+        clock: a.clock.into(),
         deadline: Duration::from_millis(a.deadline_ms),
         max_stale: a.max_stale,
         join: Duration::from_millis(a.join_ms),
-        start: a
-            .start_ns
-            .map(|ns| SystemTime::UNIX_EPOCH + Duration::from_nanos(ns)),
+        start: start_time(a.start_ns),
         // the mute's times become steps with the scenario's period (run_agent)
         faults: a.link.faults(1.0),
         mute: a.link.mute,

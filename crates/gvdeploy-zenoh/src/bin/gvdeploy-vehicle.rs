@@ -6,14 +6,13 @@
 
 #![warn(missing_docs)]
 
-use gvdeploy_zenoh::agent::{AgentError, Clock};
-use gvdeploy_zenoh::args::{ClockArg, ModeArg, VehicleArgs};
+use gvdeploy_zenoh::agent::AgentError;
+use gvdeploy_zenoh::args::{start_time, VehicleArgs};
 use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::tls::Identity;
 use gvdeploy_zenoh::vehicle::{run_vehicle, VehicleOptions};
-use gvdeploy_zenoh::Mode;
 use std::process::ExitCode;
-use std::time::{Duration, SystemTime};
+use std::time::Duration;
 
 fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
     let id = a.id as usize;
@@ -24,20 +23,12 @@ fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
             .session
             .security(Identity::Vehicle(id))
             .map_err(|e| e.to_string())?,
-        mode: match a.session.mode {
-            ModeArg::Peer => Mode::Peer,
-            ModeArg::Client => Mode::Client,
-        },
+        mode: a.session.mode.into(),
         listen: a.session.listen,
         connect: a.session.connect,
         out: a.out,
-        clock: match a.clock {
-            ClockArg::Lockstep => Clock::Lockstep,
-            ClockArg::Realtime => Clock::RealTime,
-        },
-        start: a
-            .start_ns
-            .map(|ns| SystemTime::UNIX_EPOCH + Duration::from_nanos(ns)),
+        clock: a.clock.into(),
+        start: start_time(a.start_ns),
         join: Duration::from_millis(a.join_ms),
         place: RosPlace {
             domain: a.ros.ros_domain,
