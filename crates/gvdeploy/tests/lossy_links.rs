@@ -215,7 +215,7 @@ fn a_seeded_campaign_of_lossy_fleets_keeps_every_real_position_in_its_exact_cell
     );
 }
 
-/// The leash's campaign: 240 fleets of 2 to 9 point masses from random starts, loss 0–90 %
+/// The leash's campaign: 1,200 fleets of 2 to 9 point masses from random starts, loss 0–90 %
 /// (independent, or in bursts of up to 5 or 20 steps), one agent silent for 1.5 s in a third of
 /// them, both clocks, jitter up to two periods, with and without a change limit of their own,
 /// every agent flying the default leash: both independent checks hold in every run, and so does
@@ -229,7 +229,7 @@ fn a_seeded_campaign_of_leashed_fleets_keeps_every_agent_in_its_cells() {
     let cases = std::env::var("GVDEPLOY_CAMPAIGN")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(240u64);
+        .unwrap_or(1_200u64);
     for case in 0..cases {
         let (s, realtime, faults) = campaign_case(&mut rng, case);
         let n = s.agents.len();
