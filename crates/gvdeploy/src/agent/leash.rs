@@ -6,13 +6,14 @@
 //! `x̄(k)` and the input applied last `v̄(k − 1)`, then every input moved towards zero by the
 //! change limit `δ` (zero at once without one) — stays in the box. An input is admitted only if
 //! the invariant holds after it; the hold of the fallback is the hardest brake's next input, so
-//! it is always admitted, and the nominal never leaves the box. The anchor moves only when the
-//! agent's hearing says every live agent has heard a broadcast carrying the current leash, to an
-//! anchor in the current box whose box of the half-size announced as `next` holds the bounding
-//! box of the hardest brake from the new state (the one nearest the centre aimed at); the
-//! invariant then holds in the new box too. The next half-size is the distance to the Chebyshev centre, within `[min, max]` and
-//! at most half the room between it and its nearest neighbour: a converged agent flies a short
-//! leash, and its silence grows it little in its neighbours' cells.
+//! it is always admitted, and the nominal never leaves the box. The box moves only when the
+//! agent's hearing says every live agent has heard a broadcast carrying the current leash, to
+//! the next box announced (its reach `below` and `above` an anchor) about an anchor in the
+//! current box that holds the bounding box of the hardest brake from the new state (the one
+//! nearest the centre aimed at); the invariant then holds in the new box too. Each side of the
+//! next box is the distance to the Chebyshev centre, within `[min, max]` and at most half the
+//! room between the agent and the nearest neighbour facing that side: a converged agent flies a
+//! short leash, and its silence grows it little in its neighbours' cells.
 
 use crate::design::TightenedSets;
 use crate::geometry::{ConvexPolygon, Vec2};
@@ -209,9 +210,10 @@ pub(super) fn limited_towards(prev: Vec2, target: Vec2, delta: Option<f64>) -> V
     }
 }
 
-/// The bounds of the leash every agent flies under loss (`docs/protocol.md`, "The leash"):
-/// its box's half-size is `max` at first, then the distance to its Chebyshev centre within
-/// `[min, max]` (m); an agent whose MPC has no limit on its input's change gets `input_change`.
+/// The bounds of the leash every agent flies under loss (`docs/protocol.md`, "The leash"): its
+/// first box's half-size is `min`, each side of a later one the distance to its Chebyshev centre
+/// (and the room on that side) within `[min, max]` (m); an agent whose MPC has no limit on its
+/// input's change gets `input_change`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeashBounds {
     /// The longest half-size (m).

@@ -89,12 +89,6 @@ impl Leash {
     pub fn bounds(&self) -> (Vec2, Vec2) {
         (self.lo, self.hi)
     }
-
-    /// The longest half-size of the box and of the next one (m).
-    pub fn longest(&self) -> f64 {
-        let half = ((self.hi - self.lo) * 0.5).amax();
-        half.max(self.below.amax()).max(self.above.amax())
-    }
 }
 
 impl Heard {
