@@ -17,6 +17,7 @@ mod keys;
 mod obstacles;
 mod overrides;
 pub mod palette;
+pub mod plan_file;
 pub mod positions;
 pub mod record;
 pub mod run;

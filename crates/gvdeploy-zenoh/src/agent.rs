@@ -25,12 +25,14 @@ use gvdeploy::protocol::Message;
 use gvdeploy::protocol::{FleetConstants, Hearing};
 use gvdeploy::sim::{mean_spacing, AgentRecord};
 use gvdeploy_scenario::record::{agent_record_path, AgentLine};
+pub(crate) use handed::fleet_plan;
 use side::Side;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
 
 mod error;
+mod handed;
 mod side;
 
 /// How the agents keep time.
@@ -48,6 +50,8 @@ pub enum Clock {
 pub struct AgentOptions {
     /// The scenario file.
     pub file: PathBuf,
+    /// The fleet's plan handed (`plan.json`); `None`: the process plans the fleet.
+    pub plan: Option<PathBuf>,
     /// The agent (0-based).
     pub id: usize,
     /// The fleet's id (every agent of a run shares it).
@@ -126,7 +130,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             i + 1
         )));
     }
-    let plan = file.plan().map_err(AgentError::Scenario)?;
+    let plan = fleet_plan(&file, opts.plan.as_deref(), "gvdeploy-agent", i)?;
     let faults = LinkFaults {
         mute: opts
             .mute

@@ -16,6 +16,11 @@ pub struct AgentArgs {
     /// The fleet's id, hexadecimal: every agent of a run uses the same.
     #[arg(long, value_parser = parse_hex)]
     pub fleet: u64,
+    /// The fleet's plan (`gvdeploy validate FILE --write-plan PLAN`; the launcher hands its
+    /// own): flown as handed, nothing designed again, refused if it is another scenario's.
+    /// Default: this process plans the fleet.
+    #[arg(long, value_name = "PLAN")]
+    pub plan: Option<PathBuf>,
     /// The session: endpoints, mode, credentials.
     #[command(flatten)]
     pub session: SessionArgs,
@@ -117,6 +122,11 @@ pub struct VehicleArgs {
     /// The agent whose vehicle this is, from 1.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub id: u64,
+    /// The fleet's plan (`gvdeploy validate FILE --write-plan PLAN`; the launcher hands its
+    /// own): flown as handed, nothing designed again, refused if it is another scenario's.
+    /// Default: this process plans the fleet.
+    #[arg(long, value_name = "PLAN")]
+    pub plan: Option<PathBuf>,
     /// The session: endpoints, mode, credentials.
     #[command(flatten)]
     pub session: SessionArgs,
@@ -150,6 +160,9 @@ impl VehicleArgs {
             out.push(v.into());
         };
         opt("--id", self.id.to_string());
+        if let Some(p) = &self.plan {
+            opt("--plan", p.display().to_string());
+        }
         opt("--out", self.out.display().to_string());
         opt("--clock", clock_name(self.clock).into());
         if let Some(ns) = self.start_ns {
@@ -323,6 +336,9 @@ impl AgentArgs {
         };
         opt("--id", self.id.to_string());
         opt("--fleet", format!("{:x}", self.fleet));
+        if let Some(p) = &self.plan {
+            opt("--plan", p.display().to_string());
+        }
         opt("--out", self.out.display().to_string());
         opt("--clock", clock_name(self.clock).into());
         opt("--deadline-ms", self.deadline_ms.to_string());
@@ -377,6 +393,7 @@ mod tests {
         a.io = IoArg::Ros2;
         a.pose_timeout_ms = Some(250);
         a.session.keys = Some("run/keys".into());
+        a.plan = Some("run/plan.json".into());
         a.ros.ros_domain = 7;
         a.ros.ros_namespace = "/fleet/a".into();
         let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-agent".into())
@@ -397,6 +414,7 @@ mod tests {
         v.session.insecure = true;
         v.clock = ClockArg::Realtime;
         v.silent_at = Some(2.5);
+        v.plan = Some("run/plan.json".into());
         v.ros.ros_namespace = "/".into();
         let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-vehicle".into())
             .chain(v.to_args())

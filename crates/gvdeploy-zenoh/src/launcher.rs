@@ -259,6 +259,18 @@ pub fn launch(
         "cannot write {}",
         scenario_path.display()
     )))?;
+    // and fly the plan made here: the fleet is planned once, not once per process
+    let plan_path = dir.join("plan.json");
+    let plan_text = gvdeploy_scenario::plan_file::plan_json(file, &plan).map_err(|error| {
+        FleetError::Scenario {
+            context: "the plan has no file form for the agent processes: ".into(),
+            error: Box::new(error),
+        }
+    })?;
+    std::fs::write(&plan_path, plan_text).map_err(FleetError::io(format!(
+        "cannot write {}",
+        plan_path.display()
+    )))?;
     let now = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
         .unwrap_or_default();
@@ -278,7 +290,8 @@ pub fn launch(
     let mut vehicles = Vec::new();
     if ros2 {
         let session = args.session(&endpoint, &keys);
-        vehicles = vehicles::start(n, &scenario_path, session, args.clock, start_ns, dir)?;
+        let files = (scenario_path.as_path(), plan_path.as_path());
+        vehicles = vehicles::start(n, files, session, args.clock, start_ns, dir)?;
     }
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
@@ -286,6 +299,7 @@ pub fn launch(
             .map_err(FleetError::io("cannot write an agent's log"))?;
         let agent = AgentArgs {
             file: scenario_path.clone(),
+            plan: Some(plan_path.clone()),
             id: id as u64,
             fleet,
             session: args.session(&endpoint, &keys),

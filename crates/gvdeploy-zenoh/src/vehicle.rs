@@ -28,6 +28,8 @@ use std::time::{Duration, SystemTime};
 pub struct VehicleOptions {
     /// The scenario file.
     pub file: PathBuf,
+    /// The fleet's plan handed (`plan.json`); `None`: the process plans the fleet.
+    pub plan: Option<PathBuf>,
     /// The agent whose vehicle this is (0-based).
     pub id: usize,
     /// The session's mode.
@@ -66,7 +68,7 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
         )));
     }
     let (ts, steps) = (file.scenario.controller.ts(), file.scenario.steps());
-    let plan = file.plan().map_err(AgentError::Scenario)?;
+    let plan = crate::agent::fleet_plan(&file, opts.plan.as_deref(), "gvdeploy-vehicle", i)?;
     let detail = file.output.detail(n).binary_search(&i).is_ok();
     let every = if detail && file.output.trajectory {
         file.output.decimation

@@ -68,6 +68,7 @@ fn the_papers_run_over_zenoh_in_lockstep_equals_the_in_process_run() {
     let t = b.as_object_mut().unwrap().remove("transport").unwrap();
     assert_eq!(t["processes"], 4);
     assert_eq!(t["stale_broadcasts"], 0);
+    assert_eq!(planned_once(&zenoh.join("agents"), 4), 4);
     assert_eq!(t["security"], "mutual-tls+acl+signed");
     for s in [&mut a, &mut b] {
         s.as_object_mut().unwrap().remove("wall_time_s");
@@ -158,9 +159,29 @@ fn the_paper_and_sixteen_agents_over_ros2_in_lockstep_equal_the_in_process_runs(
         for i in 1..=n {
             assert!(ros.join(format!("agents/vehicle-{i}.jsonl")).is_file());
         }
+        assert_eq!(planned_once(&ros.join("agents"), n), 2 * n, "{name}");
         let _ = std::fs::remove_dir_all(&local);
         let _ = std::fs::remove_dir_all(&ros);
     }
+}
+
+/// The processes of a distributed run of `n` agents that flew the plan the launcher handed them
+/// (each says on its log whether it was handed the plan or planned the fleet); none planned.
+fn planned_once(dir: &Path, n: u64) -> u64 {
+    let mut handed = 0;
+    for who in ["agent", "vehicle"] {
+        for i in 1..=n {
+            let Ok(log) = std::fs::read_to_string(dir.join(format!("{who}-{i}.log"))) else {
+                continue;
+            };
+            assert!(
+                !log.contains("planned the fleet"),
+                "{who} {i} planned: {log}"
+            );
+            handed += u64::from(log.contains("the plan handed in"));
+        }
+    }
+    handed
 }
 
 /// The area of the intersection of two convex polygons (Sutherland–Hodgman, written here).
@@ -523,6 +544,31 @@ fn a_fleet_started_by_hand_is_merged_into_the_outputs_of_the_in_process_run() {
     let text = "duration = 3.0\n[plant]\nkind = \"integrator\"\n[output]\nfigures = false\n";
     std::fs::write(&file, text).unwrap();
     let records = dir.join("records");
+    let plan = dir.join("plan.json");
+    let o = gvdeploy()
+        .args(["validate", file.to_str().unwrap(), "--write-plan"])
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // the paper's plan is not this mission's: refused in one line, before any link
+    let paper_plan = dir.join("paper-plan.json");
+    let paper = example("paper.toml");
+    let o = gvdeploy()
+        .args(["validate", paper.to_str().unwrap(), "--write-plan"])
+        .arg(&paper_plan)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = Command::new(env!("CARGO_BIN_EXE_gvdeploy-agent"))
+        .arg(&file)
+        .args(["--id", "1", "--fleet", "5eed", "--insecure", "--plan"])
+        .arg(&paper_plan)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("is the plan of another scenario"), "{err}");
     let hub = format!(
         "tcp/127.0.0.1:{}",
         gvdeploy_zenoh::free_loopback_port().unwrap()
@@ -533,7 +579,12 @@ fn a_fleet_started_by_hand_is_merged_into_the_outputs_of_the_in_process_run() {
         cmd.arg(&file)
             .args(["--id", &id.to_string(), "--fleet", "5eed", "--insecure"])
             .arg("--out")
-            .arg(&records);
+            .arg(&records)
+            .stderr(std::process::Stdio::piped());
+        // three agents fly the plan written once, the fourth plans the fleet itself
+        if id < 4 {
+            cmd.arg("--plan").arg(&plan);
+        }
         if id == 1 {
             cmd.args(["--listen", &hub]);
         } else {
@@ -545,8 +596,16 @@ fn a_fleet_started_by_hand_is_merged_into_the_outputs_of_the_in_process_run() {
         }
         children.push(cmd.spawn().unwrap());
     }
-    for mut c in children {
-        assert!(c.wait().unwrap().success());
+    for (i, c) in children.into_iter().enumerate() {
+        let o = c.wait_with_output().unwrap();
+        let log = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{log}");
+        let said = if i < 3 {
+            "the plan handed in"
+        } else {
+            "planned the fleet"
+        };
+        assert!(log.contains(said), "agent {}: {log}", i + 1);
     }
     let merge = |args: &[&str]| {
         gvdeploy()

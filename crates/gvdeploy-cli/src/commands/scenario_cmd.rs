@@ -16,6 +16,11 @@ pub struct ValidateArgs {
     /// Print the verdict as JSON: every agent's guarantee level, certified deviation and tube.
     #[arg(long)]
     json: bool,
+    /// Also write the fleet's plan (designs, certificates, the start) to PLAN, for agent and
+    /// vehicle processes started by hand (`gvdeploy agent FILE --plan PLAN`): they fly it as
+    /// handed instead of each planning the fleet.
+    #[arg(long, value_name = "PLAN")]
+    write_plan: Option<PathBuf>,
 }
 
 impl ValidateArgs {
@@ -41,6 +46,10 @@ pub fn validate(args: &ValidateArgs) -> Result<()> {
     let name = args.scenario.display().to_string();
     let file = load(&args.scenario)?;
     let plan = file.plan()?;
+    if let Some(path) = &args.write_plan {
+        let text = gvdeploy_scenario::plan_file::plan_json(&file, &plan)?;
+        crate::outputs::files::write_atomic(path, text.as_bytes())?;
+    }
     crate::outputs::warnings::print(&crate::outputs::warnings::run_warnings(
         &file.scenario,
         &file.output,

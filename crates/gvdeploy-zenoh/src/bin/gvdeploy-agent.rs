@@ -25,6 +25,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
     let id = a.id as usize;
     Ok(AgentOptions {
         file: a.file,
+        plan: a.plan,
         id: id - 1,
         fleet: a.fleet,
         security: a

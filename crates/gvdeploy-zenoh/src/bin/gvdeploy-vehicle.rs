@@ -18,6 +18,7 @@ fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
     let id = a.id as usize;
     Ok(VehicleOptions {
         file: a.file,
+        plan: a.plan,
         id: id - 1,
         security: a
             .session

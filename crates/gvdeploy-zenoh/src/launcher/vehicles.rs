@@ -9,11 +9,11 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Starts the vehicles of `n` agents, with `session` (clients of the router), on `clock` from
-/// `start_ns`, logging into `dir`.
+/// Starts the vehicles of `n` agents of the scenario and plan in `files`, with `session`
+/// (clients of the router), on `clock` from `start_ns`, logging into `dir`.
 pub(super) fn start(
     n: usize,
-    scenario_path: &Path,
+    (scenario_path, plan_path): (&Path, &Path),
     session: SessionArgs,
     clock: ClockArg,
     start_ns: u64,
@@ -28,6 +28,7 @@ pub(super) fn start(
             .map_err(FleetError::io("cannot write a vehicle's log"))?;
         let vehicle = VehicleArgs {
             file: scenario_path.to_path_buf(),
+            plan: Some(plan_path.to_path_buf()),
             id: id as u64,
             session: session.clone(),
             out: dir.to_path_buf(),

@@ -7,6 +7,7 @@ use nalgebra::Matrix2;
 
 /// What the design needs: the agent's model (1), its sensor rectangle and its constraints.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DesignParams {
     /// What every agent of the fleet shares: `Ts`, `L`, `v_max`, the LMIs' `λ` and `ρ`, `ε`.
     pub settings: TubeSettings,
@@ -23,6 +24,7 @@ pub struct DesignParams {
 /// The design settings every agent of a fleet shares: everything of [`DesignParams`] but the
 /// agent's rectangle, the workspace and the MPC weights.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TubeSettings {
     /// Sampling period `Ts` of the position layer (s).
     pub ts: f64,

@@ -13,6 +13,7 @@ use nalgebra::{DMatrix, DVector, Matrix2};
 /// The designed tube (Section III): gains, invariant sets and tightened constraints. Its parts
 /// are read through accessors, so that none can be changed out of step with the others.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TubeDesign {
     /// The data it was designed from.
     params: DesignParams,

@@ -27,6 +27,8 @@ mod halfplane;
 mod hull;
 mod minkowski;
 mod polygon;
+#[cfg(feature = "serde")]
+mod polygon_serde;
 mod pontryagin;
 mod separation;
 mod union;

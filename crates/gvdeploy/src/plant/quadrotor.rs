@@ -162,6 +162,7 @@ pub fn zero_order_hold(
 
 /// The four discrete LQR gains of (28) (each 4 × subsystem states, `u = −K (x − x_ref)`).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct InnerLoopGains {
     /// Pitch loop on `[vx − v_ref,x, θ, ωy]`.
     pub pitch: SMatrix<f64, 4, 3>,

@@ -52,6 +52,7 @@ pub const RPI_MAX_ITERATIONS: usize = 500;
 
 /// An RPI outer approximation and the figures of its construction.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RpiSet {
     /// The set `S = (1 − α)⁻¹ F_s`.
     pub set: ConvexPolygon,

@@ -270,6 +270,14 @@ pub enum ScenarioError {
         /// The workspace's area minus the obstacles' union's (m²).
         free: f64,
     },
+    /// A plan handed ([`Scenario::with_plan`](super::Scenario::with_plan)) that is not this
+    /// scenario's: another fleet size, or agent `agent`'s design or certificate for another
+    /// rectangle, workspace, controller or plant.
+    #[error("the plan handed is not this scenario's (agent {}'s part differs); plan the scenario again", agent + 1)]
+    HandedPlan {
+        /// The first agent (0-based) whose part differs.
+        agent: usize,
+    },
     /// An agent asked of a plan ([`FleetPlan::agent`](super::FleetPlan::agent)) that it does
     /// not have.
     #[error("the plan is for {planned} agents, agent index {agents} was asked")]

@@ -24,6 +24,7 @@ mod cascade_check;
 mod certify_check;
 mod error;
 mod fault_check;
+mod handed;
 mod lossy;
 mod monitor;
 mod obstacle_check;
@@ -38,6 +39,7 @@ mod validate;
 pub use error::{
     CascadeProblem, Invalid, NotCertified, ScenarioError, INITIAL_HINT, NO_RANDOM_START,
 };
+pub use handed::PlanParts;
 pub use lossy::{LossCounts, MAX_LOSSY_AGENTS};
 pub use monitor::{FallbackCounts, SafetyMonitor, Violation, ViolationKind};
 pub use param::{Allowed, Param, QuadrotorParam};

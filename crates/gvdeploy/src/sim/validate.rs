@@ -113,7 +113,7 @@ impl Scenario {
             .collect()
     }
 
-    fn check_parameters(&self) -> Result<(), ScenarioError> {
+    pub(super) fn check_parameters(&self) -> Result<(), ScenarioError> {
         if self.agents.is_empty() {
             return Err(ScenarioError::NoAgents);
         }
@@ -224,7 +224,7 @@ impl Scenario {
     }
 
     /// The fleet-wide bound on half-diagonals (declared or derived) and the range's rules.
-    fn check_range(&self) -> Result<f64, ScenarioError> {
+    pub(super) fn check_range(&self) -> Result<f64, ScenarioError> {
         let diagonals = self.agents.iter().map(|a| a.half_extent.norm());
         let (agent, largest) =
             diagonals

@@ -58,6 +58,7 @@ pub struct CertificateInput {
 
 /// A proved bound on one quadrotor's loop, for every sequence of the assumption set.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct QuadrotorCertificate {
     /// `max_t |x_i(t) − x̄_i(t)|` per axis (m), at every instant: the box the cells are
     /// tightened by.

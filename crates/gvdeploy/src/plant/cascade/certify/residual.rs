@@ -19,6 +19,7 @@ use crate::plant::quadrotor::QuadrotorParams;
 /// A box envelope of the states the residual depends on (continuous time), and of the duty
 /// cycles (held over each inner step).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Envelope {
     /// `|φ|` (rad).
     pub roll: f64,
