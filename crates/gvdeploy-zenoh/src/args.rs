@@ -1,12 +1,31 @@
-//! The options of one agent process (`gvdeploy-agent`), typed, with their defaults, and the
-//! command line the launcher starts each agent with: defined once, for both.
+//! The options of one agent or vehicle process (`gvdeploy-agent`, `gvdeploy-vehicle`): one
+//! typed document, with its defaults and its rules defined once. A process started by hand reads
+//! it from its command line (clap); the launcher writes it as JSON and starts each process with
+//! `--options FILE` ([`options_or_exit`]), so options cross the process boundary once, typed.
 
 pub use crate::link_args::LinkArgs;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+/// `--out`'s default.
+const DEFAULT_OUT: &str = ".";
+/// `--deadline-ms`'s default.
+const DEFAULT_DEADLINE_MS: u64 = 500;
+/// `--max-stale`'s default.
+const DEFAULT_MAX_STALE: u64 = 2;
+/// `--join-ms`'s default.
+const DEFAULT_JOIN_MS: u64 = 30_000;
+/// `--ros-namespace`'s default.
+const DEFAULT_NAMESPACE: &str = "/gvdeploy";
+/// The largest ROS 2 domain id.
+const MAX_DOMAIN: u32 = 232;
+
+/// How `--help` tells of the document form.
+const AS_A_DOCUMENT: &str = "The options can also come as one JSON document, alone: --options FILE (what `gvdeploy run --transport zenoh` writes as agents/<process>.options.json).";
 
 /// One gvdeploy agent in a process of its own, over Zenoh (docs/protocol.md).
-#[derive(Debug, Clone, PartialEq, clap::Parser)]
-#[command(name = "gvdeploy-agent", version)]
+#[derive(Debug, Clone, PartialEq, clap::Parser, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+#[command(name = "gvdeploy-agent", version, after_help = AS_A_DOCUMENT)]
 pub struct AgentArgs {
     /// The scenario file (TOML).
     pub file: PathBuf,
@@ -25,20 +44,20 @@ pub struct AgentArgs {
     #[command(flatten)]
     pub session: SessionArgs,
     /// Where agent-N.jsonl goes.
-    #[arg(long, default_value = ".")]
+    #[arg(long, default_value = DEFAULT_OUT)]
     pub out: PathBuf,
     /// lockstep (a simulation) or realtime (a wall-clock period Ts).
     #[arg(long, value_enum, default_value = "lockstep")]
     pub clock: ClockArg,
     /// Lockstep: how long a step waits for missing broadcasts (ms).
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = DEFAULT_DEADLINE_MS)]
     pub deadline_ms: u64,
     /// Lockstep: past the deadline, how many steps stale a live agent may be before the step
     /// waits for it (a late agent, not a lost message).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = DEFAULT_MAX_STALE)]
     pub max_stale: u64,
     /// How long the agent waits for every agent to join before step 0 (ms).
-    #[arg(long, default_value_t = 30_000)]
+    #[arg(long, default_value_t = DEFAULT_JOIN_MS)]
     pub join_ms: u64,
     /// Real time: step 0's wall-clock time (ns since the Unix epoch); default: in one second.
     #[arg(long)]
@@ -63,7 +82,10 @@ pub struct AgentArgs {
 }
 
 /// Where an agent's vehicle is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum IoArg {
     /// The scenario's plant, simulated in the agent's process.
     Sim,
@@ -72,25 +94,36 @@ pub enum IoArg {
 }
 
 /// Where the agents and vehicles sit in the ROS 2 graph.
-#[derive(Debug, Clone, PartialEq, Eq, clap::Args)]
+#[derive(Debug, Clone, PartialEq, Eq, clap::Args, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RosArgs {
     /// ROS 2 domain id (ROS_DOMAIN_ID), 0 to 232.
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=232))]
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=MAX_DOMAIN as i64))]
     pub ros_domain: u32,
     /// ROS 2 namespace of the nodes and topics: absolute, letters, digits, _ and /.
-    #[arg(long, default_value = "/gvdeploy", value_parser = parse_namespace)]
+    #[arg(long, default_value = DEFAULT_NAMESPACE, value_parser = parse_namespace)]
     pub ros_namespace: String,
 }
 
+impl Default for RosArgs {
+    fn default() -> Self {
+        Self {
+            ros_domain: 0,
+            ros_namespace: DEFAULT_NAMESPACE.into(),
+        }
+    }
+}
+
 impl RosArgs {
-    /// The options as a process is given them.
-    pub fn to_args(&self) -> Vec<String> {
-        vec![
-            "--ros-domain".into(),
-            self.ros_domain.to_string(),
-            "--ros-namespace".into(),
-            self.ros_namespace.clone(),
-        ]
+    /// The rules clap checks, for options that come as a document.
+    fn validate(&self) -> Result<(), String> {
+        if self.ros_domain > MAX_DOMAIN {
+            return Err(format!(
+                "--ros-domain {}: allowed 0 to {MAX_DOMAIN}",
+                self.ros_domain
+            ));
+        }
+        parse_namespace(&self.ros_namespace).map(|_| ())
     }
 }
 
@@ -114,8 +147,9 @@ fn parse_namespace(s: &str) -> Result<String, String> {
 /// One vehicle of a scenario in a process of its own, over ROS 2 (docs/protocol.md, "ROS 2"):
 /// the scenario's plant and sensor (faults included) for agent N, subscribing agent_N/cmd_vel
 /// and publishing agent_N/pose (measured) and agent_N/true_pose (real).
-#[derive(Debug, Clone, PartialEq, clap::Parser)]
-#[command(name = "gvdeploy-vehicle", version)]
+#[derive(Debug, Clone, PartialEq, clap::Parser, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+#[command(name = "gvdeploy-vehicle", version, after_help = AS_A_DOCUMENT)]
 pub struct VehicleArgs {
     /// The scenario file (TOML).
     pub file: PathBuf,
@@ -131,7 +165,7 @@ pub struct VehicleArgs {
     #[command(flatten)]
     pub session: SessionArgs,
     /// Where vehicle-N.jsonl goes.
-    #[arg(long, default_value = ".")]
+    #[arg(long, default_value = DEFAULT_OUT)]
     pub out: PathBuf,
     /// lockstep (poses stamped k Ts, one per command) or realtime (a pose every period).
     #[arg(long, value_enum, default_value = "lockstep")]
@@ -140,7 +174,7 @@ pub struct VehicleArgs {
     #[arg(long)]
     pub start_ns: Option<u64>,
     /// Lockstep: how long the vehicle waits for a command before it stops (ms).
-    #[arg(long, default_value_t = 30_000)]
+    #[arg(long, default_value_t = DEFAULT_JOIN_MS)]
     pub join_ms: u64,
     /// ROS 2: domain and namespace.
     #[command(flatten)]
@@ -152,48 +186,37 @@ pub struct VehicleArgs {
 }
 
 impl VehicleArgs {
-    /// The command line that parses back to these options.
-    pub fn to_args(&self) -> Vec<std::ffi::OsString> {
-        let mut out: Vec<std::ffi::OsString> = vec![self.file.clone().into_os_string()];
-        let mut opt = |k: &str, v: String| {
-            out.push(k.into());
-            out.push(v.into());
-        };
-        opt("--id", self.id.to_string());
-        if let Some(p) = &self.plan {
-            opt("--plan", p.display().to_string());
+    /// Vehicle `id`'s options (from 1) for `file`, every other option its default.
+    pub fn new(file: PathBuf, id: u64) -> Self {
+        Self {
+            file,
+            id,
+            plan: None,
+            session: SessionArgs::default(),
+            out: DEFAULT_OUT.into(),
+            clock: ClockArg::Lockstep,
+            start_ns: None,
+            join_ms: DEFAULT_JOIN_MS,
+            ros: RosArgs::default(),
+            silent_at: None,
         }
-        opt("--out", self.out.display().to_string());
-        opt("--clock", clock_name(self.clock).into());
-        if let Some(ns) = self.start_ns {
-            opt("--start-ns", ns.to_string());
-        }
-        opt("--join-ms", self.join_ms.to_string());
-        if let Some(t) = self.silent_at {
-            opt("--silent-at", format!("{t:?}"));
-        }
-        out.extend(self.ros.to_args().into_iter().map(Into::into));
-        out.extend(self.session.to_args().into_iter().map(Into::into));
-        out
     }
-}
 
-fn mode_name(m: ModeArg) -> &'static str {
-    match m {
-        ModeArg::Peer => "peer",
-        ModeArg::Client => "client",
-    }
-}
-
-fn clock_name(c: ClockArg) -> &'static str {
-    match c {
-        ClockArg::Lockstep => "lockstep",
-        ClockArg::Realtime => "realtime",
+    /// The rules clap checks, for options that come as a document.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.id == 0 {
+            return Err("--id 0: agents count from 1".into());
+        }
+        if let Some(t) = self.silent_at.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+            return Err(format!("--silent-at must be a time >= 0 (s), got {t}"));
+        }
+        self.ros.validate()
     }
 }
 
 /// A process's Zenoh session: where it listens and connects, and with which credentials.
-#[derive(Debug, Clone, PartialEq, clap::Args)]
+#[derive(Debug, Clone, PartialEq, Default, clap::Args, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SessionArgs {
     /// Endpoints to listen on (quic/ADDRESS:PORT; tcp/ with --insecure); none by default.
     #[arg(long)]
@@ -216,25 +239,6 @@ pub struct SessionArgs {
 }
 
 impl SessionArgs {
-    /// The options as a process is given them.
-    pub fn to_args(&self) -> Vec<String> {
-        let mut out = Vec::new();
-        for e in &self.listen {
-            out.extend(["--listen".to_string(), e.clone()]);
-        }
-        for e in &self.connect {
-            out.extend(["--connect".to_string(), e.clone()]);
-        }
-        out.extend(["--mode".to_string(), mode_name(self.mode).into()]);
-        if let Some(dir) = &self.keys {
-            out.extend(["--keys".to_string(), dir.display().to_string()]);
-        }
-        if self.insecure {
-            out.push("--insecure".into());
-        }
-        out
-    }
-
     /// The links' security these options ask for: TLS with `who`'s certificate from `--keys`,
     /// or plain TCP with `--insecure`; neither is an error that says what to give.
     #[cfg(feature = "bus")]
@@ -253,16 +257,31 @@ impl SessionArgs {
 }
 
 /// The session's mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum ModeArg {
     /// Listens and connects.
+    #[default]
     Peer,
     /// Connects to a router only.
     Client,
 }
 
 /// The agents' clock over Zenoh.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum ClockArg {
     /// Step k runs when every live agent's step-k broadcast arrived, or a deadline passed.
     Lockstep,
@@ -326,45 +345,69 @@ fn parse_hex(s: &str) -> Result<u64, String> {
 }
 
 impl AgentArgs {
-    /// The command line that parses back to these options (the launcher starts each agent
-    /// process with it): every option written, numbers that read back to the same.
-    pub fn to_args(&self) -> Vec<std::ffi::OsString> {
-        let mut out: Vec<std::ffi::OsString> = vec![self.file.clone().into_os_string()];
-        let mut opt = |k: &str, v: String| {
-            out.push(k.into());
-            out.push(v.into());
-        };
-        opt("--id", self.id.to_string());
-        opt("--fleet", format!("{:x}", self.fleet));
-        if let Some(p) = &self.plan {
-            opt("--plan", p.display().to_string());
+    /// Agent `id`'s options (from 1) for `file` in fleet `fleet`, every other option its
+    /// default.
+    pub fn new(file: PathBuf, id: u64, fleet: u64) -> Self {
+        Self {
+            file,
+            id,
+            fleet,
+            plan: None,
+            session: SessionArgs::default(),
+            out: DEFAULT_OUT.into(),
+            clock: ClockArg::Lockstep,
+            deadline_ms: DEFAULT_DEADLINE_MS,
+            max_stale: DEFAULT_MAX_STALE,
+            join_ms: DEFAULT_JOIN_MS,
+            start_ns: None,
+            link: LinkArgs::default(),
+            halt_at: None,
+            io: IoArg::Sim,
+            ros: RosArgs::default(),
+            pose_timeout_ms: None,
         }
-        opt("--out", self.out.display().to_string());
-        opt("--clock", clock_name(self.clock).into());
-        opt("--deadline-ms", self.deadline_ms.to_string());
-        opt("--max-stale", self.max_stale.to_string());
-        opt("--join-ms", self.join_ms.to_string());
-        if let Some(ns) = self.start_ns {
-            opt("--start-ns", ns.to_string());
+    }
+
+    /// The rules clap checks and those between options, for the command line and the
+    /// document alike: the first broken as one line.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.id == 0 {
+            return Err("--id 0: agents count from 1".into());
         }
-        if let Some(t) = self.halt_at {
-            opt("--halt-at", format!("{t:?}"));
+        self.link.validate()?;
+        self.ros.validate()?;
+        match (self.io, self.pose_timeout_ms) {
+            (IoArg::Sim, Some(_)) => Err("--pose-timeout-ms needs --io ros2".into()),
+            (_, Some(0)) => Err("--pose-timeout-ms must be at least 1".into()),
+            _ => Ok(()),
         }
-        opt(
-            "--io",
-            match self.io {
-                IoArg::Sim => "sim",
-                IoArg::Ros2 => "ros2",
-            }
-            .into(),
-        );
-        if let Some(ms) = self.pose_timeout_ms {
-            opt("--pose-timeout-ms", ms.to_string());
+    }
+}
+
+/// Writes `options` as the JSON document a process reads with `--options FILE`.
+pub fn write_options<T: serde::Serialize>(options: &T, path: &Path) -> std::io::Result<()> {
+    let text = serde_json::to_string_pretty(options).map_err(std::io::Error::other)?;
+    std::fs::write(path, text + "\n")
+}
+
+/// The options of binary `bin`: the JSON document of `--options FILE` (given alone), else its
+/// command line ([`parse_or_exit`]); or the exit code to leave with (2 after a one-line error).
+pub fn options_or_exit<T>(bin: &str) -> Result<T, std::process::ExitCode>
+where
+    T: clap::Parser + serde::de::DeserializeOwned,
+{
+    let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    match argv.as_slice() {
+        [_, flag, path] if flag == "--options" => {
+            let path = Path::new(path);
+            let text = std::fs::read_to_string(path).map_err(|e| e.to_string());
+            text.and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
+                .map_err(|e| {
+                    eprintln!("{bin}: --options {}: {e}", path.display());
+                    std::process::ExitCode::from(2)
+                })
         }
-        out.extend(self.link.to_args().into_iter().map(Into::into));
-        out.extend(self.ros.to_args().into_iter().map(Into::into));
-        out.extend(self.session.to_args().into_iter().map(Into::into));
-        out
+        _ => parse_or_exit(bin),
     }
 }
 
@@ -373,15 +416,17 @@ mod tests {
     use super::*;
     use clap::Parser;
 
+    fn through_json<T: serde::Serialize + serde::de::DeserializeOwned>(v: &T) -> T {
+        serde_json::from_str(&serde_json::to_string(v).unwrap()).unwrap()
+    }
+
     #[test]
-    fn the_options_parse_back_from_their_command_line() {
-        let mut a =
+    fn the_defaults_are_the_command_lines_and_the_document_reads_back() {
+        let parsed =
             AgentArgs::try_parse_from(["gvdeploy-agent", "s.toml", "--id", "3", "--fleet", "5eed"])
                 .unwrap();
-        assert_eq!(
-            (a.id, a.fleet, a.session.mode, a.clock),
-            (3, 0x5eed, ModeArg::Peer, ClockArg::Lockstep)
-        );
+        let mut a = AgentArgs::new("s.toml".into(), 3, 0x5eed);
+        assert_eq!(parsed, a);
         a.session.listen = vec!["quic/127.0.0.1:7447".into()];
         a.session.connect = vec!["quic/127.0.0.1:7448".into(), "quic/127.0.0.1:7449".into()];
         a.session.mode = ModeArg::Client;
@@ -390,22 +435,51 @@ mod tests {
         a.halt_at = Some(0.1 + 0.2);
         a.link.loss = 0.1;
         a.link.jitter_ms = 50;
+        a.link.leash = Some(crate::window::LeashArg::Max(0.1 + 0.7));
+        a.link.mute = Some((2, 0.1 + 0.2, 1.5));
         a.io = IoArg::Ros2;
         a.pose_timeout_ms = Some(250);
         a.session.keys = Some("run/keys".into());
         a.plan = Some("run/plan.json".into());
         a.ros.ros_domain = 7;
         a.ros.ros_namespace = "/fleet/a".into();
-        let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-agent".into())
-            .chain(a.to_args())
-            .collect();
-        assert_eq!(AgentArgs::try_parse_from(argv).unwrap(), a);
+        assert_eq!(through_json(&a), a);
+        assert!(a.validate().is_ok());
     }
 
     #[test]
-    fn vehicle_options_parse_back_and_namespaces_are_checked() {
-        let mut v =
+    fn a_document_breaking_a_rule_is_refused_as_the_command_line_would_be() {
+        let a = AgentArgs::new("s.toml".into(), 1, 1);
+        let broken = |f: &dyn Fn(&mut AgentArgs)| {
+            let mut b = a.clone();
+            f(&mut b);
+            b.validate().unwrap_err()
+        };
+        assert!(broken(&|b| b.id = 0).contains("count from 1"));
+        assert!(broken(&|b| b.link.ack_steps = Some(0)).contains("allowed 1 to 100"));
+        assert!(broken(&|b| b.link.burst_steps = 1001).contains("allowed 0 to 1000"));
+        assert!(broken(&|b| b.link.loss = 1.0).contains("[0, 1)"));
+        assert!(broken(&|b| b.link.mute = Some((0, 1.0, 1.0))).contains("AGENT@TIME"));
+        assert!(broken(&|b| b.ros.ros_domain = 233).contains("allowed 0 to 232"));
+        assert!(broken(&|b| b.ros.ros_namespace = "x".into()).contains("not a ROS namespace"));
+        assert!(broken(&|b| b.pose_timeout_ms = Some(9)).contains("needs --io ros2"));
+        let leash = r#""leash":"-1""#;
+        let text = serde_json::to_string(&a.link)
+            .unwrap()
+            .replace(r#""leash":null"#, leash);
+        assert!(serde_json::from_str::<LinkArgs>(&text).is_err());
+        let unknown = serde_json::to_string(&a)
+            .unwrap()
+            .replacen('{', r#"{"speed":1,"#, 1);
+        assert!(serde_json::from_str::<AgentArgs>(&unknown).is_err());
+    }
+
+    #[test]
+    fn vehicle_options_read_back_and_namespaces_are_checked() {
+        let parsed =
             VehicleArgs::try_parse_from(["gvdeploy-vehicle", "s.toml", "--id", "2"]).unwrap();
+        let mut v = VehicleArgs::new("s.toml".into(), 2);
+        assert_eq!(parsed, v);
         assert_eq!(
             (v.ros.ros_domain, v.ros.ros_namespace.as_str()),
             (0, "/gvdeploy")
@@ -416,10 +490,7 @@ mod tests {
         v.silent_at = Some(2.5);
         v.plan = Some("run/plan.json".into());
         v.ros.ros_namespace = "/".into();
-        let argv: Vec<std::ffi::OsString> = std::iter::once("gvdeploy-vehicle".into())
-            .chain(v.to_args())
-            .collect();
-        assert_eq!(VehicleArgs::try_parse_from(argv).unwrap(), v);
+        assert_eq!(through_json(&v), v);
         for bad in ["gvdeploy", "/a//b", "/1a", "/a-b", "/a/"] {
             assert!(parse_namespace(bad).is_err(), "{bad}");
         }

@@ -8,12 +8,11 @@
 //! crate, found beside this executable (or in `GVDEPLOY_BIN_DIR`), so the default build stays
 //! as light as before.
 
-use crate::args::{AgentArgs, IoArg, ModeArg, SessionArgs};
+use crate::args::{write_options, AgentArgs, IoArg, ModeArg, SessionArgs};
 pub use crate::args::{ClockArg, LinkArgs};
 use crate::fleet_error::{FleetError, Result};
 use crate::link_args::parse_at;
 use crate::merge::Merged;
-use clap::Parser;
 use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::summary::TransportOut;
 use gvdeploy_scenario::ScenarioFile;
@@ -283,9 +282,6 @@ pub fn launch(
     }
     let (mut router, endpoint) = router::start_router(args, dir, &keys)?;
     let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
-    // the options every agent process takes by default (the join wait, the staleness bound)
-    let defaults = AgentArgs::try_parse_from(["gvdeploy-agent", "-", "--id", "1", "--fleet", "0"])
-        .map_err(|e| FleetError::Refused(format!("the agent's default options: {e}")))?;
     let ros2 = args.transport == TransportKind::Ros2;
     let mut vehicles = Vec::new();
     if ros2 {
@@ -298,10 +294,7 @@ pub fn launch(
         let log = std::fs::File::create(dir.join(format!("agent-{id}.log")))
             .map_err(FleetError::io("cannot write an agent's log"))?;
         let agent = AgentArgs {
-            file: scenario_path.clone(),
             plan: Some(plan_path.clone()),
-            id: id as u64,
-            fleet,
             session: args.session(&endpoint, &keys),
             out: dir.to_path_buf(),
             clock: args.clock,
@@ -310,10 +303,14 @@ pub fn launch(
             link: args.link.clone(),
             halt_at: halt_at(args, id),
             io: if ros2 { IoArg::Ros2 } else { IoArg::Sim },
-            ..defaults.clone()
+            ..AgentArgs::new(scenario_path.clone(), id as u64, fleet)
         };
+        let options = dir.join(format!("agent-{id}.options.json"));
+        write_options(&agent, &options)
+            .map_err(FleetError::io("cannot write an agent's options"))?;
         let mut cmd = Command::new(&agent_bin);
-        cmd.args(agent.to_args())
+        cmd.arg("--options")
+            .arg(&options)
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(log);

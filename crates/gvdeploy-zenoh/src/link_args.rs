@@ -6,7 +6,8 @@ use gvdeploy::protocol::{LeashBounds, LinkFaults};
 
 /// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
 /// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
-#[derive(Debug, Clone, PartialEq, clap::Args)]
+#[derive(Debug, Clone, PartialEq, clap::Args, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LinkArgs {
     /// Probability that a broadcast is lost on a link, in [0, 1) (in process too).
     #[arg(long, default_value_t = 0.0)]
@@ -19,16 +20,16 @@ pub struct LinkArgs {
     pub jitter_ms: u64,
     /// Seed of the injected loss and jitter: one stream per link and step, the same in process
     /// and over Zenoh.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = DEFAULT_FAULT_SEED)]
     pub fault_seed: u64,
     /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = DEFAULT_HOLD_STEPS)]
     pub hold_steps: u64,
     /// The acknowledged-motion rule's window: an agent moves freely at step k only if
     /// every live agent is known to have heard its broadcast of step k − N, else it brakes (1
     /// to 100; every agent of a fleet uses the same). Default: 1 where the plant's tube is
     /// proved for every input (model (1), a certified quadrotor), else 2 (docs/protocol.md).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(ACK_STEPS))]
     pub ack_steps: Option<u64>,
     /// The leash every agent flies under loss instead of braking (docs/protocol.md, "The
     /// leash"): its longest half-size in metres (> 0, at most 1e6), or `off` for the
@@ -38,7 +39,7 @@ pub struct LinkArgs {
     pub leash: Option<LeashArg>,
     /// Losses in bursts of 1 to N steps (Gilbert–Elliott-like; --loss the long-run share; 0:
     /// independent losses; in process too).
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=1000))]
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(BURST_STEPS))]
     pub burst_steps: u64,
     /// Agent N's broadcasts all lost from T for D seconds (its radio fails; in process too).
     #[arg(long, value_name = "N@T+D", value_parser = parse_at)]
@@ -66,27 +67,56 @@ impl LinkArgs {
         }
     }
 
-    /// The options as an agent process is given them (numbers that read back to the same).
-    pub fn to_args(&self) -> Vec<String> {
-        [
-            ("--loss", format!("{:?}", self.loss)),
-            ("--delay-ms", self.delay_ms.to_string()),
-            ("--jitter-ms", self.jitter_ms.to_string()),
-            ("--fault-seed", self.fault_seed.to_string()),
-            ("--hold-steps", self.hold_steps.to_string()),
-        ]
-        .into_iter()
-        .chain(self.ack_steps.map(|n| ("--ack-steps", n.to_string())))
-        .chain(self.leash.map(|l| ("--leash", l.to_arg())))
-        .chain((self.burst_steps > 0).then(|| ("--burst-steps", self.burst_steps.to_string())))
-        .chain(
-            self.mute
-                .map(|(n, t, d)| ("--mute", format!("{n}@{t:?}+{d:?}"))),
-        )
-        .flat_map(|(k, v)| [k.to_string(), v])
-        .collect()
+    /// The ranges clap checks on the command line, for options that come as a document: the
+    /// first broken as one line naming the option and what is allowed.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(0.0..1.0).contains(&self.loss) {
+            return Err(format!("--loss must be in [0, 1), got {}", self.loss));
+        }
+        if let Some(n) = self.ack_steps.filter(|n| !ACK_STEPS.contains(n)) {
+            return Err(format!("--ack-steps {n}: allowed 1 to 100"));
+        }
+        if !BURST_STEPS.contains(&self.burst_steps) {
+            return Err(format!(
+                "--burst-steps {}: allowed 0 to 1000",
+                self.burst_steps
+            ));
+        }
+        if let Some(LeashArg::Max(m)) = self.leash {
+            parse_leash(&format!("{m:?}")).map(|_| ())?;
+        }
+        if let Some((n, t, d)) = self.mute {
+            parse_at(&format!("{n}@{t:?}+{d:?}")).map(|_| ())?;
+        }
+        Ok(())
     }
 }
+
+impl Default for LinkArgs {
+    /// The options' defaults, as the command line has them.
+    fn default() -> Self {
+        Self {
+            loss: 0.0,
+            delay_ms: 0,
+            jitter_ms: 0,
+            fault_seed: DEFAULT_FAULT_SEED,
+            hold_steps: DEFAULT_HOLD_STEPS,
+            ack_steps: None,
+            leash: None,
+            burst_steps: 0,
+            mute: None,
+        }
+    }
+}
+
+/// `--ack-steps`'s range.
+const ACK_STEPS: std::ops::RangeInclusive<u64> = 1..=100;
+/// `--burst-steps`'s range.
+const BURST_STEPS: std::ops::RangeInclusive<u64> = 0..=1000;
+/// `--fault-seed`'s default.
+const DEFAULT_FAULT_SEED: u64 = 1;
+/// `--hold-steps`'s default.
+const DEFAULT_HOLD_STEPS: u64 = 2;
 
 /// `--mute N@T+D` as [`LinkFaults::mute`] for a control period `ts`: agent `N − 1`, the steps
 /// whose time lies in `[T, T + D)`.

@@ -39,8 +39,9 @@ pub fn leash_bounds(
     }
 }
 
-/// `--leash`: off, or the longest half-size.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// `--leash`: off, or the longest half-size; in an options document, the option's text.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(into = "String", try_from = "String")]
 pub enum LeashArg {
     /// The acknowledged-motion rule's brake.
     Off,
@@ -55,6 +56,19 @@ impl LeashArg {
             LeashArg::Off => "off".to_string(),
             LeashArg::Max(m) => format!("{m:?}"),
         }
+    }
+}
+
+impl From<LeashArg> for String {
+    fn from(l: LeashArg) -> Self {
+        l.to_arg()
+    }
+}
+
+impl TryFrom<String> for LeashArg {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        parse_leash(&s)
     }
 }
 

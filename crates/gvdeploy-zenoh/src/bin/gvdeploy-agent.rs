@@ -1,4 +1,5 @@
-//! `gvdeploy-agent FILE --id N --fleet HEX [--connect EP]... [--listen EP]... [--out DIR]`: one
+//! `gvdeploy-agent FILE --id N --fleet HEX [--connect EP]... [--listen EP]... [--out DIR]` (or
+//! `--options FILE`, the same options as one JSON document): one
 //! agent of a scenario in a process of its own, over Zenoh ([`gvdeploy_zenoh::agent`]). `gvdeploy
 //! agent` runs this binary; `gvdeploy run --transport zenoh` starts one per agent.
 //!
@@ -14,14 +15,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 fn options(a: AgentArgs) -> Result<AgentOptions, String> {
-    if !(0.0..1.0).contains(&a.link.loss) {
-        return Err(format!("--loss must be in [0, 1), got {}", a.link.loss));
-    }
-    match (a.io, a.pose_timeout_ms) {
-        (IoArg::Sim, Some(_)) => return Err("--pose-timeout-ms needs --io ros2".into()),
-        (_, Some(0)) => return Err("--pose-timeout-ms must be at least 1".into()),
-        _ => {}
-    }
+    a.validate()?;
     let id = a.id as usize;
     Ok(AgentOptions {
         file: a.file,
@@ -65,7 +59,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
 fn main() -> ExitCode {
     // zenoh's own warnings and errors (more with RUST_LOG) go to the agent's log
     gvdeploy_zenoh::init_log();
-    let args = match gvdeploy_zenoh::args::parse_or_exit::<AgentArgs>("gvdeploy-agent") {
+    let args = match gvdeploy_zenoh::args::options_or_exit::<AgentArgs>("gvdeploy-agent") {
         Ok(a) => a,
         Err(code) => return code,
     };

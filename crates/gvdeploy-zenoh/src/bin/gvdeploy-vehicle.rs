@@ -1,4 +1,5 @@
-//! `gvdeploy-vehicle FILE --id N [--connect EP]... [--listen EP]... [--out DIR]`: agent N's
+//! `gvdeploy-vehicle FILE --id N [--connect EP]... [--listen EP]... [--out DIR]` (or `--options
+//! FILE`, the same options as one JSON document): agent N's
 //! vehicle in a process of its own, over ROS 2 ([`gvdeploy_zenoh::vehicle`]). `gvdeploy
 //! vehicle` runs this binary; `gvdeploy run --transport ros2` starts one per agent.
 //!
@@ -15,6 +16,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
+    a.validate()?;
     let id = a.id as usize;
     Ok(VehicleOptions {
         file: a.file,
@@ -41,14 +43,10 @@ fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
 
 fn main() -> ExitCode {
     gvdeploy_zenoh::init_log();
-    let args = match gvdeploy_zenoh::args::parse_or_exit::<VehicleArgs>("gvdeploy-vehicle") {
+    let args = match gvdeploy_zenoh::args::options_or_exit::<VehicleArgs>("gvdeploy-vehicle") {
         Ok(a) => a,
         Err(code) => return code,
     };
-    if let Some(t) = args.silent_at.filter(|t| !(t.is_finite() && *t >= 0.0)) {
-        eprintln!("gvdeploy-vehicle: --silent-at must be a time >= 0 (s), got {t}");
-        return ExitCode::from(2);
-    }
     let result = options(args)
         .map_err(AgentError::Options)
         .and_then(|o| run_vehicle(&o));

@@ -2,9 +2,8 @@
 //! stopped after them.
 
 use super::{binary, Process};
-use crate::args::{ClockArg, SessionArgs, VehicleArgs};
+use crate::args::{write_options, ClockArg, SessionArgs, VehicleArgs};
 use crate::fleet_error::{FleetError, Result};
-use clap::Parser;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -21,22 +20,21 @@ pub(super) fn start(
 ) -> Result<Vec<Process>> {
     let mut vehicles = Vec::with_capacity(n);
     let vehicle_bin = binary("gvdeploy-vehicle")?;
-    let vdefaults = VehicleArgs::try_parse_from(["gvdeploy-vehicle", "-", "--id", "1"])
-        .map_err(|e| FleetError::Refused(format!("the vehicle's default options: {e}")))?;
     for id in 1..=n {
         let log = std::fs::File::create(dir.join(format!("vehicle-{id}.log")))
             .map_err(FleetError::io("cannot write a vehicle's log"))?;
         let vehicle = VehicleArgs {
-            file: scenario_path.to_path_buf(),
             plan: Some(plan_path.to_path_buf()),
-            id: id as u64,
             session: session.clone(),
             out: dir.to_path_buf(),
             clock,
             start_ns: Some(start_ns),
-            ..vdefaults.clone()
+            ..VehicleArgs::new(scenario_path.to_path_buf(), id as u64)
         };
-        let child = (Command::new(&vehicle_bin).args(vehicle.to_args()))
+        let options = dir.join(format!("vehicle-{id}.options.json"));
+        write_options(&vehicle, &options)
+            .map_err(FleetError::io("cannot write a vehicle's options"))?;
+        let child = (Command::new(&vehicle_bin).arg("--options").arg(&options))
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(log)
