@@ -3,7 +3,7 @@
 //! it from its command line (clap); the launcher writes it as JSON and starts each process with
 //! `--options FILE` ([`options_or_exit`]), so options cross the process boundary once, typed.
 
-pub use crate::link_args::LinkArgs;
+pub use crate::link_args::{LinkArgs, OptionError};
 use std::path::{Path, PathBuf};
 
 /// `--out`'s default.
@@ -116,14 +116,13 @@ impl Default for RosArgs {
 
 impl RosArgs {
     /// The rules clap checks, for options that come as a document.
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), OptionError> {
         if self.ros_domain > MAX_DOMAIN {
-            return Err(format!(
-                "--ros-domain {}: allowed 0 to {MAX_DOMAIN}",
-                self.ros_domain
-            ));
+            return Err(OptionError::RosDomain(self.ros_domain));
         }
-        parse_namespace(&self.ros_namespace).map(|_| ())
+        parse_namespace(&self.ros_namespace)
+            .map(|_| ())
+            .map_err(OptionError::Value)
     }
 }
 
@@ -203,12 +202,12 @@ impl VehicleArgs {
     }
 
     /// The rules clap checks, for options that come as a document.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), OptionError> {
         if self.id == 0 {
-            return Err("--id 0: agents count from 1".into());
+            return Err(OptionError::IdZero);
         }
         if let Some(t) = self.silent_at.filter(|t| !(t.is_finite() && *t >= 0.0)) {
-            return Err(format!("--silent-at must be a time >= 0 (s), got {t}"));
+            return Err(OptionError::SilentAt(t));
         }
         self.ros.validate()
     }
@@ -370,15 +369,15 @@ impl AgentArgs {
 
     /// The rules clap checks and those between options, for the command line and the
     /// document alike: the first broken as one line.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), OptionError> {
         if self.id == 0 {
-            return Err("--id 0: agents count from 1".into());
+            return Err(OptionError::IdZero);
         }
         self.link.validate()?;
         self.ros.validate()?;
         match (self.io, self.pose_timeout_ms) {
-            (IoArg::Sim, Some(_)) => Err("--pose-timeout-ms needs --io ros2".into()),
-            (_, Some(0)) => Err("--pose-timeout-ms must be at least 1".into()),
+            (IoArg::Sim, Some(_)) => Err(OptionError::PoseTimeoutWithoutRos2),
+            (_, Some(0)) => Err(OptionError::PoseTimeoutZero),
             _ => Ok(()),
         }
     }
@@ -453,7 +452,7 @@ mod tests {
         let broken = |f: &dyn Fn(&mut AgentArgs)| {
             let mut b = a.clone();
             f(&mut b);
-            b.validate().unwrap_err()
+            b.validate().unwrap_err().to_string()
         };
         assert!(broken(&|b| b.id = 0).contains("count from 1"));
         assert!(broken(&|b| b.link.ack_steps = Some(0)).contains("allowed 1 to 100"));

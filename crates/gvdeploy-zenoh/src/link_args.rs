@@ -67,29 +67,60 @@ impl LinkArgs {
         }
     }
 
-    /// The ranges clap checks on the command line, for options that come as a document: the
-    /// first broken as one line naming the option and what is allowed.
-    pub fn validate(&self) -> Result<(), String> {
+    /// The ranges clap checks on the command line, for options that come as a document.
+    pub fn validate(&self) -> Result<(), OptionError> {
         if !(0.0..1.0).contains(&self.loss) {
-            return Err(format!("--loss must be in [0, 1), got {}", self.loss));
+            return Err(OptionError::Loss(self.loss));
         }
         if let Some(n) = self.ack_steps.filter(|n| !ACK_STEPS.contains(n)) {
-            return Err(format!("--ack-steps {n}: allowed 1 to 100"));
+            return Err(OptionError::AckSteps(n));
         }
         if !BURST_STEPS.contains(&self.burst_steps) {
-            return Err(format!(
-                "--burst-steps {}: allowed 0 to 1000",
-                self.burst_steps
-            ));
+            return Err(OptionError::BurstSteps(self.burst_steps));
         }
         if let Some(LeashArg::Max(m)) = self.leash {
-            parse_leash(&format!("{m:?}")).map(|_| ())?;
+            parse_leash(&format!("{m:?}")).map_err(OptionError::Value)?;
         }
         if let Some((n, t, d)) = self.mute {
-            parse_at(&format!("{n}@{t:?}+{d:?}")).map(|_| ())?;
+            parse_at(&format!("{n}@{t:?}+{d:?}")).map_err(OptionError::Value)?;
         }
         Ok(())
     }
+}
+
+/// An option out of its range, in a process's options (the command line's or a document's):
+/// what is wrong and what is allowed, in one line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OptionError {
+    /// `--id 0`.
+    #[error("--id 0: agents count from 1")]
+    IdZero,
+    /// `--loss` outside `[0, 1)`.
+    #[error("--loss must be in [0, 1), got {0}")]
+    Loss(f64),
+    /// `--ack-steps` outside 1 to 100.
+    #[error("--ack-steps {0}: allowed 1 to 100")]
+    AckSteps(u64),
+    /// `--burst-steps` beyond 1000.
+    #[error("--burst-steps {0}: allowed 0 to 1000")]
+    BurstSteps(u64),
+    /// `--ros-domain` beyond 232.
+    #[error("--ros-domain {0}: allowed 0 to 232")]
+    RosDomain(u32),
+    /// `--pose-timeout-ms` without `--io ros2`.
+    #[error("--pose-timeout-ms needs --io ros2")]
+    PoseTimeoutWithoutRos2,
+    /// `--pose-timeout-ms 0`.
+    #[error("--pose-timeout-ms must be at least 1")]
+    PoseTimeoutZero,
+    /// `--silent-at` not a time.
+    #[error("--silent-at must be a time >= 0 (s), got {0}")]
+    SilentAt(f64),
+    /// A value its option's parser refuses (`--leash`, `--mute`, `--ros-namespace`): its
+    /// message.
+    #[error("{0}")]
+    Value(String),
 }
 
 impl Default for LinkArgs {

@@ -15,7 +15,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 fn options(a: AgentArgs) -> Result<AgentOptions, String> {
-    a.validate()?;
+    a.validate().map_err(|e| e.to_string())?;
     let id = a.id as usize;
     Ok(AgentOptions {
         file: a.file,

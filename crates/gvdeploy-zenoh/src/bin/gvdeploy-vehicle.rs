@@ -16,7 +16,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
-    a.validate()?;
+    a.validate().map_err(|e| e.to_string())?;
     let id = a.id as usize;
     Ok(VehicleOptions {
         file: a.file,
