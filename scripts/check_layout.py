@@ -15,7 +15,7 @@ import re
 import sys
 
 MAX_LINES = 450
-CRATES = ["crates/gvdeploy/src", "crates/gvdeploy-scenario/src", "crates/gvdeploy-ros2/src", "crates/gvdeploy-mcap/src", "crates/gvdeploy-foxglove/src", "crates/gvdeploy-cli/src", "crates/gvdeploy-zenoh/src"]
+CRATES = ["crates/gvdeploy/src", "crates/gvdeploy-scenario/src", "crates/gvdeploy-ros2/src", "crates/gvdeploy-mcap/src", "crates/gvdeploy-foxglove/src", "crates/gvdeploy-cli/src", "crates/gvdeploy-zenoh/src", "crates/gvdeploy-fleet/src"]
 TEST_DIRS = ["crates/gvdeploy/tests", "crates/gvdeploy-cli/tests", "crates/gvdeploy/benches"]
 CORE = "crates/gvdeploy/src"
 LAYERS = [

@@ -77,7 +77,7 @@ struct PassArgs {
 /// `gvdeploy-vehicle …` (the Zenoh crate's binaries, so that this one does not link Zenoh) and
 /// exits with its code.
 fn pass_to(name: &str, args: &PassArgs) -> ExitCode {
-    let bin = match gvdeploy_zenoh::launcher::binary(name) {
+    let bin = match gvdeploy_fleet::launcher::binary(name) {
         Ok(b) => b,
         Err(e) => {
             eprintln!("gvdeploy: error: {e}");

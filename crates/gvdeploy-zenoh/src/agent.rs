@@ -45,6 +45,15 @@ pub enum Clock {
     RealTime,
 }
 
+impl From<gvdeploy_fleet::options::ClockArg> for Clock {
+    fn from(c: gvdeploy_fleet::options::ClockArg) -> Self {
+        match c {
+            gvdeploy_fleet::options::ClockArg::Lockstep => Self::Lockstep,
+            gvdeploy_fleet::options::ClockArg::Realtime => Self::RealTime,
+        }
+    }
+}
+
 /// Everything one agent process needs.
 #[derive(Debug, Clone)]
 pub struct AgentOptions {
@@ -82,11 +91,11 @@ pub struct AgentOptions {
     /// Periods after a dead neighbour's last broadcast until its vehicle holds position.
     pub hold_steps: u64,
     /// The acknowledged-motion rule's window (the fleet's: every agent uses the same; `None`:
-    /// the scenario's default, [`ack_window`](crate::window::ack_window)).
+    /// the scenario's default, [`ack_window`](gvdeploy_fleet::window::ack_window)).
     pub ack_steps: Option<u64>,
     /// The leash (`--leash`; `None`: the default, on under injected faults or the real-time
-    /// clock, [`leash_bounds`](crate::window::leash_bounds)).
-    pub leash: Option<crate::window::LeashArg>,
+    /// clock, [`leash_bounds`](gvdeploy_fleet::window::leash_bounds)).
+    pub leash: Option<gvdeploy_fleet::window::LeashArg>,
     /// Fault injection: once the step at this time (s) is logged, the process stops working and
     /// waits to be killed (the launcher's `--kill`, exactly at that step).
     pub halt_at: Option<f64>,
@@ -134,11 +143,11 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let faults = LinkFaults {
         mute: opts
             .mute
-            .map(|m| crate::link_args::mute_steps(m, sc.controller.ts())),
+            .map(|m| gvdeploy_fleet::link_args::mute_steps(m, sc.controller.ts())),
         ..opts.faults
     };
     let lossy = opts.clock == Clock::RealTime || !faults.none();
-    let leash = crate::window::leash_bounds(opts.leash, &plan, lossy);
+    let leash = gvdeploy_fleet::window::leash_bounds(opts.leash, &plan, lossy);
     let leashed = |mut a: gvdeploy::agent::Agent| match leash {
         Some(l) if !a.fly_leash(l) => {
             Err(AgentError::Options(format!("the leash {l:?} is refused")))
@@ -243,7 +252,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         spacing: mean_spacing(&sc.workspace, n),
         h_max: plan.h_max(),
         range: sc.controller.comm_range,
-        window: crate::window::ack_window(opts.ack_steps, &plan),
+        window: gvdeploy_fleet::window::ack_window(opts.ack_steps, &plan),
         hold_steps: opts.hold_steps,
     };
     let mut hearing = Hearing::new(i, starts, tubes, fleet);

@@ -193,6 +193,28 @@ pub fn session_config(
     Ok(c)
 }
 
+/// The links' security a process's session options ask for: TLS with `who`'s certificate from
+/// `--keys`, or plain TCP with `--insecure`; neither is an error that says what to give.
+pub fn link_security(
+    session: &gvdeploy_fleet::options::SessionArgs,
+    who: crate::tls::Identity,
+) -> Result<LinkSecurity, crate::keys::KeyError> {
+    match (&session.keys, session.insecure) {
+        (_, true) => Ok(LinkSecurity::Insecure),
+        (Some(dir), false) => crate::tls::TlsFiles::find(dir, who).map(LinkSecurity::Tls),
+        (None, false) => Err(crate::keys::KeyError::NoKeys),
+    }
+}
+
+impl From<gvdeploy_fleet::options::ModeArg> for Mode {
+    fn from(m: gvdeploy_fleet::options::ModeArg) -> Self {
+        match m {
+            gvdeploy_fleet::options::ModeArg::Peer => Self::Peer,
+            gvdeploy_fleet::options::ModeArg::Client => Self::Client,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[test]

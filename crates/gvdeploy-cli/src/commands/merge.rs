@@ -6,9 +6,9 @@ use crate::outputs::files::check_input_dir;
 use crate::outputs::fleet_run::{execute, Shown};
 use crate::outputs::Staging;
 use anyhow::{bail, Result};
+use gvdeploy_fleet::merge::Merged;
 use gvdeploy_scenario::record::{agent_record_path, vehicle_record_path};
 use gvdeploy_scenario::summary::{TransportOut, UNKNOWN_CLOCK};
-use gvdeploy_zenoh::merge::Merged;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

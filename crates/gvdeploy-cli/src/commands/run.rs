@@ -6,8 +6,8 @@ use anyhow::{bail, Context, Result};
 use gvdeploy::geometry::ConvexPolygon;
 use gvdeploy::plant::{QuadrotorSample, Vehicle};
 use gvdeploy::sim::{FleetPlan, PlantModel, SafetyMonitor, Scenario, Simulation, StepRecord};
+use gvdeploy_fleet::launcher::{self, TransportArgs};
 use gvdeploy_scenario::{self as scenario_file, Overrides, PlantChoice, ScenarioFile};
-use gvdeploy_zenoh::launcher::{self, TransportArgs};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -167,7 +167,10 @@ fn run_here(args: &RunArgs) -> Result<()> {
         let bar = crate::outputs::fleet_run::progress(args.quiet, file.scenario.steps() + 1);
         let dir = staging.path("agents");
         crate::outputs::warnings::print(&args.transport.warnings(&plan));
-        let mut merged = launcher::launch(&args.transport, &file, plan, &dir, &bar)?;
+        let mut told = |steps: u64| bar.set_position(steps);
+        let launched = launcher::launch(&args.transport, &file, plan, &dir, &mut told);
+        bar.finish_and_clear();
+        let mut merged = launched?;
         return execute(&mut merged, staging, &output, &shown, started);
     }
     let scenario = file.scenario.clone();

@@ -1,5 +1,5 @@
 //! A run's outputs from any source of steps: the in-process simulation, or the records of agent
-//! processes merged ([`gvdeploy_zenoh::merge`]). Both go through [`execute`], so `steps.jsonl`,
+//! processes merged ([`gvdeploy_fleet::merge`]). Both go through [`execute`], so `steps.jsonl`,
 //! `positions.csv`, `summary.json`, `trajectory.csv` and the figures are the same for the same
 //! steps.
 

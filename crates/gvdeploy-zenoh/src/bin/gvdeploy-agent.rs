@@ -7,8 +7,8 @@
 
 #![warn(missing_docs)]
 
+use gvdeploy_fleet::options::{start_time, AgentArgs, IoArg};
 use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, VehicleIo};
-use gvdeploy_zenoh::args::{start_time, AgentArgs, IoArg};
 use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::tls::Identity;
 use std::process::ExitCode;
@@ -22,9 +22,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         plan: a.plan,
         id: id - 1,
         fleet: a.fleet,
-        security: a
-            .session
-            .security(Identity::Agent(id))
+        security: gvdeploy_zenoh::link_security(&a.session, Identity::Agent(id))
             .map_err(|e| e.to_string())?,
         mode: a.session.mode.into(),
         listen: a.session.listen,
@@ -59,7 +57,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
 fn main() -> ExitCode {
     // zenoh's own warnings and errors (more with RUST_LOG) go to the agent's log
     gvdeploy_zenoh::init_log();
-    let args = match gvdeploy_zenoh::args::options_or_exit::<AgentArgs>("gvdeploy-agent") {
+    let args = match gvdeploy_fleet::command_line::options_or_exit::<AgentArgs>("gvdeploy-agent") {
         Ok(a) => a,
         Err(code) => return code,
     };

@@ -14,8 +14,8 @@
 
 #![warn(missing_docs)]
 
+use gvdeploy_fleet::options::RosArgs;
 use gvdeploy_zenoh::acl::{access_control, RosKeys};
-use gvdeploy_zenoh::args::RosArgs;
 use gvdeploy_zenoh::tls::LOOPBACK_HOSTS;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -91,7 +91,7 @@ fn write(args: &Args) -> Result<String, String> {
 }
 
 fn main() -> ExitCode {
-    let args = match gvdeploy_zenoh::args::parse_or_exit::<Args>("gvdeploy-fleet-keys") {
+    let args = match gvdeploy_fleet::command_line::parse_or_exit::<Args>("gvdeploy-fleet-keys") {
         Ok(a) => a,
         Err(code) => return code,
     };

@@ -66,7 +66,7 @@ fn config(a: &Args) -> Result<zenoh::Config, String> {
 
 fn main() -> ExitCode {
     gvdeploy_zenoh::init_log();
-    let args = match gvdeploy_zenoh::args::parse_or_exit::<Args>("gvdeploy-router") {
+    let args = match gvdeploy_fleet::command_line::parse_or_exit::<Args>("gvdeploy-router") {
         Ok(a) => a,
         Err(code) => return code,
     };

@@ -7,8 +7,8 @@
 
 #![warn(missing_docs)]
 
+use gvdeploy_fleet::options::{start_time, VehicleArgs};
 use gvdeploy_zenoh::agent::AgentError;
-use gvdeploy_zenoh::args::{start_time, VehicleArgs};
 use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::tls::Identity;
 use gvdeploy_zenoh::vehicle::{run_vehicle, VehicleOptions};
@@ -22,9 +22,7 @@ fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
         file: a.file,
         plan: a.plan,
         id: id - 1,
-        security: a
-            .session
-            .security(Identity::Vehicle(id))
+        security: gvdeploy_zenoh::link_security(&a.session, Identity::Vehicle(id))
             .map_err(|e| e.to_string())?,
         mode: a.session.mode.into(),
         listen: a.session.listen,
@@ -43,10 +41,11 @@ fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
 
 fn main() -> ExitCode {
     gvdeploy_zenoh::init_log();
-    let args = match gvdeploy_zenoh::args::options_or_exit::<VehicleArgs>("gvdeploy-vehicle") {
-        Ok(a) => a,
-        Err(code) => return code,
-    };
+    let args =
+        match gvdeploy_fleet::command_line::options_or_exit::<VehicleArgs>("gvdeploy-vehicle") {
+            Ok(a) => a,
+            Err(code) => return code,
+        };
     let result = options(args)
         .map_err(AgentError::Options)
         .and_then(|o| run_vehicle(&o));

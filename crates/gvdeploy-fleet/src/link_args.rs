@@ -6,43 +6,44 @@ use gvdeploy::protocol::{LeashBounds, LinkFaults};
 
 /// The injected link faults and the rule for a dead agent: options of both `gvdeploy run
 /// --transport zenoh` and `gvdeploy-agent`, with one set of defaults.
-#[derive(Debug, Clone, PartialEq, clap::Args, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
 #[serde(deny_unknown_fields)]
 pub struct LinkArgs {
     /// Probability that a broadcast is lost on a link, in [0, 1) (in process too).
-    #[arg(long, default_value_t = 0.0)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.0))]
     pub loss: f64,
     /// Delay added to every broadcast (ms; in process: real time only).
-    #[arg(long, default_value_t = 0)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0))]
     pub delay_ms: u64,
     /// Largest extra delay, uniform per broadcast and link (ms; in process: real time only).
-    #[arg(long, default_value_t = 0)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0))]
     pub jitter_ms: u64,
     /// Seed of the injected loss and jitter: one stream per link and step, the same in process
     /// and over Zenoh.
-    #[arg(long, default_value_t = DEFAULT_FAULT_SEED)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = DEFAULT_FAULT_SEED))]
     pub fault_seed: u64,
     /// Zenoh: periods after a dead agent's last broadcast until its vehicle holds position.
-    #[arg(long, default_value_t = DEFAULT_HOLD_STEPS)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = DEFAULT_HOLD_STEPS))]
     pub hold_steps: u64,
     /// The acknowledged-motion rule's window: an agent moves freely at step k only if
     /// every live agent is known to have heard its broadcast of step k − N, else it brakes (1
     /// to 100; every agent of a fleet uses the same). Default: 1 where the plant's tube is
     /// proved for every input (model (1), a certified quadrotor), else 2 (docs/protocol.md).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(ACK_STEPS))]
+    #[cfg_attr(feature = "clap", arg(long, value_parser = clap::value_parser!(u64).range(ACK_STEPS)))]
     pub ack_steps: Option<u64>,
     /// The leash every agent flies under loss instead of braking (docs/protocol.md, "The
     /// leash"): its longest half-size in metres (> 0, at most 1e6), or `off` for the
     /// acknowledged-motion rule's brake. Default: on, of the fleet's default length, when a
     /// fault is injected (--loss, --delay-ms, --jitter-ms) or the clock is real time.
-    #[arg(long, value_parser = parse_leash)]
+    #[cfg_attr(feature = "clap", arg(long, value_parser = parse_leash))]
     pub leash: Option<LeashArg>,
     /// Losses in bursts of 1 to N steps (Gilbert–Elliott-like; --loss the long-run share; 0:
     /// independent losses; in process too).
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(BURST_STEPS))]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(BURST_STEPS)))]
     pub burst_steps: u64,
     /// Agent N's broadcasts all lost from T for D seconds (its radio fails; in process too).
-    #[arg(long, value_name = "N@T+D", value_parser = parse_at)]
+    #[cfg_attr(feature = "clap", arg(long, value_name = "N@T+D", value_parser = parse_at))]
     pub mute: Option<(usize, f64, f64)>,
 }
 

@@ -1,7 +1,7 @@
 //! The options of one agent or vehicle process (`gvdeploy-agent`, `gvdeploy-vehicle`): one
 //! typed document, with its defaults and its rules defined once. A process started by hand reads
 //! it from its command line (clap); the launcher writes it as JSON and starts each process with
-//! `--options FILE` ([`options_or_exit`]), so options cross the process boundary once, typed.
+//! `--options FILE` (`command_line::options_or_exit`, feature `clap`), so options cross the process boundary once, typed.
 
 pub use crate::link_args::{LinkArgs, OptionError};
 use std::path::{Path, PathBuf};
@@ -19,72 +19,73 @@ const DEFAULT_NAMESPACE: &str = "/gvdeploy";
 /// The largest ROS 2 domain id.
 const MAX_DOMAIN: u32 = 232;
 
+#[cfg(feature = "clap")]
 /// How `--help` tells of the document form.
 const AS_A_DOCUMENT: &str = "The options can also come as one JSON document, alone: --options FILE (what `gvdeploy run --transport zenoh` writes as agents/<process>.options.json).";
 
 /// One gvdeploy agent in a process of its own, over Zenoh (docs/protocol.md).
-#[derive(Debug, Clone, PartialEq, clap::Parser, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::Parser))]
 #[serde(deny_unknown_fields)]
-#[command(name = "gvdeploy-agent", version, after_help = AS_A_DOCUMENT)]
+#[cfg_attr(feature = "clap", command(name = "gvdeploy-agent", version, after_help = AS_A_DOCUMENT))]
 pub struct AgentArgs {
     /// The scenario file (TOML).
     pub file: PathBuf,
     /// The agent, from 1.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    #[cfg_attr(feature = "clap", arg(long, value_parser = clap::value_parser!(u64).range(1..)))]
     pub id: u64,
     /// The fleet's id, hexadecimal: every agent of a run uses the same.
-    #[arg(long, value_parser = parse_hex)]
+    #[cfg_attr(feature = "clap", arg(long, value_parser = parse_hex))]
     pub fleet: u64,
     /// The fleet's plan (`gvdeploy validate FILE --write-plan PLAN`; the launcher hands its
     /// own): flown as handed, nothing designed again, refused if it is another scenario's.
     /// Default: this process plans the fleet.
-    #[arg(long, value_name = "PLAN")]
+    #[cfg_attr(feature = "clap", arg(long, value_name = "PLAN"))]
     pub plan: Option<PathBuf>,
     /// The session: endpoints, mode, credentials.
-    #[command(flatten)]
+    #[cfg_attr(feature = "clap", command(flatten))]
     pub session: SessionArgs,
     /// Where agent-N.jsonl goes.
-    #[arg(long, default_value = DEFAULT_OUT)]
+    #[cfg_attr(feature = "clap", arg(long, default_value = DEFAULT_OUT))]
     pub out: PathBuf,
     /// lockstep (a simulation) or realtime (a wall-clock period Ts).
-    #[arg(long, value_enum, default_value = "lockstep")]
+    #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "lockstep"))]
     pub clock: ClockArg,
     /// Lockstep: how long a step waits for missing broadcasts (ms).
-    #[arg(long, default_value_t = DEFAULT_DEADLINE_MS)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = DEFAULT_DEADLINE_MS))]
     pub deadline_ms: u64,
     /// Lockstep: past the deadline, how many steps stale a live agent may be before the step
     /// waits for it (a late agent, not a lost message).
-    #[arg(long, default_value_t = DEFAULT_MAX_STALE)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = DEFAULT_MAX_STALE))]
     pub max_stale: u64,
     /// How long the agent waits for every agent to join before step 0 (ms).
-    #[arg(long, default_value_t = DEFAULT_JOIN_MS)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = DEFAULT_JOIN_MS))]
     pub join_ms: u64,
     /// Real time: step 0's wall-clock time (ns since the Unix epoch); default: in one second.
-    #[arg(long)]
+    #[cfg_attr(feature = "clap", arg(long))]
     pub start_ns: Option<u64>,
     /// The injected link faults and the dead-agent rule (as `gvdeploy run --transport zenoh`).
-    #[command(flatten)]
+    #[cfg_attr(feature = "clap", command(flatten))]
     pub link: LinkArgs,
     /// Fault injection: once the step at this time (s) is logged, stop and wait to be killed.
-    #[arg(long)]
+    #[cfg_attr(feature = "clap", arg(long))]
     pub halt_at: Option<f64>,
     /// Where the vehicle is: sim (simulated in this process) or ros2 (poses in and commands
     /// out over ROS 2 topics, rmw_zenoh's conventions).
-    #[arg(long, value_enum, default_value = "sim")]
+    #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "sim"))]
     pub io: IoArg,
     /// ROS 2: domain and namespace.
-    #[command(flatten)]
+    #[cfg_attr(feature = "clap", command(flatten))]
     pub ros: RosArgs,
     /// ROS 2: a pose older than this counts as missing and the agent brakes to hold (ms;
     /// default one period Ts).
-    #[arg(long)]
+    #[cfg_attr(feature = "clap", arg(long))]
     pub pose_timeout_ms: Option<u64>,
 }
 
 /// Where an agent's vehicle is.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum IoArg {
     /// The scenario's plant, simulated in the agent's process.
@@ -94,14 +95,15 @@ pub enum IoArg {
 }
 
 /// Where the agents and vehicles sit in the ROS 2 graph.
-#[derive(Debug, Clone, PartialEq, Eq, clap::Args, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
 #[serde(deny_unknown_fields)]
 pub struct RosArgs {
     /// ROS 2 domain id (ROS_DOMAIN_ID), 0 to 232.
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=MAX_DOMAIN as i64))]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=MAX_DOMAIN as i64)))]
     pub ros_domain: u32,
     /// ROS 2 namespace of the nodes and topics: absolute, letters, digits, _ and /.
-    #[arg(long, default_value = DEFAULT_NAMESPACE, value_parser = parse_namespace)]
+    #[cfg_attr(feature = "clap", arg(long, default_value = DEFAULT_NAMESPACE, value_parser = parse_namespace))]
     pub ros_namespace: String,
 }
 
@@ -146,41 +148,42 @@ fn parse_namespace(s: &str) -> Result<String, String> {
 /// One vehicle of a scenario in a process of its own, over ROS 2 (docs/protocol.md, "ROS 2"):
 /// the scenario's plant and sensor (faults included) for agent N, subscribing agent_N/cmd_vel
 /// and publishing agent_N/pose (measured) and agent_N/true_pose (real).
-#[derive(Debug, Clone, PartialEq, clap::Parser, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::Parser))]
 #[serde(deny_unknown_fields)]
-#[command(name = "gvdeploy-vehicle", version, after_help = AS_A_DOCUMENT)]
+#[cfg_attr(feature = "clap", command(name = "gvdeploy-vehicle", version, after_help = AS_A_DOCUMENT))]
 pub struct VehicleArgs {
     /// The scenario file (TOML).
     pub file: PathBuf,
     /// The agent whose vehicle this is, from 1.
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    #[cfg_attr(feature = "clap", arg(long, value_parser = clap::value_parser!(u64).range(1..)))]
     pub id: u64,
     /// The fleet's plan (`gvdeploy validate FILE --write-plan PLAN`; the launcher hands its
     /// own): flown as handed, nothing designed again, refused if it is another scenario's.
     /// Default: this process plans the fleet.
-    #[arg(long, value_name = "PLAN")]
+    #[cfg_attr(feature = "clap", arg(long, value_name = "PLAN"))]
     pub plan: Option<PathBuf>,
     /// The session: endpoints, mode, credentials.
-    #[command(flatten)]
+    #[cfg_attr(feature = "clap", command(flatten))]
     pub session: SessionArgs,
     /// Where vehicle-N.jsonl goes.
-    #[arg(long, default_value = DEFAULT_OUT)]
+    #[cfg_attr(feature = "clap", arg(long, default_value = DEFAULT_OUT))]
     pub out: PathBuf,
     /// lockstep (poses stamped k Ts, one per command) or realtime (a pose every period).
-    #[arg(long, value_enum, default_value = "lockstep")]
+    #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "lockstep"))]
     pub clock: ClockArg,
     /// Real time: step 0's wall-clock time (ns since the Unix epoch); default: in one second.
-    #[arg(long)]
+    #[cfg_attr(feature = "clap", arg(long))]
     pub start_ns: Option<u64>,
     /// Lockstep: how long the vehicle waits for a command before it stops (ms).
-    #[arg(long, default_value_t = DEFAULT_JOIN_MS)]
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = DEFAULT_JOIN_MS))]
     pub join_ms: u64,
     /// ROS 2: domain and namespace.
-    #[command(flatten)]
+    #[cfg_attr(feature = "clap", command(flatten))]
     pub ros: RosArgs,
     /// Fault injection: from this time (s) on the vehicle publishes no pose (a silent sensor
     /// link): it still flies the commands it gets, with which its agent brakes to hold.
-    #[arg(long)]
+    #[cfg_attr(feature = "clap", arg(long))]
     pub silent_at: Option<f64>,
 }
 
@@ -214,59 +217,33 @@ impl VehicleArgs {
 }
 
 /// A process's Zenoh session: where it listens and connects, and with which credentials.
-#[derive(Debug, Clone, PartialEq, Default, clap::Args, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
 #[serde(deny_unknown_fields)]
 pub struct SessionArgs {
     /// Endpoints to listen on (quic/ADDRESS:PORT; tcp/ with --insecure); none by default.
-    #[arg(long)]
+    #[cfg_attr(feature = "clap", arg(long))]
     pub listen: Vec<String>,
     /// Endpoints to connect to (a router, another agent, the agent's process).
-    #[arg(long)]
+    #[cfg_attr(feature = "clap", arg(long))]
     pub connect: Vec<String>,
     /// Session mode: peer (listens and connects) or client (connects to a router only).
-    #[arg(long, value_enum, default_value = "peer")]
+    #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "peer"))]
     pub mode: ModeArg,
     /// The fleet's keys (gvdeploy fleet-keys): links are mutual TLS with this process's
     /// certificate from DIR, and an agent signs every broadcast with agent-N.key and hears only
     /// broadcasts signed by their sender (fleet.pub).
-    #[arg(long, value_name = "DIR")]
+    #[cfg_attr(feature = "clap", arg(long, value_name = "DIR"))]
     pub keys: Option<PathBuf>,
     /// Plain TCP links that anyone who reaches them may join: only on a network you trust
     /// (with --keys, broadcasts are still signed and checked).
-    #[arg(long)]
+    #[cfg_attr(feature = "clap", arg(long))]
     pub insecure: bool,
 }
 
-impl SessionArgs {
-    /// The links' security these options ask for: TLS with `who`'s certificate from `--keys`,
-    /// or plain TCP with `--insecure`; neither is an error that says what to give.
-    #[cfg(feature = "bus")]
-    pub fn security(
-        &self,
-        who: crate::tls::Identity,
-    ) -> Result<crate::LinkSecurity, crate::keys::KeyError> {
-        match (&self.keys, self.insecure) {
-            (_, true) => Ok(crate::LinkSecurity::Insecure),
-            (Some(dir), false) => {
-                crate::tls::TlsFiles::find(dir, who).map(crate::LinkSecurity::Tls)
-            }
-            (None, false) => Err(crate::keys::KeyError::NoKeys),
-        }
-    }
-}
-
 /// The session's mode.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    clap::ValueEnum,
-    serde::Serialize,
-    serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum ModeArg {
     /// Listens and connects.
@@ -277,9 +254,8 @@ pub enum ModeArg {
 }
 
 /// The agents' clock over Zenoh.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum ClockArg {
     /// Step k runs when every live agent's step-k broadcast arrived, or a deadline passed.
@@ -288,56 +264,12 @@ pub enum ClockArg {
     Realtime,
 }
 
-#[cfg(feature = "bus")]
-impl From<ModeArg> for crate::Mode {
-    fn from(m: ModeArg) -> Self {
-        match m {
-            ModeArg::Peer => Self::Peer,
-            ModeArg::Client => Self::Client,
-        }
-    }
-}
-
-#[cfg(feature = "bus")]
-impl From<ClockArg> for crate::agent::Clock {
-    fn from(c: ClockArg) -> Self {
-        match c {
-            ClockArg::Lockstep => Self::Lockstep,
-            ClockArg::Realtime => Self::RealTime,
-        }
-    }
-}
-
 /// `--start-ns`: the common start as a time (`None`: when the process is ready).
 pub fn start_time(ns: Option<u64>) -> Option<std::time::SystemTime> {
     ns.map(|ns| std::time::SystemTime::UNIX_EPOCH + std::time::Duration::from_nanos(ns))
 }
 
-/// A command-line error in one line: clap's message and what it lists, before its usage.
-pub fn one_line(e: &clap::Error) -> String {
-    let text = e.render().to_string();
-    let lines: Vec<&str> = (text.lines())
-        .map(str::trim)
-        .take_while(|l| !l.starts_with("Usage"))
-        .filter(|l| !l.is_empty() && !l.starts_with("For more information"))
-        .collect();
-    lines.join(" ")
-}
-
-/// The command line of binary `bin` parsed, or the exit code to leave with: 0 after `--help`
-/// or `--version`, 2 after a one-line error naming what is wrong.
-pub fn parse_or_exit<T: clap::Parser>(bin: &str) -> Result<T, std::process::ExitCode> {
-    T::try_parse().map_err(|e| {
-        if e.use_stderr() {
-            eprintln!("{bin}: {}; see {bin} --help", one_line(&e));
-            std::process::ExitCode::from(2)
-        } else {
-            let _ = e.print();
-            std::process::ExitCode::SUCCESS
-        }
-    })
-}
-
+#[cfg(feature = "clap")]
 /// A fleet id, hexadecimal.
 fn parse_hex(s: &str) -> Result<u64, String> {
     u64::from_str_radix(s, 16).map_err(|_| format!("{s:?} is not a hexadecimal fleet id"))
@@ -389,28 +321,7 @@ pub fn write_options<T: serde::Serialize>(options: &T, path: &Path) -> std::io::
     std::fs::write(path, text + "\n")
 }
 
-/// The options of binary `bin`: the JSON document of `--options FILE` (given alone), else its
-/// command line ([`parse_or_exit`]); or the exit code to leave with (2 after a one-line error).
-pub fn options_or_exit<T>(bin: &str) -> Result<T, std::process::ExitCode>
-where
-    T: clap::Parser + serde::de::DeserializeOwned,
-{
-    let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
-    match argv.as_slice() {
-        [_, flag, path] if flag == "--options" => {
-            let path = Path::new(path);
-            let text = std::fs::read_to_string(path).map_err(|e| e.to_string());
-            text.and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
-                .map_err(|e| {
-                    eprintln!("{bin}: --options {}: {e}", path.display());
-                    std::process::ExitCode::from(2)
-                })
-        }
-        _ => parse_or_exit(bin),
-    }
-}
-
-#[cfg(test)]
+#[cfg(all(test, feature = "clap"))]
 mod tests {
     use super::*;
     use clap::Parser;

@@ -8,15 +8,15 @@
 //! crate, found beside this executable (or in `GVDEPLOY_BIN_DIR`), so the default build stays
 //! as light as before.
 
-use crate::args::{write_options, AgentArgs, IoArg, ModeArg, SessionArgs};
-pub use crate::args::{ClockArg, LinkArgs};
 use crate::fleet_error::{FleetError, Result};
+#[cfg(feature = "clap")]
 use crate::link_args::parse_at;
 use crate::merge::Merged;
+use crate::options::{write_options, AgentArgs, IoArg, ModeArg, SessionArgs};
+pub use crate::options::{ClockArg, LinkArgs};
 use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::summary::TransportOut;
 use gvdeploy_scenario::ScenarioFile;
-use indicatif::ProgressBar;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
@@ -29,7 +29,8 @@ mod vehicles;
 use process::{signal, Process, Tail};
 
 /// How a run's agents talk.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum TransportKind {
     /// Every agent in this process (the default).
     Local,
@@ -41,43 +42,44 @@ pub enum TransportKind {
 }
 
 /// The transport options of `gvdeploy run`.
-#[derive(Debug, Clone, clap::Args)]
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
 pub struct TransportArgs {
     /// local: one process; zenoh: one process per agent over Zenoh; ros2: as zenoh, with one
     /// process per vehicle over ROS 2 topics (docs/protocol.md).
-    #[arg(long, value_enum, default_value = "local")]
-    transport: TransportKind,
+    #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "local"))]
+    pub transport: TransportKind,
     /// lockstep (a simulation) or realtime (a wall-clock period Ts; in process: a broadcast
     /// delayed past a period is heard late).
-    #[arg(long, value_enum, default_value = "lockstep")]
-    clock: ClockArg,
+    #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "lockstep"))]
+    pub clock: ClockArg,
     /// Zenoh: the router's listen endpoint (default: loopback, a free port; quic/ADDRESS:PORT,
     /// or tcp/ with --insecure).
-    #[arg(long, value_name = "ENDPOINT")]
-    router: Option<String>,
+    #[cfg_attr(feature = "clap", arg(long, value_name = "ENDPOINT"))]
+    pub router: Option<String>,
     /// Zenoh: plain TCP links, unsigned broadcasts, no access control (default: mutual TLS,
     /// per-member access control on the router and signed broadcasts, with keys made for this
     /// run). Only on a network you trust.
-    #[arg(long)]
-    insecure: bool,
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub insecure: bool,
     /// Zenoh: no access control on the router (mutual TLS and signed broadcasts only): to
     /// check that the signatures alone refuse a member speaking for another.
-    #[arg(long)]
-    no_acl: bool,
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub no_acl: bool,
     /// The injected link faults and the dead-agent rule.
-    #[command(flatten)]
-    link: LinkArgs,
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub link: LinkArgs,
     /// Zenoh, lockstep: how long a step waits for missing broadcasts (ms; default 500 + twice
     /// the delay and jitter).
-    #[arg(long)]
-    deadline_ms: Option<u64>,
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub deadline_ms: Option<u64>,
     /// Zenoh: SIGKILL agent N's process once it has logged time T (s); repeatable.
-    #[arg(long, value_name = "N@T", value_parser = parse_at)]
-    kill: Vec<(usize, f64, f64)>,
+    #[cfg_attr(feature = "clap", arg(long, value_name = "N@T", value_parser = parse_at))]
+    pub kill: Vec<(usize, f64, f64)>,
     /// Zenoh: SIGSTOP agent N's process once it has logged time T (s), SIGCONT D seconds of wall
     /// time later; repeatable.
-    #[arg(long, value_name = "N@T+D", value_parser = parse_at)]
-    pause: Vec<(usize, f64, f64)>,
+    #[cfg_attr(feature = "clap", arg(long, value_name = "N@T+D", value_parser = parse_at))]
+    pub pause: Vec<(usize, f64, f64)>,
 }
 
 /// `N@T` or `N@T+D`.
@@ -228,13 +230,14 @@ fn halt_at(args: &TransportArgs, id: usize) -> Option<f64> {
         .reduce(f64::min)
 }
 
-/// Runs the fleet over Zenoh and merges the agents' records.
+/// Runs the fleet over Zenoh and merges the agents' records; `progress` is told the control
+/// steps every live agent has logged, as they grow.
 pub fn launch(
     args: &TransportArgs,
     file: &ScenarioFile,
     plan: FleetPlan,
     dir: &Path,
-    bar: &ProgressBar,
+    progress: &mut dyn FnMut(u64),
 ) -> Result<Merged> {
     let sc = &file.scenario;
     let n = sc.agents.len();
@@ -319,7 +322,7 @@ pub fn launch(
             .map_err(FleetError::io("cannot start gvdeploy-agent"))?;
         agents.push(Process { child, done: None });
     }
-    let killed = supervise(args, &mut agents, dir, sc, bar)?;
+    let killed = supervise(args, &mut agents, dir, sc, progress)?;
     vehicles::finish(&mut vehicles, &killed, dir)?;
     drop(router.child.stdin.take());
     router.done = router.child.wait().ok();
@@ -335,7 +338,7 @@ fn supervise(
     agents: &mut [Process],
     dir: &Path,
     sc: &gvdeploy::sim::Scenario,
-    bar: &ProgressBar,
+    told: &mut dyn FnMut(u64),
 ) -> Result<Vec<bool>> {
     let n = agents.len();
     let ts = sc.controller.ts();
@@ -398,10 +401,9 @@ fn supervise(
             .unwrap_or(total);
         if low != progress || paused.iter().any(Option::is_some) {
             (progress, last_progress) = (low, Instant::now());
-            bar.set_position(low as u64);
+            told(low as u64);
         }
         if agents.iter().all(|p| p.done.is_some()) {
-            bar.finish_and_clear();
             return Ok(killed);
         }
         if last_progress.elapsed() > Duration::from_secs(120) {

@@ -2,8 +2,8 @@
 //! stopped after them.
 
 use super::{binary, Process};
-use crate::args::{write_options, ClockArg, SessionArgs, VehicleArgs};
 use crate::fleet_error::{FleetError, Result};
+use crate::options::{write_options, ClockArg, SessionArgs, VehicleArgs};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
