@@ -245,12 +245,11 @@ fn write_mcap(
     let result = (|| -> Result<(), String> {
         let f = std::fs::File::create(&tmp).map_err(|e| e.to_string())?;
         let w = std::io::BufWriter::new(f);
-        let mut rec =
-            gvdeploy_mcap::Recording::new(w, fleet, compression).map_err(|e| e.to_string())?;
+        let mut rec = gvdeploy_mcap::record(w, fleet, compression).map_err(|e| e.to_string())?;
         for s in steps {
             rec.step(s).map_err(|e| e.to_string())?;
         }
-        let mut w = rec.finish().map_err(|e| e.to_string())?;
+        let mut w = gvdeploy_mcap::finish(rec).map_err(|e| e.to_string())?;
         w.flush().map_err(|e| e.to_string())?;
         std::fs::rename(&tmp, path).map_err(|e| e.to_string())
     })();

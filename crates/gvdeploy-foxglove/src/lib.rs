@@ -2,14 +2,14 @@
 //!
 //! A run live in Foxglove: a WebSocket server of the Foxglove SDK (protocol
 //! `foxglove.sdk.v1`, formerly `foxglove.websocket.v1`) that advertises the channels of the MCAP recording
-//! ([`gvdeploy_mcap`]: the same topics, `ros2msg` schemas and CDR messages, from the same code)
+//! ([`gvdeploy_ros2::fleet`]: the same topics, `ros2msg` schemas and CDR messages, from the same code)
 //! and streams their messages as the run proceeds, log time = simulated time. Bound to
 //! loopback unless told otherwise.
 
 #![warn(missing_docs)]
 
 use foxglove::{ChannelBuilder, Context, PartialMetadata, RawChannel, Schema};
-use gvdeploy_mcap::{Fleet, FleetMessages, RecordError, Sink};
+use gvdeploy_ros2::fleet::{RecordError, Sink};
 use std::net::SocketAddr;
 use std::sync::Arc;
 
@@ -47,11 +47,9 @@ impl Sink for FoxgloveSink {
     }
 }
 
-/// A live server and the fleet's messages that feed it.
+/// A live server; its channels are the [`FoxgloveSink`] it was started with.
 pub struct LiveView {
     server: foxglove::WebSocketServerHandle,
-    /// Feed it the run's steps and samples, as a recording.
-    pub messages: FleetMessages<FoxgloveSink>,
     addr: SocketAddr,
 }
 
@@ -68,8 +66,10 @@ pub enum LiveError {
 }
 
 impl LiveView {
-    /// Starts the server on `addr` (port 0: one the system chooses) with `fleet`'s channels.
-    pub fn start(addr: SocketAddr, fleet: Fleet) -> Result<Self, LiveError> {
+    /// Starts the server on `addr` (port 0: one the system chooses); the sink its channels are
+    /// declared on and its messages written to (alone, or beside a recording in a
+    /// [`Tee`](gvdeploy_ros2::fleet::Tee)).
+    pub fn start(addr: SocketAddr) -> Result<(Self, FoxgloveSink), LiveError> {
         let context = Context::new();
         let server = foxglove::WebSocketServer::new()
             .name(concat!("gvdeploy ", env!("CARGO_PKG_VERSION")))
@@ -82,11 +82,7 @@ impl LiveView {
             context,
             channels: Vec::new(),
         };
-        Ok(Self {
-            server,
-            messages: FleetMessages::with_sink(sink, fleet)?,
-            addr,
-        })
+        Ok((Self { server, addr }, sink))
     }
 
     /// Where it listens.
@@ -94,9 +90,9 @@ impl LiveView {
         self.addr
     }
 
-    /// Stops the server, once its clients have been sent what was logged.
+    /// Stops the server, once its clients have been sent what was logged (drop the sink
+    /// first).
     pub fn stop(self) {
-        drop(self.messages);
         self.server.stop().wait_blocking();
     }
 }

@@ -3,7 +3,7 @@
 //! quadrotor's odometry (1,000 messages), into a file that keeps nothing.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gvdeploy_mcap::{Compression, Fleet, Recording};
+use gvdeploy_mcap::{Compression, Fleet};
 use gvdeploy_scenario::steps::StepsLine;
 use std::hint::black_box;
 use std::io::{Seek, SeekFrom, Write};
@@ -49,8 +49,8 @@ fn paper() -> (Fleet, StepsLine) {
 
 fn recording(c: &mut Criterion) {
     let (fleet, line) = paper();
-    let mut rec =
-        Recording::new(Discard::default(), fleet.clone(), Compression::None).expect("a recording");
+    let mut rec = gvdeploy_mcap::record(Discard::default(), fleet.clone(), Compression::None)
+        .expect("a recording");
     c.bench_function("mcap/paper_step", |b| {
         b.iter(|| rec.step(black_box(&line)).expect("written"))
     });
@@ -59,7 +59,7 @@ fn recording(c: &mut Criterion) {
         ..fleet
     };
     let mut rec =
-        Recording::new(Discard::default(), fleet, Compression::None).expect("a recording");
+        gvdeploy_mcap::record(Discard::default(), fleet, Compression::None).expect("a recording");
     let state = [
         1.0, 2.0, 5.0, 0.01, -0.02, 0.0, 0.3, 0.2, 0.0, 0.0, 0.0, 0.0,
     ];

@@ -2,266 +2,35 @@
 //!
 //! A run as an MCAP file of ROS 2 messages, the recording format of rosbag2 (its default
 //! storage) and Foxglove: message encoding `cdr`, schemas `ros2msg` with the definition text
-//! rosbag2 stores, profile `ros2`, log time = simulated time. The messages are
-//! `gvdeploy-ros2`'s, on the topics of the ROS 2 interface (`gvdeploy_ros2::topics`) under
-//! the namespace `/gvdeploy`: per agent `agent_N/pose` (measured), `agent_N/true_pose`,
-//! `agent_N/nominal`, `agent_N/cmd_vel`, `agent_N/cell` at every control step, `agent_N/odom`
-//! at every 1 ms sample of a quadrotor, and `markers` (cells, tightened cells, tubes, Chebyshev
-//! balls and faults, one colour per agent) at every control step.
-//!
-//! [`Recording`] is fed what the run's other outputs are made of — `steps.jsonl`'s lines
-//! ([`StepsLine`]) and the quadrotors' samples — so that `gvdeploy run --mcap` (on its writer
-//! thread) and `gvdeploy replay --mcap` (from a run's files) write the same file.
+//! rosbag2 stores, profile `ros2`, log time = simulated time. The file is one sink
+//! ([`McapSink`]) of the fleet's topic map ([`gvdeploy_ros2::fleet`]: the messages, their
+//! topics under the namespace `/gvdeploy`, each encoded once), so that `gvdeploy run --mcap` (on
+//! its writer thread, with the Foxglove live view as another sink) and `gvdeploy replay --mcap`
+//! (from a run's files) write the same file.
 
 #![warn(missing_docs)]
 
-use gvdeploy::geometry::{ConvexPolygon, Vec2};
-use gvdeploy_ros2::msgs::{MarkerArray, Time};
-use gvdeploy_ros2::topics::{self, MarkerView};
-use gvdeploy_ros2::{encode, RosMessage};
-use gvdeploy_scenario::steps::{StepsAgent, StepsLine};
+pub use gvdeploy_ros2::fleet::{Fleet, FleetMessages, RecordError, Sink, Tee};
 use std::io::{Seek, Write};
-
-/// Why a recording failed.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum RecordError {
-    /// The MCAP writer failed (its file, mostly).
-    #[error("MCAP: {0}")]
-    Mcap(#[from] mcap::McapError),
-    /// A message could not be written.
-    #[error(transparent)]
-    Cdr(#[from] gvdeploy_ros2::CdrError),
-    /// A message type without a definition.
-    #[error(transparent)]
-    Type(#[from] gvdeploy_ros2::type_hash::UnknownType),
-    /// A sink has no room for another channel (its ids are 16-bit).
-    #[error("more than 65,536 channels")]
-    TooManyChannels,
-    /// A live sink refused a channel.
-    #[error("channel {topic}: {error}")]
-    Channel {
-        /// The channel's topic.
-        topic: String,
-        /// Why.
-        error: Box<dyn std::error::Error + Send + Sync>,
-    },
-    /// A message for a channel the sink never made.
-    #[error("no channel {0}")]
-    NoChannel(u16),
-    /// A line names an agent the recording was not set up for.
-    #[error("agent {0} is not in the recording's fleet of {1}")]
-    UnknownAgent(usize, usize),
-}
-
-/// What the recording needs to know of the fleet beside the lines.
-#[derive(Debug, Clone)]
-pub struct Fleet {
-    /// The namespace of the topics (`/gvdeploy`).
-    pub namespace: String,
-    /// Each agent's tube `S̃ ⊕ S` about its nominal (fleet order).
-    pub tubes: Vec<ConvexPolygon>,
-    /// Each agent's colour (the figures' palette), RGB in 0..=1.
-    pub colors: Vec<[f32; 3]>,
-    /// The declared faults: agent (0-based) and start (s).
-    pub faults: Vec<(usize, f64)>,
-    /// Whether `agent_N/odom` channels are made (a fleet of quadrotors whose samples are kept).
-    pub odometry: bool,
-}
-
-impl Fleet {
-    /// A scenario's fleet with its agents' tubes (fleet order; a plan's `designs()`), the
-    /// figures' colours, in `/gvdeploy`, without odometry.
-    pub fn of(sc: &gvdeploy::sim::Scenario, tubes: Vec<ConvexPolygon>) -> Self {
-        let n = sc.agents.len();
-        Self {
-            namespace: "/gvdeploy".into(),
-            tubes,
-            colors: (0..n).map(gvdeploy_scenario::palette::unit_rgb).collect(),
-            faults: sc.faults.iter().map(|f| (f.agent, f.start)).collect(),
-            odometry: false,
-        }
-    }
-}
-
-/// Where a fleet's messages go: an MCAP file ([`McapSink`]), a live server. Channels are
-/// declared first, each with its topic and schema (`ros2msg`, its text), then messages on them.
-pub trait Sink {
-    /// Declares the channel `topic` of messages of type `schema` (`package/msg/Name`), whose
-    /// `ros2msg` definition is `text`; returns its id.
-    fn channel(&mut self, topic: &str, schema: &str, text: &str) -> Result<u16, RecordError>;
-    /// One message on `channel` at log time `t` (ns): its CDR.
-    fn write(&mut self, channel: u16, t: u64, data: &[u8]) -> Result<(), RecordError>;
-}
-
-/// One agent's channel ids.
-#[derive(Debug, Clone, Copy)]
-struct Channels {
-    pose: u16,
-    true_pose: u16,
-    nominal: u16,
-    cmd_vel: u16,
-    cell: u16,
-    odom: Option<u16>,
-}
-
-/// A fleet's messages, step by step, into a [`Sink`].
-pub struct FleetMessages<S: Sink> {
-    sink: S,
-    fleet: Fleet,
-    agents: Vec<Channels>,
-    markers: u16,
-    /// The buffer odometry is written in (one message a millisecond per quadrotor).
-    buffer: Vec<u8>,
-    /// The odometry message each sample is written into (its frames made once).
-    odom: gvdeploy_ros2::msgs::Odometry,
-}
 
 /// An MCAP recording being written.
 pub type Recording<W> = FleetMessages<McapSink<W>>;
 
-/// Simulated time `t` (s) as nanoseconds, the log time of a message.
-fn nanos(t: f64) -> u64 {
-    (t.max(0.0) * 1e9).round() as u64
-}
-
 mod mcap_sink;
 pub use mcap_sink::{Compression, McapSink};
 
-impl<W: Write + Seek> Recording<W> {
-    /// Starts a recording of `fleet` into `w`: the header, the schemas and every channel; its
-    /// chunks compressed by `compression`.
-    pub fn new(w: W, fleet: Fleet, compression: Compression) -> Result<Self, RecordError> {
-        FleetMessages::with_sink(McapSink::new(w, compression)?, fleet)
-    }
-
-    /// Writes the summary and the footer, and gives the writer back (a buffered one still to be
-    /// flushed by the caller, who then sees its error).
-    pub fn finish(self) -> Result<W, RecordError> {
-        self.sink.finish()
-    }
+/// Starts a recording of `fleet` into `w`: the header, the schemas and every channel; its
+/// chunks compressed by `compression`.
+pub fn record<W: Write + Seek>(
+    w: W,
+    fleet: Fleet,
+    compression: Compression,
+) -> Result<Recording<W>, RecordError> {
+    FleetMessages::with_sink(McapSink::new(w, compression)?, fleet)
 }
 
-impl<S: Sink> FleetMessages<S> {
-    /// Declares every channel of `fleet` on `sink`.
-    pub fn with_sink(mut sink: S, fleet: Fleet) -> Result<Self, RecordError> {
-        use gvdeploy_ros2::msgs::{Odometry, PolygonStamped, PoseStamped, TwistStamped};
-        let ns = fleet.namespace.trim_end_matches('/').to_string();
-        let mut ch = |topic: String, schema: &str| -> Result<u16, RecordError> {
-            let text = gvdeploy_ros2::msgdef::ros2msg(schema)?;
-            sink.channel(&topic, schema, &text)
-        };
-        let mut agents = Vec::with_capacity(fleet.tubes.len());
-        for n in 1..=fleet.tubes.len() {
-            let t = |topic: &str| format!("{ns}/agent_{n}/{topic}");
-            agents.push(Channels {
-                pose: ch(t("pose"), PoseStamped::NAME)?,
-                true_pose: ch(t("true_pose"), PoseStamped::NAME)?,
-                nominal: ch(t("nominal"), PoseStamped::NAME)?,
-                cmd_vel: ch(t("cmd_vel"), TwistStamped::NAME)?,
-                cell: ch(t("cell"), PolygonStamped::NAME)?,
-                odom: if fleet.odometry {
-                    Some(ch(t("odom"), Odometry::NAME)?)
-                } else {
-                    None
-                },
-            });
-        }
-        let markers = ch(format!("{ns}/markers"), MarkerArray::NAME)?;
-        Ok(Self {
-            sink,
-            fleet,
-            agents,
-            markers,
-            buffer: Vec::with_capacity(1024),
-            odom: topics::odometry(Time::default(), &[0.0; 12]),
-        })
-    }
-
-    fn put<M: RosMessage>(&mut self, channel: u16, t: u64, m: &M) -> Result<(), RecordError> {
-        let data = encode(m)?;
-        self.sink.write(channel, t, &data)
-    }
-
-    /// One control step: every recorded agent's topics, then the fleet's markers.
-    pub fn step(&mut self, line: &StepsLine) -> Result<(), RecordError> {
-        let t = nanos(line.t);
-        let stamp = Time::from_ns(t);
-        let mut markers = MarkerArray::default();
-        for a in &line.agents {
-            let n = self.agents.len();
-            let i = a.id.checked_sub(1).filter(|&i| i < n);
-            let i = i.ok_or(RecordError::UnknownAgent(a.id, n))?;
-            let ch = self.agents[i];
-            self.put(ch.pose, t, &topics::pose(stamp, a.measured.0, 0.0))?;
-            self.put(ch.true_pose, t, &topics::pose(stamp, a.real.0, 0.0))?;
-            self.put(ch.nominal, t, &topics::pose(stamp, a.nominal.0, 0.0))?;
-            self.put(ch.cmd_vel, t, &topics::twist(stamp, a.command.0))?;
-            let cell: Vec<Vec2> = a.cell.iter().map(|p| p.0).collect();
-            self.put(ch.cell, t, &topics::polygon(stamp, &cell))?;
-            markers
-                .markers
-                .extend(self.agent_markers(stamp, i, a, &cell, line.t));
-        }
-        self.put(self.markers, t, &markers)
-    }
-
-    fn agent_markers(
-        &self,
-        stamp: Time,
-        i: usize,
-        a: &StepsAgent,
-        cell: &[Vec2],
-        t: f64,
-    ) -> Vec<gvdeploy_ros2::msgs::Marker> {
-        let polygon = ConvexPolygon::from_points(cell).unwrap_or_else(|_| ConvexPolygon::empty());
-        let tube = &self.fleet.tubes[i];
-        let tightened = if polygon.is_empty() {
-            ConvexPolygon::empty()
-        } else {
-            polygon.pontryagin_difference(tube)
-        };
-        let around: Vec<Vec2> = tube.vertices().iter().map(|v| v + a.nominal.0).collect();
-        let color = self.fleet.colors.get(i).copied().unwrap_or([0.5; 3]);
-        let view = MarkerView {
-            agent: i + 1,
-            cell,
-            tightened: tightened.vertices(),
-            tube: &around,
-            chebyshev: a.chebyshev.map(|c| (c.0, a.chebyshev_radius)),
-            color,
-        };
-        let mut list = topics::markers(stamp, &view).markers;
-        let faulty = (self.fleet.faults.iter()).any(|&(j, start)| j == i && t >= start - 1e-9);
-        list.push(topics::fault_marker(stamp, &view, a.real.0, faulty));
-        list
-    }
-
-    /// A quadrotor's samples as odometry: agent `i` (0-based), each at its own time.
-    pub fn samples(
-        &mut self,
-        i: usize,
-        samples: &[gvdeploy::plant::QuadrotorSample],
-    ) -> Result<(), RecordError> {
-        for s in samples {
-            self.odometry(i, s.t, &s.state.into())?;
-        }
-        Ok(())
-    }
-
-    /// A quadrotor's sample: agent `i` (0-based) at simulated time `t`, its 12 states.
-    pub fn odometry(&mut self, i: usize, t: f64, state: &[f64; 12]) -> Result<(), RecordError> {
-        let n = self.agents.len();
-        let Some(ch) = self.agents.get(i).and_then(|c| c.odom) else {
-            return if i < n {
-                Ok(())
-            } else {
-                Err(RecordError::UnknownAgent(i + 1, n))
-            };
-        };
-        let ns = nanos(t);
-        topics::set_odometry(&mut self.odom, Time::from_ns(ns), state);
-        gvdeploy_ros2::encode_odometry(&self.odom, &mut self.buffer);
-        self.sink.write(ch, ns, &self.buffer)
-    }
+/// Writes the recording's summary and footer, and gives the writer back (a buffered one still
+/// to be flushed by the caller, who then sees its error).
+pub fn finish<W: Write + Seek>(recording: Recording<W>) -> Result<W, RecordError> {
+    recording.into_sink().finish()
 }

@@ -2,6 +2,11 @@
 //! compressed as asked ([`Compression`]) and without CRCs.
 
 use crate::{RecordError, Sink};
+
+/// An MCAP writer's failure as the sink's.
+fn writer(e: mcap::McapError) -> RecordError {
+    RecordError::Writer(Box::new(e))
+}
 use std::collections::{BTreeMap, HashMap};
 use std::io::{Seek, Write};
 
@@ -46,7 +51,7 @@ impl<W: Write + Seek> McapSink<W> {
             .profile("ros2")
             .library(concat!("gvdeploy ", env!("CARGO_PKG_VERSION")));
         Ok(Self {
-            mcap: options.create(w)?,
+            mcap: options.create(w).map_err(writer)?,
             schemas: HashMap::new(),
             sequence: 0,
         })
@@ -55,7 +60,7 @@ impl<W: Write + Seek> McapSink<W> {
     /// Writes the summary and the footer, and gives the writer back (a buffered one still to be
     /// flushed by the caller, who then sees its error).
     pub fn finish(mut self) -> Result<W, RecordError> {
-        self.mcap.finish()?;
+        self.mcap.finish().map_err(writer)?;
         Ok(self.mcap.into_inner())
     }
 }
@@ -65,12 +70,16 @@ impl<W: Write + Seek> Sink for McapSink<W> {
         let id = match self.schemas.get(schema) {
             Some(&id) => id,
             None => {
-                let id = self.mcap.add_schema(schema, "ros2msg", text.as_bytes())?;
+                let id = (self.mcap)
+                    .add_schema(schema, "ros2msg", text.as_bytes())
+                    .map_err(writer)?;
                 self.schemas.insert(schema.to_string(), id);
                 id
             }
         };
-        Ok(self.mcap.add_channel(id, topic, "cdr", &BTreeMap::new())?)
+        (self.mcap)
+            .add_channel(id, topic, "cdr", &BTreeMap::new())
+            .map_err(writer)
     }
 
     fn write(&mut self, channel: u16, t: u64, data: &[u8]) -> Result<(), RecordError> {
@@ -81,6 +90,8 @@ impl<W: Write + Seek> Sink for McapSink<W> {
             log_time: t,
             publish_time: t,
         };
-        Ok(self.mcap.write_to_known_channel(&header, data)?)
+        (self.mcap)
+            .write_to_known_channel(&header, data)
+            .map_err(writer)
     }
 }

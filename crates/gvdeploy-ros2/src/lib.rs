@@ -7,15 +7,31 @@
 //! ([`msgdef`]). [`topics`] turns a fleet's quantities (positions, commands, cells, tubes,
 //! a quadrotor's state) into those messages. The Zenoh agents (`gvdeploy-zenoh`) send them; the
 //! MCAP recordings (`gvdeploy-mcap`) store them: one definition of each message for both.
+//!
+//! With the feature `zenoh`, ROS 2 over Zenoh without ROS: nodes, publishers and subscriptions
+//! that follow rmw_zenoh's conventions ([`names`], [`node`]), so that `ros2 topic list`, `ros2
+//! topic echo`, rviz2 and rosbag2 on a machine with `RMW_IMPLEMENTATION=rmw_zenoh_cpp` see them
+//! as ROS 2 entities, with no bridge and no ROS installation here; [`io`] is what an agent and a
+//! vehicle say to each other on it (docs/protocol.md, "ROS 2").
 
 #![warn(missing_docs)]
 
 pub mod definitions;
+pub mod fleet;
+#[cfg(feature = "zenoh")]
+pub mod io;
 pub mod msgdef;
 pub mod msgs;
+#[cfg(feature = "zenoh")]
+pub mod names;
+#[cfg(feature = "zenoh")]
+pub mod node;
 mod odometry_cdr;
 pub mod topics;
 pub mod type_hash;
+
+#[cfg(feature = "zenoh")]
+pub use node::{RosError, RosNode, RosPublisher, RosSubscriber};
 
 pub use msgs::RosMessage;
 pub use odometry_cdr::encode_odometry;

@@ -18,6 +18,56 @@ use crate::msgs::{
 };
 use gvdeploy::geometry::Vec2;
 
+/// One of agent `N`'s topics (the table above): the one list of names that the agents' and
+/// vehicles' nodes, the router's access control and the recordings use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AgentTopic {
+    /// `agent_N/pose`: the measurement.
+    Pose,
+    /// `agent_N/true_pose`: the real position.
+    TruePose,
+    /// `agent_N/nominal`: the nominal position.
+    Nominal,
+    /// `agent_N/cmd_vel`: the command.
+    CmdVel,
+    /// `agent_N/cell`: the guaranteed cell.
+    Cell,
+    /// `agent_N/odom`: a quadrotor's state.
+    Odom,
+}
+
+impl AgentTopic {
+    /// The topic's last name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Pose => "pose",
+            Self::TruePose => "true_pose",
+            Self::Nominal => "nominal",
+            Self::CmdVel => "cmd_vel",
+            Self::Cell => "cell",
+            Self::Odom => "odom",
+        }
+    }
+
+    /// Agent `n`'s topic (from 1), relative to the namespace: `agent_N/<name>`.
+    pub fn of(self, n: usize) -> String {
+        format!("agent_{n}/{}", self.name())
+    }
+}
+
+/// The fleet's markers, relative to the namespace.
+pub const MARKERS: &str = "markers";
+
+/// Agent `n`'s node (from 1).
+pub fn agent_node(n: usize) -> String {
+    format!("gvdeploy_agent_{n}")
+}
+
+/// Agent `n`'s vehicle's node (from 1).
+pub fn vehicle_node(n: usize) -> String {
+    format!("gvdeploy_vehicle_{n}")
+}
+
 /// The frame of every message.
 pub const FRAME: &str = "map";
 

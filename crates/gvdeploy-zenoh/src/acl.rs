@@ -16,6 +16,7 @@
 //! generate) and learn of subscribers on the fleet's keys. The ROS 2 keys are
 //! `<domain>/<namespace>/<topic>/**`, rmw_zenoh's data keys with any type and hash.
 
+use gvdeploy_ros2::topics::{agent_node, vehicle_node, AgentTopic, MARKERS};
 use serde_json::{json, Value};
 
 /// Where the fleet's ROS 2 topics live.
@@ -156,28 +157,32 @@ pub fn access_control(fleet: u64, agents: usize, ros: &RosKeys) -> Value {
     let mut subjects = Vec::new();
     for n in 1..=agents {
         let (agent, vehicle) = (format!("agent-{n}"), format!("vehicle-{n}"));
-        let t = |topic: &str| ros.topic(&format!("agent_{n}/{topic}"));
+        let t = |topic: AgentTopic| ros.topic(&topic.of(n));
         Grant {
             who: &agent,
             says: vec![
                 format!("{root}/broadcast/{n_wire}", n_wire = n - 1),
-                t("cmd_vel"),
-                t("nominal"),
-                t("cell"),
-                ros.topic("markers"),
+                t(AgentTopic::CmdVel),
+                t(AgentTopic::Nominal),
+                t(AgentTopic::Cell),
+                ros.topic(MARKERS),
             ],
-            hears: vec![format!("{root}/broadcast/*"), t("pose"), t("true_pose")],
+            hears: vec![
+                format!("{root}/broadcast/*"),
+                t(AgentTopic::Pose),
+                t(AgentTopic::TruePose),
+            ],
             tokens: vec![
                 format!("{root}/alive/{}", n - 1),
-                ros.node_tokens(&format!("gvdeploy_agent_{n}")),
+                ros.node_tokens(&agent_node(n)),
             ],
         }
         .add(&mut rules, &mut policies);
         Grant {
             who: &vehicle,
-            says: vec![t("pose"), t("true_pose")],
-            hears: vec![t("cmd_vel")],
-            tokens: vec![ros.node_tokens(&format!("gvdeploy_vehicle_{n}"))],
+            says: vec![t(AgentTopic::Pose), t(AgentTopic::TruePose)],
+            hears: vec![t(AgentTopic::CmdVel)],
+            tokens: vec![ros.node_tokens(&vehicle_node(n))],
         }
         .add(&mut rules, &mut policies);
         subjects.push(json!({"id": agent, "cert_common_names": [agent]}));

@@ -21,7 +21,6 @@ pub mod acl;
 pub mod agent;
 mod bus;
 pub mod keys;
-pub mod ros2;
 pub mod tls;
 pub mod vehicle;
 pub mod wire;
@@ -29,4 +28,6 @@ pub mod wire;
 mod session;
 
 pub use bus::*;
+/// ROS 2 over Zenoh (`gvdeploy-ros2` with its `zenoh` feature): messages, nodes, topics.
+pub use gvdeploy_ros2 as ros2;
 pub use session::*;

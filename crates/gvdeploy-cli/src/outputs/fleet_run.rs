@@ -91,11 +91,16 @@ pub fn execute(
     };
     let writer = Writer::start(paths)?;
     let mcap = shown.mcap.as_deref().map(Partial::new).transpose()?;
-    let recorder = (mcap.as_ref())
-        .map(|m| Recorder::start(m.path(), mcap_fleet(run, output), shown.mcap_compression))
-        .transpose()?;
-    let mut live = (shown.foxglove)
-        .map(|(addr, pace)| Live::start(addr, mcap_fleet(run, output), pace))
+    let (live, live_sink) = match shown.foxglove {
+        Some((addr, pace)) => Live::start(addr, pace).map(|(l, s)| (Some(l), Some(s)))?,
+        None => (None, None),
+    };
+    // the recording and the live view: one stream of messages, each encoded once
+    let recorder = (mcap.is_some() || live_sink.is_some())
+        .then(|| {
+            let file = mcap.as_ref().map(|m| (m.path(), shown.mcap_compression));
+            Recorder::start(file, live_sink, mcap_fleet(run, output))
+        })
         .transpose()?;
     // the full record of the detail agents (and Fig. 4's) stays in memory, the fleet's last step
     let n = run.scenario().agents.len();
@@ -119,9 +124,6 @@ pub fn execute(
                 if let Some(r) = &recorder {
                     r.samples(new.clone());
                 }
-                if let Some(l) = live.as_mut() {
-                    l.samples(&new)?;
-                }
                 writer.send(Job::Samples(new));
             }
         }
@@ -130,18 +132,17 @@ pub fn execute(
         live_detail.clear();
         live_detail.extend(detail.iter().copied().filter(|&i| run.live(i)));
         // one line for steps.jsonl, the recording and the live view
-        let line = (output.steps || recorder.is_some() || live.is_some())
-            .then(|| StepsLine::of(rec, &live_detail));
+        let line = (output.steps || recorder.is_some()).then(|| StepsLine::of(rec, &live_detail));
         if let Some(line) = line {
             if output.steps {
                 let mut bytes = line.to_json()?.into_bytes();
                 bytes.push(b'\n');
                 writer.send(Job::Steps(bytes));
             }
-            if let Some(l) = live.as_mut() {
-                l.step(&line)?;
-            }
             if let Some(r) = &recorder {
+                if let Some(l) = &live {
+                    l.pace(line.t);
+                }
                 r.step(line);
             }
         }
@@ -161,9 +162,6 @@ pub fn execute(
         bar.inc(1);
     }
     bar.finish_and_clear();
-    if let Some(l) = live {
-        l.stop();
-    }
     // the figures render while the writer finishes the streamed files
     let breach = run
         .monitor()
@@ -190,8 +188,13 @@ pub fn execute(
         staging.register("trajectory.csv");
     }
     let mut extra: Vec<std::path::PathBuf> = shown.animate.iter().cloned().collect();
-    if let (Some(m), Some(r)) = (mcap, recorder) {
+    if let Some(r) = recorder {
         r.finish()?;
+    }
+    if let Some(l) = live {
+        l.stop();
+    }
+    if let Some(m) = mcap {
         extra.push(m.commit()?);
     }
     if let Some(text) = &shown.scenario_toml {

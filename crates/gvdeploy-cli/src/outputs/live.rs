@@ -1,13 +1,29 @@
-//! `--foxglove [ADDR]`: the run live in Foxglove ([`gvdeploy_foxglove`]), the recording's
-//! channels streamed as the steps come; `--realtime` paces the run at simulated time so that a
-//! viewer can follow it.
+//! `--foxglove [ADDR]`: the run live in Foxglove ([`gvdeploy_foxglove`]): its server, whose sink
+//! the recorder feeds beside the recording (each message encoded once); `--realtime` paces the
+//! run at simulated time so that a viewer can follow it.
 
-use super::writer::Samples;
 use anyhow::Result;
-use gvdeploy_mcap::Fleet;
-use gvdeploy_scenario::steps::StepsLine;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
+
+/// The live view's channels, one of the recorder's sinks.
+#[cfg(feature = "foxglove")]
+pub type LiveSink = gvdeploy_foxglove::FoxgloveSink;
+
+/// This build has no live view: a sink there never is.
+#[cfg(not(feature = "foxglove"))]
+pub enum LiveSink {}
+
+#[cfg(not(feature = "foxglove"))]
+impl gvdeploy_mcap::Sink for LiveSink {
+    fn channel(&mut self, _: &str, _: &str, _: &str) -> Result<u16, gvdeploy_mcap::RecordError> {
+        match *self {}
+    }
+
+    fn write(&mut self, _: u16, _: u64, _: &[u8]) -> Result<(), gvdeploy_mcap::RecordError> {
+        match *self {}
+    }
+}
 
 /// The live view of a run.
 pub struct Live {
@@ -18,52 +34,39 @@ pub struct Live {
 }
 
 impl Live {
-    /// Starts the server on `addr` and says where on standard error.
+    /// Starts the server on `addr` and says where on standard error; its sink.
     #[cfg(feature = "foxglove")]
-    pub fn start(addr: SocketAddr, fleet: Fleet, pace: bool) -> Result<Self> {
-        let view = gvdeploy_foxglove::LiveView::start(addr, fleet)?;
+    pub fn start(addr: SocketAddr, pace: bool) -> Result<(Self, LiveSink)> {
+        let (view, sink) = gvdeploy_foxglove::LiveView::start(addr)?;
         eprintln!(
             "foxglove: serving ws://{} (in Foxglove: Open connection → Foxglove WebSocket)",
             view.addr()
         );
-        Ok(Self {
+        let live = Self {
             view,
             started: Instant::now(),
             pace,
-        })
+        };
+        Ok((live, sink))
     }
 
     /// This build has no server.
     #[cfg(not(feature = "foxglove"))]
-    pub fn start(_addr: SocketAddr, _fleet: Fleet, _pace: bool) -> Result<Self> {
+    pub fn start(_addr: SocketAddr, _pace: bool) -> Result<(Self, LiveSink)> {
         anyhow::bail!(
             "--foxglove: this gvdeploy was built without its `foxglove` feature; allowed: --mcap FILE"
         )
     }
 
-    /// A control step, at its simulated time when paced.
-    pub fn step(&mut self, line: &StepsLine) -> Result<()> {
+    /// Waits for simulated time `t` when paced.
+    pub fn pace(&self, t: f64) {
         if self.pace {
-            let due = self.started + Duration::from_secs_f64(line.t.max(0.0));
+            let due = self.started + Duration::from_secs_f64(t.max(0.0));
             std::thread::sleep(due.saturating_duration_since(Instant::now()));
         }
-        #[cfg(feature = "foxglove")]
-        self.view.messages.step(line)?;
-        Ok(())
     }
 
-    /// A quadrotor's samples as odometry.
-    pub fn samples(&mut self, logs: &Samples) -> Result<()> {
-        #[cfg(feature = "foxglove")]
-        for (i, samples) in logs.iter() {
-            self.view.messages.samples(*i, samples)?;
-        }
-        #[cfg(not(feature = "foxglove"))]
-        let _ = logs;
-        Ok(())
-    }
-
-    /// Stops the server once its clients have what was sent.
+    /// Stops the server once its clients have what was sent (after the recorder's finish).
     pub fn stop(self) {
         #[cfg(feature = "foxglove")]
         self.view.stop();

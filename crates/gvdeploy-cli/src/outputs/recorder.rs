@@ -1,11 +1,14 @@
-//! `--mcap`: the MCAP recording ([`gvdeploy_mcap`]) on a thread of its own, beside the writer of
-//! the other streamed files: a quadrotor's recording holds a message a millisecond per agent,
-//! and on one thread with `trajectory.csv` it doubled the paper's wall time (docs/benchmarks.md).
-//! The same back-pressure as the writer's: the simulation waits when it is 64 jobs behind.
+//! `--mcap` and `--foxglove`: the run's ROS 2 messages, each encoded once and written to both
+//! sinks (the recording's file and the live view's server, [`Tee`]) on a thread of its own,
+//! beside the writer of the other streamed files: a quadrotor's recording holds a message a
+//! millisecond per agent, and on one thread with `trajectory.csv` it doubled the paper's wall
+//! time (docs/benchmarks.md). The same back-pressure as the writer's: the simulation waits when
+//! it is 64 jobs behind.
 
+use super::live::LiveSink;
 use super::writer::Samples;
 use anyhow::{Context, Result};
-use gvdeploy_mcap::{Compression, Fleet, Recording};
+use gvdeploy_mcap::{Compression, Fleet, FleetMessages, McapSink, Recording, Sink, Tee};
 use gvdeploy_scenario::steps::StepsLine;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -13,7 +16,7 @@ use std::path::Path;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
 
-type McapFile = Recording<BufWriter<File>>;
+type McapFile = McapSink<BufWriter<File>>;
 
 /// `--mcap-compression`: how the recording's chunks are compressed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -37,27 +40,37 @@ impl McapCompression {
     }
 }
 
-/// Opens a recording in `path` (buffered: the MCAP writer writes a chunk message by message).
-pub fn open_mcap(path: &Path, fleet: Fleet, compression: McapCompression) -> Result<McapFile> {
+/// The recording's file in `path` (buffered: the MCAP writer writes a chunk message by message).
+fn mcap_file(path: &Path, compression: McapCompression) -> Result<McapFile> {
     let f = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    Recording::new(
-        BufWriter::with_capacity(1 << 20, f),
-        fleet,
-        compression.chunks(),
-    )
-    .with_context(|| format!("cannot write {}", path.display()))
+    McapSink::new(BufWriter::with_capacity(1 << 20, f), compression.chunks())
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// Writes the summary and footer.
-pub fn close_mcap(mcap: McapFile) -> Result<()> {
-    let mut f = mcap.finish().context("cannot write the MCAP recording")?;
+/// Opens a recording of `fleet` alone in `path` (the replay's).
+pub fn open_mcap(
+    path: &Path,
+    fleet: Fleet,
+    compression: McapCompression,
+) -> Result<Recording<BufWriter<File>>> {
+    FleetMessages::with_sink(mcap_file(path, compression)?, fleet)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Writes a recording's summary and footer.
+pub fn close_mcap(mcap: Recording<BufWriter<File>>) -> Result<()> {
+    finish_file(mcap.into_sink())
+}
+
+fn finish_file(file: McapFile) -> Result<()> {
+    let mut f = file.finish().context("cannot write the MCAP recording")?;
     f.flush().context("cannot write the MCAP recording")
 }
 
-/// A quadrotor's samples as odometry in the recording.
-pub fn record_samples(mcap: &mut McapFile, logs: &Samples) -> Result<()> {
+/// A quadrotor's samples as odometry.
+pub fn record_samples<S: Sink>(messages: &mut FleetMessages<S>, logs: &Samples) -> Result<()> {
     for (i, samples) in logs.iter() {
-        (mcap.samples(*i, samples)).context("cannot write the MCAP recording")?;
+        (messages.samples(*i, samples)).context("cannot write the run's ROS 2 messages")?;
     }
     Ok(())
 }
@@ -74,21 +87,32 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    /// Opens the recording in `path` and starts its thread.
-    pub fn start(path: &Path, fleet: Fleet, compression: McapCompression) -> Result<Self> {
-        let mut mcap = open_mcap(path, fleet, compression)?;
+    /// Opens the recording (`mcap`: its file and compression) and takes the live view's sink,
+    /// declares `fleet`'s channels on both, and starts the thread that feeds them.
+    pub fn start(
+        mcap: Option<(&Path, McapCompression)>,
+        live: Option<LiveSink>,
+        fleet: Fleet,
+    ) -> Result<Self> {
+        let file = mcap.map(|(p, c)| mcap_file(p, c)).transpose()?;
+        let mut messages = FleetMessages::with_sink(Tee::new(file, live), fleet)
+            .context("cannot declare the run's ROS 2 channels")?;
         let (tx, rx) = sync_channel::<Job>(64);
         let thread = std::thread::Builder::new().name("gvdeploy-mcap".into());
         let handle = thread.spawn(move || -> Result<()> {
             for job in rx {
                 match job {
                     Job::Step(line) => {
-                        (mcap.step(&line)).context("cannot write the MCAP recording")?;
+                        (messages.step(&line)).context("cannot write the run's ROS 2 messages")?;
                     }
-                    Job::Samples(logs) => record_samples(&mut mcap, &logs)?,
+                    Job::Samples(logs) => record_samples(&mut messages, &logs)?,
                 }
             }
-            close_mcap(mcap)
+            // the live view's sink goes with the rest; the file gets its summary and footer
+            match messages.into_sink().first {
+                Some(file) => finish_file(file),
+                None => Ok(()),
+            }
         })?;
         Ok(Self {
             tx: Some(tx),
@@ -112,7 +136,7 @@ impl Recorder {
         self.send(Job::Samples(logs));
     }
 
-    /// Waits for the recording to be complete.
+    /// Waits for every message to be written (the recording complete).
     pub fn finish(mut self) -> Result<()> {
         drop(self.tx.take());
         match self.handle.take().map(JoinHandle::join) {

@@ -88,3 +88,31 @@ def test_a_client_receives_the_server_info_every_channel_and_messages_that_decod
             checked += 1
     # paced at simulated time, the client connected within the first of the 4 seconds
     assert checked >= 4 * 10, checked
+
+
+def test_the_live_view_beside_a_recording_streams_the_recordings_messages(tmp_path):
+    """`--foxglove` with `--mcap`: one stream of messages, each encoded once, into both sinks.
+    The recording is the same file as without the live view, byte for byte, and every message the
+    client received is in it, on the same topic at the same log time with the same bytes."""
+    from mcap.reader import make_reader
+
+    base = [str(BIN), "run", "--plant", "integrator", "--duration", "4", "--quiet"]
+    alone, both = tmp_path / "alone.mcap", tmp_path / "both.mcap"
+    subprocess.run(base + ["--out", str(tmp_path / "a"), "--mcap", str(alone)], check=True)
+    cmd = base + ["--out", str(tmp_path / "b"), "--mcap", str(both),
+                  "--foxglove", "127.0.0.1:0", "--realtime"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    line = ""
+    while "ws://" not in line:
+        line = proc.stderr.readline()
+        assert line, "the server never said where it listens"
+    url = re.search(r"ws://[0-9.:]+", line).group(0)
+    _, _, got = asyncio.run(follow(url))
+    assert proc.wait(timeout=60) == 0
+    assert both.read_bytes() == alone.read_bytes()
+    with open(both, "rb") as f:
+        recorded = {(ch.topic, m.log_time, bytes(m.data))
+                    for _, ch, m in make_reader(f).iter_messages()}
+    assert len(got) >= 4 * 10 * 6
+    missing = [(topic, t) for topic, t, _, payload in got if (topic, t, payload) not in recorded]
+    assert not missing, missing[:5]

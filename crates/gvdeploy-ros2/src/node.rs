@@ -1,13 +1,13 @@
 //! A ROS 2 node on a Zenoh session, as rmw_zenoh makes one: its liveliness token, and
 //! publishers and subscriptions with theirs, whose samples are CDR with an attachment.
 
-use super::msgs::RosMessage;
-use super::names::{
+use crate::msgs::RosMessage;
+use crate::names::{
     attachment, data_key, dds_type_name, fully_qualified, gid, parse_attachment, EntityKind,
     NodeName, Qos, TopicEntity,
 };
-use super::type_hash::rihs01;
-use gvdeploy_ros2::{decode, encode};
+use crate::type_hash::rihs01;
+use crate::{decode, encode};
 use std::marker::PhantomData;
 use std::sync::atomic::{AtomicI64, AtomicU32, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
@@ -23,10 +23,10 @@ pub enum RosError {
     Zenoh(zenoh::Error),
     /// A message could not be written as CDR.
     #[error(transparent)]
-    Cdr(#[from] gvdeploy_ros2::CdrError),
+    Cdr(#[from] crate::CdrError),
     /// A message type without a definition here.
     #[error(transparent)]
-    Type(#[from] gvdeploy_ros2::type_hash::UnknownType),
+    Type(#[from] crate::type_hash::UnknownType),
 }
 
 fn zenoh_err(e: impl Into<zenoh::Error>) -> RosError {

@@ -14,10 +14,10 @@
 //! knows which step a message belongs to; in real time the pose is stamped when it was
 //! measured and the command with its step's wall-clock time.
 
-use super::msgs::{MarkerArray, PolygonStamped, PoseStamped, TwistStamped};
-use super::names::Qos;
-use super::{RosError, RosNode, RosPublisher, RosSubscriber};
-pub use gvdeploy_ros2::topics::*;
+use crate::msgs::{MarkerArray, PolygonStamped, PoseStamped, TwistStamped};
+use crate::names::Qos;
+use crate::node::{RosError, RosNode, RosPublisher, RosSubscriber};
+pub use crate::topics::*;
 
 /// Where an agent or vehicle sits in the ROS graph.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -26,16 +26,6 @@ pub struct RosPlace {
     pub domain: u32,
     /// The namespace (`/gvdeploy`).
     pub namespace: String,
-}
-
-/// Agent `n`'s node (from 1).
-pub fn agent_node(n: usize) -> String {
-    format!("gvdeploy_agent_{n}")
-}
-
-/// Agent `n`'s vehicle's node (from 1).
-pub fn vehicle_node(n: usize) -> String {
-    format!("gvdeploy_vehicle_{n}")
 }
 
 /// An agent's end: its vehicle's poses in, its command and what it planned out.
@@ -62,12 +52,12 @@ impl AgentEnd {
         let node = RosNode::new(session, place.domain, &place.namespace, &agent_node(n))?;
         let q = Qos::DEFAULT;
         Ok(Self {
-            pose: node.subscriber(&format!("agent_{n}/pose"), q)?,
-            true_pose: node.subscriber(&format!("agent_{n}/true_pose"), q)?,
-            cmd_vel: node.publisher(&format!("agent_{n}/cmd_vel"), q)?,
-            nominal: node.publisher(&format!("agent_{n}/nominal"), q)?,
-            cell: node.publisher(&format!("agent_{n}/cell"), q)?,
-            markers: node.publisher("markers", q)?,
+            pose: node.subscriber(&AgentTopic::Pose.of(n), q)?,
+            true_pose: node.subscriber(&AgentTopic::TruePose.of(n), q)?,
+            cmd_vel: node.publisher(&AgentTopic::CmdVel.of(n), q)?,
+            nominal: node.publisher(&AgentTopic::Nominal.of(n), q)?,
+            cell: node.publisher(&AgentTopic::Cell.of(n), q)?,
+            markers: node.publisher(MARKERS, q)?,
             node,
         })
     }
@@ -91,9 +81,9 @@ impl VehicleEnd {
         let node = RosNode::new(session, place.domain, &place.namespace, &vehicle_node(n))?;
         let q = Qos::DEFAULT;
         Ok(Self {
-            cmd_vel: node.subscriber(&format!("agent_{n}/cmd_vel"), q)?,
-            pose: node.publisher(&format!("agent_{n}/pose"), q)?,
-            true_pose: node.publisher(&format!("agent_{n}/true_pose"), q)?,
+            cmd_vel: node.subscriber(&AgentTopic::CmdVel.of(n), q)?,
+            pose: node.publisher(&AgentTopic::Pose.of(n), q)?,
+            true_pose: node.publisher(&AgentTopic::TruePose.of(n), q)?,
             node,
         })
     }
