@@ -12,13 +12,12 @@ use crate::fleet_error::{FleetError, Result};
 #[cfg(feature = "clap")]
 use crate::link_args::parse_at;
 use crate::merge::Merged;
-use crate::options::{write_options, AgentArgs, IoArg, ModeArg, SessionArgs};
+use crate::options::{AgentArgs, IoArg, ModeArg, ProcessArgs, SessionArgs};
 pub use crate::options::{ClockArg, LinkArgs};
 use gvdeploy::sim::FleetPlan;
 use gvdeploy_scenario::summary::TransportOut;
 use gvdeploy_scenario::ScenarioFile;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
 
 mod in_process;
@@ -286,20 +285,24 @@ pub fn launch(
     let (mut router, endpoint) = router::start_router(args, dir, &keys)?;
     let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
     let ros2 = args.transport == TransportKind::Ros2;
+    // what every process is given but its agent: the scenario, the plan, the session, the folder
+    let every = ProcessArgs {
+        plan: Some(plan_path),
+        session: args.session(&endpoint, &keys),
+        out: dir.to_path_buf(),
+        ..ProcessArgs::new(scenario_path.clone(), 0)
+    };
     let mut vehicles = Vec::new();
     if ros2 {
-        let session = args.session(&endpoint, &keys);
-        let files = (scenario_path.as_path(), plan_path.as_path());
-        vehicles = vehicles::start(n, files, session, args.clock, start_ns, dir)?;
+        vehicles = vehicles::start(n, &every, args.clock, start_ns)?;
     }
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
-        let log = std::fs::File::create(dir.join(format!("agent-{id}.log")))
-            .map_err(FleetError::io("cannot write an agent's log"))?;
         let agent = AgentArgs {
-            plan: Some(plan_path.clone()),
-            session: args.session(&endpoint, &keys),
-            out: dir.to_path_buf(),
+            process: ProcessArgs {
+                id: id as u64,
+                ..every.clone()
+            },
             clock: args.clock,
             deadline_ms: args.deadline_ms(),
             start_ns: Some(start_ns),
@@ -308,19 +311,12 @@ pub fn launch(
             io: if ros2 { IoArg::Ros2 } else { IoArg::Sim },
             ..AgentArgs::new(scenario_path.clone(), id as u64, fleet)
         };
-        let options = dir.join(format!("agent-{id}.options.json"));
-        write_options(&agent, &options)
-            .map_err(FleetError::io("cannot write an agent's options"))?;
-        let mut cmd = Command::new(&agent_bin);
-        cmd.arg("--options")
-            .arg(&options)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(log);
-        let child = cmd
-            .spawn()
-            .map_err(FleetError::io("cannot start gvdeploy-agent"))?;
-        agents.push(Process { child, done: None });
+        agents.push(Process::start(
+            &agent_bin,
+            &format!("agent-{id}"),
+            &agent,
+            dir,
+        )?);
     }
     let killed = supervise(args, &mut agents, dir, sc, progress)?;
     vehicles::finish(&mut vehicles, &killed, dir)?;

@@ -29,25 +29,12 @@ const AS_A_DOCUMENT: &str = "The options can also come as one JSON document, alo
 #[serde(deny_unknown_fields)]
 #[cfg_attr(feature = "clap", command(name = "gvdeploy-agent", version, after_help = AS_A_DOCUMENT))]
 pub struct AgentArgs {
-    /// The scenario file (TOML).
-    pub file: PathBuf,
-    /// The agent, from 1.
-    #[cfg_attr(feature = "clap", arg(long, value_parser = clap::value_parser!(u64).range(1..)))]
-    pub id: u64,
+    /// The scenario, the agent, the plan, the session, where the record goes.
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub process: ProcessArgs,
     /// The fleet's id, hexadecimal: every agent of a run uses the same.
     #[cfg_attr(feature = "clap", arg(long, value_parser = parse_hex))]
     pub fleet: u64,
-    /// The fleet's plan (`gvdeploy validate FILE --write-plan PLAN`; the launcher hands its
-    /// own): flown as handed, nothing designed again, refused if it is another scenario's.
-    /// Default: this process plans the fleet.
-    #[cfg_attr(feature = "clap", arg(long, value_name = "PLAN"))]
-    pub plan: Option<PathBuf>,
-    /// The session: endpoints, mode, credentials.
-    #[cfg_attr(feature = "clap", command(flatten))]
-    pub session: SessionArgs,
-    /// Where agent-N.jsonl goes.
-    #[cfg_attr(feature = "clap", arg(long, default_value = DEFAULT_OUT))]
-    pub out: PathBuf,
     /// lockstep (a simulation) or realtime (a wall-clock period Ts).
     #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "lockstep"))]
     pub clock: ClockArg,
@@ -153,22 +140,9 @@ fn parse_namespace(s: &str) -> Result<String, String> {
 #[serde(deny_unknown_fields)]
 #[cfg_attr(feature = "clap", command(name = "gvdeploy-vehicle", version, after_help = AS_A_DOCUMENT))]
 pub struct VehicleArgs {
-    /// The scenario file (TOML).
-    pub file: PathBuf,
-    /// The agent whose vehicle this is, from 1.
-    #[cfg_attr(feature = "clap", arg(long, value_parser = clap::value_parser!(u64).range(1..)))]
-    pub id: u64,
-    /// The fleet's plan (`gvdeploy validate FILE --write-plan PLAN`; the launcher hands its
-    /// own): flown as handed, nothing designed again, refused if it is another scenario's.
-    /// Default: this process plans the fleet.
-    #[cfg_attr(feature = "clap", arg(long, value_name = "PLAN"))]
-    pub plan: Option<PathBuf>,
-    /// The session: endpoints, mode, credentials.
+    /// The scenario, the agent, the plan, the session, where the record goes.
     #[cfg_attr(feature = "clap", command(flatten))]
-    pub session: SessionArgs,
-    /// Where vehicle-N.jsonl goes.
-    #[cfg_attr(feature = "clap", arg(long, default_value = DEFAULT_OUT))]
-    pub out: PathBuf,
+    pub process: ProcessArgs,
     /// lockstep (poses stamped k Ts, one per command) or realtime (a pose every period).
     #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "lockstep"))]
     pub clock: ClockArg,
@@ -191,11 +165,7 @@ impl VehicleArgs {
     /// Vehicle `id`'s options (from 1) for `file`, every other option its default.
     pub fn new(file: PathBuf, id: u64) -> Self {
         Self {
-            file,
-            id,
-            plan: None,
-            session: SessionArgs::default(),
-            out: DEFAULT_OUT.into(),
+            process: ProcessArgs::new(file, id),
             clock: ClockArg::Lockstep,
             start_ns: None,
             join_ms: DEFAULT_JOIN_MS,
@@ -206,13 +176,56 @@ impl VehicleArgs {
 
     /// The rules clap checks, for options that come as a document.
     pub fn validate(&self) -> Result<(), OptionError> {
-        if self.id == 0 {
-            return Err(OptionError::IdZero);
-        }
+        self.process.validate()?;
         if let Some(t) = self.silent_at.filter(|t| !(t.is_finite() && *t >= 0.0)) {
             return Err(OptionError::SilentAt(t));
         }
         self.ros.validate()
+    }
+}
+
+/// What every process of a fleet is given: the scenario, its agent, the plan, its session and
+/// where its record goes.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
+#[serde(deny_unknown_fields)]
+pub struct ProcessArgs {
+    /// The scenario file (TOML).
+    pub file: PathBuf,
+    /// The agent (from 1): this process's, or its vehicle's.
+    #[cfg_attr(feature = "clap", arg(long, value_parser = clap::value_parser!(u64).range(1..)))]
+    pub id: u64,
+    /// The fleet's plan (`gvdeploy validate FILE --write-plan PLAN`; the launcher hands its
+    /// own): flown as handed, nothing designed again, refused if it is another scenario's.
+    /// Default: this process plans the fleet.
+    #[cfg_attr(feature = "clap", arg(long, value_name = "PLAN"))]
+    pub plan: Option<PathBuf>,
+    /// The session: endpoints, mode, credentials.
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub session: SessionArgs,
+    /// Where the process's record goes (agent-N.jsonl, vehicle-N.jsonl).
+    #[cfg_attr(feature = "clap", arg(long, default_value = DEFAULT_OUT))]
+    pub out: PathBuf,
+}
+
+impl ProcessArgs {
+    /// Agent `id`'s process (from 1) for `file`, every other option its default.
+    pub fn new(file: PathBuf, id: u64) -> Self {
+        Self {
+            file,
+            id,
+            plan: None,
+            session: SessionArgs::default(),
+            out: DEFAULT_OUT.into(),
+        }
+    }
+
+    /// The rule clap checks, for options that come as a document.
+    fn validate(&self) -> Result<(), OptionError> {
+        match self.id {
+            0 => Err(OptionError::IdZero),
+            _ => Ok(()),
+        }
     }
 }
 
@@ -280,12 +293,8 @@ impl AgentArgs {
     /// default.
     pub fn new(file: PathBuf, id: u64, fleet: u64) -> Self {
         Self {
-            file,
-            id,
+            process: ProcessArgs::new(file, id),
             fleet,
-            plan: None,
-            session: SessionArgs::default(),
-            out: DEFAULT_OUT.into(),
             clock: ClockArg::Lockstep,
             deadline_ms: DEFAULT_DEADLINE_MS,
             max_stale: DEFAULT_MAX_STALE,
@@ -302,9 +311,7 @@ impl AgentArgs {
     /// The rules clap checks and those between options, for the command line and the
     /// document alike: the first broken as one line.
     pub fn validate(&self) -> Result<(), OptionError> {
-        if self.id == 0 {
-            return Err(OptionError::IdZero);
-        }
+        self.process.validate()?;
         self.link.validate()?;
         self.ros.validate()?;
         match (self.io, self.pose_timeout_ms) {
@@ -337,9 +344,10 @@ mod tests {
                 .unwrap();
         let mut a = AgentArgs::new("s.toml".into(), 3, 0x5eed);
         assert_eq!(parsed, a);
-        a.session.listen = vec!["quic/127.0.0.1:7447".into()];
-        a.session.connect = vec!["quic/127.0.0.1:7448".into(), "quic/127.0.0.1:7449".into()];
-        a.session.mode = ModeArg::Client;
+        a.process.session.listen = vec!["quic/127.0.0.1:7447".into()];
+        a.process.session.connect =
+            vec!["quic/127.0.0.1:7448".into(), "quic/127.0.0.1:7449".into()];
+        a.process.session.mode = ModeArg::Client;
         a.clock = ClockArg::Realtime;
         a.start_ns = Some(1_700_000_000_000_000_000);
         a.halt_at = Some(0.1 + 0.2);
@@ -349,8 +357,8 @@ mod tests {
         a.link.mute = Some((2, 0.1 + 0.2, 1.5));
         a.io = IoArg::Ros2;
         a.pose_timeout_ms = Some(250);
-        a.session.keys = Some("run/keys".into());
-        a.plan = Some("run/plan.json".into());
+        a.process.session.keys = Some("run/keys".into());
+        a.process.plan = Some("run/plan.json".into());
         a.ros.ros_domain = 7;
         a.ros.ros_namespace = "/fleet/a".into();
         assert_eq!(through_json(&a), a);
@@ -365,7 +373,7 @@ mod tests {
             f(&mut b);
             b.validate().unwrap_err().to_string()
         };
-        assert!(broken(&|b| b.id = 0).contains("count from 1"));
+        assert!(broken(&|b| b.process.id = 0).contains("count from 1"));
         assert!(broken(&|b| b.link.ack_steps = Some(0)).contains("allowed 1 to 100"));
         assert!(broken(&|b| b.link.burst_steps = 1001).contains("allowed 0 to 1000"));
         assert!(broken(&|b| b.link.loss = 1.0).contains("[0, 1)"));
@@ -394,11 +402,11 @@ mod tests {
             (v.ros.ros_domain, v.ros.ros_namespace.as_str()),
             (0, "/gvdeploy")
         );
-        v.session.connect = vec!["tcp/127.0.0.1:7447".into()];
-        v.session.insecure = true;
+        v.process.session.connect = vec!["tcp/127.0.0.1:7447".into()];
+        v.process.session.insecure = true;
         v.clock = ClockArg::Realtime;
         v.silent_at = Some(2.5);
-        v.plan = Some("run/plan.json".into());
+        v.process.plan = Some("run/plan.json".into());
         v.ros.ros_namespace = "/".into();
         assert_eq!(through_json(&v), v);
         for bad in ["gvdeploy", "/a//b", "/1a", "/a-b", "/a/"] {

@@ -4,7 +4,7 @@
 use crate::fleet_error::{FleetError, Result};
 use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
-use std::process::{Child, Command};
+use std::process::{Child, Command, Stdio};
 
 /// A process of the run, killed if the launcher returns early.
 pub(super) struct Process {
@@ -18,6 +18,30 @@ impl Drop for Process {
             let _ = self.child.kill();
             let _ = self.child.wait();
         }
+    }
+}
+
+impl Process {
+    /// Starts `bin` as `name` (`agent-3`, `vehicle-3`) with its `options` as one document,
+    /// `DIR/NAME.options.json` (`--options`), its standard error into `DIR/NAME.log`.
+    pub(super) fn start<T: serde::Serialize>(
+        bin: &Path,
+        name: &str,
+        options: &T,
+        dir: &Path,
+    ) -> Result<Self> {
+        let log = std::fs::File::create(dir.join(format!("{name}.log")))
+            .map_err(FleetError::io(format!("cannot write {name}'s log")))?;
+        let path = dir.join(format!("{name}.options.json"));
+        crate::options::write_options(options, &path)
+            .map_err(FleetError::io(format!("cannot write {name}'s options")))?;
+        let child = (Command::new(bin).arg("--options").arg(&path))
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(log)
+            .spawn()
+            .map_err(FleetError::io(format!("cannot start {}", bin.display())))?;
+        Ok(Self { child, done: None })
     }
 }
 

@@ -3,44 +3,34 @@
 
 use super::{binary, Process};
 use crate::fleet_error::{FleetError, Result};
-use crate::options::{write_options, ClockArg, SessionArgs, VehicleArgs};
+use crate::options::{ClockArg, ProcessArgs, VehicleArgs};
 use std::path::Path;
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Starts the vehicles of `n` agents of the scenario and plan in `files`, with `session`
-/// (clients of the router), on `clock` from `start_ns`, logging into `dir`.
+/// Starts the vehicles of `n` agents, each given `every` with its agent's id (the scenario, the
+/// plan, the session: a client of the router, the folder its log and record go to), on `clock`
+/// from `start_ns`.
 pub(super) fn start(
     n: usize,
-    (scenario_path, plan_path): (&Path, &Path),
-    session: SessionArgs,
+    every: &ProcessArgs,
     clock: ClockArg,
     start_ns: u64,
-    dir: &Path,
 ) -> Result<Vec<Process>> {
     let mut vehicles = Vec::with_capacity(n);
     let vehicle_bin = binary("gvdeploy-vehicle")?;
+    let dir = &every.out;
     for id in 1..=n {
-        let log = std::fs::File::create(dir.join(format!("vehicle-{id}.log")))
-            .map_err(FleetError::io("cannot write a vehicle's log"))?;
         let vehicle = VehicleArgs {
-            plan: Some(plan_path.to_path_buf()),
-            session: session.clone(),
-            out: dir.to_path_buf(),
+            process: ProcessArgs {
+                id: id as u64,
+                ..every.clone()
+            },
             clock,
             start_ns: Some(start_ns),
-            ..VehicleArgs::new(scenario_path.to_path_buf(), id as u64)
+            ..VehicleArgs::new(every.file.clone(), id as u64)
         };
-        let options = dir.join(format!("vehicle-{id}.options.json"));
-        write_options(&vehicle, &options)
-            .map_err(FleetError::io("cannot write a vehicle's options"))?;
-        let child = (Command::new(&vehicle_bin).arg("--options").arg(&options))
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(log)
-            .spawn()
-            .map_err(FleetError::io("cannot start gvdeploy-vehicle"))?;
-        vehicles.push(Process { child, done: None });
+        let name = format!("vehicle-{id}");
+        vehicles.push(Process::start(&vehicle_bin, &name, &vehicle, dir)?);
     }
     Ok(vehicles)
 }

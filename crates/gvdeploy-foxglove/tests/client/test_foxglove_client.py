@@ -51,16 +51,21 @@ async def follow(url):
     return info, channels, got
 
 
-def test_a_client_receives_the_server_info_every_channel_and_messages_that_decode(tmp_path):
-    out = tmp_path / "out"
-    cmd = [str(BIN), "run", "--plant", "integrator", "--duration", "4", "--quiet", "--out", str(out),
-           "--foxglove", "127.0.0.1:0", "--realtime"]
+def serve(cmd):
+    """Starts `gvdeploy run … --foxglove`; the process and the address its server says."""
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     line = ""
     while "ws://" not in line:
         line = proc.stderr.readline()
         assert line, "the server never said where it listens"
-    url = re.search(r"ws://[0-9.:]+", line).group(0)
+    return proc, re.search(r"ws://[0-9.:]+", line).group(0)
+
+
+def test_a_client_receives_the_server_info_every_channel_and_messages_that_decode(tmp_path):
+    out = tmp_path / "out"
+    cmd = [str(BIN), "run", "--plant", "integrator", "--duration", "4", "--quiet", "--out", str(out),
+           "--foxglove", "127.0.0.1:0", "--realtime"]
+    proc, url = serve(cmd)
     assert url.startswith("ws://127.0.0.1:")
     info, channels, got = asyncio.run(follow(url))
     assert proc.wait(timeout=60) == 0
@@ -101,12 +106,7 @@ def test_the_live_view_beside_a_recording_streams_the_recordings_messages(tmp_pa
     subprocess.run(base + ["--out", str(tmp_path / "a"), "--mcap", str(alone)], check=True)
     cmd = base + ["--out", str(tmp_path / "b"), "--mcap", str(both),
                   "--foxglove", "127.0.0.1:0", "--realtime"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    line = ""
-    while "ws://" not in line:
-        line = proc.stderr.readline()
-        assert line, "the server never said where it listens"
-    url = re.search(r"ws://[0-9.:]+", line).group(0)
+    proc, url = serve(cmd)
     _, _, got = asyncio.run(follow(url))
     assert proc.wait(timeout=60) == 0
     assert both.read_bytes() == alone.read_bytes()

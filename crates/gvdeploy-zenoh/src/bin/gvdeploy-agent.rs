@@ -16,18 +16,19 @@ use std::time::Duration;
 
 fn options(a: AgentArgs) -> Result<AgentOptions, String> {
     a.validate().map_err(|e| e.to_string())?;
-    let id = a.id as usize;
+    let p = a.process;
+    let id = p.id as usize;
     Ok(AgentOptions {
-        file: a.file,
-        plan: a.plan,
+        file: p.file,
+        plan: p.plan,
         id: id - 1,
         fleet: a.fleet,
-        security: gvdeploy_zenoh::link_security(&a.session, Identity::Agent(id))
+        security: gvdeploy_zenoh::link_security(&p.session, Identity::Agent(id))
             .map_err(|e| e.to_string())?,
-        mode: a.session.mode.into(),
-        listen: a.session.listen,
-        connect: a.session.connect,
-        out: a.out,
+        mode: p.session.mode.into(),
+        listen: p.session.listen,
+        connect: p.session.connect,
+        out: p.out,
         clock: a.clock.into(),
         deadline: Duration::from_millis(a.deadline_ms),
         max_stale: a.max_stale,
@@ -40,7 +41,7 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         ack_steps: a.link.ack_steps,
         leash: a.link.leash,
         halt_at: a.halt_at,
-        keys: a.session.keys,
+        keys: p.session.keys,
         io: match a.io {
             IoArg::Sim => VehicleIo::Sim,
             IoArg::Ros2 => VehicleIo::Ros2 {

@@ -17,17 +17,18 @@ use std::time::Duration;
 
 fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
     a.validate().map_err(|e| e.to_string())?;
-    let id = a.id as usize;
+    let p = a.process;
+    let id = p.id as usize;
     Ok(VehicleOptions {
-        file: a.file,
-        plan: a.plan,
+        file: p.file,
+        plan: p.plan,
         id: id - 1,
-        security: gvdeploy_zenoh::link_security(&a.session, Identity::Vehicle(id))
+        security: gvdeploy_zenoh::link_security(&p.session, Identity::Vehicle(id))
             .map_err(|e| e.to_string())?,
-        mode: a.session.mode.into(),
-        listen: a.session.listen,
-        connect: a.session.connect,
-        out: a.out,
+        mode: p.session.mode.into(),
+        listen: p.session.listen,
+        connect: p.session.connect,
+        out: p.out,
         clock: a.clock.into(),
         start: start_time(a.start_ns),
         join: Duration::from_millis(a.join_ms),

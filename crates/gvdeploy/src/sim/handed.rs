@@ -4,7 +4,7 @@
 //! a fleet run in several processes plans once and every process flies the same plan to the bit.
 
 use super::error::ScenarioError;
-use super::plan::FleetPlan;
+use super::plan::{FleetPlan, Planned};
 use super::scenario::{Guarantee, Scenario};
 use crate::design::TubeDesign;
 use crate::geometry::Vec2;
@@ -84,24 +84,16 @@ impl Scenario {
         }
         let sensors = self.sensors(&designs, inner_loops.as_ref());
         let obstacles = self.check_obstacles(&designs)?;
-        let input_change = parts.input_change;
-        Ok(FleetPlan {
-            obstacles,
+        Ok(self.into_plan(Planned {
             designs,
             sensors,
             initial: parts.initial,
             h_max,
             inner_loops,
-            quadrotor: self.plant.quadrotor().cloned(),
-            input_change,
-            beyond_guarantees: (self.faults.iter().enumerate())
-                .filter_map(|(i, f)| f.beyond_rectangle.then_some(i))
-                .collect(),
-            guarantees: self.guarantees(),
-            braking: self.controller.guarantee == Guarantee::Rectangle && input_change.is_some(),
+            input_change: parts.input_change,
             certificates,
-            scenario: self,
-        })
+            obstacles,
+        }))
     }
 
     /// Each agent's handed certificate: one for every agent of a certified quadrotor fleet, none

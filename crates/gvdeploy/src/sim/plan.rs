@@ -33,6 +33,43 @@ pub struct FleetPlan {
     pub(super) obstacles: Option<Arc<crate::voronoi::Obstacles>>,
 }
 
+/// What planning computes, before the plan is put together ([`Scenario::into_plan`]).
+pub(super) struct Planned {
+    pub designs: Vec<Arc<TubeDesign>>,
+    pub sensors: Vec<Sensor>,
+    pub initial: Vec<Vec2>,
+    pub h_max: f64,
+    pub inner_loops: Option<InnerLoopGains>,
+    pub input_change: Option<f64>,
+    pub certificates: Vec<Option<Arc<QuadrotorCertificate>>>,
+    pub obstacles: Option<Arc<crate::voronoi::Obstacles>>,
+}
+
+impl super::Scenario {
+    /// The plan of this scenario from what was computed (planned here, or handed): the parts
+    /// that follow from the scenario alone (the quadrotor's parameters, the faults beyond the
+    /// guarantees, each agent's guarantee level, whether the MPC plans braking sequences).
+    pub(super) fn into_plan(self, p: Planned) -> FleetPlan {
+        FleetPlan {
+            obstacles: p.obstacles,
+            designs: p.designs,
+            sensors: p.sensors,
+            initial: p.initial,
+            h_max: p.h_max,
+            inner_loops: p.inner_loops,
+            quadrotor: self.plant.quadrotor().cloned(),
+            input_change: p.input_change,
+            beyond_guarantees: (self.faults.iter().enumerate())
+                .filter_map(|(i, f)| f.beyond_rectangle.then_some(i))
+                .collect(),
+            guarantees: self.guarantees(),
+            braking: self.controller.guarantee == Guarantee::Rectangle && p.input_change.is_some(),
+            certificates: p.certificates,
+            scenario: self,
+        }
+    }
+}
+
 impl FleetPlan {
     /// The scenario this is the plan of.
     pub fn scenario(&self) -> &super::Scenario {

@@ -5,7 +5,7 @@ use super::cascade_check::check_cascades;
 use super::certify_check::certify_fleet;
 use super::error::{Invalid, ScenarioError};
 use super::param::{Allowed, Param, QuadrotorParam};
-use super::plan::FleetPlan;
+use super::plan::{FleetPlan, Planned};
 use super::scenario::{Guarantee, PlantModel, Scenario};
 use super::start::initial_positions;
 use crate::design::TubeDesign;
@@ -74,23 +74,16 @@ impl Scenario {
         let sensors = self.sensors(&designs, inner_loops.as_ref());
         let obstacles = self.check_obstacles(&designs)?;
         let initial = initial_positions(&self, &designs, &sensors, h_max, obstacles.as_deref())?;
-        Ok(FleetPlan {
-            obstacles,
+        Ok(self.into_plan(Planned {
             designs,
             sensors,
             initial,
             h_max,
             inner_loops,
-            quadrotor: self.plant.quadrotor().cloned(),
             input_change,
-            beyond_guarantees: (self.faults.iter().enumerate())
-                .filter_map(|(i, f)| f.beyond_rectangle.then_some(i))
-                .collect(),
-            guarantees: self.guarantees(),
-            braking: self.controller.guarantee == Guarantee::Rectangle && input_change.is_some(),
             certificates,
-            scenario: self,
-        })
+            obstacles,
+        }))
     }
 
     /// Each agent's guarantee level once [`plan`](Self::plan) accepts the scenario: the
