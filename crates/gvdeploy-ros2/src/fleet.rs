@@ -75,7 +75,7 @@ impl Fleet {
     }
 }
 
-/// Where a fleet's messages go: an MCAP file ([`McapSink`]), a live server. Channels are
+/// Where a fleet's messages go: an MCAP file (`gvdeploy_mcap::McapSink`), a live server. Channels are
 /// declared first, each with its topic and schema (`ros2msg`, its text), then messages on them.
 pub trait Sink {
     /// Declares the channel `topic` of messages of type `schema` (`package/msg/Name`), whose
