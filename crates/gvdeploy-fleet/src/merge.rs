@@ -216,7 +216,8 @@ impl FleetRun for Merged {
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
         let pair = closest_pair_distance(&self.real, &mut self.grid, self.spacing);
-        let altitudes = (self.lines.iter()).map(|l| l.get(k).and_then(|line| line.altitude_error));
+        let altitudes =
+            (self.lines.iter()).map(|l| l.get(k).and_then(|line| line.plant.altitude_error));
         self.monitor
             .observe_step(&self.record, live, pair, altitudes);
         let agents = &self.record.agents;
@@ -267,7 +268,7 @@ impl FleetRun for Merged {
         self.lines
             .iter()
             .filter_map(|l| l.last())
-            .map(|l| l.clamped)
+            .map(|l| l.plant.clamped)
             .sum()
     }
 

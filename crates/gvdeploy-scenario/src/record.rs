@@ -71,16 +71,9 @@ pub struct AgentLine {
     /// The real position's signed margin in the cell.
     #[serde(deserialize_with = "num")]
     pub cell_margin: f64,
-    /// A flying plant's altitude error (m).
-    #[serde(default)]
-    pub altitude_error: Option<f64>,
-    /// Inner steps with clamped inputs so far (a quadrotor's).
-    #[serde(default)]
-    pub clamped: usize,
-    /// The 1 ms samples the plant logged since the previous line: `t`, the 12 states, the 4
-    /// duty cycles.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub samples: Vec<Vec<f64>>,
+    /// What the plant adds (its process's: the agent's, or the vehicle's over ROS 2).
+    #[serde(flatten)]
+    pub plant: PlantLine,
     /// Neighbours taken from a stale (grown) broadcast at this step.
     #[serde(default)]
     pub stale: u32,
@@ -131,13 +124,23 @@ pub struct VehicleLine {
     pub measured: [f64; 2],
     /// The command flown from step `k` to `k + 1` (`null`: none came).
     pub command: Option<[f64; 2]>,
+    /// What the plant adds.
+    #[serde(flatten)]
+    pub plant: PlantLine,
+}
+
+/// What a step's line holds of the plant flown, whichever process flies it (the agent's own, or
+/// the vehicle's over ROS 2, merged into the agent's line by step).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct PlantLine {
     /// A flying plant's altitude error (m).
     #[serde(default)]
     pub altitude_error: Option<f64>,
     /// Inner steps with clamped inputs so far (a quadrotor's).
     #[serde(default)]
     pub clamped: usize,
-    /// The plant's samples since the previous line (as [`AgentLine::samples`]).
+    /// The 1 ms samples the plant logged since the previous line: `t`, the 12 states, the 4
+    /// duty cycles.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub samples: Vec<Vec<f64>>,
 }
@@ -146,9 +149,7 @@ impl AgentLine {
     /// Takes the plant's fields from the vehicle's line of the same step.
     pub fn merge_vehicle(&mut self, v: &VehicleLine) {
         self.real = v.real;
-        self.altitude_error = v.altitude_error;
-        self.clamped = v.clamped;
-        self.samples.clone_from(&v.samples);
+        self.plant.clone_from(&v.plant);
     }
 }
 
@@ -222,9 +223,7 @@ impl AgentLine {
             outcome: rec.outcome,
             qp_status: rec.qp_status,
             cell_margin: rec.cell_margin,
-            altitude_error: None,
-            clamped: 0,
-            samples: Vec::new(),
+            plant: PlantLine::default(),
             stale: 0,
             held: 0,
             kept_cell: false,
@@ -272,7 +271,7 @@ impl AgentLine {
     }
 
     fn samples_inner(&self) -> Result<Vec<QuadrotorSample>> {
-        (self.samples.iter())
+        (self.plant.samples.iter())
             .map(|row| match row.as_slice() {
                 [t, rest @ ..] if rest.len() == 16 => Ok(QuadrotorSample {
                     t: *t,

@@ -18,21 +18,20 @@
 use crate::acl::{access_control, RosKeys};
 use crate::keys::FleetKeys;
 use crate::ros2::io::{AgentEnd, RosPlace};
-use crate::{session_config, BroadcastBus, LinkFaults, LinkSecurity, Mode, StepView};
+use crate::{BroadcastBus, LinkFaults, LinkSecurity, Mode, StepView};
 pub use error::AgentError;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::protocol::Message;
 use gvdeploy::protocol::{FleetConstants, Hearing};
 use gvdeploy::sim::{mean_spacing, AgentRecord};
 use gvdeploy_scenario::record::{agent_record_path, AgentLine};
-pub(crate) use handed::fleet_plan;
+pub use process::ProcessOptions;
 use side::Side;
 use std::io::Write;
-use std::path::PathBuf;
 use std::time::{Duration, Instant, SystemTime};
 
 mod error;
-mod handed;
+mod process;
 mod side;
 
 /// How the agents keep time.
@@ -57,22 +56,10 @@ impl From<gvdeploy_fleet::options::ClockArg> for Clock {
 /// Everything one agent process needs.
 #[derive(Debug, Clone)]
 pub struct AgentOptions {
-    /// The scenario file.
-    pub file: PathBuf,
-    /// The fleet's plan handed (`plan.json`); `None`: the process plans the fleet.
-    pub plan: Option<PathBuf>,
-    /// The agent (0-based).
-    pub id: usize,
+    /// The scenario, the agent, the plan, the session, where the record goes.
+    pub process: ProcessOptions,
     /// The fleet's id (every agent of a run shares it).
     pub fleet: u64,
-    /// The session's mode.
-    pub mode: Mode,
-    /// Listen endpoints.
-    pub listen: Vec<String>,
-    /// Endpoints to connect to.
-    pub connect: Vec<String>,
-    /// Where `agent-N.jsonl` goes.
-    pub out: PathBuf,
     /// The clock.
     pub clock: Clock,
     /// Lockstep: how long a step waits for missing broadcasts.
@@ -101,10 +88,6 @@ pub struct AgentOptions {
     pub halt_at: Option<f64>,
     /// Where the vehicle is: simulated in this process, or on the other end of ROS 2 topics.
     pub io: VehicleIo,
-    /// The fleet's keys ([`crate::keys`]): broadcasts signed and checked (`None`: unsigned).
-    pub keys: Option<PathBuf>,
-    /// The links: mutual TLS with agent N's certificate, or plain TCP.
-    pub security: LinkSecurity,
 }
 
 /// Where an agent's vehicle is.
@@ -127,19 +110,12 @@ fn unix_ns(t: SystemTime) -> u64 {
         .map_or(0, |d| d.as_nanos() as u64)
 }
 
-/// Runs agent `opts.id` to the end of the scenario.
+/// Runs agent `opts.process.id` to the end of the scenario.
 pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
-    let file = gvdeploy_scenario::load(&opts.file).map_err(AgentError::Scenario)?;
+    let (file, plan) = opts.process.fleet("gvdeploy-agent")?;
     let sc = file.scenario.clone();
     let n = sc.agents.len();
-    let i = opts.id;
-    if i >= n {
-        return Err(AgentError::Options(format!(
-            "--id {} is not an agent; allowed: 1 to {n}",
-            i + 1
-        )));
-    }
-    let plan = fleet_plan(&file, opts.plan.as_deref(), "gvdeploy-agent", i)?;
+    let i = opts.process.id;
     let faults = LinkFaults {
         mute: opts
             .mute
@@ -169,19 +145,10 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         starts.push(a.heard(0));
         tubes.push(a.tube_half_extent());
     }
-    let sensor = plan.sensors()[i].clone();
-    let detail = file.output.detail(n).binary_search(&i).is_ok();
-    let every = if detail && file.output.trajectory {
-        file.output.decimation
-    } else {
-        0
-    };
+    let (plant, sensor) = opts.process.plant(&file, &plan)?;
     let (ts, steps) = (sc.controller.ts(), sc.steps());
-    let plant = plan
-        .vehicle(i, every)
-        .ok_or_else(|| AgentError::Options(format!("agent {} has no start in the plan", i + 1)))?;
     // a peer that listens guards what it hears as a router does; a client trusts its router
-    let acl = match (&opts.security, opts.mode) {
+    let acl = match (&opts.process.security, opts.process.mode) {
         (LinkSecurity::Tls(_), Mode::Peer) => {
             let ros = match &opts.io {
                 VehicleIo::Ros2 { place, .. } => RosKeys {
@@ -194,15 +161,8 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         }
         _ => None,
     };
-    let config = session_config(
-        opts.mode,
-        &opts.listen,
-        &opts.connect,
-        &opts.security,
-        acl.as_ref(),
-    )
-    .map_err(AgentError::Config)?;
-    let keys = match &opts.keys {
+    let config = opts.process.session_config(acl.as_ref())?;
+    let keys = match &opts.process.keys {
         Some(dir) => Some(std::sync::Arc::new(
             FleetKeys::load(dir, i + 1, n).map_err(AgentError::Keys)?,
         )),
@@ -211,17 +171,17 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let faults = (faults, opts.clock == Clock::Lockstep);
     // a process whose endpoints reach nobody says where it looked, not Zenoh's source paths
     let unreached = |why: String| AgentError::Unreached {
-        endpoints: opts.connect.join(", "),
+        endpoints: opts.process.connect.join(", "),
         why,
     };
     let bus =
         BroadcastBus::open(config, opts.fleet, i as u32, n as u32, faults, keys).map_err(|e| {
-            match opts.connect.is_empty() {
+            match opts.process.connect.is_empty() {
                 true => AgentError::Bus(e),
                 false => unreached(crate::session::without_source_paths(&e.to_string())),
             }
         })?;
-    if !opts.connect.is_empty() && !bus.reaches_anyone(opts.join) {
+    if !opts.process.connect.is_empty() && !bus.reaches_anyone(opts.join) {
         return Err(unreached(format!(
             "no link within {:.1} s",
             opts.join.as_secs_f64()
@@ -244,8 +204,9 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             }
         }
     };
-    std::fs::create_dir_all(&opts.out).map_err(AgentError::record(&opts.out))?;
-    let path = agent_record_path(&opts.out, i + 1);
+    let out = &opts.process.out;
+    std::fs::create_dir_all(out).map_err(AgentError::record(out))?;
+    let path = agent_record_path(out, i + 1);
     let mut log = std::fs::File::create(&path).map_err(AgentError::record(&path))?;
     let fleet = FleetConstants {
         ts,
@@ -315,7 +276,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
                 .map_err(AgentError::Bus)?;
         }
         let mut line = AgentLine::new(k, t, &rec);
-        line.altitude_error = m.altitude_error;
+        line.plant.altitude_error = m.altitude_error;
         line.stale = heard.stale;
         line.held = heard.held;
         line.kept_cell = kept_cell;

@@ -12,36 +12,21 @@
 //!   plant flies the newest command for one period (none yet: at rest) and the pose is sent,
 //!   stamped with the wall clock.
 
+use crate::agent::ProcessOptions;
 use crate::agent::{AgentError, Clock};
 use crate::ros2::io::{self as rosio, RosPlace, VehicleEnd};
 use crate::ros2::msgs::{Time, TwistStamped};
-use crate::{session_config, LinkSecurity, Mode};
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::{Plant, Vehicle};
-use gvdeploy_scenario::record::{sample_row, vehicle_record_path, VehicleLine};
+use gvdeploy_scenario::record::{sample_row, vehicle_record_path, PlantLine, VehicleLine};
 use std::io::Write;
-use std::path::PathBuf;
 use std::time::{Duration, SystemTime};
 
 /// Everything one vehicle process needs.
 #[derive(Debug, Clone)]
 pub struct VehicleOptions {
-    /// The scenario file.
-    pub file: PathBuf,
-    /// The fleet's plan handed (`plan.json`); `None`: the process plans the fleet.
-    pub plan: Option<PathBuf>,
-    /// The agent whose vehicle this is (0-based).
-    pub id: usize,
-    /// The session's mode.
-    pub mode: Mode,
-    /// Listen endpoints.
-    pub listen: Vec<String>,
-    /// Endpoints to connect to.
-    pub connect: Vec<String>,
-    /// The links: mutual TLS with vehicle N's certificate, or plain TCP.
-    pub security: LinkSecurity,
-    /// Where `vehicle-N.jsonl` goes.
-    pub out: PathBuf,
+    /// The scenario, the agent, the plan, the session, where the record goes.
+    pub process: ProcessOptions,
     /// The clock.
     pub clock: Clock,
     /// Real time: the wall-clock time of step 0 (`None`: one second after start-up).
@@ -56,35 +41,19 @@ pub struct VehicleOptions {
 
 const RESEND: Duration = Duration::from_millis(25);
 
-/// Runs vehicle `opts.id` to the end of the scenario (or until its agent stops commanding).
+/// Runs vehicle `opts.process.id` to the end of the scenario (or until its agent stops
+/// commanding).
 pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
-    let file = gvdeploy_scenario::load(&opts.file).map_err(AgentError::Scenario)?;
-    let n = file.scenario.agents.len();
-    let i = opts.id;
-    if i >= n {
-        return Err(AgentError::Options(format!(
-            "--id {} is not an agent; allowed: 1 to {n}",
-            i + 1
-        )));
-    }
+    let (file, plan) = opts.process.fleet("gvdeploy-vehicle")?;
+    let i = opts.process.id;
     let (ts, steps) = (file.scenario.controller.ts(), file.scenario.steps());
-    let plan = crate::agent::fleet_plan(&file, opts.plan.as_deref(), "gvdeploy-vehicle", i)?;
-    let detail = file.output.detail(n).binary_search(&i).is_ok();
-    let every = if detail && file.output.trajectory {
-        file.output.decimation
-    } else {
-        0
-    };
-    let sensor = plan.sensors()[i].clone();
-    let mut plant = plan
-        .vehicle(i, every)
-        .ok_or_else(|| AgentError::Options(format!("agent {} has no start in the plan", i + 1)))?;
-    let config = session_config(opts.mode, &opts.listen, &opts.connect, &opts.security, None)
-        .map_err(AgentError::Config)?;
+    let (mut plant, sensor) = opts.process.plant(&file, &plan)?;
+    let config = opts.process.session_config(None)?;
     let session = zenoh_open(config)?;
     let end = VehicleEnd::open(&session, &opts.place, i + 1).map_err(AgentError::Ros)?;
-    std::fs::create_dir_all(&opts.out).map_err(AgentError::record(&opts.out))?;
-    let path = vehicle_record_path(&opts.out, i + 1);
+    let out = &opts.process.out;
+    std::fs::create_dir_all(out).map_err(AgentError::record(out))?;
+    let path = vehicle_record_path(out, i + 1);
     let mut log = std::fs::File::create(&path).map_err(AgentError::record(&path))?;
     let start = opts
         .start
@@ -147,17 +116,18 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
             real: [real.x, real.y],
             measured: [y.x, y.y],
             command: v.map(|v| [v.x, v.y]),
-            altitude_error: plant.altitude_error(),
-            clamped: 0,
-            samples: Vec::new(),
+            plant: PlantLine {
+                altitude_error: plant.altitude_error(),
+                ..PlantLine::default()
+            },
         };
         if (k as usize) < steps {
             // no command (lockstep: the agent stopped) or none yet: the vehicle holds
             plant.advance(v.unwrap_or(Vec2::zeros()), ts);
         }
         if let Vehicle::Quadrotor(q) = &mut plant {
-            line.clamped = q.clamped_steps();
-            line.samples = q.take_samples().iter().map(sample_row).collect();
+            line.plant.clamped = q.clamped_steps();
+            line.plant.samples = q.take_samples().iter().map(sample_row).collect();
         }
         let mut text = serde_json::to_string(&line).map_err(AgentError::encode(&path))?;
         text.push('\n');

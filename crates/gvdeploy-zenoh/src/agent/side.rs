@@ -180,8 +180,8 @@ impl Side {
     /// vehicle's own record has them).
     pub(super) fn log(&mut self, line: &mut AgentLine) {
         if let Self::Sim(Vehicle::Quadrotor(q), _) = self {
-            line.clamped = q.clamped_steps();
-            line.samples = q.take_samples().iter().map(sample_row).collect();
+            line.plant.clamped = q.clamped_steps();
+            line.plant.samples = q.take_samples().iter().map(sample_row).collect();
         }
     }
 }

@@ -8,27 +8,19 @@
 #![warn(missing_docs)]
 
 use gvdeploy_fleet::options::{start_time, AgentArgs, IoArg};
-use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, VehicleIo};
+use gvdeploy_zenoh::agent::{run_agent, AgentError, AgentOptions, ProcessOptions, VehicleIo};
 use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::tls::Identity;
 use std::process::ExitCode;
 use std::time::Duration;
 
-fn options(a: AgentArgs) -> Result<AgentOptions, String> {
-    a.validate().map_err(|e| e.to_string())?;
-    let p = a.process;
-    let id = p.id as usize;
+fn options(a: AgentArgs) -> Result<AgentOptions, AgentError> {
+    a.validate()
+        .map_err(|e| AgentError::Options(e.to_string()))?;
+    let process = ProcessOptions::resolve(a.process, Identity::Agent)?;
     Ok(AgentOptions {
-        file: p.file,
-        plan: p.plan,
-        id: id - 1,
+        process,
         fleet: a.fleet,
-        security: gvdeploy_zenoh::link_security(&p.session, Identity::Agent(id))
-            .map_err(|e| e.to_string())?,
-        mode: p.session.mode.into(),
-        listen: p.session.listen,
-        connect: p.session.connect,
-        out: p.out,
         clock: a.clock.into(),
         deadline: Duration::from_millis(a.deadline_ms),
         max_stale: a.max_stale,
@@ -41,7 +33,6 @@ fn options(a: AgentArgs) -> Result<AgentOptions, String> {
         ack_steps: a.link.ack_steps,
         leash: a.link.leash,
         halt_at: a.halt_at,
-        keys: p.session.keys,
         io: match a.io {
             IoArg::Sim => VehicleIo::Sim,
             IoArg::Ros2 => VehicleIo::Ros2 {
@@ -62,9 +53,7 @@ fn main() -> ExitCode {
         Ok(a) => a,
         Err(code) => return code,
     };
-    let result = options(args)
-        .map_err(AgentError::Options)
-        .and_then(|o| run_agent(&o));
+    let result = options(args).and_then(|o| run_agent(&o));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -8,27 +8,19 @@
 #![warn(missing_docs)]
 
 use gvdeploy_fleet::options::{start_time, VehicleArgs};
-use gvdeploy_zenoh::agent::AgentError;
+use gvdeploy_zenoh::agent::{AgentError, ProcessOptions};
 use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::tls::Identity;
 use gvdeploy_zenoh::vehicle::{run_vehicle, VehicleOptions};
 use std::process::ExitCode;
 use std::time::Duration;
 
-fn options(a: VehicleArgs) -> Result<VehicleOptions, String> {
-    a.validate().map_err(|e| e.to_string())?;
-    let p = a.process;
-    let id = p.id as usize;
+fn options(a: VehicleArgs) -> Result<VehicleOptions, AgentError> {
+    a.validate()
+        .map_err(|e| AgentError::Options(e.to_string()))?;
+    let process = ProcessOptions::resolve(a.process, Identity::Vehicle)?;
     Ok(VehicleOptions {
-        file: p.file,
-        plan: p.plan,
-        id: id - 1,
-        security: gvdeploy_zenoh::link_security(&p.session, Identity::Vehicle(id))
-            .map_err(|e| e.to_string())?,
-        mode: p.session.mode.into(),
-        listen: p.session.listen,
-        connect: p.session.connect,
-        out: p.out,
+        process,
         clock: a.clock.into(),
         start: start_time(a.start_ns),
         join: Duration::from_millis(a.join_ms),
@@ -47,9 +39,7 @@ fn main() -> ExitCode {
             Ok(a) => a,
             Err(code) => return code,
         };
-    let result = options(args)
-        .map_err(AgentError::Options)
-        .and_then(|o| run_vehicle(&o));
+    let result = options(args).and_then(|o| run_vehicle(&o));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -324,13 +324,8 @@ mod tests {
     /// `free_until`. The true rectangle of every neighbour at every step must lie inside.
     #[test]
     fn every_true_rectangle_lies_in_its_grown_one_under_random_loss_from_the_start() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut rand = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::rng::SplitMix64::new(0x9e37_79b9_7f4a_7c15);
+        let mut rand = move || rng.uniform();
         let (ts, sigma, h) = (0.2, 3.0, Vec2::repeat(0.2));
         let (mut checked, mut grown, mut braked) = (0, 0, 0);
         for case in 0..240 {

@@ -48,13 +48,8 @@ fn inside(b: &Box_, p: Vec2) -> bool {
 
 #[test]
 fn every_true_rectangle_lies_in_its_leashed_bound_under_random_loss() {
-    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-    let mut rand = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = crate::rng::SplitMix64::new(0x2545_f491_4f6c_dd1d);
+    let mut rand = move || rng.uniform();
     let (ts, sigma, h) = (0.2, 3.0, Vec2::repeat(0.2));
     let (mut checked, mut moves, mut far, mut swapped_misses) = (0, 0, 0_f64, 0);
     for case in 0..240 {
