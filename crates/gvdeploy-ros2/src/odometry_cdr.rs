@@ -63,17 +63,14 @@ mod tests {
     use super::*;
     use crate::msgs::{Covariance, Time};
 
-    /// A small deterministic generator (no dependency for a test).
-    fn next(seed: &mut u64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0
+    /// Deterministic numbers in [-10, 10).
+    fn next(rng: &mut gvdeploy::rng::SplitMix64) -> f64 {
+        rng.range(-10.0, 10.0)
     }
 
     #[test]
     fn random_odometry_is_written_as_serde_writes_it() {
-        let mut seed = 7;
+        let mut seed = gvdeploy::rng::SplitMix64::new(7);
         let mut out = Vec::new();
         for i in 0..500 {
             // frame names of every length modulo 8, for the padding
@@ -98,7 +95,7 @@ mod tests {
     /// message's bytes, sample after sample.
     #[test]
     fn a_reused_message_writes_what_a_fresh_one_writes() {
-        let mut seed = 11;
+        let mut seed = gvdeploy::rng::SplitMix64::new(11);
         let mut reused = crate::topics::odometry(Time::default(), &[0.0; 12]);
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for i in 0..500 {

@@ -254,13 +254,8 @@ mod tests {
 
     #[test]
     fn each_member_may_put_its_own_keys_only_over_random_fleets() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = |m: u64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed % m
-        };
+        let mut rng = gvdeploy::rng::SplitMix64::new(0x9e37_79b9_7f4a_7c15);
+        let mut next = move |m: u64| rng.next_u64() % m;
         let (mut checked, mut granted) = (0, 0);
         for _ in 0..60 {
             let n = 1 + next(12) as usize;

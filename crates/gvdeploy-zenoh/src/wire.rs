@@ -225,11 +225,9 @@ mod tests {
         nan.nominal.y = f64::NAN;
         assert_eq!(decode(&encode(&nan), 0xfeed, 4), Err(WireError::BadNumber));
         // every single-byte corruption decodes or is refused, never panics
-        let mut seed = 99u64;
+        let mut rng = gvdeploy::rng::SplitMix64::new(99);
         for _ in 0..20_000 {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            let seed = rng.next_u64();
             let mut b = bytes;
             let at = (seed >> 33) as usize % WIRE_LEN;
             b[at] ^= (seed >> 7) as u8 | 1;

@@ -13,13 +13,8 @@ fn fleet(n: usize, side: f64) -> (ConvexPolygon, Vec<UncertainRect>) {
     let h = side / 2.0;
     let w = ConvexPolygon::rectangle(Vec2::new(-h, -h), Vec2::new(h, h)).unwrap();
     let step = side / k as f64;
-    let mut seed = 12345u64;
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = gvdeploy::rng::SplitMix64::new(12345);
+    let mut rnd = move || rng.uniform();
     let agents = (0..n)
         .map(|i| {
             let (ix, iy) = ((i % k) as f64, (i / k) as f64);
@@ -71,13 +66,8 @@ fn bench_grid(c: &mut Criterion) {
     use gvdeploy::voronoi::PointGrid;
     for n in [10_000usize, 100_000] {
         let cols = (n as f64).sqrt().ceil() as usize;
-        let mut seed = 7u64;
-        let mut jitter = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.6
-        };
+        let mut rng = gvdeploy::rng::SplitMix64::new(7);
+        let mut jitter = move || rng.range(-0.3, 0.3);
         let points: Vec<Vec2> = (0..n)
             .map(|k| {
                 Vec2::new(

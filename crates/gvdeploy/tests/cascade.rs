@@ -15,14 +15,7 @@ use std::sync::Arc;
 /// hover over the flight, and at the first inner step of the last period.
 fn fly(l: f64, r: impl Fn(usize) -> Vec2, periods: usize) -> (f64, f64, TubeDesign) {
     let params = QuadrotorParams::default();
-    let design = TubeDesign::new(DesignParams {
-        settings: TubeSettings {
-            l: Matrix2::identity() * l,
-            ..TubeSettings::paper()
-        },
-        ..DesignParams::paper()
-    })
-    .unwrap();
+    let design = paper_design_with_observer(l);
     let workspace = design.params().workspace.clone();
     let mut agent = Agent::new(
         0,
@@ -76,18 +69,23 @@ fn worst_case_noise_moves_the_motors_by_the_l1_gain() {
     }
 }
 
-fn worst_case_noise(l: f64) {
-    let amplitude = 0.002;
-    let p = QuadrotorParams::default();
-    let g = InnerLoopGains::design(&p).unwrap();
-    let design = TubeDesign::new(DesignParams {
+/// The paper's tube with the observer gain `L = l I`.
+fn paper_design_with_observer(l: f64) -> TubeDesign {
+    TubeDesign::new(DesignParams {
         settings: TubeSettings {
             l: Matrix2::identity() * l,
             ..TubeSettings::paper()
         },
         ..DesignParams::paper()
     })
-    .unwrap();
+    .unwrap()
+}
+
+fn worst_case_noise(l: f64) {
+    let amplitude = 0.002;
+    let p = QuadrotorParams::default();
+    let g = InnerLoopGains::design(&p).unwrap();
+    let design = paper_design_with_observer(l);
     let report = cascade_of(&design, &p, &g);
     // the signs that add up at the first inner step of period T, on the motor that peaks: found
     // from the simulated impulse response of a small noise pulse
@@ -200,14 +198,7 @@ fn a_nominal_speeding_up_lags_by_the_lag_per_speed() {
     for l in [1.0, 0.5] {
         let params = QuadrotorParams::default();
         let gains = InnerLoopGains::design(&params).unwrap();
-        let design = TubeDesign::new(DesignParams {
-            settings: TubeSettings {
-                l: Matrix2::identity() * l,
-                ..TubeSettings::paper()
-            },
-            ..DesignParams::paper()
-        })
-        .unwrap();
+        let design = paper_design_with_observer(l);
         let (ts, k, lg) = (
             design.params().settings.ts,
             design.k(),

@@ -5,19 +5,7 @@ use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::mpc::{MpcConfig, TubeMpc};
 use gvdeploy::qp::{solve_with_clarabel, GoldfarbIdnani, QpSettings, QpStatus};
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
+use gvdeploy::rng::SplitMix64 as Rng;
 
 #[test]
 fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
@@ -31,13 +19,13 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
     };
     let mut limited = TubeMpc::new(&design, &limited_config).unwrap();
     let mut gi: Option<GoldfarbIdnani> = None;
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let (mut optimal, mut infeasible, mut trivial, mut limited_optimal) = (0, 0, 0, 0);
     for case in 0..12_000 {
         // a random convex cell of 3 to 12 vertices around a random centre, 1 to 5 m across
         let c = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
         let size = rng.range(1.5, 12.0);
-        let k = 3 + (rng.next() * 10.0) as usize;
+        let k = 3 + (rng.uniform() * 10.0) as usize;
         let pts: Vec<Vec2> = (0..k)
             .map(|_| {
                 let t = rng.range(0.0, std::f64::consts::TAU);
@@ -46,7 +34,7 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
             .collect();
         let cell = ConvexPolygon::from_points(&pts).unwrap();
         let obj = c + Vec2::new(rng.range(-0.5, 0.5), rng.range(-0.5, 0.5));
-        let lambda = if rng.next() < 0.5 {
+        let lambda = if rng.uniform() < 0.5 {
             rng.range(0.01, 0.15)
         } else {
             rng.range(0.15, 0.95)
@@ -58,12 +46,12 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
         }
         // start at a random point of X (a random convex combination of its vertices), or
         // anywhere near the cell (then often trivially infeasible)
-        let x0 = if rng.next() < 0.9 {
+        let x0 = if rng.uniform() < 0.9 {
             let w: Vec<f64> = sets
                 .x
                 .vertices()
                 .iter()
-                .map(|_| rng.next().powi(3))
+                .map(|_| rng.uniform().powi(3))
                 .collect();
             let total: f64 = w.iter().sum();
             sets.x
@@ -75,7 +63,7 @@ fn active_set_agrees_with_clarabel_on_random_mpc_qps() {
         } else {
             c + Vec2::new(rng.range(-1.2, 1.2), rng.range(-1.2, 1.2)) * size
         };
-        let with_limit = rng.next() < 0.4;
+        let with_limit = rng.uniform() < 0.4;
         let v_prev = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
         let target = if with_limit { &mut limited } else { &mut mpc };
         let Some(qp) = target.build(x0, v_prev, obj, &sets.x, &sets.terminal) else {

@@ -89,14 +89,11 @@ mod tests {
     use super::*;
 
     /// Deterministic uniform numbers in [lo, hi).
-    fn uniform(seed: &mut u64, lo: f64, hi: f64) -> f64 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((*seed >> 11) as f64 / (1u64 << 53) as f64)
+    fn uniform(rng: &mut crate::rng::SplitMix64, lo: f64, hi: f64) -> f64 {
+        rng.range(lo, hi)
     }
 
-    fn random_polygon(seed: &mut u64, centre: Vec2, size: f64) -> ConvexPolygon {
+    fn random_polygon(seed: &mut crate::rng::SplitMix64, centre: Vec2, size: f64) -> ConvexPolygon {
         let n = 3 + (uniform(seed, 0.0, 6.0) as usize);
         let pts: Vec<Vec2> = (0..n)
             .map(|_| centre + Vec2::new(uniform(seed, -size, size), uniform(seed, -size, size)))
@@ -110,7 +107,7 @@ mod tests {
     /// point of `b` is on or beyond its line.
     #[test]
     fn random_pairs_are_separated_as_far_as_the_obstacle() {
-        let mut seed = 11;
+        let mut seed = crate::rng::SplitMix64::new(11);
         let (mut separated, mut refused) = (0, 0);
         for _ in 0..3000 {
             let size = uniform(&mut seed, 0.1, 1.0);

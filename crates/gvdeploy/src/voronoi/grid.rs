@@ -183,13 +183,8 @@ mod tests {
     /// `r · size` away: checked against brute force on random points.
     #[test]
     fn rings_partition_the_points_and_bound_their_distance() {
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::rng::SplitMix64::new(12345);
+        let mut next = move || rng.uniform();
         let mut grid = PointGrid::new();
         for case in 0..50 {
             let n = 1 + case * 7;
