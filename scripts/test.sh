@@ -26,8 +26,9 @@ else
 fi
 # MCAP recordings (run --mcap, replay --mcap) read back by Foxglove's mcap + mcap-ros2-support and by
 # rosbags, which share no code with gvdeploy-mcap; the live Foxglove server (run --foxglove) by a
-# client of the Foxglove WebSocket protocol written in the test, on loopback
-GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q crates/gvdeploy-mcap/tests/readers crates/gvdeploy-foxglove/tests/client
+# client of the Foxglove WebSocket protocol written in the test, on loopback; the px4_msgs type hashes
+# by rosbags from PX4 1.16's and 1.17's .msg files
+GVDEPLOY_BIN_DIR=target/debug target/ros2-env/bin/python -m pytest -q crates/gvdeploy-mcap/tests/readers crates/gvdeploy-foxglove/tests/client crates/gvdeploy-ros2/tests/px4
 # the Python package: built from the working tree into a virtual environment, then its pytest
 # suite (it compares against the command line built above)
 python3 -m venv target/python-env

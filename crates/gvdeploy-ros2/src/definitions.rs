@@ -9,8 +9,14 @@ pub enum FieldType {
     Bool,
     /// `int32`.
     Int32,
+    /// `uint8`.
+    Uint8,
+    /// `uint16`.
+    Uint16,
     /// `uint32`.
     Uint32,
+    /// `uint64`.
+    Uint64,
     /// `float32`.
     Float32,
     /// `float64`.
@@ -21,6 +27,8 @@ pub enum FieldType {
     Uint8Seq,
     /// `float64[N]` (a fixed-size array).
     Float64Array(usize),
+    /// `float32[N]` (a fixed-size array).
+    Float32Array(usize),
     /// Another message.
     Nested(&'static str),
     /// An unbounded sequence of another message.

@@ -9,13 +9,14 @@
 //! MCAP recordings (`gvdeploy-mcap`) store them: one definition of each message for both.
 //!
 //! With the feature `zenoh`, ROS 2 over Zenoh without ROS: nodes, publishers and subscriptions
-//! that follow rmw_zenoh's conventions ([`names`], [`node`]), so that `ros2 topic list`, `ros2
+//! that follow rmw_zenoh's conventions (`names`, `node`), so that `ros2 topic list`, `ros2
 //! topic echo`, rviz2 and rosbag2 on a machine with `RMW_IMPLEMENTATION=rmw_zenoh_cpp` see them
-//! as ROS 2 entities, with no bridge and no ROS installation here; [`io`] is what an agent and a
+//! as ROS 2 entities, with no bridge and no ROS installation here; `io` is what an agent and a
 //! vehicle say to each other on it (docs/protocol.md, "ROS 2").
 
 #![warn(missing_docs)]
 
+pub mod catalog;
 pub mod definitions;
 pub mod fleet;
 #[cfg(feature = "zenoh")]
@@ -27,6 +28,9 @@ pub mod names;
 #[cfg(feature = "zenoh")]
 pub mod node;
 mod odometry_cdr;
+pub mod px4;
+pub mod px4_definitions;
+pub mod px4_msgs;
 pub mod topics;
 pub mod type_hash;
 

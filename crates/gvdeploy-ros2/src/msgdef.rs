@@ -5,7 +5,8 @@
 //! fields, without their comments) and the constants below, so the schemas and the type hashes
 //! come from one list.
 
-use crate::definitions::{fields, FieldType};
+use crate::catalog::fields;
+use crate::definitions::FieldType;
 use crate::type_hash::UnknownType;
 
 /// The constants of a type's `.msg` file (type, name, value), which its fields do not list.
@@ -43,10 +44,14 @@ fn type_text(ty: FieldType) -> String {
     match ty {
         FieldType::Bool => "bool".into(),
         FieldType::Int32 => "int32".into(),
+        FieldType::Uint8 => "uint8".into(),
+        FieldType::Uint16 => "uint16".into(),
         FieldType::Uint32 => "uint32".into(),
+        FieldType::Uint64 => "uint64".into(),
         FieldType::Float32 => "float32".into(),
         FieldType::Float64 => "float64".into(),
         FieldType::Float64Array(n) => format!("float64[{n}]"),
+        FieldType::Float32Array(n) => format!("float32[{n}]"),
         FieldType::String => "string".into(),
         FieldType::Uint8Seq => "uint8[]".into(),
         FieldType::Nested(t) => short(t),

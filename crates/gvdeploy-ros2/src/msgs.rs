@@ -348,11 +348,12 @@ pub struct MarkerArray {
 
 macro_rules! ros_message {
     ($($t:ty => $name:literal),* $(,)?) => {
-        $(impl RosMessage for $t {
+        $(impl $crate::msgs::RosMessage for $t {
             const NAME: &'static str = $name;
         })*
     };
 }
+pub(crate) use ros_message;
 
 ros_message! {
     PoseStamped => "geometry_msgs/msg/PoseStamped",

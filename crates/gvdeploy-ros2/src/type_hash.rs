@@ -8,7 +8,8 @@
 //! Python's `json.dumps` writes it by default (`", "` and `": "` between items), which is what
 //! `rosidl_generator_type_description` hashes. Constants and default values are not part of it.
 
-use crate::definitions::{fields, Field, FieldType};
+use crate::catalog::fields;
+use crate::definitions::{Field, FieldType};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -24,10 +25,14 @@ impl FieldType {
         match self {
             Self::Bool => (15, 0, ""),
             Self::Int32 => (6, 0, ""),
+            Self::Uint8 => (3, 0, ""),
+            Self::Uint16 => (5, 0, ""),
             Self::Uint32 => (7, 0, ""),
+            Self::Uint64 => (9, 0, ""),
             Self::Float32 => (10, 0, ""),
             Self::Float64 => (11, 0, ""),
             Self::Float64Array(n) => (FIXED_ARRAY + 11, n, ""),
+            Self::Float32Array(n) => (FIXED_ARRAY + 10, n, ""),
             Self::String => (17, 0, ""),
             Self::Uint8Seq => (UNBOUNDED_SEQUENCE + 3, 0, ""),
             Self::Nested(t) => (NESTED, 0, t),
@@ -112,6 +117,16 @@ mod tests {
             rihs01("geometry_msgs/msg/PoseStamped").unwrap(),
             "RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8"
         );
+    }
+
+    #[test]
+    fn every_px4_message_has_the_hash_rosbags_computes_from_px4s_files() {
+        let recorded: std::collections::BTreeMap<String, String> =
+            serde_json::from_str(include_str!("../px4_msgs/hashes.json")).unwrap();
+        assert_eq!(recorded.len(), 5);
+        for (name, hash) in recorded {
+            assert_eq!(rihs01(&name).unwrap(), hash, "{name}");
+        }
     }
 
     #[test]
