@@ -38,14 +38,18 @@ pub enum TransportKind {
     /// As `zenoh`, and one process per vehicle (`gvdeploy-vehicle`): each agent gets its pose
     /// and sends its command over ROS 2 topics (rmw_zenoh's conventions), as on hardware.
     Ros2,
+    /// As `ros2`, each vehicle a PX4 stand-in (`gvdeploy-vehicle --io px4`): each agent flies it
+    /// as it would fly a PX4, over its Zenoh module's topics, in offboard velocity control.
+    Px4,
 }
 
 /// The transport options of `gvdeploy run`.
 #[derive(Debug, Clone)]
 #[cfg_attr(feature = "clap", derive(clap::Args))]
 pub struct TransportArgs {
-    /// local: one process; zenoh: one process per agent over Zenoh; ros2: as zenoh, with one
-    /// process per vehicle over ROS 2 topics (docs/protocol.md).
+    /// local: one process; zenoh: one process per agent over Zenoh; ros2 (px4): as zenoh, with one
+    /// process per vehicle over ROS 2 topics (px4: each a PX4 stand-in over its Zenoh topics;
+    /// docs/protocol.md).
     #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "local"))]
     pub transport: TransportKind,
     /// lockstep (a simulation) or realtime (a wall-clock period Ts; in process: a broadcast
@@ -83,7 +87,17 @@ pub struct TransportArgs {
 
 /// `N@T` or `N@T+D`.
 impl TransportArgs {
-    /// Whether the run goes over Zenoh (agents and, with `ros2`, vehicles in processes).
+    /// The vehicles' processes' protocol, if they have processes (`ros2`, `px4`).
+    fn vehicles(&self) -> Option<IoArg> {
+        match self.transport {
+            TransportKind::Ros2 => Some(IoArg::Ros2),
+            TransportKind::Px4 => Some(IoArg::Px4),
+            _ => None,
+        }
+    }
+
+    /// Whether the run goes over Zenoh (agents and, with `ros2` and `px4`, vehicles in
+    /// processes).
     pub fn distributed(&self) -> bool {
         self.transport != TransportKind::Local
     }
@@ -171,6 +185,7 @@ impl TransportArgs {
         TransportOut {
             kind: match self.transport {
                 TransportKind::Ros2 => "ros2",
+                TransportKind::Px4 => "px4",
                 _ => "zenoh",
             }
             .into(),
@@ -190,7 +205,7 @@ impl TransportArgs {
             steps_per_second: 0.0,
             step_ms_median: 0.0,
             step_ms_p99: 0.0,
-            poses_missing: (self.transport == TransportKind::Ros2).then_some(0),
+            poses_missing: self.vehicles().is_some().then_some(0),
             rejected: (!self.insecure).then(Default::default),
             security: Some(self.security_name().into()),
         }
@@ -284,7 +299,7 @@ pub fn launch(
     }
     let (mut router, endpoint) = router::start_router(args, dir, &keys)?;
     let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
-    let ros2 = args.transport == TransportKind::Ros2;
+    let io = args.vehicles();
     // what every process is given but its agent: the scenario, the plan, the session, the folder
     let every = ProcessArgs {
         plan: Some(plan_path),
@@ -293,8 +308,8 @@ pub fn launch(
         ..ProcessArgs::new(scenario_path.clone(), 0)
     };
     let mut vehicles = Vec::new();
-    if ros2 {
-        vehicles = vehicles::start(n, &every, args.clock, start_ns)?;
+    if let Some(io) = io {
+        vehicles = vehicles::start(n, &every, (args.clock, io), start_ns)?;
     }
     let mut agents = Vec::with_capacity(n);
     for id in 1..=n {
@@ -308,7 +323,7 @@ pub fn launch(
             start_ns: Some(start_ns),
             link: args.link.clone(),
             halt_at: halt_at(args, id),
-            io: if ros2 { IoArg::Ros2 } else { IoArg::Sim },
+            io: io.unwrap_or(IoArg::Sim),
             ..AgentArgs::new(scenario_path.clone(), id as u64, fleet)
         };
         agents.push(Process::start(

@@ -17,5 +17,7 @@ pub mod fleet_error;
 pub mod launcher;
 pub mod link_args;
 pub mod merge;
+mod namespace;
 pub mod options;
+pub mod px4_options;
 pub mod window;

@@ -110,7 +110,7 @@ pub enum OptionError {
     #[error("--ros-domain {0}: allowed 0 to 232")]
     RosDomain(u32),
     /// `--pose-timeout-ms` without `--io ros2`.
-    #[error("--pose-timeout-ms needs --io ros2")]
+    #[error("--pose-timeout-ms needs --io ros2 or px4")]
     PoseTimeoutWithoutRos2,
     /// `--pose-timeout-ms 0`.
     #[error("--pose-timeout-ms must be at least 1")]

@@ -4,6 +4,7 @@
 //! `--options FILE` (`command_line::options_or_exit`, feature `clap`), so options cross the process boundary once, typed.
 
 pub use crate::link_args::{LinkArgs, OptionError};
+use crate::namespace::parse_namespace;
 use std::path::{Path, PathBuf};
 
 /// `--out`'s default.
@@ -57,13 +58,17 @@ pub struct AgentArgs {
     /// Fault injection: once the step at this time (s) is logged, stop and wait to be killed.
     #[cfg_attr(feature = "clap", arg(long))]
     pub halt_at: Option<f64>,
-    /// Where the vehicle is: sim (simulated in this process) or ros2 (poses in and commands
-    /// out over ROS 2 topics, rmw_zenoh's conventions).
+    /// Where the vehicle is: sim (simulated in this process), ros2 (poses in and commands out
+    /// over ROS 2 topics, rmw_zenoh's conventions) or px4 (a PX4 autopilot over its Zenoh
+    /// module, offboard velocity control).
     #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "sim"))]
     pub io: IoArg,
     /// ROS 2: domain and namespace.
     #[cfg_attr(feature = "clap", command(flatten))]
     pub ros: RosArgs,
+    /// PX4: the vehicle's namespace and local origin.
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub px4: crate::px4_options::Px4Args,
     /// ROS 2: a pose older than this counts as missing and the agent brakes to hold (ms;
     /// default one period Ts).
     #[cfg_attr(feature = "clap", arg(long))]
@@ -79,6 +84,9 @@ pub enum IoArg {
     Sim,
     /// Over ROS 2: subscribes agent_N/pose, publishes agent_N/cmd_vel.
     Ros2,
+    /// A PX4 autopilot over its Zenoh module: vehicle_local_position in, offboard velocity
+    /// setpoints out (docs/protocol.md, "PX4").
+    Px4,
 }
 
 /// Where the agents and vehicles sit in the ROS 2 graph.
@@ -115,23 +123,6 @@ impl RosArgs {
     }
 }
 
-/// A ROS namespace: `/`, or `/name[/name…]` with names of letters, digits and `_` that do not
-/// start with a digit.
-fn parse_namespace(s: &str) -> Result<String, String> {
-    let ok_name = |n: &str| {
-        !n.is_empty()
-            && !n.starts_with(|c: char| c.is_ascii_digit())
-            && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-    };
-    match s.strip_prefix('/') {
-        Some("") => Ok(s.to_string()),
-        Some(rest) if rest.split('/').all(ok_name) => Ok(s.to_string()),
-        _ => Err(format!(
-            "{s:?} is not a ROS namespace; allowed: / or /name[/name...] of letters, digits and _"
-        )),
-    }
-}
-
 /// One vehicle of a scenario in a process of its own, over ROS 2 (docs/protocol.md, "ROS 2"):
 /// the scenario's plant and sensor (faults included) for agent N, subscribing agent_N/cmd_vel
 /// and publishing agent_N/pose (measured) and agent_N/true_pose (real).
@@ -152,9 +143,16 @@ pub struct VehicleArgs {
     /// Lockstep: how long the vehicle waits for a command before it stops (ms).
     #[cfg_attr(feature = "clap", arg(long, default_value_t = DEFAULT_JOIN_MS))]
     pub join_ms: u64,
+    /// ros2 (the vehicle's topics of `gvdeploy agent --io ros2`) or px4 (a stand-in for a PX4
+    /// autopilot: its topics, offboard rules and a velocity loop).
+    #[cfg_attr(feature = "clap", arg(long, value_enum, default_value = "ros2"))]
+    pub io: IoArg,
     /// ROS 2: domain and namespace.
     #[cfg_attr(feature = "clap", command(flatten))]
     pub ros: RosArgs,
+    /// PX4: the vehicle's namespace and local origin.
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub px4: crate::px4_options::Px4Args,
     /// Fault injection: from this time (s) on the vehicle publishes no pose (a silent sensor
     /// link): it still flies the commands it gets, with which its agent brakes to hold.
     #[cfg_attr(feature = "clap", arg(long))]
@@ -169,7 +167,9 @@ impl VehicleArgs {
             clock: ClockArg::Lockstep,
             start_ns: None,
             join_ms: DEFAULT_JOIN_MS,
+            io: IoArg::Ros2,
             ros: RosArgs::default(),
+            px4: Default::default(),
             silent_at: None,
         }
     }
@@ -177,6 +177,12 @@ impl VehicleArgs {
     /// The rules clap checks, for options that come as a document.
     pub fn validate(&self) -> Result<(), OptionError> {
         self.process.validate()?;
+        self.px4.validate()?;
+        if self.io == IoArg::Sim {
+            return Err(OptionError::Value(
+                "--io sim: a vehicle process is ros2 or px4".into(),
+            ));
+        }
         if let Some(t) = self.silent_at.filter(|t| !(t.is_finite() && *t >= 0.0)) {
             return Err(OptionError::SilentAt(t));
         }
@@ -304,6 +310,7 @@ impl AgentArgs {
             halt_at: None,
             io: IoArg::Sim,
             ros: RosArgs::default(),
+            px4: Default::default(),
             pose_timeout_ms: None,
         }
     }
@@ -314,6 +321,7 @@ impl AgentArgs {
         self.process.validate()?;
         self.link.validate()?;
         self.ros.validate()?;
+        self.px4.validate()?;
         match (self.io, self.pose_timeout_ms) {
             (IoArg::Sim, Some(_)) => Err(OptionError::PoseTimeoutWithoutRos2),
             (_, Some(0)) => Err(OptionError::PoseTimeoutZero),

@@ -30,6 +30,8 @@ pub mod node;
 mod odometry_cdr;
 pub mod px4;
 pub mod px4_definitions;
+#[cfg(feature = "zenoh")]
+pub mod px4_io;
 pub mod px4_msgs;
 pub mod topics;
 pub mod type_hash;

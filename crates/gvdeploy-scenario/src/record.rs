@@ -146,8 +146,15 @@ pub struct PlantLine {
 }
 
 impl AgentLine {
-    /// Takes the plant's fields from the vehicle's line of the same step.
+    /// Takes the plant's fields from the vehicle's line of the same step: where the agent did
+    /// not know the real position (a PX4 has none to tell it), the real position's margin in
+    /// the cell is the vehicle's.
     pub fn merge_vehicle(&mut self, v: &VehicleLine) {
+        if self.real != v.real {
+            let cell: Vec<Vec2> = self.cell.iter().copied().map(vec2).collect();
+            self.cell_margin = gvdeploy::geometry::ConvexPolygon::from_points(&cell)
+                .map_or(f64::NAN, |c| c.margin(vec2(v.real)));
+        }
         self.real = v.real;
         self.plant.clone_from(&v.plant);
     }

@@ -5,8 +5,8 @@
 //!
 //! | subject | may put | may subscribe to (and hear) |
 //! |---|---|---|
-//! | `agent-N` | `gvdeploy/<fleet>/broadcast/N`; ROS 2 `agent_N/{cmd_vel,nominal,cell}`, `markers` | every broadcast; `agent_N/{pose,true_pose}` |
-//! | `vehicle-N` | `agent_N/{pose,true_pose}` | `agent_N/cmd_vel` |
+//! | `agent-N` | `gvdeploy/<fleet>/broadcast/N`; ROS 2 `agent_N/{cmd_vel,nominal,cell}`, `markers`; PX4 `/px4_N/fmu/in/**` | every broadcast; `agent_N/{pose,true_pose}`; PX4 `/px4_N/fmu/out/**` |
+//! | `vehicle-N` | `agent_N/{pose,true_pose}`; PX4 `/px4_N/fmu/out/**` | `agent_N/cmd_vel`; PX4 `/px4_N/fmu/in/**` |
 //! | `observer` | nothing | everything of the fleet |
 //!
 //! Liveliness: agent N may declare `gvdeploy/<fleet>/alive/N` only, and ROS 2 tokens
@@ -132,11 +132,22 @@ impl Grant<'_> {
     }
 }
 
+/// PX4's topics to the vehicle, below its namespace.
+const PX4_IN: &str = "fmu/in";
+/// PX4's topics from the vehicle, below its namespace.
+const PX4_OUT: &str = "fmu/out";
+
 /// The `access_control` section for fleet `fleet` (its id as the agents' `--fleet`) of `agents`
 /// agents, with their ROS 2 topics under `ros`: default deny, one subject per certificate.
 pub fn access_control(fleet: u64, agents: usize, ros: &RosKeys) -> Value {
     let root = format!("gvdeploy/{fleet:016x}");
-    let everything = vec![format!("{root}/**"), ros.all()];
+    // agent N's PX4 (`--io px4`, or its stand-in) in its default namespace `/px4_N`
+    let px4 = |n: usize| RosKeys {
+        domain: ros.domain,
+        namespace: format!("/px4_{n}"),
+    };
+    let mut everything = vec![format!("{root}/**"), ros.all()];
+    everything.extend((1..=agents).map(|n| px4(n).all()));
     let graph = vec![format!("{root}/alive/*"), ros.graph()];
     let mut rules = vec![
         // discovery: liveliness subscribers and queries in, tokens and replies out
@@ -166,23 +177,33 @@ pub fn access_control(fleet: u64, agents: usize, ros: &RosKeys) -> Value {
                 t(AgentTopic::Nominal),
                 t(AgentTopic::Cell),
                 ros.topic(MARKERS),
+                px4(n).topic(PX4_IN),
             ],
             hears: vec![
                 format!("{root}/broadcast/*"),
                 t(AgentTopic::Pose),
                 t(AgentTopic::TruePose),
+                px4(n).topic(PX4_OUT),
             ],
             tokens: vec![
                 format!("{root}/alive/{}", n - 1),
                 ros.node_tokens(&agent_node(n)),
+                px4(n).node_tokens(&agent_node(n)),
             ],
         }
         .add(&mut rules, &mut policies);
         Grant {
             who: &vehicle,
-            says: vec![t(AgentTopic::Pose), t(AgentTopic::TruePose)],
-            hears: vec![t(AgentTopic::CmdVel)],
-            tokens: vec![ros.node_tokens(&vehicle_node(n))],
+            says: vec![
+                t(AgentTopic::Pose),
+                t(AgentTopic::TruePose),
+                px4(n).topic(PX4_OUT),
+            ],
+            hears: vec![t(AgentTopic::CmdVel), px4(n).topic(PX4_IN)],
+            tokens: vec![
+                ros.node_tokens(&vehicle_node(n)),
+                px4(n).node_tokens(&vehicle_node(n)),
+            ],
         }
         .add(&mut rules, &mut policies);
         subjects.push(json!({"id": agent, "cert_common_names": [agent]}));

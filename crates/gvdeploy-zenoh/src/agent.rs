@@ -32,6 +32,7 @@ use std::time::{Duration, Instant, SystemTime};
 
 mod error;
 mod process;
+mod px4_side;
 mod side;
 
 /// How the agents keep time.
@@ -103,6 +104,18 @@ pub enum VehicleIo {
         /// period `Ts`.
         pose_timeout: Option<Duration>,
     },
+    /// A PX4 autopilot over its Zenoh module (docs/protocol.md, "PX4"): its local position in,
+    /// offboard velocity setpoints out.
+    Px4 {
+        /// The ROS domain id its zenoh module uses.
+        domain: u32,
+        /// Its namespace (`/px4_N`).
+        namespace: String,
+        /// The workspace point at its local NED origin.
+        origin: Vec2,
+        /// A position older than this counts as missing; `None`: one period `Ts`.
+        pose_timeout: Option<Duration>,
+    },
 }
 
 fn unix_ns(t: SystemTime) -> u64 {
@@ -155,7 +168,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
                     domain: place.domain,
                     namespace: place.namespace.clone(),
                 },
-                VehicleIo::Sim => RosKeys::default(),
+                VehicleIo::Sim | VehicleIo::Px4 { .. } => RosKeys::default(),
             };
             Some(access_control(opts.fleet, n, &ros))
         }
@@ -202,6 +215,19 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
                 last_command: None,
                 tube,
             }
+        }
+        VehicleIo::Px4 {
+            domain,
+            namespace,
+            origin,
+            pose_timeout,
+        } => {
+            let end =
+                crate::ros2::px4_io::Px4AgentEnd::open(bus.session(), *domain, namespace, i + 1)
+                    .map_err(AgentError::Ros)?;
+            let timeout = pose_timeout.unwrap_or(Duration::from_secs_f64(ts));
+            let p = px4_side::Px4Side::start(end, *origin, timeout, opts.join, i + 1)?;
+            Side::Px4(Box::new(p))
         }
     };
     let out = &opts.process.out;

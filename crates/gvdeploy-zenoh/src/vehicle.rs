@@ -8,14 +8,18 @@
 //! - Lockstep: the pose of step `k` is stamped `k Ts` and sent (again every 25 ms) until the
 //!   command stamped `k Ts` arrives; the plant then flies it for one period. With nothing lost
 //!   the loop is the in-process simulation's, to the bit.
-//! - Real time: half a period before each of the agent's steps (at `start + (k − ½) Ts`) the
-//!   plant flies the newest command for one period (none yet: at rest) and the pose is sent,
-//!   stamped with the wall clock.
+//! - Real time: a quarter period before each of the agent's steps (at `start + (k − ¼) Ts`) the
+//!   pose is sent, stamped with the wall clock; the command the agent sends at its step `k` (the
+//!   first stamped after `start + (k − ⅛) Ts`, waited for until `start + (k + ½) Ts`; none: the
+//!   vehicle holds) is flown for one period: model (1), `x(k+1) = x(k) + Ts v(k)`, on the wall
+//!   clock. (Until 2026-12-25 the plant flew the newest command at `(k − ½) Ts`, one step late,
+//!   and the loop with that delay was unstable: the paper over `--transport ros2 --clock
+//!   realtime` left its cells by 0.66 m.)
 
 use crate::agent::ProcessOptions;
 use crate::agent::{AgentError, Clock};
 use crate::ros2::io::{self as rosio, RosPlace, VehicleEnd};
-use crate::ros2::msgs::{Time, TwistStamped};
+use crate::ros2::msgs::Time;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::{Plant, Vehicle};
 use gvdeploy_scenario::record::{sample_row, vehicle_record_path, PlantLine, VehicleLine};
@@ -33,13 +37,75 @@ pub struct VehicleOptions {
     pub start: Option<SystemTime>,
     /// Lockstep: how long to wait for a command before giving up.
     pub join: Duration,
-    /// Domain and namespace.
-    pub place: RosPlace,
+    /// The topics it speaks: ROS 2's (domain and namespace), or a PX4's.
+    pub link: VehicleProtocol,
     /// From this time (s) on no pose is published.
     pub silent_at: Option<f64>,
 }
 
+/// The topics a vehicle process speaks.
+#[derive(Debug, Clone)]
+pub enum VehicleProtocol {
+    /// `gvdeploy agent --io ros2`'s: `agent_N/pose`, `agent_N/true_pose`, `agent_N/cmd_vel`.
+    Ros2(RosPlace),
+    /// A PX4 autopilot's, with its offboard rules: the stand-in of `gvdeploy agent --io px4`.
+    Px4(px4_standin::Px4Place),
+}
+
 const RESEND: Duration = Duration::from_millis(25);
+
+/// When a message is stamped: step `k` of period `Ts` (lockstep), or a wall-clock time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Stamp {
+    /// Step `k` of period `Ts`: `k Ts` from time zero.
+    Step(u64, f64),
+    /// The wall clock now.
+    Now,
+    /// A wall-clock time (ns since the Unix epoch).
+    At(u64),
+}
+
+/// A vehicle's side of its topics.
+pub(crate) trait VehicleLink {
+    /// Sends the real position (where the topics have it), the measurement and the altitude
+    /// error.
+    fn send(&self, stamp: Stamp, real: Vec2, y: Vec2, z: f64) -> Result<(), AgentError>;
+    /// The command stamped at or after `stamp` (lockstep: step `k`'s, or a newer one: the agent
+    /// gave up on this pose and moved on, and flying it puts the two back in step; real time:
+    /// the first sent since), waited for up to `wait`.
+    fn command_of(&self, stamp: Stamp, wait: Duration) -> Option<Vec2>;
+}
+
+/// The ROS 2 topics of `gvdeploy agent --io ros2`.
+struct Ros2Link {
+    end: VehicleEnd,
+}
+
+fn ros_stamp(stamp: Stamp) -> Time {
+    match stamp {
+        Stamp::Step(k, ts) => rosio::step_stamp(k, ts),
+        Stamp::Now => Time::from_ns(unix_ns()),
+        Stamp::At(ns) => Time::from_ns(ns),
+    }
+}
+
+impl VehicleLink for Ros2Link {
+    fn send(&self, stamp: Stamp, real: Vec2, y: Vec2, z: f64) -> Result<(), AgentError> {
+        let stamp = ros_stamp(stamp);
+        // the true pose first: the agent takes it for the record once the pose is there
+        (self.end.true_pose.publish(&rosio::pose(stamp, real, z))).map_err(AgentError::Ros)?;
+        (self.end.pose.publish(&rosio::pose(stamp, y, z))).map_err(AgentError::Ros)
+    }
+
+    fn command_of(&self, stamp: Stamp, wait: Duration) -> Option<Vec2> {
+        let stamp = ros_stamp(stamp);
+        let got = self.end.cmd_vel.wait_for(|c| c.header.stamp >= stamp, wait);
+        got.map(|(c, _)| rosio::planar_velocity(&c))
+    }
+}
+
+mod px4_standin;
+pub use px4_standin::Px4Place;
 
 /// Runs vehicle `opts.process.id` to the end of the scenario (or until its agent stops
 /// commanding).
@@ -50,7 +116,12 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
     let (mut plant, sensor) = opts.process.plant(&file, &plan)?;
     let config = opts.process.session_config(None)?;
     let session = zenoh_open(config)?;
-    let end = VehicleEnd::open(&session, &opts.place, i + 1).map_err(AgentError::Ros)?;
+    let link: Box<dyn VehicleLink> = match &opts.link {
+        VehicleProtocol::Ros2(place) => Box::new(Ros2Link {
+            end: VehicleEnd::open(&session, place, i + 1).map_err(AgentError::Ros)?,
+        }),
+        VehicleProtocol::Px4(px4) => Box::new(px4_standin::Px4Link::open(&session, px4, i + 1)?),
+    };
     let out = &opts.process.out;
     std::fs::create_dir_all(out).map_err(AgentError::record(out))?;
     let path = vehicle_record_path(out, i + 1);
@@ -58,14 +129,13 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
     let start = opts
         .start
         .unwrap_or_else(|| SystemTime::now() + Duration::from_secs(1));
-    let mut newest: Option<TwistStamped> = None;
+    let wall = |t: f64| start + Duration::from_secs_f64(t.max(0.0));
     for k in 0..=steps as u64 {
         let t = k as f64 * ts;
         let silent = opts.silent_at.is_some_and(|s| t >= s - 1e-9);
-        if opts.clock == Clock::RealTime && k > 0 {
-            // fly the newest command for the period before this pose
-            let tick = start + Duration::from_secs_f64((k as f64 - 0.5) * ts);
-            if let Ok(d) = tick.duration_since(SystemTime::now()) {
+        if opts.clock == Clock::RealTime {
+            // the pose a quarter period before the agent's step
+            if let Ok(d) = wall(t - 0.25 * ts).duration_since(SystemTime::now()) {
                 std::thread::sleep(d);
             }
         }
@@ -73,43 +143,33 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
         let y = sensor.measure(real, t);
         let z = plant.altitude_error().unwrap_or(0.0);
         let stamp = match opts.clock {
-            Clock::Lockstep => rosio::step_stamp(k, ts),
-            Clock::RealTime => Time::from_ns(unix_ns()),
+            Clock::Lockstep => Stamp::Step(k, ts),
+            Clock::RealTime => Stamp::Now,
         };
-        let send = |end: &VehicleEnd| -> Result<(), AgentError> {
-            if silent {
-                return Ok(());
-            }
-            // the true pose first: the agent takes it for the record once the pose is there
-            end.true_pose
-                .publish(&rosio::pose(stamp, real, z))
-                .map_err(AgentError::Ros)?;
-            end.pose
-                .publish(&rosio::pose(stamp, y, z))
-                .map_err(AgentError::Ros)
+        let send = || match silent {
+            true => Ok(()),
+            false => link.send(stamp, real, y, z),
         };
         let command = match opts.clock {
             Clock::Lockstep => {
                 let mut got = None;
                 let mut waited = Duration::ZERO;
                 while got.is_none() && waited < opts.join {
-                    send(&end)?;
-                    // a newer command: the agent gave up on this pose and moved on (flying it
-                    // puts the two back in step)
-                    got = end.cmd_vel.wait_for(|c| c.header.stamp >= stamp, RESEND);
+                    send()?;
+                    got = link.command_of(stamp, RESEND);
                     waited += RESEND;
                 }
-                got.map(|(c, _)| c)
+                got
             }
             Clock::RealTime => {
-                send(&end)?;
-                if let Some((c, _)) = end.cmd_vel.latest() {
-                    newest = Some(c);
-                }
-                newest.clone()
+                send()?;
+                // the command of this step: sent after the agent's tick, before half a period
+                let since = unix_ns_of(wall(t - 0.125 * ts));
+                let until = wall(t + 0.5 * ts).duration_since(SystemTime::now());
+                link.command_of(Stamp::At(since), until.unwrap_or_default())
             }
         };
-        let v = command.as_ref().map(rosio::planar_velocity);
+        let v = command;
         let mut line = VehicleLine {
             k,
             agent: i + 1,
@@ -148,6 +208,11 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
 fn zenoh_open(config: zenoh::Config) -> Result<zenoh::Session, AgentError> {
     use zenoh::Wait;
     zenoh::open(config).wait().map_err(AgentError::Zenoh)
+}
+
+fn unix_ns_of(t: SystemTime) -> u64 {
+    t.duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64)
 }
 
 fn unix_ns() -> u64 {

@@ -664,3 +664,203 @@ fn a_fleet_started_by_hand_is_merged_into_the_outputs_of_the_in_process_run() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Every number of two `steps.jsonl` files, pairwise: the largest difference (both files the
+/// same shape).
+fn largest_difference(a: &Path, b: &Path) -> f64 {
+    fn walk(x: &Value, y: &Value, worst: &mut f64) {
+        match (x, y) {
+            (Value::Number(p), Value::Number(q)) => {
+                *worst = worst.max((p.as_f64().unwrap() - q.as_f64().unwrap()).abs());
+            }
+            (Value::Array(p), Value::Array(q)) => {
+                assert_eq!(p.len(), q.len());
+                p.iter().zip(q).for_each(|(p, q)| walk(p, q, worst));
+            }
+            (Value::Object(p), Value::Object(q)) => {
+                assert_eq!(p.len(), q.len());
+                p.iter().for_each(|(k, v)| walk(v, &q[k], worst));
+            }
+            (p, q) => assert_eq!(p, q),
+        }
+    }
+    let (a, b) = (
+        std::fs::read_to_string(a).unwrap(),
+        std::fs::read_to_string(b).unwrap(),
+    );
+    assert_eq!(a.lines().count(), b.lines().count());
+    let mut worst = 0.0_f64;
+    for (x, y) in a.lines().zip(b.lines()) {
+        let (x, y): (Value, Value) = (
+            serde_json::from_str(x).unwrap(),
+            serde_json::from_str(y).unwrap(),
+        );
+        walk(&x, &y, &mut worst);
+    }
+    worst
+}
+
+/// What the PX4 side of a run says on its logs: every agent had its vehicle in offboard and
+/// armed before step 0, and no stand-in saw a heartbeat gap above 0.5 s while flying.
+fn px4_engaged(dir: &Path, n: u64) {
+    for i in 1..=n {
+        let agent = std::fs::read_to_string(dir.join(format!("agent-{i}.log"))).unwrap();
+        assert!(
+            agent.contains("PX4 in offboard and armed"),
+            "agent {i}: {agent}"
+        );
+        assert!(!agent.contains("left offboard"), "agent {i}: {agent}");
+        let vehicle = std::fs::read_to_string(dir.join(format!("vehicle-{i}.log"))).unwrap();
+        let gap: u64 = (vehicle
+            .split("largest heartbeat gap while offboard and armed ")
+            .nth(1))
+        .and_then(|r| r.split(' ').next())
+        .and_then(|ms| ms.parse().ok())
+        .unwrap_or_else(|| panic!("vehicle {i}: {vehicle}"));
+        assert!(gap <= 500, "vehicle {i}: a heartbeat gap of {gap} ms");
+    }
+}
+
+/// `run --transport px4` in lockstep: each agent flies a PX4 stand-in over PX4's Zenoh topics
+/// (offboard velocity control, point-mass loop). PX4's messages carry float32 positions and
+/// velocities, so the run is the in-process run up to float32 rounding, not to the bit: every
+/// number of `steps.jsonl` within 1e-5 (m, m/s), the same convergence, the same safety.
+#[test]
+fn the_paper_and_sixteen_agents_over_px4_stand_ins_in_lockstep_are_the_in_process_runs() {
+    for name in ["paper.toml", "fleet16.toml"] {
+        let (local, px4) = (
+            out_dir(&format!("{name}-px4-local")),
+            out_dir(&format!("{name}-px4")),
+        );
+        let file = example(name);
+        let args = [file.to_str().unwrap(), "--plant", "integrator"];
+        let a = run(&args, &local);
+        let b = run(&[&args[..], &["--transport", "px4"]].concat(), &px4);
+        let t = &b["transport"];
+        assert_eq!(
+            (t["kind"].as_str(), t["poses_missing"].as_u64()),
+            (Some("px4"), Some(0))
+        );
+        for key in ["time_to_converge_s", "converged", "fallback_steps"] {
+            assert_eq!(a[key], b[key], "{name}: {key}");
+        }
+        let margin = |s: &Value| s["min_cell_margin"].as_f64().unwrap();
+        assert!(
+            (margin(&a) - margin(&b)).abs() < 1e-5 && margin(&b) > 0.0,
+            "{name}"
+        );
+        let worst = largest_difference(&local.join("steps.jsonl"), &px4.join("steps.jsonl"));
+        println!("{name} over PX4 stand-ins: largest difference from in process {worst:.2e}");
+        assert!(worst < 1e-5, "{name}: {worst}");
+        px4_engaged(&px4.join("agents"), a["agents"].as_u64().unwrap());
+        let _ = std::fs::remove_dir_all(&local);
+        let _ = std::fs::remove_dir_all(&px4);
+    }
+}
+
+/// Two agents `--io px4` fly two PX4 stand-ins on a loopback router in real time: offboard and
+/// armed before step 0, no heartbeat gap above 0.5 s, every setpoint the agent's command in NED
+/// (float32), each real position inside its cell at every step (the monitor's), and each
+/// measured position within 0.15 m of its Chebyshev centre at the end.
+#[test]
+fn two_agents_fly_two_px4_stand_ins_in_real_time() {
+    let dir = out_dir("px4-realtime");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("two.toml");
+    let text = "duration = 10.0\n[plant]\nkind = \"integrator\"\n[output]\nfigures = false\n[[agents]]\ninitial = [-2.2, -0.5]\nhalf_extent = [0.2, 0.2]\n[[agents]]\ninitial = [2.2, 0.5]\nhalf_extent = [0.2, 0.2]\n";
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("out");
+    let s = run(
+        &[
+            file.to_str().unwrap(),
+            "--transport",
+            "px4",
+            "--clock",
+            "realtime",
+        ],
+        &out,
+    );
+    assert_eq!(s["transport"]["kind"], "px4");
+    assert!(s["min_cell_margin"].as_f64().unwrap() > 0.0, "{s}");
+    let agents = out.join("agents");
+    px4_engaged(&agents, 2);
+    let last: Value = serde_json::from_str(
+        std::fs::read_to_string(out.join("steps.jsonl"))
+            .unwrap()
+            .lines()
+            .last()
+            .unwrap(),
+    )
+    .unwrap();
+    for a in last["agents"].as_array().unwrap() {
+        let (y, c) = (point(&a["measured"]), point(&a["chebyshev"]));
+        let d = ((y[0] - c[0]).powi(2) + (y[1] - c[1]).powi(2)).sqrt();
+        assert!(d <= 0.15, "agent {}: {d:.3} m from its centre", a["id"]);
+    }
+    // every command the stand-in flew is one the agent sent, as float32 (east, north)
+    for i in 1..=2 {
+        let sent: Vec<[f64; 2]> = lines(&agents.join(format!("agent-{i}.jsonl")))
+            .map(|l| point(&l["command"]))
+            .collect();
+        for l in lines(&agents.join(format!("vehicle-{i}.jsonl"))) {
+            if l["command"].is_null() {
+                continue;
+            }
+            let c = point(&l["command"]);
+            let f32s = |v: [f64; 2]| [v[0] as f32 as f64, v[1] as f32 as f64];
+            assert!(
+                c == [0.0, 0.0] || sent.iter().any(|&v| f32s(v) == c),
+                "vehicle {i}: {c:?}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn point(v: &Value) -> [f64; 2] {
+    [v[0].as_f64().unwrap(), v[1].as_f64().unwrap()]
+}
+
+fn lines(path: &Path) -> impl Iterator<Item = Value> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let lines: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    lines.into_iter()
+}
+
+/// `run --transport ros2 --clock realtime`: each vehicle process flies its agent's command of
+/// step `k` over the period that follows it (model (1) on the wall clock), so the paper in real
+/// time is safe with the in-process run's margin. Until 2026-12-25 the vehicle flew the newest
+/// command half a period before the agent's step, one step late, and that loop was unstable
+/// (the paper left its cells by 0.66 m at 6.4 s).
+#[test]
+fn vehicles_in_real_time_fly_each_command_over_its_own_period() {
+    let paper = example("paper.toml");
+    let args = [
+        paper.to_str().unwrap(),
+        "--plant",
+        "integrator",
+        "--duration",
+        "4",
+    ];
+    let local = run(&args, &out_dir("ros2-rt-local"));
+    let out = out_dir("ros2-rt");
+    let s = run(
+        &[&args[..], &["--transport", "ros2", "--clock", "realtime"]].concat(),
+        &out,
+    );
+    // at most each agent's first pose, which may come before the vehicle is up
+    assert!(s["transport"]["poses_missing"].as_u64().unwrap() <= 4, "{s}");
+    assert_eq!(s["safe"], true);
+    let margin = |s: &Value| s["min_cell_margin"].as_f64().unwrap();
+    assert!(
+        (margin(&s) - margin(&local)).abs() < 1e-9,
+        "{} vs {}",
+        margin(&s),
+        margin(&local)
+    );
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(out_dir("ros2-rt-local"));
+}

@@ -3,7 +3,7 @@
 
 use super::{binary, Process};
 use crate::fleet_error::{FleetError, Result};
-use crate::options::{ClockArg, ProcessArgs, VehicleArgs};
+use crate::options::{ClockArg, IoArg, ProcessArgs, VehicleArgs};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 pub(super) fn start(
     n: usize,
     every: &ProcessArgs,
-    clock: ClockArg,
+    (clock, io): (ClockArg, IoArg),
     start_ns: u64,
 ) -> Result<Vec<Process>> {
     let mut vehicles = Vec::with_capacity(n);
@@ -26,6 +26,7 @@ pub(super) fn start(
                 ..every.clone()
             },
             clock,
+            io,
             start_ns: Some(start_ns),
             ..VehicleArgs::new(every.file.clone(), id as u64)
         };

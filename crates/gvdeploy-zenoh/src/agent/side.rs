@@ -32,6 +32,8 @@ pub(super) enum Side {
         last_command: Option<(u64, TwistStamped)>,
         tube: ConvexPolygon,
     },
+    /// A PX4 autopilot over its Zenoh module.
+    Px4(Box<super::px4_side::Px4Side>),
 }
 
 /// How often a lockstep agent resends its last command while it waits for the next pose.
@@ -62,6 +64,14 @@ impl Side {
                 last_command,
                 ..
             } => (end, *timeout, last_command),
+            Self::Px4(p) => {
+                let y = p.measure(k, ts, clock, deadline)?;
+                return Ok(Measured {
+                    measured: y,
+                    real: y.unwrap_or(Vec2::repeat(f64::NAN)),
+                    altitude_error: None,
+                });
+            }
         };
         let pose = match clock {
             Clock::Lockstep => {
@@ -133,6 +143,7 @@ impl Side {
                 tube,
                 ..
             } => (end, last_command, tube),
+            Self::Px4(p) => return p.command(k, ts, clock, command),
         };
         let stamp = match clock {
             Clock::Lockstep => rosio::step_stamp(k, ts),
@@ -160,6 +171,9 @@ impl Side {
     /// (nothing subscribes to `cmd_vel` any more) or `bound` has passed, since a vehicle waits
     /// for its last command and a put may be dropped on a congested link.
     pub(super) fn hand_over(&self, bound: Duration) -> Result<(), AgentError> {
+        if let Self::Px4(p) = self {
+            return p.hand_over(bound);
+        }
         let Self::Ros2 {
             end,
             last_command: Some((_, c)),

@@ -17,6 +17,7 @@ use std::time::Duration;
 fn options(a: AgentArgs) -> Result<AgentOptions, AgentError> {
     a.validate()
         .map_err(|e| AgentError::Options(e.to_string()))?;
+    let n = a.process.id;
     let process = ProcessOptions::resolve(a.process, Identity::Agent)?;
     Ok(AgentOptions {
         process,
@@ -40,6 +41,12 @@ fn options(a: AgentArgs) -> Result<AgentOptions, AgentError> {
                     domain: a.ros.ros_domain,
                     namespace: a.ros.ros_namespace,
                 },
+                pose_timeout: a.pose_timeout_ms.map(Duration::from_millis),
+            },
+            IoArg::Px4 => VehicleIo::Px4 {
+                domain: a.ros.ros_domain,
+                namespace: a.px4.namespace(n),
+                origin: gvdeploy::geometry::Vec2::from(a.px4.origin()),
                 pose_timeout: a.pose_timeout_ms.map(Duration::from_millis),
             },
         },

@@ -7,26 +7,35 @@
 
 #![warn(missing_docs)]
 
-use gvdeploy_fleet::options::{start_time, VehicleArgs};
+use gvdeploy_fleet::options::{start_time, IoArg, VehicleArgs};
 use gvdeploy_zenoh::agent::{AgentError, ProcessOptions};
 use gvdeploy_zenoh::ros2::io::RosPlace;
 use gvdeploy_zenoh::tls::Identity;
-use gvdeploy_zenoh::vehicle::{run_vehicle, VehicleOptions};
+use gvdeploy_zenoh::vehicle::{run_vehicle, Px4Place, VehicleOptions, VehicleProtocol};
 use std::process::ExitCode;
 use std::time::Duration;
 
 fn options(a: VehicleArgs) -> Result<VehicleOptions, AgentError> {
     a.validate()
         .map_err(|e| AgentError::Options(e.to_string()))?;
+    let n = a.process.id;
     let process = ProcessOptions::resolve(a.process, Identity::Vehicle)?;
     Ok(VehicleOptions {
         process,
         clock: a.clock.into(),
         start: start_time(a.start_ns),
         join: Duration::from_millis(a.join_ms),
-        place: RosPlace {
-            domain: a.ros.ros_domain,
-            namespace: a.ros.ros_namespace,
+        link: match a.io {
+            IoArg::Px4 => VehicleProtocol::Px4(Px4Place {
+                domain: a.ros.ros_domain,
+                namespace: a.px4.namespace(n),
+                origin: gvdeploy::geometry::Vec2::from(a.px4.origin()),
+                system_id: (100 + n % 156) as u8,
+            }),
+            _ => VehicleProtocol::Ros2(RosPlace {
+                domain: a.ros.ros_domain,
+                namespace: a.ros.ros_namespace,
+            }),
         },
         silent_at: a.silent_at,
     })
