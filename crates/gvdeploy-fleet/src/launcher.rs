@@ -298,7 +298,13 @@ pub fn launch(
         router::make_keys(&keys, n, fleet)?;
     }
     let (mut router, endpoint) = router::start_router(args, dir, &keys)?;
-    let start_ns = (now + Duration::from_secs(2)).as_nanos() as u64;
+    // real time: step 0 once every process is up (a PX4 agent engages its vehicle first: its
+    // heartbeat for a second, then offboard and arming)
+    let lead = match args.transport {
+        TransportKind::Px4 => Duration::from_secs(4),
+        _ => Duration::from_secs(2),
+    };
+    let start_ns = (now + lead).as_nanos() as u64;
     let io = args.vehicles();
     // what every process is given but its agent: the scenario, the plan, the session, the folder
     let every = ProcessArgs {

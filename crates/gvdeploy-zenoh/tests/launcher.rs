@@ -852,7 +852,10 @@ fn vehicles_in_real_time_fly_each_command_over_its_own_period() {
         &out,
     );
     // at most each agent's first pose, which may come before the vehicle is up
-    assert!(s["transport"]["poses_missing"].as_u64().unwrap() <= 4, "{s}");
+    assert!(
+        s["transport"]["poses_missing"].as_u64().unwrap() <= 4,
+        "{s}"
+    );
     assert_eq!(s["safe"], true);
     let margin = |s: &Value| s["min_cell_margin"].as_f64().unwrap();
     assert!(
