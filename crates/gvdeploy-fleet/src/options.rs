@@ -157,6 +157,10 @@ pub struct VehicleArgs {
     /// link): it still flies the commands it gets, with which its agent brakes to hold.
     #[cfg_attr(feature = "clap", arg(long))]
     pub silent_at: Option<f64>,
+    /// PX4 stand-in, fault injection: from this time (s) on the vehicle leaves offboard and
+    /// holds position, as when its pilot takes over (its agent holds too, and says so).
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub hold_at: Option<f64>,
 }
 
 impl VehicleArgs {
@@ -171,6 +175,7 @@ impl VehicleArgs {
             ros: RosArgs::default(),
             px4: Default::default(),
             silent_at: None,
+            hold_at: None,
         }
     }
 
@@ -185,6 +190,17 @@ impl VehicleArgs {
         }
         if let Some(t) = self.silent_at.filter(|t| !(t.is_finite() && *t >= 0.0)) {
             return Err(OptionError::SilentAt(t));
+        }
+        match self.hold_at {
+            Some(t) if !(t.is_finite() && t >= 0.0) => {
+                return Err(OptionError::Value(format!(
+                    "--hold-at must be a time >= 0 (s), got {t}"
+                )))
+            }
+            Some(_) if self.io != IoArg::Px4 => {
+                return Err(OptionError::Value("--hold-at needs --io px4".into()))
+            }
+            _ => {}
         }
         self.ros.validate()
     }

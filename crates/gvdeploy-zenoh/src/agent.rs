@@ -187,38 +187,10 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         endpoints: opts.process.connect.join(", "),
         why,
     };
-    // a PX4 first, on a session of its own: offboard and armed before this agent joins the fleet,
-    // so that no agent starts step 0 while another still engages its vehicle
-    let px4 = match &opts.io {
-        VehicleIo::Px4 {
-            domain,
-            namespace,
-            origin,
-            pose_timeout,
-        } => {
-            use zenoh::Wait;
-            let session = zenoh::open(config.clone())
-                .wait()
-                .map_err(AgentError::Zenoh)?;
-            let end = crate::ros2::px4_io::Px4AgentEnd::open(&session, *domain, namespace, i + 1)
-                .map_err(AgentError::Ros)?;
-            let timeout = pose_timeout.unwrap_or(Duration::from_secs_f64(ts));
-            let engaged = (end, *origin, timeout);
-            Some(px4_side::Px4Side::start(
-                session,
-                engaged,
-                opts.join,
-                i + 1,
-            )?)
-        }
-        _ => None,
-    };
-    let bus =
-        BroadcastBus::open(config, opts.fleet, i as u32, n as u32, faults, keys).map_err(|e| {
-            match opts.process.connect.is_empty() {
-                true => AgentError::Bus(e),
-                false => unreached(crate::session::without_source_paths(&e.to_string())),
-            }
+    let mut bus = BroadcastBus::open_unjoined(config, opts.fleet, i as u32, n as u32, faults, keys)
+        .map_err(|e| match opts.process.connect.is_empty() {
+            true => AgentError::Bus(e),
+            false => unreached(crate::session::without_source_paths(&e.to_string())),
         })?;
     if !opts.process.connect.is_empty() && !bus.reaches_anyone(opts.join) {
         return Err(unreached(format!(
@@ -226,16 +198,12 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
             opts.join.as_secs_f64()
         )));
     }
-    let mut side = match (&opts.io, px4) {
-        (_, Some(p)) => Side::Px4(Box::new(p)),
-        (VehicleIo::Sim | VehicleIo::Px4 { .. }, None) => Side::Sim(plant, sensor),
-        (
-            VehicleIo::Ros2 {
-                place,
-                pose_timeout,
-            },
-            None,
-        ) => {
+    let mut side = match &opts.io {
+        VehicleIo::Sim => Side::Sim(plant, sensor),
+        VehicleIo::Ros2 {
+            place,
+            pose_timeout,
+        } => {
             let end =
                 Box::new(AgentEnd::open(bus.session(), place, i + 1).map_err(AgentError::Ros)?);
             let tube = agent.design().tube().clone();
@@ -246,7 +214,23 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
                 tube,
             }
         }
+        // a PX4 offboard and armed before this agent joins the fleet, so that no agent starts
+        // step 0 while another still engages its vehicle
+        VehicleIo::Px4 {
+            domain,
+            namespace,
+            origin,
+            pose_timeout,
+        } => {
+            let end =
+                crate::ros2::px4_io::Px4AgentEnd::open(bus.session(), *domain, namespace, i + 1)
+                    .map_err(AgentError::Ros)?;
+            let timeout = pose_timeout.unwrap_or(Duration::from_secs_f64(ts));
+            let p = px4_side::Px4Side::start((end, *origin, timeout), opts.join, i + 1)?;
+            Side::Px4(Box::new(p))
+        }
     };
+    bus.join().map_err(AgentError::Bus)?;
     let out = &opts.process.out;
     std::fs::create_dir_all(out).map_err(AgentError::record(out))?;
     let path = agent_record_path(out, i + 1);

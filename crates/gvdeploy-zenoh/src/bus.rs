@@ -135,7 +135,10 @@ pub struct BroadcastBus {
     publisher: zenoh::pubsub::Publisher<'static>,
     _subscriber: zenoh::pubsub::Subscriber<()>,
     _liveliness: zenoh::pubsub::Subscriber<()>,
-    _token: zenoh::liveliness::LivelinessToken,
+    /// The membership token, once joined.
+    token: Option<zenoh::liveliness::LivelinessToken>,
+    /// This agent (0-based, as on the wire).
+    id: u32,
     heard: Arc<(Mutex<Heard>, Condvar)>,
     keys: Option<Arc<FleetKeys>>,
     /// Lockstep: injected losses are received and not used (see [`Arrived::lost`]).
@@ -144,10 +147,25 @@ pub struct BroadcastBus {
 
 impl BroadcastBus {
     /// Opens agent `id`'s session of fleet `fleet` (of `agents` agents) with `config`
-    /// ([`crate::session_config`]), declares its liveliness token, and subscribes to the others'
-    /// broadcasts and tokens; `faults` are applied to what it hears. With `keys`, every
-    /// broadcast is signed and only broadcasts signed by their sender are heard.
+    /// ([`crate::session_config`]), subscribes to the others' broadcasts and tokens, and joins
+    /// the fleet ([`join`](Self::join)); `faults` are applied to what it hears. With `keys`,
+    /// every broadcast is signed and only broadcasts signed by their sender are heard.
     pub fn open(
+        config: zenoh::Config,
+        fleet: u64,
+        id: u32,
+        agents: u32,
+        faults: (LinkFaults, bool),
+        keys: Option<Arc<FleetKeys>>,
+    ) -> Result<Self, BusError> {
+        let mut bus = Self::open_unjoined(config, fleet, id, agents, faults, keys)?;
+        bus.join()?;
+        Ok(bus)
+    }
+
+    /// As [`open`](Self::open), without joining: the other agents do not count this one a
+    /// member yet (an agent that first engages its vehicle, on this session, joins after).
+    pub fn open_unjoined(
         config: zenoh::Config,
         fleet: u64,
         id: u32,
@@ -238,22 +256,29 @@ impl BroadcastBus {
             })
             .wait()
             .map_err(zenoh_err)?;
-        // membership: the token lives as long as this session (docs/protocol.md)
-        let token = (session.liveliness())
-            .declare_token(format!("{root}/alive/{id}"))
-            .wait()
-            .map_err(zenoh_err)?;
         Ok(Self {
             fleet,
+            id,
             session,
             publisher,
             _subscriber: subscriber,
             _liveliness: liveliness,
-            _token: token,
+            token: None,
             heard,
             keys,
             lockstep,
         })
+    }
+
+    /// Joins the fleet: declares this agent's liveliness token, which lives as long as this
+    /// session (docs/protocol.md); once is enough.
+    pub fn join(&mut self) -> Result<(), BusError> {
+        if self.token.is_none() {
+            let key = format!("gvdeploy/{:016x}/alive/{}", self.fleet, self.id);
+            let token = self.session.liveliness().declare_token(key).wait();
+            self.token = Some(token.map_err(zenoh_err)?);
+        }
+        Ok(())
     }
 
     /// Publishes this agent's broadcast.
@@ -394,45 +419,4 @@ impl BroadcastBus {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::wire::WIRE_LEN;
-
-    #[test]
-    fn refusals_are_counted_by_reason_and_the_first_names_the_claimed_sender() {
-        let dir = std::env::temp_dir().join(format!("gvdeploy-admit-{}", std::process::id()));
-        crate::keys::generate(&dir, 3).unwrap();
-        let (k1, k2) = (
-            FleetKeys::load(&dir, 1, 3).unwrap(),
-            FleetKeys::load(&dir, 2, 3).unwrap(),
-        );
-        let mut h = Heard {
-            history: vec![VecDeque::new(); 3],
-            newest: vec![None; 3],
-            ..Heard::default()
-        };
-        // too short to claim anyone: unsigned, first sender 0 (none)
-        assert!(h.admit(&[1, 2, 3], &k2, 3).is_none());
-        assert_eq!(h.rejected.first.map(|f| f.1), Some(0));
-        let mut wire = [0u8; WIRE_LEN];
-        wire[12..16].copy_from_slice(&7u32.to_le_bytes()); // an id beyond the fleet
-        assert!(h.admit(&k1.sign(&wire), &k2, 3).is_none());
-        wire[12..16].copy_from_slice(&0u32.to_le_bytes()); // agent 1, step 0
-        let signed = k1.sign(&wire);
-        assert_eq!(h.admit(&signed, &k2, 3), Some(&signed[..WIRE_LEN]));
-        let mut forged = signed;
-        forged[40] ^= 1;
-        assert!(h.admit(&forged, &k2, 3).is_none());
-        wire[16..24].copy_from_slice(&9u64.to_le_bytes()); // a step out of reach
-        assert!(h.admit(&k1.sign(&wire), &k2, 3).is_none());
-        h.newest[0] = Some(5);
-        wire[16..24].copy_from_slice(&1u64.to_le_bytes()); // older than the newest but one
-        assert!(h.admit(&k1.sign(&wire), &k2, 3).is_none());
-        let r = h.rejected;
-        assert_eq!(
-            (r.unsigned, r.bad_signature, r.out_of_rate, r.replayed),
-            (2, 1, 1, 1)
-        );
-        let _ = std::fs::remove_dir_all(&dir);
-    }
-}
+mod tests;

@@ -41,6 +41,8 @@ pub struct VehicleOptions {
     pub link: VehicleProtocol,
     /// From this time (s) on no pose is published.
     pub silent_at: Option<f64>,
+    /// A PX4 stand-in: from this time (s) on it leaves offboard and holds.
+    pub hold_at: Option<f64>,
 }
 
 /// The topics a vehicle process speaks.
@@ -70,6 +72,8 @@ pub(crate) trait VehicleLink {
     /// Sends the real position (where the topics have it), the measurement and the altitude
     /// error.
     fn send(&self, stamp: Stamp, real: Vec2, y: Vec2, z: f64) -> Result<(), AgentError>;
+    /// The vehicle's pilot takes over (a PX4's: it leaves offboard for good and holds).
+    fn take_over(&self) {}
     /// The command stamped at or after `stamp` (lockstep: step `k`'s, or a newer one: the agent
     /// gave up on this pose and moved on, and flying it puts the two back in step; real time:
     /// the first sent since), waited for up to `wait`.
@@ -133,6 +137,9 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
     for k in 0..=steps as u64 {
         let t = k as f64 * ts;
         let silent = opts.silent_at.is_some_and(|s| t >= s - 1e-9);
+        if opts.hold_at.is_some_and(|h| t >= h - 1e-9) {
+            link.take_over();
+        }
         if opts.clock == Clock::RealTime {
             // the pose a quarter period before the agent's step
             if let Ok(d) = wall(t - 0.25 * ts).duration_since(SystemTime::now()) {

@@ -867,3 +867,83 @@ fn vehicles_in_real_time_fly_each_command_over_its_own_period() {
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_dir_all(out_dir("ros2-rt-local"));
 }
+
+/// A PX4 whose pilot takes over mid-run (the stand-in's `--hold-at`: it leaves offboard and
+/// holds): its agent holds too — from then on no measurement, the blind step — and says so on
+/// its log; the fleet, started by hand as peers, stays safe.
+#[test]
+fn an_agent_whose_px4_leaves_offboard_holds_and_says_so() {
+    let dir = out_dir("px4-hold");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("two.toml");
+    let text = "duration = 3.0\n[plant]\nkind = \"integrator\"\n[output]\nfigures = false\n[[agents]]\ninitial = [-2.2, -0.5]\nhalf_extent = [0.2, 0.2]\n[[agents]]\ninitial = [2.2, 0.5]\nhalf_extent = [0.2, 0.2]\n";
+    std::fs::write(&file, text).unwrap();
+    let records = dir.join("records");
+    let port = || gvdeploy_zenoh::free_loopback_port().unwrap();
+    let hub = format!("tcp/127.0.0.1:{}", port());
+    let spawn = |bin: &str, id: usize, extra: &[&str]| {
+        let mut cmd = Command::new(bin);
+        cmd.arg(&file)
+            .args(["--id", &id.to_string(), "--io", "px4", "--insecure"])
+            .arg("--out")
+            .arg(&records)
+            .args(extra)
+            .stderr(std::process::Stdio::piped());
+        cmd.spawn().unwrap()
+    };
+    let agent = env!("CARGO_BIN_EXE_gvdeploy-agent");
+    let vehicle = env!("CARGO_BIN_EXE_gvdeploy-vehicle");
+    let own = format!("tcp/127.0.0.1:{}", port());
+    let mut children = vec![
+        spawn(agent, 1, &["--fleet", "5eed", "--listen", &hub]),
+        spawn(
+            agent,
+            2,
+            &["--fleet", "5eed", "--listen", &own, "--connect", &hub],
+        ),
+    ];
+    // the vehicles once the agents listen (a client does not retry its first connection)
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    children.push(spawn(vehicle, 1, &["--mode", "client", "--connect", &hub]));
+    let held = ["--mode", "client", "--connect", &hub, "--hold-at", "1.0"];
+    children.push(spawn(vehicle, 2, &held));
+    let logs: Vec<String> = (children.into_iter())
+        .map(|c| {
+            let o = c.wait_with_output().unwrap();
+            let log = String::from_utf8_lossy(&o.stderr).to_string();
+            assert!(o.status.success(), "{log}");
+            log
+        })
+        .collect();
+    assert!(
+        logs[1].contains("step 5: the PX4 left offboard or disarmed; holding"),
+        "{}",
+        logs[1]
+    );
+    assert!(!logs[0].contains("left offboard"), "{}", logs[0]);
+    let lines: Vec<Value> = lines(&records.join("agent-2.jsonl")).collect();
+    for l in &lines {
+        let blind = l["pose_missing"].as_bool().unwrap_or(false);
+        assert_eq!(blind, l["k"].as_u64().unwrap() >= 5, "{l}");
+    }
+    let merged = dir.join("merged");
+    let o = gvdeploy()
+        .arg("merge")
+        .arg(&records)
+        .args(["--scenario", file.to_str().unwrap(), "--quiet", "--out"])
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(merged.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        (
+            s["safe"].as_bool(),
+            s["transport"]["poses_missing"].as_u64()
+        ),
+        (Some(true), Some(11))
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

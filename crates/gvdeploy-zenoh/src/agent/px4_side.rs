@@ -25,8 +25,6 @@ const RESEND: Duration = Duration::from_millis(25);
 
 /// The agent's end of its PX4.
 pub(super) struct Px4Side {
-    /// The session the vehicle's topics are on (the agent's bus has its own).
-    _session: zenoh::Session,
     end: Px4AgentEnd,
     origin: Vec2,
     timeout: Duration,
@@ -43,11 +41,10 @@ fn micros_now() -> u64 {
 }
 
 impl Px4Side {
-    /// Starts the heartbeat on `end` (its topics, on `session`) and waits (up to `join`) for the
+    /// Starts the heartbeat on `end` (the vehicle's topics) and waits (up to `join`) for the
     /// vehicle to be in offboard and armed; positions are taken from `origin`, and count as
     /// missing past `timeout`.
     pub(super) fn start(
-        session: zenoh::Session,
         (end, origin, timeout): (Px4AgentEnd, Vec2, Duration),
         join: Duration,
         n: usize,
@@ -64,7 +61,6 @@ impl Px4Side {
             })
             .map_err(|e| AgentError::Options(format!("cannot start the PX4 heartbeat: {e}")))?;
         let side = Self {
-            _session: session,
             end,
             origin,
             timeout,

@@ -38,6 +38,7 @@ fn options(a: VehicleArgs) -> Result<VehicleOptions, AgentError> {
             }),
         },
         silent_at: a.silent_at,
+        hold_at: a.hold_at,
     })
 }
 

@@ -45,6 +45,8 @@ struct Rules {
     handled: Option<Instant>,
     /// The largest gap between heartbeats while offboard and armed.
     largest_gap: Duration,
+    /// Its pilot took over: offboard for good no more.
+    taken_over: bool,
 }
 
 fn micros_now() -> u64 {
@@ -67,6 +69,7 @@ pub(super) struct Px4Link {
     rules: Arc<Mutex<Rules>>,
     alive: Arc<AtomicBool>,
     origin: Vec2,
+    system_id: u8,
     n: usize,
 }
 
@@ -103,6 +106,7 @@ impl Px4Link {
             rules,
             alive,
             origin: place.origin,
+            system_id: place.system_id,
             n,
         })
     }
@@ -128,7 +132,7 @@ fn apply(end: &Px4VehicleEnd, rules: &mut Rules, system_id: u8) {
     if rules.offboard && rules.armed {
         rules.largest_gap = rules.largest_gap.max(since.unwrap_or(Duration::MAX));
     }
-    if rules.offboard && !fresh {
+    if rules.offboard && (!fresh || rules.taken_over) {
         rules.offboard = false;
     }
     let Some((c, at)) = end.command.latest() else {
@@ -140,7 +144,7 @@ fn apply(end: &Px4VehicleEnd, rules: &mut Rules, system_id: u8) {
     rules.handled = Some(at);
     match c.command {
         px4::VEHICLE_CMD_DO_SET_MODE if c.param1 == 1.0 && c.param2 == 6.0 => {
-            rules.offboard = fresh
+            rules.offboard = fresh && !rules.taken_over;
         }
         px4::VEHICLE_CMD_COMPONENT_ARM_DISARM => rules.armed = c.param1 == 1.0,
         _ => {}
@@ -166,6 +170,13 @@ fn status(rules: &Rules, system_id: u8) -> VehicleStatus {
 }
 
 impl VehicleLink for Px4Link {
+    fn take_over(&self) {
+        if let Ok(mut r) = self.rules.lock() {
+            r.taken_over = true;
+            r.offboard = false;
+        }
+    }
+
     fn send(&self, stamp: Stamp, _real: Vec2, y: Vec2, _z: f64) -> Result<(), AgentError> {
         let t = micros(stamp);
         let [x, e] = ned_of(y, self.origin);
@@ -178,6 +189,10 @@ impl VehicleLink for Px4Link {
             y: e,
             ..VehicleLocalPosition::default()
         };
+        // the status first, as of this position (a lockstep step takes less than its 10 Hz)
+        if let Ok(rules) = self.rules.lock() {
+            (self.end.status.publish(&status(&rules, self.system_id))).map_err(AgentError::Ros)?;
+        }
         self.end.local_position.publish(&m).map_err(AgentError::Ros)
     }
 
