@@ -113,7 +113,7 @@ impl TransportArgs {
             || !self.kill.is_empty()
             || !self.pause.is_empty();
         if zenoh_only && !self.distributed() {
-            let what = "--router, --insecure, --no-acl, --deadline-ms, --kill and --pause need --transport zenoh or ros2 (--loss, --delay-ms, --jitter-ms, --fault-seed, --burst-steps, --mute, --ack-steps, --leash and --clock also run in process)";
+            let what = "--router, --insecure, --no-acl, --deadline-ms, --kill and --pause need --transport zenoh, ros2 or px4 (--loss, --delay-ms, --jitter-ms, --fault-seed, --burst-steps, --mute, --ack-steps, --leash and --clock also run in process)";
             return Err(FleetError::Refused(what.into()));
         }
         if let Some(r) = &self.router {
@@ -228,7 +228,7 @@ pub fn binary(name: &str) -> Result<PathBuf> {
         let release = dir.file_name().is_some_and(|d| d == "release");
         let profile = if release { " --release" } else { "" };
         return Err(FleetError::Process(format!(
-            "{name} (for --transport zenoh or ros2, gvdeploy agent, router, vehicle and fleet-keys) is not beside gvdeploy (looked for {}); build it there with `cargo build{profile} -p gvdeploy-zenoh --bins` (./scripts/run.sh does for those commands), install both with `cargo install --path crates/gvdeploy-cli && cargo install --path crates/gvdeploy-zenoh`, or set GVDEPLOY_BIN_DIR",
+            "{name} (for --transport zenoh, ros2 or px4, gvdeploy agent, router, vehicle and fleet-keys) is not beside gvdeploy (looked for {}); build it there with `cargo build{profile} -p gvdeploy-zenoh --bins` (./scripts/run.sh does for those commands), install both with `cargo install --path crates/gvdeploy-cli && cargo install --path crates/gvdeploy-zenoh`, or set GVDEPLOY_BIN_DIR",
             path.display()
         )));
     }
