@@ -118,11 +118,6 @@ pub enum VehicleIo {
     },
 }
 
-fn unix_ns(t: SystemTime) -> u64 {
-    t.duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos() as u64)
-}
-
 /// Runs agent `opts.process.id` to the end of the scenario.
 pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let (file, plan) = opts.process.fleet("gvdeploy-agent")?;
@@ -246,7 +241,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
     let mut hearing = Hearing::new(i, starts, tubes, fleet);
     let h_bound = plan.h_max();
     let wire = |hearing: &Hearing, heard: &gvdeploy::voronoi::Heard| {
-        hearing.message(opts.fleet, heard, unix_ns(SystemTime::now()), h_bound)
+        hearing.message(opts.fleet, heard, crate::wall::now_ns(), h_bound)
     };
     let start = opts
         .start
@@ -311,7 +306,7 @@ pub fn run_agent(opts: &AgentOptions) -> Result<(), AgentError> {
         line.pose_missing = m.measured.is_none();
         line.rejected = bus.rejections();
         line.wait_ns = wait_ns;
-        line.wall_ns = unix_ns(SystemTime::now());
+        line.wall_ns = crate::wall::now_ns();
         side.log(&mut line);
         let mut text = serde_json::to_string(&line).map_err(AgentError::encode(&path))?;
         text.push('\n');

@@ -23,6 +23,7 @@ mod bus;
 pub mod keys;
 pub mod tls;
 pub mod vehicle;
+mod wall;
 pub mod wire;
 
 mod session;

@@ -88,7 +88,7 @@ struct Ros2Link {
 fn ros_stamp(stamp: Stamp) -> Time {
     match stamp {
         Stamp::Step(k, ts) => rosio::step_stamp(k, ts),
-        Stamp::Now => Time::from_ns(unix_ns()),
+        Stamp::Now => Time::from_ns(crate::wall::now_ns()),
         Stamp::At(ns) => Time::from_ns(ns),
     }
 }
@@ -171,7 +171,7 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
             Clock::RealTime => {
                 send()?;
                 // the command of this step: sent after the agent's tick, before half a period
-                let since = unix_ns_of(wall(t - 0.125 * ts));
+                let since = crate::wall::unix_ns(wall(t - 0.125 * ts));
                 let until = wall(t + 0.5 * ts).duration_since(SystemTime::now());
                 link.command_of(Stamp::At(since), until.unwrap_or_default())
             }
@@ -215,15 +215,4 @@ pub fn run_vehicle(opts: &VehicleOptions) -> Result<(), AgentError> {
 fn zenoh_open(config: zenoh::Config) -> Result<zenoh::Session, AgentError> {
     use zenoh::Wait;
     zenoh::open(config).wait().map_err(AgentError::Zenoh)
-}
-
-fn unix_ns_of(t: SystemTime) -> u64 {
-    t.duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos() as u64)
-}
-
-fn unix_ns() -> u64 {
-    SystemTime::now()
-        .duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos() as u64)
 }

@@ -5,14 +5,15 @@
 //! origin) and a velocity setpoint out. A vehicle out of offboard, disarmed, or whose position
 //! stops is a missing measurement: the agent holds (the blind step) and says so on its log.
 
-use super::{unix_ns, AgentError, Clock};
+use super::{AgentError, Clock};
 use crate::ros2::px4::workspace_of;
 use crate::ros2::px4_io::{self as px4, Px4AgentEnd};
 use crate::ros2::px4_msgs::{TrajectorySetpoint, VehicleLocalPosition};
+use crate::wall::now_micros;
 use gvdeploy::geometry::Vec2;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::{Duration, Instant, SystemTime};
+use std::time::{Duration, Instant};
 
 /// How often the heartbeat is sent (PX4 needs at least 2 Hz; the issue 5 Hz).
 const HEARTBEAT: Duration = Duration::from_millis(100);
@@ -36,10 +37,6 @@ pub(super) struct Px4Side {
     n: usize,
 }
 
-fn micros_now() -> u64 {
-    unix_ns(SystemTime::now()) / 1000
-}
-
 impl Px4Side {
     /// Starts the heartbeat on `end` (the vehicle's topics) and waits (up to `join`) for the
     /// vehicle to be in offboard and armed; positions are taken from `origin`, and count as
@@ -55,7 +52,7 @@ impl Px4Side {
             .name("gvdeploy-px4-heartbeat".into())
             .spawn(move || {
                 while flag.load(Ordering::Relaxed) {
-                    let _ = beat.publish(&px4::heartbeat(micros_now()));
+                    let _ = beat.publish(&px4::heartbeat(now_micros()));
                     std::thread::sleep(HEARTBEAT);
                 }
             })
@@ -96,7 +93,7 @@ impl Px4Side {
             }
             // one command at a time, each until the status shows it: offboard, then armed
             if let Some(s) = status {
-                let now = micros_now();
+                let now = now_micros();
                 let c = match s.nav_state == px4::NAV_STATE_OFFBOARD {
                     false => px4::set_offboard(now, s.system_id),
                     true => px4::arm(now, s.system_id),
@@ -166,7 +163,7 @@ impl Px4Side {
     ) -> Result<(), AgentError> {
         let stamp = match clock {
             Clock::Lockstep => px4::step_micros(k, ts),
-            Clock::RealTime => micros_now(),
+            Clock::RealTime => now_micros(),
         };
         let s = px4::velocity_setpoint(stamp, v);
         self.end.setpoint.publish(&s).map_err(AgentError::Ros)?;

@@ -1,14 +1,14 @@
 //! The agent's end of its vehicle: the plant and sensor simulated in the agent's process, or
 //! the vehicle's topics over ROS 2 ([`crate::ros2::io`]), behind one measure/command pair.
 
-use super::{unix_ns, AgentError, Clock};
+use super::{AgentError, Clock};
 use crate::ros2::io::{self as rosio, AgentEnd, MarkerView};
 use crate::ros2::msgs::{Time, TwistStamped};
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::plant::{Plant, Vehicle};
 use gvdeploy::sim::{AgentRecord, Sensor};
 use gvdeploy_scenario::record::{sample_row, AgentLine};
-use std::time::{Duration, Instant, SystemTime};
+use std::time::{Duration, Instant};
 
 /// What one step measured.
 pub(super) struct Measured {
@@ -147,7 +147,7 @@ impl Side {
         };
         let stamp = match clock {
             Clock::Lockstep => rosio::step_stamp(k, ts),
-            Clock::RealTime => Time::from_ns(unix_ns(SystemTime::now())),
+            Clock::RealTime => Time::from_ns(crate::wall::now_ns()),
         };
         let c = rosio::twist(stamp, command);
         end.cmd_vel.publish(&c).map_err(AgentError::Ros)?;

@@ -13,10 +13,11 @@ use crate::agent::AgentError;
 use crate::ros2::px4::ned_of;
 use crate::ros2::px4_io::{self as px4, Px4VehicleEnd};
 use crate::ros2::px4_msgs::{VehicleLocalPosition, VehicleStatus};
+use crate::wall::now_micros;
 use gvdeploy::geometry::Vec2;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant, SystemTime};
+use std::time::{Duration, Instant};
 
 /// Where a PX4 (or its stand-in) is and who it is.
 #[derive(Debug, Clone)]
@@ -49,16 +50,10 @@ struct Rules {
     taken_over: bool,
 }
 
-fn micros_now() -> u64 {
-    SystemTime::now()
-        .duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_micros() as u64)
-}
-
 fn micros(stamp: Stamp) -> u64 {
     match stamp {
         Stamp::Step(k, ts) => px4::step_micros(k, ts),
-        Stamp::Now => micros_now(),
+        Stamp::Now => now_micros(),
         Stamp::At(ns) => ns / 1000,
     }
 }
@@ -153,7 +148,7 @@ fn apply(end: &Px4VehicleEnd, rules: &mut Rules, system_id: u8) {
 
 fn status(rules: &Rules, system_id: u8) -> VehicleStatus {
     VehicleStatus {
-        timestamp: micros_now(),
+        timestamp: now_micros(),
         nav_state: match rules.offboard {
             true => px4::NAV_STATE_OFFBOARD,
             false => px4::NAV_STATE_POSCTL,
