@@ -24,6 +24,13 @@ if ! python3 -m venv --help >/dev/null 2>&1; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq python3-venv
 fi
+# the sweep's cluster check (scripts/clusters_check.sh, `--tests`): Debian's Slurm and munge
+if [ "${1:-}" = --tests ] && ! { dpkg -s slurm-wlm >/dev/null 2>&1 && dpkg -s munge >/dev/null 2>&1; }; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends slurm-wlm munge
+fi
 # the replay page's browser test (`setup.sh --tests`, as test.sh calls it; run.sh does not need
 # it): Debian's Chromium, headless (without its recommends)
 if [ "${1:-}" = --tests ] && ! dpkg -s chromium >/dev/null 2>&1; then

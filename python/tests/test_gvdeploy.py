@@ -432,3 +432,23 @@ def test_a_scenario_with_obstacles_simulates_as_the_command_line_runs_it(gvdeplo
     assert without_wall_time(result.summary) == without_wall_time(cli)
     sc.obstacles = [{"vertices": [[0, 0], [1, 0], [1, 1]]}]
     assert sc.obstacles == [{"vertices": [[0, 0], [1, 0], [1, 1]]}]
+
+
+def test_read_sweep_gives_the_sweeps_rows_as_an_arrow_table(gvdeploy_cli, tmp_path):
+    pa = pytest.importorskip("pyarrow")
+    import csv
+
+    file = tmp_path / "sweep.toml"
+    file.write_text('duration = 4.0\nseed = 9\n[plant]\nkind = "integrator"\n[sweep]\nworkspace_jitter = 0.3\n')
+    out = tmp_path / "out"
+    subprocess.run([gvdeploy_cli, "sweep", str(file), "--runs", "5", "--out", str(out), "--quiet"], check=True)
+    table = gvdeploy.read_sweep(out)
+    assert isinstance(table, pa.Table)
+    assert table.schema.field("seed").type == pa.uint64()
+    with open(out / "sweep.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert table.column("seed").to_pylist() == [int(r["seed"]) for r in rows] == list(range(9, 14))
+    assert table.column("min_cell_margin").to_pylist() == [float(r["min_cell_margin"]) for r in rows]
+    assert table.column("draws").to_pylist() == [r["draws"] for r in rows]
+    with pytest.raises(FileNotFoundError, match="no sweep.parquet"):
+        gvdeploy.read_sweep(tmp_path)

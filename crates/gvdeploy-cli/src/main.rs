@@ -207,6 +207,20 @@ fn argument_error(e: &clap::Error) -> String {
         .find(|l| !l.is_empty())
         .unwrap_or("invalid arguments");
     let first = first.strip_prefix("error: ").unwrap_or(first);
+    // "the following required arguments were not provided:" and, on the lines below, which
+    let missing: Vec<&str> = match first.ends_with(':') {
+        true => (rendered.lines().map(str::trim))
+            .skip_while(|l| !l.ends_with(':'))
+            .skip(1)
+            .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
+            .collect(),
+        false => Vec::new(),
+    };
+    let first = match missing.is_empty() {
+        true => first.to_string(),
+        false => format!("{} {}", first, missing.join(", ")),
+    };
+    let first = first.as_str();
     let tips: Vec<&str> = (rendered.lines().map(str::trim))
         .filter_map(|l| l.strip_prefix("tip: "))
         .collect();

@@ -6,11 +6,12 @@ measurements (Chevet, Stoica Maniu, Vlad, Zhang), from Python, with numpy arrays
     >>> round(result.summary["min_cell_margin"], 4)
     0.6469
 
-Functions: `cells`, `exact_boundary`, `design`, `simulate`; classes: `Scenario`, `Simulation`,
+Functions: `cells`, `exact_boundary`, `design`, `simulate`, `read_sweep`; classes: `Scenario`, `Simulation`,
 `Cells`; errors: `ScenarioError` (a `ValueError`) with `TomlError` and `InvalidScenario`, and
 `DesignError`. Shapes and units are in each docstring (and `__init__.pyi`).
 """
 
+import os
 from collections import namedtuple
 
 from . import _native
@@ -40,6 +41,7 @@ __all__ = [
     "cells",
     "design",
     "exact_boundary",
+    "read_sweep",
     "simulate",
 ]
 
@@ -122,3 +124,24 @@ def simulate(scenario, record="full"):
     `to_xarray()` when pandas or xarray are installed.
     """
     return _native.simulate(scenario, record)
+
+
+def read_sweep(directory):
+    """The rows of a sweep (`gvdeploy sweep`, or its shards put together by `gvdeploy sweep
+    merge`) as a `pyarrow.Table` read from its `sweep.parquet`: the columns of `sweep.csv`,
+    `seed` uint64, the counts int64, the figures float64, an empty cell or a refused run's NaN
+    null. DataFrame-ready: `table.to_pandas()`, `polars.from_arrow(table)`.
+
+    Needs pyarrow (`pip install 'gvdeploy[arrow]'`).
+    """
+    try:
+        import pyarrow.parquet as pq
+    except ImportError as e:
+        raise ImportError("gvdeploy.read_sweep needs pyarrow: pip install 'gvdeploy[arrow]'") from e
+    path = os.path.join(os.fspath(directory), "sweep.parquet")
+    if not os.path.isfile(path):
+        raise FileNotFoundError(
+            f"{path}: not a sweep's output folder (no sweep.parquet); "
+            "write one with `gvdeploy sweep FILE --out DIR`"
+        )
+    return pq.read_table(path)

@@ -124,6 +124,9 @@ class SimResult:
     def to_pandas(self) -> Any: ...
     def to_xarray(self) -> Any: ...
 
+def read_sweep(directory: Union[str, os.PathLike]) -> Any:
+    """A sweep's `sweep.parquet` as a pyarrow.Table (needs pyarrow)."""
+
 def simulate(scenario: Scenario, record: str = "full") -> SimResult:
     """Runs a scenario to its end without the GIL (Ctrl-C interrupts it)."""
 

@@ -1,43 +1,55 @@
 //! `gvdeploy sweep`: a Monte-Carlo campaign on the user's own scenario. Run `i` takes the seed
 //! `seed + i` (the random start and the noise draws) and, per the `[sweep]` section, fault start
-//! times and magnitudes within `R0`; runs go in parallel on all cores, one CSV row each as it
-//! finishes (with what was drawn), then a summary with percentiles and a histogram of the
+//! times and magnitudes within `R0`; runs go in parallel on all cores, one CSV row each in seed order
+//! (with what was drawn), the same rows in Parquet, then a summary with percentiles and a histogram of the
 //! margins. Each unsafe run (each run with `--keep all`) is written as `runs/seed-S.toml`, the
 //! scenario exactly as flown; an unsafe run makes the sweep exit with code 3, naming that file.
 
+//!
+//! A sweep splits into shards (`--shard I/M`, or a Slurm array task's or Kubernetes Indexed
+//! Job's environment), each run anywhere, and `gvdeploy sweep merge` puts them back together into
+//! exactly what one machine writes (docs/clusters.md).
+
 use crate::figures::plot;
 use crate::outputs::files::print_stdout;
-use crate::outputs::summary::{Progress, UnsafeRun};
+use crate::outputs::summary::UnsafeRun;
 use crate::outputs::Staging;
 use anyhow::{Context, Result};
-use gvdeploy::geometry::Vec2;
-use gvdeploy::plant::Vehicle;
-use gvdeploy::sim::{Scenario, Simulation};
 use gvdeploy_scenario::ScenarioFile;
 use serde::Serialize;
-use std::io::{BufWriter, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 mod draws;
+mod merge;
+mod parquet;
+mod progress;
+mod row;
+mod shard;
 
-use draws::{describe_draws, draw};
+use row::{Keep, Row, Status};
+use shard::{Shard, ShardFile, Source};
 
 #[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct SweepArgs {
+    #[command(subcommand)]
+    command: Option<SweepCommand>,
     /// The scenario file (its `[sweep]` section says what else to randomise).
-    scenario: PathBuf,
+    #[arg(required = true)]
+    scenario: Option<PathBuf>,
     /// Number of runs.
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     runs: u64,
     /// Parallel workers (default: the machine's cores).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
     jobs: Option<u64>,
-    /// Output directory (default: the scenario's output directory, then `sweep/`).
+    /// Output directory (default: the scenario's output directory, then `sweep/`); a shard
+    /// writes in its folder `shard-I-of-M` inside it.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// No progress bar.
+    /// No progress bar (and no progress lines in a log).
     #[arg(long)]
     quiet: bool,
     /// Print the sweep's summary as JSON (and an error as `{"error": {...}}`).
@@ -47,131 +59,23 @@ pub struct SweepArgs {
     /// `gvdeploy run runs/seed-S.toml` replays that row to the bit).
     #[arg(long, value_enum, default_value_t = Keep::Unsafe)]
     keep: Keep,
+    /// Run only shard I of M (counting from 0): consecutive runs, the shards' sizes differing
+    /// by at most one. Without it, a Slurm array task's SLURM_ARRAY_TASK_ID and
+    /// SLURM_ARRAY_TASK_COUNT say which, or JOB_COMPLETION_INDEX with --shards M.
+    #[arg(long, value_name = "I/M")]
+    shard: Option<Shard>,
+    /// The number of shards of a Kubernetes Indexed Job (its completions), the shard's index
+    /// being JOB_COMPLETION_INDEX.
+    #[arg(long, value_name = "M", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    shards: Option<u64>,
 }
 
-/// `--keep`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum Keep {
-    /// The unsafe runs.
-    Unsafe,
-    /// Every run.
-    All,
-}
-
-/// One run's figures.
-#[derive(Debug, Clone)]
-struct Row {
-    seed: u64,
-    /// `None`: refused by `validate` (the reason); else whether it was safe.
-    outcome: Result<bool, String>,
-    /// Whether its first breach was by an agent flying a fault declared beyond its rectangle
-    /// (outside the guarantees, as declared).
-    breach_beyond: bool,
-    min_cell_margin: f64,
-    fallback_steps: usize,
-    clamped_steps: usize,
-    time_to_converge: Option<f64>,
-    max_altitude_error: Option<f64>,
-    max_model_deviation: f64,
-    /// The covering radius at the end (m).
-    covering_radius: Option<f64>,
-    /// What was drawn beyond the seed, `key=value` separated by `;`.
-    draws: String,
-    /// The scenario as flown, for `runs/seed-S.toml` (kept per `--keep`).
-    scenario: Option<String>,
-}
-
-impl Row {
-    fn csv(&self) -> String {
-        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-        let (status, reason) = match &self.outcome {
-            Ok(true) => ("safe", String::new()),
-            Ok(false) => ("unsafe", String::new()),
-            Err(r) => ("refused", format!("\"{}\"", r.replace('"', "'"))),
-        };
-        format!(
-            "{},{status},{:.6},{},{},{},{},{:.6},{},\"{}\",{reason}",
-            self.seed,
-            self.min_cell_margin,
-            self.fallback_steps,
-            self.clamped_steps,
-            opt(self.time_to_converge),
-            opt(self.max_altitude_error),
-            self.max_model_deviation,
-            opt(self.covering_radius),
-            self.draws
-        )
-    }
-}
-
-/// Runs a validated simulation to its end; the row of its figures.
-fn simulate(mut sim: Simulation<Vehicle>, seed: u64) -> Row {
-    // convergence as summary.json has it (every nominal within 5 cm of its centre from then on)
-    let mut progress = Progress::new(sim.scenario().controller.ts());
-    let mut real: Vec<Vec2> = Vec::new();
-    while !sim.finished() {
-        let step = sim.step();
-        progress.observe(step);
-        real.clear();
-        real.extend(step.agents.iter().map(|a| a.real));
-    }
-    let sc = sim.scenario();
-    let covering = gvdeploy::voronoi::covering_radius_free(&sc.workspace, &sc.obstacles, &real);
-    let m = sim.monitor();
-    let time_to_converge = progress.converged_at();
-    let beyond = |agent: usize| (sc.faults.iter()).any(|f| f.beyond_rectangle && f.agent == agent);
-    Row {
-        seed,
-        outcome: Ok(m.safe()),
-        breach_beyond: m.first_violation.as_ref().is_some_and(|v| beyond(v.agent)),
-        min_cell_margin: m.min_cell_margin,
-        fallback_steps: m.fallback_steps,
-        clamped_steps: sim.plants().iter().map(Vehicle::clamped_steps).sum(),
-        time_to_converge,
-        max_altitude_error: m.max_altitude_error,
-        max_model_deviation: m.max_model_deviation.iter().copied().fold(0.0, f64::max),
-        covering_radius: covering,
-        draws: String::new(),
-        scenario: None,
-    }
-}
-
-fn one_run(file: &ScenarioFile, seed: u64, keep: Keep) -> Row {
-    let sc = draw(file, seed);
-    let draws = describe_draws(file, &sc);
-    // the scenario exactly as flown: the draws in place, no [sweep] left to redraw them
-    let mut flown = file.clone();
-    flown.scenario = sc.clone();
-    flown.sweep = Default::default();
-    let mut row = flight(sc, seed);
-    if keep == Keep::All || row.outcome == Ok(false) {
-        row.scenario = gvdeploy_scenario::to_toml(&flown).ok();
-    }
-    row.draws = draws;
-    row
-}
-
-fn flight(sc: Scenario, seed: u64) -> Row {
-    let refused = |reason: String| Row {
-        seed,
-        outcome: Err(reason),
-        breach_beyond: false,
-        min_cell_margin: f64::NAN,
-        fallback_steps: 0,
-        clamped_steps: 0,
-        time_to_converge: None,
-        max_altitude_error: None,
-        max_model_deviation: f64::NAN,
-        covering_radius: None,
-        draws: String::new(),
-        scenario: None,
-    };
-    let plan = match sc.clone().plan() {
-        Ok(plan) => plan,
-        Err(e) => return refused(e.to_string()),
-    };
-    let result = Simulation::flown(plan, |_| 0).map(|sim| simulate(sim, seed));
-    result.unwrap_or_else(|e| refused(e.to_string()))
+#[derive(Debug, clap::Subcommand)]
+enum SweepCommand {
+    /// Put a sweep's shards back together: exactly what one machine's sweep writes (the wall
+    /// time aside, the shards' sum), and its exit code. `gvdeploy sweep merge DIR/shard-* --out
+    /// DIR` (a folder holding the shards works as well).
+    Merge(merge::MergeArgs),
 }
 
 /// Nearest-rank percentiles 0, 5, 50, 95, 100 of the finite values.
@@ -197,6 +101,17 @@ fn percentiles(values: impl Iterator<Item = f64>) -> Option<Percentiles> {
     })
 }
 
+/// A shard's part in its summary.
+#[derive(Debug, Serialize)]
+struct ShardNote {
+    index: u64,
+    count: u64,
+    /// The whole sweep's runs.
+    of_runs: u64,
+    source: Source,
+    scenario_sha256: String,
+}
+
 #[derive(Debug, Serialize)]
 struct SweepSummary {
     runs: u64,
@@ -212,107 +127,178 @@ struct SweepSummary {
     fallback_steps: usize,
     clamped_steps: usize,
     wall_time_s: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    shard: Option<ShardNote>,
 }
 
 impl SweepArgs {
     /// Whether the answer, error included, is JSON.
     pub fn json(&self) -> bool {
-        self.json
+        match &self.command {
+            Some(SweepCommand::Merge(m)) => m.json(),
+            None => self.json,
+        }
     }
 }
 
 pub fn run(args: &SweepArgs) -> Result<()> {
-    let file = gvdeploy_scenario::load(&args.scenario)?;
+    let path = match (&args.command, &args.scenario) {
+        (Some(SweepCommand::Merge(m)), _) => return merge::run(m),
+        (None, Some(path)) => path,
+        (None, None) => anyhow::bail!("a scenario file is needed: gvdeploy sweep FILE --runs N"),
+    };
+    let file = gvdeploy_scenario::load(path)?;
     // the scenario itself must be valid; each run's draw is validated again
     file.plan()?;
+    let env = |k: &str| std::env::var(k).ok();
+    let shard = shard::resolve(args.shard, args.shards, args.runs, &env)?;
     crate::outputs::warnings::print(&crate::outputs::warnings::sweep_warnings(
         &file.scenario,
         &file.sweep,
     ));
     let started = Instant::now();
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| file.output.directory.join("sweep"));
+    let base_dir = (args.out.clone()).unwrap_or_else(|| file.output.directory.join("sweep"));
+    let dir = shard.map_or(base_dir.clone(), |(s, _)| base_dir.join(s.folder()));
+    let runs = shard.map_or(0..args.runs, |(s, _)| s.runs(args.runs));
+    let label = match shard {
+        Some((s, source)) => {
+            let label = format!("shard {} of {}", s.index, s.count);
+            eprintln!(
+                "gvdeploy: sweep {label} (from {}): runs {} to {} of {}, seeds {} to {}, into {}",
+                source.describe(s, &env),
+                runs.start,
+                runs.end - 1,
+                args.runs,
+                file.scenario.seed.wrapping_add(runs.start),
+                file.scenario.seed.wrapping_add(runs.end - 1),
+                dir.display()
+            );
+            label
+        }
+        None => "sweep".to_string(),
+    };
     let mut staging = Staging::new(&dir)?;
     let jobs = args.jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |j| j as usize,
     );
-    let template = "{spinner} sweeping [{bar:40}] {pos}/{len} runs, {msg}";
-    let bar = crate::outputs::fleet_run::bar(args.quiet, args.runs, template);
-    let path = staging.path("sweep.csv");
-    let csv =
-        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut csv = BufWriter::new(csv);
-    writeln!(csv, "seed,status,min_cell_margin,fallback_steps,clamped_steps,time_to_converge_s,max_altitude_error,max_model_deviation,covering_radius,draws,reason")?;
+    let mut reporter = progress::Reporter::new(args.quiet, runs.end - runs.start, &label);
+    let rows = fly(&file, runs, jobs, args.keep, &mut staging, &mut reporter)?;
+    reporter.finish();
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let note = match shard {
+        Some((s, source)) => {
+            let sha = gvdeploy_scenario::plan_file::scenario_sha256(&file)?;
+            let record = ShardFile {
+                format: shard::SHARD_FORMAT.into(),
+                gvdeploy: env!("CARGO_PKG_VERSION").into(),
+                scenario: path.clone(),
+                scenario_sha256: sha.clone(),
+                runs: args.runs,
+                first_seed: file.scenario.seed,
+                shard: s,
+                source,
+                out: base_dir,
+                keep: args.keep,
+                wall_time_s,
+                rows: rows.clone(),
+            };
+            staging.write("shard.json", serde_json::to_string(&record)?.as_bytes())?;
+            let (index, count, of_runs) = (s.index, s.count, args.runs);
+            Some(ShardNote {
+                index,
+                count,
+                of_runs,
+                source,
+                scenario_sha256: sha,
+            })
+        }
+        None => None,
+    };
+    let ran = rows.len() as u64;
+    conclude(staging, &rows, ran, wall_time_s, note, args.json, &dir)
+}
+
+/// Flies `runs` of `file` on `jobs` workers; the rows in seed order, each kept scenario
+/// written in the staging's `runs/`.
+fn fly(
+    file: &ScenarioFile,
+    runs: std::ops::Range<u64>,
+    jobs: usize,
+    keep: Keep,
+    staging: &mut Staging,
+    reporter: &mut progress::Reporter,
+) -> Result<Vec<Row>> {
     let runs_dir = staging.tmp_path("runs");
-    let mut kept = 0usize;
     let base = file.scenario.seed;
-    let next = AtomicU64::new(0);
-    let mut rows: Vec<Row> = Vec::with_capacity(args.runs as usize);
+    let next = AtomicU64::new(runs.start);
+    let mut rows: Vec<Row> = Vec::with_capacity((runs.end - runs.start) as usize);
     let (tx, rx) = std::sync::mpsc::sync_channel::<Row>(4 * jobs);
+    let mut unsafe_runs = 0;
     let written: Result<()> = std::thread::scope(|s| {
         for _ in 0..jobs {
             let tx = tx.clone();
-            let (file, next) = (&file, &next);
+            let (next, end) = (&next, runs.end);
             s.spawn(move || loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
-                let row = || one_run(file, base.wrapping_add(i), args.keep);
-                if i >= args.runs || tx.send(row()).is_err() {
+                let row = || row::one_run(file, base.wrapping_add(i), keep);
+                if i >= end || tx.send(row()).is_err() {
                     break;
                 }
             });
         }
         drop(tx);
         for mut row in rx {
-            writeln!(csv, "{}", row.csv()).context("cannot write sweep.csv")?;
             if let Some(text) = row.scenario.take() {
-                std::fs::create_dir_all(&runs_dir)
-                    .and_then(|_| {
-                        std::fs::write(runs_dir.join(format!("seed-{}.toml", row.seed)), text)
-                    })
-                    .with_context(|| format!("cannot write {}", runs_dir.display()))?;
-                kept += 1;
+                write_run(&runs_dir, row.seed, &text)?;
             }
-            bar.inc(1);
-            let unsafe_so_far = rows.iter().filter(|r| r.outcome == Ok(false)).count();
-            bar.set_message(format!("{unsafe_so_far} unsafe"));
+            unsafe_runs += usize::from(row.status == Status::Unsafe);
+            reporter.inc(unsafe_runs);
             rows.push(row);
         }
         Ok(())
     });
     written?;
-    csv.flush().context("cannot write sweep.csv")?;
-    if kept > 0 {
+    if rows.iter().any(|r| r.kept) {
         staging.register("runs");
     }
-    bar.finish_and_clear();
-    rows.sort_by_key(|r| r.seed);
-    let flown: Vec<&Row> = rows.iter().filter(|r| r.outcome.is_ok()).collect();
-    let unsafe_seeds: Vec<u64> = rows
-        .iter()
-        .filter(|r| r.outcome == Ok(false))
-        .map(|r| r.seed)
-        .collect();
-    let summary = SweepSummary {
-        runs: args.runs,
-        safe: rows.iter().filter(|r| r.outcome == Ok(true)).count(),
-        unsafe_runs: unsafe_seeds.len(),
-        refused: rows.len() - flown.len(),
-        unsafe_seeds: unsafe_seeds.iter().copied().take(100).collect(),
-        min_cell_margin: percentiles(flown.iter().map(|r| r.min_cell_margin)),
-        time_to_converge_s: percentiles(flown.iter().filter_map(|r| r.time_to_converge)),
-        max_model_deviation: percentiles(flown.iter().map(|r| r.max_model_deviation)),
-        max_altitude_error: percentiles(flown.iter().filter_map(|r| r.max_altitude_error)),
-        fallback_steps: flown.iter().map(|r| r.fallback_steps).sum(),
-        clamped_steps: flown.iter().map(|r| r.clamped_steps).sum(),
-        wall_time_s: started.elapsed().as_secs_f64(),
-    };
-    let margins: Vec<f64> = flown.iter().map(|r| r.min_cell_margin).collect();
+    rows.sort_by_key(|r| r.seed.wrapping_sub(base));
+    Ok(rows)
+}
+
+/// Writes `runs/seed-S.toml`.
+fn write_run(runs_dir: &Path, seed: u64, text: &str) -> Result<()> {
+    std::fs::create_dir_all(runs_dir)
+        .and_then(|_| std::fs::write(runs_dir.join(format!("seed-{seed}.toml")), text))
+        .with_context(|| format!("cannot write {}", runs_dir.display()))
+}
+
+/// Writes `sweep.csv`, `sweep.parquet`, the summary and the margins' histogram of `rows` (in
+/// seed order, of a sweep or shard of `runs`) beside what `staging` holds, commits it, says
+/// so and exits as the runs say: 3 when one was unsafe.
+fn conclude(
+    mut staging: Staging,
+    rows: &[Row],
+    runs: u64,
+    wall_time_s: f64,
+    shard: Option<ShardNote>,
+    json_out: bool,
+    dir: &Path,
+) -> Result<()> {
+    let mut csv = String::with_capacity(128 * (rows.len() + 1));
+    csv += row::CSV_HEADER;
+    for r in rows {
+        csv += "\n";
+        csv += &r.csv();
+    }
+    csv += "\n";
+    staging.write("sweep.csv", csv.as_bytes())?;
+    parquet::write(&staging.path("sweep.parquet"), rows)?;
+    let summary = summarise(rows, runs, wall_time_s, shard);
+    let flown: Vec<f64> = rows.iter().filter_map(|r| r.min_cell_margin).collect();
     let title = format!("Smallest cell margin over {} runs", flown.len());
     let hist = plot::histogram(
-        &margins,
+        &flown,
         30,
         &title,
         "smallest margin of a real position in its cell [m]",
@@ -322,13 +308,48 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let json = serde_json::to_string_pretty(&summary)?;
     staging.write("sweep_summary.json", json.as_bytes())?;
     let written = staging.commit()?;
-    if args.json {
+    if json_out {
         print_stdout(&format!("{json}\n"))?;
     } else {
         print_stdout(&table(&summary, &written))?;
     }
+    verdict(rows, runs, dir)
+}
+
+fn summarise(rows: &[Row], runs: u64, wall_time_s: f64, shard: Option<ShardNote>) -> SweepSummary {
+    let flown: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.status != Status::Refused)
+        .collect();
+    let unsafe_seeds: Vec<u64> = (rows.iter())
+        .filter(|r| r.status == Status::Unsafe)
+        .map(|r| r.seed)
+        .collect();
+    SweepSummary {
+        runs,
+        safe: rows.iter().filter(|r| r.status == Status::Safe).count(),
+        unsafe_runs: unsafe_seeds.len(),
+        refused: rows.len() - flown.len(),
+        unsafe_seeds: unsafe_seeds.iter().copied().take(100).collect(),
+        min_cell_margin: percentiles(flown.iter().filter_map(|r| r.min_cell_margin)),
+        time_to_converge_s: percentiles(flown.iter().filter_map(|r| r.time_to_converge)),
+        max_model_deviation: percentiles(flown.iter().filter_map(|r| r.max_model_deviation)),
+        max_altitude_error: percentiles(flown.iter().filter_map(|r| r.max_altitude_error)),
+        fallback_steps: flown.iter().map(|r| r.fallback_steps).sum(),
+        clamped_steps: flown.iter().map(|r| r.clamped_steps).sum(),
+        wall_time_s,
+        shard,
+    }
+}
+
+/// Exit 3 naming the first unsafe run's file to replay, if a run was unsafe.
+fn verdict(rows: &[Row], runs: u64, dir: &Path) -> Result<()> {
+    let unsafe_seeds: Vec<u64> = (rows.iter())
+        .filter(|r| r.status == Status::Unsafe)
+        .map(|r| r.seed)
+        .collect();
     let broke: Vec<u64> = (rows.iter())
-        .filter(|r| r.outcome == Ok(false) && !r.breach_beyond)
+        .filter(|r| r.status == Status::Unsafe && !r.breach_beyond)
         .map(|r| r.seed)
         .collect();
     let replay = |seed: &u64| dir.join("runs").join(format!("seed-{seed}.toml"));
@@ -338,23 +359,20 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let what = match (broke.first(), unsafe_seeds.first()) {
         (_, None) => return Ok(()),
         (Some(seed), _) if beyond == 0 => format!(
-            "{n} of {} runs broke their guarantee; replay the first, exactly as flown, with `gvdeploy run {}`",
-            args.runs,
+            "{n} of {runs} runs broke their guarantee; replay the first, exactly as flown, with `gvdeploy run {}`",
             replay(seed).display()
         ),
         (Some(seed), _) => format!(
-            "{n} of {} runs had a breach: {} broke a guarantee, {beyond} by an agent flying a fault declared beyond its rectangle; replay the first that broke one, exactly as flown, with `gvdeploy run {}`",
-            args.runs,
+            "{n} of {runs} runs had a breach: {} broke a guarantee, {beyond} by an agent flying a fault declared beyond its rectangle; replay the first that broke one, exactly as flown, with `gvdeploy run {}`",
             broke.len(),
             replay(seed).display()
         ),
         (None, Some(seed)) => format!(
-            "{n} of {} runs had a breach, each by an agent flying a fault declared beyond its rectangle (outside the guarantees, as declared; none broke a guarantee); replay the first, exactly as flown, with `gvdeploy run {}`",
-            args.runs,
+            "{n} of {runs} runs had a breach, each by an agent flying a fault declared beyond its rectangle (outside the guarantees, as declared; none broke a guarantee); replay the first, exactly as flown, with `gvdeploy run {}`",
             replay(seed).display()
         ),
     };
-    Err(UnsafeRun::new(what, &dir).into())
+    Err(UnsafeRun::new(what, dir).into())
 }
 
 fn table(s: &SweepSummary, written: &[PathBuf]) -> String {

@@ -13,7 +13,7 @@ use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
 /// Every file a run may write (`agents`: the directory of the agent processes' records).
-const OUTPUT_FILES: [&str; 12] = [
+const OUTPUT_FILES: [&str; 18] = [
     "agents",
     "runs",
     "scenario.toml",
@@ -26,6 +26,12 @@ const OUTPUT_FILES: [&str; 12] = [
     "fig3.png",
     "fig4.svg",
     "fig4.png",
+    "sweep.csv",
+    "sweep.parquet",
+    "sweep_summary.json",
+    "margins.svg",
+    "margins.png",
+    "shard.json",
 ];
 
 /// A directory whose files are written under temporary names and renamed into place by

@@ -9,7 +9,23 @@ use std::process::{Command, Output, Stdio};
 
 /// Runs `gvdeploy ARGS`.
 pub fn gvdeploy(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gvdeploy"))
+    gvdeploy_in(args, &[])
+}
+
+/// Runs `gvdeploy ARGS` with `env` set and no shard of a job array or Indexed Job inherited
+/// (a sweep would run only that part).
+pub fn gvdeploy_in(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gvdeploy"));
+    for k in [
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_COUNT",
+        "SLURM_ARRAY_TASK_MIN",
+        "SLURM_ARRAY_TASK_STEP",
+        "JOB_COMPLETION_INDEX",
+    ] {
+        cmd.env_remove(k);
+    }
+    cmd.envs(env.iter().copied())
         .args(args)
         .output()
         .expect("the gvdeploy binary runs")
