@@ -201,6 +201,25 @@ fn a_slurm_arrays_tasks_numbered_from_one_merge_into_the_one_machine_sweep() {
     let merged = dir.join("merged");
     assert_eq!(merge(&shards, &merged).status.code(), code);
     assert_same_sweep(&one, &merged);
+    // a shard run again alone, shown in a log (not a terminal): a progress line with its rate
+    let file_arg = file.to_str().unwrap();
+    let out = parts.to_str().unwrap();
+    let args = [
+        "sweep", file_arg, "--runs", "9", "--shard", "3/4", "--out", out, "--keep", "all",
+    ];
+    let rerun = gvdeploy_in(&args, &[]);
+    let err = stderr(&rerun);
+    assert!(
+        err.contains("gvdeploy: shard 3 of 4: 3/3 runs, ") && err.contains(" runs/s, ETA 0 s, "),
+        "{err}"
+    );
+    assert_eq!(
+        merge(&glob(&parts), &dir.join("merged-again"))
+            .status
+            .code(),
+        code
+    );
+    assert_same_sweep(&one, &dir.join("merged-again"));
 }
 
 /// Asserts that merging `shards` into a fresh folder exits 2 with one line containing `says`,
