@@ -21,7 +21,7 @@ CORE = "crates/gvdeploy/src"
 LAYERS = [
     ["rng", "blas", "serde_by_name"],
     ["geometry"],
-    ["voronoi", "chebyshev", "sets", "riccati", "qp"],
+    ["voronoi", "chebyshev", "sets", "riccati", "qp", "density"],
     ["design"],
     ["mpc"],
     ["agent"],

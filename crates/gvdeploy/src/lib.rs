@@ -55,6 +55,7 @@ pub mod agent;
 #[cfg(feature = "clarabel")]
 mod blas;
 pub mod chebyshev;
+pub mod density;
 pub mod design;
 pub mod error;
 pub mod geometry;

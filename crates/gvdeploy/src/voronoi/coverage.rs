@@ -32,18 +32,37 @@ pub fn covering_radius_free(
     if finite.is_empty() || workspace.is_empty() {
         return None;
     }
-    let size = (workspace.area() / finite.len() as f64).sqrt().max(1e-9);
-    let mut grid = PointGrid::new();
-    grid.rebuild(&finite, size);
-    let (mut ring, mut scratch) = (Vec::new(), Vec::new());
+    let cells = standard_cells(workspace, &finite);
     let mut worst = 0.0f64;
-    for (i, &p) in finite.iter().enumerate() {
+    for (cell, &p) in cells.iter().zip(&finite) {
+        worst = worst.max(if obstacles.is_empty() {
+            farthest_vertex(cell, p)
+        } else {
+            free_radius(cell, p, obstacles)
+        });
+    }
+    Some(worst)
+}
+
+fn farthest_vertex(cell: &ConvexPolygon, p: Vec2) -> f64 {
+    (cell.vertices().iter().map(|v| (v - p).norm())).fold(0.0, f64::max)
+}
+
+/// The (standard) Voronoi cells of `sites` (finite) clipped to `workspace`, in their order:
+/// each clipped by the bisectors of the sites around it, nearest rings of a grid first, until
+/// no unvisited site can cut it. A site equal to another gets the cell as if alone with it.
+pub fn standard_cells(workspace: &ConvexPolygon, sites: &[Vec2]) -> Vec<ConvexPolygon> {
+    if sites.is_empty() {
+        return Vec::new();
+    }
+    let size = (workspace.area() / sites.len() as f64).sqrt().max(1e-9);
+    let mut grid = PointGrid::new();
+    grid.rebuild(sites, size);
+    let (mut ring, mut scratch) = (Vec::new(), Vec::new());
+    let mut cells = Vec::with_capacity(sites.len());
+    for (i, &p) in sites.iter().enumerate() {
         let mut cell = workspace.clone();
-        let radius = |c: &ConvexPolygon| {
-            let far = c.vertices().iter().map(|v| (v - p).norm());
-            far.fold(0.0, f64::max)
-        };
-        let mut rho = radius(&cell);
+        let mut rho = farthest_vertex(&cell, p);
         for r in 0..=grid.max_ring(p) {
             if cell.is_empty() || grid.unvisited_distance(r) > 2.0 * rho {
                 break;
@@ -51,7 +70,7 @@ pub fn covering_radius_free(
             ring.clear();
             grid.ring_into(p, r, &mut ring);
             for &j in &ring {
-                let q = finite[j as usize];
+                let q = sites[j as usize];
                 if j as usize == i || q == p {
                     continue;
                 }
@@ -62,15 +81,11 @@ pub fn covering_radius_free(
                 };
                 cell.clip_in_place(&h, &mut scratch);
             }
-            rho = radius(&cell);
+            rho = farthest_vertex(&cell, p);
         }
-        worst = worst.max(if obstacles.is_empty() {
-            rho
-        } else {
-            free_radius(&cell, p, obstacles)
-        });
+        cells.push(cell);
     }
-    Some(worst)
+    cells
 }
 
 /// Strictly inside a convex polygon (by more than a relative hair).

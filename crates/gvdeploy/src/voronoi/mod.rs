@@ -31,6 +31,7 @@ mod frame;
 mod grid;
 mod heard;
 mod local;
+mod locational;
 mod obstacles;
 mod rect;
 
@@ -39,9 +40,10 @@ pub use cell::{
     guaranteed_cell, guaranteed_cells, CellApproximation, CellBuilder, ToleranceError,
     MIN_RELATIVE_TOLERANCE,
 };
-pub use coverage::{covering_radius, covering_radius_free};
+pub use coverage::{covering_radius, covering_radius_free, standard_cells};
 pub use grid::{closest_pair_distance, PointGrid};
 pub use heard::{Heard, Leash};
 pub use local::Neighbourhood;
+pub use locational::{free_moments, lloyd, locational_cost};
 pub use obstacles::{ObstacleError, Obstacles, CLEARANCE, MAX_OBSTACLE_VERTICES};
 pub use rect::UncertainRect;

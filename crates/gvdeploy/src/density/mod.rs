@@ -1,0 +1,179 @@
+//! Importance densities `φ(q, t)` over the workspace (Cortés, Martínez, Karataş, Bullo 2004) and
+//! their integrals over convex polygons: the mass, the first moment and the second moment about
+//! a point, from which a cell's φ-weighted centroid and the locational cost
+//! `H = Σ_i ∫_{V_i} ‖q − x_i‖² φ(q) dq` follow.
+//!
+//! A density is a constant floor plus Gaussian features (each a weighted normal pdf, so that its
+//! weight is its mass, its mean moving at a constant velocity). The floor's integrals are exact
+//! (the polygon's moments in closed form); each feature's are computed in its whitened frame
+//! `z = L⁻¹(q − μ)` (`Σ = L Lᵀ`), where it is the standard normal: the polygon's fan triangles
+//! are split until each piece is at most [`PIECE`] across, the pieces farther than [`CUTOFF`]
+//! from the mean are dropped (they hold less than `e^{−CUTOFF²/2}` of the feature's weight), and
+//! each piece is integrated by an 8 × 8 Gauss–Legendre rule on the collapsed square (Duffy).
+//! Against exact rectangle integrals (products of `erf`) the relative error is below 1e-9 (the
+//! tests).
+
+mod moments;
+
+pub use moments::Moments;
+
+use crate::geometry::{ConvexPolygon, Vec2};
+use nalgebra::Matrix2;
+
+/// The largest size of a piece, in standard deviations, that the cubature integrates whole.
+pub const PIECE: f64 = 2.0;
+/// How far (in standard deviations) a feature's integrals reach.
+pub const CUTOFF: f64 = 9.0;
+
+/// One Gaussian feature: `weight · N(q; mean + velocity·t, covariance)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gaussian {
+    /// Its mean at `t = 0` (m).
+    pub mean: Vec2,
+    /// Its covariance (m²), symmetric positive definite.
+    pub covariance: Matrix2<f64>,
+    /// Its mass (the pdf's integral over the plane times this).
+    pub weight: f64,
+    /// The mean's velocity (m/s): a feature that moves.
+    pub velocity: Vec2,
+}
+
+/// What is wrong with a density.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DensityError {
+    /// The floor is negative or not finite.
+    #[error("density floor {0} must be finite and ≥ 0")]
+    Floor(f64),
+    #[error("gaussian {index}: weight {weight} must be finite and > 0")]
+    /// A feature's weight is not positive.
+    Weight {
+        /// The feature (from 0).
+        index: usize,
+        /// Its weight.
+        weight: f64,
+    },
+    #[error("gaussian {index}: the covariance must be symmetric positive definite (sigma > 0)")]
+    /// A feature's covariance is not symmetric positive definite.
+    Covariance {
+        /// The feature (from 0).
+        index: usize,
+    },
+    #[error("gaussian {index}: mean and velocity must be finite")]
+    /// A feature's mean or velocity is not finite.
+    NotFinite {
+        /// The feature (from 0).
+        index: usize,
+    },
+    /// Neither a floor nor a feature.
+    #[error("the density is zero everywhere: give a floor > 0 or a gaussian")]
+    Zero,
+}
+
+/// An importance density: `floor + Σ_k gaussians[k]`, in mass per m².
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Density {
+    /// `φ = 1`: every point counts the same (the paper's objective, a uniform area).
+    #[default]
+    Uniform,
+    /// A constant floor plus Gaussian features.
+    Gaussians {
+        /// The constant added everywhere (mass per m²).
+        floor: f64,
+        /// The features.
+        features: Vec<Gaussian>,
+    },
+}
+
+/// A feature's frame at time `t`: mean, Cholesky factor `L` and its inverse.
+struct Frame {
+    mean: Vec2,
+    l: Matrix2<f64>,
+    l_inv: Matrix2<f64>,
+    weight: f64,
+}
+
+impl Gaussian {
+    fn frame(&self, t: f64) -> Option<Frame> {
+        let c = self.covariance.cholesky()?;
+        let l = c.l();
+        let l_inv = l.try_inverse()?;
+        Some(Frame {
+            mean: self.mean + self.velocity * t,
+            l,
+            l_inv,
+            weight: self.weight,
+        })
+    }
+}
+
+impl Density {
+    /// Checked: a floor ≥ 0, weights > 0, covariances positive definite, something > 0.
+    pub fn validate(&self) -> Result<(), DensityError> {
+        let Density::Gaussians { floor, features } = self else {
+            return Ok(());
+        };
+        if !(floor.is_finite() && *floor >= 0.0) {
+            return Err(DensityError::Floor(*floor));
+        }
+        for (index, g) in features.iter().enumerate() {
+            if !(g.weight.is_finite() && g.weight > 0.0) {
+                return Err(DensityError::Weight {
+                    index,
+                    weight: g.weight,
+                });
+            }
+            let finite = |v: Vec2| v.x.is_finite() && v.y.is_finite();
+            if !(finite(g.mean) && finite(g.velocity)) {
+                return Err(DensityError::NotFinite { index });
+            }
+            let sym = (g.covariance[(0, 1)] - g.covariance[(1, 0)]).abs()
+                <= 1e-12 * g.covariance.abs().max();
+            if !sym || g.covariance.iter().any(|v| !v.is_finite()) || g.frame(0.0).is_none() {
+                return Err(DensityError::Covariance { index });
+            }
+        }
+        if *floor == 0.0 && features.is_empty() {
+            return Err(DensityError::Zero);
+        }
+        Ok(())
+    }
+
+    /// `φ(q, t)`.
+    pub fn value(&self, q: Vec2, t: f64) -> f64 {
+        match self {
+            Density::Uniform => 1.0,
+            Density::Gaussians { floor, features } => {
+                let mut v = *floor;
+                for f in features.iter().filter_map(|g| g.frame(t)) {
+                    let z = f.l_inv * (q - f.mean);
+                    let det = f.l[(0, 0)] * f.l[(1, 1)];
+                    v += f.weight * (-0.5 * z.norm_squared()).exp() / (std::f64::consts::TAU * det);
+                }
+                v
+            }
+        }
+    }
+
+    /// The mass, first and second moments about `origin` of `φ(·, t)` over `poly`.
+    pub fn moments(&self, poly: &ConvexPolygon, t: f64, origin: Vec2) -> Moments {
+        match self {
+            Density::Uniform => moments::uniform(poly.vertices(), origin).scaled(1.0),
+            Density::Gaussians { floor, features } => {
+                let mut m = moments::uniform(poly.vertices(), origin).scaled(*floor);
+                for f in features.iter().filter_map(|g| g.frame(t)) {
+                    m += moments::gaussian(poly.vertices(), origin, &f);
+                }
+                m
+            }
+        }
+    }
+
+    /// The φ-weighted centroid of `poly` at `t`; `None` when it holds no mass.
+    pub fn centroid(&self, poly: &ConvexPolygon, t: f64) -> Option<Vec2> {
+        let origin = poly.vertices().first().copied()?;
+        self.moments(poly, t, origin).centroid(origin)
+    }
+}
+
+#[cfg(test)]
+mod tests;

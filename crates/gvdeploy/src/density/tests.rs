@@ -1,0 +1,174 @@
+//! The integrals against exact ones: the floor's against the polygon's own area and centroid,
+//! a feature's over rectangles against products of `erf` (a rotated feature over the rectangle
+//! rotated with it), and over random convex polygons against a fine midpoint grid.
+
+use super::*;
+use crate::rng::SplitMix64;
+
+/// `erfc`, by its power series below 3 and its continued fraction above (to ~1e-15).
+fn erfc(x: f64) -> f64 {
+    if x < 0.0 {
+        return 2.0 - erfc(-x);
+    }
+    if x < 3.0 {
+        let (mut term, mut sum) = (x, x);
+        for n in 1..80 {
+            term *= -x * x / n as f64;
+            sum += term / (2 * n + 1) as f64;
+        }
+        return 1.0 - sum * 2.0 / std::f64::consts::PI.sqrt();
+    }
+    let mut f = x;
+    for k in (1..80).rev() {
+        f = x + (k as f64 / 2.0) / f;
+    }
+    (-x * x).exp() / (std::f64::consts::PI.sqrt() * f)
+}
+
+/// `∫_a^b x^p N(x; μ, σ²) dx` for p = 0, 1, 2.
+fn axis(a: f64, b: f64, mu: f64, s: f64) -> [f64; 3] {
+    let (al, be) = ((a - mu) / s, (b - mu) / s);
+    let pdf = |z: f64| (-0.5 * z * z).exp() / std::f64::consts::TAU.sqrt();
+    let p = 0.5 * (erfc(al / 2f64.sqrt()) - erfc(be / 2f64.sqrt()));
+    let m1 = mu * p + s * (pdf(al) - pdf(be));
+    let m2 = (mu * mu + s * s) * p + s * ((a + mu) * pdf(al) - (b + mu) * pdf(be));
+    [p, m1, m2]
+}
+
+#[test]
+fn the_floor_is_the_polygons_own_area_and_centroid() {
+    let mut rng = SplitMix64::new(37);
+    for _ in 0..200 {
+        let p = crate::geometry::random_convex(&mut rng, 3.0, 2.0, 7);
+        let o = Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+        let m = Density::Uniform.moments(&p, 0.0, o);
+        assert!((m.mass - p.area()).abs() <= 1e-12 * (1.0 + p.area()));
+        let c = m.centroid(o).unwrap();
+        assert!(
+            (c - p.centroid().unwrap()).norm() <= 1e-9,
+            "{c} {:?}",
+            p.centroid()
+        );
+    }
+}
+
+#[test]
+fn a_features_integrals_over_rectangles_are_the_erf_products() {
+    let mut rng = SplitMix64::new(38);
+    let mut worst = 0.0f64;
+    for _ in 0..300 {
+        let (sx, sy) = (rng.range(0.05, 3.0), rng.range(0.05, 3.0));
+        let mu = Vec2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0));
+        let lo = Vec2::new(rng.range(-6.0, 2.0), rng.range(-6.0, 2.0));
+        let hi = lo + Vec2::new(rng.range(0.1, 8.0), rng.range(0.1, 8.0));
+        let (x, y) = (axis(lo.x, hi.x, mu.x, sx), axis(lo.y, hi.y, mu.y, sy));
+        let o = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+        // ∫ over the rectangle of 1, (q − o), ‖q − o‖²
+        let mass = x[0] * y[0];
+        let first = Vec2::new(x[1] * y[0], x[0] * y[1]) - o * mass;
+        let second =
+            x[2] * y[0] + x[0] * y[2] - 2.0 * o.dot(&(first + o * mass)) + o.norm_squared() * mass;
+        // the same rectangle and feature, rotated by θ about the origin
+        let th = rng.range(0.0, std::f64::consts::TAU);
+        let r = nalgebra::Rotation2::new(th);
+        let cov = r.matrix() * Matrix2::new(sx * sx, 0.0, 0.0, sy * sy) * r.matrix().transpose();
+        let d = Density::Gaussians {
+            floor: 0.0,
+            features: vec![Gaussian {
+                mean: r * mu,
+                covariance: cov,
+                weight: 1.0,
+                velocity: Vec2::zeros(),
+            }],
+        };
+        let corners = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)].map(|c| r * c);
+        let poly = ConvexPolygon::from_points(&corners).unwrap();
+        let m = d.moments(&poly, 0.0, r * o);
+        let err = [
+            (m.mass - mass).abs() / 1.0,
+            (r.inverse() * m.first - first).norm() / (1.0 + mu.norm()),
+            (m.second - second).abs() / (1.0 + second),
+        ];
+        for e in err {
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("worst relative error against erf: {worst:e}");
+    assert!(worst < 1e-10, "worst error {worst:e}");
+}
+
+#[test]
+fn integrals_over_random_polygons_match_a_fine_grid() {
+    let mut rng = SplitMix64::new(39);
+    for _ in 0..20 {
+        let p = crate::geometry::random_convex(&mut rng, 3.0, 2.0, 6);
+        let features = (0..3)
+            .map(|_| {
+                let (a, b) = (rng.range(0.3, 1.5), rng.range(0.3, 1.5));
+                let c = rng.range(-0.8, 0.8) * a * b;
+                Gaussian {
+                    mean: Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)),
+                    covariance: Matrix2::new(a * a, c, c, b * b),
+                    weight: rng.range(0.5, 2.0),
+                    velocity: Vec2::new(rng.range(-0.2, 0.2), rng.range(-0.2, 0.2)),
+                }
+            })
+            .collect();
+        let d = Density::Gaussians {
+            floor: 0.05,
+            features,
+        };
+        let t = rng.range(0.0, 5.0);
+        let o = Vec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        let m = d.moments(&p, t, o);
+        let (mut mass, mut first, mut second) = (0.0, Vec2::zeros(), 0.0);
+        let h = 0.01;
+        let (lo, hi) = (Vec2::repeat(-5.0), Vec2::repeat(5.0));
+        let n = ((hi.x - lo.x) / h) as usize;
+        for i in 0..n {
+            for j in 0..n {
+                let q = lo + Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+                if p.contains(q) {
+                    let w = d.value(q, t) * h * h;
+                    mass += w;
+                    first += (q - o) * w;
+                    second += (q - o).norm_squared() * w;
+                }
+            }
+        }
+        // the grid's own error: its boundary cells, O(h · perimeter)
+        let tol = 0.02 * (1.0 + mass);
+        assert!((m.mass - mass).abs() < tol, "{} {mass}", m.mass);
+        assert!((m.first - first).norm() < 3.0 * tol, "{} {first}", m.first);
+        assert!(
+            (m.second - second).abs() < 10.0 * tol,
+            "{} {second}",
+            m.second
+        );
+    }
+}
+
+#[test]
+fn bad_densities_are_named() {
+    let g = |weight: f64, s: f64| Gaussian {
+        mean: Vec2::zeros(),
+        covariance: Matrix2::new(s, 0.0, 0.0, s),
+        weight,
+        velocity: Vec2::zeros(),
+    };
+    let d = |floor: f64, f: Vec<Gaussian>| Density::Gaussians { floor, features: f }.validate();
+    assert_eq!(d(-1.0, vec![]), Err(DensityError::Floor(-1.0)));
+    assert_eq!(d(0.0, vec![]), Err(DensityError::Zero));
+    assert_eq!(
+        d(0.0, vec![g(1.0, 1.0), g(-1.0, 1.0)]),
+        Err(DensityError::Weight {
+            index: 1,
+            weight: -1.0
+        })
+    );
+    assert_eq!(
+        d(0.0, vec![g(1.0, 0.0)]),
+        Err(DensityError::Covariance { index: 0 })
+    );
+    assert_eq!(d(0.1, vec![g(1.0, 1.0)]), Ok(()));
+}
