@@ -81,6 +81,10 @@ pub fn build(raw: FileToml, base: Option<&Path>, keys: &mut KeyLines) -> Result<
     if let Some(s) = raw.sweep {
         file.sweep = sweep(keys.take("sweep", s), keys)?;
     }
+    if let Some(d) = raw.density {
+        file.scenario.density = Some(crate::density::density(keys.take("density", d), keys)?);
+    }
+    crate::density::weigh_objective(&mut file.scenario);
     Ok(file)
 }
 
@@ -187,6 +191,15 @@ fn controller(ct: ControllerToml, sc: &mut Scenario, keys: &mut KeyLines) -> Res
         }
         None => Guarantee::Rectangle,
     };
+    if let Some(o) = ct.objective {
+        let o = keys.take("controller.objective", o);
+        let options = [("chebyshev", false), ("centroid", true)];
+        if choice(keys, "controller.objective", &o, "objective", &options)? {
+            // weighed by the file's density once it is read (density::weigh_objective)
+            let uniform = std::sync::Arc::new(gvdeploy::density::Density::Uniform);
+            sc.controller.agent.objective = gvdeploy::agent::Objective::Centroid(uniform);
+        }
+    }
     Ok(())
 }
 

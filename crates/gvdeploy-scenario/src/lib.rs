@@ -10,6 +10,7 @@
 
 pub mod cells_file;
 mod convert;
+mod density;
 mod error;
 mod explain;
 mod faults;

@@ -57,6 +57,9 @@ pub struct AgentLine {
     /// Its radius.
     #[serde(deserialize_with = "num")]
     pub chebyshev_radius: f64,
+    /// With the centroid objective, the projected centroid aimed at.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centroid: Option<[f64; 2]>,
     /// The cell's vertices.
     pub cell: Vec<[f64; 2]>,
     /// The nominal inputs planned.
@@ -224,6 +227,7 @@ impl AgentLine {
             objective: xy(rec.objective),
             chebyshev: rec.chebyshev.map(xy),
             chebyshev_radius: rec.chebyshev_radius,
+            centroid: rec.centroid.map(xy),
             cell: rec.cell.iter().copied().map(xy).collect(),
             plan: rec.plan.iter().copied().map(xy).collect(),
             command: xy(rec.command),
@@ -262,6 +266,7 @@ impl AgentLine {
             objective: vec2(self.objective),
             chebyshev: self.chebyshev.map(vec2),
             chebyshev_radius: self.chebyshev_radius,
+            centroid: self.centroid.map(vec2),
             cell: self.cell.iter().copied().map(vec2).collect(),
             plan: self.plan.iter().copied().map(vec2).collect(),
             command: vec2(self.command),

@@ -70,6 +70,27 @@ pub struct FileToml {
     pub plant: Field<PlantToml>,
     pub output: Field<OutputToml>,
     pub sweep: Field<SweepToml>,
+    pub density: Field<DensityToml>,
+}
+
+/// `[density]`.
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct DensityToml {
+    pub kind: Field<String>,
+    pub floor: Field<f64>,
+    pub gaussians: Option<Vec<Spanned<GaussianToml>>>,
+}
+
+/// One `[[density.gaussians]]` table.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaussianToml {
+    pub mean: Spanned<A2>,
+    pub sigma: Field<A2>,
+    pub covariance: Field<M2>,
+    pub weight: Field<f64>,
+    pub velocity: Field<A2>,
 }
 
 /// `[sweep]`.
@@ -152,6 +173,7 @@ pub struct ControllerToml {
     pub qp_solver: Field<String>,
     pub chord_tolerance: Field<f64>,
     pub guarantee: Field<String>,
+    pub objective: Field<String>,
 }
 
 /// `[plant]`.

@@ -47,6 +47,9 @@ pub struct StepsAgent {
     pub chebyshev: Option<Xy>,
     /// Its cell's Chebyshev radius.
     pub chebyshev_radius: f64,
+    /// With the centroid objective, the projected centroid its objective moved towards.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centroid: Option<Xy>,
     /// Its cell's vertices.
     pub cell: Vec<Xy>,
     /// The nominal inputs planned.
@@ -64,6 +67,9 @@ pub struct StepsLine {
     pub t: f64,
     /// The recorded agents, in fleet order.
     pub agents: Vec<StepsAgent>,
+    /// The locational cost of the real positions, with a `[density]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coverage_cost: Option<f64>,
 }
 
 impl StepsAgent {
@@ -79,6 +85,7 @@ impl StepsAgent {
             objective: Xy(a.objective),
             chebyshev: a.chebyshev.map(Xy),
             chebyshev_radius: a.chebyshev_radius,
+            centroid: a.centroid.map(Xy),
             cell: pts(&a.cell),
             plan: pts(&a.plan),
             command: Xy(a.command),
@@ -104,6 +111,7 @@ impl StepsLine {
                 .filter_map(|&i| rec.agents.get(i))
                 .map(StepsAgent::of)
                 .collect(),
+            coverage_cost: rec.coverage_cost,
         }
     }
 

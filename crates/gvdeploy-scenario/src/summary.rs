@@ -138,6 +138,13 @@ pub struct Summary {
     /// The largest distance from a point of the free area (the workspace minus the obstacles)
     /// to the nearest real position at the end (m): how well the fleet covers its area.
     pub covering_radius: Option<f64>,
+    /// With a `[density]`: the locational cost `H` of the real positions at the end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coverage_cost_final: Option<f64>,
+    /// With a `[density]`: `coverage_cost_final` over the cost of a centroidal Voronoi
+    /// configuration (Lloyd's iteration from the final real positions, no uncertainty).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coverage_cost_ratio: Option<f64>,
     /// The sum of the agents' Chebyshev radii at the end (m), and its smallest over the run.
     #[serde(deserialize_with = "crate::record::num")]
     pub chebyshev_radius_sum: f64,
@@ -268,7 +275,7 @@ impl Progress {
     /// Observes one step.
     pub fn observe(&mut self, rec: &StepRecord) {
         let far = rec.agents.iter().any(|a| {
-            a.chebyshev
+            a.target()
                 .is_none_or(|c| (a.nominal - c).norm() > Self::CONVERGED)
         });
         if far {
@@ -291,6 +298,22 @@ impl Progress {
             _ => None,
         }
     }
+}
+
+/// Lloyd's iterations for the centroidal reference, and the move that ends them (m).
+const LLOYD_ITERATIONS: usize = 2_000;
+const LLOYD_TOLERANCE: f64 = 1e-7;
+
+/// The final cost over the cost of the centroidal configuration Lloyd reaches from the final
+/// real positions (see [`Summary::coverage_cost_ratio`]).
+fn coverage_ratio(sc: &Scenario, last: &StepRecord) -> Option<f64> {
+    let (d, cost) = (sc.density.as_ref()?, last.coverage_cost?);
+    let real: Vec<gvdeploy::geometry::Vec2> = last.agents.iter().map(|a| a.real).collect();
+    let (w, o) = (&sc.workspace, &sc.obstacles);
+    let reached =
+        gvdeploy::voronoi::lloyd(w, o, d, last.t, &real, LLOYD_ITERATIONS, LLOYD_TOLERANCE);
+    let best = gvdeploy::voronoi::locational_cost(w, o, d, last.t, &reached)?;
+    (best > 0.0).then(|| cost / best)
 }
 
 impl Summary {
@@ -339,6 +362,8 @@ impl Summary {
                 &sc.obstacles,
                 &last.agents.iter().map(|a| a.real).collect::<Vec<_>>(),
             ),
+            coverage_cost_final: last.coverage_cost,
+            coverage_cost_ratio: coverage_ratio(sc, last),
             chebyshev_radius_sum: last.agents.iter().map(|a| a.chebyshev_radius).sum(),
             min_chebyshev_radius_sum: if progress.min_radius_sum.is_finite() {
                 progress.min_radius_sum

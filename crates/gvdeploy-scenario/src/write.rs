@@ -4,6 +4,7 @@
 //! as a value (the Python package) and saves it as a file.
 
 use crate::ScenarioFile;
+use gvdeploy::density::Density;
 use gvdeploy::geometry::Vec2;
 use gvdeploy::qp::QpSolverKind;
 use gvdeploy::sim::{FaultKind, PlantModel};
@@ -119,6 +120,7 @@ fn to_toml_inner(file: &ScenarioFile) -> crate::error::Refused<String> {
     controller(file, &mut line);
     plant(file, &mut line);
     output(file, &mut line);
+    density(file, &mut line);
     let sw = &file.sweep;
     if sw.fault_start.is_some() || sw.fault_magnitude.is_some() || sw.workspace_jitter.is_some() {
         line(String::new());
@@ -169,6 +171,33 @@ fn controller(file: &ScenarioFile, line: &mut impl FnMut(String)) {
     line(format!("guarantee = \"{}\"", c.guarantee.name()));
     if let CellApproximation::Tolerance(tol) = agent.approximation {
         line(format!("chord_tolerance = {}", num(tol)));
+    }
+    if let gvdeploy::agent::Objective::Centroid(_) = agent.objective {
+        line("objective = \"centroid\"".into());
+    }
+}
+
+fn density(file: &ScenarioFile, line: &mut impl FnMut(String)) {
+    let Some(d) = &file.scenario.density else {
+        return;
+    };
+    line(String::new());
+    line("[density]".into());
+    let Density::Gaussians { floor, features } = d else {
+        line("kind = \"uniform\"".into());
+        return;
+    };
+    line("kind = \"gaussians\"".into());
+    line(format!("floor = {}", num(*floor)));
+    for g in features {
+        line(String::new());
+        line("[[density.gaussians]]".into());
+        line(format!("mean = {}", pair(g.mean)));
+        line(format!("covariance = {}", matrix(&g.covariance)));
+        line(format!("weight = {}", num(g.weight)));
+        if g.velocity != Vec2::zeros() {
+            line(format!("velocity = {}", pair(g.velocity)));
+        }
     }
 }
 

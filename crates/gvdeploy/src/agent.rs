@@ -38,6 +38,7 @@ mod input;
 mod kept_cell;
 mod leash;
 mod next_cell;
+mod objective;
 mod obstacle_cut;
 mod state;
 
@@ -47,6 +48,8 @@ use kept_cell::KeptCell;
 use leash::LeashState;
 pub use leash::{LeashBounds, Sides};
 use next_cell::NextCell;
+use objective::CentroidTarget;
+pub use objective::Objective;
 use obstacle_cut::ObstacleCut;
 
 /// What an agent tells the others every step: its nominal position and its rectangle.
@@ -109,6 +112,8 @@ pub struct AgentConfig {
     pub objective_rate: f64,
     /// Chord approximation of the cells.
     pub approximation: CellApproximation,
+    /// What the objective point moves towards.
+    pub objective: Objective,
 }
 
 impl AgentConfig {
@@ -118,6 +123,7 @@ impl AgentConfig {
             mpc: MpcConfig::paper(),
             objective_rate: 0.2,
             approximation: CellApproximation::PaperChords,
+            objective: Objective::Chebyshev,
         }
     }
 }
@@ -136,6 +142,8 @@ pub struct AgentStep<'a> {
     pub cell: &'a ConvexPolygon,
     /// Its Chebyshev ball (20); `None` when the cell is empty.
     pub chebyshev: Option<ChebyshevBall>,
+    /// With the centroid objective, the projected centroid aimed at.
+    pub centroid: Option<Vec2>,
     /// The nominal inputs planned (the fallback's plan when the MPC failed).
     pub plan: &'a [Vec2],
     /// The command `v(k)`, (11).
@@ -210,6 +218,7 @@ pub struct Agent {
     hold: Option<Vec2>,
     /// The obstacles kept out of its cells.
     obstacle_cut: ObstacleCut,
+    centroid: CentroidTarget,
 }
 
 impl Agent {
@@ -260,6 +269,7 @@ impl Agent {
             fallbacks: 0,
             hold: None,
             obstacle_cut: ObstacleCut::default(),
+            centroid: CentroidTarget::default(),
             config,
         })
     }
@@ -329,6 +339,12 @@ impl Agent {
             planned
         };
         self.ball = self.chebyshev_solver.solve(aim);
+        let t = self.centroid.steps as f64 * self.design.params().settings.ts;
+        self.centroid.steps += 1;
+        let target = match &self.config.objective {
+            Objective::Centroid(d) => self.centroid.target(d, aim, self.design.tube(), t),
+            Objective::Chebyshev => None,
+        };
         if y.is_some() {
             self.hold = None;
         }
@@ -336,10 +352,10 @@ impl Agent {
             // hold: the objective where the nominal was when the poses stopped
             let hold = *self.hold.get_or_insert(self.x_bar);
             self.x_obj = hold;
-        } else if let Some(ball) = self.ball {
-            // the objective moves towards the centre by at most rate·Ts per axis
+        } else if let Some(goal) = target.or(self.ball.map(|b| b.center)) {
+            // the objective moves towards its goal by at most rate·Ts per axis
             let max = self.config.objective_rate * self.design.params().settings.ts;
-            let d = ball.center - self.x_obj;
+            let d = goal - self.x_obj;
             self.x_obj += Vec2::new(d.x.clamp(-max, max), d.y.clamp(-max, max));
         }
         if let Some(l) = &self.leash {
@@ -415,6 +431,7 @@ impl Agent {
             objective: self.x_obj,
             cell: &self.cell,
             chebyshev: self.ball,
+            centroid: target,
             plan: &self.plan,
             command: v,
             outcome,

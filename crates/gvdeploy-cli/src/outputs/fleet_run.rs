@@ -155,6 +155,7 @@ pub fn execute(
         tracks.push(StepRecord {
             t: rec.t,
             agents: tracked.iter().map(|&i| rec.agents[i].clone()).collect(),
+            coverage_cost: rec.coverage_cost,
         });
         if k + 1 == total {
             last = rec.clone();

@@ -24,6 +24,8 @@ pub struct AgentRecord {
     pub chebyshev: Option<Vec2>,
     /// The Chebyshev radius (0 for an empty cell).
     pub chebyshev_radius: f64,
+    /// With the centroid objective, the projected centroid its objective moved towards.
+    pub centroid: Option<Vec2>,
     /// The cell's vertices.
     pub cell: Vec<Vec2>,
     /// The nominal inputs planned.
@@ -39,6 +41,11 @@ pub struct AgentRecord {
 }
 
 impl AgentRecord {
+    /// The point its objective moved towards: the projected centroid, else the Chebyshev centre.
+    pub fn target(&self) -> Option<Vec2> {
+        self.centroid.or(self.chebyshev)
+    }
+
     /// A record to be filled by [`update`](Self::update).
     pub(super) fn empty(id: usize) -> Self {
         let z = Vec2::zeros();
@@ -51,6 +58,7 @@ impl AgentRecord {
             objective: z,
             chebyshev: None,
             chebyshev_radius: 0.0,
+            centroid: None,
             cell: Vec::new(),
             plan: Vec::new(),
             command: z,
@@ -77,6 +85,7 @@ impl AgentRecord {
         self.objective = step.objective;
         self.chebyshev = step.chebyshev.map(|b| b.center);
         self.chebyshev_radius = step.chebyshev.map_or(0.0, |b| b.radius);
+        self.centroid = step.centroid;
         self.cell.clear();
         self.cell.extend_from_slice(step.cell.vertices());
         self.plan.clear();
@@ -95,4 +104,7 @@ pub struct StepRecord {
     pub t: f64,
     /// Every agent, in fleet order.
     pub agents: Vec<AgentRecord>,
+    /// The locational cost `H` of the real positions at `t`, when the scenario declares a
+    /// density ([`locational_cost`](crate::voronoi::locational_cost)).
+    pub coverage_cost: Option<f64>,
 }

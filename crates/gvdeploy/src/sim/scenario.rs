@@ -133,6 +133,9 @@ pub struct Scenario {
     pub plant: PlantModel,
     /// Simulated time (s).
     pub duration: f64,
+    /// The importance density the coverage cost is reported for (and the centroid objective
+    /// weights by); `None`: not declared, no cost reported.
+    pub density: Option<crate::density::Density>,
 }
 
 impl Scenario {
@@ -169,6 +172,7 @@ impl Scenario {
             controller: ControllerParams::paper(),
             plant: PlantModel::Quadrotor(QuadrotorParams::default()),
             duration: 30.0,
+            density: None,
         }
     }
 
