@@ -260,7 +260,8 @@ pub struct Progress {
 }
 
 impl Progress {
-    /// A nominal within this of its Chebyshev centre has converged (m).
+    /// A nominal within this of its target (the Chebyshev centre, or the projected centroid it
+    /// aims at) has converged (m).
     pub const CONVERGED: f64 = 0.05;
 
     /// For a run with control period `ts`.
