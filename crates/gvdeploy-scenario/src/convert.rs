@@ -194,7 +194,13 @@ fn controller(ct: ControllerToml, sc: &mut Scenario, keys: &mut KeyLines) -> Res
     if let Some(o) = ct.objective {
         let o = keys.take("controller.objective", o);
         let options = [("chebyshev", false), ("centroid", true)];
-        if choice(keys, "controller.objective", &o, "objective", &options)? {
+        if choice(
+            keys,
+            "controller.objective",
+            &o,
+            "known objective",
+            &options,
+        )? {
             // weighed by the file's density once it is read (density::weigh_objective)
             let uniform = std::sync::Arc::new(gvdeploy::density::Density::Uniform);
             sc.controller.agent.objective = gvdeploy::agent::Objective::Centroid(uniform);

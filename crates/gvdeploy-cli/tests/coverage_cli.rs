@@ -1,0 +1,146 @@
+//! Issue 37 from the command line: `examples/coverage.toml` as shipped reports the locational
+//! cost at every step, and it agrees with a fine-grid integration written here from the file's
+//! own numbers (read with the `toml` crate, the density's formula written out again: nothing
+//! shared with the library's cubature); without a `[density]` nothing is added.
+
+mod common;
+
+use common::{examples, gvdeploy, scratch, stderr};
+
+/// The file's density at `q`, time `t`: floor + Σ w N(q; μ + v t, Σ).
+fn density(file: &toml::Value, q: [f64; 2], t: f64) -> f64 {
+    let d = &file["density"];
+    let mut v = d["floor"].as_float().unwrap();
+    for g in d["gaussians"].as_array().unwrap() {
+        let pair = |key: &str| {
+            g.get(key)
+                .and_then(|p| p.as_array())
+                .map(|p| [p[0].as_float().unwrap(), p[1].as_float().unwrap()])
+        };
+        let cov = match (pair("sigma"), g.get("covariance")) {
+            (Some(s), _) => [[s[0] * s[0], 0.0], [0.0, s[1] * s[1]]],
+            (None, Some(c)) => {
+                let row = |i: usize| {
+                    let r = c[i].as_array().unwrap();
+                    [r[0].as_float().unwrap(), r[1].as_float().unwrap()]
+                };
+                [row(0), row(1)]
+            }
+            _ => panic!("a gaussian without sigma or covariance"),
+        };
+        let (m, vel) = (
+            pair("mean").unwrap(),
+            pair("velocity").unwrap_or([0.0, 0.0]),
+        );
+        let w = g.get("weight").and_then(|w| w.as_float()).unwrap_or(1.0);
+        let d = [q[0] - m[0] - vel[0] * t, q[1] - m[1] - vel[1] * t];
+        let det = cov[0][0] * cov[1][1] - cov[0][1] * cov[1][0];
+        let inv = [
+            [cov[1][1] / det, -cov[0][1] / det],
+            [-cov[1][0] / det, cov[0][0] / det],
+        ];
+        let quad = d[0] * (inv[0][0] * d[0] + inv[0][1] * d[1])
+            + d[1] * (inv[1][0] * d[0] + inv[1][1] * d[1]);
+        v += w * (-0.5 * quad).exp() / (std::f64::consts::TAU * det.sqrt());
+    }
+    v
+}
+
+#[test]
+fn the_reported_coverage_cost_matches_a_fine_grid() {
+    let dir = scratch("coverage");
+    let path = examples().join("coverage.toml");
+    let out = dir.join("out");
+    let run = gvdeploy(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let file: toml::Value = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = steps
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert!(lines.iter().all(|l| l["coverage_cost"].is_f64()));
+    // the example's square, a 1000 × 1000 midpoint grid, at the start, a middle and the end
+    for line in [&lines[0], &lines[lines.len() / 2], &lines[lines.len() - 1]] {
+        let t = line["t"].as_f64().unwrap();
+        let real: Vec<[f64; 2]> = (line["agents"].as_array().unwrap().iter())
+            .map(|a| {
+                [
+                    a["real"][0].as_f64().unwrap(),
+                    a["real"][1].as_f64().unwrap(),
+                ]
+            })
+            .collect();
+        let h = 0.01;
+        let mut grid = 0.0;
+        for i in 0..1000 {
+            for j in 0..1000 {
+                let q = [-5.0 + (i as f64 + 0.5) * h, -5.0 + (j as f64 + 0.5) * h];
+                let near = (real
+                    .iter()
+                    .map(|p| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)))
+                .fold(f64::INFINITY, f64::min);
+                grid += near * density(&file, q, t) * h * h;
+            }
+        }
+        let reported = line["coverage_cost"].as_f64().unwrap();
+        assert!(
+            (reported - grid).abs() <= 0.01 * grid,
+            "t {t}: reported {reported}, grid {grid}"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let last = lines.last().unwrap()["coverage_cost"].as_f64().unwrap();
+    assert_eq!(summary["coverage_cost_final"].as_f64(), Some(last));
+    assert!(summary["coverage_cost_ratio"].as_f64().unwrap() >= 1.0 - 1e-9);
+    assert!(summary["safe"].as_bool().unwrap());
+}
+
+#[test]
+fn a_scenario_without_a_density_reports_no_cost() {
+    let dir = scratch("coverage-none");
+    let out = dir.join("out");
+    let path = examples().join("fleet16.toml");
+    let run = gvdeploy(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
+    assert!(!steps.contains("coverage_cost") && !steps.contains("centroid"));
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(!summary.contains("coverage_cost"));
+}
+
+#[test]
+fn bad_densities_are_refused_with_their_key_and_line() {
+    let dir = scratch("coverage-bad");
+    let cases = [
+        ("[density]\nkind = \"gaussians\"\nfloor = 0.1\n[[density.gaussians]]\nmean = [0.0, 0.0]\nsigma = [0.0, 1.0]\n", "density.gaussians[1].sigma: [0, 1] is out of range"),
+        ("[density]\nkind = \"gaussians\"\n[[density.gaussians]]\nmean = [0.0, 0.0]\nsigma = [1.0, 1.0]\nweight = -2.0\n", "density.gaussians[1].weight"),
+        ("[density]\nkind = \"heat\"\n", "density.kind: \"heat\" is not a density; allowed: \"uniform\", \"gaussians\""),
+        ("[density]\nkind = \"gaussians\"\n", "the density is zero everywhere"),
+        ("[controller]\nobjective = \"centre\"\n", "controller.objective: \"centre\" is not a known objective; allowed: \"chebyshev\", \"centroid\""),
+    ];
+    for (k, (text, says)) in cases.iter().enumerate() {
+        let file = dir.join(format!("bad{k}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let run = gvdeploy(&["validate", file.to_str().unwrap()]);
+        assert_eq!(run.status.code(), Some(2), "{text}");
+        assert!(
+            stderr(&run).contains(says),
+            "{says:?} not in {}",
+            stderr(&run)
+        );
+    }
+}
