@@ -58,6 +58,7 @@ struct Record {
     xy: [Vec<f64>; 5],
     margin: Vec<f64>,
     outcome: Vec<i8>,
+    coverage: Vec<f64>,
     cells: Option<Vec<Vec<Vec<Vec2>>>>,
     /// `steps.jsonl`'s lines, for `to_mcap` (with the cells).
     steps: Option<Vec<StepsLine>>,
@@ -73,6 +74,7 @@ impl Record {
             xy,
             margin: Vec::with_capacity(total * n),
             outcome: Vec::with_capacity(total * n),
+            coverage: Vec::with_capacity(total),
             cells: cells.then(|| Vec::with_capacity(total)),
             steps: cells.then(|| Vec::with_capacity(total)),
             last: StepRecord::default(),
@@ -82,6 +84,7 @@ impl Record {
 
     fn push(&mut self, rec: &StepRecord) {
         self.t.push(rec.t);
+        self.coverage.push(rec.coverage_cost.unwrap_or(f64::NAN));
         let nan = Vec2::new(f64::NAN, f64::NAN);
         for a in &rec.agents {
             let values = [
@@ -148,6 +151,8 @@ pub struct SimResult {
     margin: Py<PyArray2<f64>>,
     #[pyo3(get)]
     outcome: Py<PyArray2<i8>>,
+    #[pyo3(get)]
+    coverage_cost: Py<PyArray1<f64>>,
     #[pyo3(get)]
     summary: Py<PyDict>,
     cells: Option<Vec<Vec<Vec<Vec2>>>>,
@@ -329,6 +334,7 @@ pub fn simulate(py: Python<'_>, scenario: &Scenario, record: &str) -> PyResult<S
         chebyshev: array3(py, chebyshev, t, n)?.unbind(),
         margin: PyArray2::from_owned_array(py, shape2(rec.margin, t, n)?).unbind(),
         outcome: PyArray2::from_owned_array(py, shape2(rec.outcome, t, n)?).unbind(),
+        coverage_cost: PyArray1::from_owned_array(py, Array1::from(rec.coverage)).unbind(),
         summary: summary_dict(py, &run, (&rec.progress, &rec.last), wall)?.unbind(),
         cells: rec.cells,
         steps: rec.steps,

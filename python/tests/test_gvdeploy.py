@@ -452,3 +452,14 @@ def test_read_sweep_gives_the_sweeps_rows_as_an_arrow_table(gvdeploy_cli, tmp_pa
     assert table.column("draws").to_pylist() == [r["draws"] for r in rows]
     with pytest.raises(FileNotFoundError, match="no sweep.parquet"):
         gvdeploy.read_sweep(tmp_path)
+
+
+def test_a_density_gives_the_coverage_cost_as_numpy(root):
+    text = (root / "examples" / "coverage.toml").read_text().replace("duration = 40.0", "duration = 4.0")
+    result = gvdeploy.simulate(gvdeploy.Scenario.from_toml(text))
+    assert result.coverage_cost.shape == result.t.shape
+    assert np.all(np.isfinite(result.coverage_cost)) and np.all(result.coverage_cost > 0)
+    assert result.summary["coverage_cost_final"] == result.coverage_cost[-1]
+    assert result.summary["coverage_cost_ratio"] >= 1.0
+    paper = gvdeploy.simulate(gvdeploy.Scenario.paper())
+    assert np.all(np.isnan(paper.coverage_cost))

@@ -92,7 +92,16 @@ fn random_scenario(rng: &mut SplitMix64, case: usize) -> (Scenario, bool) {
 
 /// One flight: the start, the final real positions and their cost, and whether the oracle saw
 /// a real position outside its exact cell; `None` when the scenario is refused.
-fn fly(sc: Scenario) -> Option<(Vec<Vec2>, Vec<Vec2>, f64, bool, bool)> {
+/// What [`fly`] saw.
+struct Flight {
+    start: Vec<Vec2>,
+    end: Vec<Vec2>,
+    cost: f64,
+    outside_exact: bool,
+    safe: bool,
+}
+
+fn fly(sc: Scenario) -> Option<Flight> {
     let plan = match sc.plan() {
         Ok(p) => p,
         Err(e) => {
@@ -128,7 +137,14 @@ fn fly(sc: Scenario) -> Option<(Vec<Vec2>, Vec<Vec2>, f64, bool, bool)> {
         cost = step.coverage_cost.unwrap();
         last = real;
     }
-    Some((start, last, cost, outside, sim.monitor().safe()))
+    let safe = sim.monitor().safe();
+    Some(Flight {
+        start,
+        end: last,
+        cost,
+        outside_exact: outside,
+        safe,
+    })
 }
 
 fn nearest_rank(v: &mut [f64], q: f64) -> f64 {
@@ -152,12 +168,10 @@ fn the_centroid_objective_covers_as_lloyd_does_and_stays_safe() {
         let (Some(a), Some(b)) = (fly(centroid.clone()), fly(chebyshev)) else {
             continue;
         };
-        let (start, end, cost, outside, safe) = a;
-        let (_, _, chebyshev_cost, outside_b, safe_b) = b;
-        assert!(
-            safe && safe_b && !outside && !outside_b,
-            "case {case}: unsafe"
-        );
+        let (start, end, cost) = (a.start, a.end, a.cost);
+        let chebyshev_cost = b.cost;
+        let safe = a.safe && b.safe && !a.outside_exact && !b.outside_exact;
+        assert!(safe, "case {case}: unsafe");
         let (w, t) = (&centroid.workspace, centroid.duration);
         if moving {
             moving_flown += 1;

@@ -114,6 +114,7 @@ class SimResult:
     chebyshev: F64  # [T, N, 2] m, NaN for an empty cell
     margin: F64  # [T, N] m, >= 0: inside its cell
     outcome: npt.NDArray[np.int8]  # [T, N] codes of OUTCOMES
+    coverage_cost: npt.NDArray[np.float64]  # [T] the locational cost H with a [density], else NaN
     summary: Dict[str, Any]  # summary.json
     agents: int
     def cells(self, k: int) -> List[F64]:

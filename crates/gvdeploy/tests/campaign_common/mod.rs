@@ -1,6 +1,8 @@
 //! What the fleet campaigns share: random workspaces and the number of scenarios
 //! (`GVDEPLOY_CAMPAIGN`).
 
+#![allow(dead_code)] // each campaign uses its own share of the helpers
+
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::rng::SplitMix64;
 
