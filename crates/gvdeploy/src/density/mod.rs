@@ -21,7 +21,7 @@ use crate::geometry::{ConvexPolygon, Vec2};
 use nalgebra::Matrix2;
 
 /// The largest size of a piece, in standard deviations, that the cubature integrates whole.
-pub const PIECE: f64 = 2.0;
+pub const PIECE: f64 = 3.0;
 /// How far (in standard deviations) a feature's integrals reach.
 pub const CUTOFF: f64 = 9.0;
 
@@ -106,6 +106,15 @@ impl Gaussian {
     }
 }
 
+/// The corners of the box around `v`.
+fn bounding_box(v: &[Vec2]) -> (Vec2, Vec2) {
+    let lo = v.iter().fold(Vec2::repeat(f64::INFINITY), |a, p| a.inf(p));
+    let hi = v
+        .iter()
+        .fold(Vec2::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
+    (lo, hi)
+}
+
 impl Density {
     /// Checked: a floor ≥ 0, weights > 0, covariances positive definite, something > 0.
     pub fn validate(&self) -> Result<(), DensityError> {
@@ -159,9 +168,22 @@ impl Density {
         match self {
             Density::Uniform => moments::uniform(poly.vertices(), origin).scaled(1.0),
             Density::Gaussians { floor, features } => {
-                let mut m = moments::uniform(poly.vertices(), origin).scaled(*floor);
-                for f in features.iter().filter_map(|g| g.frame(t)) {
-                    m += moments::gaussian(poly.vertices(), origin, &f);
+                let v = poly.vertices();
+                let mut m = moments::uniform(v, origin).scaled(*floor);
+                let (lo, hi) = bounding_box(v);
+                for g in features {
+                    // a feature whose mean is farther than CUTOFF deviations from the polygon's
+                    // box in every direction has nothing inside it (σ_max ≤ the Gershgorin bound)
+                    let c = &g.covariance;
+                    let sigma_max = (c[(0, 0)].max(c[(1, 1)]) + c[(0, 1)].abs()).sqrt();
+                    let mean = g.mean + g.velocity * t;
+                    let gap = (lo - mean).sup(&(mean - hi)).sup(&Vec2::zeros()).norm();
+                    if gap > CUTOFF * sigma_max {
+                        continue;
+                    }
+                    if let Some(f) = g.frame(t) {
+                        m += moments::gaussian(v, origin, &f);
+                    }
                 }
                 m
             }

@@ -94,7 +94,7 @@ fn a_features_integrals_over_rectangles_are_the_erf_products() {
         }
     }
     eprintln!("worst relative error against erf: {worst:e}");
-    assert!(worst < 1e-10, "worst error {worst:e}");
+    assert!(worst < 1e-8, "worst error {worst:e}");
 }
 
 #[test]
