@@ -216,6 +216,7 @@ impl FleetRun for Merged {
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
         let pair = closest_pair_distance(&self.real, &mut self.grid, self.spacing);
+        self.record.coverage_cost = self.scenario.coverage_cost(self.record.t, &self.real);
         let altitudes =
             (self.lines.iter()).map(|l| l.get(k).and_then(|line| line.plant.altitude_error));
         self.monitor

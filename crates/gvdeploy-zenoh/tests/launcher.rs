@@ -121,6 +121,31 @@ fn the_town_among_its_buildings_over_zenoh_in_lockstep_equals_the_in_process_run
     let _ = std::fs::remove_dir_all(&zenoh);
 }
 
+/// Issue 37: the centroid objective and the density come from the scenario file to every agent
+/// process, and the merge reports the coverage cost: `examples/coverage.toml` over Zenoh in
+/// lockstep is the in-process run, to the bit.
+#[test]
+fn the_coverage_example_over_zenoh_in_lockstep_equals_the_in_process_run() {
+    let (local, zenoh) = (out_dir("coverage-local"), out_dir("coverage-zenoh"));
+    let file = example("coverage.toml");
+    let args = [file.to_str().unwrap(), "--duration", "2"];
+    let mut a = run(&args, &local);
+    let mut b = run(&[&args[..], &["--transport", "zenoh"]].concat(), &zenoh);
+    b.as_object_mut().unwrap().remove("transport");
+    for s in [&mut a, &mut b] {
+        s.as_object_mut().unwrap().remove("wall_time_s");
+    }
+    assert!(a["coverage_cost_final"].is_f64());
+    assert_eq!(a, b);
+    let (x, y) = (
+        std::fs::read(local.join("steps.jsonl")),
+        std::fs::read(zenoh.join("steps.jsonl")),
+    );
+    assert!(x.unwrap() == y.unwrap(), "steps.jsonl differs");
+    let _ = std::fs::remove_dir_all(&local);
+    let _ = std::fs::remove_dir_all(&zenoh);
+}
+
 /// `run --transport ros2` in lockstep: each vehicle in a process of its own, its pose in and
 /// its command out over ROS 2 topics; with nothing lost, the outputs are the in-process run's.
 #[test]

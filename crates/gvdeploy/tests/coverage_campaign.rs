@@ -10,7 +10,7 @@
 //! (default 120, what CI runs).
 
 mod campaign_common;
-use campaign_common::cases;
+use campaign_common::{cases, outside_exact_cells};
 
 use gvdeploy::agent::Objective;
 use gvdeploy::density::{Density, Gaussian};
@@ -18,7 +18,7 @@ use gvdeploy::geometry::Vec2;
 use gvdeploy::plant::QuadrotorParams;
 use gvdeploy::rng::SplitMix64;
 use gvdeploy::sim::{AgentSpec, Fault, FaultKind, Guarantee, PlantModel, Scenario, Simulation};
-use gvdeploy::voronoi::{lloyd, locational_cost, UncertainRect};
+use gvdeploy::voronoi::{lloyd, locational_cost};
 use nalgebra::Matrix2;
 use std::sync::Arc;
 
@@ -124,16 +124,7 @@ fn fly(sc: Scenario) -> Option<Flight> {
         if start.is_empty() {
             start = real.clone();
         }
-        // the exact inequality (6) with (9)–(10) against the rectangles broadcast at this step
-        let rects: Vec<UncertainRect> = (step.agents.iter().zip(&halves))
-            .map(|(a, &h)| UncertainRect::new(a.nominal, h).unwrap())
-            .collect();
-        for (i, a) in step.agents.iter().enumerate() {
-            let in_w = workspace.margin(a.real) >= -1e-9;
-            let in_h = (rects.iter().enumerate())
-                .all(|(j, r)| j == i || rects[i].gv_slack(r, a.real) >= -1e-9);
-            outside |= !(in_w && in_h);
-        }
+        outside |= outside_exact_cells(step, &halves, &workspace);
         cost = step.coverage_cost.unwrap();
         last = real;
     }

@@ -5,7 +5,7 @@
 //! `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios per plant (default 300, what CI runs).
 
 mod campaign_common;
-use campaign_common::{cases, random_workspace};
+use campaign_common::{cases, outside_exact_cells, random_workspace};
 
 use gvdeploy::design::DesignError;
 use gvdeploy::geometry::Vec2;
@@ -14,7 +14,6 @@ use gvdeploy::rng::SplitMix64;
 use gvdeploy::sim::{
     AgentSpec, CascadeProblem, Fault, FaultKind, PlantModel, Scenario, ScenarioError, Simulation,
 };
-use gvdeploy::voronoi::UncertainRect;
 use nalgebra::Matrix2;
 use std::collections::BTreeMap;
 
@@ -132,22 +131,8 @@ fn campaign(n: usize, seed: u64, quadrotors: bool) {
                 .agents
                 .iter()
                 .any(|a| !(a.real.x.is_finite() && a.real.y.is_finite()) || a.cell_margin < 0.0);
-            // an oracle that shares no code with the cells: the exact inequality (6) with
-            // (9)–(10) against the rectangles the others broadcast at this step
-            let rects: Vec<UncertainRect> = step
-                .agents
-                .iter()
-                .zip(&halves)
-                .map(|(a, &h)| UncertainRect::new(a.nominal, h).unwrap())
-                .collect();
-            for (i, a) in step.agents.iter().enumerate() {
-                let in_w = workspace.margin(a.real) >= -1e-9;
-                let in_h = rects
-                    .iter()
-                    .enumerate()
-                    .all(|(j, r)| j == i || rects[i].gv_slack(r, a.real) >= -1e-9);
-                outside_exact |= !(in_w && in_h);
-            }
+            // an oracle that shares no code with the cells
+            outside_exact |= outside_exact_cells(step, &halves, &workspace);
         }
         let m = sim.monitor();
         // what the record shows, the monitor must have seen; the exact cell contains the

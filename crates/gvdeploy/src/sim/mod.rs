@@ -320,10 +320,7 @@ impl<P: Plant> Simulation<P> {
         self.real.clear();
         self.real.extend(self.record.agents.iter().map(|a| a.real));
         let pair = closest_pair_distance(&self.real, &mut self.real_grid, self.spacing);
-        self.record.coverage_cost = (self.scenario.density.as_ref()).and_then(|d| {
-            let sc = &self.scenario;
-            crate::voronoi::locational_cost(&sc.workspace, &sc.obstacles, d, t, &self.real)
-        });
+        self.record.coverage_cost = self.scenario.coverage_cost(t, &self.real);
         let altitudes = self.plants.iter().map(Plant::altitude_error);
         self.monitor
             .observe_step(&self.record, |_| true, pair, altitudes);

@@ -139,6 +139,13 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// The locational cost of the positions `real` at time `t` over the free area, when the
+    /// scenario declares a density ([`locational_cost`](crate::voronoi::locational_cost)).
+    pub fn coverage_cost(&self, t: f64, real: &[Vec2]) -> Option<f64> {
+        let d = self.density.as_ref()?;
+        crate::voronoi::locational_cost(&self.workspace, &self.obstacles, d, t, real)
+    }
+
     /// Whether every agent's tube is proved for every input sequence its controller can issue
     /// on the plant flown, a brake and go again included, once [`plan`](Self::plan) accepts
     /// it: model (1) always, a quadrotor fleet only with its certificate

@@ -5,6 +5,8 @@
 
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::rng::SplitMix64;
+use gvdeploy::sim::StepRecord;
+use gvdeploy::voronoi::UncertainRect;
 
 /// A random convex 5–8-gon: vertices on a circle of radius in `[r_lo, r_hi]`, angles jittered.
 pub fn random_workspace(rng: &mut SplitMix64, r_lo: f64, r_hi: f64) -> ConvexPolygon {
@@ -25,4 +27,19 @@ pub fn cases(default: usize) -> usize {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(default)
+}
+
+/// An oracle that shares no code with the cells: whether some real position of `step` is
+/// outside its exact GV cell, the inequality (6) with (9)–(10) against the rectangles (of
+/// half-extents `halves`) that the others broadcast at this step, or outside `workspace`.
+pub fn outside_exact_cells(step: &StepRecord, halves: &[Vec2], workspace: &ConvexPolygon) -> bool {
+    let rects: Vec<UncertainRect> = (step.agents.iter().zip(halves))
+        .map(|(a, &h)| UncertainRect::new(a.nominal, h).unwrap())
+        .collect();
+    step.agents.iter().enumerate().any(|(i, a)| {
+        let in_w = workspace.margin(a.real) >= -1e-9;
+        let in_h = (rects.iter().enumerate())
+            .all(|(j, r)| j == i || rects[i].gv_slack(r, a.real) >= -1e-9);
+        !(in_w && in_h)
+    })
 }
