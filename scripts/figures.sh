@@ -15,6 +15,9 @@ $g run examples/fleet20.toml --out "$tmp/fleet20" --quiet >/dev/null
 cp "$tmp/fleet20/fig3.png" docs/figures/fleet20.png
 $g run examples/range.toml --out "$tmp/range" --quiet >/dev/null
 cp "$tmp/range/fig3.png" docs/figures/range.png
+$g run examples/coverage.toml --out "$tmp/coverage" --quiet >/dev/null
+cp "$tmp/coverage/fig3.png" docs/figures/coverage.png
+cp "$tmp/coverage/coverage.png" docs/figures/coverage_cost.png
 $g cells --input examples/fig1.json --svg docs/figures/fig1.svg >/dev/null
 $g design --svg docs/figures/fig2.svg >/dev/null
 $g sweep examples/paper.toml --runs 1000 --out "$tmp/sweep" --quiet >/dev/null

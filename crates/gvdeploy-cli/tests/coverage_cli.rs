@@ -101,6 +101,11 @@ fn the_reported_coverage_cost_matches_a_fine_grid() {
     assert_eq!(summary["coverage_cost_final"].as_f64(), Some(last));
     assert!(summary["coverage_cost_ratio"].as_f64().unwrap() >= 1.0 - 1e-9);
     assert!(summary["safe"].as_bool().unwrap());
+    // seen: the density under the cells of Fig. 3, the cost against time
+    let fig3 = std::fs::read_to_string(out.join("fig3.svg")).unwrap();
+    assert!(fig3.contains("importance density") && fig3.contains("centroids aimed at"));
+    let cost = std::fs::read_to_string(out.join("coverage.svg")).unwrap();
+    assert!(cost.contains("locational cost") && out.join("coverage.png").exists());
 }
 
 #[test]
@@ -120,6 +125,9 @@ fn a_scenario_without_a_density_reports_no_cost() {
     assert!(!steps.contains("coverage_cost") && !steps.contains("centroid"));
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
     assert!(!summary.contains("coverage_cost"));
+    assert!(!out.join("coverage.svg").exists());
+    let fig3 = std::fs::read_to_string(out.join("fig3.svg")).unwrap();
+    assert!(!fig3.contains("importance density") && fig3.contains("Chebyshev centres"));
 }
 
 #[test]
@@ -137,6 +145,111 @@ fn bad_densities_are_refused_with_their_key_and_line() {
         std::fs::write(&file, text).unwrap();
         let run = gvdeploy(&["validate", file.to_str().unwrap()]);
         assert_eq!(run.status.code(), Some(2), "{text}");
+        assert!(
+            stderr(&run).contains(says),
+            "{says:?} not in {}",
+            stderr(&run)
+        );
+    }
+}
+
+/// `kind = "grid"`: a raster from a CSV (the northmost row first) over an extent; the reported
+/// cost against a fine grid of the same raster read here, `scenario.toml` (the raster inline)
+/// flying the same steps, and the refusals at their keys.
+#[test]
+fn a_raster_density_from_a_csv_reports_its_cost_and_round_trips() {
+    let dir = scratch("coverage-grid");
+    let (rows, cols) = (8usize, 10usize);
+    let value = |r: usize, c: usize| 0.01 + ((r * 7 + c * 3) % 11) as f64 / 10.0;
+    let csv: Vec<String> = (0..rows)
+        .map(|r| {
+            (0..cols)
+                .map(|c| format!("{}", value(r, c)))
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    std::fs::write(dir.join("map.csv"), csv.join("\n") + "\n").unwrap();
+    let file = dir.join("grid.toml");
+    std::fs::write(&file, "duration = 3.0\nseed = 2\n[fleet]\ncount = 5\nhalf_extent = [0.2, 0.2]\n[plant]\nkind = \"integrator\"\n[controller]\nobjective = \"centroid\"\n[density]\nkind = \"grid\"\nfile = \"map.csv\"\nextent = [[-5.0, -5.0], [5.0, 5.0]]\n").unwrap();
+    let out = dir.join("out");
+    let run = gvdeploy(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
+    let last: serde_json::Value = serde_json::from_str(steps.lines().last().unwrap()).unwrap();
+    let real: Vec<[f64; 2]> = (last["agents"].as_array().unwrap().iter())
+        .map(|a| {
+            [
+                a["real"][0].as_f64().unwrap(),
+                a["real"][1].as_f64().unwrap(),
+            ]
+        })
+        .collect();
+    // the raster at q: row 0 of the file is the north
+    let phi = |q: [f64; 2]| {
+        let c = (((q[0] + 5.0) / 10.0 * cols as f64) as usize).min(cols - 1);
+        let r = (((5.0 - q[1]) / 10.0 * rows as f64) as usize).min(rows - 1);
+        value(r, c)
+    };
+    let h = 0.01;
+    let mut grid = 0.0;
+    for i in 0..1000 {
+        for j in 0..1000 {
+            let q = [-5.0 + (i as f64 + 0.5) * h, -5.0 + (j as f64 + 0.5) * h];
+            let near = (real
+                .iter()
+                .map(|p| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)))
+            .fold(f64::INFINITY, f64::min);
+            grid += near * phi(q) * h * h;
+        }
+    }
+    let reported = last["coverage_cost"].as_f64().unwrap();
+    assert!(
+        (reported - grid).abs() <= 0.01 * grid,
+        "reported {reported}, grid {grid}"
+    );
+    // the scenario as written (the raster inline) flies the same
+    let again = dir.join("again");
+    let scenario = out.join("scenario.toml");
+    let run = gvdeploy(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(
+        std::fs::read(out.join("steps.jsonl")).unwrap()
+            == std::fs::read(again.join("steps.jsonl")).unwrap()
+    );
+    let text = std::fs::read_to_string(&file).unwrap();
+    let cases = [
+        (
+            text.replace("[[-5.0, -5.0]", "[[-4.0, -5.0]"),
+            "density.extent: the grid does not cover the workspace",
+        ),
+        (
+            text.replace("file = \"map.csv\"", "values = [[1.0, 2.0], [3.0]]"),
+            "density.values: row 2 has 1 values, the first 2",
+        ),
+        (
+            text.replace("file = \"map.csv\"", "values = [[1.0, -2.0]]"),
+            "density.values: row 1, column 2: -2 is not a finite value",
+        ),
+        (text.replace("map.csv", "missing.csv"), "density.file"),
+    ];
+    for (k, (bad, says)) in cases.iter().enumerate() {
+        let path = dir.join(format!("bad{k}.toml"));
+        std::fs::write(&path, bad).unwrap();
+        let run = gvdeploy(&["validate", path.to_str().unwrap()]);
+        assert_eq!(run.status.code(), Some(2));
         assert!(
             stderr(&run).contains(says),
             "{says:?} not in {}",

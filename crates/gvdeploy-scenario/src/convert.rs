@@ -82,7 +82,9 @@ pub fn build(raw: FileToml, base: Option<&Path>, keys: &mut KeyLines) -> Result<
         file.sweep = sweep(keys.take("sweep", s), keys)?;
     }
     if let Some(d) = raw.density {
-        file.scenario.density = Some(crate::density::density(keys.take("density", d), keys)?);
+        let d = keys.take("density", d);
+        let w = &file.scenario.workspace;
+        file.scenario.density = Some(crate::density::density(d, (base, w), keys)?);
     }
     crate::density::weigh_objective(&mut file.scenario);
     Ok(file)

@@ -1,33 +1,44 @@
 //! `[density]`: the importance density a run reports its coverage cost for, and the centroid
 //! objective weighs by — `kind = "uniform"` or `"gaussians"` with a `floor` and
 //! `[[density.gaussians]]` tables (`mean`, `sigma` or a 2 × 2 `covariance`, `weight`,
-//! `velocity`), each refusal naming its key and line.
+//! `velocity`), or `"grid"`: a raster over `extent` from a CSV `file` or inline `values`; each
+//! refusal naming its key and line.
 
 use crate::error::Refused as Result;
 use crate::keys::KeyLines;
 use crate::schema::{vec2, DensityToml, GaussianToml};
 use gvdeploy::agent::Objective;
-use gvdeploy::density::{Density, DensityError, Gaussian};
-use gvdeploy::geometry::Vec2;
+use gvdeploy::density::{Density, DensityError, Gaussian, Raster, RasterError};
+use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::sim::Scenario;
 use nalgebra::Matrix2;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use toml::Spanned;
 
-/// The density of a `[density]` table, checked.
-pub(crate) fn density(d: DensityToml, keys: &mut KeyLines) -> Result<Density> {
-    let kind = match d.kind {
+/// The density of a `[density]` table, checked (a grid's file relative to `base`, its extent
+/// covering `workspace`).
+pub(crate) fn density(
+    d: DensityToml,
+    (base, workspace): (Option<&Path>, &ConvexPolygon),
+    keys: &mut KeyLines,
+) -> Result<Density> {
+    let kind = match d.kind.clone() {
         Some(k) => keys.take("density.kind", k),
         None => "uniform".into(),
     };
     match kind.as_str() {
+        "grid" => grid(d, base, workspace, keys),
         "uniform" => {
             let extra = [
                 ("floor", d.floor.is_some()),
                 ("gaussians", d.gaussians.is_some()),
+                ("file", d.file.is_some()),
+                ("values", d.values.is_some()),
+                ("extent", d.extent.is_some()),
             ];
             if let Some((key, _)) = extra.iter().find(|(_, set)| *set) {
-                let msg = "is only for kind = \"gaussians\"";
+                let msg = "is not for kind = \"uniform\"";
                 return Err(keys.err(&format!("density.{key}"), msg));
             }
             Ok(Density::Uniform)
@@ -43,7 +54,9 @@ pub(crate) fn density(d: DensityToml, keys: &mut KeyLines) -> Result<Density> {
         }
         other => {
             let other = crate::text::printable(other);
-            let msg = format!("\"{other}\" is not a density; allowed: \"uniform\", \"gaussians\"");
+            let msg = format!(
+                "\"{other}\" is not a density; allowed: \"uniform\", \"gaussians\", \"grid\""
+            );
             Err(keys.err("density.kind", msg))
         }
     }
@@ -96,6 +109,94 @@ fn gaussian(k: usize, g: Spanned<GaussianToml>, keys: &mut KeyLines) -> Result<G
     })
 }
 
+/// `kind = "grid"`: `extent` and the values, from `file` (a CSV of numbers, the northmost row
+/// first, each row from the west) or inline `values` (the same rows).
+fn grid(
+    d: DensityToml,
+    base: Option<&Path>,
+    w: &ConvexPolygon,
+    keys: &mut KeyLines,
+) -> Result<Density> {
+    let Some(e) = d.extent else {
+        let msg = "kind = \"grid\" needs extent = [[xmin, ymin], [xmax, ymax]]";
+        return Err(keys.err("density", msg));
+    };
+    let e = keys.take("density.extent", e).0;
+    let (lo, hi) = (
+        Vec2::new(e[0].0[0], e[0].0[1]),
+        Vec2::new(e[1].0[0], e[1].0[1]),
+    );
+    let (rows, key) = match (d.file, d.values) {
+        (Some(f), None) => {
+            let name = keys.take("density.file", f);
+            let path = base.map_or_else(|| PathBuf::from(&name), |b| b.join(&name));
+            let text = crate::read_text(&path).map_err(|e| keys.err("density.file", e))?;
+            let at = |e: String| keys.err("density.file", format!("{}:{e}", path.display()));
+            (csv_rows(&text).map_err(at)?, "density.file")
+        }
+        (None, Some(v)) => (keys.take("density.values", v), "density.values"),
+        _ => {
+            let msg = "kind = \"grid\" takes one of file (a CSV) and values";
+            return Err(keys.err("density", msg));
+        }
+    };
+    let cols = rows.first().map_or(0, Vec::len);
+    if let Some(r) = rows.iter().position(|r| r.len() != cols) {
+        let msg = format!(
+            "row {} has {} values, the first {cols}",
+            r + 1,
+            rows[r].len()
+        );
+        return Err(keys.err(key, msg));
+    }
+    // the file lists the north first; the raster stores the south first
+    let values: Vec<f64> = rows.iter().rev().flatten().copied().collect();
+    let raster = Raster {
+        lo,
+        hi,
+        cols,
+        rows: rows.len(),
+        values,
+    };
+    if let Err(e) = raster.validate() {
+        let at = if e == RasterError::Extent {
+            "density.extent"
+        } else {
+            key
+        };
+        return Err(keys.err(at, e));
+    }
+    let outside = |v: &&Vec2| v.x < lo.x || v.y < lo.y || v.x > hi.x || v.y > hi.y;
+    if let Some(v) = w.vertices().iter().find(outside) {
+        let msg = format!(
+            "the grid does not cover the workspace: its vertex [{}, {}] is outside",
+            v.x, v.y
+        );
+        return Err(keys.err("density.extent", msg));
+    }
+    Ok(Density::Grid(raster))
+}
+
+/// A CSV of numbers, blank lines skipped; an error names the line.
+fn csv_rows(text: &str) -> std::result::Result<Vec<Vec<f64>>, String> {
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let row: Option<Vec<f64>> = line.split(',').map(|c| c.trim().parse().ok()).collect();
+        let Some(row) = row else {
+            let got = crate::text::printable(line.trim());
+            return Err(format!(
+                "{}: expected numbers separated by commas, got `{got}`",
+                i + 1
+            ));
+        };
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
 /// The library's refusal of a density, at its key.
 fn refusal(e: &DensityError, keys: &KeyLines) -> crate::error::Refusal {
     let feature = |i: usize, leaf: &str| format!("density.gaussians[{}].{leaf}", i + 1);
@@ -104,6 +205,8 @@ fn refusal(e: &DensityError, keys: &KeyLines) -> crate::error::Refusal {
         DensityError::Weight { index, .. } => feature(*index, "weight"),
         DensityError::Covariance { index } => feature(*index, "covariance"),
         DensityError::NotFinite { index } => feature(*index, "mean"),
+        DensityError::Raster(RasterError::Extent) => "density.extent".into(),
+        DensityError::Raster(_) => "density.values".into(),
     };
     keys.err(&key, e)
 }

@@ -80,6 +80,9 @@ pub struct DensityToml {
     pub kind: Field<String>,
     pub floor: Field<f64>,
     pub gaussians: Option<Vec<Spanned<GaussianToml>>>,
+    pub file: Field<String>,
+    pub values: Field<Vec<Vec<f64>>>,
+    pub extent: Field<M2>,
 }
 
 /// One `[[density.gaussians]]` table.

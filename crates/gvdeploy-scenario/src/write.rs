@@ -177,15 +177,31 @@ fn controller(file: &ScenarioFile, line: &mut impl FnMut(String)) {
     }
 }
 
+/// A raster inline: the rows from the north, as a file lists them.
+fn grid(r: &gvdeploy::density::Raster, line: &mut impl FnMut(String)) {
+    line("kind = \"grid\"".into());
+    line(format!("extent = [{}, {}]", pair(r.lo), pair(r.hi)));
+    let rows: Vec<String> = (0..r.rows)
+        .rev()
+        .map(|k| {
+            let row = &r.values[k * r.cols..(k + 1) * r.cols];
+            let row: Vec<String> = row.iter().map(|&v| num(v)).collect();
+            format!("[{}]", row.join(", "))
+        })
+        .collect();
+    line(format!("values = [{}]", rows.join(", ")));
+}
+
 fn density(file: &ScenarioFile, line: &mut impl FnMut(String)) {
     let Some(d) = &file.scenario.density else {
         return;
     };
     line(String::new());
     line("[density]".into());
-    let Density::Gaussians { floor, features } = d else {
-        line("kind = \"uniform\"".into());
-        return;
+    let (floor, features) = match d {
+        Density::Uniform => return line("kind = \"uniform\"".into()),
+        Density::Grid(r) => return grid(r, line),
+        Density::Gaussians { floor, features } => (floor, features),
     };
     line("kind = \"gaussians\"".into());
     line(format!("floor = {}", num(*floor)));

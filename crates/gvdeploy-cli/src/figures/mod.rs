@@ -1,9 +1,11 @@
 //! The paper's run figures: Fig. 3 (trajectories, nominal paths, Chebyshev centres, final cells
 //! and tightened sets) and Fig. 4 (distances against time).
 
+pub mod coverage;
 pub mod plot;
 pub mod raster;
 
+use gvdeploy::density::Density;
 use gvdeploy::geometry::{ConvexPolygon, Vec2};
 use gvdeploy::sim::{AgentRecord, StepRecord};
 use plot::{palette, Entry, Figure, Glyph, TimeSeries};
@@ -30,15 +32,19 @@ pub struct Breach {
 /// agents that `tracks` holds (each step's record of those agents, sorted by id), the first
 /// breach if there was one (framed in view, marked at the agent's real position), and a key
 /// beside the plot: the agents' colours (numbers on the plot past the palette's twenty) and
-/// what each line style means.
+/// what each line style means; under it all, the importance density at `last`'s time if the
+/// scenario declares one.
 pub fn fig3(
-    (workspace, obstacles): (&ConvexPolygon, &[ConvexPolygon]),
+    (workspace, obstacles, density): (&ConvexPolygon, &[ConvexPolygon], Option<&Density>),
     last: &StepRecord,
     tracks: &[StepRecord],
     s_sums: &[ConvexPolygon],
     (title, breach): (&str, Option<Breach>),
 ) -> Figure {
     let mut fig = Figure::new(workspace, title);
+    if let Some(d) = density {
+        coverage::heat_map(&mut fig, workspace, d, last.t);
+    }
     fig.polygon_outline(workspace, &plot::BLACK, 2);
     let crowded = last.agents.len() > CROWDED;
     for a in &last.agents {
@@ -72,7 +78,8 @@ pub fn fig3(
         };
         let real = path(|a| Some(a.real));
         let nominal = path(|a| Some(a.nominal));
-        let centres = path(|a| a.chebyshev);
+        // what the objective moved towards: the Chebyshev centres, or the centroids aimed at
+        let centres = path(AgentRecord::target);
         fig.dashed_line(&nominal, c);
         fig.line(&real, c, 2);
         fig.dotted(&centres, c);
@@ -93,25 +100,35 @@ pub fn fig3(
     if let Some(b) = breach {
         mark_breach(&mut fig, tracks, b);
     }
+    let centroids = (tracks.iter()).any(|r| r.agents.iter().any(|a| a.centroid.is_some()));
     if crowded {
-        crowded_key(&mut fig, !obstacles.is_empty(), !ids.is_empty());
+        crowded_key(
+            &mut fig,
+            !obstacles.is_empty(),
+            (!ids.is_empty()).then_some(centroids),
+        );
     } else {
-        style_key(&mut fig, s_sums.is_empty(), !obstacles.is_empty());
+        style_key(
+            &mut fig,
+            s_sums.is_empty(),
+            !obstacles.is_empty(),
+            centroids,
+        );
     }
     fig
 }
 
 /// What a crowded fleet's Fig. 3 draws: each cell's edge and last real position in the agent's
-/// colour, and the paths of the agents recorded in full (`paths`).
-fn crowded_key(fig: &mut Figure, obstacles: bool, paths: bool) {
+/// colour, and the paths of the agents recorded in full (`paths`: whether they aim at centroids).
+fn crowded_key(fig: &mut Figure, obstacles: bool, paths: Option<bool>) {
     let k = plot::BLACK;
     fig.legend(Entry::new("final cell", k, Glyph::Outline));
     fig.legend(Entry::new("last real position", k, Glyph::Dot));
     if obstacles {
         fig.legend(Entry::new("obstacle", k, Glyph::Obstacle));
     }
-    if paths {
-        path_key(fig);
+    if let Some(centroids) = paths {
+        path_key(fig, centroids);
     }
 }
 
@@ -136,7 +153,7 @@ fn mark_breach(fig: &mut Figure, tracks: &[StepRecord], b: Breach) {
 }
 
 /// What each line style of Fig. 3 means.
-fn style_key(fig: &mut Figure, no_tightened: bool, obstacles: bool) {
+fn style_key(fig: &mut Figure, no_tightened: bool, obstacles: bool, centroids: bool) {
     let k = plot::BLACK;
     fig.legend(Entry::new("", k, Glyph::Blank));
     fig.legend(Entry::new("final cell", k, Glyph::Cell));
@@ -150,17 +167,21 @@ fn style_key(fig: &mut Figure, no_tightened: bool, obstacles: bool) {
             Glyph::DashedBox,
         ));
     }
-    path_key(fig);
+    path_key(fig, centroids);
 }
 
-/// The key of an agent's paths.
-fn path_key(fig: &mut Figure) {
+/// The key of an agent's paths (`centroids`: the objective aims at centroids).
+fn path_key(fig: &mut Figure, centroids: bool) {
     let k = plot::BLACK;
     fig.legend(Entry::new("real path", k, Glyph::Solid));
     fig.legend(Entry::new("nominal path", k, Glyph::Dashed));
-    fig.legend(Entry::new("Chebyshev centres", k, Glyph::Dots));
+    let (aims, last) = match centroids {
+        true => ("centroids aimed at", "last centroid aimed at"),
+        false => ("Chebyshev centres", "last Chebyshev centre"),
+    };
+    fig.legend(Entry::new(aims, k, Glyph::Dots));
     fig.legend(Entry::new("start", k, Glyph::Ring));
-    fig.legend(Entry::new("last Chebyshev centre", k, Glyph::Cross));
+    fig.legend(Entry::new(last, k, Glyph::Cross));
 }
 
 /// Fig. 4: `|x − x̄|` and `|x̄ − x_cheb|` against time for `agents` (0-based), from `tracks`.

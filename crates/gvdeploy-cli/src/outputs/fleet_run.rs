@@ -274,13 +274,17 @@ fn write_figures(
     (last, tracks, fig4_agents): (&StepRecord, &[StepRecord], &[usize]),
 ) -> Result<()> {
     let fig3 = figures::fig3(
-        (&sc.workspace, &sc.obstacles),
+        (&sc.workspace, &sc.obstacles, sc.density.as_ref()),
         last,
         tracks,
         &s_sums,
         (title(sc), breach),
     );
     let fig4 = figures::fig4(tracks, fig4_agents);
+    if let Some(cost) = figures::coverage::cost_figure(tracks) {
+        cost.clone().finish_png(&staging.path("coverage.png"))?;
+        staging.write("coverage.svg", cost.finish()?.as_bytes())?;
+    }
     let (png3, png4) = (staging.path("fig3.png"), staging.path("fig4.png"));
     let (f3, f4) = (fig3.clone(), fig4.clone());
     let p3 = painters.paint(0, move || f3.finish_png(&png3));
@@ -310,7 +314,7 @@ fn animate(
         let title = format!("{} — t = {:.1} s", title(sc), tracks[k].t);
         let seen = breach.filter(|b| b.t <= tracks[k].t);
         figures::fig3(
-            (&sc.workspace, &sc.obstacles),
+            (&sc.workspace, &sc.obstacles, sc.density.as_ref()),
             &tracks[k],
             &tracks[..=k],
             s_sums,

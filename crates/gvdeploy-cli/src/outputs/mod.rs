@@ -13,7 +13,7 @@ use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
 /// Every file a run may write (`agents`: the directory of the agent processes' records).
-const OUTPUT_FILES: [&str; 18] = [
+const OUTPUT_FILES: [&str; 20] = [
     "agents",
     "runs",
     "scenario.toml",
@@ -26,6 +26,8 @@ const OUTPUT_FILES: [&str; 18] = [
     "fig3.png",
     "fig4.svg",
     "fig4.png",
+    "coverage.svg",
+    "coverage.png",
     "sweep.csv",
     "sweep.parquet",
     "sweep_summary.json",

@@ -3,7 +3,8 @@
 //! a point, from which a cell's φ-weighted centroid and the locational cost
 //! `H = Σ_i ∫_{V_i} ‖q − x_i‖² φ(q) dq` follow.
 //!
-//! A density is a constant floor plus Gaussian features (each a weighted normal pdf, so that its
+//! A density is a raster (constant over each cell of a grid, its integrals exact cell by cell:
+//! [`Raster`]) or a constant floor plus Gaussian features (each a weighted normal pdf, so that its
 //! weight is its mass, its mean moving at a constant velocity). The floor's integrals are exact
 //! (the polygon's moments in closed form); each feature's are computed in its whitened frame
 //! `z = L⁻¹(q − μ)` (`Σ = L Lᵀ`), where it is the standard normal: the polygon's fan triangles
@@ -14,8 +15,10 @@
 //! tests).
 
 mod moments;
+mod raster;
 
 pub use moments::Moments;
+pub use raster::{Raster, RasterError};
 
 use crate::geometry::{ConvexPolygon, Vec2};
 use nalgebra::Matrix2;
@@ -64,6 +67,9 @@ pub enum DensityError {
         /// The feature (from 0).
         index: usize,
     },
+    /// A raster's own refusal.
+    #[error("{0}")]
+    Raster(#[from] RasterError),
     /// Neither a floor nor a feature.
     #[error("the density is zero everywhere: give a floor > 0 or a gaussian")]
     Zero,
@@ -82,6 +88,8 @@ pub enum Density {
         /// The features.
         features: Vec<Gaussian>,
     },
+    /// A raster of constant values over a rectangle, zero outside it.
+    Grid(Raster),
 }
 
 /// A feature's frame at time `t`: mean, Cholesky factor `L` and its inverse.
@@ -118,8 +126,10 @@ fn bounding_box(v: &[Vec2]) -> (Vec2, Vec2) {
 impl Density {
     /// Checked: a floor ≥ 0, weights > 0, covariances positive definite, something > 0.
     pub fn validate(&self) -> Result<(), DensityError> {
-        let Density::Gaussians { floor, features } = self else {
-            return Ok(());
+        let (floor, features) = match self {
+            Density::Uniform => return Ok(()),
+            Density::Grid(r) => return Ok(r.validate()?),
+            Density::Gaussians { floor, features } => (floor, features),
         };
         if !(floor.is_finite() && *floor >= 0.0) {
             return Err(DensityError::Floor(*floor));
@@ -151,6 +161,7 @@ impl Density {
     pub fn value(&self, q: Vec2, t: f64) -> f64 {
         match self {
             Density::Uniform => 1.0,
+            Density::Grid(r) => r.value(q),
             Density::Gaussians { floor, features } => {
                 let mut v = *floor;
                 for f in features.iter().filter_map(|g| g.frame(t)) {
@@ -167,6 +178,7 @@ impl Density {
     pub fn moments(&self, poly: &ConvexPolygon, t: f64, origin: Vec2) -> Moments {
         match self {
             Density::Uniform => moments::uniform(poly.vertices(), origin).scaled(1.0),
+            Density::Grid(r) => r.moments(poly, origin),
             Density::Gaussians { floor, features } => {
                 let v = poly.vertices();
                 let mut m = moments::uniform(v, origin).scaled(*floor);

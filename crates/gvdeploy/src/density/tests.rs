@@ -172,3 +172,104 @@ fn bad_densities_are_named() {
     );
     assert_eq!(d(0.1, vec![g(1.0, 1.0)]), Ok(()));
 }
+
+#[test]
+fn a_rasters_integrals_are_exact() {
+    let mut rng = SplitMix64::new(40);
+    for _ in 0..30 {
+        let (cols, rows) = (
+            1 + (rng.next_u64() % 9) as usize,
+            1 + (rng.next_u64() % 9) as usize,
+        );
+        let values: Vec<f64> = (0..rows * cols)
+            .map(|_| {
+                if rng.uniform() < 0.2 {
+                    0.0
+                } else {
+                    rng.range(0.0, 3.0)
+                }
+            })
+            .collect();
+        let r = Raster {
+            lo: Vec2::new(-4.0, -3.5),
+            hi: Vec2::new(4.5, 4.0),
+            cols,
+            rows,
+            values,
+        };
+        r.validate().unwrap();
+        let d = Density::Grid(r.clone());
+        let p = crate::geometry::random_convex(&mut rng, 3.0, 2.5, 7);
+        let o = Vec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        let m = d.moments(&p, 0.0, o);
+        // a fine midpoint grid: exact but for the cells the boundaries cross
+        let (mut mass, mut second) = (0.0, 0.0);
+        let h = 0.005;
+        for i in 0..2000 {
+            for j in 0..2000 {
+                let q = Vec2::new(-5.0 + (i as f64 + 0.5) * h, -5.0 + (j as f64 + 0.5) * h);
+                if p.contains(q) {
+                    let w = d.value(q, 0.0) * h * h;
+                    mass += w;
+                    second += (q - o).norm_squared() * w;
+                }
+            }
+        }
+        assert!(
+            (m.mass - mass).abs() < 0.01 * (1.0 + mass),
+            "{} {mass}",
+            m.mass
+        );
+        assert!(
+            (m.second - second).abs() < 0.05 * (1.0 + second),
+            "{} {second}",
+            m.second
+        );
+        // one value everywhere: the polygon's own moments times it
+        let flat = Density::Grid(Raster {
+            values: vec![2.5; rows * cols],
+            ..r
+        });
+        let inside = ConvexPolygon::centered_box(Vec2::zeros(), Vec2::repeat(3.0)).unwrap();
+        let (a, b) = (
+            flat.moments(&inside, 0.0, o),
+            Density::Uniform.moments(&inside, 0.0, o),
+        );
+        assert!((a.mass - 2.5 * b.mass).abs() < 1e-9 && (a.second - 2.5 * b.second).abs() < 1e-9);
+        assert!((a.first - b.first * 2.5).norm() < 1e-9);
+    }
+}
+
+#[test]
+fn bad_rasters_are_named() {
+    let r = |values: Vec<f64>, rows: usize, cols: usize| Raster {
+        lo: Vec2::zeros(),
+        hi: Vec2::repeat(1.0),
+        cols,
+        rows,
+        values,
+    };
+    assert_eq!(
+        r(vec![1.0; 3], 2, 2).validate(),
+        Err(RasterError::Shape {
+            values: 3,
+            rows: 2,
+            cols: 2
+        })
+    );
+    assert_eq!(
+        r(vec![1.0, -1.0, 1.0, 1.0], 2, 2).validate(),
+        Err(RasterError::Value {
+            row: 2,
+            col: 2,
+            value: -1.0
+        })
+    );
+    assert_eq!(r(vec![0.0; 4], 2, 2).validate(), Err(RasterError::Zero));
+    let flipped = Raster {
+        lo: Vec2::repeat(1.0),
+        hi: Vec2::zeros(),
+        ..r(vec![1.0], 1, 1)
+    };
+    assert_eq!(flipped.validate(), Err(RasterError::Extent));
+}

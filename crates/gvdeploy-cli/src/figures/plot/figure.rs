@@ -108,6 +108,12 @@ impl Figure {
         }
     }
 
+    /// A square `[lo, hi]` filled in `c` at `alpha`, without an edge (a heat map's pixel).
+    pub fn square_filled(&mut self, lo: Vec2, hi: Vec2, c: &RGBColor, alpha: f64) {
+        let pts = vec![(lo.x, lo.y), (hi.x, lo.y), (hi.x, hi.y), (lo.x, hi.y)];
+        self.items.push(Item::Fill(pts, *c, alpha));
+    }
+
     pub fn polygon_outline(&mut self, p: &ConvexPolygon, c: &RGBColor, width: u32) {
         if !p.is_empty() {
             self.items.push(Item::Outline(closed(p), *c, width));

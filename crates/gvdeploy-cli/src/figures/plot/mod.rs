@@ -35,6 +35,8 @@ pub fn thick_line<C: Clone>(
 
 /// The colour of a breach.
 pub const BREACH: plotters::style::RGBColor = plotters::style::RGBColor(204, 0, 0);
+/// The importance density's heat map (its darkest, at the density's largest value).
+pub const DENSITY: plotters::style::RGBColor = plotters::style::RGBColor(214, 120, 20);
 
 /// A tick's label: the shortest decimal of the value to a millionth, never `-0`.
 pub fn tick(v: f64) -> String {
