@@ -46,6 +46,38 @@ fn density(file: &toml::Value, q: [f64; 2], t: f64) -> f64 {
     v
 }
 
+/// The real positions of a `steps.jsonl` line.
+fn reals(line: &serde_json::Value) -> Vec<[f64; 2]> {
+    (line["agents"].as_array().unwrap().iter())
+        .map(|a| {
+            [
+                a["real"][0].as_f64().unwrap(),
+                a["real"][1].as_f64().unwrap(),
+            ]
+        })
+        .collect()
+}
+
+/// `∫ min_i ‖q − x_i‖² φ(q) dq` over the square `[−5, 5]²` by a 1000 × 1000 midpoint grid.
+fn grid_cost(real: &[[f64; 2]], phi: impl Fn([f64; 2]) -> f64) -> f64 {
+    let step = 0.01;
+    let mut sum = 0.0;
+    for i in 0..1000 {
+        for j in 0..1000 {
+            let q = [
+                -5.0 + (i as f64 + 0.5) * step,
+                -5.0 + (j as f64 + 0.5) * step,
+            ];
+            let near = (real
+                .iter()
+                .map(|p| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)))
+            .fold(f64::INFINITY, f64::min);
+            sum += near * phi(q) * step * step;
+        }
+    }
+    sum
+}
+
 #[test]
 fn the_reported_coverage_cost_matches_a_fine_grid() {
     let dir = scratch("coverage");
@@ -69,26 +101,7 @@ fn the_reported_coverage_cost_matches_a_fine_grid() {
     // the example's square, a 1000 × 1000 midpoint grid, at the start, a middle and the end
     for line in [&lines[0], &lines[lines.len() / 2], &lines[lines.len() - 1]] {
         let t = line["t"].as_f64().unwrap();
-        let real: Vec<[f64; 2]> = (line["agents"].as_array().unwrap().iter())
-            .map(|a| {
-                [
-                    a["real"][0].as_f64().unwrap(),
-                    a["real"][1].as_f64().unwrap(),
-                ]
-            })
-            .collect();
-        let h = 0.01;
-        let mut grid = 0.0;
-        for i in 0..1000 {
-            for j in 0..1000 {
-                let q = [-5.0 + (i as f64 + 0.5) * h, -5.0 + (j as f64 + 0.5) * h];
-                let near = (real
-                    .iter()
-                    .map(|p| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)))
-                .fold(f64::INFINITY, f64::min);
-                grid += near * density(&file, q, t) * h * h;
-            }
-        }
+        let grid = grid_cost(&reals(line), |q| density(&file, q, t));
         let reported = line["coverage_cost"].as_f64().unwrap();
         assert!(
             (reported - grid).abs() <= 0.01 * grid,
@@ -183,32 +196,13 @@ fn a_raster_density_from_a_csv_reports_its_cost_and_round_trips() {
     assert!(run.status.success(), "{}", stderr(&run));
     let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
     let last: serde_json::Value = serde_json::from_str(steps.lines().last().unwrap()).unwrap();
-    let real: Vec<[f64; 2]> = (last["agents"].as_array().unwrap().iter())
-        .map(|a| {
-            [
-                a["real"][0].as_f64().unwrap(),
-                a["real"][1].as_f64().unwrap(),
-            ]
-        })
-        .collect();
     // the raster at q: row 0 of the file is the north
     let phi = |q: [f64; 2]| {
         let c = (((q[0] + 5.0) / 10.0 * cols as f64) as usize).min(cols - 1);
         let r = (((5.0 - q[1]) / 10.0 * rows as f64) as usize).min(rows - 1);
         value(r, c)
     };
-    let h = 0.01;
-    let mut grid = 0.0;
-    for i in 0..1000 {
-        for j in 0..1000 {
-            let q = [-5.0 + (i as f64 + 0.5) * h, -5.0 + (j as f64 + 0.5) * h];
-            let near = (real
-                .iter()
-                .map(|p| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)))
-            .fold(f64::INFINITY, f64::min);
-            grid += near * phi(q) * h * h;
-        }
-    }
+    let grid = grid_cost(&reals(&last), phi);
     let reported = last["coverage_cost"].as_f64().unwrap();
     assert!(
         (reported - grid).abs() <= 0.01 * grid,
