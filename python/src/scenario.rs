@@ -301,6 +301,18 @@ impl Scenario {
         }
         self.set("plant", p, true)
     }
+    /// The importance density (`[density]`): `{"kind": "gaussians", "floor": f, "gaussians":
+    /// [{"mean": [x, y], "sigma": [sx, sy] or "covariance": 2×2, "weight": w, "velocity":
+    /// [vx, vy]}, ...]}`, or `{"kind": "grid", "values": (rows, cols) array, the northmost row
+    /// first, "extent": [[xmin, ymin], [xmax, ymax]]}`; numpy arrays welcome; `None` removes it.
+    #[getter]
+    fn density(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.get(py, "density")
+    }
+    #[setter]
+    fn set_density(&mut self, d: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set("density", d, false)
+    }
     /// The outputs a file run writes (`directory`, `steps`, ...): used by the command line.
     #[getter]
     fn output(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {

@@ -463,3 +463,30 @@ def test_a_density_gives_the_coverage_cost_as_numpy(root):
     assert result.summary["coverage_cost_ratio"] >= 1.0
     paper = gvdeploy.simulate(gvdeploy.Scenario.paper())
     assert np.all(np.isnan(paper.coverage_cost))
+
+
+def test_a_density_goes_in_as_numpy_and_flies_as_its_toml(root):
+    text = (root / "examples" / "coverage.toml").read_text().replace("duration = 40.0", "duration = 3.0")
+    from_file = gvdeploy.Scenario.from_toml(text)
+    built = gvdeploy.Scenario.from_toml(text)
+    built.density = None
+    assert built.density is None
+    built.density = {
+        "kind": "gaussians",
+        "floor": 0.005,
+        "gaussians": [
+            {"mean": np.array([-2.5, 2.0]), "sigma": np.array([1.0, 1.0]), "weight": 1.0, "velocity": [0.05, 0.0]},
+            {"mean": [2.0, -3.0], "covariance": np.array([[1.5, 0.4], [0.4, 0.8]]), "weight": 0.8, "velocity": [0.0, 0.05]},
+            {"mean": [3.0, 3.0], "sigma": [0.7, 0.7], "weight": 0.5},
+        ],
+    }
+    a, b = gvdeploy.simulate(from_file), gvdeploy.simulate(built)
+    assert np.array_equal(a.coverage_cost, b.coverage_cost) and np.array_equal(a.real, b.real)
+    # a raster from a numpy array, the northmost row first
+    raster = np.ones((4, 5))
+    raster[0, :] = 3.0
+    built.density = {"kind": "grid", "values": raster, "extent": [[-5.0, -5.0], [5.0, 5.0]]}
+    assert built.density["kind"] == "grid" and built.density["values"][0] == [3.0] * 5
+    assert np.all(np.isfinite(gvdeploy.simulate(built).coverage_cost))
+    with pytest.raises(gvdeploy.ScenarioError, match="density.values"):
+        built.density = {"kind": "grid", "values": -raster, "extent": [[-5.0, -5.0], [5.0, 5.0]]}

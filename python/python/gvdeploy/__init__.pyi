@@ -94,6 +94,7 @@ class Scenario:
     controller: Dict[str, Any]  # assigning a dict updates the keys it names; None resets one
     plant: Dict[str, Any]  # {"kind": ..., "quadrotor": {...}}; assign "integrator"/"quadrotor"
     output: Dict[str, Any]
+    density: Optional[Dict[str, Any]]  # [density]: gaussians (floor, gaussians) or grid (values, extent)
     def __init__(self) -> None: ...
     @staticmethod
     def paper() -> "Scenario": ...
