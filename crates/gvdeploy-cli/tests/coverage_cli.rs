@@ -46,6 +46,17 @@ fn density(file: &toml::Value, q: [f64; 2], t: f64) -> f64 {
     v
 }
 
+/// `gvdeploy run FILE --out OUT --quiet`.
+fn run_quiet(file: &std::path::Path, out: &std::path::Path) -> std::process::Output {
+    gvdeploy(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ])
+}
+
 /// The real positions of a `steps.jsonl` line.
 fn reals(line: &serde_json::Value) -> Vec<[f64; 2]> {
     (line["agents"].as_array().unwrap().iter())
@@ -83,13 +94,7 @@ fn the_reported_coverage_cost_matches_a_fine_grid() {
     let dir = scratch("coverage");
     let path = examples().join("coverage.toml");
     let out = dir.join("out");
-    let run = gvdeploy(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let run = run_quiet(&path, &out);
     assert!(run.status.success(), "{}", stderr(&run));
     let file: toml::Value = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
@@ -126,13 +131,7 @@ fn a_scenario_without_a_density_reports_no_cost() {
     let dir = scratch("coverage-none");
     let out = dir.join("out");
     let path = examples().join("fleet16.toml");
-    let run = gvdeploy(&[
-        "run",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let run = run_quiet(&path, &out);
     assert!(run.status.success(), "{}", stderr(&run));
     let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
     assert!(!steps.contains("coverage_cost") && !steps.contains("centroid"));
@@ -186,13 +185,7 @@ fn a_raster_density_from_a_csv_reports_its_cost_and_round_trips() {
     let file = dir.join("grid.toml");
     std::fs::write(&file, "duration = 3.0\nseed = 2\n[fleet]\ncount = 5\nhalf_extent = [0.2, 0.2]\n[plant]\nkind = \"integrator\"\n[controller]\nobjective = \"centroid\"\n[density]\nkind = \"grid\"\nfile = \"map.csv\"\nextent = [[-5.0, -5.0], [5.0, 5.0]]\n").unwrap();
     let out = dir.join("out");
-    let run = gvdeploy(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let run = run_quiet(&file, &out);
     assert!(run.status.success(), "{}", stderr(&run));
     let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
     let last: serde_json::Value = serde_json::from_str(steps.lines().last().unwrap()).unwrap();
@@ -211,13 +204,7 @@ fn a_raster_density_from_a_csv_reports_its_cost_and_round_trips() {
     // the scenario as written (the raster inline) flies the same
     let again = dir.join("again");
     let scenario = out.join("scenario.toml");
-    let run = gvdeploy(&[
-        "run",
-        scenario.to_str().unwrap(),
-        "--out",
-        again.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let run = run_quiet(&scenario, &again);
     assert!(run.status.success(), "{}", stderr(&run));
     assert!(
         std::fs::read(out.join("steps.jsonl")).unwrap()

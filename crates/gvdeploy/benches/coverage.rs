@@ -39,12 +39,8 @@ fn features(k: usize, lo: f64, hi: f64) -> Density {
 fn simulation(n: usize, objective: bool, cost: bool) -> Simulation<PointMass> {
     let mut s = Scenario::grid_fleet(n, 3.0, Some(0.3), 1);
     s.duration = 1e5;
-    let v = s.workspace.vertices();
-    let (lo, hi) = (
-        v.iter().map(|p| p.x).fold(f64::INFINITY, f64::min),
-        v.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max),
-    );
-    let d = features(32, lo, hi);
+    let (lo, hi) = s.workspace.bounding_box().unwrap();
+    let d = features(32, lo.x, hi.x);
     if objective {
         s.controller.agent.objective = Objective::Centroid(Arc::new(d.clone()));
     }

@@ -18,11 +18,9 @@ pub fn heat_map(fig: &mut Figure, workspace: &ConvexPolygon, density: &Density, 
     if matches!(density, Density::Uniform) {
         return;
     }
-    let v = workspace.vertices();
-    let lo = v.iter().fold(Vec2::repeat(f64::INFINITY), |a, p| a.inf(p));
-    let hi = v
-        .iter()
-        .fold(Vec2::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
+    let Some((lo, hi)) = workspace.bounding_box() else {
+        return;
+    };
     let size = (hi - lo) / PIXELS as f64;
     let mut pixels = Vec::with_capacity(PIXELS * PIXELS);
     for i in 0..PIXELS {

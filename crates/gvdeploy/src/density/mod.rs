@@ -114,15 +114,6 @@ impl Gaussian {
     }
 }
 
-/// The corners of the box around `v`.
-fn bounding_box(v: &[Vec2]) -> (Vec2, Vec2) {
-    let lo = v.iter().fold(Vec2::repeat(f64::INFINITY), |a, p| a.inf(p));
-    let hi = v
-        .iter()
-        .fold(Vec2::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
-    (lo, hi)
-}
-
 impl Density {
     /// Checked: a floor ≥ 0, weights > 0, covariances positive definite, something > 0.
     pub fn validate(&self) -> Result<(), DensityError> {
@@ -182,7 +173,9 @@ impl Density {
             Density::Gaussians { floor, features } => {
                 let v = poly.vertices();
                 let mut m = moments::uniform(v, origin).scaled(*floor);
-                let (lo, hi) = bounding_box(v);
+                let Some((lo, hi)) = poly.bounding_box() else {
+                    return m;
+                };
                 for g in features {
                     // a feature whose mean is farther than CUTOFF deviations from the polygon's
                     // box in every direction has nothing inside it (σ_max ≤ the Gershgorin bound)

@@ -98,15 +98,10 @@ impl Raster {
     /// The moments about `o` over `poly`: exact, cell by cell.
     pub(super) fn moments(&self, poly: &ConvexPolygon, o: Vec2) -> Moments {
         let mut m = Moments::default();
-        let v = poly.vertices();
-        if v.len() < 3 {
+        let (Some((lo, hi)), true) = (poly.bounding_box(), poly.len() >= 3) else {
             return m;
-        }
+        };
         let s = self.size();
-        let lo = v.iter().fold(Vec2::repeat(f64::INFINITY), |a, p| a.inf(p));
-        let hi = v
-            .iter()
-            .fold(Vec2::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
         let index = |x: f64, origin: f64, size: f64, n: usize| {
             (((x - origin) / size).floor().max(0.0) as usize).min(n)
         };

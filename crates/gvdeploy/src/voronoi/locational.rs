@@ -21,6 +21,9 @@ pub fn free_moments(
     origin: Vec2,
 ) -> Moments {
     let mut m = density.moments(cell, t, origin);
+    if obstacles.is_empty() {
+        return m;
+    }
     let meeting: Vec<&ConvexPolygon> = (obstacles.iter())
         .filter(|o| !cell.is_disjoint_from(o))
         .collect();
@@ -54,14 +57,19 @@ pub fn locational_cost(
     t: f64,
     sites: &[Vec2],
 ) -> Option<f64> {
-    let finite: Vec<Vec2> = (sites.iter().copied())
-        .filter(|p| p.x.is_finite() && p.y.is_finite())
-        .collect();
+    let finite: std::borrow::Cow<[Vec2]> =
+        if sites.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
+            std::borrow::Cow::Borrowed(sites)
+        } else {
+            (sites.iter().copied())
+                .filter(|p| p.x.is_finite() && p.y.is_finite())
+                .collect()
+        };
     if finite.is_empty() || workspace.is_empty() {
         return None;
     }
     let cells = standard_cells(workspace, &finite);
-    let cost = (cells.iter().zip(&finite))
+    let cost = (cells.iter().zip(finite.iter()))
         .map(|(c, &p)| free_moments(c, obstacles, density, t, p).second)
         .sum();
     Some(cost)
