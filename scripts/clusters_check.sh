@@ -51,6 +51,13 @@ assert a == b, (a, b)
 PY
 }
 
+# --- Slurm: munge, slurmctld and slurmd on this machine, only inside a network namespace whose
+# one interface is the loopback (scripts/test.sh runs this under `unshare -n`): slurmctld listens
+# on every interface
+if ip -o link show | grep -qv ': lo:'; then
+    echo "clusters_check: skipped: Slurm runs only in a private network namespace (unshare -n), where nothing but the loopback can reach its daemons" >&2
+    exit 0
+fi
 # --- Slurm: munge, slurmctld and slurmd on this machine. In a network namespace of only the
 # loopback, glibc's getaddrinfo (AI_ADDRCONFIG, as Slurm asks) finds no address without a second
 # one besides 127.0.0.1: 127.0.0.2 on lo, still the loopback
@@ -84,6 +91,9 @@ AccountingStorageType=accounting_storage/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
+# slurmd binds 127.0.0.1 (its NodeAddr), not every interface; slurmctld 22.05 binds every
+# interface whatever it is told, hence the private network namespace above
+CommunicationParameters=NoInAddrAny
 $node NodeAddr=127.0.0.1 State=UNKNOWN
 PartitionName=check Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
