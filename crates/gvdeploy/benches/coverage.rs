@@ -1,6 +1,7 @@
-//! The cost of coverage (issue 37): one fleet step of 1,000 point masses on a jittered 3 m grid
+//! The cost of coverage (issue 37): fleet steps of 1,000 point masses on a jittered 3 m grid
 //! with the paper's Chebyshev objective, with the centroid objective under a density of 32
-//! Gaussian features, and with the locational cost reported as well; and one cell's weighted
+//! Gaussian features, and with the locational cost reported as well — each timed over steps 6
+//! to 10 from the same start, so that the three fly the same geometry; and one cell's weighted
 //! centroid against its Chebyshev centre.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -36,6 +37,9 @@ fn features(k: usize, lo: f64, hi: f64) -> Density {
     }
 }
 
+/// Steps timed per run, after the warm-up steps.
+const TIMED: usize = 5;
+
 fn simulation(n: usize, objective: bool, cost: bool) -> Simulation<PointMass> {
     let mut s = Scenario::grid_fleet(n, 3.0, Some(0.3), 1);
     s.duration = 1e5;
@@ -64,9 +68,19 @@ fn bench_coverage(c: &mut Criterion) {
         ("centroid", true, false),
         ("centroid_and_cost", true, true),
     ] {
-        let mut sim = simulation(1000, objective, cost);
         group.bench_with_input(BenchmarkId::new(name, 1000), &1000, |b, _| {
-            b.iter(|| sim.step().agents.len())
+            b.iter_custom(|runs| {
+                let mut total = Duration::ZERO;
+                for _ in 0..runs {
+                    let mut sim = simulation(1000, objective, cost);
+                    let start = std::time::Instant::now();
+                    for _ in 0..TIMED {
+                        black_box(sim.step().agents.len());
+                    }
+                    total += start.elapsed() / TIMED as u32;
+                }
+                total
+            })
         });
     }
     group.finish();

@@ -7,7 +7,7 @@
 //! percent of a centralised Lloyd iteration from the same start and below the Chebyshev
 //! objective's; on moving ones it must stay below the Chebyshev objective's and near the
 //! centroidal configuration of the moment. `GVDEPLOY_CAMPAIGN=N` sets the number of scenarios
-//! (default 120, what CI runs).
+//! (default 300, what CI runs).
 
 mod campaign_common;
 use campaign_common::{cases, outside_exact_cells};
@@ -146,7 +146,7 @@ fn nearest_rank(v: &mut [f64], q: f64) -> f64 {
 #[test]
 fn the_centroid_objective_covers_as_lloyd_does_and_stays_safe() {
     let mut rng = SplitMix64::new(3737);
-    let n = cases(120);
+    let n = cases(300);
     let (mut to_lloyd, mut below, mut flown) = (Vec::new(), 0, 0);
     let (mut moving_ratio, mut moving_below, mut moving_flown) = (Vec::new(), 0, 0);
     for case in 0..n {

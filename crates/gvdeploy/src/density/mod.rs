@@ -7,24 +7,25 @@
 //! [`Raster`]) or a constant floor plus Gaussian features (each a weighted normal pdf, so that its
 //! weight is its mass, its mean moving at a constant velocity). The floor's integrals are exact
 //! (the polygon's moments in closed form); each feature's are computed in its whitened frame
-//! `z = L⁻¹(q − μ)` (`Σ = L Lᵀ`), where it is the standard normal: the polygon's fan triangles
-//! are split until each piece is at most [`PIECE`] across, the pieces farther than [`CUTOFF`]
-//! from the mean are dropped (they hold less than `e^{−CUTOFF²/2}` of the feature's weight), and
-//! each piece is integrated by an 8 × 8 Gauss–Legendre rule on the collapsed square (Duffy).
-//! Against exact rectangle integrals (products of `erf`) the relative error is below 1e-9 (the
-//! tests).
+//! `z = L⁻¹(q − μ)` (`Σ = L Lᵀ`), where it is the standard normal, by the divergence theorem:
+//! one-dimensional integrals along the polygon's edges by Gauss–Legendre rules on pieces cut for
+//! the accuracy needed (`edges`); a feature's share below [`RELATIVE_TOLERANCE`] of (a lower
+//! bound of) the polygon's mass is dropped, and a small share integrated only to its part of
+//! that tolerance. Against exact rectangle integrals (products of `erf`, the tests): within
+//! 1e-14 of a lone feature's weight, within 1e-9 of its own share of a rectangle 2–8 deviations
+//! away (but for the part beyond [`CUTOFF`], below 1e-17 of the weight), and within 1e-11 of the
+//! mass of a rectangle under a mixture of near and far features over a floor.
 
+mod edges;
 mod moments;
 mod raster;
 
-pub use moments::Moments;
+pub use moments::{Moments, RELATIVE_TOLERANCE};
 pub use raster::{Raster, RasterError};
 
 use crate::geometry::{ConvexPolygon, Vec2};
 use nalgebra::Matrix2;
 
-/// The largest size of a piece, in standard deviations, that the cubature integrates whole.
-pub const PIECE: f64 = 3.0;
 /// How far (in standard deviations) a feature's integrals reach.
 pub const CUTOFF: f64 = 9.0;
 
@@ -93,6 +94,7 @@ pub enum Density {
 }
 
 /// A feature's frame at time `t`: mean, Cholesky factor `L` and its inverse.
+#[derive(Clone, Copy)]
 struct Frame {
     mean: Vec2,
     l: Matrix2<f64>,
@@ -101,10 +103,17 @@ struct Frame {
 }
 
 impl Gaussian {
+    /// Its frame at `t`: the Cholesky factor of the covariance, written out for 2 × 2.
     fn frame(&self, t: f64) -> Option<Frame> {
-        let c = self.covariance.cholesky()?;
-        let l = c.l();
-        let l_inv = l.try_inverse()?;
+        let c = &self.covariance;
+        let l11 = c[(0, 0)].sqrt();
+        let l21 = c[(1, 0)] / l11;
+        let l22 = (c[(1, 1)] - l21 * l21).sqrt();
+        if !(l11 > 0.0 && l22 > 0.0 && l21.is_finite()) {
+            return None;
+        }
+        let l = Matrix2::new(l11, 0.0, l21, l22);
+        let l_inv = Matrix2::new(1.0 / l11, 0.0, -l21 / (l11 * l22), 1.0 / l22);
         Some(Frame {
             mean: self.mean + self.velocity * t,
             l,
@@ -173,22 +182,8 @@ impl Density {
             Density::Gaussians { floor, features } => {
                 let v = poly.vertices();
                 let mut m = moments::uniform(v, origin).scaled(*floor);
-                let Some((lo, hi)) = poly.bounding_box() else {
-                    return m;
-                };
-                for g in features {
-                    // a feature whose mean is farther than CUTOFF deviations from the polygon's
-                    // box in every direction has nothing inside it (σ_max ≤ the Gershgorin bound)
-                    let c = &g.covariance;
-                    let sigma_max = (c[(0, 0)].max(c[(1, 1)]) + c[(0, 1)].abs()).sqrt();
-                    let mean = g.mean + g.velocity * t;
-                    let gap = (lo - mean).sup(&(mean - hi)).sup(&Vec2::zeros()).norm();
-                    if gap > CUTOFF * sigma_max {
-                        continue;
-                    }
-                    if let Some(f) = g.frame(t) {
-                        m += moments::gaussian(v, origin, &f);
-                    }
+                if let Some(bbox) = poly.bounding_box() {
+                    m += moments::gaussians(v, bbox, origin, m.mass, features, t);
                 }
                 m
             }

@@ -1,7 +1,8 @@
 //! The integrals of a density over a convex polygon (see the module above): exact for the floor,
-//! an adaptive Gauss–Legendre cubature in a feature's whitened frame.
+//! a feature's by edge integrals in its whitened frame (`edges`).
 
-use super::{Frame, CUTOFF, PIECE};
+use super::edges::{standard_moments, Accuracy, StandardMoments};
+use super::{Frame, Gaussian, CUTOFF};
 use crate::geometry::Vec2;
 
 /// `∫ φ`, `∫ (q − o) φ` and `∫ ‖q − o‖² φ` over a region, about a point `o`.
@@ -75,95 +76,155 @@ pub(super) fn uniform(v: &[Vec2], o: Vec2) -> Moments {
     }
 }
 
-/// Gauss–Legendre's 8 nodes and weights on `[−1, 1]` (the positive half).
-const GL_NODES: [f64; 4] = [
-    0.183_434_642_495_649_8,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_3,
-];
-const GL_WEIGHTS: [f64; 4] = [
-    0.362_683_783_378_362,
-    0.313_706_645_877_887_3,
-    0.222_381_034_453_374_5,
-    0.101_228_536_290_376_3,
-];
+/// How far below the polygon's mass (a lower bound of it) the moments may err: a feature's share
+/// below it is dropped, a small share is integrated to its relative part of it.
+pub const RELATIVE_TOLERANCE: f64 = 1e-12;
 
-/// The 8 nodes and weights on `[0, 1]`.
-fn unit_rule() -> [(f64, f64); 8] {
-    let mut r = [(0.0, 0.0); 8];
-    for k in 0..4 {
-        r[2 * k] = ((1.0 - GL_NODES[k]) / 2.0, GL_WEIGHTS[k] / 2.0);
-        r[2 * k + 1] = ((1.0 + GL_NODES[k]) / 2.0, GL_WEIGHTS[k] / 2.0);
-    }
-    r
-}
+/// The most vertices a polygon's whitened copy holds on the stack.
+const STACK_VERTICES: usize = 64;
 
-/// A feature's moments over the polygon `v` about `o`.
-pub(super) fn gaussian(v: &[Vec2], o: Vec2, f: &Frame) -> Moments {
+/// The features' moments over the polygon `v` (bounding box `lo`, `hi`) about `o` at `t`,
+/// `floor_mass` being the floor's part of its mass.
+pub(super) fn gaussians(
+    v: &[Vec2],
+    (lo, hi): (Vec2, Vec2),
+    o: Vec2,
+    floor_mass: f64,
+    features: &[Gaussian],
+    t: f64,
+) -> Moments {
     let mut m = Moments::default();
     if v.len() < 3 {
         return m;
     }
-    let rule = unit_rule();
-    let z = |q: Vec2| f.l_inv * (q - f.mean);
-    let z0 = z(v[0]);
-    for i in 1..v.len() - 1 {
-        piece([z0, z(v[i]), z(v[i + 1])], f, o, &rule, 0, &mut m);
+    let mut stack = [Vec2::zeros(); STACK_VERTICES];
+    let mut heap = Vec::new();
+    let z: &mut [Vec2] = if v.len() <= STACK_VERTICES {
+        &mut stack[..v.len()]
+    } else {
+        heap.resize(v.len(), Vec2::zeros());
+        &mut heap
+    };
+    let area = uniform(v, o).mass;
+    // a lower bound of the polygon's mass, so that small shares are not computed finely; the
+    // features that meet the polygon kept for the second pass
+    let mut lower = floor_mass;
+    let mut kept = [None; KEPT];
+    let mut count = 0;
+    for g in features {
+        if let Some(found) = whiten(g, t, v, (lo, hi), area, z) {
+            lower += found.1.lower;
+            if let Some(slot) = kept.get_mut(count) {
+                *slot = Some(found);
+            }
+            count += 1;
+        }
     }
-    m.scaled(f.weight)
+    let neglected = RELATIVE_TOLERANCE * lower / count.max(1) as f64;
+    let mut add = |frame: &Frame, share: &Share, z: &[Vec2]| {
+        if share.upper > neglected {
+            let accuracy = Accuracy::new(RELATIVE_TOLERANCE * lower / share.upper);
+            m += map_back(standard_moments(z, accuracy), o, frame);
+        }
+    };
+    if count <= KEPT {
+        for (frame, share) in kept.iter().flatten() {
+            for (z, &q) in z.iter_mut().zip(v) {
+                *z = frame.l_inv * (q - frame.mean);
+            }
+            add(frame, share, z);
+        }
+    } else {
+        for g in features {
+            if let Some((frame, share)) = whiten(g, t, v, (lo, hi), area, z) {
+                add(&frame, &share, z);
+            }
+        }
+    }
+    m
 }
 
-/// The distance from the origin to the triangle `t` (0 inside).
-fn distance_to_origin(t: &[Vec2; 3]) -> f64 {
-    let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
-    let side = |a: Vec2, b: Vec2| cross(b - a, -a);
-    let s = [side(t[0], t[1]), side(t[1], t[2]), side(t[2], t[0])];
-    if s.iter().all(|&x| x >= 0.0) || s.iter().all(|&x| x <= 0.0) {
-        return 0.0;
+/// The most features that meet one polygon kept between the passes (more are found again).
+const KEPT: usize = 32;
+
+/// Bounds of a feature's share of a polygon's mass.
+#[derive(Clone, Copy)]
+struct Share {
+    lower: f64,
+    upper: f64,
+}
+
+/// The polygon `v` in the feature's whitened frame (into `z`), the frame, and bounds of its
+/// share: the density there lies between its values at the farthest vertex and the nearest
+/// point, and the mass beyond a distance `d` is `e^{−d²/2}`. `None` when the feature is farther
+/// than `CUTOFF` deviations from the polygon's box in every direction (σ_max ≤ Gershgorin).
+fn whiten(
+    g: &Gaussian,
+    t: f64,
+    v: &[Vec2],
+    (lo, hi): (Vec2, Vec2),
+    area: f64,
+    z: &mut [Vec2],
+) -> Option<(Frame, Share)> {
+    let c = &g.covariance;
+    let sigma_max = (c[(0, 0)].max(c[(1, 1)]) + c[(0, 1)].abs()).sqrt();
+    let mean = g.mean + g.velocity * t;
+    let gap = (lo - mean).sup(&(mean - hi)).sup(&Vec2::zeros()).norm();
+    if gap > CUTOFF * sigma_max {
+        return None;
     }
-    let seg = |a: Vec2, b: Vec2| {
+    let frame = g.frame(t)?;
+    let mut farthest = 0.0f64;
+    for (z, &q) in z.iter_mut().zip(v) {
+        *z = frame.l_inv * (q - frame.mean);
+        farthest = farthest.max(z.norm_squared());
+    }
+    let nearest = distance_to_origin(z);
+    let whitened_area = area / (frame.l[(0, 0)] * frame.l[(1, 1)]);
+    let pdf = |r2: f64| (-0.5 * r2).exp() / std::f64::consts::TAU;
+    let share = Share {
+        lower: frame.weight * whitened_area * pdf(farthest),
+        upper: frame.weight
+            * (-0.5 * nearest * nearest).exp()
+            * (whitened_area / std::f64::consts::TAU).min(1.0),
+    };
+    Some((frame, share))
+}
+
+/// The distance from the origin to the convex polygon `z` (0 inside).
+fn distance_to_origin(z: &[Vec2]) -> f64 {
+    let n = z.len();
+    let (mut left, mut right, mut nearest) = (true, true, f64::INFINITY);
+    for i in 0..n {
+        let (a, b) = (z[i], z[(i + 1) % n]);
         let d = b - a;
+        let side = a.perp(&b);
+        left &= side >= 0.0;
+        right &= side <= 0.0;
         let l2 = d.norm_squared();
         let u = if l2 > 0.0 {
             (-a.dot(&d) / l2).clamp(0.0, 1.0)
         } else {
             0.0
         };
-        (a + d * u).norm()
-    };
-    seg(t[0], t[1]).min(seg(t[1], t[2])).min(seg(t[2], t[0]))
+        nearest = nearest.min((a + d * u).norm());
+    }
+    if left || right {
+        0.0
+    } else {
+        nearest
+    }
 }
 
-/// Adds the standard normal's moments over the whitened triangle `t` (the moments of
-/// `q = μ + L z` about `o`), split until at most [`PIECE`] across.
-fn piece(t: [Vec2; 3], f: &Frame, o: Vec2, rule: &[(f64, f64); 8], depth: u32, m: &mut Moments) {
-    if distance_to_origin(&t) > CUTOFF {
-        return;
+fn map_back(s: StandardMoments, o: Vec2, f: &Frame) -> Moments {
+    let c = f.mean - o;
+    let lm1 = f.l * s.first;
+    let gram = f.l.transpose() * f.l;
+    let spread: f64 = gram.component_mul(&s.second).sum();
+    Moments {
+        mass: s.mass,
+        first: c * s.mass + lm1,
+        second: c.norm_squared() * s.mass + 2.0 * c.dot(&lm1) + spread,
     }
-    let diameter = (t[0] - t[1])
-        .norm()
-        .max((t[1] - t[2]).norm())
-        .max((t[2] - t[0]).norm());
-    if diameter > PIECE && depth < 24 {
-        let mid = |a: Vec2, b: Vec2| (a + b) * 0.5;
-        let (a, b, c) = (mid(t[0], t[1]), mid(t[1], t[2]), mid(t[2], t[0]));
-        for s in [[t[0], a, c], [a, t[1], b], [c, b, t[2]], [a, b, c]] {
-            piece(s, f, o, rule, depth + 1, m);
-        }
-        return;
-    }
-    // the collapsed square: z = t0 + u (t1 − t0) + u w (t2 − t1), dz = 2A u du dw
-    let twice_area = ((t[1] - t[0]).x * (t[2] - t[0]).y - (t[1] - t[0]).y * (t[2] - t[0]).x).abs();
-    let norm = twice_area / std::f64::consts::TAU;
-    for &(u, wu) in rule {
-        for &(w, ww) in rule {
-            let z = t[0] + (t[1] - t[0]) * u + (t[2] - t[1]) * (u * w);
-            let weight = wu * ww * u * norm * (-0.5 * z.norm_squared()).exp();
-            let d = f.mean + f.l * z - o;
-            m.mass += weight;
-            m.first += d * weight;
-            m.second += d.norm_squared() * weight;
-        }
-    }
+    .scaled(f.weight)
 }

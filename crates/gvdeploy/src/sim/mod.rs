@@ -63,8 +63,7 @@ pub fn mean_spacing(workspace: &ConvexPolygon, n: usize) -> f64 {
 }
 use crate::plant::{Plant, Vehicle};
 
-/// Fleets smaller than this step on the caller's thread (see [`Simulation`]).
-pub const PARALLEL_FROM: usize = 16;
+pub use crate::voronoi::PARALLEL_FROM;
 
 /// A running simulation over plants of type `P`. The agents step in parallel (on rayon's
 /// current thread pool; fleets under [`PARALLEL_FROM`] agents on the caller's thread), each from the broadcasts of its neighbourhood only

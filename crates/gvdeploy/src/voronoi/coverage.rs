@@ -7,6 +7,7 @@
 
 use super::grid::PointGrid;
 use crate::geometry::{segment_crossing, ConvexPolygon, HalfPlane, Vec2};
+use rayon::prelude::*;
 
 /// The covering radius of `sites` in `workspace`; `None` without a finite site.
 pub fn covering_radius(workspace: &ConvexPolygon, sites: &[Vec2]) -> Option<f64> {
@@ -58,34 +59,53 @@ pub fn standard_cells(workspace: &ConvexPolygon, sites: &[Vec2]) -> Vec<ConvexPo
     let size = (workspace.area() / sites.len() as f64).sqrt().max(1e-9);
     let mut grid = PointGrid::new();
     grid.rebuild(sites, size);
-    let (mut ring, mut scratch) = (Vec::new(), Vec::new());
-    let mut cells = Vec::with_capacity(sites.len());
-    for (i, &p) in sites.iter().enumerate() {
-        let mut cell = workspace.clone();
-        let mut rho = farthest_vertex(&cell, p);
-        for r in 0..=grid.max_ring(p) {
-            if cell.is_empty() || grid.unvisited_distance(r) > 2.0 * rho {
-                break;
-            }
-            ring.clear();
-            grid.ring_into(p, r, &mut ring);
-            for &j in &ring {
-                let q = sites[j as usize];
-                if j as usize == i || q == p {
-                    continue;
-                }
-                // the half-plane of points nearer p than q
-                let normal = q - p;
-                let Ok(h) = HalfPlane::new(normal, normal.dot(&((p + q) * 0.5))) else {
-                    continue;
-                };
-                cell.clip_in_place(&h, &mut scratch);
-            }
-            rho = farthest_vertex(&cell, p);
-        }
-        cells.push(cell);
+    let cell = |(ring, scratch): &mut (Vec<u32>, Vec<Vec2>), i: usize| {
+        standard_cell(workspace, sites, &grid, i, ring, scratch)
+    };
+    if sites.len() < super::PARALLEL_FROM {
+        let mut buffers = (Vec::new(), Vec::new());
+        (0..sites.len()).map(|i| cell(&mut buffers, i)).collect()
+    } else {
+        (0..sites.len())
+            .into_par_iter()
+            .map_init(|| (Vec::new(), Vec::new()), cell)
+            .collect()
     }
-    cells
+}
+
+/// Site `i`'s cell (see [`standard_cells`]).
+fn standard_cell(
+    workspace: &ConvexPolygon,
+    sites: &[Vec2],
+    grid: &PointGrid,
+    i: usize,
+    ring: &mut Vec<u32>,
+    scratch: &mut Vec<Vec2>,
+) -> ConvexPolygon {
+    let p = sites[i];
+    let mut cell = workspace.clone();
+    let mut rho = farthest_vertex(&cell, p);
+    for r in 0..=grid.max_ring(p) {
+        if cell.is_empty() || grid.unvisited_distance(r) > 2.0 * rho {
+            break;
+        }
+        ring.clear();
+        grid.ring_into(p, r, ring);
+        for &j in ring.iter() {
+            let q = sites[j as usize];
+            if j as usize == i || q == p {
+                continue;
+            }
+            // the half-plane of points nearer p than q
+            let normal = q - p;
+            let Ok(h) = HalfPlane::new(normal, normal.dot(&((p + q) * 0.5))) else {
+                continue;
+            };
+            cell.clip_in_place(&h, scratch);
+        }
+        rho = farthest_vertex(&cell, p);
+    }
+    cell
 }
 
 /// Strictly inside a convex polygon (by more than a relative hair).

@@ -11,6 +11,7 @@
 use super::coverage::standard_cells;
 use crate::density::{Density, Moments};
 use crate::geometry::{ConvexPolygon, Vec2};
+use rayon::prelude::*;
 
 /// The moments about `origin` of `φ(·, t)` over `cell` minus the union of `obstacles`.
 pub fn free_moments(
@@ -69,9 +70,17 @@ pub fn locational_cost(
         return None;
     }
     let cells = standard_cells(workspace, &finite);
-    let cost = (cells.iter().zip(finite.iter()))
-        .map(|(c, &p)| free_moments(c, obstacles, density, t, p).second)
-        .sum();
+    let second =
+        |(c, &p): (&ConvexPolygon, &Vec2)| free_moments(c, obstacles, density, t, p).second;
+    // summed in the sites' order whatever the threads, so that the cost is the same to the bit
+    let cost = if finite.len() < super::PARALLEL_FROM {
+        cells.iter().zip(finite.iter()).map(second).sum()
+    } else {
+        let parts: Vec<f64> = (cells.par_iter().zip(finite.par_iter()))
+            .map(second)
+            .collect();
+        parts.iter().sum()
+    };
     Some(cost)
 }
 

@@ -47,3 +47,7 @@ pub use local::Neighbourhood;
 pub use locational::{free_moments, lloyd, locational_cost};
 pub use obstacles::{ObstacleError, Obstacles, CLEARANCE, MAX_OBSTACLE_VERTICES};
 pub use rect::UncertainRect;
+
+/// Fewer sites (or agents) than this are done on the caller's thread, more in parallel on
+/// rayon's current pool; the results are the same to the bit either way.
+pub const PARALLEL_FROM: usize = 16;
