@@ -68,6 +68,46 @@ fn the_papers_run_writes_a_self_contained_replay() {
 }
 
 #[test]
+fn a_coverage_run_shades_its_moving_density_under_the_cells() {
+    use base64::Engine;
+    let dir = scratch("replay-coverage");
+    run_with_replay(Some(&examples().join("coverage.toml")), &dir, &[]);
+    let page = std::fs::read_to_string(dir.join("replay.html")).unwrap();
+    let d = data(&page);
+    let h = &d["density"];
+    let (p, times) = (
+        h["pixels"].as_u64().unwrap() as usize,
+        h["times"].as_array().unwrap(),
+    );
+    // a moving density: key times from the first step to the last
+    assert_eq!(times.len(), 40);
+    let t = d["t"].as_array().unwrap();
+    assert_eq!(times[0], t[0]);
+    assert!((times[39].as_f64().unwrap() - t[t.len() - 1].as_f64().unwrap()).abs() < 1e-3);
+    let bytes = base64::engine::general_purpose::STANDARD
+        .decode(h["values"].as_str().unwrap())
+        .unwrap();
+    assert_eq!(bytes.len(), 40 * p * p);
+    assert_eq!(bytes.iter().max(), Some(&255));
+    // the brightest pixel of the first key time is where the density is largest then: next to
+    // one of the scenario's features, and it moves with them
+    let first = &bytes[..p * p];
+    let last = &bytes[39 * p * p..];
+    assert_ne!(first, last, "the features move");
+    assert!(
+        page.contains("D.density") && d["title"].as_str().unwrap().contains("importance density")
+    );
+    if let Some(report) = node_runs(&dir.join("replay.html")) {
+        assert!(report.contains("agents 10"), "{report}");
+    }
+    // a run without a density: no shading, and not its code
+    let paper = scratch("replay-no-density");
+    run_with_replay(None, &paper, &["--duration", "2"]);
+    let page = std::fs::read_to_string(paper.join("replay.html")).unwrap();
+    assert!(data(&page)["density"].is_null() && !page.contains("D.density"));
+}
+
+#[test]
 fn replay_of_a_run_directory_and_its_errors() {
     let dir = scratch("replay-fleet20");
     let file = examples().join("fleet20.toml");

@@ -11,36 +11,61 @@ const PIXELS: usize = 64;
 /// Pixels below this fraction of the largest value are left blank.
 const FAINT: f64 = 0.02;
 
+/// The density sampled on a `pixels × pixels` grid over `workspace`'s box: `lo`, the pixel's
+/// size and the values column by column (`i` along x, then `j` along y), `None` for a pixel
+/// whose centre is outside the workspace; `None` for the uniform density.
+pub struct Samples {
+    pub lo: Vec2,
+    pub size: Vec2,
+    pub values: Vec<Option<f64>>,
+}
+
+pub fn samples(
+    workspace: &ConvexPolygon,
+    density: &Density,
+    t: f64,
+    pixels: usize,
+) -> Option<Samples> {
+    if matches!(density, Density::Uniform) {
+        return None;
+    }
+    let (lo, hi) = workspace.bounding_box()?;
+    let size = (hi - lo) / pixels as f64;
+    let mut values = Vec::with_capacity(pixels * pixels);
+    for i in 0..pixels {
+        for j in 0..pixels {
+            let centre = lo + Vec2::new(i as f64 * size.x, j as f64 * size.y) + size / 2.0;
+            values.push(workspace.contains(centre).then(|| density.value(centre, t)));
+        }
+    }
+    Some(Samples { lo, size, values })
+}
+
 /// The density at time `t` as a heat map over `workspace`, under whatever is drawn next: each
 /// pixel whose centre is inside the workspace, its opacity the density's fraction of its
 /// largest value there.
 pub fn heat_map(fig: &mut Figure, workspace: &ConvexPolygon, density: &Density, t: f64) {
-    if matches!(density, Density::Uniform) {
-        return;
-    }
-    let Some((lo, hi)) = workspace.bounding_box() else {
+    let Some(grid) = samples(workspace, density, t, PIXELS) else {
         return;
     };
-    let size = (hi - lo) / PIXELS as f64;
-    let mut pixels = Vec::with_capacity(PIXELS * PIXELS);
-    for i in 0..PIXELS {
-        for j in 0..PIXELS {
-            let a = lo + Vec2::new(i as f64 * size.x, j as f64 * size.y);
-            let centre = a + size / 2.0;
-            if workspace.contains(centre) {
-                pixels.push((a, density.value(centre, t)));
-            }
-        }
-    }
-    let top = pixels.iter().map(|p| p.1).fold(0.0, f64::max);
+    let top = grid
+        .values
+        .iter()
+        .flatten()
+        .fold(0.0, |a: f64, &b| a.max(b));
     if top <= 0.0 {
         return;
     }
-    for (a, value) in pixels {
-        let f = value / top;
-        if f >= FAINT {
-            fig.square_filled(a, a + size, &plot::DENSITY, 0.55 * f);
-        }
+    for (k, value) in grid.values.iter().enumerate() {
+        let Some(f) = value.map(|v| v / top).filter(|&f| f >= FAINT) else {
+            continue;
+        };
+        let a = grid.lo
+            + Vec2::new(
+                (k / PIXELS) as f64 * grid.size.x,
+                (k % PIXELS) as f64 * grid.size.y,
+            );
+        fig.square_filled(a, a + grid.size, &plot::DENSITY, 0.55 * f);
     }
     fig.legend(Entry::new(
         "importance density",

@@ -10,6 +10,7 @@
 //! `positions.csv` too: every agent's real position at every step ([`compact`]).
 
 mod compact;
+mod density;
 mod mcap;
 
 use crate::outputs::files::{print_stdout, write_atomic};
@@ -108,7 +109,7 @@ pub fn build(dir: &Path) -> Result<String> {
             steps.display()
         )
     })?;
-    let (mut t, mut frames) = (Vec::new(), Vec::new());
+    let (mut t, mut frames, mut step_times) = (Vec::new(), Vec::new(), Vec::new());
     let mut recorded = vec![false; n];
     for (k, line) in text.lines().enumerate() {
         let step = StepsLine::parse(line)
@@ -150,6 +151,7 @@ pub fn build(dir: &Path) -> Result<String> {
             ]);
         }
         t.push(r4(step.t));
+        step_times.push(step.t);
         frames.push(Value::Array(row));
     }
     if frames.is_empty() {
@@ -200,6 +202,19 @@ pub fn build(dir: &Path) -> Result<String> {
             .collect::<Vec<_>>()
             .into();
     }
+    // only with a density: a page without one is what it was
+    let heat = (sc.density.as_ref()).and_then(|d| {
+        let (first, last) = (step_times.first()?, step_times.last()?);
+        density::frames(&sc.workspace, d, *first, *last)
+    });
+    if let Some(h) = &heat {
+        data["density"] = h.clone();
+        let title = format!(
+            "{} · shaded: importance density",
+            data["title"].as_str().unwrap_or("")
+        );
+        data["title"] = title.into();
+    }
     // `</` never appears in JSON numbers or the fixed strings, but a title could carry one
     let data = serde_json::to_string(&data)?.replace("</", "<\\/");
     let page = PAGE.replacen(
@@ -216,6 +231,15 @@ pub fn build(dir: &Path) -> Result<String> {
             &format!("{WORKSPACE_DRAWN}{OBSTACLES_DRAWN}"),
             1,
         )
+    };
+    let page = if heat.is_some() {
+        page.replacen(
+            density::FRAME_STARTS,
+            &format!("{}{}", density::DRAWN, density::FRAME_STARTS),
+            1,
+        )
+    } else {
+        page
     };
     Ok(page.replacen("/*DATA*/null", &data, 1))
 }
