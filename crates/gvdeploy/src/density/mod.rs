@@ -26,6 +26,11 @@ pub use raster::{Raster, RasterError};
 use crate::geometry::{ConvexPolygon, Vec2};
 use nalgebra::Matrix2;
 
+/// How closely a centroid is integrated, relative to its cell's mass: it moves by at most this
+/// times the cell's size, nanometres for any cell a fleet flies (the coverage cost keeps
+/// [`RELATIVE_TOLERANCE`]).
+pub const CENTROID_TOLERANCE: f64 = 1e-9;
+
 /// How far (in standard deviations) a feature's integrals reach.
 pub const CUTOFF: f64 = 9.0;
 
@@ -176,24 +181,44 @@ impl Density {
 
     /// The mass, first and second moments about `origin` of `φ(·, t)` over `poly`.
     pub fn moments(&self, poly: &ConvexPolygon, t: f64, origin: Vec2) -> Moments {
+        self.moments_within(poly, t, origin, RELATIVE_TOLERANCE)
+    }
+
+    /// [`Density::moments`] to a relative error `tolerance` of the polygon's mass instead of
+    /// [`RELATIVE_TOLERANCE`] (the Gaussians' only: the floor and a raster are exact).
+    pub fn moments_within(
+        &self,
+        poly: &ConvexPolygon,
+        t: f64,
+        origin: Vec2,
+        tolerance: f64,
+    ) -> Moments {
         match self {
             Density::Uniform => moments::uniform(poly.vertices(), origin).scaled(1.0),
             Density::Grid(r) => r.moments(poly, origin),
             Density::Gaussians { floor, features } => {
                 let v = poly.vertices();
-                let mut m = moments::uniform(v, origin).scaled(*floor);
+                let own = moments::uniform(v, origin);
+                let mut m = own.scaled(*floor);
                 if let Some(bbox) = poly.bounding_box() {
-                    m += moments::gaussians(v, bbox, origin, m.mass, features, t);
+                    let polygon = moments::Polygon {
+                        v,
+                        bbox,
+                        origin,
+                        area: own.mass,
+                    };
+                    m += moments::gaussians(&polygon, *floor, features, t, tolerance);
                 }
                 m
             }
         }
     }
 
-    /// The φ-weighted centroid of `poly` at `t`; `None` when it holds no mass.
+    /// The φ-weighted centroid of `poly` at `t`, to [`CENTROID_TOLERANCE`]; `None` when it
+    /// holds no mass.
     pub fn centroid(&self, poly: &ConvexPolygon, t: f64) -> Option<Vec2> {
         let origin = poly.vertices().first().copied()?;
-        self.moments(poly, t, origin).centroid(origin)
+        (self.moments_within(poly, t, origin, CENTROID_TOLERANCE)).centroid(origin)
     }
 }
 

@@ -83,16 +83,24 @@ pub const RELATIVE_TOLERANCE: f64 = 1e-12;
 /// The most vertices a polygon's whitened copy holds on the stack.
 const STACK_VERTICES: usize = 64;
 
-/// The features' moments over the polygon `v` (bounding box `lo`, `hi`) about `o` at `t`,
-/// `floor_mass` being the floor's part of its mass.
+/// A convex polygon's vertices, bounding box, area and the point moments are taken about.
+pub(super) struct Polygon<'a> {
+    pub v: &'a [Vec2],
+    pub bbox: (Vec2, Vec2),
+    pub origin: Vec2,
+    pub area: f64,
+}
+
+/// The features' moments over `p` at `t`, to a relative error `tolerance` of its mass (the
+/// floor's part of it being `floor` times its area).
 pub(super) fn gaussians(
-    v: &[Vec2],
-    (lo, hi): (Vec2, Vec2),
-    o: Vec2,
-    floor_mass: f64,
+    p: &Polygon<'_>,
+    floor: f64,
     features: &[Gaussian],
     t: f64,
+    tolerance: f64,
 ) -> Moments {
+    let (v, (lo, hi), o, area) = (p.v, p.bbox, p.origin, p.area);
     let mut m = Moments::default();
     if v.len() < 3 {
         return m;
@@ -105,10 +113,9 @@ pub(super) fn gaussians(
         heap.resize(v.len(), Vec2::zeros());
         &mut heap
     };
-    let area = uniform(v, o).mass;
     // a lower bound of the polygon's mass, so that small shares are not computed finely; the
     // features that meet the polygon kept for the second pass
-    let mut lower = floor_mass;
+    let mut lower = floor * area;
     let mut kept = [None; KEPT];
     let mut count = 0;
     for g in features {
@@ -120,10 +127,10 @@ pub(super) fn gaussians(
             count += 1;
         }
     }
-    let neglected = RELATIVE_TOLERANCE * lower / count.max(1) as f64;
+    let neglected = tolerance * lower / count.max(1) as f64;
     let mut add = |frame: &Frame, share: &Share, z: &[Vec2]| {
         if share.upper > neglected {
-            let accuracy = Accuracy::new(RELATIVE_TOLERANCE * lower / share.upper);
+            let accuracy = Accuracy::new(tolerance * lower / share.upper);
             m += map_back(standard_moments(z, accuracy), o, frame);
         }
     };

@@ -462,3 +462,35 @@ fn bad_rasters_are_named() {
     };
     assert_eq!(flipped.validate(), Err(RasterError::Extent));
 }
+
+#[test]
+fn a_centroid_to_its_tolerance_is_the_fine_one_within_it() {
+    // CENTROID_TOLERANCE moves the centroid by at most that times the cell's size
+    let mut rng = SplitMix64::new(45);
+    let mut worst = 0.0f64;
+    for _ in 0..300 {
+        let p = crate::geometry::random_convex(&mut rng, 3.0, 2.0, 12);
+        let features = (0..6)
+            .map(|_| {
+                let s = rng.range(0.3, 3.0);
+                Gaussian {
+                    mean: Vec2::new(rng.range(-15.0, 15.0), rng.range(-15.0, 15.0)),
+                    covariance: Matrix2::new(s * s, 0.0, 0.0, s * s),
+                    weight: 10f64.powf(rng.range(-3.0, 0.5)),
+                    velocity: Vec2::zeros(),
+                }
+            })
+            .collect();
+        let d = Density::Gaussians {
+            floor: [0.0, 1e-3][(rng.next_u64() % 2) as usize],
+            features,
+        };
+        let o = p.vertices()[0];
+        let (Some(a), Some(b)) = (d.centroid(&p, 0.0), d.moments(&p, 0.0, o).centroid(o)) else {
+            continue;
+        };
+        let (lo, hi) = p.bounding_box().unwrap();
+        worst = worst.max((a - b).norm() / (hi - lo).norm());
+    }
+    assert!(worst <= CENTROID_TOLERANCE, "{worst:e}");
+}
