@@ -1,6 +1,6 @@
-//! The cost of coverage (issue 37): fleet steps of 1,000 point masses on a jittered 3 m grid
-//! with the paper's Chebyshev objective, with the centroid objective under a density of 32
-//! Gaussian features, and with the locational cost reported as well — each timed over steps 6
+//! The cost of coverage (issue 37): fleet steps of 1,000 and 4,000 point masses on a jittered
+//! 3 m grid with the paper's Chebyshev objective, with the centroid objective under a density of
+//! 32 Gaussian features per 1,000 agents (the same per cell at either size), and with the locational cost reported as well — each timed over steps 6
 //! to 10 from the same start, so that the three fly the same geometry; and one cell's weighted
 //! centroid against its Chebyshev centre.
 
@@ -44,7 +44,8 @@ fn simulation(n: usize, objective: bool, cost: bool) -> Simulation<PointMass> {
     let mut s = Scenario::grid_fleet(n, 3.0, Some(0.3), 1);
     s.duration = 1e5;
     let (lo, hi) = s.workspace.bounding_box().unwrap();
-    let d = features(32, lo.x, hi.x);
+    // 32 features per 1,000 agents: the same density of features over a larger square
+    let d = features(32 * n / 1000, lo.x, hi.x);
     if objective {
         s.controller.agent.objective = Objective::Centroid(Arc::new(d.clone()));
     }
@@ -63,25 +64,27 @@ fn bench_coverage(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(4));
-    for (name, objective, cost) in [
-        ("chebyshev", false, false),
-        ("centroid", true, false),
-        ("centroid_and_cost", true, true),
-    ] {
-        group.bench_with_input(BenchmarkId::new(name, 1000), &1000, |b, _| {
-            b.iter_custom(|runs| {
-                let mut total = Duration::ZERO;
-                for _ in 0..runs {
-                    let mut sim = simulation(1000, objective, cost);
-                    let start = std::time::Instant::now();
-                    for _ in 0..TIMED {
-                        black_box(sim.step().agents.len());
+    for n in [1000, 4000] {
+        for (name, objective, cost) in [
+            ("chebyshev", false, false),
+            ("centroid", true, false),
+            ("centroid_and_cost", true, true),
+        ] {
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, &n| {
+                b.iter_custom(|runs| {
+                    let mut total = Duration::ZERO;
+                    for _ in 0..runs {
+                        let mut sim = simulation(n, objective, cost);
+                        let start = std::time::Instant::now();
+                        for _ in 0..TIMED {
+                            black_box(sim.step().agents.len());
+                        }
+                        total += start.elapsed() / TIMED as u32;
                     }
-                    total += start.elapsed() / TIMED as u32;
-                }
-                total
-            })
-        });
+                    total
+                })
+            });
+        }
     }
     group.finish();
     let cell = ConvexPolygon::from_points(&[
