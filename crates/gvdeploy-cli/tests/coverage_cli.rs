@@ -119,6 +119,21 @@ fn the_reported_coverage_cost_matches_a_fine_grid() {
     assert_eq!(summary["coverage_cost_final"].as_f64(), Some(last));
     assert!(summary["coverage_cost_ratio"].as_f64().unwrap() >= 1.0 - 1e-9);
     assert!(summary["safe"].as_bool().unwrap());
+    // each agent's distance to the centroid it aims at, which convergence is judged by
+    let last_agents = lines.last().unwrap()["agents"].as_array().unwrap().clone();
+    for (f, a) in summary["final"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(&last_agents)
+    {
+        assert_eq!(f["centroid"], a["centroid"]);
+        let (n, c) = (&f["nominal"], &f["centroid"]);
+        let d = ((n[0].as_f64().unwrap() - c[0].as_f64().unwrap()).powi(2)
+            + (n[1].as_f64().unwrap() - c[1].as_f64().unwrap()).powi(2))
+        .sqrt();
+        assert!((f["dist_nominal_centroid"].as_f64().unwrap() - d).abs() < 1e-12);
+    }
     // seen: the density under the cells of Fig. 3, the cost against time
     let fig3 = std::fs::read_to_string(out.join("fig3.svg")).unwrap();
     assert!(fig3.contains("importance density") && fig3.contains("centroids aimed at"));
@@ -136,7 +151,7 @@ fn a_scenario_without_a_density_reports_no_cost() {
     let steps = std::fs::read_to_string(out.join("steps.jsonl")).unwrap();
     assert!(!steps.contains("coverage_cost") && !steps.contains("centroid"));
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
-    assert!(!summary.contains("coverage_cost"));
+    assert!(!summary.contains("coverage_cost") && !summary.contains("centroid"));
     assert!(!out.join("coverage.svg").exists());
     let fig3 = std::fs::read_to_string(out.join("fig3.svg")).unwrap();
     assert!(!fig3.contains("importance density") && fig3.contains("Chebyshev centres"));

@@ -23,6 +23,12 @@ pub struct FinalAgent {
     pub dist_real_nominal: f64,
     /// `|x̄ − x_cheb|` (m), if the cell has a centre.
     pub dist_nominal_chebyshev: Option<f64>,
+    /// The projected centroid it aimed at, under the centroid objective (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centroid: Option<[f64; 2]>,
+    /// `|x̄ − centroid|` (m), under the centroid objective (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dist_nominal_centroid: Option<f64>,
     /// Largest one-period distance of the real position from model (1)'s prediction.
     #[serde(deserialize_with = "crate::record::num")]
     pub max_model_deviation: f64,
@@ -381,6 +387,8 @@ impl Summary {
                     chebyshev: a.chebyshev.map(xy),
                     dist_real_nominal: (a.real - a.nominal).norm(),
                     dist_nominal_chebyshev: a.chebyshev.map(|c| (a.nominal - c).norm()),
+                    centroid: a.centroid.map(xy),
+                    dist_nominal_centroid: a.centroid.map(|c| (a.nominal - c).norm()),
                     max_model_deviation: deviation(a.id),
                     guarantee: level(a.id).into(),
                 })

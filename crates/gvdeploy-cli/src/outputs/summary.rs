@@ -120,19 +120,28 @@ fn fallback_line(s: &Summary) -> String {
 }
 
 /// Whether the fleet deployed: from when every nominal stayed within
-/// [`Progress::CONVERGED`](gvdeploy_scenario::summary::Progress::CONVERGED) of its Chebyshev
-/// centre, or how far the farthest one still was at the end.
+/// [`Progress::CONVERGED`](gvdeploy_scenario::summary::Progress::CONVERGED) of its target (its
+/// Chebyshev centre, or under the centroid objective the projected centroid it aims at), or how
+/// far the farthest one still was at the end.
 fn deployment_line(s: &Summary) -> String {
     let tol = gvdeploy_scenario::summary::Progress::CONVERGED;
+    let centroids = s.final_agents.iter().any(|f| f.centroid.is_some());
+    let target = if centroids {
+        "target (the projected centroid it aims at)"
+    } else {
+        "Chebyshev centre"
+    };
     match s.time_to_converge_s {
-        Some(t) => format!(
-            "deployed: every nominal within {tol} m of its Chebyshev centre from t = {t:.1} s on\n"
-        ),
+        Some(t) => {
+            format!("deployed: every nominal within {tol} m of its {target} from t = {t:.1} s on\n")
+        }
         None => {
             let far = (s.final_agents.iter())
-                .map(|f| f.dist_nominal_chebyshev.unwrap_or(f64::INFINITY))
+                .map(|f| {
+                    (f.dist_nominal_centroid.or(f.dist_nominal_chebyshev)).unwrap_or(f64::INFINITY)
+                })
                 .fold(0.0_f64, f64::max);
-            format!("not deployed: at the end the farthest nominal is {far:.3} m from its Chebyshev centre (deployed: all within {tol} m)\n")
+            format!("not deployed: at the end the farthest nominal is {far:.3} m from its {target} (deployed: all within {tol} m)\n")
         }
     }
 }
