@@ -1,8 +1,10 @@
 //! Where the objective point goes: the paper's Chebyshev centre of the cell (20), or for
 //! coverage the φ-weighted centroid of the cell (Cortés et al. 2004), projected onto the
-//! tightened cell `V ⊖ Z` when it lies outside. Only the objective moves, inside the tightened
-//! cell: the tube, the cells and every guarantee are the same whichever is chosen.
+//! tightened cell `V ⊖ Z`, shrunk by [`SHRINK`] towards its Chebyshev centre, when it lies
+//! outside. Only the objective moves, inside the tightened cell: the tube, the cells and every
+//! guarantee are the same whichever is chosen.
 
+use crate::chebyshev::ChebyshevSolver;
 use crate::density::Density;
 use crate::geometry::{ConvexPolygon, Vec2};
 use std::sync::Arc;
@@ -17,13 +19,19 @@ pub enum Objective {
     Centroid(Arc<Density>),
 }
 
+/// How far towards its Chebyshev centre the tightened cell is shrunk before the centroid is
+/// projected onto it: a target on its edge has no room for the next step's cell.
+const SHRINK: f64 = 0.9;
+
 /// The centroid objective's buffers and clock.
 #[derive(Debug, Clone, Default)]
 pub(super) struct CentroidTarget {
     /// Steps taken, for the density's time `k Ts`.
     pub steps: u64,
     tightened: ConvexPolygon,
+    inner: ConvexPolygon,
     points: Vec<Vec2>,
+    solver: ChebyshevSolver,
 }
 
 impl CentroidTarget {
@@ -41,7 +49,11 @@ impl CentroidTarget {
         if self.tightened.is_empty() {
             return None;
         }
-        Some(nearest_in(&self.tightened, c))
+        let Some(ball) = self.solver.solve(&self.tightened) else {
+            return Some(nearest_in(&self.tightened, c));
+        };
+        (self.tightened).scaled_about_into(ball.center, SHRINK, &mut self.inner);
+        Some(nearest_in(&self.inner, c))
     }
 }
 
