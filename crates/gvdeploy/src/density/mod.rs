@@ -223,4 +223,6 @@ impl Density {
 }
 
 #[cfg(test)]
+mod accuracy_tests;
+#[cfg(test)]
 mod tests;
