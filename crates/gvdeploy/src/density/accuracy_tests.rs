@@ -44,6 +44,44 @@ fn axis(a: f64, b: f64, mu: f64, s: f64) -> [f64; 3] {
     [p, m1, m2]
 }
 
+/// The exact mass, first moment and second moment about `o` of `N(mu, diag(s²))` (weight 1)
+/// over the rectangle `[lo, hi]`: products of [`axis`].
+fn exact(lo: Vec2, hi: Vec2, mu: Vec2, s: Vec2, o: Vec2) -> (f64, Vec2, f64) {
+    let (x, y) = (axis(lo.x, hi.x, mu.x, s.x), axis(lo.y, hi.y, mu.y, s.y));
+    let mass = x[0] * y[0];
+    let first = Vec2::new(x[1] * y[0], x[0] * y[1]) - o * mass;
+    let second =
+        x[2] * y[0] + x[0] * y[2] - 2.0 * o.dot(&(first + o * mass)) + o.norm_squared() * mass;
+    (mass, first, second)
+}
+
+/// The feature `w · N(mu, diag(s²))` rotated by `r` about the origin.
+fn rotated(r: &nalgebra::Rotation2<f64>, mu: Vec2, s: Vec2, weight: f64) -> Gaussian {
+    let cov = Matrix2::new(s.x * s.x, 0.0, 0.0, s.y * s.y);
+    Gaussian {
+        mean: r * mu,
+        covariance: r.matrix() * cov * r.matrix().transpose(),
+        weight,
+        velocity: Vec2::zeros(),
+    }
+}
+
+/// The rectangle `[lo, hi]` rotated by `r` about the origin.
+fn rotated_rectangle(r: &nalgebra::Rotation2<f64>, lo: Vec2, hi: Vec2) -> ConvexPolygon {
+    let corners = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)].map(|c| r * c);
+    ConvexPolygon::from_points(&corners).unwrap()
+}
+
+/// A round feature `w · N(mean, s² I)`, still.
+fn round(mean: Vec2, s: f64, weight: f64) -> Gaussian {
+    Gaussian {
+        mean,
+        covariance: Matrix2::new(s * s, 0.0, 0.0, s * s),
+        weight,
+        velocity: Vec2::zeros(),
+    }
+}
+
 #[test]
 fn a_features_integrals_over_rectangles_are_the_erf_products() {
     let mut rng = SplitMix64::new(38);
@@ -53,32 +91,13 @@ fn a_features_integrals_over_rectangles_are_the_erf_products() {
         let mu = Vec2::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0));
         let lo = Vec2::new(rng.range(-6.0, 2.0), rng.range(-6.0, 2.0));
         let hi = lo + Vec2::new(rng.range(0.1, 8.0), rng.range(0.1, 8.0));
-        let (x, y) = (axis(lo.x, hi.x, mu.x, sx), axis(lo.y, hi.y, mu.y, sy));
         let o = Vec2::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
-        // ∫ over the rectangle of 1, (q − o), ‖q − o‖²
-        let mass = x[0] * y[0];
-        let first = Vec2::new(x[1] * y[0], x[0] * y[1]) - o * mass;
-        let second =
-            x[2] * y[0] + x[0] * y[2] - 2.0 * o.dot(&(first + o * mass)) + o.norm_squared() * mass;
         // the same rectangle and feature, rotated by θ about the origin
         let th = rng.range(0.0, std::f64::consts::TAU);
-        let r = nalgebra::Rotation2::new(th);
-        let cov = r.matrix() * Matrix2::new(sx * sx, 0.0, 0.0, sy * sy) * r.matrix().transpose();
-        let d = Density::Gaussians {
-            floor: 0.0,
-            features: vec![Gaussian {
-                mean: r * mu,
-                covariance: cov,
-                weight: 1.0,
-                velocity: Vec2::zeros(),
-            }],
-        };
-        let corners = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)].map(|c| r * c);
-        let poly = ConvexPolygon::from_points(&corners).unwrap();
-        let m = d.moments(&poly, 0.0, r * o);
+        let ((mass, first, second), m) = rectangle_case(lo, hi, mu, Vec2::new(sx, sy), o, th);
         let err = [
             (m.mass - mass).abs() / 1.0,
-            (r.inverse() * m.first - first).norm() / (1.0 + mu.norm()),
+            (m.first - first).norm() / (1.0 + mu.norm()),
             (m.second - second).abs() / (1.0 + second),
         ];
         for e in err {
@@ -89,8 +108,8 @@ fn a_features_integrals_over_rectangles_are_the_erf_products() {
     assert!(worst < 1e-8, "worst error {worst:e}");
 }
 
-/// A rectangle `[lo, hi]` of an axis-aligned feature `N(mu, diag(s²))`, rotated by `th` about
-/// the origin: its exact mass, first moment and second moment about `o`, and the same computed.
+/// A rectangle `[lo, hi]` of an axis-aligned feature `N(mu, diag(s²))`, both rotated by `th`
+/// about the origin: the exact moments about `o` ([`exact`]), and the computed ones rotated back.
 fn rectangle_case(
     lo: Vec2,
     hi: Vec2,
@@ -98,31 +117,18 @@ fn rectangle_case(
     s: Vec2,
     o: Vec2,
     th: f64,
-) -> ([f64; 3], Vec2, Moments) {
-    let (x, y) = (axis(lo.x, hi.x, mu.x, s.x), axis(lo.y, hi.y, mu.y, s.y));
-    let mass = x[0] * y[0];
-    let first = Vec2::new(x[1] * y[0], x[0] * y[1]) - o * mass;
-    let second =
-        x[2] * y[0] + x[0] * y[2] - 2.0 * o.dot(&(first + o * mass)) + o.norm_squared() * mass;
+) -> ((f64, Vec2, f64), Moments) {
     let r = nalgebra::Rotation2::new(th);
-    let cov = r.matrix() * Matrix2::new(s.x * s.x, 0.0, 0.0, s.y * s.y) * r.matrix().transpose();
     let d = Density::Gaussians {
         floor: 0.0,
-        features: vec![Gaussian {
-            mean: r * mu,
-            covariance: cov,
-            weight: 1.0,
-            velocity: Vec2::zeros(),
-        }],
+        features: vec![rotated(&r, mu, s, 1.0)],
     };
-    let corners = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)].map(|c| r * c);
-    let poly = ConvexPolygon::from_points(&corners).unwrap();
-    let m = d.moments(&poly, 0.0, r * o);
+    let m = d.moments(&rotated_rectangle(&r, lo, hi), 0.0, r * o);
     let computed = Moments {
         first: r.inverse() * m.first,
         ..m
     };
-    ([mass, second, 0.0], first, computed)
+    (exact(lo, hi, mu, s, o), computed)
 }
 
 #[test]
@@ -154,7 +160,7 @@ fn far_from_a_feature_its_share_is_accurate_relative_to_itself() {
         );
         let hi = lo + side;
         let th = rng.range(0.0, std::f64::consts::TAU);
-        let ([mass, second, _], first, m) = rectangle_case(lo, hi, mu, s, lo, th);
+        let ((mass, first, second), m) = rectangle_case(lo, hi, mu, s, lo, th);
         let size = side.norm();
         // the part beyond CUTOFF that is dropped: at most n e^{−CUTOFF²/2} / 2 of the weight
         let beyond = 1e-17;
@@ -181,8 +187,7 @@ fn a_mixture_over_a_floor_is_accurate_relative_to_the_polygons_mass() {
         let r = nalgebra::Rotation2::new(rng.range(0.0, std::f64::consts::TAU));
         let floor = [0.0, 1e-3, 0.1][(rng.next_u64() % 3) as usize];
         let size = (hi - lo).norm();
-        let corners = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)].map(|c| r * c);
-        let poly = ConvexPolygon::from_points(&corners).unwrap();
+        let poly = rotated_rectangle(&r, lo, hi);
         // about the corner lo, in the rectangle's own axes
         let own = Density::Uniform.moments(&poly, 0.0, r * lo);
         let (mut mass, mut first, mut second) = (
@@ -197,20 +202,11 @@ fn a_mixture_over_a_floor_is_accurate_relative_to_the_polygons_mass() {
             let far = rng.range(0.0, 12.0);
             let mu = (lo + hi) / 2.0 + Vec2::new(dir.cos() * s.x, dir.sin() * s.y) * far;
             let w = 10f64.powf(rng.range(-6.0, 0.5));
-            let (x, y) = (axis(lo.x, hi.x, mu.x, s.x), axis(lo.y, hi.y, mu.y, s.y));
-            // about lo: ∫(q − lo) and ∫‖q − lo‖² from the moments about the axes' origin
-            let m = x[0] * y[0];
-            let f = Vec2::new(x[1] * y[0], x[0] * y[1]);
+            let (m, f, s2) = exact(lo, hi, mu, s, lo);
             mass += w * m;
-            first += (f - lo * m) * w;
-            second += w * (x[2] * y[0] + x[0] * y[2] - 2.0 * lo.dot(&f) + lo.norm_squared() * m);
-            let cov = Matrix2::new(s.x * s.x, 0.0, 0.0, s.y * s.y);
-            features.push(Gaussian {
-                mean: r * mu,
-                covariance: r.matrix() * cov * r.matrix().transpose(),
-                weight: w,
-                velocity: Vec2::zeros(),
-            });
+            first += f * w;
+            second += w * s2;
+            features.push(rotated(&r, mu, s, w));
         }
         if mass < 1e-200 {
             continue;
@@ -239,12 +235,7 @@ fn halves_cut_through_and_near_the_mean_add_up_to_the_whole() {
         let s = rng.range(0.2, 2.0);
         let d = Density::Gaussians {
             floor: 0.0,
-            features: vec![Gaussian {
-                mean,
-                covariance: Matrix2::new(s * s, 0.0, 0.0, s * s),
-                weight: 1.0,
-                velocity: Vec2::zeros(),
-            }],
+            features: vec![round(mean, s, 1.0)],
         };
         let th = rng.range(0.0, std::f64::consts::TAU);
         let n = Vec2::new(th.cos(), th.sin());
@@ -280,12 +271,8 @@ fn a_centroid_to_its_tolerance_is_the_fine_one_within_it() {
         let features = (0..6)
             .map(|_| {
                 let s = rng.range(0.3, 3.0);
-                Gaussian {
-                    mean: Vec2::new(rng.range(-15.0, 15.0), rng.range(-15.0, 15.0)),
-                    covariance: Matrix2::new(s * s, 0.0, 0.0, s * s),
-                    weight: 10f64.powf(rng.range(-3.0, 0.5)),
-                    velocity: Vec2::zeros(),
-                }
+                let mean = Vec2::new(rng.range(-15.0, 15.0), rng.range(-15.0, 15.0));
+                round(mean, s, 10f64.powf(rng.range(-3.0, 0.5)))
             })
             .collect();
         let d = Density::Gaussians {
